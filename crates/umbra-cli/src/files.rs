@@ -1,0 +1,273 @@
+//! The file formats Umbra writes and reads: trajectory.csv, metrics.json, intervals.csv,
+//! timing.json. Their exact columns and keys are documented in the README; other tools
+//! depend on them, so change them only by adding.
+
+use crate::input::bad;
+use anyhow::Result;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Duration;
+use umbra::mission::{MissionRecord, Trajectory};
+use umbra::model::dynamics::UavState;
+use umbra::{Evaluation, Scenario};
+
+/// The header of trajectory.csv, exactly.
+pub const TRAJECTORY_HEADER: [&str; 7] = ["step", "t_s", "uav", "x_m", "y_m", "z_m", "heading_rad"];
+
+/// Shortest text that parses back to the same f64.
+fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+/// trajectory.csv: one row per UAV per step, step-major, full precision.
+pub fn trajectory_csv(scenario: &Scenario, trajectory: &Trajectory) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(TRAJECTORY_HEADER)?;
+    for step in 0..=trajectory.steps() {
+        let t = step as f64 * scenario.mission.slot_s;
+        for (uav, states) in scenario.uavs.iter().zip(&trajectory.states) {
+            let s = &states[step];
+            w.write_record([
+                step.to_string(),
+                num(t),
+                uav.name.clone(),
+                num(s.position_m[0]),
+                num(s.position_m[1]),
+                num(s.position_m[2]),
+                num(s.heading_rad),
+            ])?;
+        }
+    }
+    Ok(w.into_inner()?)
+}
+
+/// Reads a trajectory.csv for `scenario`: every UAV at every step 0..=K·L, once.
+pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajectory> {
+    let shown = path.display();
+    let mut r = csv::ReaderBuilder::new().from_path(path).map_err(|e| bad(format!("{shown}: cannot read: {e}")))?;
+    let headers = r.headers().map_err(|e| bad(format!("{shown}: line 1: {e}")))?.clone();
+    if headers.iter().ne(TRAJECTORY_HEADER) {
+        return Err(bad(format!(
+            "{shown}: line 1: the header must be exactly `{}`, got `{}`",
+            TRAJECTORY_HEADER.join(","),
+            headers.iter().collect::<Vec<_>>().join(",")
+        )));
+    }
+    let steps = scenario.mission.total_steps();
+    let n = scenario.uavs.len();
+    let mut cells: Vec<Option<UavState>> = vec![None; n * (steps + 1)];
+    for rec in r.records() {
+        let rec = rec.map_err(|e| bad(format!("{shown}: {e}")))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let at = |col: usize| rec.get(col).unwrap_or("");
+        let field = |col: usize| -> Result<f64> {
+            let text = at(col);
+            text.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                bad(format!(
+                    "{shown}: line {line}: column `{}`: `{text}` is not a finite number",
+                    TRAJECTORY_HEADER[col]
+                ))
+            })
+        };
+        let step: usize = at(0)
+            .parse()
+            .map_err(|_| bad(format!("{shown}: line {line}: column `step`: `{}` is not a step number", at(0))))?;
+        if step > steps {
+            return Err(bad(format!(
+                "{shown}: line {line}: column `step`: {step} is beyond the mission's last step {steps}"
+            )));
+        }
+        let Some(i) = scenario.uav_index(at(2)) else {
+            return Err(bad(format!("{shown}: line {line}: column `uav`: `{}` is not a UAV of the scenario", at(2))));
+        };
+        let state = UavState { position_m: [field(3)?, field(4)?, field(5)?], heading_rad: field(6)? };
+        let cell = &mut cells[step * n + i];
+        if cell.is_some() {
+            return Err(bad(format!("{shown}: line {line}: `{}` at step {step} appears twice", at(2))));
+        }
+        *cell = Some(state);
+    }
+    let mut states = vec![Vec::with_capacity(steps + 1); n];
+    for step in 0..=steps {
+        for (i, s) in states.iter_mut().enumerate() {
+            match cells[step * n + i] {
+                Some(c) => s.push(c),
+                None => {
+                    return Err(bad(format!("{shown}: no row for `{}` at step {step}", scenario.uavs[i].name)));
+                }
+            }
+        }
+    }
+    Ok(Trajectory { states })
+}
+
+#[derive(Serialize)]
+struct Metrics<'a> {
+    scenario: &'a str,
+    planner: &'a str,
+    seed: u64,
+    umbra_version: &'a str,
+    uavs: usize,
+    nodes: usize,
+    intervals: usize,
+    slots: usize,
+    slot_s: f64,
+    steps: usize,
+    eavesdropping_ratio: f64,
+    mean_disguise: f64,
+    objective: f64,
+    min_snr_margin_db: f64,
+    min_separation_m: Option<f64>,
+    min_mean_distance_margin_m: f64,
+    infeasible_intervals: usize,
+    planner_infeasible_intervals: Option<usize>,
+    dynamics: Dynamics,
+    per_uav: Vec<PerUav<'a>>,
+    per_node: Vec<PerNode<'a>>,
+}
+
+#[derive(Serialize)]
+struct Dynamics {
+    max_position_error_m: f64,
+    max_turn_error_rad: f64,
+    violations: usize,
+}
+
+#[derive(Serialize)]
+struct PerUav<'a> {
+    name: &'a str,
+    mean_disguise: f64,
+    min_mean_distance_margin_m: f64,
+}
+
+#[derive(Serialize)]
+struct PerNode<'a> {
+    name: &'a str,
+    eavesdropping_ratio: f64,
+    min_snr_margin_db: f64,
+}
+
+/// metrics.json: every figure from the evaluator, plus what produced it.
+///
+/// `record` is `None` when evaluating a trajectory Umbra did not plan.
+pub fn metrics_json(scenario: &Scenario, eval: &Evaluation, record: Option<&MissionRecord>) -> Result<String> {
+    let m = Metrics {
+        scenario: &scenario.name,
+        planner: record.map_or("external", |r| r.planner.as_str()),
+        seed: record.map_or(scenario.mission.seed, |r| r.seed),
+        umbra_version: env!("CARGO_PKG_VERSION"),
+        uavs: scenario.uavs.len(),
+        nodes: scenario.nodes.len(),
+        intervals: scenario.mission.intervals,
+        slots: scenario.mission.slots,
+        slot_s: scenario.mission.slot_s,
+        steps: eval.steps,
+        eavesdropping_ratio: eval.eavesdropping_ratio,
+        mean_disguise: eval.mean_disguise,
+        objective: eval.objective,
+        min_snr_margin_db: eval.min_snr_margin_db,
+        min_separation_m: eval.min_separation_m,
+        min_mean_distance_margin_m: eval.min_mean_distance_margin_m,
+        infeasible_intervals: eval.infeasible_intervals,
+        planner_infeasible_intervals: record.map(|r| r.intervals.iter().filter(|i| i.status.is_infeasible()).count()),
+        dynamics: Dynamics {
+            max_position_error_m: eval.dynamics.max_position_error_m,
+            max_turn_error_rad: eval.dynamics.max_turn_error_rad,
+            violations: eval.dynamics.violations,
+        },
+        per_uav: scenario
+            .uavs
+            .iter()
+            .zip(&eval.uavs)
+            .map(|(u, e)| PerUav {
+                name: &u.name,
+                mean_disguise: e.mean_disguise,
+                min_mean_distance_margin_m: e.min_mean_distance_margin_m,
+            })
+            .collect(),
+        per_node: scenario
+            .nodes
+            .iter()
+            .zip(&eval.nodes)
+            .map(|(n, e)| PerNode {
+                name: &n.name,
+                eavesdropping_ratio: e.eavesdropping_ratio,
+                min_snr_margin_db: e.min_snr_margin_db,
+            })
+            .collect(),
+    };
+    Ok(serde_json::to_string_pretty(&m)? + "\n")
+}
+
+/// The header of intervals.csv, exactly.
+pub const INTERVALS_HEADER: [&str; 13] = [
+    "interval",
+    "first_step",
+    "last_step",
+    "status",
+    "cause",
+    "objective",
+    "min_snr_margin_db",
+    "min_separation_m",
+    "min_mean_distance_margin_m",
+    "feasible",
+    "bound",
+    "gap",
+    "nodes",
+];
+
+/// intervals.csv: the planner's status and cause beside the evaluator's figures.
+pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRecord) -> Result<Vec<u8>> {
+    let slots = scenario.mission.slots;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(INTERVALS_HEADER)?;
+    let opt = |x: Option<f64>| x.map_or(String::new(), num);
+    for (k, (iv, rec)) in eval.intervals.iter().zip(&record.intervals).enumerate() {
+        let cause = match rec.status {
+            umbra::PlanStatus::Infeasible(c) => c.code(scenario),
+            _ => String::new(),
+        };
+        w.write_record([
+            k.to_string(),
+            (k * slots + 1).to_string(),
+            ((k + 1) * slots).to_string(),
+            rec.status.word().to_string(),
+            cause,
+            num(iv.objective),
+            num(iv.min_snr_margin_db),
+            opt(iv.min_separation_m),
+            num(iv.min_mean_distance_margin_m),
+            iv.feasible.to_string(),
+            opt(rec.search.map(|s| s.bound)),
+            opt(rec.search.map(|s| s.gap)),
+            rec.search.map_or(String::new(), |s| s.nodes.to_string()),
+        ])?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// Median, 95th percentile and maximum of plan times, in ms (nearest-rank percentiles).
+pub fn plan_ms_stats(times: &[Duration]) -> (f64, f64, f64) {
+    let mut ms: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+    ms.sort_by(f64::total_cmp);
+    let rank = |p: f64| {
+        if ms.is_empty() { f64::NAN } else { ms[((p * ms.len() as f64).ceil() as usize).clamp(1, ms.len()) - 1] }
+    };
+    (rank(0.5), rank(0.95), ms.last().copied().unwrap_or(f64::NAN))
+}
+
+/// timing.json: the only output that holds wall-clock figures.
+pub fn timing_json(record: &MissionRecord) -> Result<String> {
+    let times: Vec<Duration> = record.intervals.iter().map(|i| i.plan_time).collect();
+    let (median, p95, max) = plan_ms_stats(&times);
+    let v = serde_json::json!({
+        "plan_ms": { "median": median, "p95": p95, "max": max },
+        "per_interval_ms": times.iter().map(|d| d.as_secs_f64() * 1e3).collect::<Vec<_>>(),
+        "threads": rayon_threads(),
+    });
+    Ok(serde_json::to_string_pretty(&v)? + "\n")
+}
+
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}

@@ -1,0 +1,68 @@
+//! `umbra`: plan, fly and evaluate covert eavesdropping missions from scenario files.
+//!
+//! The binary is thin: it parses arguments, reads and writes files, and calls the
+//! `umbra` library. Exit codes: 0 success, 2 bad input (arguments, scenario, trajectory
+//! files), 1 anything else (for example a disk that cannot be written).
+
+mod commands;
+mod files;
+mod input;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Trajectory planning for covert, collaborative UAV eavesdropping (Huang, Savkin & Ni,
+/// IEEE TVT 2021).
+#[derive(Parser)]
+#[command(name = "umbra", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Plan and fly a scenario; write trajectory.csv, metrics.json, intervals.csv, timing.json.
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        #[command(flatten)]
+        run: commands::RunArgs,
+    },
+    /// Fly the built-in demo (the paper's Case 6) and write the same outputs as `run`.
+    Demo {
+        #[command(flatten)]
+        run: commands::RunArgs,
+    },
+    /// Validate a scenario and describe it.
+    Check {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+    },
+    /// Recompute every metric of a recorded trajectory.csv against a scenario.
+    Evaluate {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// A trajectory.csv, as `umbra run` writes it (or any tool writing that header).
+        trajectory: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run { scenario, run } => commands::run(Some(&scenario), &run),
+        Command::Demo { run } => commands::run(None, &run),
+        Command::Check { scenario } => commands::check(&scenario),
+        Command::Evaluate { scenario, trajectory } => commands::evaluate(&scenario, &trajectory),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            if err.downcast_ref::<input::BadInput>().is_some() { ExitCode::from(2) } else { ExitCode::from(1) }
+        }
+    }
+}

@@ -1,0 +1,44 @@
+//! Umbra plans trajectories for a team of UAVs that eavesdrop, covertly and
+//! collaboratively, on ground radio transmitters.
+//!
+//! It implements the model and Algorithm 1 of Huang, Savkin & Ni, "Navigation of a UAV
+//! Team for Collaborative Eavesdropping on Multiple Ground Transmitters", IEEE
+//! Transactions on Vehicular Technology 70(10), 2021. Equations in the code name their
+//! number in the paper, e.g. `// (10)`.
+//!
+//! - [`Scenario`]: the validated problem (fleet, nodes, channel, limits, planner settings).
+//! - [`model`]: the flight model (13), channel (3), disguise (7)/(9), constraints (10)–(12).
+//! - [`plan`]: the [`Planner`] trait and the planners, one file each.
+//! - [`mission::fly`]: the receding-horizon loop that plans and flies K intervals.
+//! - [`evaluate()`]: every metric, recomputed from what was flown.
+//!
+//! The library does no file or terminal I/O; the `umbra` binary does. Every random draw
+//! comes from a ChaCha8 stream derived from the run's seed ([`rng::Streams`]), so the same
+//! scenario and seed give the same trajectory whatever the thread count.
+//!
+//! ```
+//! use umbra::{Scenario, evaluate, mission, plan};
+//!
+//! let mut scenario = Scenario::from_toml_str(umbra::scenarios::CASE1).unwrap();
+//! scenario.mission.intervals = 2; // keep the example quick
+//! scenario.planner.samples = 500;
+//! let mut planner = plan::build(scenario.planner.kind, &scenario);
+//! let record = mission::fly(&scenario, planner.as_mut(), 1, &mut |_, _| {});
+//! let eval = evaluate(&scenario, &record.trajectory).unwrap();
+//! assert_eq!(eval.steps, 30);
+//! assert_eq!(eval.dynamics.violations, 0);
+//! ```
+
+#![deny(missing_docs)]
+
+pub mod evaluate;
+pub mod mission;
+pub mod model;
+pub mod plan;
+pub mod rng;
+pub mod scenario;
+pub mod scenarios;
+
+pub use evaluate::{Evaluation, evaluate};
+pub use plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
+pub use scenario::{Scenario, ScenarioError};

@@ -1,0 +1,88 @@
+//! The disguise metric (7), discretised as in (9).
+//!
+//! α_ij is the angle between the global x-axis and the vector from node j to UAV i, in
+//! 3-D, in [0, π] (Fig. 2). Between consecutive slots a UAV–node pair scores
+//! η·|Δα| + |Δd|; (7) divides that by τ, and (9) weights it by 1/D_i without dividing.
+
+use super::{Point, distance};
+
+/// α_ij: the angle in [0, π] between the x-axis and the vector from `node` to `uav`.
+///
+/// Computed as atan2(√(dy² + dz²), dx), which is accurate near 0 and π and gives 0 when
+/// the two points coincide (they cannot while nodes lie below Z_min).
+#[inline]
+pub fn angle(uav: &Point, node: &Point) -> f64 {
+    let dx = uav[0] - node[0];
+    let dy = uav[1] - node[1];
+    let dz = uav[2] - node[2];
+    (dy * dy + dz * dz).sqrt().atan2(dx)
+}
+
+/// The angle and distance of a UAV–node pair: (α_ij, d_ij).
+#[inline]
+pub fn bearing(uav: &Point, node: &Point) -> (f64, f64) {
+    (angle(uav, node), distance(uav, node))
+}
+
+/// η·|α(l) − α(l−1)| + |d(l) − d(l−1)|: one pair's change over one slot, the summand of (9)
+/// before the 1/D_i weight.
+#[inline]
+pub fn slot_change(eta: f64, prev: (f64, f64), next: (f64, f64)) -> f64 {
+    eta * (next.0 - prev.0).abs() + (next.1 - prev.1).abs()
+}
+
+/// g_ij(l) of (7) discretised: [`slot_change`] divided by τ.
+#[inline]
+pub fn rate(eta: f64, prev: (f64, f64), next: (f64, f64), slot_s: f64) -> f64 {
+    slot_change(eta, prev, next) / slot_s
+}
+
+/// The (9) objective of one UAV's path against every node: Σ_j Σ_l (1/D_i)·slot_change.
+///
+/// `path` starts with the state at the start of the interval (l = 0).
+pub fn path_objective(eta: f64, mean_distance_min_m: f64, path: &[Point], nodes: &[Point]) -> f64 {
+    let mut total = 0.0;
+    for q in nodes {
+        let mut prev = bearing(&path[0], q);
+        for p in &path[1..] {
+            let next = bearing(p, q);
+            total += slot_change(eta, prev, next);
+            prev = next;
+        }
+    }
+    total / mean_distance_min_m // (9)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    #[test]
+    fn angles_by_hand() {
+        let q = [0.0, 0.0, 0.0];
+        assert_eq!(angle(&[10.0, 0.0, 0.0], &q), 0.0);
+        assert!((angle(&[-10.0, 0.0, 0.0], &q) - PI).abs() < 1e-15);
+        assert!((angle(&[0.0, -300.0, 400.0], &q) - FRAC_PI_2).abs() < 1e-15);
+        assert!((angle(&[0.0, 0.0, 400.0], &q) - FRAC_PI_2).abs() < 1e-15);
+        // UAV at (400, 300, 0) from the node: cos α = 400/500.
+        assert!((angle(&[400.0, 300.0, 0.0], &q) - (0.8f64).acos()).abs() < 1e-15);
+        // Symmetric in y and z: the angle ignores which side of the x-axis the UAV is on.
+        assert!((angle(&[100.0, -100.0, 0.0], &q) - FRAC_PI_4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn objective_by_hand() {
+        // One UAV flying +x past a node at the origin at 400 m altitude, V·τ = 300:
+        // points (−300,0,400), (0,0,400), (300,0,400): d = 500, 400, 500;
+        // α = acos(−0.6), π/2, acos(0.6).
+        let path = [[-300.0, 0.0, 400.0], [0.0, 0.0, 400.0], [300.0, 0.0, 400.0]];
+        let q = [[0.0, 0.0, 0.0]];
+        let da = (0.6f64).acos() - FRAC_PI_2; // |π/2 − acos(−0.6)| = asin(0.6) = 0.6435
+        let expect = (10.0 * da.abs() + 100.0) * 2.0 / 400.0;
+        assert!((path_objective(10.0, 400.0, &path, &q) - expect).abs() < 1e-12);
+        // Rate (7) with τ = 2 s halves the change.
+        let r = rate(10.0, bearing(&path[0], &q[0]), bearing(&path[1], &q[0]), 2.0);
+        assert!((r - (10.0 * da.abs() + 100.0) / 2.0).abs() < 1e-12);
+    }
+}

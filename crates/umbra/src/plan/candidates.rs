@@ -1,0 +1,149 @@
+//! Candidate paths and the scoring of combinations (one path per UAV) against (9)–(12).
+//!
+//! A [`Candidate`] carries what a combination search needs without recomputing it per
+//! combination: the UAV's own (9) term, its per-slot, per-node SNR terms of (3), and its
+//! (12) margin. [`score`] then adds them up for a combination in O(L·(M·N + N²)), the
+//! cost the paper derives for line 7 of Algorithm 1.
+
+use super::{IntervalPlan, PlanClaim, PlanStatus};
+use crate::model::channel::linear_to_db;
+use crate::model::disguise::path_objective;
+use crate::model::dynamics::{Control, UavState};
+use crate::model::{Model, Point, distance_sq};
+use std::cmp::Ordering;
+
+/// One UAV's candidate path over an interval, with its precomputed terms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    /// States at slots 1..=L.
+    pub states: Vec<UavState>,
+    /// Controls of slots 1..=L.
+    pub controls: Vec<Control>,
+    /// This UAV's share of (9): (1/D_i)·Σ_j Σ_l (η|Δα| + |Δd|).
+    pub objective: f64,
+    /// Linear SNR of this UAV at node j in slot l, at index `l·M + j` (one term of (3)).
+    pub snr: Vec<f64>,
+    /// min_j (mean_l d_ij − D_i): the (12) margin, m.
+    pub mean_distance_margin_m: f64,
+}
+
+impl Candidate {
+    /// A candidate for UAV `uav` that starts at `start` and flies `states` by `controls`.
+    pub fn new(model: &Model, uav: usize, start: &UavState, states: Vec<UavState>, controls: Vec<Control>) -> Self {
+        let mut points: Vec<Point> = Vec::with_capacity(states.len() + 1);
+        points.push(start.position_m);
+        points.extend(states.iter().map(|s| s.position_m));
+        let d_min = model.mean_distance_min_m[uav];
+        let objective = path_objective(model.eta, d_min, &points, &model.nodes);
+        let mut snr = Vec::with_capacity(states.len() * model.nodes.len());
+        for s in &states {
+            snr.extend(model.nodes.iter().map(|q| model.budget.snr(&s.position_m, q)));
+        }
+        let mean_distance_margin_m = model
+            .nodes
+            .iter()
+            .map(|q| crate::model::constraints::mean_distance_m(&points[1..], q) - d_min) // (12)
+            .fold(f64::INFINITY, f64::min);
+        Self { states, controls, objective, snr, mean_distance_margin_m }
+    }
+}
+
+/// How a combination fares against (9)–(12).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Score {
+    /// min over slots and nodes of 10·log10 F_j − C: (10) holds iff ≥ 0.
+    pub snr_margin_db: f64,
+    /// min over slots and pairs of δ_ih, m (`None` for one UAV): (11) holds iff ≥ d_safe.
+    pub separation_m: Option<f64>,
+    /// min over UAVs of the (12) margin, m: (12) holds iff ≥ 0.
+    pub mean_distance_margin_m: f64,
+    /// (9).
+    pub objective: f64,
+    /// d_safe, kept to judge (11).
+    d_safe_m: f64,
+}
+
+impl Score {
+    /// (10) holds at every slot and node.
+    pub fn meets_eavesdropping(&self) -> bool {
+        self.snr_margin_db >= 0.0
+    }
+
+    /// (11) holds at every slot.
+    pub fn meets_safety(&self) -> bool {
+        self.separation_m.is_none_or(|d| d >= self.d_safe_m)
+    }
+
+    /// (12) holds for every UAV and node.
+    pub fn meets_mean_distance(&self) -> bool {
+        self.mean_distance_margin_m >= 0.0
+    }
+
+    /// (10), (11) and (12) all hold.
+    pub fn is_feasible(&self) -> bool {
+        self.meets_eavesdropping() && self.meets_safety() && self.meets_mean_distance()
+    }
+
+    /// Compares fallbacks: the smaller shortfall on (10) first, then on (11), then on (12),
+    /// then the larger (9). `Greater` means `self` is the better fallback.
+    pub fn fallback_cmp(&self, other: &Score) -> Ordering {
+        let shortfalls = |s: &Score| {
+            [
+                s.snr_margin_db.min(0.0),
+                s.separation_m.map_or(0.0, |d| (d - s.d_safe_m).min(0.0)),
+                s.mean_distance_margin_m.min(0.0),
+                s.objective,
+            ]
+        };
+        let (a, b) = (shortfalls(self), shortfalls(other));
+        a.iter().zip(&b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(Ordering::Equal)
+    }
+
+    /// The claim a planner reports for the combination.
+    pub fn claim(&self) -> PlanClaim {
+        PlanClaim {
+            objective: self.objective,
+            min_snr_margin_db: self.snr_margin_db,
+            min_separation_m: self.separation_m,
+            min_mean_distance_margin_m: self.mean_distance_margin_m,
+        }
+    }
+}
+
+/// Scores a combination (one candidate per UAV, in team order) over slots with thresholds
+/// `thresholds_db` (C at each slot, dB).
+pub fn score(model: &Model, thresholds_db: &[f64], picks: &[&Candidate]) -> Score {
+    let m = model.nodes.len();
+    let mut snr_margin_db = f64::INFINITY;
+    let mut sep_sq = f64::INFINITY;
+    for (l, c_db) in thresholds_db.iter().enumerate() {
+        for j in 0..m {
+            let f: f64 = picks.iter().map(|c| c.snr[l * m + j]).sum(); // (3)
+            snr_margin_db = snr_margin_db.min(linear_to_db(f) - c_db); // (10)
+        }
+        for i in 0..picks.len() {
+            for h in 0..i {
+                let d2 = distance_sq(&picks[i].states[l].position_m, &picks[h].states[l].position_m);
+                sep_sq = sep_sq.min(d2); // (11)
+            }
+        }
+    }
+    Score {
+        snr_margin_db,
+        separation_m: (picks.len() > 1).then(|| sep_sq.sqrt()),
+        mean_distance_margin_m: picks.iter().map(|c| c.mean_distance_margin_m).fold(f64::INFINITY, f64::min),
+        objective: picks.iter().map(|c| c.objective).sum(), // (9)
+        d_safe_m: model.d_safe_m,
+    }
+}
+
+/// The plan that flies `picks`, with the given status and the combination's score as claim.
+pub fn plan_of(picks: &[&Candidate], score: &Score, status: PlanStatus) -> IntervalPlan {
+    IntervalPlan {
+        controls: picks.iter().map(|c| c.controls.clone()).collect(),
+        states: picks.iter().map(|c| c.states.clone()).collect(),
+        status,
+        claim: score.claim(),
+        search: None,
+    }
+}

@@ -1,0 +1,181 @@
+//! Planners: one interval of L slots at a time, for the whole team.
+//!
+//! A [`Planner`] turns an [`IntervalProblem`] (the scenario, the team's start states and
+//! the interval's index) into an [`IntervalPlan`]: L controls and states per UAV, a
+//! [`PlanStatus`] that says whether the planner believes (10)–(12) hold and why not, and
+//! the planner's own [`PlanClaim`]. Claims are for diagnosis only: every reported metric
+//! comes from [`crate::evaluate`], which looks at what was flown.
+//!
+//! "No valid plan" is an answer, not an error: the planner still returns the plan it would
+//! fly (eavesdropping and safety ranked above disguise) with an infeasible status.
+
+pub mod candidates;
+mod grid;
+pub mod rrt_paper;
+pub mod tree;
+
+pub use grid::GridIndex;
+pub use rrt_paper::RrtPaper;
+
+use crate::model::dynamics::{Control, UavState};
+use crate::rng::Streams;
+use crate::scenario::{PlannerKind, Scenario};
+use std::fmt;
+
+/// One interval to plan: slots `first_step ..= first_step + L − 1` of the mission.
+#[derive(Clone, Copy, Debug)]
+pub struct IntervalProblem<'a> {
+    /// The scenario being flown.
+    pub scenario: &'a Scenario,
+    /// Each UAV's state at the start of the interval (slot 0).
+    pub start: &'a [UavState],
+    /// k, the interval's 0-based index (names its random streams).
+    pub interval: usize,
+    /// The mission step of the interval's first slot, k·L + 1.
+    pub first_step: usize,
+}
+
+impl<'a> IntervalProblem<'a> {
+    /// The problem of interval `k` of `scenario`, starting from `start`.
+    pub fn new(scenario: &'a Scenario, start: &'a [UavState], interval: usize) -> Self {
+        Self { scenario, start, interval, first_step: interval * scenario.mission.slots + 1 }
+    }
+
+    /// C in dB at each slot l = 1..=L of the interval (index l − 1), from the schedule.
+    pub fn thresholds_db(&self) -> Vec<f64> {
+        (0..self.scenario.mission.slots)
+            .map(|l| self.scenario.eavesdropping.threshold_db_at(self.first_step + l))
+            .collect()
+    }
+}
+
+/// Why a planner found no plan meeting (10)–(12).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Infeasibility {
+    /// The tree of this UAV reached no vertex L slots deep.
+    NoPath {
+        /// UAV index.
+        uav: usize,
+    },
+    /// No candidate path of this UAV met (12).
+    MeanDistance {
+        /// UAV index.
+        uav: usize,
+    },
+    /// No combination tried met (10).
+    Eavesdropping,
+    /// Every combination tried met (10) or (11) but not both; none met (11).
+    Safety,
+    /// Every combination tried broke (10) or (11); some broke only one of them.
+    EavesdroppingOrSafety,
+}
+
+impl Infeasibility {
+    /// A short machine-readable cause for intervals.csv, naming UAVs by name.
+    pub fn code(&self, scenario: &Scenario) -> String {
+        let name = |i: usize| scenario.uavs.get(i).map_or("?", |u| u.name.as_str()).to_string();
+        match *self {
+            Infeasibility::NoPath { uav } => format!("no-path:{}", name(uav)),
+            Infeasibility::MeanDistance { uav } => format!("mean-distance:{}", name(uav)),
+            Infeasibility::Eavesdropping => "eavesdropping".into(),
+            Infeasibility::Safety => "safety".into(),
+            Infeasibility::EavesdroppingOrSafety => "eavesdropping-or-safety".into(),
+        }
+    }
+}
+
+/// What a planner says of its plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum PlanStatus {
+    /// The plan meets (10)–(12) as far as the planner checked.
+    Feasible,
+    /// The plan meets (10)–(12) and is proven to maximise (9) over every control sequence.
+    Optimal,
+    /// A search stopped at its budget with a feasible plan whose optimality is not proven.
+    BestFound,
+    /// The planner does not check constraints (random flight); the evaluator decides.
+    Unchecked,
+    /// No plan meeting (10)–(12) was found; the plan returned is the planner's fallback.
+    Infeasible(Infeasibility),
+}
+
+impl PlanStatus {
+    /// The status word written to intervals.csv.
+    pub fn word(&self) -> &'static str {
+        match self {
+            PlanStatus::Feasible => "feasible",
+            PlanStatus::Optimal => "optimal",
+            PlanStatus::BestFound => "best-found",
+            PlanStatus::Unchecked => "unchecked",
+            PlanStatus::Infeasible(_) => "infeasible",
+        }
+    }
+
+    /// Whether the planner reports no plan meeting the constraints.
+    pub fn is_infeasible(&self) -> bool {
+        matches!(self, PlanStatus::Infeasible(_))
+    }
+}
+
+impl fmt::Display for PlanStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.word())
+    }
+}
+
+/// The planner's own figures for its plan; the evaluator recomputes them from the flight.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct PlanClaim {
+    /// (9) of the plan.
+    pub objective: f64,
+    /// Smallest 10·log10 F_j − C over slots and nodes, dB.
+    pub min_snr_margin_db: f64,
+    /// Smallest δ_ih over slots, m; `None` for a lone UAV.
+    pub min_separation_m: Option<f64>,
+    /// Smallest mean d_ij − D_i over UAVs and nodes, m.
+    pub min_mean_distance_margin_m: f64,
+}
+
+/// What an exhaustive search reports about an interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SearchReport {
+    /// A proven upper bound on (9) over all feasible plans.
+    pub bound: f64,
+    /// bound − objective of the plan returned (0 when proven optimal).
+    pub gap: f64,
+    /// Search nodes expanded.
+    pub nodes: u64,
+}
+
+/// A plan for one interval: for each UAV, L controls and the L states they lead to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntervalPlan {
+    /// `controls[i][l]` is UAV i's control in slot l + 1.
+    pub controls: Vec<Vec<Control>>,
+    /// `states[i][l]` is UAV i's state at slot l + 1 under (13).
+    pub states: Vec<Vec<UavState>>,
+    /// Whether the planner believes the plan meets (10)–(12), and why not.
+    pub status: PlanStatus,
+    /// The planner's own figures.
+    pub claim: PlanClaim,
+    /// Bound, gap and node count, for exhaustive search.
+    pub search: Option<SearchReport>,
+}
+
+/// A planner for one interval at a time; missions call it once per interval.
+pub trait Planner: Send {
+    /// The planner's name as used on the command line.
+    fn name(&self) -> &'static str;
+
+    /// Plans interval `problem.interval`, drawing randomness only from `streams`.
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan;
+}
+
+/// The planner of a kind, set up for a (valid) scenario with its `[planner]` settings.
+pub fn build(kind: PlannerKind, scenario: &Scenario) -> Box<dyn Planner> {
+    match kind {
+        PlannerKind::RrtPaper => Box::new(RrtPaper::new(scenario)),
+    }
+}

@@ -1,0 +1,283 @@
+//! Kinodynamic trees under (13), and the sample-and-extend growth of Algorithm 1.
+
+use super::GridIndex;
+use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
+use crate::model::{Point, distance};
+use crate::rng::UmbraRng;
+use rand::RngExt;
+use std::f64::consts::TAU;
+
+/// A tree of states reachable under (13), rooted at a UAV's state at the interval start.
+///
+/// Each vertex records its parent, the control that reached it, its depth (slots from the
+/// root) and, per node j, Σ d_ij over its root path, so that (12) is an O(M) check.
+#[derive(Clone, Debug)]
+pub struct Tree {
+    states: Vec<UavState>,
+    parents: Vec<u32>,
+    controls: Vec<Control>,
+    depths: Vec<u32>,
+    distance_sums: Vec<f64>,
+    nodes: usize,
+}
+
+impl Tree {
+    /// A tree holding only `root`, measuring distances to `nodes`.
+    pub fn new(root: UavState, nodes: &[Point]) -> Self {
+        Self {
+            states: vec![root],
+            parents: vec![u32::MAX],
+            controls: vec![Control::STRAIGHT],
+            depths: vec![0],
+            distance_sums: vec![0.0; nodes.len()],
+            nodes: nodes.len(),
+        }
+    }
+
+    /// Number of vertices, root included.
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Whether the tree is only its root (never empty).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The state of vertex `v`.
+    pub fn state(&self, v: u32) -> &UavState {
+        &self.states[v as usize]
+    }
+
+    /// The depth of vertex `v` in slots.
+    pub fn depth(&self, v: u32) -> u32 {
+        self.depths[v as usize]
+    }
+
+    /// Adds a child of `parent` reached by `control`; returns its id.
+    pub fn push(&mut self, parent: u32, control: Control, state: UavState, nodes: &[Point]) -> u32 {
+        let id = self.states.len() as u32;
+        let p = parent as usize;
+        for (j, q) in nodes.iter().enumerate() {
+            let sum = self.distance_sums[p * self.nodes + j] + distance(&state.position_m, q);
+            self.distance_sums.push(sum);
+        }
+        self.states.push(state);
+        self.parents.push(parent);
+        self.controls.push(control);
+        self.depths.push(self.depths[p] + 1);
+        id
+    }
+
+    /// Vertex ids at exactly `depth` slots from the root, in id order.
+    pub fn at_depth(&self, depth: u32) -> impl Iterator<Item = u32> + '_ {
+        self.depths.iter().enumerate().filter(move |(_, d)| **d == depth).map(|(v, _)| v as u32)
+    }
+
+    /// (12) along the root path of `v`: (1/depth)·Σ d_ij for node j.
+    pub fn mean_distance_m(&self, v: u32, node: usize) -> f64 {
+        let v = v as usize;
+        self.distance_sums[v * self.nodes + node] / self.depths[v] as f64
+    }
+
+    /// The smallest (12) margin along the root path of `v`: min_j mean d_ij − D_i.
+    pub fn mean_distance_margin_m(&self, v: u32, mean_distance_min_m: f64) -> f64 {
+        (0..self.nodes).map(|j| self.mean_distance_m(v, j) - mean_distance_min_m).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The root path of `v`, root excluded: its states and the controls that reach them.
+    pub fn path(&self, v: u32) -> (Vec<UavState>, Vec<Control>) {
+        let depth = self.depths[v as usize] as usize;
+        let mut states = Vec::with_capacity(depth);
+        let mut controls = Vec::with_capacity(depth);
+        let mut u = v as usize;
+        while self.parents[u] != u32::MAX {
+            states.push(self.states[u]);
+            controls.push(self.controls[u]);
+            u = self.parents[u] as usize;
+        }
+        states.reverse();
+        controls.reverse();
+        (states, controls)
+    }
+}
+
+/// The cylinder Algorithm 1 samples in: centred on the UAV, horizontal radius V_i·T,
+/// height 2·W_i·T, clipped to the altitude band.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cylinder {
+    /// Centre of the base, x and y.
+    pub centre: [f64; 2],
+    /// Horizontal radius, m.
+    pub radius_m: f64,
+    /// Bottom altitude, m.
+    pub z_lo_m: f64,
+    /// Top altitude, m.
+    pub z_hi_m: f64,
+}
+
+impl Cylinder {
+    /// The sampling cylinder for a UAV at `root` over `slots` slots.
+    pub fn around(root: &UavState, kin: &Kinematics, slots: usize) -> Self {
+        let l = slots as f64;
+        let z = root.position_m[2];
+        Self {
+            centre: [root.position_m[0], root.position_m[1]],
+            radius_m: kin.step_m * l,
+            z_lo_m: (z - kin.climb_m * l).max(kin.airspace.z_min_m),
+            z_hi_m: (z + kin.climb_m * l).min(kin.airspace.z_max_m),
+        }
+    }
+
+    /// A point drawn uniformly in the cylinder (area-uniform radius, uniform angle and height).
+    pub fn sample(&self, rng: &mut UmbraRng) -> Point {
+        let r = self.radius_m * rng.random::<f64>().sqrt();
+        let phi = TAU * rng.random::<f64>();
+        let z = self.z_lo_m + (self.z_hi_m - self.z_lo_m) * rng.random::<f64>();
+        let (s, c) = phi.sin_cos();
+        [self.centre[0] + r * c, self.centre[1] + r * s, z]
+    }
+
+    /// The bounding box of everything a tree of `slots` slots can reach, with a cell of slack.
+    pub fn reach_box(&self, kin: &Kinematics) -> (Point, Point) {
+        let pad = kin.step_m.max(kin.climb_m);
+        let r = self.radius_m + pad;
+        (
+            [self.centre[0] - r, self.centre[1] - r, self.z_lo_m - pad],
+            [self.centre[0] + r, self.centre[1] + r, self.z_hi_m + pad],
+        )
+    }
+}
+
+/// The extension rule of Algorithm 1 under (13): from `from`, the control that brings the
+/// new vertex closest to `target`.
+///
+/// The position one slot ahead depends only on the climb choice (the turn acts from the
+/// next slot), so w is the climb that brings the new altitude closest to the target's.
+/// The turn u is then the one whose new heading points closest to the target as seen from
+/// the new position. Ties (of measure zero) go to level flight for w and to the first of
+/// (−, 0, +) for u.
+pub fn steer(kin: &Kinematics, from: &UavState, target: &Point) -> (Control, UavState) {
+    let z = from.position_m[2];
+    let (mut climb, mut new_z) = (Choice::Zero, z);
+    for w in [Choice::Minus, Choice::Plus] {
+        if let Some(nz) = kin.climb_to(z, w)
+            && (target[2] - nz).abs() < (target[2] - new_z).abs()
+        {
+            (climb, new_z) = (w, nz);
+        }
+    }
+    let [nx, ny, nz] = kin.advance(from, new_z);
+    let bearing = (target[1] - ny).atan2(target[0] - nx);
+    let mut turn = Choice::Minus;
+    let mut best_dh = f64::INFINITY;
+    for u in Choice::ALL {
+        let dh = wrap_angle(kin.turned(from.heading_rad, u) - bearing).abs();
+        if dh < best_dh {
+            best_dh = dh;
+            turn = u;
+        }
+    }
+    let control = Control { turn, climb };
+    let next = UavState { position_m: [nx, ny, nz], heading_rad: kin.turned(from.heading_rad, turn) };
+    (control, next)
+}
+
+/// Grows a tree as Algorithm 1 does: `samples` points drawn in the [`Cylinder`], each
+/// extended from its nearest vertex by one slot of [`steer`].
+///
+/// Vertices `slots` deep are leaves: they are kept (they end the candidate paths) but are
+/// never extended, so every sample grows a vertex that can still lie on a path of
+/// exactly L slots. Nearest means 3-D Euclidean distance between positions.
+pub fn grow_paper(
+    kin: &Kinematics,
+    root: UavState,
+    nodes: &[Point],
+    samples: usize,
+    slots: usize,
+    rng: &mut UmbraRng,
+) -> Tree {
+    let region = Cylinder::around(&root, kin, slots);
+    let (lo, hi) = region.reach_box(kin);
+    let mut index = GridIndex::new(lo, hi, kin.step_m.max(1e-9));
+    let mut tree = Tree::new(root, nodes);
+    index.insert(0, root.position_m);
+    let leaf_depth = slots as u32;
+    for _ in 0..samples {
+        let target = region.sample(rng);
+        let Some((v, _)) = index.nearest(&target) else { break };
+        let (control, next) = steer(kin, tree.state(v), &target);
+        let id = tree.push(v, control, next, nodes);
+        if tree.depth(id) < leaf_depth {
+            index.insert(id, next.position_m);
+        }
+    }
+    tree
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Airspace;
+    use rand::SeedableRng;
+
+    fn kin() -> Kinematics {
+        Kinematics { step_m: 30.0, climb_m: 10.0, turn_rad: 1.0, airspace: Airspace { z_min_m: 200.0, z_max_m: 600.0 } }
+    }
+
+    #[test]
+    fn steer_picks_climb_by_altitude_and_turn_by_bearing() {
+        let from = UavState { position_m: [0.0, 0.0, 400.0], heading_rad: 0.0 };
+        // Target above and to the left: climb, and turn left (+1 rad points closest to 90°).
+        let (c, next) = steer(&kin(), &from, &[30.0, 300.0, 480.0]);
+        assert_eq!(c, Control { turn: Choice::Plus, climb: Choice::Plus });
+        assert_eq!(next.position_m, [30.0, 0.0, 410.0]);
+        assert_eq!(next.heading_rad, 1.0);
+        // Target straight ahead and slightly below (within half a climb step): level, straight.
+        let (c, _) = steer(&kin(), &from, &[300.0, 0.0, 396.0]);
+        assert_eq!(c, Control::STRAIGHT);
+        // Target behind to the right: turn right.
+        let (c, _) = steer(&kin(), &from, &[-100.0, -50.0, 100.0]);
+        assert_eq!(c, Control { turn: Choice::Minus, climb: Choice::Minus });
+    }
+
+    #[test]
+    fn grown_tree_obeys_dynamics_and_depth_limit() {
+        let root = UavState { position_m: [0.0, -300.0, 595.0], heading_rad: 0.3 };
+        let nodes = [[0.0, 0.0, 0.0], [500.0, 0.0, 0.0]];
+        let mut rng = UmbraRng::seed_from_u64(1);
+        let tree = grow_paper(&kin(), root, &nodes, 2000, 15, &mut rng);
+        assert_eq!(tree.len(), 2001);
+        let k = kin();
+        for v in 1..tree.len() as u32 {
+            let (states, controls) = tree.path(v);
+            assert_eq!(states.len() as u32, tree.depth(v));
+            assert!(tree.depth(v) <= 15);
+            let mut s = root;
+            for (st, c) in states.iter().zip(&controls) {
+                s = k.step(&s, *c).expect("allowed control");
+                assert_eq!(&s, st);
+                assert!(k.airspace.contains(s.position_m[2]));
+            }
+            for (j, q) in nodes.iter().enumerate() {
+                let mean: f64 = states.iter().map(|s| distance(&s.position_m, q)).sum::<f64>() / states.len() as f64;
+                assert!((tree.mean_distance_m(v, j) - mean).abs() < 1e-9);
+            }
+        }
+        assert!(tree.at_depth(15).count() > 0);
+    }
+
+    #[test]
+    fn cylinder_samples_stay_inside_and_clip_to_the_band() {
+        let root = UavState { position_m: [10.0, 20.0, 550.0], heading_rad: 0.0 };
+        let cyl = Cylinder::around(&root, &kin(), 15);
+        assert_eq!(cyl.radius_m, 450.0);
+        assert_eq!((cyl.z_lo_m, cyl.z_hi_m), (400.0, 600.0));
+        let mut rng = UmbraRng::seed_from_u64(2);
+        for _ in 0..1000 {
+            let p = cyl.sample(&mut rng);
+            assert!(((p[0] - 10.0).powi(2) + (p[1] - 20.0).powi(2)).sqrt() <= 450.0 + 1e-9);
+            assert!((400.0..=600.0).contains(&p[2]));
+        }
+    }
+}

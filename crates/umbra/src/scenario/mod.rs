@@ -1,0 +1,428 @@
+//! The validated problem: fleet, nodes, channel, limits and planner settings.
+//!
+//! A [`Scenario`] is built from a TOML file with [`Scenario::from_toml_str`] or in code;
+//! either way [`Scenario::validate`] decides whether it describes a problem Umbra can fly.
+//! Units are in the field names (`_m`, `_s`, `_mps`, `_rps`, `_db`, `_dbm`).
+
+mod parse;
+
+use crate::model::dynamics::UavState;
+use std::fmt;
+
+/// A whole problem instance: what the paper's Section III calls the given data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// A short label, echoed in outputs.
+    pub name: String,
+    /// Horizon, slot length and seed.
+    pub mission: MissionParams,
+    /// The altitude band of (1) and (13).
+    pub airspace: Airspace,
+    /// Link budget of (3).
+    pub channel: Channel,
+    /// Threshold C of (4)/(10), possibly changing over time.
+    pub eavesdropping: Eavesdropping,
+    /// Weight η of (7).
+    pub disguise: Disguise,
+    /// Safety distance of (5)/(11).
+    pub safety: Safety,
+    /// Which planner flies the mission and its settings.
+    pub planner: PlannerParams,
+    /// The UAV team, in the order used everywhere (uav index i).
+    pub uavs: Vec<Uav>,
+    /// The ground nodes, in the order used everywhere (node index j).
+    pub nodes: Vec<Node>,
+}
+
+/// Receding-horizon settings: K intervals of L slots of τ seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MissionParams {
+    /// K, the number of planning intervals flown. Paper: 10.
+    pub intervals: usize,
+    /// L, slots per interval. Paper: 15.
+    pub slots: usize,
+    /// τ, the slot length in seconds. Paper: 1 s.
+    pub slot_s: f64,
+    /// Seed from which every random stream of a run derives.
+    pub seed: u64,
+}
+
+impl MissionParams {
+    /// K·L, the number of slots flown (steps 1..=K·L).
+    pub fn total_steps(&self) -> usize {
+        self.intervals * self.slots
+    }
+}
+
+/// Altitude band Z_min ≤ z ≤ Z_max of (1) and (13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Airspace {
+    /// Z_min in metres. Paper: 200 m.
+    pub z_min_m: f64,
+    /// Z_max in metres. Paper: 600 m.
+    pub z_max_m: f64,
+}
+
+impl Airspace {
+    /// Whether an altitude lies inside the closed band.
+    pub fn contains(&self, z_m: f64) -> bool {
+        z_m >= self.z_min_m && z_m <= self.z_max_m
+    }
+}
+
+/// The ground-to-air link budget of (3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Channel {
+    /// P, the nodes' transmit power in dBm. Paper: 20 dBm.
+    pub tx_power_dbm: f64,
+    /// σ0², the noise power in dBm. Paper: −80 dBm.
+    pub noise_dbm: f64,
+    /// G0, the large-scale gain at 1 m in dB, which the paper folds into Ω. Umbra: −40 dB
+    /// (free space at 1 m and 2.4 GHz).
+    pub reference_gain_db: f64,
+    /// a, the path-loss exponent. Umbra: 2.0 (line of sight); see the README for why.
+    pub path_loss_exponent: f64,
+    /// K, the Rician factor of the small-scale gain. Paper: 10.
+    pub rician_k: f64,
+    /// Ω, the mean of the small-scale power gain y = |h|². Umbra: 1.
+    pub omega: f64,
+}
+
+/// Threshold C of (4) and (10), with optional changes over time (Fig. 9).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Eavesdropping {
+    /// C in dB from step 1. Paper: 3 dB.
+    pub threshold_db: f64,
+    /// Later thresholds, in increasing `from_step` order.
+    pub schedule: Vec<ThresholdChange>,
+}
+
+/// From `from_step` on (inclusive), the threshold is `threshold_db`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThresholdChange {
+    /// First step (1-based, as in trajectory.csv) at which the new threshold holds.
+    pub from_step: usize,
+    /// The new C in dB.
+    pub threshold_db: f64,
+}
+
+impl Eavesdropping {
+    /// C in dB at a step (1-based): the last schedule entry at or before it, else the base.
+    pub fn threshold_db_at(&self, step: usize) -> f64 {
+        self.schedule.iter().rev().find(|c| c.from_step <= step).map_or(self.threshold_db, |c| c.threshold_db)
+    }
+}
+
+/// Weights of the disguise metric (7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disguise {
+    /// η, the weight of the angular term. Paper: 10 (Fig. 3 uses 1).
+    pub eta: f64,
+}
+
+/// Collision avoidance (5) and (11).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Safety {
+    /// d_safe in metres. Paper: 20 m.
+    pub d_safe_m: f64,
+}
+
+/// The planners Umbra ships.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum PlannerKind {
+    /// Algorithm 1 exactly as published ([`crate::plan::RrtPaper`]).
+    RrtPaper,
+}
+
+impl PlannerKind {
+    /// Every kind, in the order they are documented.
+    pub const ALL: [PlannerKind; 1] = [PlannerKind::RrtPaper];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::RrtPaper => "rrt-paper",
+        }
+    }
+
+    /// Parses a name as written in files and on the command line.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The valid names, comma-separated, for error messages.
+    pub fn names() -> String {
+        Self::ALL.map(|k| k.name()).join(", ")
+    }
+}
+
+impl fmt::Display for PlannerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Planner settings. Algorithm 1's R, β and γ; other planners read what applies to them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannerParams {
+    /// Which planner flies the mission.
+    pub kind: PlannerKind,
+    /// R, random samples per tree. Paper: 5000.
+    pub samples: usize,
+    /// β, candidate paths kept per UAV. Paper: 20.
+    pub paths: usize,
+    /// γ, random combinations tested per interval. Paper: 100.
+    pub combinations: usize,
+}
+
+/// One UAV: its start state and its limits (heterogeneous, as in the paper).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Uav {
+    /// Unique name, e.g. `uav1`.
+    pub name: String,
+    /// State at step 0.
+    pub start: UavState,
+    /// V_i, the constant horizontal speed of (13), m/s.
+    pub speed_mps: f64,
+    /// U_i, the turn rate of each turn choice, rad/s. Paper: 1 rad/s.
+    pub turn_rate_rps: f64,
+    /// W_i, the climb rate of each climb choice, m/s. Paper: 10 m/s.
+    pub climb_rate_mps: f64,
+    /// D_i of (6)/(12): the least interval-mean distance to every node, m.
+    pub mean_distance_min_m: f64,
+}
+
+/// A ground node (a transmitter eavesdropped on).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// Unique name, e.g. `node1`.
+    pub name: String,
+    /// q_j in metres; the paper's nodes are on the ground (z = 0).
+    pub position_m: [f64; 3],
+}
+
+/// Upper limits that keep a valid scenario within memory and index widths.
+pub mod limits {
+    /// Most UAVs in a team.
+    pub const MAX_UAVS: usize = 10_000;
+    /// Most ground nodes.
+    pub const MAX_NODES: usize = 10_000;
+    /// Most recorded states, N·(K·L + 1).
+    pub const MAX_STATES: usize = 50_000_000;
+    /// Most samples R per tree.
+    pub const MAX_SAMPLES: usize = 5_000_000;
+    /// Most slots L per interval.
+    pub const MAX_SLOTS: usize = 10_000;
+}
+
+/// Why a scenario is not valid: the key it concerns and what is wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioError {
+    /// The dotted key path, e.g. `uav[1].speed_mps` (0-based array index), or empty for
+    /// the whole document.
+    pub key: String,
+    /// 1-based line in the source text, where known.
+    pub line: Option<usize>,
+    /// What is wrong and what would be valid.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(line) = self.line {
+            write!(f, "line {line}: ")?;
+        }
+        if !self.key.is_empty() {
+            write!(f, "key `{}`: ", self.key)?;
+        }
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+impl ScenarioError {
+    fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { key: key.into(), line: None, message: message.into() }
+    }
+}
+
+fn finite(key: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() { Ok(()) } else { Err(ScenarioError::new(key, format!("must be a finite number, got {v}"))) }
+}
+
+fn positive(key: &str, v: f64) -> Result<(), ScenarioError> {
+    finite(key, v)?;
+    if v > 0.0 { Ok(()) } else { Err(ScenarioError::new(key, format!("must be positive, got {v}"))) }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), ScenarioError> {
+    finite(key, v)?;
+    if v >= 0.0 { Ok(()) } else { Err(ScenarioError::new(key, format!("must be zero or more, got {v}"))) }
+}
+
+fn count_in(key: &str, v: usize, max: usize) -> Result<(), ScenarioError> {
+    if v == 0 {
+        Err(ScenarioError::new(key, "must be at least 1"))
+    } else if v > max {
+        Err(ScenarioError::new(key, format!("must be at most {max}, got {v}")))
+    } else {
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from TOML text (the schema is in the README).
+    ///
+    /// Errors name the key and, where the parser knows it, the line.
+    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
+        parse::from_toml_str(text)
+    }
+
+    /// The scenario written back as TOML in the same schema; it parses to an equal scenario.
+    pub fn to_toml_string(&self) -> String {
+        parse::to_toml_string(self)
+    }
+
+    /// Checks every rule a valid scenario obeys; the TOML reader calls it too.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let m = &self.mission;
+        count_in("mission.intervals", m.intervals, u32::MAX as usize)?;
+        count_in("mission.slots", m.slots, limits::MAX_SLOTS)?;
+        positive("mission.slot_s", m.slot_s)?;
+
+        let a = &self.airspace;
+        finite("airspace.z_min_m", a.z_min_m)?;
+        finite("airspace.z_max_m", a.z_max_m)?;
+        if a.z_min_m >= a.z_max_m {
+            return Err(ScenarioError::new(
+                "airspace.z_max_m",
+                format!("must exceed z_min_m ({}), got {}", a.z_min_m, a.z_max_m),
+            ));
+        }
+
+        let c = &self.channel;
+        finite("channel.tx_power_dbm", c.tx_power_dbm)?;
+        finite("channel.noise_dbm", c.noise_dbm)?;
+        finite("channel.reference_gain_db", c.reference_gain_db)?;
+        positive("channel.path_loss_exponent", c.path_loss_exponent)?;
+        non_negative("channel.rician_k", c.rician_k)?;
+        positive("channel.omega", c.omega)?;
+        let gain_db = c.tx_power_dbm + c.reference_gain_db - c.noise_dbm + 10.0 * c.omega.log10();
+        if !(10f64.powf(gain_db / 10.0)).is_normal() {
+            return Err(ScenarioError::new(
+                "channel",
+                format!("the link budget P·G0·Ω/σ0² = {gain_db} dB is outside the range of f64"),
+            ));
+        }
+
+        let e = &self.eavesdropping;
+        finite("eavesdropping.threshold_db", e.threshold_db)?;
+        let mut last = 0;
+        for (k, ch) in e.schedule.iter().enumerate() {
+            let key = format!("eavesdropping.schedule[{k}]");
+            if ch.from_step <= last {
+                return Err(ScenarioError::new(
+                    format!("{key}.from_step"),
+                    if k == 0 {
+                        "must be at least 1 (steps are numbered from 1)".to_string()
+                    } else {
+                        format!("must exceed the previous entry's from_step ({last}), got {}", ch.from_step)
+                    },
+                ));
+            }
+            last = ch.from_step;
+            finite(&format!("{key}.threshold_db"), ch.threshold_db)?;
+        }
+
+        positive("disguise.eta", self.disguise.eta)?;
+        non_negative("safety.d_safe_m", self.safety.d_safe_m)?;
+
+        let p = &self.planner;
+        count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
+        count_in("planner.paths", p.paths, 1_000_000)?;
+        count_in("planner.combinations", p.combinations, 1_000_000_000)?;
+
+        count_in("uav", self.uavs.len(), limits::MAX_UAVS)?;
+        count_in("node", self.nodes.len(), limits::MAX_NODES)?;
+        let states = self.uavs.len().saturating_mul(m.total_steps().saturating_add(1));
+        if m.intervals.saturating_mul(m.slots) > u32::MAX as usize || states > limits::MAX_STATES {
+            return Err(ScenarioError::new(
+                "mission.intervals",
+                format!(
+                    "the mission would record {states} UAV states (N·(K·L+1)); at most {} are allowed",
+                    limits::MAX_STATES
+                ),
+            ));
+        }
+
+        let mut names: Vec<(&str, String)> = Vec::new();
+        for (i, u) in self.uavs.iter().enumerate() {
+            let key = |f: &str| format!("uav[{i}].{f}");
+            if u.name.trim().is_empty() {
+                return Err(ScenarioError::new(key("name"), "must not be empty"));
+            }
+            names.push((&u.name, key("name")));
+            for (axis, v) in ["x", "y", "z"].iter().zip(u.start.position_m) {
+                finite(&format!("{} ({axis})", key("position_m")), v)?;
+            }
+            finite(&key("heading_rad"), u.start.heading_rad)?;
+            positive(&key("speed_mps"), u.speed_mps)?;
+            positive(&key("turn_rate_rps"), u.turn_rate_rps)?;
+            positive(&key("climb_rate_mps"), u.climb_rate_mps)?;
+            positive(&key("mean_distance_min_m"), u.mean_distance_min_m)?;
+            let z = u.start.position_m[2];
+            if !a.contains(z) {
+                return Err(ScenarioError::new(
+                    key("position_m"),
+                    format!("start altitude {z} m is outside the airspace [{}, {}] m", a.z_min_m, a.z_max_m),
+                ));
+            }
+        }
+        for (j, n) in self.nodes.iter().enumerate() {
+            let key = |f: &str| format!("node[{j}].{f}");
+            if n.name.trim().is_empty() {
+                return Err(ScenarioError::new(key("name"), "must not be empty"));
+            }
+            names.push((&n.name, key("name")));
+            for (axis, v) in ["x", "y", "z"].iter().zip(n.position_m) {
+                finite(&format!("{} ({axis})", key("position_m")), v)?;
+            }
+        }
+        for (k, (name, key)) in names.iter().enumerate() {
+            if let Some((_, first)) = names[..k].iter().find(|(n, _)| n == name) {
+                return Err(ScenarioError::new(
+                    key.clone(),
+                    format!("duplicate name `{name}` (also used by `{first}`)"),
+                ));
+            }
+        }
+        let d_safe = self.safety.d_safe_m;
+        for i in 0..self.uavs.len() {
+            for h in 0..i {
+                let d = crate::model::distance(&self.uavs[i].start.position_m, &self.uavs[h].start.position_m);
+                if d < d_safe {
+                    return Err(ScenarioError::new(
+                        format!("uav[{i}].position_m"),
+                        format!(
+                            "`{}` starts {d:.3} m from `{}`, closer than safety.d_safe_m = {d_safe} m",
+                            self.uavs[i].name, self.uavs[h].name
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The UAVs' start states, in team order.
+    pub fn start_states(&self) -> Vec<UavState> {
+        self.uavs.iter().map(|u| u.start).collect()
+    }
+
+    /// The index of the UAV with this name.
+    pub fn uav_index(&self, name: &str) -> Option<usize> {
+        self.uavs.iter().position(|u| u.name == name)
+    }
+}

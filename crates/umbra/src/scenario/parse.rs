@@ -1,0 +1,323 @@
+//! The TOML schema of scenario files, and errors that name the key and the line.
+
+use super::{
+    Airspace, Channel, Disguise, Eavesdropping, MissionParams, Node, PlannerKind, PlannerParams, Safety, Scenario,
+    ScenarioError, ThresholdChange, Uav,
+};
+use crate::model::dynamics::UavState;
+use serde::{Deserialize, Serialize};
+use toml::de::{DeTable, DeValue};
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: String,
+    mission: RawMission,
+    airspace: RawAirspace,
+    channel: RawChannel,
+    eavesdropping: RawEavesdropping,
+    disguise: RawDisguise,
+    safety: RawSafety,
+    planner: RawPlanner,
+    uav: Vec<RawUav>,
+    node: Vec<RawNode>,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawMission {
+    intervals: usize,
+    slots: usize,
+    slot_s: f64,
+    seed: u64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawAirspace {
+    z_min_m: f64,
+    z_max_m: f64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawChannel {
+    tx_power_dbm: f64,
+    noise_dbm: f64,
+    reference_gain_db: f64,
+    path_loss_exponent: f64,
+    rician_k: f64,
+    omega: f64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawEavesdropping {
+    threshold_db: f64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    schedule: Vec<RawThresholdChange>,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawThresholdChange {
+    from_step: usize,
+    threshold_db: f64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawDisguise {
+    eta: f64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawSafety {
+    d_safe_m: f64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawPlanner {
+    kind: String,
+    samples: usize,
+    paths: usize,
+    combinations: usize,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawUav {
+    name: String,
+    position_m: Vec<f64>,
+    heading_rad: f64,
+    speed_mps: f64,
+    turn_rate_rps: f64,
+    climb_rate_mps: f64,
+    mean_distance_min_m: f64,
+}
+
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawNode {
+    name: String,
+    position_m: Vec<f64>,
+}
+
+pub(super) fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+    let raw: RawScenario = toml::from_str(text).map_err(|e| {
+        let span = e.span();
+        ScenarioError {
+            key: span.as_ref().map(|s| key_at(text, s.start)).unwrap_or_default(),
+            line: span.map(|s| line_of(text, s.start)),
+            message: e.message().to_string(),
+        }
+    })?;
+    convert(raw).and_then(|s| s.validate().map(|()| s)).map_err(|mut e| {
+        if e.line.is_none() {
+            e.line = line_of_key(text, &e.key);
+        }
+        e
+    })
+}
+
+fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
+    let kind = PlannerKind::from_name(&raw.planner.kind).ok_or_else(|| {
+        ScenarioError::new(
+            "planner.kind",
+            format!("unknown planner `{}`; expected one of: {}", raw.planner.kind, PlannerKind::names()),
+        )
+    })?;
+    let mut uavs = Vec::with_capacity(raw.uav.len());
+    for (i, u) in raw.uav.into_iter().enumerate() {
+        let position_m = <[f64; 3]>::try_from(u.position_m.as_slice()).map_err(|_| {
+            ScenarioError::new(
+                format!("uav[{i}].position_m"),
+                format!("must be [x, y, z] in metres, got {} numbers", u.position_m.len()),
+            )
+        })?;
+        uavs.push(Uav {
+            name: u.name,
+            start: UavState { position_m, heading_rad: u.heading_rad },
+            speed_mps: u.speed_mps,
+            turn_rate_rps: u.turn_rate_rps,
+            climb_rate_mps: u.climb_rate_mps,
+            mean_distance_min_m: u.mean_distance_min_m,
+        });
+    }
+    let mut nodes = Vec::with_capacity(raw.node.len());
+    for (j, n) in raw.node.into_iter().enumerate() {
+        let position_m = match n.position_m.as_slice() {
+            &[x, y] => [x, y, 0.0],
+            &[x, y, z] => [x, y, z],
+            other => {
+                return Err(ScenarioError::new(
+                    format!("node[{j}].position_m"),
+                    format!("must be [x, y] or [x, y, z] in metres, got {} numbers", other.len()),
+                ));
+            }
+        };
+        nodes.push(Node { name: n.name, position_m });
+    }
+    Ok(Scenario {
+        name: raw.name,
+        mission: MissionParams {
+            intervals: raw.mission.intervals,
+            slots: raw.mission.slots,
+            slot_s: raw.mission.slot_s,
+            seed: raw.mission.seed,
+        },
+        airspace: Airspace { z_min_m: raw.airspace.z_min_m, z_max_m: raw.airspace.z_max_m },
+        channel: Channel {
+            tx_power_dbm: raw.channel.tx_power_dbm,
+            noise_dbm: raw.channel.noise_dbm,
+            reference_gain_db: raw.channel.reference_gain_db,
+            path_loss_exponent: raw.channel.path_loss_exponent,
+            rician_k: raw.channel.rician_k,
+            omega: raw.channel.omega,
+        },
+        eavesdropping: Eavesdropping {
+            threshold_db: raw.eavesdropping.threshold_db,
+            schedule: raw
+                .eavesdropping
+                .schedule
+                .into_iter()
+                .map(|c| ThresholdChange { from_step: c.from_step, threshold_db: c.threshold_db })
+                .collect(),
+        },
+        disguise: Disguise { eta: raw.disguise.eta },
+        safety: Safety { d_safe_m: raw.safety.d_safe_m },
+        planner: PlannerParams {
+            kind,
+            samples: raw.planner.samples,
+            paths: raw.planner.paths,
+            combinations: raw.planner.combinations,
+        },
+        uavs,
+        nodes,
+    })
+}
+
+pub(super) fn to_toml_string(s: &Scenario) -> String {
+    let raw = RawScenario {
+        name: s.name.clone(),
+        mission: RawMission {
+            intervals: s.mission.intervals,
+            slots: s.mission.slots,
+            slot_s: s.mission.slot_s,
+            seed: s.mission.seed,
+        },
+        airspace: RawAirspace { z_min_m: s.airspace.z_min_m, z_max_m: s.airspace.z_max_m },
+        channel: RawChannel {
+            tx_power_dbm: s.channel.tx_power_dbm,
+            noise_dbm: s.channel.noise_dbm,
+            reference_gain_db: s.channel.reference_gain_db,
+            path_loss_exponent: s.channel.path_loss_exponent,
+            rician_k: s.channel.rician_k,
+            omega: s.channel.omega,
+        },
+        eavesdropping: RawEavesdropping {
+            threshold_db: s.eavesdropping.threshold_db,
+            schedule: s
+                .eavesdropping
+                .schedule
+                .iter()
+                .map(|c| RawThresholdChange { from_step: c.from_step, threshold_db: c.threshold_db })
+                .collect(),
+        },
+        disguise: RawDisguise { eta: s.disguise.eta },
+        safety: RawSafety { d_safe_m: s.safety.d_safe_m },
+        planner: RawPlanner {
+            kind: s.planner.kind.name().to_string(),
+            samples: s.planner.samples,
+            paths: s.planner.paths,
+            combinations: s.planner.combinations,
+        },
+        uav: s
+            .uavs
+            .iter()
+            .map(|u| RawUav {
+                name: u.name.clone(),
+                position_m: u.start.position_m.to_vec(),
+                heading_rad: u.start.heading_rad,
+                speed_mps: u.speed_mps,
+                turn_rate_rps: u.turn_rate_rps,
+                climb_rate_mps: u.climb_rate_mps,
+                mean_distance_min_m: u.mean_distance_min_m,
+            })
+            .collect(),
+        node: s.nodes.iter().map(|n| RawNode { name: n.name.clone(), position_m: n.position_m.to_vec() }).collect(),
+    };
+    toml::to_string(&raw).unwrap_or_else(|e| format!("# could not write the scenario as TOML: {e}\n"))
+}
+
+/// 1-based line of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// The dotted key path whose key, value or table header is the smallest span holding `offset`.
+fn key_at(text: &str, offset: usize) -> String {
+    let Ok(doc) = DeTable::parse(text) else { return String::new() };
+    let mut best: Option<(usize, String)> = None;
+    visit(doc.get_ref(), "", &mut |path, span| {
+        if span.contains(&offset) || span.start == offset {
+            let len = span.len();
+            if best.as_ref().is_none_or(|(l, _)| len <= *l) {
+                best = Some((len, path.to_string()));
+            }
+        }
+    });
+    best.map(|(_, p)| p).unwrap_or_default()
+}
+
+/// The 1-based line of a dotted key path such as `uav[1].speed_mps` or `node[0].position_m (x)`.
+pub(super) fn line_of_key(text: &str, key: &str) -> Option<usize> {
+    let key = key.split(' ').next().unwrap_or(key);
+    let doc = DeTable::parse(text).ok()?;
+    let mut found = None;
+    visit(doc.get_ref(), "", &mut |path, span| {
+        if found.is_none() && path == key {
+            found = Some(span.start);
+        }
+    });
+    found.map(|o| line_of(text, o))
+}
+
+/// Calls `f` with every key path and span (key spans first, then value spans) in document order.
+fn visit(table: &DeTable<'_>, prefix: &str, f: &mut dyn FnMut(&str, std::ops::Range<usize>)) {
+    for (k, v) in table.iter() {
+        let path = if prefix.is_empty() { k.get_ref().to_string() } else { format!("{prefix}.{}", k.get_ref()) };
+        f(&path, k.span());
+        f(&path, v.span());
+        match v.get_ref() {
+            DeValue::Table(t) => visit(t, &path, f),
+            DeValue::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    let item_path = format!("{path}[{i}]");
+                    f(&item_path, item.span());
+                    if let DeValue::Table(t) = item.get_ref() {
+                        visit(t, &item_path, f);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_paths_name_array_elements() {
+        let text = "name = 'x'\n[[uav]]\nname = 'a'\n[[uav]]\nname = 'b'\nspeed_mps = 'fast'\n";
+        assert_eq!(line_of_key(text, "uav[1].speed_mps"), Some(6));
+        assert_eq!(line_of_key(text, "uav[0].name"), Some(3));
+        assert_eq!(line_of_key(text, "uav[1]"), Some(4));
+        let off = text.find("'fast'").unwrap();
+        assert_eq!(key_at(text, off), "uav[1].speed_mps");
+    }
+}

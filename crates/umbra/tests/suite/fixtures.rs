@@ -1,0 +1,62 @@
+//! Scenario fixtures shared by the integration tests.
+
+use umbra::Scenario;
+use umbra::model::dynamics::UavState;
+use umbra::scenario::{Node, Uav};
+
+/// A shipped paper case, optionally shortened (fewer intervals, fewer samples) for speed.
+pub fn case(text: &str, intervals: usize, samples: usize) -> Scenario {
+    let mut s = Scenario::from_toml_str(text).expect("shipped scenario parses");
+    s.mission.intervals = intervals;
+    s.planner.samples = samples;
+    s
+}
+
+/// A random but valid scenario from a few numbers (used by the property tests).
+pub struct Random {
+    pub uavs: usize,
+    pub nodes: usize,
+    pub slots: usize,
+    pub intervals: usize,
+    pub samples: usize,
+    pub paths: usize,
+    pub combinations: usize,
+    pub layout: Vec<f64>,
+}
+
+impl Random {
+    pub fn build(&self) -> Scenario {
+        let mut s = case(umbra::scenarios::CASE1, self.intervals, self.samples);
+        s.mission.slots = self.slots;
+        s.planner.paths = self.paths;
+        s.planner.combinations = self.combinations;
+        let v = |k: usize| self.layout[k % self.layout.len()];
+        s.uavs = (0..self.uavs)
+            .map(|i| Uav {
+                name: format!("uav{}", i + 1),
+                // 60 m apart along x, so starts respect d_safe = 20 m.
+                start: UavState {
+                    position_m: [
+                        i as f64 * 60.0 - 300.0 + 20.0 * v(i),
+                        400.0 * v(i + 1) - 200.0,
+                        200.0 + 400.0 * v(i + 2),
+                    ],
+                    heading_rad: 6.0 * v(i + 3) - 3.0,
+                },
+                speed_mps: 10.0 + 30.0 * v(i + 4),
+                turn_rate_rps: 0.2 + v(i + 5),
+                climb_rate_mps: 2.0 + 15.0 * v(i + 6),
+                mean_distance_min_m: 100.0 + 400.0 * v(i + 7),
+            })
+            .collect();
+        // uav starts are ≥ 40 m apart in x only if the jitter (≤ 20 m) does not close the gap.
+        s.nodes = (0..self.nodes)
+            .map(|j| Node {
+                name: format!("node{}", j + 1),
+                position_m: [1200.0 * v(j + 8) - 600.0, 1200.0 * v(j + 9) - 600.0, 0.0],
+            })
+            .collect();
+        s.validate().expect("generated scenario is valid");
+        s
+    }
+}

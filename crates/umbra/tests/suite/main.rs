@@ -1,0 +1,10 @@
+//! Integration tests of the umbra library, in one binary.
+//!
+//! - `evaluator`: hand-computed metrics of hand-made trajectories.
+//! - `missions`: whole missions on the shipped cases, checked through the evaluator.
+//! - `properties`: invariants over random scenarios (proptest).
+
+mod evaluator;
+mod fixtures;
+mod missions;
+mod properties;

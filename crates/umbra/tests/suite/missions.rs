@@ -1,0 +1,65 @@
+//! Whole missions on the shipped cases, checked through the evaluator.
+
+use crate::fixtures::case;
+use umbra::mission::fly;
+use umbra::{evaluate, plan};
+
+/// Case 1 and Case 5 from their files: the trajectory follows (13), the evaluator's interval
+/// figures match what the planner claimed, and infeasible intervals are the ones the planner
+/// flagged.
+#[test]
+fn cases_1_and_5_fly_and_evaluate_consistently() {
+    for text in [umbra::scenarios::CASE1, umbra::scenarios::CASE5] {
+        let s = case(text, 4, 2000);
+        let mut p = plan::build(s.planner.kind, &s);
+        let r = fly(&s, p.as_mut(), 3, &mut |_, _| {});
+        assert_eq!(r.trajectory.steps(), 60);
+        let e = evaluate(&s, &r.trajectory).unwrap();
+        assert_eq!(e.dynamics.violations, 0);
+        assert!(e.dynamics.max_position_error_m < 1e-9);
+        for (iv, rec) in e.intervals.iter().zip(&r.intervals) {
+            let c = rec.claim;
+            assert!((iv.objective - c.objective).abs() < 1e-9 * (1.0 + c.objective.abs()));
+            assert!((iv.min_snr_margin_db - c.min_snr_margin_db).abs() < 1e-9);
+            assert!((iv.min_mean_distance_margin_m - c.min_mean_distance_margin_m).abs() < 1e-9);
+            match (iv.min_separation_m, c.min_separation_m) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 1e-9),
+                (a, b) => assert_eq!(a, b),
+            }
+            assert_eq!(iv.feasible, !rec.status.is_infeasible(), "{:?}", rec.status);
+        }
+        // The whole-run figures are the interval figures aggregated.
+        let obj: f64 = e.intervals.iter().map(|iv| iv.objective).sum();
+        assert!((e.objective - obj).abs() < 1e-12 * (1.0 + obj));
+        assert!(e.eavesdropping_ratio >= 0.0 && e.eavesdropping_ratio <= 1.0);
+        assert!(e.mean_disguise > 0.0);
+    }
+}
+
+/// The same seed gives the same trajectory, whatever rayon's thread count.
+#[test]
+fn missions_are_deterministic_across_thread_counts() {
+    let s = case(umbra::scenarios::CASE5, 2, 1500);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut p = plan::build(s.planner.kind, &s);
+            fly(&s, p.as_mut(), 11, &mut |_, _| {}).trajectory
+        })
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+    let mut p = plan::build(s.planner.kind, &s);
+    assert_ne!(one, fly(&s, p.as_mut(), 12, &mut |_, _| {}).trajectory, "another seed, another flight");
+}
+
+/// Every shipped case parses, validates, and writes back to TOML that parses to itself.
+#[test]
+fn shipped_cases_round_trip_through_toml() {
+    for (stem, text) in umbra::scenarios::PAPER_CASES {
+        let s = umbra::Scenario::from_toml_str(text).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let again = umbra::Scenario::from_toml_str(&s.to_toml_string()).unwrap();
+        assert_eq!(s, again, "{stem}");
+    }
+}
