@@ -13,7 +13,7 @@ use umbra::{Scenario, mission, plan};
 /// Options shared by `run` and `demo`.
 #[derive(Args, Clone, Debug)]
 pub struct RunArgs {
-    /// Planner to fly (overrides `[planner] kind`): rrt-paper.
+    /// Planner to fly (overrides `[planner] kind`): rrt-paper, random, complete.
     #[arg(long)]
     pub planner: Option<String>,
     /// Seed (overrides `[mission] seed`).

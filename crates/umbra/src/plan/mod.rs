@@ -10,11 +10,15 @@
 //! fly (eavesdropping and safety ranked above disguise) with an infeasible status.
 
 pub mod candidates;
+pub mod complete;
 mod grid;
+pub mod random;
 pub mod rrt_paper;
 pub mod tree;
 
+pub use complete::Complete;
 pub use grid::GridIndex;
+pub use random::RandomFlight;
 pub use rrt_paper::RrtPaper;
 
 use crate::model::dynamics::{Control, UavState};
@@ -177,5 +181,7 @@ pub trait Planner: Send {
 pub fn build(kind: PlannerKind, scenario: &Scenario) -> Box<dyn Planner> {
     match kind {
         PlannerKind::RrtPaper => Box::new(RrtPaper::new(scenario)),
+        PlannerKind::Random => Box::new(RandomFlight::new(scenario)),
+        PlannerKind::Complete => Box::new(Complete::new(scenario)),
     }
 }

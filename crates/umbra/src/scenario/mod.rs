@@ -133,16 +133,23 @@ pub struct Safety {
 pub enum PlannerKind {
     /// Algorithm 1 exactly as published ([`crate::plan::RrtPaper`]).
     RrtPaper,
+    /// The paper's first benchmark: uniformly random controls ([`crate::plan::RandomFlight`]).
+    Random,
+    /// The paper's second benchmark: exact search over every control sequence
+    /// ([`crate::plan::Complete`]).
+    Complete,
 }
 
 impl PlannerKind {
     /// Every kind, in the order they are documented.
-    pub const ALL: [PlannerKind; 1] = [PlannerKind::RrtPaper];
+    pub const ALL: [PlannerKind; 3] = [PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Complete];
 
     /// The name used in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::RrtPaper => "rrt-paper",
+            PlannerKind::Random => "random",
+            PlannerKind::Complete => "complete",
         }
     }
 
@@ -174,6 +181,20 @@ pub struct PlannerParams {
     pub paths: usize,
     /// γ, random combinations tested per interval. Paper: 100.
     pub combinations: usize,
+    /// `complete`: stop an interval's search after this many search nodes (optional key
+    /// `budget_nodes`, default 10⁷). Deterministic.
+    pub budget_nodes: u64,
+    /// `complete`: stop an interval's search after this many seconds of wall time
+    /// (optional key `budget_s`, default none). Makes results depend on machine speed.
+    pub budget_s: Option<f64>,
+    /// `complete`: start from rrt-paper's plan as the incumbent (optional key
+    /// `warm_start`, default true).
+    pub warm_start: bool,
+}
+
+impl PlannerParams {
+    /// Default of `budget_nodes`.
+    pub const DEFAULT_BUDGET_NODES: u64 = 10_000_000;
 }
 
 /// One UAV: its start state and its limits (heterogeneous, as in the paper).
@@ -343,6 +364,12 @@ impl Scenario {
         count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
         count_in("planner.paths", p.paths, 1_000_000)?;
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
+        if p.budget_nodes == 0 {
+            return Err(ScenarioError::new("planner.budget_nodes", "must be at least 1"));
+        }
+        if let Some(b) = p.budget_s {
+            positive("planner.budget_s", b)?;
+        }
 
         count_in("uav", self.uavs.len(), limits::MAX_UAVS)?;
         count_in("node", self.nodes.len(), limits::MAX_NODES)?;

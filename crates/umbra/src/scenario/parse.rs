@@ -84,6 +84,20 @@ struct RawPlanner {
     samples: usize,
     paths: usize,
     combinations: usize,
+    #[serde(default = "default_budget_nodes")]
+    budget_nodes: u64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    budget_s: Option<f64>,
+    #[serde(default = "yes")]
+    warm_start: bool,
+}
+
+fn default_budget_nodes() -> u64 {
+    PlannerParams::DEFAULT_BUDGET_NODES
+}
+
+fn yes() -> bool {
+    true
 }
 
 #[derive(Deserialize, Serialize)]
@@ -193,6 +207,9 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             samples: raw.planner.samples,
             paths: raw.planner.paths,
             combinations: raw.planner.combinations,
+            budget_nodes: raw.planner.budget_nodes,
+            budget_s: raw.planner.budget_s,
+            warm_start: raw.planner.warm_start,
         },
         uavs,
         nodes,
@@ -233,6 +250,9 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             samples: s.planner.samples,
             paths: s.planner.paths,
             combinations: s.planner.combinations,
+            budget_nodes: s.planner.budget_nodes,
+            budget_s: s.planner.budget_s,
+            warm_start: s.planner.warm_start,
         },
         uav: s
             .uavs
