@@ -8,6 +8,7 @@ mod commands;
 mod files;
 mod input;
 mod output;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -29,12 +30,31 @@ enum Command {
         /// The scenario file (TOML).
         scenario: PathBuf,
         #[command(flatten)]
-        run: commands::RunArgs,
+        run: commands::run::RunArgs,
     },
     /// Fly the built-in demo (the paper's Case 6) and write the same outputs as `run`.
     Demo {
         #[command(flatten)]
-        run: commands::RunArgs,
+        run: commands::run::RunArgs,
+    },
+    /// Fly several planners many times on one scenario; Table II-like statistics.
+    Compare {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        #[command(flatten)]
+        compare: commands::compare::CompareArgs,
+    },
+    /// `compare` for each value of one parameter (Fig. 12-like curves).
+    Sweep {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        #[command(flatten)]
+        sweep: commands::compare::SweepArgs,
+    },
+    /// Rerun the paper's experiments (Tables II–IV, Figs. 3 and 12) beside its published figures.
+    Reproduce {
+        #[command(flatten)]
+        reproduce: commands::reproduce::ReproduceArgs,
     },
     /// Validate a scenario and describe it.
     Check {
@@ -53,10 +73,13 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scenario, run } => commands::run(Some(&scenario), &run),
-        Command::Demo { run } => commands::run(None, &run),
-        Command::Check { scenario } => commands::check(&scenario),
-        Command::Evaluate { scenario, trajectory } => commands::evaluate(&scenario, &trajectory),
+        Command::Run { scenario, run } => commands::run::run(Some(&scenario), &run),
+        Command::Demo { run } => commands::run::run(None, &run),
+        Command::Compare { scenario, compare } => commands::compare::compare(&scenario, &compare),
+        Command::Sweep { scenario, sweep } => commands::compare::sweep(&scenario, &sweep),
+        Command::Reproduce { reproduce } => commands::reproduce::reproduce(&reproduce),
+        Command::Check { scenario } => commands::check::check(&scenario),
+        Command::Evaluate { scenario, trajectory } => commands::check::evaluate(&scenario, &trajectory),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,6 +4,7 @@
 //!   and creates nothing.
 //! - `runs`: outputs of real runs, recomputed by the independent `tools/verify_run.py`,
 //!   byte-identical across repeats and thread counts.
+//! - `experiments`: compare, sweep and reproduce, and `--set` overrides.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -307,5 +308,163 @@ mod runs {
         assert!(o.status.success());
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(text.contains("valid scenario `case6`") && text.contains("707.9 m"), "{text}");
+    }
+}
+
+mod experiments {
+    use super::*;
+
+    fn compare_into(out: &Path, jobs: &str) -> Output {
+        let c5 = repo("scenarios/paper/case5.toml");
+        umbra(&[
+            "compare",
+            c5.to_str().unwrap(),
+            "--planners",
+            "rrt-paper,random",
+            "--runs",
+            "4",
+            "--jobs",
+            jobs,
+            "--set",
+            "planner.samples=400",
+            "--set",
+            "mission.intervals=3",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    }
+
+    /// compare.csv holds no wall-clock column, so it is byte-identical whatever --jobs is.
+    #[test]
+    fn compare_csv_is_identical_for_jobs_1_and_2() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+        let o = compare_into(&a, "1");
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(compare_into(&b, "2").status.success());
+        let csv_a = std::fs::read(a.join("compare.csv")).unwrap();
+        assert_eq!(csv_a, std::fs::read(b.join("compare.csv")).unwrap());
+        let text = String::from_utf8(csv_a).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "planner,run,seed,eavesdropping_ratio,mean_disguise,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,infeasible_intervals,planner_infeasible_intervals,optimal_intervals,max_gap,dynamics_violations"
+        );
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), 8);
+        assert!(rows[0].starts_with("rrt-paper,0,1,") && rows[7].starts_with("random,3,4,"), "{rows:?}");
+        // Run 2 of rrt-paper is `umbra run --seed 3` of the same scenario: same E and D.
+        let single = dir.path().join("single");
+        let c5 = repo("scenarios/paper/case5.toml");
+        let o = umbra(&[
+            "run",
+            c5.to_str().unwrap(),
+            "--seed",
+            "3",
+            "--set",
+            "planner.samples=400",
+            "--set",
+            "mission.intervals=3",
+            "--out",
+            single.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let m: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(single.join("metrics.json")).unwrap()).unwrap();
+        let fields: Vec<&str> = rows[2].split(',').collect();
+        assert_eq!(fields[3].parse::<f64>().unwrap(), m["eavesdropping_ratio"].as_f64().unwrap());
+        assert_eq!(fields[4].parse::<f64>().unwrap(), m["mean_disguise"].as_f64().unwrap());
+        for f in ["timing.csv", "compare.json", "compare.md", "scenario.toml"] {
+            assert!(a.join(f).is_file(), "{f}");
+        }
+        let json: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("compare.json")).unwrap()).unwrap();
+        assert_eq!(json["planners"][0]["runs"], 4);
+        assert!(json["planners"][0]["eavesdropping_ratio"]["ci95"].as_f64().unwrap() >= 0.0);
+    }
+
+    #[test]
+    fn sweep_writes_one_group_per_value() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("s");
+        let c5 = repo("scenarios/paper/case5.toml");
+        let o = umbra(&[
+            "sweep",
+            c5.to_str().unwrap(),
+            "--param",
+            "uavs",
+            "--values",
+            "1,2",
+            "--planners",
+            "random",
+            "--runs",
+            "2",
+            "--set",
+            "mission.intervals=2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[0].starts_with("param,value,planner,run,seed,"));
+        assert_eq!(lines.len(), 1 + 2 * 2);
+        assert!(lines[1].starts_with("uavs,1,random,0,1,") && lines[4].starts_with("uavs,2,random,1,2,"), "{lines:?}");
+        let o = umbra(&["sweep", c5.to_str().unwrap(), "--param", "uavs", "--values", "0", "--runs", "1"]);
+        assert_eq!(o.status.code(), Some(2));
+    }
+
+    #[test]
+    fn set_overrides_are_validated() {
+        let c5 = repo("scenarios/paper/case5.toml");
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        for (set, want) in [
+            ("planner.sample=3", "unknown field `sample`"),
+            ("mission.slots=-1", "mission.slots"),
+            ("uav[7].speed_mps=3", "index 7 is out of range"),
+            ("uav[0].speed_mps=0", "uav[0].speed_mps"),
+            ("nonsense", "KEY=VALUE"),
+        ] {
+            let o = umbra(&["run", c5.to_str().unwrap(), "--set", set, "--out", out.to_str().unwrap()]);
+            assert_eq!(o.status.code(), Some(2), "{set}: {}", stderr(&o));
+            assert!(stderr(&o).contains(want), "{set}: {}", stderr(&o));
+            assert!(!out.exists());
+        }
+        // An integer where the schema has a float is accepted.
+        let o = umbra(&["check", c5.to_str().unwrap()]);
+        assert!(o.status.success());
+        let o = umbra(&[
+            "run",
+            c5.to_str().unwrap(),
+            "--set",
+            "mission.slot_s=2",
+            "--set",
+            "mission.intervals=1",
+            "--set",
+            "planner.samples=50",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        assert!(traj.lines().nth(4).unwrap().starts_with("1,2,uav1,"), "t_s = step·τ with τ = 2");
+    }
+
+    #[test]
+    fn reproduce_writes_report_and_tables() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("r");
+        let o = umbra(&["reproduce", "table4", "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let md = std::fs::read_to_string(out.join("reproduce.md")).unwrap();
+        assert!(md.contains("## Table IV") && md.contains("| 3 | 4 | 710 |"), "{md}");
+        assert!(md.contains("Differences from the paper's setting"));
+        let o = umbra(&["reproduce", "fig3", "--runs", "3", "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let csv = std::fs::read_to_string(out.join("fig3.csv")).unwrap();
+        assert!(csv.starts_with("pattern,mean_disguise,ci95,runs,paper\nstraight line,"), "{csv}");
+        assert!(out.join("table4.csv").is_file(), "earlier files stay");
+        let o = umbra(&["reproduce", "table9"]);
+        assert_eq!(o.status.code(), Some(2));
     }
 }

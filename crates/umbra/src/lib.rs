@@ -11,6 +11,7 @@
 //! - [`plan`]: the [`Planner`] trait and the planners, one file each.
 //! - [`mission::fly`]: the receding-horizon loop that plans and flies K intervals.
 //! - [`evaluate()`]: every metric, recomputed from what was flown.
+//! - [`experiment`]: many runs of several planners, seeds, statistics, sweeps.
 //!
 //! The library does no file or terminal I/O; the `umbra` binary does. Every random draw
 //! comes from a ChaCha8 stream derived from the run's seed ([`rng::Streams`]), so the same
@@ -32,6 +33,7 @@
 #![deny(missing_docs)]
 
 pub mod evaluate;
+pub mod experiment;
 pub mod mission;
 pub mod model;
 pub mod plan;

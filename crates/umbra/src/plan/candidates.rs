@@ -5,6 +5,7 @@
 //! (12) margin. [`score`] then adds them up for a combination in O(L·(M·N + N²)), the
 //! cost the paper derives for line 7 of Algorithm 1.
 
+use super::ops::{NoOps, Ops};
 use super::{IntervalPlan, PlanClaim, PlanStatus};
 use crate::model::channel::linear_to_db;
 use crate::model::disguise::path_objective;
@@ -30,6 +31,24 @@ pub struct Candidate {
 impl Candidate {
     /// A candidate for UAV `uav` that starts at `start` and flies `states` by `controls`.
     pub fn new(model: &Model, uav: usize, start: &UavState, states: Vec<UavState>, controls: Vec<Control>) -> Self {
+        Self::new_with(model, uav, start, states, controls, &mut NoOps)
+    }
+
+    /// [`Candidate::new`], counting its operations into `ops` (Table IV).
+    pub fn new_with<O: Ops>(
+        model: &Model,
+        uav: usize,
+        start: &UavState,
+        states: Vec<UavState>,
+        controls: Vec<Control>,
+        ops: &mut O,
+    ) -> Self {
+        // Per node: the start bearing (14 FPO; sqrt, atan2, sqrt) and the (12) mean
+        // (divide, subtract, min); per slot and node: a bearing (14; 3 calls), its (9)
+        // change (6), an SNR term (9) and a distance for (12) (9; sqrt); then 1/D_i.
+        let (l, m) = (states.len() as u64, model.nodes.len() as u64);
+        ops.fpo(m * (14 + 3) + l * m * (14 + 6 + 9 + 9) + 1);
+        ops.calls(m * 3 + l * m * 4);
         let mut points: Vec<Point> = Vec::with_capacity(states.len() + 1);
         points.push(start.position_m);
         points.extend(states.iter().map(|s| s.position_m));
@@ -113,7 +132,20 @@ impl Score {
 /// Scores a combination (one candidate per UAV, in team order) over slots with thresholds
 /// `thresholds_db` (C at each slot, dB).
 pub fn score(model: &Model, thresholds_db: &[f64], picks: &[&Candidate]) -> Score {
+    score_with(model, thresholds_db, picks, &mut NoOps)
+}
+
+/// [`score`], counting its operations into `ops` (Table IV).
+pub fn score_with<O: Ops>(model: &Model, thresholds_db: &[f64], picks: &[&Candidate], ops: &mut O) -> Score {
     let m = model.nodes.len();
+    let n = picks.len() as u64;
+    let pairs = n * n.saturating_sub(1) / 2;
+    let slots = thresholds_db.len() as u64;
+    // Per slot and node: N − 1 adds, a log10, a multiply, a subtract and a min (10);
+    // per slot and pair: a squared distance (8) and a min (11); then a sqrt, N mins (12)
+    // and N − 1 adds (9).
+    ops.fpo(slots * (m as u64 * (n.saturating_sub(1) + 3) + pairs * 9) + n + n.saturating_sub(1));
+    ops.calls(slots * m as u64 + 1);
     let mut snr_margin_db = f64::INFINITY;
     let mut sep_sq = f64::INFINITY;
     for (l, c_db) in thresholds_db.iter().enumerate() {

@@ -10,6 +10,7 @@
 //! worth of points share one coordinate, which quantised altitudes (z on a W_i·τ lattice)
 //! do all the time.
 
+use super::ops::{NoOps, Ops};
 use crate::model::{Point, distance_sq};
 
 const NONE: u32 = u32::MAX;
@@ -88,26 +89,35 @@ impl GridIndex {
 
     /// The id and squared distance of the point nearest `q` (smallest id on ties).
     pub fn nearest(&self, q: &Point) -> Option<(u32, f64)> {
+        self.nearest_with(q, &mut NoOps)
+    }
+
+    /// [`GridIndex::nearest`], counting its operations into `ops`.
+    pub fn nearest_with<O: Ops>(&self, q: &Point, ops: &mut O) -> Option<(u32, f64)> {
         if self.points.is_empty() {
             return None;
         }
         let c = self.cell_of(q);
+        ops.fpo(9); // cell_of: a subtract, multiply and floor per axis
         let mut best = (f64::INFINITY, u32::MAX);
         let max_r = self.dims.iter().copied().max().unwrap_or(1);
         for r in 0..=max_r {
-            self.visit_shell(c, r, q, &mut best);
+            self.visit_shell(c, r, q, &mut best, ops);
             // Distance from q to the nearest face of the visited block that has cells beyond it.
             let mut bound = f64::INFINITY;
             for a in 0..3 {
                 if c[a] > r {
                     let face = self.origin[a] + (c[a] - r) as f64 * self.cell_m;
                     bound = bound.min(q[a] - face);
+                    ops.fpo(4);
                 }
                 if c[a] + r + 1 < self.dims[a] {
                     let face = self.origin[a] + (c[a] + r + 1) as f64 * self.cell_m;
                     bound = bound.min(face - q[a]);
+                    ops.fpo(4);
                 }
             }
+            ops.fpo(2);
             // Strict, so that an equally near point with a smaller id is still found.
             if bound == f64::INFINITY || best.0 < bound * bound {
                 break;
@@ -117,7 +127,7 @@ impl GridIndex {
     }
 
     /// Visits every cell at Chebyshev distance exactly `r` from cell `c`.
-    fn visit_shell(&self, c: [usize; 3], r: usize, q: &Point, best: &mut (f64, u32)) {
+    fn visit_shell<O: Ops>(&self, c: [usize; 3], r: usize, q: &Point, best: &mut (f64, u32), ops: &mut O) {
         let range = |a: usize| {
             let lo = c[a].saturating_sub(r);
             let hi = (c[a] + r).min(self.dims[a] - 1);
@@ -132,14 +142,14 @@ impl GridIndex {
             for y in y0..=y1 {
                 if zs || on_shell(y, 1) {
                     for x in x0..=x1 {
-                        self.visit_cell([x, y, z], q, best);
+                        self.visit_cell([x, y, z], q, best, ops);
                     }
                 } else {
                     if c[0] >= r {
-                        self.visit_cell([c[0] - r, y, z], q, best);
+                        self.visit_cell([c[0] - r, y, z], q, best, ops);
                     }
                     if r > 0 && c[0] + r < self.dims[0] {
-                        self.visit_cell([c[0] + r, y, z], q, best);
+                        self.visit_cell([c[0] + r, y, z], q, best, ops);
                     }
                 }
             }
@@ -147,11 +157,13 @@ impl GridIndex {
     }
 
     #[inline]
-    fn visit_cell(&self, cell: [usize; 3], q: &Point, best: &mut (f64, u32)) {
+    fn visit_cell<O: Ops>(&self, cell: [usize; 3], q: &Point, best: &mut (f64, u32), ops: &mut O) {
         let mut slot = self.heads[self.flat(cell)];
         while slot != NONE {
             let s = slot as usize;
             let d2 = distance_sq(&self.points[s], q);
+            ops.distance_eval();
+            ops.fpo(9); // 3 subtract, 3 multiply, 2 add, 1 compare
             let id = self.ids[s];
             if d2 < best.0 || (d2 == best.0 && id < best.1) {
                 *best = (d2, id);

@@ -12,6 +12,7 @@
 pub mod candidates;
 pub mod complete;
 mod grid;
+pub mod ops;
 pub mod random;
 pub mod rrt_paper;
 pub mod tree;

@@ -1,10 +1,12 @@
 //! Kinodynamic trees under (13), and the sample-and-extend growth of Algorithm 1.
 
 use super::GridIndex;
+use super::ops::{NoOps, Ops};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
 use crate::model::{Point, distance};
 use crate::rng::UmbraRng;
 use rand::RngExt;
+use std::collections::HashSet;
 use std::f64::consts::TAU;
 
 /// A tree of states reachable under (13), rooted at a UAV's state at the interval start.
@@ -56,6 +58,20 @@ impl Tree {
 
     /// Adds a child of `parent` reached by `control`; returns its id.
     pub fn push(&mut self, parent: u32, control: Control, state: UavState, nodes: &[Point]) -> u32 {
+        self.push_with(parent, control, state, nodes, &mut NoOps)
+    }
+
+    /// [`Tree::push`], counting its operations into `ops`.
+    pub fn push_with<O: Ops>(
+        &mut self,
+        parent: u32,
+        control: Control,
+        state: UavState,
+        nodes: &[Point],
+        ops: &mut O,
+    ) -> u32 {
+        ops.fpo(9 * nodes.len() as u64); // per node: a distance (8) and a running sum (1)
+        ops.calls(nodes.len() as u64); // and its square root
         let id = self.states.len() as u32;
         let p = parent as usize;
         for (j, q) in nodes.iter().enumerate() {
@@ -131,6 +147,13 @@ impl Cylinder {
 
     /// A point drawn uniformly in the cylinder (area-uniform radius, uniform angle and height).
     pub fn sample(&self, rng: &mut UmbraRng) -> Point {
+        self.sample_with(rng, &mut NoOps)
+    }
+
+    /// [`Cylinder::sample`], counting its operations into `ops`.
+    pub fn sample_with<O: Ops>(&self, rng: &mut UmbraRng, ops: &mut O) -> Point {
+        ops.fpo(9);
+        ops.calls(2); // sqrt, sin–cos
         let r = self.radius_m * rng.random::<f64>().sqrt();
         let phi = TAU * rng.random::<f64>();
         let z = self.z_lo_m + (self.z_hi_m - self.z_lo_m) * rng.random::<f64>();
@@ -158,6 +181,17 @@ impl Cylinder {
 /// the new position. Ties (of measure zero) go to level flight for w and to the first of
 /// (−, 0, +) for u.
 pub fn steer(kin: &Kinematics, from: &UavState, target: &Point) -> (Control, UavState) {
+    steer_with(kin, from, target, &mut NoOps)
+}
+
+/// [`steer`], counting its operations into `ops`.
+pub fn steer_with<O: Ops>(kin: &Kinematics, from: &UavState, target: &Point, ops: &mut O) -> (Control, UavState) {
+    // Climb: 2 candidates × (step, 2 band compares, 2 subtracts, 2 abs, compare) + 2;
+    // advance: 2 multiply, 2 add and a sin–cos; bearing: 2 subtract and an atan2;
+    // turn: 3 candidates × (multiply, add, 2 wrap compares, subtract, 2 wrap compares, abs,
+    // compare); final heading: multiply, add, 2 compares.
+    ops.fpo(18 + 4 + 2 + 27 + 4);
+    ops.calls(2);
     let z = from.position_m[2];
     let (mut climb, mut new_z) = (Choice::Zero, z);
     for w in [Choice::Minus, Choice::Plus] {
@@ -183,6 +217,11 @@ pub fn steer(kin: &Kinematics, from: &UavState, target: &Point) -> (Control, Uav
     (control, next)
 }
 
+/// Grid cell edge in steps of V_i·τ. Measured with callgrind on Case 1 (10 intervals,
+/// R = 5000): 0.5 → 8.2 G instructions, 1 → 1.38 G, 2 → 375 M, 3 → 262 M, 4 → 254 M,
+/// 6 → 287 M, 8 → 326 M. Small cells cost empty-cell scans while the tree is sparse.
+const CELL_STEPS: f64 = 4.0;
+
 /// Grows a tree as Algorithm 1 does: `samples` points drawn in the [`Cylinder`], each
 /// extended from its nearest vertex by one slot of [`steer`].
 ///
@@ -197,18 +236,35 @@ pub fn grow_paper(
     slots: usize,
     rng: &mut UmbraRng,
 ) -> Tree {
+    grow_paper_with(kin, root, nodes, samples, slots, rng, &mut NoOps)
+}
+
+/// [`grow_paper`], counting its operations into `ops` (Table IV).
+pub fn grow_paper_with<O: Ops>(
+    kin: &Kinematics,
+    root: UavState,
+    nodes: &[Point],
+    samples: usize,
+    slots: usize,
+    rng: &mut UmbraRng,
+    ops: &mut O,
+) -> Tree {
     let region = Cylinder::around(&root, kin, slots);
     let (lo, hi) = region.reach_box(kin);
-    let mut index = GridIndex::new(lo, hi, kin.step_m.max(1e-9));
+    let mut index = GridIndex::new(lo, hi, (kin.step_m * CELL_STEPS).max(1e-9));
     let mut tree = Tree::new(root, nodes);
     index.insert(0, root.position_m);
+    // A vertex at exactly the position of an indexed one can never be nearest (ties go to
+    // the older vertex), so it is not indexed: this changes no result, only the work.
+    // Such twins are common: a vertex's children share at most three positions.
+    let mut indexed: HashSet<[u64; 3]> = HashSet::from([root.position_m.map(f64::to_bits)]);
     let leaf_depth = slots as u32;
     for _ in 0..samples {
-        let target = region.sample(rng);
-        let Some((v, _)) = index.nearest(&target) else { break };
-        let (control, next) = steer(kin, tree.state(v), &target);
-        let id = tree.push(v, control, next, nodes);
-        if tree.depth(id) < leaf_depth {
+        let target = region.sample_with(rng, ops);
+        let Some((v, _)) = index.nearest_with(&target, ops) else { break };
+        let (control, next) = steer_with(kin, tree.state(v), &target, ops);
+        let id = tree.push_with(v, control, next, nodes, ops);
+        if tree.depth(id) < leaf_depth && indexed.insert(next.position_m.map(f64::to_bits)) {
             index.insert(id, next.position_m);
         }
     }

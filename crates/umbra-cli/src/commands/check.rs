@@ -1,0 +1,75 @@
+//! `umbra check` and `umbra evaluate`: describe a scenario; measure a recorded trajectory.
+
+use crate::files;
+use crate::input::{bad, load_scenario};
+use anyhow::Result;
+use std::path::Path;
+use umbra::model::channel::LinkBudget;
+
+/// `umbra check`: validate and describe.
+pub fn check(path: &Path) -> Result<()> {
+    let s = load_scenario(path)?;
+    let m = &s.mission;
+    let budget = LinkBudget::new(&s.channel);
+    println!("{}: valid scenario `{}`", path.display(), s.name);
+    println!(
+        "  mission    {} intervals × {} slots × {} s = {} s (T = {} s per interval), seed {}",
+        m.intervals,
+        m.slots,
+        m.slot_s,
+        m.total_steps() as f64 * m.slot_s,
+        m.slots as f64 * m.slot_s,
+        m.seed
+    );
+    println!("  airspace   z in [{}, {}] m", s.airspace.z_min_m, s.airspace.z_max_m);
+    let c = &s.channel;
+    println!(
+        "  channel    P {} dBm, σ0² {} dBm, G0 {} dB, a {}, K {}, Ω {}: mean SNR {:.1} dB at 1 m",
+        c.tx_power_dbm,
+        c.noise_dbm,
+        c.reference_gain_db,
+        c.path_loss_exponent,
+        c.rician_k,
+        c.omega,
+        umbra::model::channel::linear_to_db(budget.gain_at_1m)
+    );
+    let c_db = s.eavesdropping.threshold_db;
+    println!("  threshold  C = {c_db} dB: one UAV alone hears a node within {:.1} m", budget.range_m(c_db));
+    for ch in &s.eavesdropping.schedule {
+        println!(
+            "             C = {} dB from step {} ({:.1} m alone)",
+            ch.threshold_db,
+            ch.from_step,
+            budget.range_m(ch.threshold_db)
+        );
+    }
+    println!("  disguise   η = {}; safety d_safe = {} m", s.disguise.eta, s.safety.d_safe_m);
+    println!(
+        "  planner    {} (R = {}, β = {}, γ = {})",
+        s.planner.kind, s.planner.samples, s.planner.paths, s.planner.combinations
+    );
+    println!("  UAVs ({})", s.uavs.len());
+    for u in &s.uavs {
+        let [x, y, z] = u.start.position_m;
+        println!(
+            "    {:<8} start ({x}, {y}, {z}) m, heading {} rad; V {} m/s, U {} rad/s, W {} m/s, D {} m",
+            u.name, u.start.heading_rad, u.speed_mps, u.turn_rate_rps, u.climb_rate_mps, u.mean_distance_min_m
+        );
+    }
+    println!("  nodes ({})", s.nodes.len());
+    for n in &s.nodes {
+        let [x, y, z] = n.position_m;
+        println!("    {:<8} ({x}, {y}, {z}) m", n.name);
+    }
+    Ok(())
+}
+
+/// `umbra evaluate`: metrics.json of an existing trajectory, on stdout.
+pub fn evaluate(scenario_path: &Path, trajectory_path: &Path) -> Result<()> {
+    let scenario = load_scenario(scenario_path)?;
+    let trajectory = files::read_trajectory_csv(trajectory_path, &scenario)?;
+    let eval =
+        umbra::evaluate(&scenario, &trajectory).map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
+    print!("{}", files::metrics_json(&scenario, &eval, None)?);
+    Ok(())
+}

@@ -1,0 +1,91 @@
+//! One module per subcommand, and the options they share.
+
+pub mod check;
+pub mod compare;
+pub mod reproduce;
+pub mod run;
+
+use crate::input::{bad, load_scenario, set_keys};
+use anyhow::Result;
+use clap::Args;
+use std::path::{Path, PathBuf};
+use umbra::Scenario;
+use umbra::scenario::PlannerKind;
+
+/// How to get the scenario a command works on, and overrides of its keys.
+#[derive(Args, Clone, Debug, Default)]
+pub struct ScenarioArgs {
+    /// Override a scenario key, e.g. `--set planner.samples=1000` or `--set uav[0].speed_mps=25`
+    /// (repeatable; the value is TOML).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Seed (overrides `[mission] seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// `complete`: search nodes per interval (overrides `[planner] budget_nodes`).
+    #[arg(long)]
+    pub budget_nodes: Option<u64>,
+    /// `complete`: wall-clock seconds per interval (overrides `[planner] budget_s`; makes
+    /// results machine-dependent).
+    #[arg(long)]
+    pub budget_s: Option<f64>,
+}
+
+impl ScenarioArgs {
+    /// Loads `path` (or the built-in demo when `None`) and applies the overrides.
+    pub fn load(&self, path: Option<&Path>) -> Result<Scenario> {
+        let mut s = match path {
+            Some(p) => load_scenario(p)?,
+            None => {
+                Scenario::from_toml_str(umbra::scenarios::CASE6).map_err(|e| anyhow::anyhow!("built-in demo: {e}"))?
+            }
+        };
+        if !self.set.is_empty() {
+            s = set_keys(&s, &self.set)?;
+        }
+        if let Some(seed) = self.seed {
+            s.mission.seed = seed;
+        }
+        if let Some(n) = self.budget_nodes {
+            s.planner.budget_nodes = n;
+        }
+        if let Some(b) = self.budget_s {
+            s.planner.budget_s = Some(b);
+        }
+        s.validate().map_err(|e| bad(format!("after overrides: {e}")))?;
+        Ok(s)
+    }
+}
+
+/// Parses a planner name.
+pub fn planner_kind(name: &str, flag: &str) -> Result<PlannerKind> {
+    PlannerKind::from_name(name.trim())
+        .ok_or_else(|| bad(format!("{flag}: unknown planner `{name}`; expected one of: {}", PlannerKind::names())))
+}
+
+/// Parses a comma-separated list of planner names.
+pub fn planner_list(list: &str, flag: &str) -> Result<Vec<PlannerKind>> {
+    let kinds =
+        list.split(',').filter(|s| !s.trim().is_empty()).map(|n| planner_kind(n, flag)).collect::<Result<Vec<_>>>()?;
+    if kinds.is_empty() {
+        return Err(bad(format!("{flag}: name at least one planner")));
+    }
+    Ok(kinds)
+}
+
+/// Runs `f` on a rayon pool of `threads` workers (all cores when `None`).
+pub fn with_threads<T: Send>(threads: Option<usize>, flag: &str, f: impl FnOnce() -> T + Send) -> Result<T> {
+    match threads {
+        None => Ok(f()),
+        Some(0) => Err(bad(format!("{flag}: must be at least 1"))),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build()?;
+            Ok(pool.install(f))
+        }
+    }
+}
+
+/// The output directory: `--out`, or `out/<default>`.
+pub fn out_dir(out: &Option<PathBuf>, default: &str) -> PathBuf {
+    out.clone().unwrap_or_else(|| PathBuf::from("out").join(default))
+}

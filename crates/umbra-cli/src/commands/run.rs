@@ -1,0 +1,88 @@
+//! `umbra run` and `umbra demo`: plan and fly one mission, write its outputs.
+
+use super::{ScenarioArgs, out_dir, planner_kind, with_threads};
+use crate::files;
+use crate::output::Staged;
+use anyhow::Result;
+use clap::Args;
+use std::path::{Path, PathBuf};
+use umbra::{Scenario, mission, plan};
+
+/// Options of `run` and `demo`.
+#[derive(Args, Clone, Debug)]
+pub struct RunArgs {
+    /// Planner to fly (overrides `[planner] kind`): rrt-paper, random, complete.
+    #[arg(long)]
+    pub planner: Option<String>,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output directory [default: out/<scenario name>, or out/demo].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads for the planner (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// `umbra run` (with a scenario file) and `umbra demo` (with the built-in Case 6).
+pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
+    let mut scenario = args.scenario.load(path)?;
+    if let Some(name) = &args.planner {
+        scenario.planner.kind = planner_kind(name, "--planner")?;
+    }
+    let out = out_dir(&args.out, if path.is_none() { "demo" } else { &scenario.name });
+    let (record, eval) = with_threads(args.threads, "--threads", || fly(&scenario))?;
+    let eval = eval?;
+
+    let staged = Staged::new(&out)?;
+    staged.write("trajectory.csv", files::trajectory_csv(&scenario, &record.trajectory)?)?;
+    staged.write("metrics.json", files::metrics_json(&scenario, &eval, Some(&record))?)?;
+    staged.write("intervals.csv", files::intervals_csv(&scenario, &eval, &record)?)?;
+    staged.write("timing.json", files::timing_json(&record)?)?;
+    staged.write("scenario.toml", scenario.to_toml_string())?;
+    let out = staged.commit()?;
+
+    print_summary(&scenario, &eval, &record);
+    println!("  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, timing.json, scenario.toml}}", out.display());
+    Ok(())
+}
+
+fn fly(scenario: &Scenario) -> (mission::MissionRecord, Result<umbra::Evaluation>) {
+    let mut planner = plan::build(scenario.planner.kind, scenario);
+    let record = mission::fly(scenario, planner.as_mut(), scenario.mission.seed, &mut |_, _| {});
+    let eval = umbra::evaluate(scenario, &record.trajectory).map_err(anyhow::Error::from);
+    (record, eval)
+}
+
+fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord) {
+    let times: Vec<_> = r.intervals.iter().map(|i| i.plan_time).collect();
+    let (median, p95, _) = files::plan_ms_stats(&times);
+    let planner_infeasible = r.intervals.iter().filter(|i| i.status.is_infeasible()).count();
+    println!(
+        "{} · {} · seed {} · {} UAVs, {} nodes, {} intervals of {} slots",
+        s.name,
+        r.planner,
+        r.seed,
+        s.uavs.len(),
+        s.nodes.len(),
+        s.mission.intervals,
+        s.mission.slots
+    );
+    println!("  E  eavesdropping ratio        {:.3}", e.eavesdropping_ratio);
+    println!("  D  mean disguise (7)          {:.4}", e.mean_disguise);
+    println!("     objective (9)              {:.4}", e.objective);
+    println!("     min SNR margin (10)        {:.3} dB", e.min_snr_margin_db);
+    match e.min_separation_m {
+        Some(d) => println!("     min separation (11)        {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
+        None => println!("     min separation (11)        - (one UAV)"),
+    }
+    println!("     min mean-distance margin   {:.1} m (12)", e.min_mean_distance_margin_m);
+    println!(
+        "     infeasible intervals       {} of {} (planner reported {})",
+        e.infeasible_intervals, s.mission.intervals, planner_infeasible
+    );
+    println!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
+    if e.dynamics.violations > 0 {
+        println!("     WARNING: {} steps are not moves of (13)", e.dynamics.violations);
+    }
+}
