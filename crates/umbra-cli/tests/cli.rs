@@ -80,7 +80,7 @@ mod bad_input {
             ("zero combinations", edit(&c5, "combinations = 100", "combinations = 0"), vec!["planner.combinations"]),
             (
                 "unknown planner",
-                edit(&c5, "kind = \"rrt-paper\"", "kind = \"astar\""),
+                edit(&c5, "kind = \"rrt\"", "kind = \"astar\""),
                 vec!["planner.kind", "unknown planner `astar`", "rrt-paper"],
             ),
             ("inverted band", edit(&c5, "z_min_m = 200.0", "z_min_m = 600.0"), vec!["airspace.z_max_m", "must exceed"]),
@@ -359,6 +359,8 @@ mod experiments {
         let o = umbra(&[
             "run",
             c5.to_str().unwrap(),
+            "--planner",
+            "rrt-paper",
             "--seed",
             "3",
             "--set",

@@ -32,6 +32,7 @@
 
 #![deny(missing_docs)]
 
+pub mod analysis;
 pub mod evaluate;
 pub mod experiment;
 pub mod mission;

@@ -61,7 +61,46 @@ pub fn check(path: &Path) -> Result<()> {
         let [x, y, z] = n.position_m;
         println!("    {:<8} ({x}, {y}, {z}) m", n.name);
     }
+    print_diagnosis(&s);
     Ok(())
+}
+
+fn print_diagnosis(s: &umbra::Scenario) {
+    let d = umbra::analysis::diagnose(s);
+    println!("feasibility (at the largest threshold, C = {} dB)", d.max_threshold_db);
+    if d.obstacles.is_empty() {
+        println!("  no proof of infeasibility found");
+    }
+    for o in &d.obstacles {
+        println!("  INFEASIBLE: {}", o.describe(s));
+    }
+    let describe = |p: &umbra::analysis::Placement| {
+        format!(
+            "worst-case margins {:.2} dB (10), {:.1} m (12){}",
+            p.snr_margin_db,
+            p.distance_margin_m,
+            p.separation_margin_m.map_or(String::new(), |m| format!(", {m:.1} m (11)"))
+        )
+    };
+    match &d.start_certified {
+        Some(p) => println!("  the start is certified: the team can loiter from it for ever ({})", describe(p)),
+        None => println!("  the start is not certified: loitering from it would break (10), (11) or (12) somewhere"),
+    }
+    match &d.placement {
+        Some(p) => {
+            println!("  certified loiter placement found ({}):", describe(p));
+            for (u, c) in s.uavs.iter().zip(&p.circles) {
+                println!(
+                    "    {:<8} circle centre ({:.0}, {:.0}) m, radius {:.1} m, altitude {:.0} m",
+                    u.name, c.centre[0], c.centre[1], c.radius_m, c.z_m
+                );
+            }
+            println!("  so E = 1 is attainable once the team reaches such circles (planner rrt keeps it from then on)");
+        }
+        None => {
+            println!("  no certified loiter placement found by search (not a proof): consider a lower C or smaller D_i")
+        }
+    }
 }
 
 /// `umbra evaluate`: metrics.json of an existing trajectory, on stdout.

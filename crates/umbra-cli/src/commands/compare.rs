@@ -17,8 +17,8 @@ use umbra::scenario::PlannerKind;
 /// Options of `compare` and `sweep`.
 #[derive(Args, Clone, Debug)]
 pub struct CompareArgs {
-    /// Planners, comma-separated: rrt-paper, random, complete.
-    #[arg(long, default_value = "rrt-paper,random")]
+    /// Planners, comma-separated: rrt, rrt-paper, random, complete.
+    #[arg(long, default_value = "rrt,rrt-paper,random")]
     pub planners: String,
     /// Runs per planner; run r uses seed (scenario seed + r).
     #[arg(long, default_value_t = 100)]

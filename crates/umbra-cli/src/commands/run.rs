@@ -11,7 +11,7 @@ use umbra::{Scenario, mission, plan};
 /// Options of `run` and `demo`.
 #[derive(Args, Clone, Debug)]
 pub struct RunArgs {
-    /// Planner to fly (overrides `[planner] kind`): rrt-paper, random, complete.
+    /// Planner to fly (overrides `[planner] kind`): rrt, rrt-paper, random, complete.
     #[arg(long)]
     pub planner: Option<String>,
     #[command(flatten)]

@@ -12,14 +12,17 @@
 pub mod candidates;
 pub mod complete;
 mod grid;
+pub mod loiter;
 pub mod ops;
 pub mod random;
+pub mod rrt;
 pub mod rrt_paper;
 pub mod tree;
 
 pub use complete::Complete;
 pub use grid::GridIndex;
 pub use random::RandomFlight;
+pub use rrt::Rrt;
 pub use rrt_paper::RrtPaper;
 
 use crate::model::dynamics::{Control, UavState};
@@ -44,6 +47,14 @@ impl<'a> IntervalProblem<'a> {
     /// The problem of interval `k` of `scenario`, starting from `start`.
     pub fn new(scenario: &'a Scenario, start: &'a [UavState], interval: usize) -> Self {
         Self { scenario, start, interval, first_step: interval * scenario.mission.slots + 1 }
+    }
+
+    /// The largest C in dB at any step after this interval (the threshold a plan's end state
+    /// must be ready for); the current one when nothing follows.
+    pub fn max_future_threshold_db(&self) -> f64 {
+        let next = self.first_step + self.scenario.mission.slots;
+        let e = &self.scenario.eavesdropping;
+        e.schedule.iter().filter(|c| c.from_step > next).map(|c| c.threshold_db).fold(e.threshold_db_at(next), f64::max)
     }
 
     /// C in dB at each slot l = 1..=L of the interval (index l − 1), from the schedule.
@@ -96,6 +107,9 @@ impl Infeasibility {
 pub enum PlanStatus {
     /// The plan meets (10)–(12) as far as the planner checked.
     Feasible,
+    /// The plan meets (10)–(12), but its end state is not certified to keep the next
+    /// interval feasible (planner `rrt` only).
+    FeasibleUncertified,
     /// The plan meets (10)–(12) and is proven to maximise (9) over every control sequence.
     Optimal,
     /// A search stopped at its budget with a feasible plan whose optimality is not proven.
@@ -111,6 +125,7 @@ impl PlanStatus {
     pub fn word(&self) -> &'static str {
         match self {
             PlanStatus::Feasible => "feasible",
+            PlanStatus::FeasibleUncertified => "feasible-uncertified",
             PlanStatus::Optimal => "optimal",
             PlanStatus::BestFound => "best-found",
             PlanStatus::Unchecked => "unchecked",
@@ -182,6 +197,7 @@ pub trait Planner: Send {
 pub fn build(kind: PlannerKind, scenario: &Scenario) -> Box<dyn Planner> {
     match kind {
         PlannerKind::RrtPaper => Box::new(RrtPaper::new(scenario)),
+        PlannerKind::Rrt => Box::new(Rrt::new(scenario)),
         PlannerKind::Random => Box::new(RandomFlight::new(scenario)),
         PlannerKind::Complete => Box::new(Complete::new(scenario)),
     }

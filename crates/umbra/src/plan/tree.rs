@@ -2,6 +2,7 @@
 
 use super::GridIndex;
 use super::ops::{NoOps, Ops};
+use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
 use crate::model::{Point, distance};
 use crate::rng::UmbraRng;
@@ -21,6 +22,17 @@ pub struct Tree {
     depths: Vec<u32>,
     distance_sums: Vec<f64>,
     nodes: usize,
+    /// With [`Tree::tracking_disguise`].
+    disguise: Option<DisguiseTrack>,
+}
+
+/// η, per vertex and node the bearing (α, d), and per vertex Σ_j Σ_l (η|Δα| + |Δd|) along
+/// its root path.
+#[derive(Clone, Debug)]
+struct DisguiseTrack {
+    eta: f64,
+    bearings: Vec<(f64, f64)>,
+    sums: Vec<f64>,
 }
 
 impl Tree {
@@ -33,7 +45,22 @@ impl Tree {
             depths: vec![0],
             distance_sums: vec![0.0; nodes.len()],
             nodes: nodes.len(),
+            disguise: None,
         }
+    }
+
+    /// A tree that also accumulates (9)'s changes along every root path, with weight `eta`.
+    pub fn tracking_disguise(root: UavState, nodes: &[Point], eta: f64) -> Self {
+        let mut t = Self::new(root, nodes);
+        let bearings = nodes.iter().map(|q| bearing(&root.position_m, q)).collect();
+        t.disguise = Some(DisguiseTrack { eta, bearings, sums: vec![0.0] });
+        t
+    }
+
+    /// Σ_j Σ_l (η|Δα| + |Δd|) along the root path of `v` (the (9) term before 1/D_i), when
+    /// the tree tracks it.
+    pub fn disguise_sum(&self, v: u32) -> Option<f64> {
+        self.disguise.as_ref().map(|d| d.sums[v as usize])
     }
 
     /// Number of vertices, root included.
@@ -77,6 +104,17 @@ impl Tree {
         for (j, q) in nodes.iter().enumerate() {
             let sum = self.distance_sums[p * self.nodes + j] + distance(&state.position_m, q);
             self.distance_sums.push(sum);
+        }
+        if let Some(d) = &mut self.disguise {
+            let mut change = 0.0;
+            for (j, q) in nodes.iter().enumerate() {
+                let next = bearing(&state.position_m, q);
+                change += slot_change(d.eta, d.bearings[p * self.nodes + j], next); // (9)
+                d.bearings.push(next);
+            }
+            d.sums.push(d.sums[p] + change);
+            ops.fpo(20 * nodes.len() as u64);
+            ops.calls(2 * nodes.len() as u64);
         }
         self.states.push(state);
         self.parents.push(parent);

@@ -131,6 +131,8 @@ pub struct Safety {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[non_exhaustive]
 pub enum PlannerKind {
+    /// Umbra's recursively feasible RRT planner, the default ([`crate::plan::Rrt`]).
+    Rrt,
     /// Algorithm 1 exactly as published ([`crate::plan::RrtPaper`]).
     RrtPaper,
     /// The paper's first benchmark: uniformly random controls ([`crate::plan::RandomFlight`]).
@@ -142,11 +144,13 @@ pub enum PlannerKind {
 
 impl PlannerKind {
     /// Every kind, in the order they are documented.
-    pub const ALL: [PlannerKind; 3] = [PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Complete];
+    pub const ALL: [PlannerKind; 4] =
+        [PlannerKind::Rrt, PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Complete];
 
     /// The name used in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
+            PlannerKind::Rrt => "rrt",
             PlannerKind::RrtPaper => "rrt-paper",
             PlannerKind::Random => "random",
             PlannerKind::Complete => "complete",
@@ -190,11 +194,16 @@ pub struct PlannerParams {
     /// `complete`: start from rrt-paper's plan as the incumbent (optional key
     /// `warm_start`, default true).
     pub warm_start: bool,
+    /// `rrt`: partial combinations its exact combination search may expand per interval
+    /// (optional key `search_nodes`, default 200 000). Deterministic.
+    pub search_nodes: u64,
 }
 
 impl PlannerParams {
     /// Default of `budget_nodes`.
     pub const DEFAULT_BUDGET_NODES: u64 = 10_000_000;
+    /// Default of `search_nodes`.
+    pub const DEFAULT_SEARCH_NODES: u64 = 200_000;
 }
 
 /// One UAV: its start state and its limits (heterogeneous, as in the paper).
@@ -364,6 +373,9 @@ impl Scenario {
         count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
         count_in("planner.paths", p.paths, 1_000_000)?;
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
+        if p.search_nodes == 0 {
+            return Err(ScenarioError::new("planner.search_nodes", "must be at least 1"));
+        }
         if p.budget_nodes == 0 {
             return Err(ScenarioError::new("planner.budget_nodes", "must be at least 1"));
         }

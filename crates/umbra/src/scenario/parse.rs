@@ -90,6 +90,12 @@ struct RawPlanner {
     budget_s: Option<f64>,
     #[serde(default = "yes")]
     warm_start: bool,
+    #[serde(default = "default_search_nodes")]
+    search_nodes: u64,
+}
+
+fn default_search_nodes() -> u64 {
+    PlannerParams::DEFAULT_SEARCH_NODES
 }
 
 fn default_budget_nodes() -> u64 {
@@ -210,6 +216,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             budget_nodes: raw.planner.budget_nodes,
             budget_s: raw.planner.budget_s,
             warm_start: raw.planner.warm_start,
+            search_nodes: raw.planner.search_nodes,
         },
         uavs,
         nodes,
@@ -253,6 +260,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             budget_nodes: s.planner.budget_nodes,
             budget_s: s.planner.budget_s,
             warm_start: s.planner.warm_start,
+            search_nodes: s.planner.search_nodes,
         },
         uav: s
             .uavs

@@ -1,0 +1,156 @@
+//! Loiter circles: the certified fallback manoeuvre of planner `rrt`.
+//!
+//! Under (13), turning the same way every slot (u = ±U_i, w = 0) moves a UAV along the
+//! vertices of a fixed circle. From state (p, θ), with step s = V_i·τ and turn δ = ±U_i·τ,
+//! position k is p + s·e^{iθ}·(e^{ikδ} − 1)/(e^{iδ} − 1), so every position lies on the
+//! circle of centre c = p − s·e^{iθ}/(e^{iδ} − 1) and radius s/(2·|sin(δ/2)|), at constant
+//! altitude, forever. Continuing to loiter keeps the same circle.
+//!
+//! A team whose circles satisfy (10)–(12) in the worst case over every point of every
+//! circle can therefore loiter for any number of intervals: that is the terminal set that
+//! makes `rrt` recursively feasible (docs/planners.md).
+
+use crate::model::Point;
+use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
+
+/// The circle a UAV flies by turning one way every slot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Loiter {
+    /// Centre, x and y, m.
+    pub centre: [f64; 2],
+    /// Radius, m.
+    pub radius_m: f64,
+    /// Altitude, m.
+    pub z_m: f64,
+    /// The turn choice flown every slot.
+    pub turn: Choice,
+}
+
+impl Loiter {
+    /// The circle flown from `state` turning by `turn` (±) every slot; `None` when the turn per
+    /// slot is a whole number of revolutions (the "circle" is then a straight line) or `turn` is
+    /// [`Choice::Zero`].
+    pub fn from_state(kin: &Kinematics, state: &UavState, turn: Choice) -> Option<Self> {
+        let delta = turn.sign() * kin.turn_rad;
+        let half = (0.5 * delta).sin();
+        if turn == Choice::Zero || half.abs() < 1e-6 {
+            return None;
+        }
+        // e^{iθ} / (e^{iδ} − 1) = e^{iθ}·conj(w)/|w|² with w = e^{iδ} − 1, |w|² = 4 sin²(δ/2).
+        let (ws, wc) = delta.sin_cos();
+        let (wr, wi) = (wc - 1.0, ws);
+        let (hs, hc) = state.heading_rad.sin_cos();
+        let norm = 4.0 * half * half;
+        let qr = (hc * wr + hs * wi) / norm;
+        let qi = (hs * wr - hc * wi) / norm;
+        let [x, y, z] = state.position_m;
+        Some(Self {
+            centre: [x - kin.step_m * qr, y - kin.step_m * qi],
+            radius_m: kin.step_m / (2.0 * half.abs()),
+            z_m: z,
+            turn,
+        })
+    }
+
+    /// The control flown every slot.
+    pub fn control(&self) -> Control {
+        Control { turn: self.turn, climb: Choice::Zero }
+    }
+
+    /// Horizontal distance from the centre to `q`.
+    fn centre_gap(&self, q: &Point) -> f64 {
+        (self.centre[0] - q[0]).hypot(self.centre[1] - q[1])
+    }
+
+    /// The largest distance from any point of the circle to `q`.
+    pub fn max_distance_m(&self, q: &Point) -> f64 {
+        (self.centre_gap(q) + self.radius_m).hypot(self.z_m - q[2])
+    }
+
+    /// The smallest distance from any point of the circle to `q`.
+    pub fn min_distance_m(&self, q: &Point) -> f64 {
+        (self.centre_gap(q) - self.radius_m).max(0.0).hypot(self.z_m - q[2])
+    }
+
+    /// The smallest distance between any point of this circle and any point of `other`.
+    pub fn min_separation_m(&self, other: &Loiter) -> f64 {
+        let gap = (self.centre[0] - other.centre[0]).hypot(self.centre[1] - other.centre[1]);
+        // Horizontal: the circles' closest approach (0 if they cross or nest).
+        let horizontal = if gap >= self.radius_m + other.radius_m {
+            gap - self.radius_m - other.radius_m
+        } else if gap + self.radius_m.min(other.radius_m) <= self.radius_m.max(other.radius_m) {
+            self.radius_m.max(other.radius_m) - gap - self.radius_m.min(other.radius_m)
+        } else {
+            0.0
+        };
+        horizontal.hypot(self.z_m - other.z_m)
+    }
+
+    /// `slots` slots of loitering from `start` (which must lie on the circle): its states and
+    /// controls under (13).
+    pub fn fly(&self, kin: &Kinematics, start: &UavState, slots: usize) -> (Vec<UavState>, Vec<Control>) {
+        let c = self.control();
+        let states: Vec<UavState> =
+            std::iter::successors(Some(*start), |s| kin.step(s, c)).skip(1).take(slots).collect();
+        let n = states.len();
+        (states, vec![c; n])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::distance;
+    use crate::scenario::Airspace;
+
+    fn kin(v: f64, u: f64) -> Kinematics {
+        Kinematics { step_m: v, climb_m: 10.0, turn_rad: u, airspace: Airspace { z_min_m: 200.0, z_max_m: 600.0 } }
+    }
+
+    #[test]
+    fn constant_turns_stay_on_the_circle() {
+        for (v, u) in [(30.0, 1.0), (25.0, 0.3), (20.0, 2.5), (30.0, 3.1)] {
+            let k = kin(v, u);
+            for turn in [Choice::Minus, Choice::Plus] {
+                let start = UavState { position_m: [120.0, -40.0, 350.0], heading_rad: 0.7 };
+                let l = Loiter::from_state(&k, &start, turn).unwrap();
+                assert!((l.radius_m - v / (2.0 * (0.5 * u).sin())).abs() < 1e-9);
+                let (states, _) = l.fly(&k, &start, 200);
+                for s in std::iter::once(&start).chain(&states) {
+                    let r = (s.position_m[0] - l.centre[0]).hypot(s.position_m[1] - l.centre[1]);
+                    assert!((r - l.radius_m).abs() < 1e-7, "v {v} u {u}: {r} vs {}", l.radius_m);
+                    assert_eq!(s.position_m[2], 350.0);
+                }
+                // Continuing keeps the same circle.
+                let again = Loiter::from_state(&k, states.last().unwrap(), turn).unwrap();
+                assert!((again.centre[0] - l.centre[0]).abs() < 1e-7 && (again.centre[1] - l.centre[1]).abs() < 1e-7);
+            }
+        }
+        assert!(
+            Loiter::from_state(
+                &kin(30.0, std::f64::consts::TAU),
+                &UavState { position_m: [0.0; 3], heading_rad: 0.0 },
+                Choice::Plus
+            )
+            .is_none()
+        );
+    }
+
+    #[test]
+    fn distance_bounds_hold_for_flown_points() {
+        let k = kin(30.0, 1.0);
+        let start = UavState { position_m: [300.0, 100.0, 400.0], heading_rad: 2.0 };
+        let l = Loiter::from_state(&k, &start, Choice::Plus).unwrap();
+        let other =
+            Loiter::from_state(&k, &UavState { position_m: [350.0, 160.0, 420.0], heading_rad: -1.0 }, Choice::Minus)
+                .unwrap();
+        let (a, _) = l.fly(&k, &start, 300);
+        let (b, _) = other.fly(&k, &UavState { position_m: [350.0, 160.0, 420.0], heading_rad: -1.0 }, 300);
+        let q = [0.0, 0.0, 0.0];
+        for (sa, sb) in a.iter().zip(&b) {
+            let d = distance(&sa.position_m, &q);
+            assert!(d <= l.max_distance_m(&q) + 1e-9 && d >= l.min_distance_m(&q) - 1e-9);
+            assert!(distance(&sa.position_m, &sb.position_m) >= l.min_separation_m(&other) - 1e-9);
+        }
+    }
+}

@@ -1,0 +1,507 @@
+//! `rrt`: Algorithm 1 made recursively feasible — Umbra's default planner.
+//!
+//! It keeps what makes Algorithm 1 attractive (randomised kinodynamic trees per UAV, paths
+//! that look random to the nodes, trees that any UAV can regrow from the seed) and adds:
+//!
+//! 1. **A certified terminal set.** Every plan must end in states from which the whole team
+//!    can loiter ([`Loiter`]) with (10)–(12) holding in the worst case over every point of
+//!    every circle, at the largest threshold still to come. Loitering keeps the same circles,
+//!    so the all-loiter plan is then feasible in the next interval and ends certified again:
+//!    by induction no interval after a certified one can dead-end.
+//! 2. **Trees that turn back.** Vertices are indexed by the point one step ahead along their
+//!    heading (position + V_i·τ·(cos θ, sin θ)), not by position alone, so vertices that share
+//!    a position but differ in heading are all extendable and paths can curve back into the
+//!    feasible region instead of running radially out of it. Each vertex carries its (9)
+//!    sum, so candidates are ranked without rebuilding paths.
+//! 3. **Candidates chosen for the search.** Per UAV: root paths of L slots that meet (12)
+//!    and whose loiter circle meets (12) everywhere; the β with the largest (9) and β more
+//!    drawn at random; plus loitering from the start, both ways.
+//! 4. **An exact combination search** over the candidates (instead of γ blind draws):
+//!    depth-first branch-and-bound, candidates in decreasing (9), bounded by the best (9)
+//!    still reachable, with (11) pair checks cached and per-node SNR partial sums bounded
+//!    against (10) (plan slots and loiter circles) while a combination is being built.
+//!    Budget: `planner.search_nodes` (default 200 000) partial combinations.
+//! 5. **A deterministic fallback.** Without a certified feasible combination it flies the
+//!    best feasible one (status `feasible-uncertified`); without any, the combination with the
+//!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
+//!    the greedy pick and γ random draws, and reports the cause.
+
+use super::candidates::{Candidate, Score, plan_of, score};
+use super::loiter::Loiter;
+use super::tree::{Cylinder, Tree, steer};
+use super::{GridIndex, Infeasibility, IntervalPlan, IntervalProblem, PlanStatus, Planner};
+use crate::model::channel::{db_to_linear, linear_to_db};
+use crate::model::dynamics::{Choice, Kinematics, UavState};
+use crate::model::{Model, Point};
+use crate::rng::{Purpose, Streams, UmbraRng};
+use crate::scenario::Scenario;
+use rand::RngExt;
+use rayon::prelude::*;
+use std::collections::HashSet;
+
+/// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).
+const CERT_SLACK: f64 = 1e-6;
+
+/// Recursively feasible RRT planner. See the [module docs](self).
+#[derive(Clone, Debug)]
+pub struct Rrt {
+    model: Model,
+    samples: usize,
+    paths: usize,
+    combinations: usize,
+    search_nodes: u64,
+}
+
+/// A candidate path with its terminal loiter circle.
+#[derive(Clone, Debug)]
+struct Cand {
+    path: Candidate,
+    loiter: Option<Loiter>,
+    /// Worst-case SNR of the loiter circle at each node (linear); 0 without a circle.
+    cert_snr: Vec<f64>,
+    /// The circle keeps (12) at every point: min distance ≥ D_i for every node.
+    cert_distance_ok: bool,
+    /// Loitering from the interval's start.
+    is_loiter: bool,
+}
+
+impl Rrt {
+    /// The planner for a (valid) scenario, with R, β, γ and the search budget from `[planner]`.
+    pub fn new(scenario: &Scenario) -> Self {
+        Self {
+            model: Model::new(scenario),
+            samples: scenario.planner.samples,
+            paths: scenario.planner.paths,
+            combinations: scenario.planner.combinations,
+            search_nodes: scenario.planner.search_nodes,
+        }
+    }
+
+    fn cand(&self, i: usize, start: &UavState, path: Candidate, turn: Choice) -> Cand {
+        let m = &self.model;
+        let end = path.states.last().copied().unwrap_or(*start);
+        let loiter = Loiter::from_state(&m.kinematics[i], &end, turn);
+        let (cert_snr, cert_distance_ok) = match &loiter {
+            Some(l) => (
+                m.nodes.iter().map(|q| m.budget.snr_at_sq(l.max_distance_m(q).powi(2))).collect(),
+                m.nodes.iter().all(|q| l.min_distance_m(q) >= m.mean_distance_min_m[i] + CERT_SLACK),
+            ),
+            None => (vec![0.0; m.nodes.len()], false),
+        };
+        Cand { path, loiter, cert_snr, cert_distance_ok, is_loiter: false }
+    }
+
+    /// An upper bound on the SNR UAV `h` can give node j at slot l (index l·M + j), and on its
+    /// worst-case circle SNR at node j: it closes at most one step per slot, and never comes
+    /// nearer than the altitude band allows.
+    fn reach_bounds(&self, h: usize, start: &UavState) -> (Vec<f64>, Vec<f64>) {
+        let m = &self.model;
+        let kin = &m.kinematics[h];
+        let step = kin.step_m.hypot(kin.climb_m);
+        let floor = |q: &Point| (kin.airspace.z_min_m - q[2]).max(0.0).max(q[2] - kin.airspace.z_max_m);
+        let bound = |l: usize, q: &Point| {
+            let d = (crate::model::distance(&start.position_m, q) - l as f64 * step).max(floor(q));
+            if d > 0.0 { m.budget.snr_at_sq(d * d) } else { f64::INFINITY }
+        };
+        let slots: Vec<f64> = (1..=m.slots).flat_map(|l| m.nodes.iter().map(move |q| bound(l, q))).collect();
+        let cert = m.nodes.iter().map(|q| bound(m.slots, q)).collect();
+        (slots, cert)
+    }
+
+    /// Tree growth and candidate selection for UAV `i`; `others` bounds the other UAVs' SNR
+    /// (per slot and node, and per node on their circles) as [`Rrt::reach_bounds`] does.
+    #[allow(clippy::too_many_arguments)]
+    fn candidates_for(
+        &self,
+        i: usize,
+        start: &UavState,
+        others: &(Vec<f64>, Vec<f64>),
+        thresholds: &[f64],
+        cert_db: f64,
+        interval: usize,
+        streams: &Streams,
+    ) -> Vec<Cand> {
+        let m = &self.model;
+        let kin = &m.kinematics[i];
+        let d_min = m.mean_distance_min_m[i];
+        let mut rng = streams.rng(Purpose::Tree, interval, i);
+        let tree = grow(kin, *start, &m.nodes, m.eta, self.samples, m.slots, &mut rng);
+
+        // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere,
+        // in decreasing (9).
+        let mut ranked: Vec<(f64, u32, Choice)> = Vec::new();
+        for v in tree.at_depth(m.slots as u32) {
+            if tree.mean_distance_margin_m(v, d_min) < 0.0 {
+                continue;
+            }
+            let end = tree.state(v);
+            for turn in [Choice::Minus, Choice::Plus] {
+                if let Some(l) = Loiter::from_state(kin, end, turn)
+                    && m.nodes.iter().all(|q| l.min_distance_m(q) >= d_min + CERT_SLACK)
+                {
+                    ranked.push((tree.disguise_sum(v).unwrap_or(0.0), v, turn));
+                }
+            }
+        }
+        ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+
+        // A candidate can join a feasible certified combination only if its own SNR plus the
+        // others' bounds reaches C at every slot and node, and on the circles.
+        let m_nodes = m.nodes.len();
+        let slack = 1.0 - 1e-9;
+        let plan_min: Vec<f64> =
+            thresholds.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, m_nodes)).collect();
+        let cert_min = db_to_linear(cert_db) * slack;
+        let admissible = |c: &Cand| {
+            c.path.snr.iter().zip(&others.0).zip(&plan_min).all(|((s, o), min)| s + o >= *min)
+                && c.cert_snr.iter().zip(&others.1).all(|(s, o)| s + o >= cert_min)
+        };
+        let build = |v: u32, turn: Choice| {
+            let (states, controls) = tree.path(v);
+            self.cand(i, start, Candidate::new(m, i, start, states, controls), turn)
+        };
+        // The β best admissible leaves, then β more drawn at random from the admissible rest.
+        let mut out: Vec<Cand> = Vec::new();
+        let mut next = 0;
+        while out.len() < self.paths && next < ranked.len() {
+            let c = build(ranked[next].1, ranked[next].2);
+            next += 1;
+            if admissible(&c) {
+                out.push(c);
+            }
+        }
+        let mut rest: Vec<(u32, Choice)> = ranked[next..].iter().map(|r| (r.1, r.2)).collect();
+        let mut sel = streams.rng(Purpose::Selection, interval, i);
+        let (mut drawn, mut kept) = (0, 0);
+        while kept < self.paths && drawn < rest.len() && drawn < 8 * self.paths {
+            let j = sel.random_range(drawn..rest.len());
+            rest.swap(drawn, j);
+            let c = build(rest[drawn].0, rest[drawn].1);
+            drawn += 1;
+            if admissible(&c) {
+                out.push(c);
+                kept += 1;
+            }
+        }
+        // Loitering from the start, both ways: the certified fallback when the start is certified.
+        for turn in [Choice::Minus, Choice::Plus] {
+            if let Some(l) = Loiter::from_state(kin, start, turn) {
+                let (states, controls) = l.fly(kin, start, m.slots);
+                if states.len() == m.slots {
+                    let mut c = self.cand(i, start, Candidate::new(m, i, start, states, controls), turn);
+                    c.is_loiter = true;
+                    out.push(c);
+                }
+            }
+        }
+        if out.is_empty() {
+            // Only when no circle exists (U_i·τ a whole number of turns) and no leaf meets (12):
+            // straight and level flight keeps the set non-empty.
+            let c = crate::model::dynamics::Control::STRAIGHT;
+            let states: Vec<UavState> =
+                std::iter::successors(Some(*start), |s| kin.step(s, c)).skip(1).take(m.slots).collect();
+            out.push(self.cand(i, start, Candidate::new(m, i, start, states, vec![c; m.slots]), Choice::Plus));
+        }
+        out.sort_by(|a, b| b.path.objective.total_cmp(&a.path.objective));
+        out
+    }
+}
+
+/// Grows a tree like Algorithm 1 but indexes each vertex by the point one step ahead along
+/// its heading, so that vertices sharing a position but not a heading all stay extendable.
+/// Vertices `slots` deep are leaves; each vertex tracks its (9) sum.
+fn grow(
+    kin: &Kinematics,
+    root: UavState,
+    nodes: &[Point],
+    eta: f64,
+    samples: usize,
+    slots: usize,
+    rng: &mut UmbraRng,
+) -> Tree {
+    let region = Cylinder::around(&root, kin, slots);
+    let (lo, hi) = region.reach_box(kin);
+    let pad = kin.step_m;
+    let mut index =
+        GridIndex::new([lo[0] - pad, lo[1] - pad, lo[2]], [hi[0] + pad, hi[1] + pad, hi[2]], 4.0 * kin.step_m);
+    let key = |s: &UavState| {
+        let (sn, cs) = s.heading_rad.sin_cos();
+        [s.position_m[0] + kin.step_m * cs, s.position_m[1] + kin.step_m * sn, s.position_m[2]]
+    };
+    let mut tree = Tree::tracking_disguise(root, nodes, eta);
+    let root_key = key(&root);
+    index.insert(0, root_key);
+    // Equal keys can never both be nearest (ties go to the older vertex).
+    let mut indexed: HashSet<[u64; 3]> = HashSet::from([root_key.map(f64::to_bits)]);
+    for _ in 0..samples {
+        let target = region.sample(rng);
+        let Some((v, _)) = index.nearest(&target) else { break };
+        let (control, next) = steer(kin, tree.state(v), &target);
+        let id = tree.push(v, control, next, nodes);
+        let k = key(&next);
+        if tree.depth(id) < slots as u32 && indexed.insert(k.map(f64::to_bits)) {
+            index.insert(id, k);
+        }
+    }
+    tree
+}
+
+/// The exact combination search over per-UAV candidates.
+struct Search<'a> {
+    model: &'a Model,
+    sets: &'a [Vec<Cand>],
+    /// Linear thresholds per slot, with a relative slack so pruning never cuts a feasible
+    /// combination (the final check is exact).
+    plan_min: Vec<f64>,
+    cert_min: f64,
+    certify: bool,
+    /// suffix[i]: Σ over UAVs ≥ i of the largest SNR term per (slot, node), and of the (9) terms.
+    snr_suffix: Vec<Vec<f64>>,
+    cert_suffix: Vec<Vec<f64>>,
+    obj_suffix: Vec<f64>,
+    /// (11) compatibility cache per (i, h < i) pair: 0 unknown, 1 compatible, 2 not.
+    compat: Vec<Vec<u8>>,
+    thresholds_db: &'a [f64],
+    cert_db: f64,
+    nodes_used: u64,
+    budget: u64,
+    best: Option<(f64, Vec<usize>)>,
+}
+
+impl<'a> Search<'a> {
+    fn new(
+        model: &'a Model,
+        sets: &'a [Vec<Cand>],
+        thresholds_db: &'a [f64],
+        cert_db: f64,
+        certify: bool,
+        budget: u64,
+    ) -> Self {
+        let n = sets.len();
+        let lm = thresholds_db.len() * model.nodes.len();
+        let m = model.nodes.len();
+        let mut snr_suffix = vec![vec![0.0; lm]; n + 1];
+        let mut cert_suffix = vec![vec![0.0; m]; n + 1];
+        let mut obj_suffix = vec![0.0; n + 1];
+        for i in (0..n).rev() {
+            let usable = sets[i].iter().filter(|c| Self::usable(c, certify));
+            let mut best_snr = vec![0.0f64; lm];
+            let mut best_cert = vec![0.0f64; m];
+            let mut best_obj = f64::NEG_INFINITY;
+            for c in usable {
+                for (b, s) in best_snr.iter_mut().zip(&c.path.snr) {
+                    *b = b.max(*s);
+                }
+                for (b, s) in best_cert.iter_mut().zip(&c.cert_snr) {
+                    *b = b.max(*s);
+                }
+                best_obj = best_obj.max(c.path.objective);
+            }
+            snr_suffix[i] = best_snr.iter().zip(&snr_suffix[i + 1]).map(|(a, b)| a + b).collect();
+            cert_suffix[i] = best_cert.iter().zip(&cert_suffix[i + 1]).map(|(a, b)| a + b).collect();
+            obj_suffix[i] = best_obj + obj_suffix[i + 1];
+        }
+        let slack = 1.0 - 1e-9;
+        let plan_min = thresholds_db.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, m)).collect();
+        let compat = (0..n).map(|i| vec![0u8; sets[i].len() * sets[..i].iter().map(Vec::len).sum::<usize>()]).collect();
+        Self {
+            model,
+            sets,
+            plan_min,
+            cert_min: db_to_linear(cert_db) * slack,
+            certify,
+            snr_suffix,
+            cert_suffix,
+            obj_suffix,
+            compat,
+            thresholds_db,
+            cert_db,
+            nodes_used: 0,
+            budget,
+            best: None,
+        }
+    }
+
+    /// Whether a candidate may take part: (12) on the path, and on its circle when certifying.
+    fn usable(c: &Cand, certify: bool) -> bool {
+        c.path.mean_distance_margin_m >= 0.0 && (!certify || (c.loiter.is_some() && c.cert_distance_ok))
+    }
+
+    /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
+    /// certifying, on the circles.
+    fn compatible(&mut self, i: usize, a: usize, h: usize, b: usize) -> bool {
+        let offset: usize = self.sets[..h].iter().map(Vec::len).sum();
+        let idx = a * self.sets[..i].iter().map(Vec::len).sum::<usize>() + offset + b;
+        match self.compat[i][idx] {
+            1 => return true,
+            2 => return false,
+            _ => {}
+        }
+        let (ca, cb) = (&self.sets[i][a], &self.sets[h][b]);
+        let d_safe = self.model.d_safe_m;
+        let d2 = d_safe * d_safe;
+        let mut ok = ca
+            .path
+            .states
+            .iter()
+            .zip(&cb.path.states)
+            .all(|(x, y)| crate::model::distance_sq(&x.position_m, &y.position_m) >= d2); // (11)
+        if ok && self.certify {
+            ok = match (&ca.loiter, &cb.loiter) {
+                (Some(la), Some(lb)) => la.min_separation_m(lb) >= d_safe + CERT_SLACK,
+                _ => false,
+            };
+        }
+        self.compat[i][idx] = if ok { 1 } else { 2 };
+        ok
+    }
+
+    fn run(&mut self) {
+        let lm = self.plan_min.len();
+        let m = self.model.nodes.len();
+        let mut chosen = Vec::with_capacity(self.sets.len());
+        self.dfs(0, 0.0, &vec![0.0; lm], &vec![0.0; m], &mut chosen);
+    }
+
+    fn dfs(&mut self, i: usize, obj: f64, snr: &[f64], cert: &[f64], chosen: &mut Vec<usize>) {
+        if self.nodes_used >= self.budget {
+            return;
+        }
+        self.nodes_used += 1;
+        if i == self.sets.len() {
+            self.accept(obj, chosen);
+            return;
+        }
+        for k in 0..self.sets[i].len() {
+            let c = &self.sets[i][k];
+            if !Self::usable(c, self.certify) {
+                continue;
+            }
+            // Candidates are in decreasing (9): once one cannot beat the best, none after can.
+            if let Some((best, _)) = &self.best
+                && obj + c.path.objective + self.obj_suffix[i + 1] <= *best
+            {
+                break;
+            }
+            if !(0..i).all(|h| self.compatible(i, k, h, chosen[h])) {
+                continue;
+            }
+            let c = &self.sets[i][k];
+            let next_snr: Vec<f64> = snr.iter().zip(&c.path.snr).map(|(a, b)| a + b).collect();
+            if next_snr.iter().zip(&self.snr_suffix[i + 1]).zip(&self.plan_min).any(|((s, r), min)| s + r < *min) {
+                continue; // (10) cannot be met at some slot and node
+            }
+            let next_cert: Vec<f64> = cert.iter().zip(&c.cert_snr).map(|(a, b)| a + b).collect();
+            if self.certify && next_cert.iter().zip(&self.cert_suffix[i + 1]).any(|(s, r)| s + r < self.cert_min) {
+                continue; // the team's circles cannot keep (10)
+            }
+            chosen.push(k);
+            let next_obj = obj + c.path.objective;
+            self.dfs(i + 1, next_obj, &next_snr, &next_cert, chosen);
+            chosen.pop();
+            if self.nodes_used >= self.budget {
+                return;
+            }
+        }
+    }
+
+    /// A complete combination: the exact checks, then keep it if it improves (9).
+    fn accept(&mut self, obj: f64, chosen: &[usize]) {
+        if self.best.as_ref().is_some_and(|(b, _)| obj <= *b) {
+            return;
+        }
+        let picks: Vec<&Candidate> = chosen.iter().enumerate().map(|(i, &k)| &self.sets[i][k].path).collect();
+        if !score(self.model, self.thresholds_db, &picks).is_feasible() {
+            return;
+        }
+        if self.certify {
+            let cert_ok = self.model.nodes.iter().enumerate().all(|(j, _)| {
+                let f: f64 = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).sum();
+                linear_to_db(f) - self.cert_db >= CERT_SLACK // (10) on every circle point
+            });
+            if !cert_ok {
+                return;
+            }
+        }
+        self.best = Some((obj, chosen.to_vec()));
+    }
+}
+
+impl Planner for Rrt {
+    fn name(&self) -> &'static str {
+        "rrt"
+    }
+
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        let k = problem.interval;
+        let n = self.model.uav_count();
+        let thresholds = problem.thresholds_db();
+        let cert_db = problem.max_future_threshold_db();
+        let bounds: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(|h| self.reach_bounds(h, &problem.start[h])).collect();
+        let sets: Vec<Vec<Cand>> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut others = (vec![0.0; bounds[0].0.len()], vec![0.0; bounds[0].1.len()]);
+                for (_, b) in bounds.iter().enumerate().filter(|(h, _)| *h != i) {
+                    others.0.iter_mut().zip(&b.0).for_each(|(o, x)| *o += x);
+                    others.1.iter_mut().zip(&b.1).for_each(|(o, x)| *o += x);
+                }
+                self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams)
+            })
+            .collect();
+        let picks_of =
+            |chosen: &[usize]| -> Vec<&Candidate> { chosen.iter().zip(&sets).map(|(&c, s)| &s[c].path).collect() };
+
+        for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
+            let mut search = Search::new(&self.model, &sets, &thresholds, cert_db, certify, self.search_nodes);
+            search.run();
+            if let Some((_, chosen)) = search.best {
+                let picks = picks_of(&chosen);
+                return plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
+            }
+        }
+        self.fallback(&sets, &thresholds, k, streams)
+    }
+}
+
+impl Rrt {
+    /// No feasible combination among the candidates: the one with the smallest shortfall.
+    fn fallback(&self, sets: &[Vec<Cand>], thresholds: &[f64], interval: usize, streams: &Streams) -> IntervalPlan {
+        let n = sets.len();
+        let mut tries: Vec<Vec<usize>> = Vec::new();
+        // Loitering from the start, then the greedy pick (each UAV's largest (9)), then γ draws.
+        tries.push(sets.iter().map(|s| s.iter().position(|c| c.is_loiter).unwrap_or(0)).collect());
+        tries.push(vec![0; n]);
+        let mut rng = streams.rng(Purpose::Combination, interval, 0);
+        for _ in 0..self.combinations {
+            tries.push(sets.iter().map(|s| rng.random_range(0..s.len())).collect());
+        }
+        let scored: Vec<Score> = tries
+            .iter()
+            .map(|chosen| {
+                let picks: Vec<&Candidate> = chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
+                score(&self.model, thresholds, &picks)
+            })
+            .collect();
+        let any_10 = scored.iter().any(Score::meets_eavesdropping);
+        let any_11 = scored.iter().any(Score::meets_safety);
+        let mut t = 0;
+        for (u, sc) in scored.iter().enumerate().skip(1) {
+            if sc.fallback_cmp(&scored[t]).is_gt() {
+                t = u;
+            }
+        }
+        let cause = (0..n)
+            .find(|&i| sets[i].iter().all(|c| c.path.mean_distance_margin_m < 0.0))
+            .map(|uav| Infeasibility::MeanDistance { uav })
+            .unwrap_or(if !any_10 {
+                Infeasibility::Eavesdropping
+            } else if !any_11 {
+                Infeasibility::Safety
+            } else {
+                Infeasibility::EavesdroppingOrSafety
+            });
+        let picks: Vec<&Candidate> = tries[t].iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
+        plan_of(&picks, &scored[t], PlanStatus::Infeasible(cause))
+    }
+}
