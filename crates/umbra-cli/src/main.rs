@@ -56,6 +56,11 @@ enum Command {
         #[command(flatten)]
         reproduce: commands::reproduce::ReproduceArgs,
     },
+    /// Write a scenario derived from a base: another team size, node count or keys.
+    Generate {
+        #[command(flatten)]
+        generate: commands::generate::GenerateArgs,
+    },
     /// Validate a scenario and describe it.
     Check {
         /// The scenario file (TOML).
@@ -78,6 +83,10 @@ fn main() -> ExitCode {
         Command::Compare { scenario, compare } => commands::compare::compare(&scenario, &compare),
         Command::Sweep { scenario, sweep } => commands::compare::sweep(&scenario, &sweep),
         Command::Reproduce { reproduce } => commands::reproduce::reproduce(&reproduce),
+        Command::Generate { generate } => {
+            let line: Vec<String> = std::env::args().skip(1).collect();
+            commands::generate::generate(&generate, &format!("umbra {}", line.join(" ")))
+        }
         Command::Check { scenario } => commands::check::check(&scenario),
         Command::Evaluate { scenario, trajectory } => commands::check::evaluate(&scenario, &trajectory),
     };

@@ -2,6 +2,7 @@
 
 pub mod check;
 pub mod compare;
+pub mod generate;
 pub mod reproduce;
 pub mod run;
 
@@ -34,12 +35,17 @@ pub struct ScenarioArgs {
 impl ScenarioArgs {
     /// Loads `path` (or the built-in demo when `None`) and applies the overrides.
     pub fn load(&self, path: Option<&Path>) -> Result<Scenario> {
-        let mut s = match path {
+        let s = match path {
             Some(p) => load_scenario(p)?,
             None => {
                 Scenario::from_toml_str(umbra::scenarios::CASE6).map_err(|e| anyhow::anyhow!("built-in demo: {e}"))?
             }
         };
+        self.apply(s)
+    }
+
+    /// Applies the overrides to a scenario.
+    pub fn apply(&self, mut s: Scenario) -> Result<Scenario> {
         if !self.set.is_empty() {
             s = set_keys(&s, &self.set)?;
         }

@@ -49,9 +49,9 @@ pub struct ReproduceArgs {
     /// Runs of `complete` (expensive; its plan depends on the run only through its warm start).
     #[arg(long, default_value_t = 2)]
     pub complete_runs: usize,
-    /// Search nodes per interval for `complete` (default: the scenario's, 10⁷).
-    #[arg(long)]
-    pub budget_nodes: Option<u64>,
+    /// Search nodes per interval for `complete`.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub budget_nodes: u64,
     /// Runs per point of Table III (timing; run one after another, so they do not compete).
     #[arg(long, default_value_t = 3)]
     pub timing_runs: usize,
@@ -183,7 +183,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         args.runs,
         args.complete_runs,
         args.timing_runs,
-        args.budget_nodes.map_or(String::new(), |b| format!(" --budget-nodes {b}"))
+        format!(" --budget-nodes {}", args.budget_nodes)
     );
     for s in &sections {
         md += &s.markdown;
@@ -231,9 +231,7 @@ fn runs(
 }
 
 fn with_budget(mut s: Scenario, args: &ReproduceArgs) -> Scenario {
-    if let Some(b) = args.budget_nodes {
-        s.planner.budget_nodes = b;
-    }
+    s.planner.budget_nodes = args.budget_nodes;
     s
 }
 
@@ -359,9 +357,9 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
     let p = &paper.table3;
     let mut md = format!(
         "## Table III — plan time per interval\n\nMedian plan time per interval over {} runs (one after another; each planner's trees use all workers). \
-         The paper: {}, seconds. `complete` runs {} time(s) per point within its node budget; *proven* counts intervals whose optimum it proved.\n\n\
+         The paper: {}, seconds. `complete` runs {} time(s) per point over the first two intervals, within its node budget ({} nodes); *proven* counts intervals whose optimum it proved.\n\n\
          | axis | value | rrt-paper (ms) | complete (ms) | complete proven | paper: proposed (s) | paper: complete (s) |\n|---|---|---|---|---|---|---|\n",
-        args.timing_runs, p.machine, args.complete_runs
+        args.timing_runs, p.machine, args.complete_runs, args.budget_nodes
     );
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([

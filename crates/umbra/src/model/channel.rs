@@ -1,7 +1,7 @@
 //! The collaborative eavesdropping measure (3) in closed form.
 //!
 //! With MRC the combined SNR at node j is the sum of the UAVs' SNRs, and since the
-//! Rician power gain has mean E[y_ij] = Ω, the integral (3) reduces to
+//! Rician power gain has mean E\[y_ij\] = Ω, the integral (3) reduces to
 //! F_j = Σ_i P·G0·Ω / (σ0²·d_ij^a). G0 (`reference_gain_db`) is the large-scale gain at
 //! 1 m, which the paper folds into Ω.
 

@@ -1,6 +1,6 @@
 //! The Rician small-scale power gain of Section III: its pdf f(y) and a sampler.
 //!
-//! y = |h|² where h is Rician with factor K and E[y] = Ω. The pdf is
+//! y = |h|² where h is Rician with factor K and E\[y\] = Ω. The pdf is
 //! f(y) = (K+1)/Ω · exp(−K − (K+1)y/Ω) · I0(2·sqrt(K(K+1)y/Ω)); it is evaluated with the
 //! exponentially scaled Bessel function [`bessel_i0e`] so that K up to 60 and large y
 //! neither overflow nor lose precision.
@@ -45,7 +45,7 @@ pub fn bessel_i0e(x: f64) -> f64 {
 pub struct RicianGain {
     /// K, the ratio of line-of-sight to scattered power (0 is Rayleigh).
     pub k: f64,
-    /// Ω = E[y].
+    /// Ω = E\[y\].
     pub omega: f64,
 }
 
@@ -55,7 +55,7 @@ impl RicianGain {
         Self { k, omega }
     }
 
-    /// E[y] = Ω, which makes (3) closed-form.
+    /// E\[y\] = Ω, which makes (3) closed-form.
     pub fn mean(&self) -> f64 {
         self.omega
     }

@@ -4,7 +4,7 @@
 //! the interval's index) into an [`IntervalPlan`]: L controls and states per UAV, a
 //! [`PlanStatus`] that says whether the planner believes (10)–(12) hold and why not, and
 //! the planner's own [`PlanClaim`]. Claims are for diagnosis only: every reported metric
-//! comes from [`crate::evaluate`], which looks at what was flown.
+//! comes from [`crate::evaluate()`], which looks at what was flown.
 //!
 //! "No valid plan" is an answer, not an error: the planner still returns the plan it would
 //! fly (eavesdropping and safety ranked above disguise) with an infeasible status.
@@ -81,7 +81,7 @@ pub enum Infeasibility {
     },
     /// No combination tried met (10).
     Eavesdropping,
-    /// Every combination tried met (10) or (11) but not both; none met (11).
+    /// Some combination tried met (10), none met (11).
     Safety,
     /// Every combination tried broke (10) or (11); some broke only one of them.
     EavesdroppingOrSafety,

@@ -1,4 +1,4 @@
-//! `random`: the paper's first benchmark, random flight (after Yuan et al. [17]).
+//! `random`: the paper's first benchmark, random flight (after Yuan et al., the paper's reference 17).
 //!
 //! Every slot, every UAV draws one of the nine controls of (13) uniformly among those that
 //! keep it inside the altitude band. Nothing else is enforced: it is the covertness

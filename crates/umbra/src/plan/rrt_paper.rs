@@ -3,7 +3,7 @@
 //! For each UAV i:
 //! 1. grow a kinodynamic RRT from its current state with R samples drawn uniformly in a
 //!    cylinder of horizontal radius V_i·T and height 2·W_i·T around it, clipped to the
-//!    altitude band ([`tree::grow_paper`]);
+//!    altitude band ([`super::tree::grow_paper`]);
 //! 2. take β root paths of exactly L slots, drawn uniformly without replacement from
 //!    those that satisfy (12).
 //!

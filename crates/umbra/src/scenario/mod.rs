@@ -186,7 +186,7 @@ pub struct PlannerParams {
     /// γ, random combinations tested per interval. Paper: 100.
     pub combinations: usize,
     /// `complete`: stop an interval's search after this many search nodes (optional key
-    /// `budget_nodes`, default 10⁷). Deterministic.
+    /// `budget_nodes`, default 2·10⁶, a few seconds). Deterministic.
     pub budget_nodes: u64,
     /// `complete`: stop an interval's search after this many seconds of wall time
     /// (optional key `budget_s`, default none). Makes results depend on machine speed.
@@ -201,7 +201,7 @@ pub struct PlannerParams {
 
 impl PlannerParams {
     /// Default of `budget_nodes`.
-    pub const DEFAULT_BUDGET_NODES: u64 = 10_000_000;
+    pub const DEFAULT_BUDGET_NODES: u64 = 2_000_000;
     /// Default of `search_nodes`.
     pub const DEFAULT_SEARCH_NODES: u64 = 200_000;
 }

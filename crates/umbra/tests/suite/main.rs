@@ -2,9 +2,11 @@
 //!
 //! - `evaluator`: hand-computed metrics of hand-made trajectories.
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
+//! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
 
 mod evaluator;
 mod fixtures;
 mod missions;
+mod planners;
 mod properties;

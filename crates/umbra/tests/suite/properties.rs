@@ -5,7 +5,9 @@ use proptest::prelude::*;
 use std::f64::consts::PI;
 use umbra::mission::fly;
 use umbra::model::dynamics::{Choice, Control, Kinematics, UavState};
+use umbra::plan::PlanStatus;
 use umbra::scenario::Airspace;
+use umbra::scenario::PlannerKind;
 use umbra::{evaluate, plan};
 
 fn choice() -> impl Strategy<Value = Choice> {
@@ -51,7 +53,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
 
     /// On random scenarios, rrt-paper never panics, flies only moves of (13), and the
     /// evaluator's per-interval figures equal the planner's own claims.
@@ -63,7 +65,8 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let s = Random { uavs, nodes, slots, intervals, samples, paths, combinations, layout }.build();
-        let mut p = plan::build(s.planner.kind, &s);
+        for kind in [PlannerKind::Rrt, PlannerKind::RrtPaper] {
+        let mut p = plan::build(kind, &s);
         let r = fly(&s, p.as_mut(), seed, &mut |_, _| {});
         let e = evaluate(&s, &r.trajectory).unwrap();
         prop_assert_eq!(e.dynamics.violations, 0);
@@ -77,6 +80,15 @@ proptest! {
                 prop_assert!((a - b).abs() <= 1e-9);
             }
             prop_assert_eq!(iv.feasible, !rec.status.is_infeasible());
+        }
+        // rrt's recursive feasibility: after a certified interval, every interval is certified.
+        if kind == PlannerKind::Rrt {
+            for w in r.intervals.windows(2) {
+                if w[0].status == PlanStatus::Feasible {
+                    prop_assert_eq!(w[1].status, PlanStatus::Feasible);
+                }
+            }
+        }
         }
         let again = umbra::Scenario::from_toml_str(&s.to_toml_string()).unwrap();
         prop_assert_eq!(&s, &again);
