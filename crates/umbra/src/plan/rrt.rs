@@ -20,7 +20,9 @@
 //!    depth-first branch-and-bound, candidates in decreasing (9), bounded by the best (9)
 //!    still reachable, with (11) pair checks cached and per-node SNR partial sums bounded
 //!    against (10) (plan slots and loiter circles) while a combination is being built.
-//!    Budget: `planner.search_nodes` (default 200 000) partial combinations.
+//!    Budget: `planner.search_nodes` (default 200 000) partial combinations. The search
+//!    starts from the all-loiter combination (the turns certified last interval, else all
+//!    left, else all right) as its incumbent, so the guarantee does not depend on the budget.
 //! 5. **A deterministic fallback.** Without a certified feasible combination it flies the
 //!    best feasible one (status `feasible-uncertified`); without any, the combination with the
 //!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
@@ -50,6 +52,8 @@ pub struct Rrt {
     paths: usize,
     combinations: usize,
     search_nodes: u64,
+    /// The turn of each UAV's certified circle at the end of the last plan, if it was certified.
+    certified_turns: Option<Vec<Choice>>,
 }
 
 /// A candidate path with its terminal loiter circle.
@@ -74,6 +78,7 @@ impl Rrt {
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
             search_nodes: scenario.planner.search_nodes,
+            certified_turns: None,
         }
     }
 
@@ -405,6 +410,19 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Checks a whole combination as the search would and, if it is feasible (and certified
+    /// when certifying), makes it the incumbent.
+    fn try_incumbent(&mut self, chosen: &[usize]) -> bool {
+        let n = chosen.len();
+        let usable = chosen.iter().enumerate().all(|(i, &k)| Self::usable(&self.sets[i][k], self.certify));
+        if !usable || !(0..n).all(|i| (0..i).all(|h| self.compatible(i, chosen[i], h, chosen[h]))) {
+            return false;
+        }
+        let obj = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].path.objective).sum();
+        self.accept(obj, chosen);
+        self.best.is_some()
+    }
+
     /// A complete combination: the exact checks, then keep it if it improves (9).
     fn accept(&mut self, obj: f64, chosen: &[usize]) {
         if self.best.as_ref().is_some_and(|(b, _)| obj <= *b) {
@@ -454,12 +472,35 @@ impl Planner for Rrt {
 
         for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
             let mut search = Search::new(&self.model, &sets, &thresholds, cert_db, certify, self.search_nodes);
+            if certify {
+                // The all-loiter plan is certified whenever the last plan was: start from it,
+                // so the guarantee does not depend on the search budget.
+                let mut tries: Vec<Vec<Choice>> = self.certified_turns.iter().cloned().collect();
+                tries.push(vec![Choice::Minus; n]);
+                tries.push(vec![Choice::Plus; n]);
+                for turns in tries {
+                    let chosen: Option<Vec<usize>> = sets
+                        .iter()
+                        .zip(&turns)
+                        .map(|(set, t)| set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)))
+                        .collect();
+                    if let Some(chosen) = chosen
+                        && search.try_incumbent(&chosen)
+                    {
+                        break;
+                    }
+                }
+            }
             search.run();
             if let Some((_, chosen)) = search.best {
+                self.certified_turns = certify.then(|| {
+                    chosen.iter().zip(&sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
+                });
                 let picks = picks_of(&chosen);
                 return plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
             }
         }
+        self.certified_turns = None;
         self.fallback(&sets, &thresholds, k, streams)
     }
 }
@@ -503,5 +544,70 @@ impl Rrt {
             });
         let picks: Vec<&Candidate> = tries[t].iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
         plan_of(&picks, &scored[t], PlanStatus::Infeasible(cause))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::evaluate::evaluate;
+    use crate::mission::fly;
+    use crate::plan::tree::grow_paper;
+
+    fn case(text: &str) -> Scenario {
+        Scenario::from_toml_str(text).unwrap()
+    }
+
+    #[test]
+    fn a_one_node_search_budget_still_never_dead_ends() {
+        // Case 5 starts certified, so the all-loiter incumbent alone carries every interval.
+        let mut s = case(crate::scenarios::CASE5);
+        s.mission.intervals = 5;
+        s.planner.search_nodes = 1;
+        s.planner.samples = 300;
+        let r = fly(&s, &mut Rrt::new(&s), 4, &mut |_, _| {});
+        assert!(
+            r.intervals.iter().all(|i| i.status == PlanStatus::Feasible),
+            "{:?}",
+            r.intervals.iter().map(|i| i.status).collect::<Vec<_>>()
+        );
+        assert_eq!(evaluate(&s, &r.trajectory).unwrap().infeasible_intervals, 0);
+    }
+
+    #[test]
+    fn an_uncertified_start_is_reported_and_then_certified() {
+        let s = case(include_str!("../../../../scenarios/variants/low-ceiling.toml"));
+        assert!(crate::analysis::diagnose(&s).start_certified.is_none());
+        let r = fly(&s, &mut Rrt::new(&s), 1, &mut |_, _| {});
+        let statuses: Vec<PlanStatus> = r.intervals.iter().map(|i| i.status).collect();
+        assert!(!statuses.iter().any(PlanStatus::is_infeasible), "{statuses:?}");
+        let first_certified =
+            statuses.iter().position(|s| *s == PlanStatus::Feasible).expect("reaches a certified state");
+        assert!(statuses[first_certified..].iter().all(|s| *s == PlanStatus::Feasible));
+        assert_eq!(evaluate(&s, &r.trajectory).unwrap().infeasible_intervals, 0);
+    }
+
+    #[test]
+    fn heading_keyed_trees_keep_more_distinct_paths_than_algorithm_1() {
+        let s = case(crate::scenarios::CASE1);
+        let m = Model::new(&s);
+        let distinct = |t: &Tree| {
+            let mut ends: Vec<[u64; 3]> = t.at_depth(15).map(|v| t.state(v).position_m.map(f64::to_bits)).collect();
+            ends.sort_unstable();
+            ends.dedup();
+            ends.len()
+        };
+        let streams = Streams::new(1);
+        let paper =
+            grow_paper(&m.kinematics[0], s.uavs[0].start, &m.nodes, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0));
+        let ours =
+            grow(&m.kinematics[0], s.uavs[0].start, &m.nodes, m.eta, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0));
+        let (p, o) = (distinct(&paper), distinct(&ours));
+        assert!(o > 2 * p, "distinct leaf positions: Algorithm 1 {p}, rrt {o}");
+        // The tracked (9) sums equal the candidates' own.
+        let v = ours.at_depth(15).next().unwrap();
+        let (states, controls) = ours.path(v);
+        let c = Candidate::new(&m, 0, &s.uavs[0].start, states, controls);
+        assert!((ours.disguise_sum(v).unwrap() / m.mean_distance_min_m[0] - c.objective).abs() < 1e-9);
     }
 }
