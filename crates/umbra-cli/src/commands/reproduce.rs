@@ -175,7 +175,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     }
     let mut md = format!(
         "# Umbra beside Huang, Savkin & Ni (2021)\n\nPaper figures: {}, transcribed in `data/paper/huang-savkin-ni-2021.toml`. \
-         Umbra's: this run, on {}.\n\nRegenerate with `umbra reproduce {} --runs {} --complete-runs {} --timing-runs {}{}`. \
+         Umbra's: this run, on {}.\n\nRegenerate with `umbra reproduce {} --runs {} --complete-runs {} --timing-runs {} --budget-nodes {}`. \
          Run r of a planner uses seed (scenario seed + r). Numbers are also in the CSV files beside this report.\n\n",
         paper.source,
         machine(),
@@ -183,7 +183,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         args.runs,
         args.complete_runs,
         args.timing_runs,
-        format!(" --budget-nodes {}", args.budget_nodes)
+        args.budget_nodes
     );
     for s in &sections {
         md += &s.markdown;
