@@ -30,6 +30,12 @@ pub struct ScenarioArgs {
     /// results machine-dependent).
     #[arg(long)]
     pub budget_s: Option<f64>,
+    /// Planners require F_j ≥ C + this many dB at slots (overrides `[planner] margin_db`).
+    #[arg(long)]
+    pub margin_db: Option<f64>,
+    /// Planners require δ_ih ≥ d_safe + this many metres (overrides `[planner] margin_m`).
+    #[arg(long)]
+    pub margin_m: Option<f64>,
 }
 
 impl ScenarioArgs {
@@ -57,6 +63,12 @@ impl ScenarioArgs {
         }
         if let Some(b) = self.budget_s {
             s.planner.budget_s = Some(b);
+        }
+        if let Some(m) = self.margin_db {
+            s.planner.margin_db = m;
+        }
+        if let Some(m) = self.margin_m {
+            s.planner.margin_m = m;
         }
         s.validate().map_err(|e| bad(format!("after overrides: {e}")))?;
         Ok(s)

@@ -240,7 +240,8 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
     let mut md = String::from(
         "## Table II — eavesdropping E and disguise D\n\nE and D are means ± 95% CI across runs. \
          `complete` is exact branch-and-bound within its node budget: *proven* counts the intervals whose optimum it proved, *gap* is the largest bound − objective.\n\n\
-         | case | metric | rrt-paper | random | complete | paper: proposed | paper: random | paper: complete |\n|---|---|---|---|---|---|---|---|\n",
+         The last Umbra column is `rrt`, Umbra's recursively feasible planner (not in the paper).\n\n\
+         | case | metric | rrt-paper | random | complete | paper: proposed | paper: random | paper: complete | Umbra rrt |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
@@ -308,7 +309,7 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         );
         let _ = writeln!(
             md,
-            "| {} | E | {} | {} | {}{} | {} | {} | {} |",
+            "| {} | E | {} | {} | {}{} | {} | {} | {} | {} |",
             k + 1,
             cell(&sums[0].eavesdropping_ratio),
             cell(&sums[1].eavesdropping_ratio),
@@ -316,26 +317,29 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             complete_note,
             paper_num(p.proposed_e[k], 2),
             paper_num(p.random_e[k], 2),
-            paper_num(p.complete_e[k], 2)
+            paper_num(p.complete_e[k], 2),
+            cell(&sums[3].eavesdropping_ratio)
         );
         let _ = writeln!(
             md,
-            "| | D | {} | {} | {} | {} | {} | {} |",
+            "| | D | {} | {} | {} | {} | {} | {} | {} |",
             cell(&sums[0].mean_disguise),
             cell(&sums[1].mean_disguise),
             cell(&sums[2].mean_disguise),
             paper_num(p.proposed_d[k], 2),
             paper_num(p.random_d[k], 2),
-            paper_num(p.complete_d[k], 2)
+            paper_num(p.complete_d[k], 2),
+            cell(&sums[3].mean_disguise)
         );
         let ratio = |a: f64, b: f64| if a.is_nan() || b.is_nan() { "–".to_string() } else { format!("{:.3}", a / b) };
         let _ = writeln!(
             md,
-            "| | D ÷ D(proposed) | 1 | {} | {} | 1 | {} | {} |",
+            "| | D ÷ D(proposed) | 1 | {} | {} | 1 | {} | {} | {} |",
             ratio(sums[1].mean_disguise.mean, sums[0].mean_disguise.mean),
             ratio(sums[2].mean_disguise.mean, sums[0].mean_disguise.mean),
             ratio(p.random_d[k], p.proposed_d[k]),
-            ratio(p.complete_d[k], p.proposed_d[k])
+            ratio(p.complete_d[k], p.proposed_d[k]),
+            ratio(sums[3].mean_disguise.mean, sums[0].mean_disguise.mean)
         );
         let _ = writeln!(
             md,

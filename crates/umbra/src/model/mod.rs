@@ -69,6 +69,14 @@ impl Model {
         }
     }
 
+    /// The model a planner plans against: d_safe raised by `[planner] margin_m`. (The
+    /// threshold margin is applied by [`crate::plan::IntervalProblem::thresholds_db`].)
+    pub fn planning(s: &Scenario) -> Self {
+        let mut m = Self::new(s);
+        m.d_safe_m += s.planner.margin_m;
+        m
+    }
+
     /// N.
     pub fn uav_count(&self) -> usize {
         self.kinematics.len()

@@ -57,7 +57,7 @@ impl Complete {
     /// The planner for a (valid) scenario, with its budget from `[planner]`.
     pub fn new(scenario: &Scenario) -> Self {
         Self {
-            model: Model::new(scenario),
+            model: Model::planning(scenario),
             warm: RrtPaper::new(scenario),
             budget_nodes: scenario.planner.budget_nodes.max(1),
             budget_s: scenario.planner.budget_s,

@@ -49,18 +49,26 @@ impl<'a> IntervalProblem<'a> {
         Self { scenario, start, interval, first_step: interval * scenario.mission.slots + 1 }
     }
 
-    /// The largest C in dB at any step after this interval (the threshold a plan's end state
-    /// must be ready for); the current one when nothing follows.
+    /// The largest threshold a planner must meet at any step after this interval (the one a
+    /// plan's end state must be ready for): C + `[planner] margin_db`, dB.
     pub fn max_future_threshold_db(&self) -> f64 {
         let next = self.first_step + self.scenario.mission.slots;
         let e = &self.scenario.eavesdropping;
-        e.schedule.iter().filter(|c| c.from_step > next).map(|c| c.threshold_db).fold(e.threshold_db_at(next), f64::max)
+        let c = e
+            .schedule
+            .iter()
+            .filter(|c| c.from_step > next)
+            .map(|c| c.threshold_db)
+            .fold(e.threshold_db_at(next), f64::max);
+        c + self.scenario.planner.margin_db
     }
 
-    /// C in dB at each slot l = 1..=L of the interval (index l − 1), from the schedule.
+    /// The threshold a planner must meet at each slot l = 1..=L of the interval (index l − 1):
+    /// C from the schedule plus `[planner] margin_db`, dB.
     pub fn thresholds_db(&self) -> Vec<f64> {
+        let margin = self.scenario.planner.margin_db;
         (0..self.scenario.mission.slots)
-            .map(|l| self.scenario.eavesdropping.threshold_db_at(self.first_step + l))
+            .map(|l| self.scenario.eavesdropping.threshold_db_at(self.first_step + l) + margin)
             .collect()
     }
 }
@@ -146,6 +154,7 @@ impl fmt::Display for PlanStatus {
 }
 
 /// The planner's own figures for its plan; the evaluator recomputes them from the flight.
+/// Margins are relative to what the planner planned for (C + `margin_db`, d_safe + `margin_m`).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct PlanClaim {
     /// (9) of the plan.

@@ -73,7 +73,7 @@ impl Rrt {
     /// The planner for a (valid) scenario, with R, β, γ and the search budget from `[planner]`.
     pub fn new(scenario: &Scenario) -> Self {
         Self {
-            model: Model::new(scenario),
+            model: Model::planning(scenario),
             samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
@@ -572,6 +572,19 @@ mod tests {
             r.intervals.iter().map(|i| i.status).collect::<Vec<_>>()
         );
         assert_eq!(evaluate(&s, &r.trajectory).unwrap().infeasible_intervals, 0);
+    }
+
+    #[test]
+    fn planning_margins_show_in_the_flown_margins() {
+        let mut s = case(crate::scenarios::CASE5);
+        s.mission.intervals = 4;
+        s.planner.margin_db = 1.0;
+        s.planner.margin_m = 30.0;
+        let r = fly(&s, &mut Rrt::new(&s), 2, &mut |_, _| {});
+        assert!(r.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
+        let e = evaluate(&s, &r.trajectory).unwrap();
+        assert!(e.min_snr_margin_db >= 1.0 - 1e-9, "{}", e.min_snr_margin_db);
+        assert!(e.min_separation_m.unwrap() >= 50.0 - 1e-9);
     }
 
     #[test]

@@ -48,7 +48,7 @@ impl RrtPaper {
     /// The planner for a (valid) scenario, with R, β and γ from its `[planner]` table.
     pub fn new(scenario: &Scenario) -> Self {
         Self {
-            model: Model::new(scenario),
+            model: Model::planning(scenario),
             samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,

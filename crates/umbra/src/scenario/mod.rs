@@ -197,6 +197,11 @@ pub struct PlannerParams {
     /// `rrt`: partial combinations its exact combination search may expand per interval
     /// (optional key `search_nodes`, default 200 000). Deterministic.
     pub search_nodes: u64,
+    /// Planners require F_j ≥ C + `margin_db` at slots (optional key `margin_db`, dB,
+    /// default 0). The evaluator still judges against C.
+    pub margin_db: f64,
+    /// Planners require δ_ih ≥ d_safe + `margin_m` (optional key `margin_m`, m, default 0).
+    pub margin_m: f64,
 }
 
 impl PlannerParams {
@@ -373,6 +378,8 @@ impl Scenario {
         count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
         count_in("planner.paths", p.paths, 1_000_000)?;
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
+        non_negative("planner.margin_db", p.margin_db)?;
+        non_negative("planner.margin_m", p.margin_m)?;
         if p.search_nodes == 0 {
             return Err(ScenarioError::new("planner.search_nodes", "must be at least 1"));
         }

@@ -92,6 +92,14 @@ struct RawPlanner {
     warm_start: bool,
     #[serde(default = "default_search_nodes")]
     search_nodes: u64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    margin_db: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    margin_m: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn default_search_nodes() -> u64 {
@@ -217,6 +225,8 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             budget_s: raw.planner.budget_s,
             warm_start: raw.planner.warm_start,
             search_nodes: raw.planner.search_nodes,
+            margin_db: raw.planner.margin_db,
+            margin_m: raw.planner.margin_m,
         },
         uavs,
         nodes,
@@ -261,6 +271,8 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             budget_s: s.planner.budget_s,
             warm_start: s.planner.warm_start,
             search_nodes: s.planner.search_nodes,
+            margin_db: s.planner.margin_db,
+            margin_m: s.planner.margin_m,
         },
         uav: s
             .uavs
