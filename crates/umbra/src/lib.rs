@@ -33,6 +33,8 @@
 #![deny(missing_docs)]
 
 pub mod analysis;
+#[cfg(feature = "bench")]
+pub mod bench;
 pub mod evaluate;
 pub mod experiment;
 pub mod mission;

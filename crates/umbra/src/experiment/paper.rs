@@ -132,9 +132,10 @@ mod tests {
         assert_eq!(c.calls, 15 * 4 + 1);
         let (c8, p8) = combination_ops(&c5, 8, 4).unwrap();
         assert!(c8.fpo > c.fpo && p8.fpo > 0);
-        // Tree growth is close to linear in R with the grid index.
+        // Umbra's own work in tree growth is linear in R: one query per sample.
         let (a, b) = (tree_ops(&c5, 1000), tree_ops(&c5, 4000));
-        assert!(b.fpo > 3 * a.fpo && b.fpo < 8 * a.fpo, "{a:?} {b:?}");
-        assert!(b.distance_evals > a.distance_evals);
+        assert_eq!((a.queries, b.queries), (1000, 4000));
+        assert!(b.fpo > 3 * a.fpo && b.fpo < 5 * a.fpo, "{a:?} {b:?}");
+        assert!(b.inserts > a.inserts && b.inserts < 4000);
     }
 }

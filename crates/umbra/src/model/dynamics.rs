@@ -138,9 +138,16 @@ impl Kinematics {
     /// The position after one slot of (13) from `state`, at the altitude `z_m` its climb gives.
     #[inline]
     pub fn advance(&self, state: &UavState, z_m: f64) -> [f64; 3] {
-        let [x, y, _] = state.position_m;
         let (s, c) = state.heading_rad.sin_cos();
-        [x + self.step_m * c, y + self.step_m * s, z_m] // (13)
+        self.advance_along(state, [c, s], z_m)
+    }
+
+    /// [`Kinematics::advance`] given `dir` = (cos θ, sin θ) of the state's heading, as
+    /// `f64::sin_cos` gives them (so the result is the same to the bit).
+    #[inline]
+    pub fn advance_along(&self, state: &UavState, dir: [f64; 2], z_m: f64) -> [f64; 3] {
+        let [x, y, _] = state.position_m;
+        [x + self.step_m * dir[0], y + self.step_m * dir[1], z_m] // (13)
     }
 
     /// The heading after turn choice `u`: θ + u·τ of (13), wrapped into (−π, π].

@@ -34,6 +34,21 @@ impl Candidate {
         Self::new_with(model, uav, start, states, controls, &mut NoOps)
     }
 
+    /// [`Candidate::new`] with this UAV's (9) term given (e.g. tracked by its tree, summed in
+    /// another order): the constraint terms are still computed from the states.
+    pub fn with_objective(
+        model: &Model,
+        uav: usize,
+        start: &UavState,
+        states: Vec<UavState>,
+        controls: Vec<Control>,
+        objective: f64,
+    ) -> Self {
+        let mut c = Self::build(model, uav, start, states, controls, false, &mut NoOps);
+        c.objective = objective;
+        c
+    }
+
     /// [`Candidate::new`], counting its operations into `ops` (Table IV).
     pub fn new_with<O: Ops>(
         model: &Model,
@@ -41,6 +56,18 @@ impl Candidate {
         start: &UavState,
         states: Vec<UavState>,
         controls: Vec<Control>,
+        ops: &mut O,
+    ) -> Self {
+        Self::build(model, uav, start, states, controls, true, ops)
+    }
+
+    fn build<O: Ops>(
+        model: &Model,
+        uav: usize,
+        start: &UavState,
+        states: Vec<UavState>,
+        controls: Vec<Control>,
+        with_objective: bool,
         ops: &mut O,
     ) -> Self {
         // Per node: the start bearing (14 FPO; sqrt, atan2, sqrt) and the (12) mean
@@ -53,7 +80,7 @@ impl Candidate {
         points.push(start.position_m);
         points.extend(states.iter().map(|s| s.position_m));
         let d_min = model.mean_distance_min_m[uav];
-        let objective = path_objective(model.eta, d_min, &points, &model.nodes);
+        let objective = if with_objective { path_objective(model.eta, d_min, &points, &model.nodes) } else { 0.0 };
         let mut snr = Vec::with_capacity(states.len() * model.nodes.len());
         for s in &states {
             snr.extend(model.nodes.iter().map(|q| model.budget.snr(&s.position_m, q)));

@@ -13,6 +13,22 @@
 use crate::model::Point;
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
 
+/// sin and cos of a UAV's turn per slot U_i·τ, and sin of half of it, for [`Loiter`].
+#[derive(Clone, Copy, Debug)]
+pub struct LoiterTurns {
+    sin: f64,
+    cos: f64,
+    half: f64,
+}
+
+impl LoiterTurns {
+    /// The constants of `kin`.
+    pub fn of(kin: &Kinematics) -> Self {
+        let (sin, cos) = kin.turn_rad.sin_cos();
+        Self { sin, cos, half: (0.5 * kin.turn_rad).sin() }
+    }
+}
+
 /// The circle a UAV flies by turning one way every slot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Loiter {
@@ -31,22 +47,32 @@ impl Loiter {
     /// slot is a whole number of revolutions (the "circle" is then a straight line) or `turn` is
     /// [`Choice::Zero`].
     pub fn from_state(kin: &Kinematics, state: &UavState, turn: Choice) -> Option<Self> {
-        let delta = turn.sign() * kin.turn_rad;
-        let half = (0.5 * delta).sin();
-        if turn == Choice::Zero || half.abs() < 1e-6 {
+        let (s, c) = state.heading_rad.sin_cos();
+        Self::from_state_along(&LoiterTurns::of(kin), kin, state, [c, s], turn)
+    }
+
+    /// [`Loiter::from_state`] given `dir` = (cos θ, sin θ) of the state's heading and the
+    /// turn constants of `kin`.
+    pub fn from_state_along(
+        t: &LoiterTurns,
+        kin: &Kinematics,
+        state: &UavState,
+        dir: [f64; 2],
+        turn: Choice,
+    ) -> Option<Self> {
+        if turn == Choice::Zero || t.half.abs() < 1e-6 {
             return None;
         }
         // e^{iθ} / (e^{iδ} − 1) = e^{iθ}·conj(w)/|w|² with w = e^{iδ} − 1, |w|² = 4 sin²(δ/2).
-        let (ws, wc) = delta.sin_cos();
-        let (wr, wi) = (wc - 1.0, ws);
-        let (hs, hc) = state.heading_rad.sin_cos();
-        let norm = 4.0 * half * half;
+        let (wr, wi) = (t.cos - 1.0, turn.sign() * t.sin);
+        let [hc, hs] = dir;
+        let norm = 4.0 * t.half * t.half;
         let qr = (hc * wr + hs * wi) / norm;
         let qi = (hs * wr - hc * wi) / norm;
         let [x, y, z] = state.position_m;
         Some(Self {
             centre: [x - kin.step_m * qr, y - kin.step_m * qi],
-            radius_m: kin.step_m / (2.0 * half.abs()),
+            radius_m: kin.step_m / (2.0 * t.half.abs()),
             z_m: z,
             turn,
         })
@@ -59,17 +85,20 @@ impl Loiter {
 
     /// Horizontal distance from the centre to `q`.
     fn centre_gap(&self, q: &Point) -> f64 {
-        (self.centre[0] - q[0]).hypot(self.centre[1] - q[1])
+        let (dx, dy) = (self.centre[0] - q[0], self.centre[1] - q[1]);
+        (dx * dx + dy * dy).sqrt()
     }
 
     /// The largest distance from any point of the circle to `q`.
     pub fn max_distance_m(&self, q: &Point) -> f64 {
-        (self.centre_gap(q) + self.radius_m).hypot(self.z_m - q[2])
+        let (h, v) = (self.centre_gap(q) + self.radius_m, self.z_m - q[2]);
+        (h * h + v * v).sqrt()
     }
 
     /// The smallest distance from any point of the circle to `q`.
     pub fn min_distance_m(&self, q: &Point) -> f64 {
-        (self.centre_gap(q) - self.radius_m).max(0.0).hypot(self.z_m - q[2])
+        let (h, v) = ((self.centre_gap(q) - self.radius_m).max(0.0), self.z_m - q[2]);
+        (h * h + v * v).sqrt()
     }
 
     /// The smallest distance between any point of this circle and any point of `other`.

@@ -11,7 +11,7 @@
 
 pub mod candidates;
 pub mod complete;
-mod grid;
+pub mod index;
 pub mod loiter;
 pub mod ops;
 pub mod random;
@@ -20,7 +20,7 @@ pub mod rrt_paper;
 pub mod tree;
 
 pub use complete::Complete;
-pub use grid::GridIndex;
+pub use index::NearestIndex;
 pub use random::RandomFlight;
 pub use rrt::Rrt;
 pub use rrt_paper::RrtPaper;

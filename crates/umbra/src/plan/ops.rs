@@ -7,7 +7,8 @@
 //! Counting rule: each floating-point add, subtract, multiply, divide, comparison and abs
 //! is one FPO; a square root, a logarithm, a sine–cosine pair or an arctangent is one call
 //! of its kind, counted separately (MATLAB's FLOPS counter, which the paper used, weights
-//! such functions by its own rules).
+//! such functions by its own rules). Nearest-vertex search runs in kiddo's k-d tree, whose
+//! internals are not instrumented: its queries and inserts are counted instead.
 
 /// A sink for operation counts.
 pub trait Ops {
@@ -15,8 +16,12 @@ pub trait Ops {
     fn fpo(&mut self, n: u64);
     /// `n` transcendental calls (sqrt, log, sin–cos, atan2, pow).
     fn calls(&mut self, n: u64);
-    /// One point–point distance considered by a nearest-neighbour query.
+    /// One point–point distance considered by a nearest-neighbour query outside kiddo.
     fn distance_eval(&mut self);
+    /// One nearest-neighbour query.
+    fn query(&mut self) {}
+    /// One insert into the nearest-neighbour index.
+    fn insert(&mut self) {}
 }
 
 /// Counts nothing; compiles to nothing.
@@ -39,8 +44,12 @@ pub struct OpCount {
     pub fpo: u64,
     /// sqrt, log, sin–cos, atan2, pow calls.
     pub calls: u64,
-    /// Distances computed by nearest-neighbour queries.
+    /// Distances computed by nearest-neighbour queries outside kiddo (its overflow list).
     pub distance_evals: u64,
+    /// Nearest-neighbour queries.
+    pub queries: u64,
+    /// Inserts into the nearest-neighbour index.
+    pub inserts: u64,
 }
 
 impl Ops for OpCount {
@@ -55,5 +64,13 @@ impl Ops for OpCount {
     #[inline]
     fn distance_eval(&mut self) {
         self.distance_evals += 1;
+    }
+    #[inline]
+    fn query(&mut self) {
+        self.queries += 1;
+    }
+    #[inline]
+    fn insert(&mut self) {
+        self.inserts += 1;
     }
 }

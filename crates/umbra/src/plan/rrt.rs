@@ -20,7 +20,7 @@
 //!    depth-first branch-and-bound, candidates in decreasing (9), bounded by the best (9)
 //!    still reachable, with (11) pair checks cached and per-node SNR partial sums bounded
 //!    against (10) (plan slots and loiter circles) while a combination is being built.
-//!    Budget: `planner.search_nodes` (default 200 000) partial combinations. The search
+//!    Budget: `planner.search_nodes` (default 20 000) candidates tried. The search
 //!    starts from the all-loiter combination (the turns certified last interval, else all
 //!    left, else all right) as its incumbent, so the guarantee does not depend on the budget.
 //! 5. **A deterministic fallback.** Without a certified feasible combination it flies the
@@ -29,9 +29,10 @@
 //!    the greedy pick and γ random draws, and reports the cause.
 
 use super::candidates::{Candidate, Score, plan_of, score};
-use super::loiter::Loiter;
-use super::tree::{Cylinder, Tree, steer};
-use super::{GridIndex, Infeasibility, IntervalPlan, IntervalProblem, PlanStatus, Planner};
+use super::loiter::{Loiter, LoiterTurns};
+use super::ops::NoOps;
+use super::tree::{Cylinder, Tree, Turns, steer_with};
+use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanStatus, Planner};
 use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::dynamics::{Choice, Kinematics, UavState};
 use crate::model::{Model, Point};
@@ -39,7 +40,6 @@ use crate::rng::{Purpose, Streams, UmbraRng};
 use crate::scenario::Scenario;
 use rand::RngExt;
 use rayon::prelude::*;
-use std::collections::HashSet;
 
 /// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).
 const CERT_SLACK: f64 = 1e-6;
@@ -132,23 +132,22 @@ impl Rrt {
         let mut rng = streams.rng(Purpose::Tree, interval, i);
         let tree = grow(kin, *start, &m.nodes, m.eta, self.samples, m.slots, &mut rng);
 
-        // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere,
-        // in decreasing (9).
-        let mut ranked: Vec<(f64, u32, Choice)> = Vec::new();
+        // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere.
+        let turns = LoiterTurns::of(kin);
+        let mut ranked: Vec<Ranked> = Vec::new();
         for v in tree.at_depth(m.slots as u32) {
             if tree.mean_distance_margin_m(v, d_min) < 0.0 {
                 continue;
             }
             let end = tree.state(v);
             for turn in [Choice::Minus, Choice::Plus] {
-                if let Some(l) = Loiter::from_state(kin, end, turn)
+                if let Some(l) = Loiter::from_state_along(&turns, kin, end, tree.dir(v), turn)
                     && m.nodes.iter().all(|q| l.min_distance_m(q) >= d_min + CERT_SLACK)
                 {
-                    ranked.push((tree.disguise_sum(v).unwrap_or(0.0), v, turn));
+                    ranked.push(Ranked { disguise: tree.disguise_sum(v).unwrap_or(0.0), v, turn });
                 }
             }
         }
-        ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
 
         // A candidate can join a feasible certified combination only if its own SNR plus the
         // others' bounds reaches C at every slot and node, and on the circles.
@@ -163,19 +162,34 @@ impl Rrt {
         };
         let build = |v: u32, turn: Choice| {
             let (states, controls) = tree.path(v);
-            self.cand(i, start, Candidate::new(m, i, start, states, controls), turn)
+            let objective = tree.disguise_sum(v).unwrap_or(0.0) / d_min; // (9)
+            self.cand(i, start, Candidate::with_objective(m, i, start, states, controls, objective), turn)
         };
-        // The β best admissible leaves, then β more drawn at random from the admissible rest.
+        // The β best admissible leaves, in decreasing (9) (ties: smaller id, then turn). Only the
+        // first few are usually needed: select the best 4β in linear time, sort only those, and
+        // sort further only if they run out.
         let mut out: Vec<Cand> = Vec::new();
-        let mut next = 0;
-        while out.len() < self.paths && next < ranked.len() {
-            let c = build(ranked[next].1, ranked[next].2);
-            next += 1;
-            if admissible(&c) {
-                out.push(c);
+        let mut scanned = 0;
+        while out.len() < self.paths && scanned < ranked.len() {
+            let k = (scanned + 4 * self.paths.max(1)).min(ranked.len());
+            let tail = &mut ranked[scanned..];
+            if k - scanned < tail.len() {
+                tail.select_nth_unstable_by(k - scanned, |a, b| b.cmp(a));
+            }
+            tail[..k - scanned].sort_unstable_by(|a, b| b.cmp(a));
+            while out.len() < self.paths && scanned < k {
+                let r = ranked[scanned];
+                scanned += 1;
+                let c = build(r.v, r.turn);
+                if admissible(&c) {
+                    out.push(c);
+                }
             }
         }
-        let mut rest: Vec<(u32, Choice)> = ranked[next..].iter().map(|r| (r.1, r.2)).collect();
+        // Then β more drawn at random from the admissible rest, listed in id order so the
+        // draws do not depend on how the selection left them.
+        let mut rest: Vec<(u32, Choice)> = ranked[scanned..].iter().map(|r| (r.v, r.turn)).collect();
+        rest.sort_unstable();
         let mut sel = streams.rng(Purpose::Selection, interval, i);
         let (mut drawn, mut kept) = (0, 0);
         while kept < self.paths && drawn < rest.len() && drawn < 8 * self.paths {
@@ -212,6 +226,35 @@ impl Rrt {
     }
 }
 
+/// A leaf and turn, ordered by (9), then smaller id, then turn.
+#[derive(Clone, Copy, Debug)]
+struct Ranked {
+    disguise: f64,
+    v: u32,
+    turn: Choice,
+}
+
+impl PartialEq for Ranked {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o).is_eq()
+    }
+}
+
+impl Eq for Ranked {}
+
+impl PartialOrd for Ranked {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for Ranked {
+    /// Greater is better: larger (9), then smaller id, then Minus before Plus.
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.disguise.total_cmp(&o.disguise).then(o.v.cmp(&self.v)).then(o.turn.cmp(&self.turn))
+    }
+}
+
 /// Grows a tree like Algorithm 1 but indexes each vertex by the point one step ahead along
 /// its heading, so that vertices sharing a position but not a heading all stay extendable.
 /// Vertices `slots` deep are leaves; each vertex tracks its (9) sum.
@@ -225,27 +268,26 @@ fn grow(
     rng: &mut UmbraRng,
 ) -> Tree {
     let region = Cylinder::around(&root, kin, slots);
-    let (lo, hi) = region.reach_box(kin);
-    let pad = kin.step_m;
-    let mut index =
-        GridIndex::new([lo[0] - pad, lo[1] - pad, lo[2]], [hi[0] + pad, hi[1] + pad, hi[2]], 4.0 * kin.step_m);
-    let key = |s: &UavState| {
-        let (sn, cs) = s.heading_rad.sin_cos();
-        [s.position_m[0] + kin.step_m * cs, s.position_m[1] + kin.step_m * sn, s.position_m[2]]
+    let mut index = NearestIndex::new();
+    let key = |s: &UavState, [c, sn]: [f64; 2]| {
+        [s.position_m[0] + kin.step_m * c, s.position_m[1] + kin.step_m * sn, s.position_m[2]]
     };
-    let mut tree = Tree::tracking_disguise(root, nodes, eta);
-    let root_key = key(&root);
-    index.insert(0, root_key);
-    // Equal keys can never both be nearest (ties go to the older vertex).
-    let mut indexed: HashSet<[u64; 3]> = HashSet::from([root_key.map(f64::to_bits)]);
+    let mut tree = Tree::tracking_disguise(root, nodes, eta, samples + 1);
+    index.insert(0, key(&root, tree.dir(0)));
+    // Equal keys can never both be nearest (ties go to the older vertex). A key is the
+    // position and heading, so twins share their parent, climb and turn: a 9-bit mask per
+    // vertex finds them.
+    let mut indexed: Vec<u16> = vec![0; samples + 1];
+    let turns = Turns::of(kin);
     for _ in 0..samples {
         let target = region.sample(rng);
         let Some((v, _)) = index.nearest(&target) else { break };
-        let (control, next) = steer(kin, tree.state(v), &target);
+        let (control, next) = steer_with(kin, tree.state(v), tree.dir(v), &turns, &target, &mut NoOps);
         let id = tree.push(v, control, next, nodes);
-        let k = key(&next);
-        if tree.depth(id) < slots as u32 && indexed.insert(k.map(f64::to_bits)) {
-            index.insert(id, k);
+        let bit = 1u16 << (3 * control.turn as u16 + control.climb as u16);
+        if tree.depth(id) < slots as u32 && indexed[v as usize] & bit == 0 {
+            indexed[v as usize] |= bit;
+            index.insert(id, key(&next, tree.dir(id)));
         }
     }
     tree
@@ -266,6 +308,8 @@ struct Search<'a> {
     obj_suffix: Vec<f64>,
     /// (11) compatibility cache per (i, h < i) pair: 0 unknown, 1 compatible, 2 not.
     compat: Vec<Vec<u8>>,
+    /// offsets[h]: the candidates of UAVs before h, for indexing `compat`.
+    offsets: Vec<usize>,
     thresholds_db: &'a [f64],
     cert_db: f64,
     nodes_used: u64,
@@ -308,7 +352,13 @@ impl<'a> Search<'a> {
         }
         let slack = 1.0 - 1e-9;
         let plan_min = thresholds_db.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, m)).collect();
-        let compat = (0..n).map(|i| vec![0u8; sets[i].len() * sets[..i].iter().map(Vec::len).sum::<usize>()]).collect();
+        let offsets: Vec<usize> = std::iter::once(0)
+            .chain(sets.iter().scan(0, |acc, s| {
+                *acc += s.len();
+                Some(*acc)
+            }))
+            .collect();
+        let compat = (0..n).map(|i| vec![0u8; sets[i].len() * offsets[i]]).collect();
         Self {
             model,
             sets,
@@ -319,6 +369,7 @@ impl<'a> Search<'a> {
             cert_suffix,
             obj_suffix,
             compat,
+            offsets,
             thresholds_db,
             cert_db,
             nodes_used: 0,
@@ -335,8 +386,7 @@ impl<'a> Search<'a> {
     /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
     /// certifying, on the circles.
     fn compatible(&mut self, i: usize, a: usize, h: usize, b: usize) -> bool {
-        let offset: usize = self.sets[..h].iter().map(Vec::len).sum();
-        let idx = a * self.sets[..i].iter().map(Vec::len).sum::<usize>() + offset + b;
+        let idx = a * self.offsets[i] + self.offsets[h] + b;
         match self.compat[i][idx] {
             1 => return true,
             2 => return false,
@@ -364,20 +414,27 @@ impl<'a> Search<'a> {
     fn run(&mut self) {
         let lm = self.plan_min.len();
         let m = self.model.nodes.len();
-        let mut chosen = Vec::with_capacity(self.sets.len());
-        self.dfs(0, 0.0, &vec![0.0; lm], &vec![0.0; m], &mut chosen);
+        let n = self.sets.len();
+        // One SNR partial-sum buffer per depth, reused for every node at that depth.
+        let mut snr = vec![0.0; (n + 1) * lm];
+        let mut cert = vec![0.0; (n + 1) * m];
+        let mut chosen = Vec::with_capacity(n);
+        self.dfs(0, 0.0, &mut snr, &mut cert, &mut chosen);
     }
 
-    fn dfs(&mut self, i: usize, obj: f64, snr: &[f64], cert: &[f64], chosen: &mut Vec<usize>) {
-        if self.nodes_used >= self.budget {
-            return;
-        }
-        self.nodes_used += 1;
+    /// Level `i`: `snr[i·LM..]` and `cert[i·M..]` hold the partial sums of UAVs 0..i. Every
+    /// candidate tried counts against the budget.
+    fn dfs(&mut self, i: usize, obj: f64, snr: &mut [f64], cert: &mut [f64], chosen: &mut Vec<usize>) {
         if i == self.sets.len() {
             self.accept(obj, chosen);
             return;
         }
+        let (lm, m) = (self.plan_min.len(), self.model.nodes.len());
         for k in 0..self.sets[i].len() {
+            if self.nodes_used >= self.budget {
+                return;
+            }
+            self.nodes_used += 1;
             let c = &self.sets[i][k];
             if !Self::usable(c, self.certify) {
                 continue;
@@ -392,21 +449,40 @@ impl<'a> Search<'a> {
                 continue;
             }
             let c = &self.sets[i][k];
-            let next_snr: Vec<f64> = snr.iter().zip(&c.path.snr).map(|(a, b)| a + b).collect();
-            if next_snr.iter().zip(&self.snr_suffix[i + 1]).zip(&self.plan_min).any(|((s, r), min)| s + r < *min) {
-                continue; // (10) cannot be met at some slot and node
+            // Partial sums for level i + 1, stopping at the first (slot, node) where even the
+            // best the remaining UAVs can add leaves (10) unmet.
+            let (done, next) = snr.split_at_mut((i + 1) * lm);
+            let (here, next) = (&done[i * lm..], &mut next[..lm]);
+            let bound = &self.snr_suffix[i + 1];
+            let mut ok = true;
+            for e in 0..lm {
+                let s = here[e] + c.path.snr[e];
+                next[e] = s;
+                if s + bound[e] < self.plan_min[e] {
+                    ok = false; // (10)
+                    break;
+                }
             }
-            let next_cert: Vec<f64> = cert.iter().zip(&c.cert_snr).map(|(a, b)| a + b).collect();
-            if self.certify && next_cert.iter().zip(&self.cert_suffix[i + 1]).any(|(s, r)| s + r < self.cert_min) {
-                continue; // the team's circles cannot keep (10)
+            if !ok {
+                continue;
+            }
+            let (done, next) = cert.split_at_mut((i + 1) * m);
+            let (here, next) = (&done[i * m..], &mut next[..m]);
+            let bound = &self.cert_suffix[i + 1];
+            for j in 0..m {
+                next[j] = here[j] + c.cert_snr[j];
+                if self.certify && next[j] + bound[j] < self.cert_min {
+                    ok = false; // (10) on the circles
+                    break;
+                }
+            }
+            if !ok {
+                continue;
             }
             chosen.push(k);
             let next_obj = obj + c.path.objective;
-            self.dfs(i + 1, next_obj, &next_snr, &next_cert, chosen);
+            self.dfs(i + 1, next_obj, snr, cert, chosen);
             chosen.pop();
-            if self.nodes_used >= self.budget {
-                return;
-            }
         }
     }
 
@@ -445,18 +521,41 @@ impl<'a> Search<'a> {
     }
 }
 
+/// One interval's candidate paths per UAV: what tree growth and path selection produce and
+/// the combination search consumes.
+#[derive(Clone, Debug)]
+pub struct CandidateSets {
+    sets: Vec<Vec<Cand>>,
+}
+
+impl CandidateSets {
+    /// Candidates per UAV.
+    pub fn sizes(&self) -> Vec<usize> {
+        self.sets.iter().map(Vec::len).collect()
+    }
+}
+
 impl Planner for Rrt {
     fn name(&self) -> &'static str {
         "rrt"
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        let sets = self.candidate_sets(problem, streams);
+        self.choose(&sets, problem, streams)
+    }
+}
+
+impl Rrt {
+    /// Tree growth and path selection for every UAV, in parallel (each UAV has its own
+    /// streams, so the result does not depend on the thread count).
+    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> CandidateSets {
         let k = problem.interval;
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
         let cert_db = problem.max_future_threshold_db();
         let bounds: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(|h| self.reach_bounds(h, &problem.start[h])).collect();
-        let sets: Vec<Vec<Cand>> = (0..n)
+        let sets = (0..n)
             .into_par_iter()
             .map(|i| {
                 let mut others = (vec![0.0; bounds[0].0.len()], vec![0.0; bounds[0].1.len()]);
@@ -467,11 +566,21 @@ impl Planner for Rrt {
                 self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams)
             })
             .collect();
+        CandidateSets { sets }
+    }
+
+    /// The combination search over `sets`, then the fallback.
+    pub fn choose(&mut self, sets: &CandidateSets, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        let sets = &sets.sets;
+        let k = problem.interval;
+        let n = self.model.uav_count();
+        let thresholds = problem.thresholds_db();
+        let cert_db = problem.max_future_threshold_db();
         let picks_of =
-            |chosen: &[usize]| -> Vec<&Candidate> { chosen.iter().zip(&sets).map(|(&c, s)| &s[c].path).collect() };
+            |chosen: &[usize]| -> Vec<&Candidate> { chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect() };
 
         for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
-            let mut search = Search::new(&self.model, &sets, &thresholds, cert_db, certify, self.search_nodes);
+            let mut search = Search::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
             if certify {
                 // The all-loiter plan is certified whenever the last plan was: start from it,
                 // so the guarantee does not depend on the search budget.
@@ -494,18 +603,15 @@ impl Planner for Rrt {
             search.run();
             if let Some((_, chosen)) = search.best {
                 self.certified_turns = certify.then(|| {
-                    chosen.iter().zip(&sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
+                    chosen.iter().zip(sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
                 });
                 let picks = picks_of(&chosen);
                 return plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
             }
         }
         self.certified_turns = None;
-        self.fallback(&sets, &thresholds, k, streams)
+        self.fallback(sets, &thresholds, k, streams)
     }
-}
-
-impl Rrt {
     /// No feasible combination among the candidates: the one with the smallest shortfall.
     fn fallback(&self, sets: &[Vec<Cand>], thresholds: &[f64], interval: usize, streams: &Streams) -> IntervalPlan {
         let n = sets.len();
@@ -617,10 +723,29 @@ mod tests {
             grow(&m.kinematics[0], s.uavs[0].start, &m.nodes, m.eta, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0));
         let (p, o) = (distinct(&paper), distinct(&ours));
         assert!(o > 2 * p, "distinct leaf positions: Algorithm 1 {p}, rrt {o}");
-        // The tracked (9) sums equal the candidates' own.
-        let v = ours.at_depth(15).next().unwrap();
-        let (states, controls) = ours.path(v);
-        let c = Candidate::new(&m, 0, &s.uavs[0].start, states, controls);
-        assert!((ours.disguise_sum(v).unwrap() / m.mean_distance_min_m[0] - c.objective).abs() < 1e-9);
+        // The tracked (9) sums equal the candidates' own, on every leaf, with many nodes too.
+        let big =
+            crate::experiment::generate::variant(&s, None, Some(crate::experiment::generate::case_nodes(20))).unwrap();
+        for sc in [&s, &big] {
+            let m = Model::new(sc);
+            let t = grow(
+                &m.kinematics[0],
+                sc.uavs[0].start,
+                &m.nodes,
+                m.eta,
+                2000,
+                15,
+                &mut streams.rng(Purpose::Tree, 0, 0),
+            );
+            for v in t.at_depth(15) {
+                let (states, controls) = t.path(v);
+                let c = Candidate::new(&m, 0, &sc.uavs[0].start, states, controls);
+                let tracked = t.disguise_sum(v).unwrap() / m.mean_distance_min_m[0];
+                assert!((tracked - c.objective).abs() < 1e-9 * (1.0 + c.objective), "{tracked} vs {}", c.objective);
+                assert!(
+                    (t.mean_distance_margin_m(v, m.mean_distance_min_m[0]) - c.mean_distance_margin_m).abs() < 1e-9
+                );
+            }
+        }
     }
 }

@@ -38,7 +38,21 @@ pub struct RrtPaper {
     combinations: usize,
 }
 
+/// One interval's candidate paths per UAV (lines 1–4 of Algorithm 1), for lines 5–11.
+#[derive(Clone, Debug)]
+pub struct CandidateSets {
+    sets: Vec<UavCandidates>,
+}
+
+impl CandidateSets {
+    /// Candidates per UAV.
+    pub fn sizes(&self) -> Vec<usize> {
+        self.sets.iter().map(|s| s.candidates.len()).collect()
+    }
+}
+
 /// One UAV's candidate set and why it may be a stand-in.
+#[derive(Clone, Debug)]
 struct UavCandidates {
     candidates: Vec<Candidate>,
     problem: Option<Infeasibility>,
@@ -127,13 +141,28 @@ impl Planner for RrtPaper {
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        let sets = self.candidate_sets(problem, streams);
+        self.choose(&sets, problem, streams)
+    }
+}
+
+impl RrtPaper {
+    /// Lines 1–4: the trees are independent, so they grow in parallel; each has its own
+    /// stream, so the result does not depend on the thread count.
+    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> CandidateSets {
         let k = problem.interval;
-        // Lines 1–4: the trees are independent, so they grow in parallel; each has its own
-        // stream, so the result does not depend on the thread count.
-        let sets: Vec<UavCandidates> = (0..self.model.uav_count())
-            .into_par_iter()
-            .map(|i| self.candidates_for(i, &problem.start[i], k, streams))
-            .collect();
+        CandidateSets {
+            sets: (0..self.model.uav_count())
+                .into_par_iter()
+                .map(|i| self.candidates_for(i, &problem.start[i], k, streams))
+                .collect(),
+        }
+    }
+
+    /// Lines 5–11: γ random combinations of `sets`, and the fallback.
+    pub fn choose(&self, sets: &CandidateSets, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        let sets = &sets.sets;
+        let k = problem.interval;
         let thresholds = problem.thresholds_db();
 
         // Lines 5–11: γ random combinations.
@@ -143,10 +172,10 @@ impl Planner for RrtPaper {
         let (mut any_meets_10, mut any_meets_11) = (false, false);
         let mut pick = vec![0usize; sets.len()];
         for _ in 0..self.combinations {
-            for (p, set) in pick.iter_mut().zip(&sets) {
+            for (p, set) in pick.iter_mut().zip(sets) {
                 *p = rng.random_range(0..set.candidates.len());
             }
-            let picks: Vec<&Candidate> = pick.iter().zip(&sets).map(|(&p, s)| &s.candidates[p]).collect();
+            let picks: Vec<&Candidate> = pick.iter().zip(sets).map(|(&p, s)| &s.candidates[p]).collect();
             let sc = score(&self.model, &thresholds, &picks);
             any_meets_10 |= sc.meets_eavesdropping();
             any_meets_11 |= sc.meets_safety();
@@ -176,7 +205,7 @@ impl Planner for RrtPaper {
                 (PlanStatus::Infeasible(cause), fallback)
             }
         };
-        let picks: Vec<&Candidate> = chosen.iter().zip(&sets).map(|(&p, s)| &s.candidates[p]).collect();
+        let picks: Vec<&Candidate> = chosen.iter().zip(sets).map(|(&p, s)| &s.candidates[p]).collect();
         plan_of(&picks, &sc, status)
     }
 }

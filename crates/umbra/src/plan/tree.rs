@@ -1,14 +1,12 @@
 //! Kinodynamic trees under (13), and the sample-and-extend growth of Algorithm 1.
 
-use super::GridIndex;
+use super::NearestIndex;
 use super::ops::{NoOps, Ops};
 use crate::model::disguise::{bearing, slot_change};
-use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
+use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
 use crate::model::{Point, distance};
 use crate::rng::UmbraRng;
 use rand::RngExt;
-use std::collections::HashSet;
-use std::f64::consts::TAU;
 
 /// A tree of states reachable under (13), rooted at a UAV's state at the interval start.
 ///
@@ -17,6 +15,8 @@ use std::f64::consts::TAU;
 #[derive(Clone, Debug)]
 pub struct Tree {
     states: Vec<UavState>,
+    /// (cos θ, sin θ) of each vertex's heading: vertices are extended many times.
+    dirs: Vec<[f64; 2]>,
     parents: Vec<u32>,
     controls: Vec<Control>,
     depths: Vec<u32>,
@@ -38,23 +38,45 @@ struct DisguiseTrack {
 impl Tree {
     /// A tree holding only `root`, measuring distances to `nodes`.
     pub fn new(root: UavState, nodes: &[Point]) -> Self {
-        Self {
-            states: vec![root],
-            parents: vec![u32::MAX],
-            controls: vec![Control::STRAIGHT],
-            depths: vec![0],
-            distance_sums: vec![0.0; nodes.len()],
+        Self::with_capacity(root, nodes, 1)
+    }
+
+    /// [`Tree::new`] with room for `vertices` vertices.
+    pub fn with_capacity(root: UavState, nodes: &[Point], vertices: usize) -> Self {
+        let (s, c) = root.heading_rad.sin_cos();
+        let mut t = Self {
+            states: Vec::with_capacity(vertices),
+            dirs: Vec::with_capacity(vertices),
+            parents: Vec::with_capacity(vertices),
+            controls: Vec::with_capacity(vertices),
+            depths: Vec::with_capacity(vertices),
+            distance_sums: Vec::with_capacity(vertices * nodes.len()),
             nodes: nodes.len(),
             disguise: None,
-        }
+        };
+        t.states.push(root);
+        t.dirs.push([c, s]);
+        t.parents.push(u32::MAX);
+        t.controls.push(Control::STRAIGHT);
+        t.depths.push(0);
+        t.distance_sums.extend(std::iter::repeat_n(0.0, nodes.len()));
+        t
     }
 
     /// A tree that also accumulates (9)'s changes along every root path, with weight `eta`.
-    pub fn tracking_disguise(root: UavState, nodes: &[Point], eta: f64) -> Self {
-        let mut t = Self::new(root, nodes);
-        let bearings = nodes.iter().map(|q| bearing(&root.position_m, q)).collect();
-        t.disguise = Some(DisguiseTrack { eta, bearings, sums: vec![0.0] });
+    pub fn tracking_disguise(root: UavState, nodes: &[Point], eta: f64, vertices: usize) -> Self {
+        let mut t = Self::with_capacity(root, nodes, vertices);
+        let mut bearings = Vec::with_capacity(vertices * nodes.len());
+        bearings.extend(nodes.iter().map(|q| bearing(&root.position_m, q)));
+        let mut sums = Vec::with_capacity(vertices);
+        sums.push(0.0);
+        t.disguise = Some(DisguiseTrack { eta, bearings, sums });
         t
+    }
+
+    /// (cos θ, sin θ) of vertex `v`'s heading, as `f64::sin_cos` gives them.
+    pub fn dir(&self, v: u32) -> [f64; 2] {
+        self.dirs[v as usize]
     }
 
     /// Σ_j Σ_l (η|Δα| + |Δd|) along the root path of `v` (the (9) term before 1/D_i), when
@@ -76,6 +98,12 @@ impl Tree {
     /// The state of vertex `v`.
     pub fn state(&self, v: u32) -> &UavState {
         &self.states[v as usize]
+    }
+
+    /// The parent of vertex `v` (`None` for the root).
+    pub fn parent(&self, v: u32) -> Option<u32> {
+        let p = self.parents[v as usize];
+        (p != u32::MAX).then_some(p)
     }
 
     /// The depth of vertex `v` in slots.
@@ -101,22 +129,31 @@ impl Tree {
         ops.calls(nodes.len() as u64); // and its square root
         let id = self.states.len() as u32;
         let p = parent as usize;
-        for (j, q) in nodes.iter().enumerate() {
-            let sum = self.distance_sums[p * self.nodes + j] + distance(&state.position_m, q);
-            self.distance_sums.push(sum);
-        }
-        if let Some(d) = &mut self.disguise {
-            let mut change = 0.0;
-            for (j, q) in nodes.iter().enumerate() {
-                let next = bearing(&state.position_m, q);
-                change += slot_change(d.eta, d.bearings[p * self.nodes + j], next); // (9)
-                d.bearings.push(next);
+        match &mut self.disguise {
+            None => {
+                for (j, q) in nodes.iter().enumerate() {
+                    let sum = self.distance_sums[p * self.nodes + j] + distance(&state.position_m, q);
+                    self.distance_sums.push(sum);
+                }
             }
-            d.sums.push(d.sums[p] + change);
-            ops.fpo(20 * nodes.len() as u64);
-            ops.calls(2 * nodes.len() as u64);
+            Some(d) => {
+                // One bearing per node gives both the (9) change and the (12) distance.
+                let mut change = 0.0;
+                for (j, q) in nodes.iter().enumerate() {
+                    let next = bearing(&state.position_m, q);
+                    change += slot_change(d.eta, d.bearings[p * self.nodes + j], next); // (9)
+                    d.bearings.push(next);
+                    self.distance_sums.push(self.distance_sums[p * self.nodes + j] + next.1);
+                }
+                d.sums.push(d.sums[p] + change);
+                ops.fpo(11 * nodes.len() as u64);
+                ops.calls(2 * nodes.len() as u64);
+            }
         }
+        let (sn, cs) = state.heading_rad.sin_cos();
+        ops.calls(1);
         self.states.push(state);
+        self.dirs.push([cs, sn]);
         self.parents.push(parent);
         self.controls.push(control);
         self.depths.push(self.depths[p] + 1);
@@ -183,20 +220,25 @@ impl Cylinder {
         }
     }
 
-    /// A point drawn uniformly in the cylinder (area-uniform radius, uniform angle and height).
+    /// A point drawn uniformly in the cylinder: (x, y) by rejection from the enclosing
+    /// square (no square root or trigonometry), then the height.
     pub fn sample(&self, rng: &mut UmbraRng) -> Point {
         self.sample_with(rng, &mut NoOps)
     }
 
     /// [`Cylinder::sample`], counting its operations into `ops`.
     pub fn sample_with<O: Ops>(&self, rng: &mut UmbraRng, ops: &mut O) -> Point {
-        ops.fpo(9);
-        ops.calls(2); // sqrt, sin–cos
-        let r = self.radius_m * rng.random::<f64>().sqrt();
-        let phi = TAU * rng.random::<f64>();
+        let (u, v) = loop {
+            let u = 2.0 * rng.random::<f64>() - 1.0;
+            let v = 2.0 * rng.random::<f64>() - 1.0;
+            ops.fpo(7);
+            if u * u + v * v <= 1.0 {
+                break (u, v);
+            }
+        };
         let z = self.z_lo_m + (self.z_hi_m - self.z_lo_m) * rng.random::<f64>();
-        let (s, c) = phi.sin_cos();
-        [self.centre[0] + r * c, self.centre[1] + r * s, z]
+        ops.fpo(7);
+        [self.centre[0] + self.radius_m * u, self.centre[1] + self.radius_m * v, z]
     }
 
     /// The bounding box of everything a tree of `slots` slots can reach, with a cell of slack.
@@ -216,20 +258,44 @@ impl Cylinder {
 /// The position one slot ahead depends only on the climb choice (the turn acts from the
 /// next slot), so w is the climb that brings the new altitude closest to the target's.
 /// The turn u is then the one whose new heading points closest to the target as seen from
-/// the new position. Ties (of measure zero) go to level flight for w and to the first of
-/// (−, 0, +) for u.
+/// the new position, i.e. whose heading vector has the largest dot product with the
+/// direction to the target. Ties (of measure zero) go to level flight for w and to the
+/// first of (−, 0, +) for u.
 pub fn steer(kin: &Kinematics, from: &UavState, target: &Point) -> (Control, UavState) {
-    steer_with(kin, from, target, &mut NoOps)
+    let (s, c) = from.heading_rad.sin_cos();
+    steer_with(kin, from, [c, s], &Turns::of(kin), target, &mut NoOps)
 }
 
-/// [`steer`], counting its operations into `ops`.
-pub fn steer_with<O: Ops>(kin: &Kinematics, from: &UavState, target: &Point, ops: &mut O) -> (Control, UavState) {
+/// (cos, sin) of the turn per slot U_i·τ, for rotating heading vectors.
+#[derive(Clone, Copy, Debug)]
+pub struct Turns {
+    cos: f64,
+    sin: f64,
+}
+
+impl Turns {
+    /// The turn of `kin`.
+    pub fn of(kin: &Kinematics) -> Self {
+        let (sin, cos) = kin.turn_rad.sin_cos();
+        Self { cos, sin }
+    }
+}
+
+/// [`steer`] given `dir` = (cos θ, sin θ) of `from`'s heading (see [`Tree::dir`]), counting
+/// its operations into `ops`.
+pub fn steer_with<O: Ops>(
+    kin: &Kinematics,
+    from: &UavState,
+    dir: [f64; 2],
+    turns: &Turns,
+    target: &Point,
+    ops: &mut O,
+) -> (Control, UavState) {
     // Climb: 2 candidates × (step, 2 band compares, 2 subtracts, 2 abs, compare) + 2;
-    // advance: 2 multiply, 2 add and a sin–cos; bearing: 2 subtract and an atan2;
-    // turn: 3 candidates × (multiply, add, 2 wrap compares, subtract, 2 wrap compares, abs,
-    // compare); final heading: multiply, add, 2 compares.
-    ops.fpo(18 + 4 + 2 + 27 + 4);
-    ops.calls(2);
+    // advance: 2 multiply, 2 add; direction to the target: 2 subtract; turn: 2 rotations
+    // (4 multiply, 2 add each) and 3 dot products (2 multiply, 1 add) with compares;
+    // final heading: multiply, add, 2 compares.
+    ops.fpo(18 + 4 + 2 + 12 + 12 + 4);
     let z = from.position_m[2];
     let (mut climb, mut new_z) = (Choice::Zero, z);
     for w in [Choice::Minus, Choice::Plus] {
@@ -239,14 +305,21 @@ pub fn steer_with<O: Ops>(kin: &Kinematics, from: &UavState, target: &Point, ops
             (climb, new_z) = (w, nz);
         }
     }
-    let [nx, ny, nz] = kin.advance(from, new_z);
-    let bearing = (target[1] - ny).atan2(target[0] - nx);
+    let [nx, ny, nz] = kin.advance_along(from, dir, new_z);
+    let (dx, dy) = (target[0] - nx, target[1] - ny);
+    let [c, s] = dir;
+    // Heading vectors after −U·τ, 0, +U·τ: rotations of (c, s).
+    let options = [
+        (c * turns.cos + s * turns.sin, s * turns.cos - c * turns.sin),
+        (c, s),
+        (c * turns.cos - s * turns.sin, s * turns.cos + c * turns.sin),
+    ];
     let mut turn = Choice::Minus;
-    let mut best_dh = f64::INFINITY;
-    for u in Choice::ALL {
-        let dh = wrap_angle(kin.turned(from.heading_rad, u) - bearing).abs();
-        if dh < best_dh {
-            best_dh = dh;
+    let mut best = f64::NEG_INFINITY;
+    for (u, (ec, es)) in Choice::ALL.into_iter().zip(options) {
+        let dot = ec * dx + es * dy;
+        if dot > best {
+            best = dot;
             turn = u;
         }
     }
@@ -254,11 +327,6 @@ pub fn steer_with<O: Ops>(kin: &Kinematics, from: &UavState, target: &Point, ops
     let next = UavState { position_m: [nx, ny, nz], heading_rad: kin.turned(from.heading_rad, turn) };
     (control, next)
 }
-
-/// Grid cell edge in steps of V_i·τ. Measured with callgrind on Case 1 (10 intervals,
-/// R = 5000): 0.5 → 8.2 G instructions, 1 → 1.38 G, 2 → 375 M, 3 → 262 M, 4 → 254 M,
-/// 6 → 287 M, 8 → 326 M. Small cells cost empty-cell scans while the tree is sparse.
-const CELL_STEPS: f64 = 4.0;
 
 /// Grows a tree as Algorithm 1 does: `samples` points drawn in the [`Cylinder`], each
 /// extended from its nearest vertex by one slot of [`steer`].
@@ -288,22 +356,26 @@ pub fn grow_paper_with<O: Ops>(
     ops: &mut O,
 ) -> Tree {
     let region = Cylinder::around(&root, kin, slots);
-    let (lo, hi) = region.reach_box(kin);
-    let mut index = GridIndex::new(lo, hi, (kin.step_m * CELL_STEPS).max(1e-9));
-    let mut tree = Tree::new(root, nodes);
+    let mut index = NearestIndex::new();
+    let mut tree = Tree::with_capacity(root, nodes, samples + 1);
     index.insert(0, root.position_m);
     // A vertex at exactly the position of an indexed one can never be nearest (ties go to
     // the older vertex), so it is not indexed: this changes no result, only the work.
-    // Such twins are common: a vertex's children share at most three positions.
-    let mut indexed: HashSet<[u64; 3]> = HashSet::from([root.position_m.map(f64::to_bits)]);
+    // Such twins are common: a vertex's children share at most three positions, one per
+    // climb, so a 3-bit mask per vertex finds them.
+    let mut climbs_indexed: Vec<u8> = vec![0; samples + 1];
+    let turns = Turns::of(kin);
     let leaf_depth = slots as u32;
     for _ in 0..samples {
         let target = region.sample_with(rng, ops);
         let Some((v, _)) = index.nearest_with(&target, ops) else { break };
-        let (control, next) = steer_with(kin, tree.state(v), &target, ops);
+        let (control, next) = steer_with(kin, tree.state(v), tree.dir(v), &turns, &target, ops);
         let id = tree.push_with(v, control, next, nodes, ops);
-        if tree.depth(id) < leaf_depth && indexed.insert(next.position_m.map(f64::to_bits)) {
+        let bit = 1u8 << (control.climb as u8);
+        if tree.depth(id) < leaf_depth && climbs_indexed[v as usize] & bit == 0 {
+            climbs_indexed[v as usize] |= bit;
             index.insert(id, next.position_m);
+            ops.insert();
         }
     }
     tree

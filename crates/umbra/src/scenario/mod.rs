@@ -194,8 +194,8 @@ pub struct PlannerParams {
     /// `complete`: start from rrt-paper's plan as the incumbent (optional key
     /// `warm_start`, default true).
     pub warm_start: bool,
-    /// `rrt`: partial combinations its exact combination search may expand per interval
-    /// (optional key `search_nodes`, default 200 000). Deterministic.
+    /// `rrt`: candidates its exact combination search may try per interval (optional key
+    /// `search_nodes`, default 20 000). Deterministic.
     pub search_nodes: u64,
     /// Planners require F_j ≥ C + `margin_db` at slots (optional key `margin_db`, dB,
     /// default 0). The evaluator still judges against C.
@@ -208,7 +208,7 @@ impl PlannerParams {
     /// Default of `budget_nodes`.
     pub const DEFAULT_BUDGET_NODES: u64 = 2_000_000;
     /// Default of `search_nodes`.
-    pub const DEFAULT_SEARCH_NODES: u64 = 200_000;
+    pub const DEFAULT_SEARCH_NODES: u64 = 20_000;
 }
 
 /// One UAV: its start state and its limits (heterogeneous, as in the paper).

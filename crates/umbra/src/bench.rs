@@ -1,0 +1,123 @@
+//! Workloads for the divan benches and `umbra bench` (feature `bench`).
+//!
+//! Each function prepares or runs one measured piece of planning on the shipped scenarios,
+//! so the benches and the command measure the same thing. The **floor** is the cost of the
+//! nearest-neighbour work alone with a good general index: kiddo's k-d tree answering the
+//! same R queries, and taking the same inserts, as Algorithm 1's tree growth does.
+
+use crate::model::{Model, Point};
+use crate::plan::tree::{Cylinder, Tree, grow_paper};
+use crate::plan::{IntervalPlan, IntervalProblem, NearestIndex};
+use crate::rng::{Purpose, Streams};
+use crate::scenario::{PlannerKind, Scenario};
+use kiddo::{MutableKdTree, SquaredEuclidean};
+use std::collections::HashSet;
+
+/// The shipped paper case `n` (1..=6), with the planner's defaults.
+pub fn case(n: usize) -> Scenario {
+    let (_, text) = crate::scenarios::PAPER_CASES[n.clamp(1, 6) - 1];
+    Scenario::from_toml_str(text).unwrap_or_else(|e| unreachable!("shipped case {n}: {e}"))
+}
+
+/// Grows Algorithm 1's tree for UAV 0 of `s` from its start (seed 1, interval 0).
+pub fn paper_tree(s: &Scenario, samples: usize) -> Tree {
+    let m = Model::new(s);
+    let mut rng = Streams::new(1).rng(Purpose::Tree, 0, 0);
+    grow_paper(&m.kinematics[0], s.uavs[0].start, &m.nodes, samples, m.slots, &mut rng)
+}
+
+/// The nearest-neighbour work of [`paper_tree`]: per sample, the query point and the point
+/// then inserted (none for leaves and for exact twins, which the tree does not index).
+#[derive(Clone, Debug)]
+pub struct Replay {
+    steps: Vec<(Point, Option<Point>)>,
+    root: Point,
+}
+
+impl Replay {
+    /// Records the replay of [`paper_tree`]`(s, samples)`.
+    pub fn record(s: &Scenario, samples: usize) -> Self {
+        let m = Model::new(s);
+        let tree = paper_tree(s, samples);
+        let region = Cylinder::around(&s.uavs[0].start, &m.kinematics[0], m.slots);
+        let mut rng = Streams::new(1).rng(Purpose::Tree, 0, 0);
+        let root = s.uavs[0].start.position_m;
+        let mut seen: HashSet<[u64; 3]> = HashSet::from([root.map(f64::to_bits)]);
+        let steps = (1..tree.len() as u32)
+            .map(|v| {
+                let q = region.sample(&mut rng);
+                let p = tree.state(v).position_m;
+                let indexed = tree.depth(v) < m.slots as u32 && seen.insert(p.map(f64::to_bits));
+                (q, indexed.then_some(p))
+            })
+            .collect();
+        Self { steps, root }
+    }
+
+    /// Queries.
+    pub fn queries(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Inserts (distinct indexed vertices).
+    pub fn inserts(&self) -> usize {
+        self.steps.iter().filter(|s| s.1.is_some()).count()
+    }
+
+    /// Runs the replay on kiddo's mutable k-d tree alone (the floor); returns a checksum of
+    /// the answers and the inserts kiddo refused.
+    pub fn run_kiddo(&self) -> (u64, usize) {
+        let mut t: MutableKdTree<f64, 3> = MutableKdTree::default();
+        let mut refused = usize::from(t.add(&self.root, 0).is_err());
+        let mut sum = 0u64;
+        for (k, (q, insert)) in self.steps.iter().enumerate() {
+            let nn = t.query(q).nearest_one::<SquaredEuclidean<f64>>().execute();
+            sum = sum.wrapping_add(nn.item as u64);
+            if let Some(p) = insert
+                && t.add(p, (k + 1) as u32).is_err()
+            {
+                refused += 1;
+            }
+        }
+        (sum, refused)
+    }
+
+    /// Runs the replay on Umbra's [`NearestIndex`] (kiddo plus its overflow list).
+    pub fn run_index(&self) -> u64 {
+        let mut idx = NearestIndex::new();
+        idx.insert(0, self.root);
+        let mut sum = 0u64;
+        for (k, (q, insert)) in self.steps.iter().enumerate() {
+            sum = sum.wrapping_add(idx.nearest(q).map_or(0, |(id, _)| id as u64));
+            if let Some(p) = insert {
+                idx.insert((k + 1) as u32, *p);
+            }
+        }
+        sum
+    }
+}
+
+/// Plans the first interval of `s` from its start with planner `kind` (seed 1).
+pub fn first_interval(s: &Scenario, kind: PlannerKind) -> IntervalPlan {
+    let start = s.start_states();
+    let mut planner = crate::plan::build(kind, s);
+    planner.plan(&IntervalProblem::new(s, &start, 0), &Streams::new(1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_replay_is_the_tree_growth_nearest_neighbour_work() {
+        let s = case(5);
+        let tree = paper_tree(&s, 2000);
+        let r = Replay::record(&s, 2000);
+        assert_eq!(r.queries(), 2000);
+        // Each sample's nearest vertex is the parent of the vertex it grew.
+        let parents: u64 = (1..tree.len() as u32).map(|v| tree.parent(v).unwrap_or(0) as u64).sum();
+        assert_eq!(r.run_index(), parents);
+        let (_, refused) = r.run_kiddo();
+        assert!(refused < r.inserts(), "kiddo took most inserts");
+    }
+}
