@@ -9,6 +9,7 @@ mod files;
 mod input;
 mod output;
 mod progress;
+mod report;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

@@ -41,6 +41,7 @@ pub mod plan;
 pub mod rng;
 pub mod scenario;
 pub mod scenarios;
+pub mod series;
 
 pub use evaluate::{Evaluation, evaluate};
 pub use plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner};

@@ -31,6 +31,9 @@ pub struct CompareArgs {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
+    /// Also write figures (figures/*.svg and *.png) and a self-contained report.html.
+    #[arg(long)]
+    pub report: bool,
 }
 
 /// Runs the experiment of `args` on `scenario` with a progress report.
@@ -79,11 +82,21 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
         scenario.mission.seed,
         experiment::run_seed(scenario.mission.seed, args.runs - 1)
     );
-    staged.write("compare.md", md)?;
+    staged.write("compare.md", &md)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
+    if args.report {
+        let figures = crate::report::stats::compare_figures(&scenario, &summaries, &results)?;
+        crate::report::write_stats_page(&staged, &format!("Umbra compare: {}", scenario.name), &md, &figures)?;
+    }
     let out = staged.commit()?;
     println!("{table}");
     println!("wrote {}/{{compare.csv, timing.csv, compare.json, compare.md, scenario.toml}}", out.display());
+    if args.report {
+        println!(
+            "wrote {}/report.html and figures/{{compare_metrics, plan_times, disguise_cdf}}.{{svg, png}}",
+            out.display()
+        );
+    }
     Ok(())
 }
 
@@ -159,14 +172,24 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     });
     staged.write("sweep.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let table = sweep_table(&args.param, &rows);
-    staged.write(
-        "sweep.md",
-        format!("# Sweep of `{}` on {} — {} runs per point\n\n{table}", args.param, base.name, args.compare.runs),
-    )?;
+    let md = format!("# Sweep of `{}` on {} — {} runs per point\n\n{table}", args.param, base.name, args.compare.runs);
+    staged.write("sweep.md", &md)?;
     staged.write("scenario.toml", base.to_toml_string())?;
+    if args.compare.report {
+        let figures = crate::report::stats::sweep_figures(&args.param, &base.name, &rows)?;
+        crate::report::write_stats_page(
+            &staged,
+            &format!("Umbra sweep: {} on {}", args.param, base.name),
+            &md,
+            &figures,
+        )?;
+    }
     let out = staged.commit()?;
     println!("{table}");
     println!("wrote {}/{{sweep.csv, timing.csv, sweep.json, sweep.md, scenario.toml}}", out.display());
+    if args.compare.report {
+        println!("wrote {}/report.html and figures/sweep.{{svg, png}}", out.display());
+    }
     Ok(())
 }
 

@@ -6,6 +6,7 @@ use super::{out_dir, with_threads};
 use crate::input::bad;
 use crate::output::Staged;
 use crate::progress::Progress;
+use crate::report::{self, stats};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use serde::Deserialize;
@@ -123,6 +124,8 @@ struct Section {
     markdown: String,
     csv_name: &'static str,
     csv: Vec<u8>,
+    /// Figures of the section (report::stats), written under figures/.
+    figures: Vec<report::plot::Rendered>,
 }
 
 /// "1.23" or "–" for NaN (a figure the paper leaves blank).
@@ -187,6 +190,9 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     );
     for s in &sections {
         md += &s.markdown;
+        for f in &s.figures {
+            md += &format!("\n![{}](figures/{}.svg)\n", f.name, f.name);
+        }
         md += "\n";
     }
     md += DIFFERENCES;
@@ -195,12 +201,15 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         staged.write(s.csv_name, &s.csv)?;
     }
     staged.write("reproduce.md", &md)?;
+    let figures: Vec<report::plot::Rendered> = sections.iter().flat_map(|s| s.figures.iter().cloned()).collect();
+    report::write_stats_page(&staged, "Umbra beside Huang, Savkin & Ni (2021)", &md, &figures)?;
     let out = staged.commit()?;
     println!("{md}");
     println!(
-        "wrote {}/reproduce.md and {}",
+        "wrote {}/reproduce.md, report.html, {} and figures/{{{}}}.{{svg, png}}",
         out.display(),
-        sections.iter().map(|s| s.csv_name).collect::<Vec<_>>().join(", ")
+        sections.iter().map(|s| s.csv_name).collect::<Vec<_>>().join(", "),
+        figures.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(", ")
     );
     Ok(())
 }
@@ -259,11 +268,12 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         "paper_e",
         "paper_d",
     ])?;
+    let mut t2_points = Vec::new();
     for (k, case) in case_scenarios()?.into_iter().enumerate() {
         let case = with_budget(case, args);
         let fast = runs(
             &case,
-            &[PlannerKind::RrtPaper, PlannerKind::Random],
+            &[PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Rrt],
             args.runs,
             args.jobs,
             &format!("table2 {}", case.name),
@@ -275,13 +285,26 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             args.jobs,
             &format!("table2 {} complete", case.name),
         )?;
-        let sums: Vec<PlannerSummary> =
-            [(PlannerKind::RrtPaper, &fast), (PlannerKind::Random, &fast), (PlannerKind::Complete, &slow)]
-                .iter()
-                .map(|(kind, rs)| PlannerSummary::of(*kind, rs))
-                .collect();
+        let sums: Vec<PlannerSummary> = [
+            (PlannerKind::RrtPaper, &fast),
+            (PlannerKind::Random, &fast),
+            (PlannerKind::Complete, &slow),
+            (PlannerKind::Rrt, &fast),
+        ]
+        .iter()
+        .map(|(kind, rs)| PlannerSummary::of(*kind, rs))
+        .collect();
         let papers =
             [(p.proposed_e[k], p.proposed_d[k]), (p.random_e[k], p.random_d[k]), (p.complete_e[k], p.complete_d[k])];
+        for (s, paper) in sums.iter().zip(papers.into_iter().chain(std::iter::repeat((f64::NAN, f64::NAN)))) {
+            t2_points.push(stats::Table2Point {
+                case: k + 1,
+                planner: s.planner.clone(),
+                e: (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95),
+                d: (s.mean_disguise.mean, s.mean_disguise.ci95),
+                paper,
+            });
+        }
         for (s, (pe, pd)) in sums.iter().zip(papers) {
             w.write_record([
                 (k + 1).to_string(),
@@ -352,7 +375,12 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             sums[2].intervals
         );
     }
-    Ok(Section { markdown: md, csv_name: "table2.csv", csv: w.into_inner()? })
+    Ok(Section {
+        markdown: md,
+        csv_name: "table2.csv",
+        csv: w.into_inner()?,
+        figures: vec![stats::table2_figure(&t2_points)?],
+    })
 }
 
 fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
@@ -378,6 +406,7 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         "paper_s",
     ])?;
     let progress = Progress::new("table3", points.len());
+    let mut t3_points = Vec::new();
     for (k, pt) in points.iter().enumerate() {
         let idx = k % 4;
         let (pp, pc) = match pt.axis {
@@ -409,6 +438,13 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
                 paper_s.to_string(),
             ])?;
             cells.push((percentile(&ms, 0.5), optimal, intervals));
+            t3_points.push(stats::Table3Point {
+                axis: pt.axis.to_string(),
+                value: pt.value,
+                planner: kind.name().to_string(),
+                ms: percentile(&ms, 0.5),
+                paper_s,
+            });
         }
         let _ = writeln!(
             md,
@@ -425,7 +461,12 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         progress.tick(k + 1);
     }
     progress.finish();
-    Ok(Section { markdown: md, csv_name: "table3.csv", csv: w.into_inner()? })
+    Ok(Section {
+        markdown: md,
+        csv_name: "table3.csv",
+        csv: w.into_inner()?,
+        figures: vec![stats::table3_figure(&t3_points)?],
+    })
 }
 
 fn table4(paper: &PaperData) -> Result<Section> {
@@ -507,7 +548,7 @@ fn table4(paper: &PaperData) -> Result<Section> {
             (b.1 / a.1).ln() / (b.0 / a.0).ln()
         );
     }
-    Ok(Section { markdown: md, csv_name: "table4.csv", csv: w.into_inner()? })
+    Ok(Section { markdown: md, csv_name: "table4.csv", csv: w.into_inner()?, figures: vec![] })
 }
 
 fn fig3_section(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
@@ -545,7 +586,7 @@ fn fig3_section(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         ])?;
     }
     md += "\nWith these speeds the distance term dominates (7), so patterns rank by how fast the range changes; the paper's numbers imply a geometry or normalisation it does not state.\n";
-    Ok(Section { markdown: md, csv_name: "fig3.csv", csv: w.into_inner()? })
+    Ok(Section { markdown: md, csv_name: "fig3.csv", csv: w.into_inner()?, figures: vec![] })
 }
 
 fn fig12(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
@@ -569,6 +610,7 @@ fn fig12(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         "infeasible_intervals",
         "intervals",
     ])?;
+    let mut f12_points = Vec::new();
     for pt in &points {
         let results = runs(
             &pt.scenario,
@@ -578,6 +620,12 @@ fn fig12(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             &format!("fig12 {} = {}", pt.axis, pt.value),
         )?;
         let s = PlannerSummary::of(PlannerKind::RrtPaper, &results);
+        f12_points.push(stats::Fig12Point {
+            axis: pt.axis.to_string(),
+            value: pt.value,
+            d: (s.mean_disguise.mean, s.mean_disguise.ci95),
+            e: (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95),
+        });
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} of {} |",
@@ -601,5 +649,10 @@ fn fig12(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             s.intervals.to_string(),
         ])?;
     }
-    Ok(Section { markdown: md, csv_name: "fig12.csv", csv: w.into_inner()? })
+    Ok(Section {
+        markdown: md,
+        csv_name: "fig12.csv",
+        csv: w.into_inner()?,
+        figures: stats::fig12_figures(&f12_points, args.runs)?,
+    })
 }

@@ -22,6 +22,10 @@ pub struct RunArgs {
     /// Worker threads for the planner (default: all cores). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Also write figures (figures/*.svg and *.png) and a self-contained report.html
+    /// (always on for `demo`).
+    #[arg(long)]
+    pub report: bool,
 }
 
 /// `umbra run` (with a scenario file) and `umbra demo` (with the built-in Case 6).
@@ -40,10 +44,20 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     staged.write("intervals.csv", files::intervals_csv(&scenario, &eval, &record)?)?;
     staged.write("timing.json", files::timing_json(&record)?)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
+    let report = args.report || path.is_none();
+    if report {
+        crate::report::write_run(&staged, &scenario, &eval, &record)?;
+    }
     let out = staged.commit()?;
 
     print_summary(&scenario, &eval, &record);
     println!("  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, timing.json, scenario.toml}}", out.display());
+    if report {
+        println!(
+            "  wrote {}/report.html and figures/{{tracks, altitude, snr, disguise_cdf, separation}}.{{svg, png}}",
+            out.display()
+        );
+    }
     Ok(())
 }
 

@@ -10,7 +10,7 @@ pub mod generate;
 pub mod paper;
 
 use crate::evaluate::{Evaluation, evaluate};
-use crate::mission::{IntervalRecord, fly};
+use crate::mission::{IntervalRecord, Trajectory, fly};
 use crate::plan;
 use crate::scenario::{PlannerKind, Scenario};
 use rayon::prelude::*;
@@ -35,6 +35,8 @@ pub struct RunResult {
     pub evaluation: Evaluation,
     /// The planner's per-interval records (status, claim, search report, plan time).
     pub intervals: Vec<IntervalRecord>,
+    /// What was flown (for per-step figures, e.g. [`crate::series::Series`]).
+    pub trajectory: Trajectory,
 }
 
 impl RunResult {
@@ -72,7 +74,7 @@ pub fn fly_one(scenario: &Scenario, kind: PlannerKind, run: usize) -> RunResult 
     let record = fly(scenario, planner.as_mut(), seed, &mut |_, _| {});
     // The mission recorded exactly K·L steps for every UAV, so evaluation cannot fail.
     let evaluation = evaluate(scenario, &record.trajectory).unwrap_or_else(|e| unreachable!("{e}"));
-    RunResult { planner: kind, run, seed, evaluation, intervals: record.intervals }
+    RunResult { planner: kind, run, seed, evaluation, intervals: record.intervals, trajectory: record.trajectory }
 }
 
 /// Mean with a 95% confidence interval (Student's t), and the extremes.

@@ -1,0 +1,147 @@
+// Umbra report: the interactive 3-D view (three.js, vendored in assets/three/).
+// Reads the JSON in <script id="umbra-data">; orbit and zoom with the mouse (OrbitControls),
+// the slider moves the UAVs in time, and a link is drawn from a UAV to a node while that
+// link alone meets the threshold C. Node rings are green while F_j >= C (all UAVs), red otherwise.
+(function () {
+  'use strict';
+  var data = JSON.parse(document.getElementById('umbra-data').textContent);
+  var host = document.getElementById('view3d');
+  var slider = document.getElementById('view3d-step');
+  var label = document.getElementById('view3d-time');
+  var play = document.getElementById('view3d-play');
+  var view = { frames: 0, step: 0, background: data.background };
+  window.__umbraView = view;
+
+  var renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  } catch (e) {
+    host.textContent = 'The 3-D view needs WebGL, which this browser does not provide.';
+    console.error('3-D view: ' + e);
+    return;
+  }
+  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  renderer.setSize(host.clientWidth, host.clientHeight);
+  renderer.setClearColor(data.background);
+  host.appendChild(renderer.domElement);
+
+  // Scenario (x, y, z), z up  ->  three.js (x, z, -y), y up.
+  function v(p) { return new THREE.Vector3(p[0], p[2], -p[1]); }
+  var lo = data.bounds.min, hi = data.bounds.max;
+  var span = Math.max(hi[0] - lo[0], hi[1] - lo[1], 200);
+  var centre = new THREE.Vector3((lo[0] + hi[0]) / 2, 0, -(lo[1] + hi[1]) / 2);
+  var scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 1.6));
+  var sun = new THREE.DirectionalLight(0xffffff, 1.8);
+  sun.position.set(1, 2, 1);
+  scene.add(sun);
+
+  var camera = new THREE.PerspectiveCamera(45, host.clientWidth / host.clientHeight, 1, span * 50);
+  camera.position.copy(centre).add(new THREE.Vector3(-0.4 * span, 0.55 * span, 0.7 * span));
+  var controls = new THREE.OrbitControls(camera, renderer.domElement);
+  controls.target.copy(centre).add(new THREE.Vector3(0, data.altitude / 2, 0));
+  controls.update();
+
+  var grid = new THREE.GridHelper(span * 1.3, 26, 0x9aa4ae, 0xd2d8de);
+  grid.position.copy(centre);
+  scene.add(grid);
+
+  var dot = span * 0.012;
+  var nodeRings = data.nodes.map(function (n) {
+    var cone = new THREE.Mesh(new THREE.ConeGeometry(dot * 1.3, dot * 3.5, 16),
+      new THREE.MeshLambertMaterial({ color: n.color }));
+    cone.position.copy(v(n.pos)).add(new THREE.Vector3(0, dot * 1.75, 0));
+    scene.add(cone);
+    var ring = new THREE.Mesh(new THREE.RingGeometry(dot * 2.2, dot * 3.0, 40),
+      new THREE.MeshBasicMaterial({ color: 0x2ca02c, side: THREE.DoubleSide }));
+    ring.rotation.x = -Math.PI / 2;
+    ring.position.copy(v(n.pos)).add(new THREE.Vector3(0, 1, 0));
+    scene.add(ring);
+    return ring;
+  });
+
+  var steps = data.steps;
+  var uavs = data.uavs.map(function (u) {
+    var pts = u.pos.map(v);
+    var all = new THREE.BufferGeometry().setFromPoints(pts);
+    scene.add(new THREE.Line(all, new THREE.LineBasicMaterial({ color: u.color, transparent: true, opacity: 0.25 })));
+    var flown = new THREE.BufferGeometry().setFromPoints(pts);
+    scene.add(new THREE.Line(flown, new THREE.LineBasicMaterial({ color: u.color })));
+    var marker = new THREE.Mesh(new THREE.SphereGeometry(dot, 20, 14), new THREE.MeshLambertMaterial({ color: u.color }));
+    scene.add(marker);
+    var drop = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]);
+    scene.add(new THREE.Line(drop, new THREE.LineBasicMaterial({ color: u.color, transparent: true, opacity: 0.5 })));
+    var links = data.nodes.map(function () {
+      var g = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]);
+      var line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: u.color }));
+      scene.add(line);
+      return line;
+    });
+    return { pts: pts, flown: flown, marker: marker, drop: drop, links: links };
+  });
+
+  function render() {
+    renderer.render(scene, camera);
+    view.frames++;
+  }
+
+  function setStep(k) {
+    k = Math.max(0, Math.min(steps, k | 0));
+    view.step = k;
+    var m = data.nodes.length;
+    uavs.forEach(function (u, i) {
+      var p = u.pts[k];
+      u.marker.position.copy(p);
+      u.flown.setDrawRange(0, k + 1);
+      u.drop.setFromPoints([p, new THREE.Vector3(p.x, 0, p.z)]);
+      u.links.forEach(function (line, j) {
+        var on = data.link_ok[k].charAt(i * m + j) === '1';
+        line.visible = on;
+        if (on) line.geometry.setFromPoints([p, v(data.nodes[j].pos)]);
+      });
+    });
+    var ok = 0;
+    nodeRings.forEach(function (ring, j) {
+      var good = data.node_ok[k].charAt(j) === '1';
+      if (good) ok++;
+      ring.material.color.set(good ? 0x2ca02c : 0xd62728);
+    });
+    label.textContent = 't = ' + (k * data.slot_s).toFixed(1) + ' s (step ' + k + ' of ' + steps + '); C = ' +
+      data.threshold_db[k] + ' dB; F_j \u2265 C at ' + ok + ' of ' + m + ' nodes';
+    if (String(slider.value) !== String(k)) slider.value = String(k);
+    render();
+  }
+  view.setStep = setStep;
+
+  slider.max = String(steps);
+  slider.addEventListener('input', function () { setStep(Number(slider.value)); });
+  controls.addEventListener('change', render);
+  var timer = null;
+  play.addEventListener('click', function () {
+    if (timer) {
+      clearInterval(timer);
+      timer = null;
+      play.textContent = 'Play';
+      return;
+    }
+    play.textContent = 'Pause';
+    if (view.step >= steps) setStep(0);
+    timer = setInterval(function () {
+      if (view.step >= steps) {
+        clearInterval(timer);
+        timer = null;
+        play.textContent = 'Play';
+      } else {
+        setStep(view.step + 1);
+      }
+    }, 80);
+  });
+  window.addEventListener('resize', function () {
+    camera.aspect = host.clientWidth / host.clientHeight;
+    camera.updateProjectionMatrix();
+    renderer.setSize(host.clientWidth, host.clientHeight);
+    render();
+  });
+  setStep(steps);
+  requestAnimationFrame(render);
+})();

@@ -1,0 +1,695 @@
+//! Figures of many runs: `compare` (E and D with CIs, plan times, disguise CDFs), `sweep`
+//! (metric curves with CI bands) and `reproduce` (Tables II and III beside the paper's
+//! numbers, the Fig. 12 curves).
+
+use super::plot::{
+    AXIS, DrawResult, Figure, Rendered, TICK, chart, ecdf, extent, font, headroom, legend, line_glyph, padded,
+    planner_color, render, tick,
+};
+use crate::commands::compare::PlannerSummary;
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use umbra::Scenario;
+use umbra::experiment::RunResult;
+use umbra::series::Series;
+
+/// Tick labels for categorical axes drawn on f64 coordinates: the name at integers.
+fn category_label(names: &[String]) -> impl Fn(&f64) -> String + '_ {
+    move |v: &f64| {
+        let k = v.round();
+        if (v - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < names.len() {
+            names[k as usize].clone()
+        } else {
+            String::new()
+        }
+    }
+}
+
+/// A small deterministic jitter in [−0.5, 0.5) for run `r`.
+fn jitter(r: usize) -> f64 {
+    ((r as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+}
+
+/// One metric across planners: mean ± 95% CI, and each run as a dot.
+struct MetricPanel<'a> {
+    title: String,
+    y_desc: &'a str,
+    names: Vec<String>,
+    /// Per planner: (mean, ci95, run values).
+    values: Vec<(f64, f64, Vec<f64>)>,
+}
+
+impl MetricPanel<'_> {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let (lo, hi) = extent(self.values.iter().flat_map(|(m, c, v)| v.iter().copied().chain([m - c, m + c])));
+        let n = self.names.len();
+        let mut c = chart(area, &self.title).build_cartesian_2d(-0.5..(n as f64 - 0.5), padded(lo, hi, 0.1))?;
+        let fmt = category_label(&self.names);
+        c.configure_mesh()
+            .disable_x_mesh()
+            .x_labels(4 * n + 4)
+            .x_label_formatter(&fmt)
+            .y_desc(self.y_desc)
+            .y_label_formatter(&tick)
+            .label_style(font(TICK))
+            .axis_desc_style(font(AXIS))
+            .light_line_style(BLACK.mix(0.05))
+            .draw()?;
+        for (k, (name, (mean, ci, runs))) in self.names.iter().zip(&self.values).enumerate() {
+            let col = planner_color(name);
+            let x = k as f64;
+            c.draw_series(
+                runs.iter().enumerate().map(|(r, &v)| Circle::new((x + 0.5 * jitter(r), v), 2, col.mix(0.35).filled())),
+            )?;
+            c.draw_series(super::plot::error_bar(x, mean - ci, mean + ci, 0.08, BLACK.stroke_width(2)))?;
+            let s = c.draw_series(std::iter::once(Circle::new((x, *mean), 6, col.filled())))?;
+            if k == 0 {
+                s.label("mean ± 95% CI (dots: runs)").legend(|(x, y)| Circle::new((x + 12, y), 5, BLACK.filled()));
+            }
+        }
+        legend(&mut c, SeriesLabelPosition::UpperRight)
+    }
+}
+
+/// E and D per planner, side by side.
+pub struct CompareMetrics<'a> {
+    scenario: &'a str,
+    e: MetricPanel<'a>,
+    d: MetricPanel<'a>,
+}
+
+impl Figure for CompareMetrics<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 560)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let _ = self.scenario;
+        let parts = root.split_evenly((1, 2));
+        self.e.draw(&parts[0])?;
+        self.d.draw(&parts[1])
+    }
+}
+
+/// Overlaid empirical CDFs, one per named sample.
+pub struct Cdfs {
+    title: String,
+    x_desc: String,
+    log_x: bool,
+    /// (legend, colour, sorted values).
+    curves: Vec<(String, RGBColor, Vec<f64>)>,
+}
+
+impl Figure for Cdfs {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let (lo, hi) = extent(self.curves.iter().flat_map(|c| c.2.iter().copied()).filter(|v| !self.log_x || *v > 0.0));
+        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (1.0, 10.0) };
+        macro_rules! body {
+            ($c:expr) => {{
+                let mut c = $c;
+                c.configure_mesh()
+                    .x_desc(self.x_desc.as_str())
+                    .y_desc("CDF")
+                    .label_style(font(TICK))
+                    .axis_desc_style(font(AXIS))
+                    .light_line_style(BLACK.mix(0.05))
+                    .draw()?;
+                for (name, col, v) in &self.curves {
+                    let pts: Vec<(f64, f64)> = ecdf(v, 600).into_iter().filter(|p| !self.log_x || p.0 > 0.0).collect();
+                    c.draw_series(LineSeries::new(pts, col.stroke_width(2)))?
+                        .label(name.clone())
+                        .legend(line_glyph(col.stroke_width(3)));
+                }
+                legend(&mut c, SeriesLabelPosition::LowerRight)
+            }};
+        }
+        if self.log_x {
+            let hi = if hi > lo { hi } else { lo * 10.0 };
+            body!(chart(root, &self.title).build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), 0.0..1.02)?)
+        } else {
+            body!(chart(root, &self.title).build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..1.02)?)
+        }
+    }
+}
+
+fn pooled_disguise(scenario: &Scenario, runs: &[&RunResult]) -> Vec<f64> {
+    let mut all = Vec::new();
+    for r in runs {
+        if let Ok(s) = Series::new(scenario, &r.trajectory) {
+            all.extend(s.disguise.iter().flatten().flatten().copied());
+        }
+    }
+    all.sort_by(f64::total_cmp);
+    all
+}
+
+/// The figures of `compare --report`.
+pub fn compare_figures(
+    scenario: &Scenario,
+    summaries: &[PlannerSummary],
+    results: &[RunResult],
+) -> Result<Vec<Rendered>> {
+    let names: Vec<String> = summaries.iter().map(|s| s.planner.clone()).collect();
+    let by = |name: &str| -> Vec<&RunResult> { results.iter().filter(|r| r.planner.name() == name).collect() };
+    let panel =
+        |title: &str, y: &'static str, f: &dyn Fn(&PlannerSummary) -> (f64, f64), g: &dyn Fn(&RunResult) -> f64| {
+            MetricPanel {
+                title: title.to_string(),
+                y_desc: y,
+                names: names.clone(),
+                values: summaries
+                    .iter()
+                    .map(|s| {
+                        let (m, c) = f(s);
+                        (m, c, by(&s.planner).iter().map(|r| g(r)).collect())
+                    })
+                    .collect(),
+            }
+        };
+    let runs = summaries.first().map_or(0, |s| s.runs);
+    let metrics = CompareMetrics {
+        scenario: &scenario.name,
+        e: panel(
+            &format!("E per planner — {}", scenario.name),
+            "eavesdropping ratio E",
+            &|s| (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95),
+            &|r| r.evaluation.eavesdropping_ratio,
+        ),
+        d: panel(
+            &format!("D per planner — {}", scenario.name),
+            "mean disguise D (7)",
+            &|s| (s.mean_disguise.mean, s.mean_disguise.ci95),
+            &|r| r.evaluation.mean_disguise,
+        ),
+    };
+    let times = Cdfs {
+        title: format!("Plan time per interval — {}", scenario.name),
+        x_desc: "plan time per interval (ms, log scale)".into(),
+        log_x: true,
+        curves: names
+            .iter()
+            .map(|n| {
+                let mut v: Vec<f64> =
+                    by(n).iter().flat_map(|r| r.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)).collect();
+                v.sort_by(f64::total_cmp);
+                let median = umbra::experiment::percentile(&v, 0.5);
+                (format!("{n} (median {median:.2} ms)"), planner_color(n), v)
+            })
+            .collect(),
+    };
+    let cdf = Cdfs {
+        title: format!("CDF of disguise g_ij (7), all runs — {}", scenario.name),
+        x_desc: "g_ij = (η·|Δα| + |Δd|)/τ (m/s; angle term weighted by η)".into(),
+        log_x: false,
+        curves: names.iter().map(|n| (n.clone(), planner_color(n), pooled_disguise(scenario, &by(n)))).collect(),
+    };
+    Ok(vec![
+        render(
+            "compare_metrics",
+            format!(
+                "E (left) and D (right) per planner: mean ± 95% confidence interval (Student's t) over {runs} runs per planner; each dot is one run."
+            ),
+            &metrics,
+        )?,
+        render(
+            "plan_times",
+            "Distribution (empirical CDF) of the wall-clock plan time of every interval of every run, per planner.",
+            &times,
+        )?,
+        render(
+            "disguise_cdf",
+            "Empirical CDF of g_ij of (7) pooled over every UAV, node, step and run, per planner; further right is better disguise.",
+            &cdf,
+        )?,
+    ])
+}
+
+/// One curve with a CI band: (x, mean, ci95) points.
+pub struct Curve {
+    /// Legend.
+    pub name: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// (x, mean, ci95).
+    pub points: Vec<(f64, f64, f64)>,
+    /// Dashed (for the paper's numbers) or solid.
+    pub dashed: bool,
+}
+
+/// A panel of curves with CI bands.
+pub struct CurvePanel {
+    /// Title.
+    pub title: String,
+    /// x-axis description.
+    pub x_desc: String,
+    /// y-axis description.
+    pub y_desc: String,
+    /// Log-scale y.
+    pub log_y: bool,
+    /// Tick labels for categorical x (index → name), if any.
+    pub categories: Option<Vec<String>>,
+    /// Error bars and markers only (no connecting line), for categorical x such as cases.
+    pub bars: bool,
+    /// Label integer x ticks only.
+    pub integer_x: bool,
+    /// Clip the y range (and the bands) to this interval, e.g. E in [0, 1].
+    pub clip: Option<(f64, f64)>,
+    /// The curves.
+    pub curves: Vec<Curve>,
+}
+
+impl CurvePanel {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let (x0, x1) = extent(self.curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
+        let ys = self.curves.iter().flat_map(|c| c.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]));
+        let (y0, y1) = extent(ys.filter(|v| !self.log_y || *v > 0.0));
+        let (y0, y1) = match self.clip {
+            Some((a, b)) => (y0.max(a), y1.min(b)),
+            None => (y0, y1),
+        };
+        let clip = |y: f64| self.clip.map_or(y, |(a, b)| y.clamp(a, b));
+        let entries = self.curves.len();
+        let xr = padded(x0, x1, if self.bars { 0.1 } else { 0.05 });
+        let int_fmt = |v: &f64| if (v - v.round()).abs() < 1e-9 { format!("{:.0}", v) } else { String::new() };
+        let empty: Vec<String> = Vec::new();
+        let cats = self.categories.as_ref().unwrap_or(&empty);
+        let fmt = category_label(cats);
+        macro_rules! body {
+            ($c:expr) => {{
+                let mut c = $c;
+                let mut mesh = c.configure_mesh();
+                mesh.x_desc(self.x_desc.as_str())
+                    .y_desc(self.y_desc.as_str())
+                    .label_style(font(TICK))
+                    .axis_desc_style(font(AXIS))
+                    .light_line_style(BLACK.mix(0.05));
+                if self.categories.is_some() {
+                    mesh.x_labels(4 * cats.len() + 4).x_label_formatter(&fmt);
+                } else if self.integer_x {
+                    mesh.x_label_formatter(&int_fmt);
+                } else {
+                    mesh.x_label_formatter(&tick);
+                }
+                if !self.log_y {
+                    mesh.y_label_formatter(&tick);
+                }
+                mesh.draw()?;
+                for cv in &self.curves {
+                    let xs: Vec<f64> = cv.points.iter().map(|p| p.0).collect();
+                    let lo: Vec<f64> = cv.points.iter().map(|p| p.1 - p.2).collect();
+                    let hi: Vec<f64> = cv.points.iter().map(|p| p.1 + p.2).collect();
+                    if self.bars {
+                        for p in &cv.points {
+                            if p.2 > 0.0 {
+                                c.draw_series(super::plot::error_bar(
+                                    p.0,
+                                    clip(p.1 - p.2),
+                                    clip(p.1 + p.2),
+                                    0.04,
+                                    cv.color.stroke_width(2),
+                                ))?;
+                            }
+                        }
+                    } else if cv.points.iter().any(|p| p.2 > 0.0) {
+                        let poly: Vec<(f64, f64)> = super::plot::band(&xs, &lo, &hi)
+                            .into_iter()
+                            .map(|(x, y)| (x, if self.log_y { y.max(y0 * 0.5) } else { clip(y) }))
+                            .collect();
+                        c.draw_series(std::iter::once(Polygon::new(poly, cv.color.mix(0.18).filled())))?;
+                    }
+                    let pts: Vec<(f64, f64)> = cv.points.iter().map(|p| (p.0, p.1)).collect();
+                    let style = cv.color.stroke_width(2);
+                    if cv.dashed {
+                        if !self.bars {
+                            c.draw_series(DashedLineSeries::new(pts.clone(), 8, 5, style))?;
+                        }
+                        c.draw_series(pts.iter().map(|&p| Circle::new(p, 5, cv.color.stroke_width(2))))?
+                            .label(cv.name.clone())
+                            .legend(move |(x, y)| {
+                                EmptyElement::at((x, y))
+                                    + PathElement::new(vec![(0, 0), (24, 0)], style)
+                                    + Circle::new((12, 0), 4, style)
+                            });
+                    } else {
+                        if !self.bars {
+                            c.draw_series(LineSeries::new(pts.clone(), style))?;
+                        }
+                        c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, cv.color.filled())))?
+                            .label(cv.name.clone())
+                            .legend(move |(x, y)| {
+                                EmptyElement::at((x, y))
+                                    + PathElement::new(vec![(0, 0), (24, 0)], style)
+                                    + Circle::new((12, 0), 4, style.filled())
+                            });
+                    }
+                }
+                legend(&mut c, SeriesLabelPosition::UpperRight)
+            }};
+        }
+        let plot_px = f64::from(area.dim_in_pixel().1).max(200.0) - 130.0;
+        if self.log_y {
+            let (y0, y1) = if y0.is_finite() && y1 > y0 { (y0 / 2.0, y1 * 2.0) } else { (0.1, 10.0) };
+            let top = 10f64.powf(headroom(y0.log10(), y1.log10(), entries, plot_px));
+            body!(chart(area, &self.title).build_cartesian_2d(xr, (y0..top).log_scale())?)
+        } else {
+            let y = padded(y0, y1, 0.06);
+            body!(chart(area, &self.title).build_cartesian_2d(xr, y.start..headroom(y.start, y.end, entries, plot_px))?)
+        }
+    }
+}
+
+/// Panels side by side.
+pub struct Panels {
+    /// The panels, left to right.
+    pub panels: Vec<CurvePanel>,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+impl Figure for Panels {
+    fn size(&self) -> (u32, u32) {
+        (if self.panels.len() > 2 { 1500 } else { 1200 }, self.height)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let parts = root.split_evenly((1, self.panels.len().max(1)));
+        for (p, a) in self.panels.iter().zip(&parts) {
+            p.draw(a)?;
+        }
+        Ok(())
+    }
+}
+
+/// The figure of `sweep --report`: E and D against the swept value, per planner.
+pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummary)]) -> Result<Vec<Rendered>> {
+    let mut values: Vec<String> = Vec::new();
+    for (v, _) in rows {
+        if !values.contains(v) {
+            values.push(v.clone());
+        }
+    }
+    let numeric: Option<Vec<f64>> = values.iter().map(|v| v.parse::<f64>().ok()).collect();
+    let x_of = |v: &str| -> f64 {
+        match &numeric {
+            Some(_) => v.parse().unwrap_or(f64::NAN),
+            None => values.iter().position(|w| w == v).map_or(f64::NAN, |k| k as f64),
+        }
+    };
+    let mut planners: Vec<String> = Vec::new();
+    for (_, s) in rows {
+        if !planners.contains(&s.planner) {
+            planners.push(s.planner.clone());
+        }
+    }
+    let curves = |f: &dyn Fn(&PlannerSummary) -> (f64, f64)| -> Vec<Curve> {
+        planners
+            .iter()
+            .map(|p| Curve {
+                name: p.clone(),
+                color: planner_color(p),
+                points: rows
+                    .iter()
+                    .filter(|(_, s)| &s.planner == p)
+                    .map(|(v, s)| {
+                        let (m, c) = f(s);
+                        (x_of(v), m, c)
+                    })
+                    .collect(),
+                dashed: false,
+            })
+            .collect()
+    };
+    let cats = numeric.is_none().then(|| values.clone());
+    let fig = Panels {
+        height: 560,
+        panels: vec![
+            CurvePanel {
+                title: format!("E against {param} — {scenario}"),
+                x_desc: param.to_string(),
+                y_desc: "eavesdropping ratio E".into(),
+                log_y: false,
+                categories: cats.clone(),
+                bars: false,
+                integer_x: false,
+                clip: Some((0.0, 1.0)),
+                curves: curves(&|s| (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95)),
+            },
+            CurvePanel {
+                title: format!("D against {param} — {scenario}"),
+                x_desc: param.to_string(),
+                y_desc: "mean disguise D (7)".into(),
+                log_y: false,
+                categories: cats,
+                bars: false,
+                integer_x: false,
+                clip: None,
+                curves: curves(&|s| (s.mean_disguise.mean, s.mean_disguise.ci95)),
+            },
+        ],
+    };
+    let runs = rows.first().map_or(0, |r| r.1.runs);
+    Ok(vec![render(
+        "sweep",
+        format!(
+            "E (left) and D (right) against {param}, per planner: means over {runs} runs per point, shaded bands the 95% confidence intervals."
+        ),
+        &fig,
+    )?])
+}
+
+/// One planner's Table II figures on one case.
+#[derive(Clone, Debug)]
+pub struct Table2Point {
+    /// Case number, 1–6.
+    pub case: usize,
+    /// Umbra's planner.
+    pub planner: String,
+    /// E: mean and CI.
+    pub e: (f64, f64),
+    /// D: mean and CI.
+    pub d: (f64, f64),
+    /// The paper's E and D for the corresponding method (NaN where it has none).
+    pub paper: (f64, f64),
+}
+
+/// Table II as a figure: E per case, and D relative to the proposed method (Umbra's
+/// rrt-paper, the paper's proposed), each beside the paper's numbers.
+pub fn table2_figure(points: &[Table2Point]) -> Result<Rendered> {
+    let planners = ["rrt-paper", "random", "complete", "rrt"];
+    let paper_name = |p: &str| match p {
+        "rrt-paper" => Some("proposed"),
+        "random" => Some("random"),
+        "complete" => Some("complete"),
+        _ => None,
+    };
+    let base_d =
+        |case: usize| points.iter().find(|q| q.case == case && q.planner == "rrt-paper").map(|q| (q.d.0, q.paper.1));
+    let mut e_curves = Vec::new();
+    let mut d_curves = Vec::new();
+    for (k, p) in planners.iter().enumerate() {
+        let pts: Vec<&Table2Point> = points.iter().filter(|q| q.planner == *p).collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let dx = (k as f64 - 1.5) * 0.08;
+        let col = planner_color(p);
+        e_curves.push(Curve {
+            name: format!("Umbra {p}"),
+            color: col,
+            points: pts.iter().map(|q| (q.case as f64 + dx, q.e.0, q.e.1)).collect(),
+            dashed: false,
+        });
+        let ratio = |q: &Table2Point| base_d(q.case).map_or((f64::NAN, 0.0), |(b, _)| (q.d.0 / b, q.d.1 / b));
+        d_curves.push(Curve {
+            name: format!("Umbra {p}"),
+            color: col,
+            points: pts
+                .iter()
+                .map(|q| {
+                    let (r, c) = ratio(q);
+                    (q.case as f64 + dx, r, c)
+                })
+                .filter(|p| p.1.is_finite())
+                .collect(),
+            dashed: false,
+        });
+        if let Some(pn) = paper_name(p) {
+            let pe: Vec<(f64, f64, f64)> = pts
+                .iter()
+                .filter(|q| q.paper.0.is_finite())
+                .map(|q| (q.case as f64 + dx + 0.035, q.paper.0, 0.0))
+                .collect();
+            if !pe.is_empty() {
+                e_curves.push(Curve { name: format!("paper: {pn}"), color: col, points: pe, dashed: true });
+            }
+            let pd: Vec<(f64, f64, f64)> = pts
+                .iter()
+                .filter_map(|q| base_d(q.case).map(|(_, b)| (q.case as f64 + dx + 0.035, q.paper.1 / b, 0.0)))
+                .filter(|p| p.1.is_finite())
+                .collect();
+            if !pd.is_empty() {
+                d_curves.push(Curve { name: format!("paper: {pn}"), color: col, points: pd, dashed: true });
+            }
+        }
+    }
+    let fig = Panels {
+        height: 600,
+        panels: vec![
+            CurvePanel {
+                title: "Table II: eavesdropping ratio E".into(),
+                x_desc: "case".into(),
+                y_desc: "E".into(),
+                log_y: false,
+                categories: None,
+                bars: true,
+                integer_x: true,
+                clip: Some((0.0, 1.0)),
+                curves: e_curves,
+            },
+            CurvePanel {
+                title: "Table II: D relative to the proposed method".into(),
+                x_desc: "case".into(),
+                y_desc: "D ÷ D(rrt-paper / proposed)".into(),
+                log_y: false,
+                categories: None,
+                bars: true,
+                integer_x: true,
+                clip: None,
+                curves: d_curves,
+            },
+        ],
+    };
+    render(
+        "table2",
+        "Table II beside the paper: E per case (left) and D relative to the proposed method (right; the paper's D is on an unstated scale, so only ratios compare). Solid: Umbra, mean ± 95% CI (bars shaded); dashed with hollow markers: the paper's numbers. Points are offset sideways per planner.",
+        &fig,
+    )
+}
+
+/// One Table III point: an axis (L, N or M), its value, a planner, Umbra's median plan
+/// time and the paper's.
+#[derive(Clone, Debug)]
+pub struct Table3Point {
+    /// `L`, `N` or `M`.
+    pub axis: String,
+    /// The axis value.
+    pub value: f64,
+    /// Planner.
+    pub planner: String,
+    /// Umbra's median plan time per interval, ms.
+    pub ms: f64,
+    /// The paper's, s (NaN where blank).
+    pub paper_s: f64,
+}
+
+/// Table III as a figure: plan time against L, N and M, Umbra beside the paper (log scale).
+pub fn table3_figure(points: &[Table3Point]) -> Result<Rendered> {
+    let panels = ["L", "N", "M"]
+        .iter()
+        .map(|axis| {
+            let mut curves = Vec::new();
+            for (p, pn) in [("rrt-paper", "proposed"), ("complete", "complete")] {
+                let pts: Vec<&Table3Point> = points.iter().filter(|q| q.axis == *axis && q.planner == p).collect();
+                if pts.is_empty() {
+                    continue;
+                }
+                let col = planner_color(p);
+                curves.push(Curve {
+                    name: format!("Umbra {p}"),
+                    color: col,
+                    points: pts.iter().map(|q| (q.value, q.ms, 0.0)).collect(),
+                    dashed: false,
+                });
+                let paper: Vec<(f64, f64, f64)> = pts
+                    .iter()
+                    .filter(|q| q.paper_s.is_finite() && q.paper_s > 0.0)
+                    .map(|q| (q.value, q.paper_s * 1e3, 0.0))
+                    .collect();
+                if !paper.is_empty() {
+                    curves.push(Curve { name: format!("paper: {pn}"), color: col, points: paper, dashed: true });
+                }
+            }
+            CurvePanel {
+                title: format!("Table III: plan time against {axis}"),
+                x_desc: match *axis {
+                    "L" => "L (slots per interval)".into(),
+                    "N" => "N (UAVs)".into(),
+                    _ => "M (nodes)".into(),
+                },
+                y_desc: "median plan time per interval (ms, log)".into(),
+                log_y: true,
+                categories: None,
+                bars: false,
+                integer_x: true,
+                clip: None,
+                curves,
+            }
+        })
+        .collect();
+    render(
+        "table3",
+        "Table III beside the paper: median plan time per interval against L, N and M (log scale). Solid: Umbra on this machine; dashed with hollow markers: the paper (MATLAB, i7-7500U), converted to ms.",
+        &Panels { panels, height: 560 },
+    )
+}
+
+/// One Fig. 12 point.
+#[derive(Clone, Debug)]
+pub struct Fig12Point {
+    /// `C`, `N` or `M`.
+    pub axis: String,
+    /// The axis value.
+    pub value: f64,
+    /// D: mean and CI.
+    pub d: (f64, f64),
+    /// E: mean and CI.
+    pub e: (f64, f64),
+}
+
+/// Fig. 12 as figures: D (the paper's curves) and E against C, N and M, with 95% CI bands.
+pub fn fig12_figures(points: &[Fig12Point], runs: usize) -> Result<Vec<Rendered>> {
+    let panels = |metric: &str, y_desc: &str, f: &dyn Fn(&Fig12Point) -> (f64, f64)| -> Vec<CurvePanel> {
+        let clip = (metric == "E").then_some((0.0, 1.0));
+        [("C", "C (dB)"), ("N", "N (UAVs)"), ("M", "M (nodes)")]
+            .iter()
+            .map(|(axis, desc)| CurvePanel {
+                title: format!("Fig. 12: {metric} against {axis}"),
+                x_desc: desc.to_string(),
+                y_desc: y_desc.to_string(),
+                log_y: false,
+                categories: None,
+                bars: false,
+                integer_x: true,
+                clip,
+                curves: vec![Curve {
+                    name: "Umbra rrt-paper, mean ± 95% CI".into(),
+                    color: planner_color("rrt-paper"),
+                    points: points
+                        .iter()
+                        .filter(|p| p.axis == *axis)
+                        .map(|p| {
+                            let (m, c) = f(p);
+                            (p.value, m, c)
+                        })
+                        .collect(),
+                    dashed: false,
+                }],
+            })
+            .collect()
+    };
+    Ok(vec![
+        render(
+            "fig12",
+            format!(
+                "Fig. 12: rrt-paper's mean disguise D against C, N and M around Case 5, {runs} runs per point; shaded: 95% confidence bands. The paper gives curves only (its trends are in reproduce.md)."
+            ),
+            &Panels { panels: panels("D", "mean disguise D (7)", &|p| p.d), height: 540 },
+        )?,
+        render(
+            "fig12_e",
+            format!(
+                "The same points: eavesdropping ratio E against C, N and M, {runs} runs per point, 95% confidence bands."
+            ),
+            &Panels { panels: panels("E", "eavesdropping ratio E", &|p| p.e), height: 540 },
+        )?,
+    ])
+}

@@ -1,0 +1,378 @@
+//! Per-step figures of a flown mission, for plots and reports.
+//!
+//! [`Series::new`] recomputes, from a scenario and a [`Trajectory`] alone, what
+//! [`evaluate`](crate::evaluate()) aggregates: F_j of (3) in dB at every step and node, the
+//! threshold C of (10) that applies, δ_ih of (11), d_ij and the interval means of (12), and
+//! g_ij of (7) for every UAV, node and step. It uses the same model functions in the same
+//! order as the evaluator, so its aggregates ([`Series::eavesdropping_ratio`],
+//! [`Series::mean_disguise`], the minimum margins) equal the evaluator's exactly.
+//!
+//! [`LoneUavRegion`] is the set of horizontal positions from which one UAV at a given
+//! altitude alone meets (10) for every node: the intersection of one disc per node.
+//!
+//! Steps are numbered as in trajectory.csv: 0 is the start, 1..=K·L are the slots flown.
+//! Per-step vectors indexed by step have K·L + 1 entries; those of (7), which needs a
+//! previous state, have K·L entries, index `step − 1`.
+
+use crate::evaluate::EvaluateError;
+use crate::mission::Trajectory;
+use crate::model::channel::linear_to_db;
+use crate::model::constraints::min_separation_m;
+use crate::model::disguise::{bearing, slot_change};
+use crate::model::{Model, Point, distance};
+use crate::scenario::Scenario;
+
+/// Per-step figures of one flown mission. See the [module docs](self).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// L, slots per interval.
+    pub slots: usize,
+    /// t = step·τ in seconds, steps 0..=K·L.
+    pub time_s: Vec<f64>,
+    /// C in dB at steps 0..=K·L (step 0 shows the threshold of step 1).
+    pub threshold_db: Vec<f64>,
+    /// `snr_db[j][step]`: 10·log10 F_j of (3) at node j, steps 0..=K·L.
+    pub snr_db: Vec<Vec<f64>>,
+    /// `positions_m[i][step]`: UAV i's position, steps 0..=K·L.
+    pub positions_m: Vec<Vec<Point>>,
+    /// `distance_m[i][j][step]`: d_ij, steps 0..=K·L.
+    pub distance_m: Vec<Vec<Vec<f64>>>,
+    /// Minimum pairwise δ_ih of (11) at steps 0..=K·L; `None` for a lone UAV.
+    pub min_separation_m: Option<Vec<f64>>,
+    /// `disguise[i][j][step − 1]`: g_ij of (7), steps 1..=K·L.
+    pub disguise: Vec<Vec<Vec<f64>>>,
+    /// `interval_mean_distance_m[i][j][k]`: the mean of d_ij over interval k's L slots (12).
+    pub interval_mean_distance_m: Vec<Vec<Vec<f64>>>,
+    /// D_i of (12), m.
+    pub mean_distance_min_m: Vec<f64>,
+    /// d_safe of (11), m.
+    pub d_safe_m: f64,
+}
+
+impl Series {
+    /// Recomputes the per-step figures of `trajectory` flown in `scenario`.
+    ///
+    /// Fails, like [`evaluate`](crate::evaluate()), when the trajectory does not have one
+    /// row of K·L + 1 states per UAV of the scenario.
+    pub fn new(scenario: &Scenario, trajectory: &Trajectory) -> Result<Self, EvaluateError> {
+        let model = Model::new(scenario);
+        let (n, m) = (scenario.uavs.len(), scenario.nodes.len());
+        let steps = scenario.mission.total_steps();
+        let slots = scenario.mission.slots;
+        if trajectory.states.len() != n {
+            return Err(EvaluateError(format!("{} UAVs recorded, the scenario has {n}", trajectory.states.len())));
+        }
+        if let Some((i, s)) = trajectory.states.iter().enumerate().find(|(_, s)| s.len() != steps + 1) {
+            return Err(EvaluateError(format!(
+                "`{}` has {} states; steps 0..={steps} need {}",
+                scenario.uavs[i].name,
+                s.len(),
+                steps + 1
+            )));
+        }
+        let positions_m: Vec<Vec<Point>> =
+            trajectory.states.iter().map(|s| s.iter().map(|st| st.position_m).collect()).collect();
+        let time_s = (0..=steps).map(|k| k as f64 * scenario.mission.slot_s).collect();
+        let threshold_db = (0..=steps).map(|k| scenario.eavesdropping.threshold_db_at(k.max(1))).collect();
+        let mut snr_db = vec![Vec::with_capacity(steps + 1); m];
+        let mut separation = Vec::with_capacity(steps + 1);
+        let mut at: Vec<Point> = vec![[0.0; 3]; n];
+        for step in 0..=steps {
+            for (p, s) in at.iter_mut().zip(&positions_m) {
+                *p = s[step];
+            }
+            for (j, q) in model.nodes.iter().enumerate() {
+                snr_db[j].push(linear_to_db(model.budget.combined(&at, q))); // (3)
+            }
+            if let Some(d) = min_separation_m(&at) {
+                separation.push(d); // (11)
+            }
+        }
+        let mut distance_m = vec![vec![Vec::with_capacity(steps + 1); m]; n];
+        let mut disguise = vec![vec![Vec::with_capacity(steps); m]; n];
+        let mut interval_mean_distance_m = vec![vec![Vec::with_capacity(scenario.mission.intervals); m]; n];
+        for (i, path) in positions_m.iter().enumerate() {
+            for (j, q) in model.nodes.iter().enumerate() {
+                let mut prev = bearing(&path[0], q);
+                distance_m[i][j].push(distance(&path[0], q));
+                let mut sum = 0.0;
+                for (step, p) in path.iter().enumerate().skip(1) {
+                    let next = bearing(p, q);
+                    disguise[i][j].push(slot_change(model.eta, prev, next) / model.slot_s); // (7)
+                    prev = next;
+                    let d = distance(p, q);
+                    distance_m[i][j].push(d);
+                    sum += d;
+                    if step % slots == 0 {
+                        interval_mean_distance_m[i][j].push(sum / slots as f64); // (12)
+                        sum = 0.0;
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            slots,
+            time_s,
+            threshold_db,
+            snr_db,
+            positions_m,
+            distance_m,
+            min_separation_m: (n > 1).then_some(separation),
+            disguise,
+            interval_mean_distance_m,
+            mean_distance_min_m: model.mean_distance_min_m,
+            d_safe_m: model.d_safe_m,
+        })
+    }
+
+    /// K·L, the number of slots flown.
+    pub fn steps(&self) -> usize {
+        self.time_s.len() - 1
+    }
+
+    /// Per step 0..=K·L, the smallest F_j over the nodes, dB.
+    pub fn min_snr_db(&self) -> Vec<f64> {
+        (0..=self.steps()).map(|k| self.snr_db.iter().map(|s| s[k]).fold(f64::INFINITY, f64::min)).collect()
+    }
+
+    /// Whether (10) holds for every node at `step`.
+    pub fn eavesdropping_at(&self, step: usize) -> bool {
+        self.snr_db.iter().all(|s| s[step] - self.threshold_db[step] >= 0.0)
+    }
+
+    /// E: the share of steps 1..=K·L at which (10) holds for every node.
+    pub fn eavesdropping_ratio(&self) -> f64 {
+        (1..=self.steps()).filter(|&k| self.eavesdropping_at(k)).count() as f64 / self.steps() as f64
+    }
+
+    /// D: the mean of g_ij over steps 1..=K·L, UAVs and nodes (summed in the evaluator's order).
+    pub fn mean_disguise(&self) -> f64 {
+        let mut sum = 0.0;
+        for k in 0..self.steps() {
+            for per_node in &self.disguise {
+                for g in per_node {
+                    sum += g[k];
+                }
+            }
+        }
+        let pairs: usize = self.disguise.iter().map(Vec::len).sum();
+        sum / (self.steps() * pairs) as f64
+    }
+
+    /// min over steps 1..=K·L and nodes of 10·log10 F_j − C, dB.
+    pub fn min_snr_margin_db(&self) -> f64 {
+        self.snr_db
+            .iter()
+            .flat_map(|s| (1..=self.steps()).map(move |k| s[k] - self.threshold_db[k]))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// min over steps 1..=K·L of δ_ih, m; `None` for a lone UAV.
+    pub fn min_separation(&self) -> Option<f64> {
+        self.min_separation_m.as_ref().and_then(|s| s[1..].iter().copied().reduce(f64::min))
+    }
+
+    /// min over intervals, UAVs and nodes of (mean d_ij − D_i), m.
+    pub fn min_mean_distance_margin_m(&self) -> f64 {
+        self.interval_mean_distance_m
+            .iter()
+            .zip(&self.mean_distance_min_m)
+            .flat_map(|(per_node, d_min)| per_node.iter().flatten().map(move |mean| mean - d_min))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// UAV i's g_ij over every node and step 1..=K·L, sorted ascending: the sample of its
+    /// disguise CDF.
+    pub fn disguise_sorted(&self, uav: usize) -> Vec<f64> {
+        let mut v: Vec<f64> = self.disguise[uav].iter().flatten().copied().collect();
+        v.sort_by(f64::total_cmp);
+        v
+    }
+
+    /// The team's mean altitude over UAVs and steps 0..=K·L, m.
+    pub fn mean_altitude_m(&self) -> f64 {
+        let count: usize = self.positions_m.iter().map(Vec::len).sum();
+        self.positions_m.iter().flatten().map(|p| p[2]).sum::<f64>() / count as f64
+    }
+}
+
+/// The largest threshold C of a scenario's schedule, dB.
+pub fn max_threshold_db(scenario: &Scenario) -> f64 {
+    scenario.eavesdropping.schedule.iter().map(|c| c.threshold_db).fold(scenario.eavesdropping.threshold_db, f64::max)
+}
+
+/// Where one UAV alone, at a given altitude, meets (10) for every node: within the lone
+/// link range `LinkBudget::range_m(C)` of every node in 3-D, i.e. inside one horizontal
+/// disc per node. The region is convex (an intersection of discs) and may be empty.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoneUavRegion {
+    /// The UAV's altitude, m.
+    pub altitude_m: f64,
+    /// The threshold C, dB.
+    pub threshold_db: f64,
+    /// The lone link range at C, m.
+    pub range_m: f64,
+    /// Per node: the disc's centre (x, y) and horizontal radius, or `None` when the node is
+    /// out of range at this altitude whatever the horizontal position.
+    pub discs: Vec<Option<([f64; 2], f64)>>,
+}
+
+impl LoneUavRegion {
+    /// The region of a scenario's channel and nodes for a UAV at `altitude_m` and threshold
+    /// `threshold_db`.
+    pub fn new(scenario: &Scenario, altitude_m: f64, threshold_db: f64) -> Self {
+        let range_m = Model::new(scenario).budget.range_m(threshold_db);
+        let discs = scenario
+            .nodes
+            .iter()
+            .map(|n| {
+                let [x, y, z] = n.position_m;
+                let dz = altitude_m - z;
+                (range_m > dz.abs()).then(|| ([x, y], (range_m * range_m - dz * dz).sqrt()))
+            })
+            .collect();
+        Self { altitude_m, threshold_db, range_m, discs }
+    }
+
+    /// Whether (x, y) lies in the region.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        self.discs.iter().all(|d| d.is_some_and(|([cx, cy], r)| (x - cx).hypot(y - cy) <= r))
+    }
+
+    /// How deep (x, y) lies inside the region: min over nodes of radius − distance to the
+    /// centre (negative outside).
+    fn depth(&self, x: f64, y: f64) -> f64 {
+        self.discs
+            .iter()
+            .map(|d| d.map_or(f64::NEG_INFINITY, |([cx, cy], r)| r - (x - cx).hypot(y - cy)))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The region's boundary as a closed polygon of `points` vertices, or `None` when the
+    /// region is empty (or thinner than about 1/200 of the smallest disc's diameter).
+    ///
+    /// Finds the deepest point of a 201 × 201 grid over the smallest disc, then casts rays
+    /// from it: the exit distance along each ray is exact for every disc.
+    pub fn boundary(&self, points: usize) -> Option<Vec<[f64; 2]>> {
+        let discs: Vec<([f64; 2], f64)> = self.discs.iter().copied().collect::<Option<_>>()?;
+        let &([cx, cy], r) = discs.iter().min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let grid = 200;
+        let mut best = (f64::NEG_INFINITY, [cx, cy]);
+        for a in 0..=grid {
+            for b in 0..=grid {
+                let x = cx - r + 2.0 * r * a as f64 / grid as f64;
+                let y = cy - r + 2.0 * r * b as f64 / grid as f64;
+                let d = self.depth(x, y);
+                if d > best.0 {
+                    best = (d, [x, y]);
+                }
+            }
+        }
+        if best.0 <= 0.0 || points < 3 {
+            return None;
+        }
+        let [px, py] = best.1;
+        let polygon = (0..points)
+            .map(|k| {
+                let (s, c) = (std::f64::consts::TAU * k as f64 / points as f64).sin_cos();
+                let t = discs
+                    .iter()
+                    .map(|&([qx, qy], r)| {
+                        // |p + t·u − q| = r with p inside: t = −b + √(b² − (|p − q|² − r²)).
+                        let (dx, dy) = (px - qx, py - qy);
+                        let b = dx * c + dy * s;
+                        -b + (b * b - (dx * dx + dy * dy - r * r)).max(0.0).sqrt()
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                [px + t * c, py + t * s]
+            })
+            .collect();
+        Some(polygon)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::PlannerKind;
+    use crate::{evaluate, mission, plan};
+
+    fn flown(text: &str, kind: PlannerKind, intervals: usize) -> (Scenario, Trajectory) {
+        let mut s = Scenario::from_toml_str(text).unwrap();
+        s.mission.intervals = intervals;
+        s.planner.samples = 300;
+        let mut p = plan::build(kind, &s);
+        let record = mission::fly(&s, p.as_mut(), 3, &mut |_, _| {});
+        (s, record.trajectory)
+    }
+
+    #[test]
+    fn aggregates_equal_the_evaluator() {
+        for (text, kind) in [
+            (crate::scenarios::CASE1, PlannerKind::Random),
+            (crate::scenarios::CASE5, PlannerKind::Random),
+            (crate::scenarios::CASE5, PlannerKind::RrtPaper),
+        ] {
+            let (mut s, t) = flown(text, kind, 3);
+            s.eavesdropping.schedule = vec![crate::scenario::ThresholdChange { from_step: 20, threshold_db: 3.5 }];
+            let e = evaluate(&s, &t).unwrap();
+            let series = Series::new(&s, &t).unwrap();
+            assert_eq!(series.steps(), e.steps);
+            assert_eq!(series.eavesdropping_ratio(), e.eavesdropping_ratio);
+            assert_eq!(series.mean_disguise(), e.mean_disguise);
+            assert_eq!(series.min_snr_margin_db(), e.min_snr_margin_db);
+            assert_eq!(series.min_separation(), e.min_separation_m);
+            assert_eq!(series.min_mean_distance_margin_m(), e.min_mean_distance_margin_m);
+            assert_eq!(series.threshold_db[20], 3.5);
+            assert_eq!(series.threshold_db[0], 3.0);
+            for (i, u) in e.uavs.iter().enumerate() {
+                let mean = series.disguise_sorted(i).iter().sum::<f64>() / (e.steps * s.nodes.len()) as f64;
+                assert!((mean - u.mean_disguise).abs() <= 1e-12 * u.mean_disguise.abs().max(1.0));
+            }
+            for (j, nd) in e.nodes.iter().enumerate() {
+                let min =
+                    (1..=e.steps).map(|k| series.snr_db[j][k] - series.threshold_db[k]).fold(f64::INFINITY, f64::min);
+                assert_eq!(min, nd.min_snr_margin_db);
+            }
+        }
+    }
+
+    #[test]
+    fn shape_errors_are_reported() {
+        let (s, mut t) = flown(crate::scenarios::CASE1, PlannerKind::Random, 1);
+        t.states[0].pop();
+        assert!(Series::new(&s, &t).is_err());
+        t.states.clear();
+        assert!(Series::new(&s, &t).is_err());
+    }
+
+    #[test]
+    fn lone_region_by_hand() {
+        // Case 1: one node at the origin; range at 3 dB is 10^((60 − 3)/20) = 707.9 m; at 400 m
+        // altitude the disc's radius is √(707.9² − 400²) = 584.1 m.
+        let s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        let r = LoneUavRegion::new(&s, 400.0, 3.0);
+        let expect = (10f64.powf(57.0 / 20.0).powi(2) - 400.0f64.powi(2)).sqrt();
+        assert!((r.discs[0].unwrap().1 - expect).abs() < 1e-9);
+        assert!(r.contains(0.0, 584.0) && !r.contains(0.0, 585.0));
+        let poly = r.boundary(64).unwrap();
+        for p in &poly {
+            assert!((p[0].hypot(p[1]) - expect).abs() < 1e-6, "{p:?}");
+        }
+        // Case 5's three nodes: (0, 200) is within 584 m of all three; every boundary vertex
+        // lies on the edge of the intersection.
+        let mut c5 = Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
+        let r5 = LoneUavRegion::new(&c5, 400.0, 3.0);
+        assert!(r5.contains(0.0, 200.0));
+        for [x, y] in r5.boundary(90).unwrap() {
+            let depth = r5.depth(x, y);
+            assert!(depth.abs() < 1e-6, "({x}, {y}): {depth}");
+        }
+        // Spread nodes: no single position reaches them all.
+        c5.nodes[2].position_m = [0.0, 2000.0, 0.0];
+        assert!(LoneUavRegion::new(&c5, 400.0, 3.0).boundary(64).is_none());
+        // Too high to reach any node at all.
+        assert!(LoneUavRegion::new(&s, 800.0, 3.0).discs[0].is_none());
+        assert_eq!(max_threshold_db(&s), 3.0);
+    }
+}
