@@ -200,6 +200,11 @@ pub fn tick(v: &f64) -> String {
     }
 }
 
+/// A tick label for log axes: powers of ten as `1e4` beyond 10⁴ or below 10⁻², else [`tick`].
+pub fn log_tick(v: &f64) -> String {
+    if *v >= 1e4 || (*v > 0.0 && *v < 1e-2) { format!("{v:.0e}") } else { tick(v) }
+}
+
 /// The top of a y range `lo..hi` raised so that a legend of `entries` lines in the upper
 /// corner of a plot `plot_px` pixels high covers no data.
 pub fn headroom(lo: f64, hi: f64, entries: usize, plot_px: f64) -> f64 {

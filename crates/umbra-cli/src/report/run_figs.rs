@@ -62,8 +62,14 @@ impl Figure for Tracks<'_, '_> {
         let s = &d.series;
         let xs = s.positions_m.iter().flatten().map(|p| p[0]).chain(d.scenario.nodes.iter().map(|n| n.position_m[0]));
         let ys = s.positions_m.iter().flatten().map(|p| p[1]).chain(d.scenario.nodes.iter().map(|n| n.position_m[1]));
-        let (mut x0, mut x1) = extent(xs.chain(d.region_polygon.iter().flatten().map(|p| p[0])));
-        let (mut y0, mut y1) = extent(ys.chain(d.region_polygon.iter().flatten().map(|p| p[1])));
+        // With no common region, each node's lone-range circle is drawn: keep them in view.
+        let circles: Vec<[f64; 2]> = match d.region_polygon {
+            Some(_) => Vec::new(),
+            None => d.region.discs.iter().flatten().flat_map(|&([x, y], r)| [[x - r, y - r], [x + r, y + r]]).collect(),
+        };
+        let extra = || d.region_polygon.iter().flatten().chain(&circles);
+        let (mut x0, mut x1) = extent(xs.chain(extra().map(|p| p[0])));
+        let (mut y0, mut y1) = extent(ys.chain(extra().map(|p| p[1])));
         // Equal scales on both axes: widen the narrower range to the plot area's aspect.
         let (w, h) = self.size();
         let (pw, ph) = (f64::from(w - 78 - 40), f64::from(h - 52 - 70));
@@ -118,18 +124,13 @@ impl Figure for Tracks<'_, '_> {
                         if j == 0 {
                             series
                                 .label(format!(
-                                    "lone range of each node (z = {:.0} m, C = {} dB)",
+                                    "lone range of each node (z = {:.0} m, C = {} dB): no common region",
                                     d.region.altitude_m, d.region.threshold_db
                                 ))
                                 .legend(line_glyph(BLACK.mix(0.5).stroke_width(1)));
                         }
                     }
                 }
-                c.draw_series(std::iter::once(Text::new(
-                    "no single position reaches every node: lone-UAV region empty",
-                    (x0 + 0.02 * (x1 - x0), y1 - 0.02 * (y1 - y0)),
-                    font(15).color(&BLACK.mix(0.8)),
-                )))?;
             }
         }
         for (i, path) in s.positions_m.iter().enumerate() {
@@ -267,13 +268,15 @@ impl Figure for DisguiseCdf<'_, '_> {
         let d = self.0;
         let sorted: Vec<Vec<f64>> = (0..d.scenario.uavs.len()).map(|i| d.series.disguise_sorted(i)).collect();
         let (lo, hi) = extent(sorted.iter().flatten().copied());
+        let top = headroom(0.0, 1.02, sorted.len(), 480.0);
+        let y_fmt = |v: &f64| if *v > 1.0 + 1e-9 { String::new() } else { tick(v) };
         let mut c = chart(root, &title(d, "(d) CDF of disguise g_ij (7)"))
-            .build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..1.02)?;
+            .build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..top)?;
         c.configure_mesh()
             .x_desc("g_ij = (η·|Δα| + |Δd|)/τ (m/s; angle term weighted by η)")
             .y_desc("CDF (share of steps × nodes)")
             .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
+            .y_label_formatter(&y_fmt)
             .label_style(font(TICK))
             .axis_desc_style(font(AXIS))
             .light_line_style(BLACK.mix(0.05))
@@ -285,7 +288,7 @@ impl Figure for DisguiseCdf<'_, '_> {
                 .label(format!("{} (mean {mean:.2})", d.scenario.uavs[i].name))
                 .legend(line_glyph(col.stroke_width(3)));
         }
-        legend(&mut c, SeriesLabelPosition::LowerRight)
+        legend(&mut c, SeriesLabelPosition::UpperLeft)
     }
 }
 

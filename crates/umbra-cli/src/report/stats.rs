@@ -3,8 +3,8 @@
 //! numbers, the Fig. 12 curves).
 
 use super::plot::{
-    AXIS, DrawResult, Figure, Rendered, TICK, chart, ecdf, extent, font, headroom, legend, line_glyph, padded,
-    planner_color, render, tick,
+    AXIS, DrawResult, Figure, Rendered, TICK, chart, ecdf, extent, font, headroom, legend, line_glyph, log_tick,
+    padded, planner_color, render, tick,
 };
 use crate::commands::compare::PlannerSummary;
 use anyhow::Result;
@@ -104,11 +104,16 @@ impl Figure for Cdfs {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (lo, hi) = extent(self.curves.iter().flat_map(|c| c.2.iter().copied()).filter(|v| !self.log_x || *v > 0.0));
         let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (1.0, 10.0) };
+        // Room above CDF = 1 for the legend; no tick labels there.
+        let top = headroom(0.0, 1.02, self.curves.len(), 480.0);
+        let y_fmt = |v: &f64| if *v > 1.0 + 1e-9 { String::new() } else { tick(v) };
         macro_rules! body {
             ($c:expr) => {{
                 let mut c = $c;
                 c.configure_mesh()
                     .x_desc(self.x_desc.as_str())
+                    .x_label_formatter(&log_tick)
+                    .y_label_formatter(&y_fmt)
                     .y_desc("CDF")
                     .label_style(font(TICK))
                     .axis_desc_style(font(AXIS))
@@ -120,14 +125,14 @@ impl Figure for Cdfs {
                         .label(name.clone())
                         .legend(line_glyph(col.stroke_width(3)));
                 }
-                legend(&mut c, SeriesLabelPosition::LowerRight)
+                legend(&mut c, SeriesLabelPosition::UpperLeft)
             }};
         }
         if self.log_x {
             let hi = if hi > lo { hi } else { lo * 10.0 };
-            body!(chart(root, &self.title).build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), 0.0..1.02)?)
+            body!(chart(root, &self.title).build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), 0.0..top)?)
         } else {
-            body!(chart(root, &self.title).build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..1.02)?)
+            body!(chart(root, &self.title).build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..top)?)
         }
     }
 }
@@ -290,7 +295,9 @@ impl CurvePanel {
                 } else {
                     mesh.x_label_formatter(&tick);
                 }
-                if !self.log_y {
+                if self.log_y {
+                    mesh.y_label_formatter(&log_tick);
+                } else {
                     mesh.y_label_formatter(&tick);
                 }
                 mesh.draw()?;
