@@ -37,7 +37,7 @@
   scene.add(sun);
 
   var camera = new THREE.PerspectiveCamera(45, host.clientWidth / host.clientHeight, 1, span * 50);
-  camera.position.copy(centre).add(new THREE.Vector3(-0.4 * span, 0.55 * span, 0.7 * span));
+  camera.position.copy(centre).add(new THREE.Vector3(-0.45 * span, 0.7 * span, 0.9 * span));
   var controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.target.copy(centre).add(new THREE.Vector3(0, data.altitude / 2, 0));
   controls.update();
