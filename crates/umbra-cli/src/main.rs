@@ -62,6 +62,11 @@ enum Command {
         #[command(flatten)]
         generate: commands::generate::GenerateArgs,
     },
+    /// Time the planners on the paper's cases beside Table III, and tree growth against its floor.
+    Bench {
+        #[command(flatten)]
+        bench: commands::bench::BenchArgs,
+    },
     /// Validate a scenario and describe it.
     Check {
         /// The scenario file (TOML).
@@ -88,6 +93,7 @@ fn main() -> ExitCode {
             let line: Vec<String> = std::env::args().skip(1).collect();
             commands::generate::generate(&generate, &format!("umbra {}", line.join(" ")))
         }
+        Command::Bench { bench } => commands::bench::bench(&bench),
         Command::Check { scenario } => commands::check::check(&scenario),
         Command::Evaluate { scenario, trajectory } => commands::check::evaluate(&scenario, &trajectory),
     };

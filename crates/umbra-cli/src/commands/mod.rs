@@ -1,5 +1,6 @@
 //! One module per subcommand, and the options they share.
 
+pub mod bench;
 pub mod check;
 pub mod compare;
 pub mod generate;

@@ -140,7 +140,8 @@ fn case_scenarios() -> Result<Vec<Scenario>> {
         .collect()
 }
 
-fn machine() -> String {
+/// The CPU, core count and OS, for reports.
+pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|t| {
