@@ -1,5 +1,5 @@
-//! The file formats Umbra writes and reads: trajectory.csv, metrics.json, intervals.csv,
-//! timing.json. Their exact columns and keys are documented in the README; other tools
+//! The file formats Umbra writes and reads: trajectory.csv, track.csv, metrics.json,
+//! intervals.csv, timing.json. Their exact columns and keys are documented in the README; other tools
 //! depend on them, so change them only by adding.
 
 use crate::input::bad;
@@ -7,6 +7,8 @@ use anyhow::Result;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Duration;
+use umbra::continuous::ContinuousEvaluation;
+use umbra::execution::FineTrack;
 use umbra::mission::{MissionRecord, Trajectory};
 use umbra::model::dynamics::UavState;
 use umbra::{Evaluation, Scenario};
@@ -35,6 +37,32 @@ pub fn trajectory_csv(scenario: &Scenario, trajectory: &Trajectory) -> Result<Ve
                 num(s.position_m[1]),
                 num(s.position_m[2]),
                 num(s.heading_rad),
+            ])?;
+        }
+    }
+    Ok(w.into_inner()?)
+}
+
+/// The header of track.csv, exactly.
+pub const TRACK_HEADER: [&str; 7] = ["t_s", "uav", "x_m", "y_m", "z_m", "heading_rad", "speed_mps"];
+
+/// track.csv: the fine-step track of `flight`, one row per UAV per fine instant, time-major,
+/// full precision; speed_mps is the airspeed v of (1) over the step ending at that instant.
+pub fn track_csv(scenario: &Scenario, track: &FineTrack) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(TRACK_HEADER)?;
+    for k in 0..track.instants() {
+        let t = num(track.time_s(k));
+        for (uav, samples) in scenario.uavs.iter().zip(&track.samples) {
+            let s = &samples[k];
+            w.write_record([
+                t.as_str(),
+                uav.name.as_str(),
+                &num(s.position_m[0]),
+                &num(s.position_m[1]),
+                &num(s.position_m[2]),
+                &num(s.heading_rad),
+                &num(s.speed_mps),
             ])?;
         }
     }
@@ -124,6 +152,59 @@ struct Metrics<'a> {
     dynamics: Dynamics,
     per_uav: Vec<PerUav<'a>>,
     per_node: Vec<PerNode<'a>>,
+    execution: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    continuous: Option<Continuous<'a>>,
+}
+
+/// metrics.json's `continuous` object (umbra::continuous).
+#[derive(Serialize)]
+pub struct Continuous<'a> {
+    source: &'a str,
+    step_s: f64,
+    samples: usize,
+    eavesdropping_time_ratio: f64,
+    min_snr_margin_db: f64,
+    min_separation_m: Option<f64>,
+    max_tracking_error_m: f64,
+    min_mean_distance_margin_m: f64,
+    mean_disguise: f64,
+    bounds: Option<Bounds>,
+}
+
+#[derive(Serialize)]
+struct Bounds {
+    max_speed_ratio: f64,
+    max_turn_ratio: f64,
+    max_climb_ratio: f64,
+    min_z_m: f64,
+    max_z_m: f64,
+    violations: usize,
+}
+
+impl<'a> Continuous<'a> {
+    /// The JSON form of a between-slot evaluation.
+    pub fn of(c: &'a ContinuousEvaluation) -> Self {
+        Self {
+            source: c.source.word(),
+            step_s: c.step_s,
+            samples: c.samples,
+            eavesdropping_time_ratio: c.eavesdropping_time_ratio,
+            min_snr_margin_db: c.min_snr_margin_db,
+            min_separation_m: c.min_separation_m,
+            max_tracking_error_m: c.max_tracking_error_m,
+            min_mean_distance_margin_m: c.min_mean_distance_margin_m,
+            mean_disguise: c.mean_disguise,
+            bounds: c.bounds.map(|b| Bounds {
+                max_speed_ratio: b.max_speed_ratio,
+                max_turn_ratio: b.max_turn_ratio,
+                max_climb_ratio: b.max_climb_ratio,
+                min_z_m: b.min_z_m,
+                max_z_m: b.max_z_m,
+                violations: b.violations,
+            }),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -147,10 +228,16 @@ struct PerNode<'a> {
     min_snr_margin_db: f64,
 }
 
-/// metrics.json: every figure from the evaluator, plus what produced it.
+/// metrics.json: every figure from the evaluator, plus what produced it, and the
+/// between-slot figures `continuous` when given.
 ///
 /// `record` is `None` when evaluating a trajectory Umbra did not plan.
-pub fn metrics_json(scenario: &Scenario, eval: &Evaluation, record: Option<&MissionRecord>) -> Result<String> {
+pub fn metrics_json(
+    scenario: &Scenario,
+    eval: &Evaluation,
+    record: Option<&MissionRecord>,
+    continuous: Option<&ContinuousEvaluation>,
+) -> Result<String> {
     let m = Metrics {
         scenario: &scenario.name,
         planner: record.map_or("external", |r| r.planner.as_str()),
@@ -195,6 +282,8 @@ pub fn metrics_json(scenario: &Scenario, eval: &Evaluation, record: Option<&Miss
                 min_snr_margin_db: e.min_snr_margin_db,
             })
             .collect(),
+        execution: record.map_or("external", |r| r.execution.name()),
+        continuous: continuous.map(Continuous::of),
     };
     Ok(serde_json::to_string_pretty(&m)? + "\n")
 }

@@ -53,6 +53,9 @@ fn parse_value(text: &str) -> toml::Value {
         .unwrap_or_else(|| toml::Value::String(text.to_string()))
 }
 
+/// Top-level tables a scenario may omit, which `--set` creates when needed.
+const OPTIONAL_TABLES: [&str; 1] = ["execution"];
+
 fn set_path(doc: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), String> {
     let parts: Vec<&str> = key.split('.').collect();
     let mut table = doc;
@@ -73,6 +76,11 @@ fn set_path(doc: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), 
             };
             table.insert(name.to_string(), value);
             return Ok(());
+        }
+        // Optional tables (`[execution]`) may be absent from the written scenario: create them,
+        // and let the schema reject names it does not know.
+        if index.is_none() && !table.contains_key(name) && OPTIONAL_TABLES.contains(&name) {
+            table.insert(name.to_string(), toml::Value::Table(toml::Table::new()));
         }
         let entry = table.get_mut(name).ok_or_else(|| format!("no key `{name}` in the scenario"))?;
         let next = match (entry, index) {

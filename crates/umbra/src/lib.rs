@@ -9,8 +9,12 @@
 //! - [`Scenario`]: the validated problem (fleet, nodes, channel, limits, planner settings).
 //! - [`model`]: the flight model (13), channel (3), disguise (7)/(9), constraints (10)–(12).
 //! - [`plan`]: the [`Planner`] trait and the planners, one file each.
-//! - [`mission::fly`]: the receding-horizon loop that plans and flies K intervals.
-//! - [`evaluate()`]: every metric, recomputed from what was flown.
+//! - [`mission::fly`]: the receding-horizon loop that plans and flies K intervals;
+//!   [`mission::fly_with`] flies them with any [`execution::Execution`].
+//! - [`execution`]: how plans are flown: (13) exactly, or the continuous model (1) with a
+//!   tracking controller, wind, gusts and noise.
+//! - [`evaluate()`]: every metric, recomputed from what was flown; [`continuous`]: the same
+//!   checks between slots, on the fine-step track.
 //! - [`experiment`]: many runs of several planners, seeds, statistics, sweeps.
 //!
 //! The library does no file or terminal I/O; the `umbra` binary does. Every random draw
@@ -33,7 +37,9 @@
 #![deny(missing_docs)]
 
 pub mod analysis;
+pub mod continuous;
 pub mod evaluate;
+pub mod execution;
 pub mod experiment;
 pub mod mission;
 pub mod model;

@@ -1,9 +1,14 @@
 //! Receding-horizon missions: plan an interval, fly it, start the next from where it ended.
+//!
+//! [`fly`] executes plans exactly as (13) predicts; [`fly_with`] takes any
+//! [`Execution`] (e.g. [`execution::Flight`], which flies the continuous model (1)), and
+//! [`fly_scenario`] the one the scenario's `[execution]` table names.
 
+use crate::execution::{self, Execution, FineTrack, Ideal};
 use crate::model::dynamics::UavState;
-use crate::plan::{IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
+use crate::plan::{IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
 use crate::rng::Streams;
-use crate::scenario::Scenario;
+use crate::scenario::{ExecutionKind, Scenario};
 use std::time::{Duration, Instant};
 
 /// What was flown: `states[i][step]` for UAV i at steps 0..=K·L (step 0 is the start).
@@ -54,14 +59,46 @@ pub struct MissionRecord {
     pub trajectory: Trajectory,
     /// One record per interval.
     pub intervals: Vec<IntervalRecord>,
+    /// How the plans were flown.
+    pub execution: ExecutionKind,
+    /// The fine-step track, when the execution records one (`flight`).
+    pub track: Option<FineTrack>,
 }
 
 /// Flies the K intervals of `scenario` with `planner` and `seed`, executing each plan
-/// exactly as (13) predicts; calls `progress(done, total)` after each interval.
+/// exactly as (13) predicts ([`Ideal`], whatever the scenario's `[execution]` says); calls
+/// `progress(done, total)` after each interval.
 pub fn fly(
     scenario: &Scenario,
     planner: &mut dyn Planner,
     seed: u64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> MissionRecord {
+    fly_with(scenario, planner, seed, &mut Ideal, progress)
+}
+
+/// Flies `scenario` with the execution its `[execution]` table asks for
+/// ([`execution::build`]): [`fly`] for `ideal`, [`fly_with`] a [`execution::Flight`] for
+/// `flight`.
+pub fn fly_scenario(
+    scenario: &Scenario,
+    planner: &mut dyn Planner,
+    seed: u64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> MissionRecord {
+    let mut execution = execution::build(scenario);
+    fly_with(scenario, planner, seed, execution.as_mut(), progress)
+}
+
+/// Flies the K intervals of `scenario` with `planner` and `seed`, executing each plan with
+/// `execution`: interval k is planned from the states `execution` actually reached at the
+/// end of interval k − 1, as the paper's simulation loop (Fig. 4) does. Calls
+/// `progress(done, total)` after each interval.
+pub fn fly_with(
+    scenario: &Scenario,
+    planner: &mut dyn Planner,
+    seed: u64,
+    execution: &mut dyn Execution,
     progress: &mut dyn FnMut(usize, usize),
 ) -> MissionRecord {
     let streams = Streams::new(seed);
@@ -74,16 +111,19 @@ pub fn fly(
         let t0 = Instant::now();
         let plan = planner.plan(&problem, &streams);
         let plan_time = t0.elapsed();
-        record(&mut trajectory, &plan);
+        let flown = execution.fly(&problem, &plan, &streams);
+        for (states, f) in trajectory.states.iter_mut().zip(flown) {
+            states.extend(f);
+        }
         intervals.push(IntervalRecord { status: plan.status, claim: plan.claim, search: plan.search, plan_time });
         progress(k + 1, k_total);
     }
-    MissionRecord { planner: planner.name().to_string(), seed, trajectory, intervals }
-}
-
-/// Appends a plan's states, as flown by the ideal execution of (13).
-fn record(trajectory: &mut Trajectory, plan: &IntervalPlan) {
-    for (flown, planned) in trajectory.states.iter_mut().zip(&plan.states) {
-        flown.extend_from_slice(planned);
+    MissionRecord {
+        planner: planner.name().to_string(),
+        seed,
+        trajectory,
+        intervals,
+        execution: execution.kind(),
+        track: execution.take_track(),
     }
 }

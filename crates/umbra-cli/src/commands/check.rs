@@ -48,6 +48,19 @@ pub fn check(path: &Path) -> Result<()> {
         "  planner    {} (R = {}, β = {}, γ = {})",
         s.planner.kind, s.planner.samples, s.planner.paths, s.planner.combinations
     );
+    let x = &s.execution;
+    match x.kind {
+        umbra::scenario::ExecutionKind::Flight => println!(
+            "  execution  flight, model (1) every {} s: wind {} m/s towards {}°, gusts σ {} m/s (T {} s), noise σ {} m",
+            m.slot_s / x.samples_per_slot(m.slot_s) as f64,
+            x.wind_mps,
+            x.wind_dir_deg,
+            x.gust_mps,
+            x.gust_tau_s,
+            x.noise_m
+        ),
+        _ => println!("  execution  {} ((13) exactly)", x.kind),
+    }
     println!("  UAVs ({})", s.uavs.len());
     for u in &s.uavs {
         let [x, y, z] = u.start.position_m;
@@ -109,6 +122,9 @@ pub fn evaluate(scenario_path: &Path, trajectory_path: &Path) -> Result<()> {
     let trajectory = files::read_trajectory_csv(trajectory_path, &scenario)?;
     let eval =
         umbra::evaluate(&scenario, &trajectory).map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
-    print!("{}", files::metrics_json(&scenario, &eval, None)?);
+    let per_slot = umbra::continuous::segment_samples_per_slot(&scenario);
+    let between = umbra::continuous::evaluate_segments(&scenario, &trajectory, per_slot)
+        .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
+    print!("{}", files::metrics_json(&scenario, &eval, None, Some(&between))?);
     Ok(())
 }

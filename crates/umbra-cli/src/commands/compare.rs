@@ -62,18 +62,21 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
     let staged = Staged::new(&out)?;
     let groups = [(vec![], results.as_slice())];
     staged.write("compare.csv", runs_csv(&[], &groups)?)?;
+    staged.write("continuous.csv", continuous_csv(&[], &groups)?)?;
     staged.write("timing.csv", timing_csv(&[], &groups)?)?;
     let json = serde_json::json!({
         "scenario": scenario.name,
         "seed": scenario.mission.seed,
         "runs": args.runs,
         "run_seeds": "scenario seed + run index",
+        "execution": scenario.execution.kind.name(),
         "planners": summaries,
     });
     staged.write("compare.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let table = markdown_table(&summaries);
+    let between = continuous_table(&scenario, &summaries);
     let md = format!(
-        "# {} — {} runs per planner\n\nSeeds {}..{} (scenario seed + run). E and D are means with 95% confidence intervals (Student's t) across runs; infeasible intervals are counted by the evaluator over all runs.\n\n{table}",
+        "# {} — {} runs per planner\n\nSeeds {}..{} (scenario seed + run). E and D are means with 95% confidence intervals (Student's t) across runs; infeasible intervals are counted by the evaluator over all runs.\n\n{table}\n{between}",
         scenario.name,
         args.runs,
         scenario.mission.seed,
@@ -83,7 +86,11 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
     staged.write("scenario.toml", scenario.to_toml_string())?;
     let out = staged.commit()?;
     println!("{table}");
-    println!("wrote {}/{{compare.csv, timing.csv, compare.json, compare.md, scenario.toml}}", out.display());
+    println!("{between}");
+    println!(
+        "wrote {}/{{compare.csv, continuous.csv, timing.csv, compare.json, compare.md, scenario.toml}}",
+        out.display()
+    );
     Ok(())
 }
 
@@ -149,6 +156,7 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     let groups: Vec<(Vec<String>, &[RunResult])> =
         all_results.iter().map(|(v, r)| (vec![args.param.clone(), v.clone()], r.as_slice())).collect();
     staged.write("sweep.csv", runs_csv(&["param", "value"], &groups)?)?;
+    staged.write("continuous.csv", continuous_csv(&["param", "value"], &groups)?)?;
     staged.write("timing.csv", timing_csv(&["param", "value"], &groups)?)?;
     let json = serde_json::json!({
         "scenario": base.name,
@@ -166,7 +174,7 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     staged.write("scenario.toml", base.to_toml_string())?;
     let out = staged.commit()?;
     println!("{table}");
-    println!("wrote {}/{{sweep.csv, timing.csv, sweep.json, sweep.md, scenario.toml}}", out.display());
+    println!("wrote {}/{{sweep.csv, continuous.csv, timing.csv, sweep.json, sweep.md, scenario.toml}}", out.display());
     Ok(())
 }
 
@@ -228,6 +236,51 @@ pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
+/// The header of continuous.csv after any leading columns, exactly: the between-slot figures
+/// of each run (umbra::continuous), keyed like compare.csv.
+pub const CONTINUOUS_HEADER: [&str; 12] = [
+    "planner",
+    "run",
+    "seed",
+    "source",
+    "step_s",
+    "eavesdropping_time_ratio",
+    "min_snr_margin_db",
+    "min_separation_m",
+    "max_tracking_error_m",
+    "min_mean_distance_margin_m",
+    "mean_disguise",
+    "bounds_violations",
+];
+
+/// One row per planner and run with its between-slot figures, after the `lead` columns.
+pub fn continuous_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(lead.iter().copied().chain(CONTINUOUS_HEADER))?;
+    for (values, results) in groups {
+        for r in *results {
+            let c = &r.continuous;
+            let mut row = values.clone();
+            row.extend([
+                r.planner.name().to_string(),
+                r.run.to_string(),
+                r.seed.to_string(),
+                c.source.word().to_string(),
+                num(c.step_s),
+                num(c.eavesdropping_time_ratio),
+                num(c.min_snr_margin_db),
+                c.min_separation_m.map_or(String::new(), num),
+                num(c.max_tracking_error_m),
+                num(c.min_mean_distance_margin_m),
+                num(c.mean_disguise),
+                c.bounds.map_or(String::new(), |b| b.violations.to_string()),
+            ]);
+            w.write_record(&row)?;
+        }
+    }
+    Ok(w.into_inner()?)
+}
+
 /// One row per planner, run and interval with its plan time, after the `lead` columns.
 pub fn timing_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -276,6 +329,27 @@ pub struct PlannerSummary {
     pub max_gap: Option<f64>,
     /// Plan time per interval over all runs, ms.
     pub plan_ms: PlanMs,
+    /// The between-slot figures across runs (umbra::continuous).
+    pub continuous: ContinuousSummary,
+}
+
+/// Between-slot figures across runs.
+#[derive(Clone, Debug, Serialize)]
+pub struct ContinuousSummary {
+    /// `flight` (the flown track) or `segments` ((13)'s segments), for the first run.
+    pub source: String,
+    /// The fine step, s.
+    pub step_s: f64,
+    /// The continuous eavesdropping ratio across runs.
+    pub eavesdropping_time_ratio: Stat,
+    /// The smallest between-slot SNR margin of any run, dB.
+    pub min_snr_margin_db: f64,
+    /// The smallest between-slot separation of any run, m (`None` for a lone UAV).
+    pub min_separation_m: Option<f64>,
+    /// Each run's largest tracking error, across runs, m.
+    pub max_tracking_error_m: Stat,
+    /// Fine samples breaking a bound of (1), over all runs (`None` for segments).
+    pub bounds_violations: Option<usize>,
 }
 
 /// A [`Summary`] in serialisable form.
@@ -336,6 +410,18 @@ impl PlannerSummary {
                 .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)))
                 .reduce(f64::max),
             plan_ms: PlanMs { median: percentile(&ms, 0.5), p95: percentile(&ms, 0.95), max: percentile(&ms, 1.0) },
+            continuous: ContinuousSummary {
+                source: rs.first().map_or("", |r| r.continuous.source.word()).to_string(),
+                step_s: rs.first().map_or(f64::NAN, |r| r.continuous.step_s),
+                eavesdropping_time_ratio: stat(&|r| r.continuous.eavesdropping_time_ratio),
+                min_snr_margin_db: rs.iter().map(|r| r.continuous.min_snr_margin_db).fold(f64::INFINITY, f64::min),
+                min_separation_m: rs.iter().filter_map(|r| r.continuous.min_separation_m).reduce(f64::min),
+                max_tracking_error_m: stat(&|r| r.continuous.max_tracking_error_m),
+                bounds_violations: rs
+                    .iter()
+                    .map(|r| r.continuous.bounds.map(|b| b.violations))
+                    .try_fold(0, |acc, v| v.map(|v| acc + v)),
+            },
         }
     }
 }
@@ -362,6 +448,34 @@ pub fn markdown_table(summaries: &[PlannerSummary]) -> String {
             s.runs_with_infeasible,
             s.plan_ms.median,
             s.plan_ms.p95
+        );
+    }
+    t
+}
+
+/// The between-slot table: continuous E, the slot D beside it, separation and tracking error.
+pub fn continuous_table(scenario: &Scenario, summaries: &[PlannerSummary]) -> String {
+    let source = summaries.first().map_or("", |s| s.continuous.source.as_str());
+    let what = if source == "flight" { "the flown track" } else { "(13)'s straight segments" };
+    let mut t = format!(
+        "Between slots ({what}, every {} s; d_safe = {} m): continuous E is the share of fine instants at which every node has F_j ≥ C; tracking error is the distance from the planned (13) position at the same instant (mean of each run's maximum ± 95% CI, and the worst).\n\n| planner | continuous E (mean ± 95% CI) | worst continuous E | D (mean ± 95% CI) | min SNR margin | min separation | max tracking error | bound violations |\n|---|---|---|---|---|---|---|---|\n",
+        summaries.first().map_or(f64::NAN, |s| s.continuous.step_s),
+        scenario.safety.d_safe_m
+    );
+    for s in summaries {
+        let c = &s.continuous;
+        t += &format!(
+            "| {} | {} | {:.4} | {} | {:.3} dB | {} | {:.2} ± {:.2} m (worst {:.2} m) | {} |\n",
+            s.planner,
+            pm(&c.eavesdropping_time_ratio, 4),
+            c.eavesdropping_time_ratio.min,
+            pm(&s.mean_disguise, 3),
+            c.min_snr_margin_db,
+            c.min_separation_m.map_or("-".to_string(), |d| format!("{d:.1} m")),
+            c.max_tracking_error_m.mean,
+            c.max_tracking_error_m.ci95,
+            c.max_tracking_error_m.max,
+            c.bounds_violations.map_or("-".to_string(), |v| v.to_string()),
         );
     }
     t

@@ -11,7 +11,7 @@ use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::Scenario;
-use umbra::scenario::PlannerKind;
+use umbra::scenario::{ExecutionKind, PlannerKind};
 
 /// How to get the scenario a command works on, and overrides of its keys.
 #[derive(Args, Clone, Debug, Default)]
@@ -36,6 +36,60 @@ pub struct ScenarioArgs {
     /// Planners require δ_ih ≥ d_safe + this many metres (overrides `[planner] margin_m`).
     #[arg(long)]
     pub margin_m: Option<f64>,
+    #[command(flatten)]
+    pub execution: ExecutionArgs,
+}
+
+/// How plans are flown: overrides of the scenario's `[execution]` table (docs/flight.md).
+#[derive(Args, Clone, Debug, Default)]
+pub struct ExecutionArgs {
+    /// How plans are flown: `ideal` ((13) exactly) or `flight` (model (1) at a fine step, with
+    /// a tracking controller and the disturbances below) (overrides `[execution] kind`).
+    #[arg(long, value_name = "ideal|flight")]
+    pub execution: Option<String>,
+    /// Fine step of `flight` and of the between-slot check, s [default 0.05].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub fine_step_s: Option<f64>,
+    /// Mean horizontal wind speed, m/s [default 0].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub wind_mps: Option<f64>,
+    /// Direction the mean wind blows towards, degrees anticlockwise from the x-axis [default 0].
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub wind_dir_deg: Option<f64>,
+    /// Gust standard deviation per horizontal axis (first-order Gauss–Markov), m/s [default 0].
+    #[arg(long, value_name = "σ", allow_negative_numbers = true)]
+    pub gust_mps: Option<f64>,
+    /// Gust correlation time, s [default 5].
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub gust_tau_s: Option<f64>,
+    /// Position measurement noise per axis (standard deviation), m [default 0].
+    #[arg(long, value_name = "σ", allow_negative_numbers = true)]
+    pub noise_m: Option<f64>,
+}
+
+impl ExecutionArgs {
+    /// Applies the overrides to a scenario.
+    pub fn apply(&self, s: &mut Scenario) -> Result<()> {
+        let x = &mut s.execution;
+        if let Some(name) = &self.execution {
+            x.kind = ExecutionKind::from_name(name.trim()).ok_or_else(|| {
+                bad(format!("--execution: unknown execution `{name}`; expected one of: {}", ExecutionKind::names()))
+            })?;
+        }
+        for (value, field) in [
+            (self.fine_step_s, &mut x.fine_step_s),
+            (self.wind_mps, &mut x.wind_mps),
+            (self.wind_dir_deg, &mut x.wind_dir_deg),
+            (self.gust_mps, &mut x.gust_mps),
+            (self.gust_tau_s, &mut x.gust_tau_s),
+            (self.noise_m, &mut x.noise_m),
+        ] {
+            if let Some(v) = value {
+                *field = v;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl ScenarioArgs {
@@ -70,6 +124,7 @@ impl ScenarioArgs {
         if let Some(m) = self.margin_m {
             s.planner.margin_m = m;
         }
+        self.execution.apply(&mut s)?;
         s.validate().map_err(|e| bad(format!("after overrides: {e}")))?;
         Ok(s)
     }

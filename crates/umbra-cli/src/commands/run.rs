@@ -6,6 +6,8 @@ use crate::output::Staged;
 use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
+use umbra::continuous::{ContinuousEvaluation, TrackSource};
+use umbra::scenario::ExecutionKind;
 use umbra::{Scenario, mission, plan};
 
 /// Options of `run` and `demo`.
@@ -33,23 +35,32 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     let out = out_dir(&args.out, if path.is_none() { "demo" } else { &scenario.name });
     let (record, eval) = with_threads(args.threads, "--threads", || fly(&scenario))?;
     let eval = eval?;
+    let between = umbra::continuous::evaluate_record(&scenario, &record)?;
 
     let staged = Staged::new(&out)?;
     staged.write("trajectory.csv", files::trajectory_csv(&scenario, &record.trajectory)?)?;
-    staged.write("metrics.json", files::metrics_json(&scenario, &eval, Some(&record))?)?;
+    if let Some(track) = &record.track {
+        staged.write("track.csv", files::track_csv(&scenario, track)?)?;
+    }
+    staged.write("metrics.json", files::metrics_json(&scenario, &eval, Some(&record), Some(&between))?)?;
     staged.write("intervals.csv", files::intervals_csv(&scenario, &eval, &record)?)?;
     staged.write("timing.json", files::timing_json(&record)?)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
     let out = staged.commit()?;
 
     print_summary(&scenario, &eval, &record);
-    println!("  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, timing.json, scenario.toml}}", out.display());
+    print_between_slots(&scenario, &between);
+    let track = if record.track.is_some() { "track.csv, " } else { "" };
+    println!(
+        "  wrote {}/{{trajectory.csv, {track}metrics.json, intervals.csv, timing.json, scenario.toml}}",
+        out.display()
+    );
     Ok(())
 }
 
 fn fly(scenario: &Scenario) -> (mission::MissionRecord, Result<umbra::Evaluation>) {
     let mut planner = plan::build(scenario.planner.kind, scenario);
-    let record = mission::fly(scenario, planner.as_mut(), scenario.mission.seed, &mut |_, _| {});
+    let record = mission::fly_scenario(scenario, planner.as_mut(), scenario.mission.seed, &mut |_, _| {});
     let eval = umbra::evaluate(scenario, &record.trajectory).map_err(anyhow::Error::from);
     (record, eval)
 }
@@ -83,6 +94,34 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
     );
     println!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
     if e.dynamics.violations > 0 {
-        println!("     WARNING: {} steps are not moves of (13)", e.dynamics.violations);
+        match r.execution {
+            ExecutionKind::Flight => {
+                println!("     {} steps are not moves of (13) (expected: flight flies (1))", e.dynamics.violations)
+            }
+            _ => println!("     WARNING: {} steps are not moves of (13)", e.dynamics.violations),
+        }
+    }
+}
+
+fn print_between_slots(s: &Scenario, c: &ContinuousEvaluation) {
+    let what = match c.source {
+        TrackSource::Flight => "flown track",
+        _ => "(13)'s segments",
+    };
+    println!("  between slots ({what}, every {} s)", c.step_s);
+    println!("     eavesdropping time ratio   {:.4}", c.eavesdropping_time_ratio);
+    println!("     min SNR margin (4)         {:.3} dB", c.min_snr_margin_db);
+    match c.min_separation_m {
+        Some(d) => println!("     min separation (5)         {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
+        None => println!("     min separation (5)         - (one UAV)"),
+    }
+    if c.source == TrackSource::Flight {
+        println!("     max tracking error         {:.2} m", c.max_tracking_error_m);
+    }
+    if let Some(b) = &c.bounds {
+        println!(
+            "     bounds of (1)              v/V ≤ {:.3}, |u|/U ≤ {:.3}, |w|/W ≤ {:.3}, z in [{:.1}, {:.1}] m: {} violations",
+            b.max_speed_ratio, b.max_turn_ratio, b.max_climb_ratio, b.min_z_m, b.max_z_m, b.violations
+        );
     }
 }

@@ -9,8 +9,9 @@ pub mod fig3;
 pub mod generate;
 pub mod paper;
 
+use crate::continuous::{ContinuousEvaluation, evaluate_record};
 use crate::evaluate::{Evaluation, evaluate};
-use crate::mission::{IntervalRecord, fly};
+use crate::mission::{IntervalRecord, fly_scenario};
 use crate::plan;
 use crate::scenario::{PlannerKind, Scenario};
 use rayon::prelude::*;
@@ -35,6 +36,9 @@ pub struct RunResult {
     pub evaluation: Evaluation,
     /// The planner's per-interval records (status, claim, search report, plan time).
     pub intervals: Vec<IntervalRecord>,
+    /// The between-slot figures ([`crate::continuous`]): over the flown track with `flight`,
+    /// over (13)'s segments with `ideal`.
+    pub continuous: ContinuousEvaluation,
 }
 
 impl RunResult {
@@ -65,14 +69,16 @@ pub fn compare(
         .collect()
 }
 
-/// Flies run `run` of planner `kind`.
+/// Flies run `run` of planner `kind`, with the scenario's `[execution]`.
 pub fn fly_one(scenario: &Scenario, kind: PlannerKind, run: usize) -> RunResult {
     let seed = run_seed(scenario.mission.seed, run);
     let mut planner = plan::build(kind, scenario);
-    let record = fly(scenario, planner.as_mut(), seed, &mut |_, _| {});
-    // The mission recorded exactly K·L steps for every UAV, so evaluation cannot fail.
+    let record = fly_scenario(scenario, planner.as_mut(), seed, &mut |_, _| {});
+    // The mission recorded exactly K·L steps (and K·L·n fine steps) for every UAV, so
+    // evaluation cannot fail.
     let evaluation = evaluate(scenario, &record.trajectory).unwrap_or_else(|e| unreachable!("{e}"));
-    RunResult { planner: kind, run, seed, evaluation, intervals: record.intervals }
+    let continuous = evaluate_record(scenario, &record).unwrap_or_else(|e| unreachable!("{e}"));
+    RunResult { planner: kind, run, seed, evaluation, intervals: record.intervals, continuous }
 }
 
 /// Mean with a 95% confidence interval (Student's t), and the extremes.

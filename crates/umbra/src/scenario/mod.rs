@@ -28,6 +28,9 @@ pub struct Scenario {
     pub safety: Safety,
     /// Which planner flies the mission and its settings.
     pub planner: PlannerParams,
+    /// How plans are flown: (13) exactly, or the continuous model (1) with disturbances
+    /// (optional table `[execution]`; default ideal).
+    pub execution: ExecutionParams,
     /// The UAV team, in the order used everywhere (uav index i).
     pub uavs: Vec<Uav>,
     /// The ground nodes, in the order used everywhere (node index j).
@@ -211,6 +214,105 @@ impl PlannerParams {
     pub const DEFAULT_SEARCH_NODES: u64 = 200_000;
 }
 
+/// How a mission flies its plans ([`crate::execution`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum ExecutionKind {
+    /// Every plan is flown exactly as (13) predicts (the default).
+    #[default]
+    Ideal,
+    /// The continuous model (1), integrated at a fine step, tracked by a controller, with
+    /// wind, gusts and measurement noise ([`crate::execution::Flight`]).
+    Flight,
+}
+
+impl ExecutionKind {
+    /// Every kind, in the order they are documented.
+    pub const ALL: [ExecutionKind; 2] = [ExecutionKind::Ideal, ExecutionKind::Flight];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ExecutionKind::Ideal => "ideal",
+            ExecutionKind::Flight => "flight",
+        }
+    }
+
+    /// Parses a name as written in files and on the command line.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The valid names, comma-separated, for error messages.
+    pub fn names() -> String {
+        Self::ALL.map(|k| k.name()).join(", ")
+    }
+}
+
+impl fmt::Display for ExecutionKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The optional `[execution]` table: how plans are flown, and the disturbances of `flight`.
+/// Every key is optional; the defaults are the `DEFAULT_*` constants (no wind, no noise).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExecutionParams {
+    /// `kind`: `ideal` (default) or `flight`.
+    pub kind: ExecutionKind,
+    /// `fine_step_s`: the integration and control step of `flight`, and the sampling step of
+    /// the between-slot check, s (default 0.05). The step used is τ/⌈τ/fine_step_s⌉, so slot
+    /// instants are sample instants.
+    pub fine_step_s: f64,
+    /// `wind_mps`: the mean horizontal wind speed, m/s (default 0).
+    pub wind_mps: f64,
+    /// `wind_dir_deg`: the direction the mean wind blows *towards*, in degrees anticlockwise
+    /// from the x-axis, like headings (default 0: towards +x).
+    pub wind_dir_deg: f64,
+    /// `gust_mps`: the standard deviation of each horizontal gust component (first-order
+    /// Gauss–Markov), m/s (default 0: no gusts).
+    pub gust_mps: f64,
+    /// `gust_tau_s`: the correlation time of the gusts, s (default 5).
+    pub gust_tau_s: f64,
+    /// `noise_m`: the standard deviation of the controller's position measurement noise per
+    /// axis, m (default 0).
+    pub noise_m: f64,
+}
+
+impl ExecutionParams {
+    /// Default of `fine_step_s`.
+    pub const DEFAULT_FINE_STEP_S: f64 = 0.05;
+    /// Default of `gust_tau_s`.
+    pub const DEFAULT_GUST_TAU_S: f64 = 5.0;
+
+    /// The fine samples per slot of τ seconds: ⌈τ/fine_step_s⌉ (at least 1).
+    pub fn samples_per_slot(&self, slot_s: f64) -> usize {
+        let n = (slot_s / self.fine_step_s * (1.0 - 1e-12)).ceil();
+        if n.is_finite() && n >= 1.0 { n.min(limits::MAX_TRACK_SAMPLES as f64) as usize } else { 1 }
+    }
+
+    /// The mean wind as a vector [east, north] = [x, y], m/s.
+    pub fn wind_vector_mps(&self) -> [f64; 2] {
+        let (s, c) = self.wind_dir_deg.to_radians().sin_cos();
+        [self.wind_mps * c, self.wind_mps * s]
+    }
+}
+
+impl Default for ExecutionParams {
+    fn default() -> Self {
+        Self {
+            kind: ExecutionKind::Ideal,
+            fine_step_s: Self::DEFAULT_FINE_STEP_S,
+            wind_mps: 0.0,
+            wind_dir_deg: 0.0,
+            gust_mps: 0.0,
+            gust_tau_s: Self::DEFAULT_GUST_TAU_S,
+            noise_m: 0.0,
+        }
+    }
+}
+
 /// One UAV: its start state and its limits (heterogeneous, as in the paper).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Uav {
@@ -249,6 +351,8 @@ pub mod limits {
     pub const MAX_SAMPLES: usize = 5_000_000;
     /// Most slots L per interval.
     pub const MAX_SLOTS: usize = 10_000;
+    /// Most fine-track samples a `flight` mission records, N·(K·L·⌈τ/fine_step_s⌉ + 1).
+    pub const MAX_TRACK_SAMPLES: usize = 10_000_000;
 }
 
 /// Why a scenario is not valid: the key it concerns and what is wrong.
@@ -390,6 +494,14 @@ impl Scenario {
             positive("planner.budget_s", b)?;
         }
 
+        let x = &self.execution;
+        positive("execution.fine_step_s", x.fine_step_s)?;
+        non_negative("execution.wind_mps", x.wind_mps)?;
+        finite("execution.wind_dir_deg", x.wind_dir_deg)?;
+        non_negative("execution.gust_mps", x.gust_mps)?;
+        positive("execution.gust_tau_s", x.gust_tau_s)?;
+        non_negative("execution.noise_m", x.noise_m)?;
+
         count_in("uav", self.uavs.len(), limits::MAX_UAVS)?;
         count_in("node", self.nodes.len(), limits::MAX_NODES)?;
         let states = self.uavs.len().saturating_mul(m.total_steps().saturating_add(1));
@@ -401,6 +513,19 @@ impl Scenario {
                     limits::MAX_STATES
                 ),
             ));
+        }
+
+        if x.kind == ExecutionKind::Flight {
+            let samples = (m.total_steps() as f64 * x.samples_per_slot(m.slot_s) as f64 + 1.0) * self.uavs.len() as f64;
+            if samples > limits::MAX_TRACK_SAMPLES as f64 {
+                return Err(ScenarioError::new(
+                    "execution.fine_step_s",
+                    format!(
+                        "flight would record {samples} fine-track samples (N·(K·L·⌈τ/fine_step_s⌉+1)); at most {} are allowed: use a larger step",
+                        limits::MAX_TRACK_SAMPLES
+                    ),
+                ));
+            }
         }
 
         let mut names: Vec<(&str, String)> = Vec::new();

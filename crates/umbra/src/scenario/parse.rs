@@ -1,8 +1,8 @@
 //! The TOML schema of scenario files, and errors that name the key and the line.
 
 use super::{
-    Airspace, Channel, Disguise, Eavesdropping, MissionParams, Node, PlannerKind, PlannerParams, Safety, Scenario,
-    ScenarioError, ThresholdChange, Uav,
+    Airspace, Channel, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node, PlannerKind,
+    PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
 };
 use crate::model::dynamics::UavState;
 use serde::{Deserialize, Serialize};
@@ -19,6 +19,8 @@ struct RawScenario {
     disguise: RawDisguise,
     safety: RawSafety,
     planner: RawPlanner,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    execution: Option<RawExecution>,
     uav: Vec<RawUav>,
     node: Vec<RawNode>,
 }
@@ -98,6 +100,38 @@ struct RawPlanner {
     margin_m: f64,
 }
 
+/// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawExecution {
+    #[serde(default = "default_execution_kind")]
+    kind: String,
+    #[serde(default = "default_fine_step_s")]
+    fine_step_s: f64,
+    #[serde(default)]
+    wind_mps: f64,
+    #[serde(default)]
+    wind_dir_deg: f64,
+    #[serde(default)]
+    gust_mps: f64,
+    #[serde(default = "default_gust_tau_s")]
+    gust_tau_s: f64,
+    #[serde(default)]
+    noise_m: f64,
+}
+
+fn default_execution_kind() -> String {
+    ExecutionKind::Ideal.name().to_string()
+}
+
+fn default_fine_step_s() -> f64 {
+    ExecutionParams::DEFAULT_FINE_STEP_S
+}
+
+fn default_gust_tau_s() -> f64 {
+    ExecutionParams::DEFAULT_GUST_TAU_S
+}
+
 fn is_zero(x: &f64) -> bool {
     *x == 0.0
 }
@@ -157,6 +191,23 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             format!("unknown planner `{}`; expected one of: {}", raw.planner.kind, PlannerKind::names()),
         )
     })?;
+    let execution = match raw.execution {
+        None => ExecutionParams::default(),
+        Some(x) => ExecutionParams {
+            kind: ExecutionKind::from_name(&x.kind).ok_or_else(|| {
+                ScenarioError::new(
+                    "execution.kind",
+                    format!("unknown execution `{}`; expected one of: {}", x.kind, ExecutionKind::names()),
+                )
+            })?,
+            fine_step_s: x.fine_step_s,
+            wind_mps: x.wind_mps,
+            wind_dir_deg: x.wind_dir_deg,
+            gust_mps: x.gust_mps,
+            gust_tau_s: x.gust_tau_s,
+            noise_m: x.noise_m,
+        },
+    };
     let mut uavs = Vec::with_capacity(raw.uav.len());
     for (i, u) in raw.uav.into_iter().enumerate() {
         let position_m = <[f64; 3]>::try_from(u.position_m.as_slice()).map_err(|_| {
@@ -228,6 +279,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
         },
+        execution,
         uavs,
         nodes,
     })
@@ -274,6 +326,17 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
         },
+        // Written only when it differs from the default, so scenarios without it round-trip
+        // to the same text.
+        execution: (s.execution != ExecutionParams::default()).then(|| RawExecution {
+            kind: s.execution.kind.name().to_string(),
+            fine_step_s: s.execution.fine_step_s,
+            wind_mps: s.execution.wind_mps,
+            wind_dir_deg: s.execution.wind_dir_deg,
+            gust_mps: s.execution.gust_mps,
+            gust_tau_s: s.execution.gust_tau_s,
+            noise_m: s.execution.noise_m,
+        }),
         uav: s
             .uavs
             .iter()

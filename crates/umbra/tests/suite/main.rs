@@ -1,12 +1,15 @@
 //! Integration tests of the umbra library, in one binary.
 //!
 //! - `evaluator`: hand-computed metrics of hand-made trajectories.
+//! - `flight`: the continuous model (1), its bounds, determinism, tracking, and the
+//!   between-slot checks.
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
 
 mod evaluator;
 mod fixtures;
+mod flight;
 mod missions;
 mod planners;
 mod properties;

@@ -1,0 +1,104 @@
+//! Executing plans: how a mission turns each interval's plan into flown states.
+//!
+//! The planners plan with the discrete model (13). The paper then flies every plan in a
+//! simulator (CoppeliaSim, Fig. 4): embedded controllers track the planned positions and the
+//! actual positions return to the planner for the next interval. An [`Execution`] is that
+//! step of the loop:
+//!
+//! - [`Ideal`] flies (13) exactly: the flown states are the planned ones (the default).
+//! - [`Flight`] integrates the continuous model (1) at a fine step, with a tracking
+//!   controller ([`controller`]), wind, gusts and measurement noise ([`disturbance`]), and
+//!   records the fine-step track ([`FineTrack`]). The next interval is planned from the
+//!   actual state at the end of the interval.
+//!
+//! [`crate::mission::fly_with`] runs a mission with any execution; [`build`] makes the one a
+//! scenario's `[execution]` table asks for. docs/flight.md describes the model, the
+//! controller and its gains, and the disturbances.
+
+pub mod controller;
+pub mod disturbance;
+mod flight;
+
+pub use flight::Flight;
+
+use crate::model::Point;
+use crate::model::dynamics::UavState;
+use crate::plan::{IntervalPlan, IntervalProblem};
+use crate::rng::Streams;
+use crate::scenario::{ExecutionKind, Scenario};
+
+/// One UAV at one fine instant of a flown track.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FineSample {
+    /// True position [x, y, z], m.
+    pub position_m: Point,
+    /// True heading θ, rad, in (−π, π].
+    pub heading_rad: f64,
+    /// Airspeed v of (1) held over the fine step that ends at this instant, m/s (at t = 0:
+    /// V_i, the speed (13) flies).
+    pub speed_mps: f64,
+    /// The planned position r(t) at this instant ([`controller::Reference`]), m.
+    pub reference_m: Point,
+}
+
+/// A fine-step track: every UAV at every fine instant 0, h, 2h, …, K·L·τ.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FineTrack {
+    /// h, the fine step, s: τ / `per_slot`.
+    pub step_s: f64,
+    /// Fine steps per slot, ⌈τ/fine_step_s⌉.
+    pub per_slot: usize,
+    /// `samples[i][k]`: UAV i at instant k·h; instant k·`per_slot` is slot instant (step) k.
+    pub samples: Vec<Vec<FineSample>>,
+}
+
+impl FineTrack {
+    /// The number of fine instants recorded per UAV (including t = 0).
+    pub fn instants(&self) -> usize {
+        self.samples.first().map_or(0, Vec::len)
+    }
+
+    /// The time of instant k, s.
+    pub fn time_s(&self, k: usize) -> f64 {
+        k as f64 * self.step_s
+    }
+}
+
+/// How a mission flies each interval's plan.
+pub trait Execution: Send {
+    /// The kind, as named on the command line.
+    fn kind(&self) -> ExecutionKind;
+
+    /// Flies `plan` from the actual states `problem.start`; returns each UAV's actual states at
+    /// slots 1..=L (`states[i][l − 1]`), from which the next interval is planned.
+    fn fly(&mut self, problem: &IntervalProblem<'_>, plan: &IntervalPlan, streams: &Streams) -> Vec<Vec<UavState>>;
+
+    /// The fine-step track flown so far (taken, leaving none), if this execution records one.
+    fn take_track(&mut self) -> Option<FineTrack>;
+}
+
+/// Flies (13) exactly: the flown states are the planned states.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Ideal;
+
+impl Execution for Ideal {
+    fn kind(&self) -> ExecutionKind {
+        ExecutionKind::Ideal
+    }
+
+    fn fly(&mut self, _: &IntervalProblem<'_>, plan: &IntervalPlan, _: &Streams) -> Vec<Vec<UavState>> {
+        plan.states.clone()
+    }
+
+    fn take_track(&mut self) -> Option<FineTrack> {
+        None
+    }
+}
+
+/// The execution a (valid) scenario's `[execution]` table asks for.
+pub fn build(scenario: &Scenario) -> Box<dyn Execution> {
+    match scenario.execution.kind {
+        ExecutionKind::Ideal => Box::new(Ideal),
+        ExecutionKind::Flight => Box::new(Flight::new(scenario)),
+    }
+}
