@@ -9,8 +9,9 @@ pub mod fig3;
 pub mod generate;
 pub mod paper;
 
+use crate::continuous::{ContinuousEvaluation, evaluate_record};
 use crate::evaluate::{Evaluation, evaluate};
-use crate::mission::{IntervalRecord, Trajectory, fly};
+use crate::mission::{IntervalRecord, Trajectory, fly_scenario};
 use crate::plan;
 use crate::scenario::{PlannerKind, Scenario};
 use rayon::prelude::*;
@@ -37,6 +38,9 @@ pub struct RunResult {
     pub intervals: Vec<IntervalRecord>,
     /// What was flown (for per-step figures, e.g. [`crate::series::Series`]).
     pub trajectory: Trajectory,
+    /// The between-slot figures ([`crate::continuous`]): over the flown track with `flight`,
+    /// over (13)'s segments with `ideal`.
+    pub continuous: ContinuousEvaluation,
 }
 
 impl RunResult {
@@ -67,14 +71,24 @@ pub fn compare(
         .collect()
 }
 
-/// Flies run `run` of planner `kind`.
+/// Flies run `run` of planner `kind`, with the scenario's `[execution]`.
 pub fn fly_one(scenario: &Scenario, kind: PlannerKind, run: usize) -> RunResult {
     let seed = run_seed(scenario.mission.seed, run);
     let mut planner = plan::build(kind, scenario);
-    let record = fly(scenario, planner.as_mut(), seed, &mut |_, _| {});
-    // The mission recorded exactly K·L steps for every UAV, so evaluation cannot fail.
+    let record = fly_scenario(scenario, planner.as_mut(), seed, &mut |_, _| {});
+    // The mission recorded exactly K·L steps (and K·L·n fine steps) for every UAV, so
+    // evaluation cannot fail.
     let evaluation = evaluate(scenario, &record.trajectory).unwrap_or_else(|e| unreachable!("{e}"));
-    RunResult { planner: kind, run, seed, evaluation, intervals: record.intervals, trajectory: record.trajectory }
+    let continuous = evaluate_record(scenario, &record).unwrap_or_else(|e| unreachable!("{e}"));
+    RunResult {
+        planner: kind,
+        run,
+        seed,
+        evaluation,
+        intervals: record.intervals,
+        trajectory: record.trajectory,
+        continuous,
+    }
 }
 
 /// Mean with a 95% confidence interval (Student's t), and the extremes.
