@@ -128,18 +128,7 @@ pub fn evaluate_segments(
     per_slot: usize,
 ) -> Result<ContinuousEvaluation, EvaluateError> {
     let n = per_slot.max(1);
-    let steps = scenario.mission.total_steps();
-    check_shape(scenario, trajectory.states.len(), n)?;
-    for (i, s) in trajectory.states.iter().enumerate() {
-        if s.len() != steps + 1 {
-            return Err(EvaluateError(format!(
-                "`{}` has {} states; steps 0..={steps} need {}",
-                scenario.uavs[i].name,
-                s.len(),
-                steps + 1
-            )));
-        }
-    }
+    crate::evaluate::check_shape(scenario, trajectory)?;
     let e =
         core(scenario, n, scenario.mission.slot_s / n as f64, |i, k| segment_point(trajectory, i, k, n), |_, _| 0.0);
     Ok(e)

@@ -115,19 +115,7 @@ pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluati
     let (n, m) = (scenario.uavs.len(), scenario.nodes.len());
     let slots = scenario.mission.slots;
     let steps = scenario.mission.total_steps();
-    if trajectory.states.len() != n {
-        return Err(EvaluateError(format!("{} UAVs recorded, the scenario has {n}", trajectory.states.len())));
-    }
-    for (i, s) in trajectory.states.iter().enumerate() {
-        if s.len() != steps + 1 {
-            return Err(EvaluateError(format!(
-                "`{}` has {} states; steps 0..={steps} need {}",
-                scenario.uavs[i].name,
-                s.len(),
-                steps + 1
-            )));
-        }
-    }
+    check_shape(scenario, trajectory)?;
 
     let eta = model.eta;
     let mut ok_steps = 0usize;
@@ -229,6 +217,25 @@ pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluati
         intervals,
         dynamics: check_dynamics(&model, trajectory),
     })
+}
+
+/// Checks that `trajectory` holds every UAV of `scenario` at every step 0..=K·L.
+pub(crate) fn check_shape(scenario: &Scenario, trajectory: &Trajectory) -> Result<(), EvaluateError> {
+    let (n, steps) = (scenario.uavs.len(), scenario.mission.total_steps());
+    if trajectory.states.len() != n {
+        return Err(EvaluateError(format!("{} UAVs recorded, the scenario has {n}", trajectory.states.len())));
+    }
+    for (i, s) in trajectory.states.iter().enumerate() {
+        if s.len() != steps + 1 {
+            return Err(EvaluateError(format!(
+                "`{}` has {} states; steps 0..={steps} need {}",
+                scenario.uavs[i].name,
+                s.len(),
+                steps + 1
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Compares every recorded step with the moves (13) allows.

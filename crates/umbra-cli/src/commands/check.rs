@@ -46,7 +46,12 @@ pub fn check(path: &Path) -> Result<()> {
     println!("  disguise   η = {}; safety d_safe = {} m", s.disguise.eta, s.safety.d_safe_m);
     println!(
         "  planner    {} (R = {}, β = {}, γ = {}; margins {} dB, {} m)",
-        s.planner.kind, s.planner.samples, s.planner.paths, s.planner.combinations, s.planner.margin_db, s.planner.margin_m
+        s.planner.kind,
+        s.planner.samples,
+        s.planner.paths,
+        s.planner.combinations,
+        s.planner.margin_db,
+        s.planner.margin_m
     );
     let x = &s.execution;
     match x.kind {
