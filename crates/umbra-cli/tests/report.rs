@@ -3,8 +3,10 @@
 //! renders in headless Chromium with no console errors, every image decoded and a 3-D view
 //! that drew something.
 //!
-//! The browser test needs Debian's `chromium` (`.ci/run` installs it). Without it the test
-//! fails, unless `UMBRA_SKIP_BROWSER=1` is set; `UMBRA_CHROMIUM` names another binary.
+//! The browser tests need Debian's `chromium`. Without it they print a warning and pass, so
+//! that `cargo test --release` works on a fresh machine, unless `UMBRA_REQUIRE_BROWSER=1` is
+//! set, as `.ci/run` does after installing chromium: then a missing browser fails them.
+//! `UMBRA_CHROMIUM` names another binary.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -246,14 +248,13 @@ fn selftest(chromium: &Path, page: &Path, work: &Path) -> (serde_json::Value, St
 #[test]
 fn report_renders_in_headless_chromium() {
     let Some(chromium) = find_chromium() else {
-        if std::env::var_os("UMBRA_SKIP_BROWSER").is_some_and(|v| v == "1") {
-            eprintln!("UMBRA_SKIP_BROWSER=1: skipping the browser test");
-            return;
-        }
-        panic!(
-            "headless Chromium not found (looked for chromium, chromium-browser, google-chrome on PATH and $UMBRA_CHROMIUM). \
-             Install Debian's package (apt-get install -y chromium), or set UMBRA_SKIP_BROWSER=1 to skip this test."
+        assert!(
+            std::env::var_os("UMBRA_REQUIRE_BROWSER").is_none_or(|v| v != "1"),
+            "UMBRA_REQUIRE_BROWSER=1 but headless Chromium was not found (looked for chromium, chromium-browser, \
+             google-chrome on PATH and $UMBRA_CHROMIUM): apt-get install -y chromium"
         );
+        eprintln!("WARNING: headless Chromium not found; skipping the browser test (apt-get install -y chromium)");
+        return;
     };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");

@@ -416,11 +416,15 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             _ => (p.m_proposed_s[idx], p.m_complete_s[idx]),
         };
         let mut cells = Vec::new();
-        for (kind, n, paper_s) in
-            [(PlannerKind::RrtPaper, args.timing_runs, pp), (PlannerKind::Complete, args.complete_runs, pc)]
-        {
+        // complete is timed over the first two intervals: its plans run to the node budget.
+        let mut short = pt.scenario.clone();
+        short.mission.intervals = short.mission.intervals.min(2);
+        for (kind, n, paper_s, scenario) in [
+            (PlannerKind::RrtPaper, args.timing_runs, pp, &pt.scenario),
+            (PlannerKind::Complete, args.complete_runs, pc, &short),
+        ] {
             let results = with_threads(args.jobs, "--jobs", || {
-                (0..n).map(|r| experiment::fly_one(&pt.scenario, kind, r)).collect::<Vec<_>>()
+                (0..n).map(|r| experiment::fly_one(scenario, kind, r)).collect::<Vec<_>>()
             })?;
             let ms: Vec<f64> =
                 results.iter().flat_map(|r| r.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)).collect();

@@ -5,9 +5,10 @@
 //! time. Distances do not change under rotation, so the index stores every point (and takes
 //! every query) in one fixed, generic rotated frame, in which the altitude levels are tilted
 //! planes and no coordinate is shared. Any insert kiddo still refuses goes to an overflow list
-//! that every query also scans, so every point is always found. Measured against a uniform grid on Algorithm 1's trees, kiddo wins at every
-//! grid cell size (docs/performance.md): the trees' vertices lie along a few chains, and a
-//! k-d tree adapts to that where a grid walks empty cells.
+//! that every query also scans, so every point is always found. Measured against a uniform
+//! grid on Algorithm 1's trees, kiddo wins at every grid cell size (docs/performance.md): the
+//! trees' vertices lie along a few chains, and a k-d tree adapts to that where a grid walks
+//! empty cells.
 
 use super::ops::{NoOps, Ops};
 use crate::model::{Point, distance_sq};
