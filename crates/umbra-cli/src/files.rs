@@ -337,26 +337,20 @@ pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRec
 
 /// Median, 95th percentile and maximum of plan times, in ms (nearest-rank percentiles).
 pub fn plan_ms_stats(times: &[Duration]) -> (f64, f64, f64) {
-    let mut ms: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
-    ms.sort_by(f64::total_cmp);
-    let rank = |p: f64| {
-        if ms.is_empty() { f64::NAN } else { ms[((p * ms.len() as f64).ceil() as usize).clamp(1, ms.len()) - 1] }
-    };
-    (rank(0.5), rank(0.95), ms.last().copied().unwrap_or(f64::NAN))
+    let ms: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+    let p = umbra::experiment::PlanMs::of(&ms);
+    (p.median, p.p95, p.max)
 }
 
-/// timing.json: the only output that holds wall-clock figures.
-pub fn timing_json(record: &MissionRecord) -> Result<String> {
+/// timing.json: the only output that holds wall-clock figures. `threads` is the number of
+/// worker threads the planner ran on.
+pub fn timing_json(record: &MissionRecord, threads: usize) -> Result<String> {
     let times: Vec<Duration> = record.intervals.iter().map(|i| i.plan_time).collect();
     let (median, p95, max) = plan_ms_stats(&times);
     let v = serde_json::json!({
         "plan_ms": { "median": median, "p95": p95, "max": max },
         "per_interval_ms": times.iter().map(|d| d.as_secs_f64() * 1e3).collect::<Vec<_>>(),
-        "threads": rayon_threads(),
+        "threads": threads,
     });
     Ok(serde_json::to_string_pretty(&v)? + "\n")
-}
-
-fn rayon_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }

@@ -4,6 +4,17 @@
 //! `umbra` library. Exit codes: 0 success, 2 bad input (arguments, scenario, trajectory
 //! files), 1 anything else (for example a disk that cannot be written).
 
+/// `outln!` that ends the process quietly (exit 0) when stdout is a closed pipe
+/// (`umbra check … | head -1`), as a Unix filter should, instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => { $crate::output::print_out(format_args!("{}\n", format_args!($($arg)*))) };
+}
+
+/// `print!` with the same handling of a closed pipe as [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::output::print_out(format_args!($($arg)*)) };
+}
+
 mod commands;
 mod files;
 mod input;

@@ -6,7 +6,22 @@
 
 use anyhow::{Context, Result};
 use std::fs;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
+
+/// Writes to stdout; a closed pipe ends the process quietly with exit 0 (everything the
+/// command had to write to files is already in place when it prints), any other write error
+/// with exit 1.
+pub fn print_out(args: std::fmt::Arguments<'_>) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(args).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(1);
+    }
+}
 
 /// A staging directory that becomes `target` on [`Staged::commit`] and vanishes otherwise.
 pub struct Staged {

@@ -61,3 +61,9 @@ impl Progress {
         }
     }
 }
+
+impl umbra::experiment::ExperimentObserver for Progress {
+    fn run_done(&self, done: usize, _total: usize) {
+        self.tick(done);
+    }
+}

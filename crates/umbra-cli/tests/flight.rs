@@ -238,7 +238,8 @@ fn bad_execution_options_exit_2() {
         (vec!["--execution", "warp"], "unknown execution `warp`"),
         (vec!["--execution", "flight", "--wind-mps", "-1"], "execution.wind_mps"),
         (vec!["--execution", "flight", "--fine-step-s", "0"], "execution.fine_step_s"),
-        (vec!["--gust-tau-s", "0"], "execution.gust_tau_s"),
+        (vec!["--execution", "flight", "--gust-tau-s", "0"], "execution.gust_tau_s"),
+        (vec!["--gust-tau-s", "2"], "--gust-tau-s: has no effect with execution `ideal`"),
         (vec!["--set", "execution.gust=1"], "unknown field `gust`"),
         (vec!["--execution", "flight", "--fine-step-s", "0.000001"], "fine-track samples"),
     ] {

@@ -154,7 +154,7 @@ impl Placement {
 pub fn diagnose(s: &Scenario) -> Diagnosis {
     let model = Model::new(s);
     let e = &s.eavesdropping;
-    let max_threshold_db = e.schedule.iter().map(|c| c.threshold_db).fold(e.threshold_db, f64::max);
+    let max_threshold_db = e.max_threshold_db();
     let mut obstacles = Vec::new();
     let n = s.uavs.len() as f64;
     for (j, q) in model.nodes.iter().enumerate() {

@@ -100,7 +100,7 @@ impl Replay {
 /// Plans the first interval of `s` from its start with planner `kind` (seed 1).
 pub fn first_interval(s: &Scenario, kind: PlannerKind) -> IntervalPlan {
     let start = s.start_states();
-    let mut planner = crate::plan::build(kind, s);
+    let mut planner = crate::plan::build_as(kind, s).expect("a valid scenario");
     planner.plan(&IntervalProblem::new(s, &start, 0), &Streams::new(1))
 }
 

@@ -11,12 +11,10 @@
 //! t > 0, as the slot evaluator's range over steps 1..=K·L; with n = 1 they are the slot
 //! evaluator's figures.
 
-use crate::evaluate::EvaluateError;
+use crate::evaluate::{EvaluateError, ViolationCounts};
 use crate::execution::{FineSample, FineTrack};
+use crate::kernel::tally;
 use crate::mission::{MissionRecord, Trajectory};
-use crate::model::channel::linear_to_db;
-use crate::model::constraints::min_separation_m;
-use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::wrap_angle;
 use crate::model::{Model, Point, distance};
 use crate::scenario::{Scenario, limits};
@@ -67,6 +65,9 @@ pub struct ContinuousEvaluation {
     /// Whether every fine step respects the bounds of (1); `None` for segments (which (1)
     /// cannot fly: their heading jumps at slot instants).
     pub bounds: Option<BoundsCheck>,
+    /// Fine instants at which (4) or (5) breaks, and (interval, UAV, node) triples breaking
+    /// (6): a run's between-slot health in one place (`dynamics` and `start` are 0 here).
+    pub violations: ViolationCounts,
 }
 
 /// The bounds of (1) checked over every fine step of a flown track.
@@ -96,13 +97,20 @@ pub fn evaluate_track(scenario: &Scenario, track: &FineTrack) -> Result<Continuo
     let expected = scenario.mission.total_steps() * n + 1;
     check_shape(scenario, track.samples.len(), n)?;
     for (i, s) in track.samples.iter().enumerate() {
+        let uav = || scenario.uavs[i].name.clone();
         if s.len() != expected {
-            return Err(EvaluateError(format!(
-                "`{}` has {} fine samples; instants 0..={} need {expected}",
-                scenario.uavs[i].name,
-                s.len(),
-                expected - 1
-            )));
+            return Err(EvaluateError::Length {
+                uav: uav(),
+                what: "fine samples",
+                recorded: s.len(),
+                last: expected - 1,
+            });
+        }
+        let finite = |p: &Point| p.iter().all(|x| x.is_finite());
+        if let Some(k) = s.iter().position(|f| {
+            !finite(&f.position_m) || !finite(&f.reference_m) || !f.heading_rad.is_finite() || !f.speed_mps.is_finite()
+        }) {
+            return Err(EvaluateError::NonFinite { uav: uav(), step: k });
         }
     }
     let mut e = core(
@@ -196,10 +204,10 @@ pub fn segments(scenario: &Scenario, trajectory: &Trajectory, per_slot: usize) -
 
 fn check_shape(scenario: &Scenario, uavs: usize, n: usize) -> Result<(), EvaluateError> {
     if uavs != scenario.uavs.len() {
-        return Err(EvaluateError(format!("{uavs} UAVs recorded, the scenario has {}", scenario.uavs.len())));
+        return Err(EvaluateError::Uavs { recorded: uavs, expected: scenario.uavs.len() });
     }
     if n == 0 {
-        return Err(EvaluateError("a fine track needs at least one sample per slot".into()));
+        return Err(EvaluateError::NoSamples);
     }
     Ok(())
 }
@@ -226,65 +234,23 @@ fn core(
 ) -> ContinuousEvaluation {
     let model = Model::new(scenario);
     let (uavs, m) = (scenario.uavs.len(), scenario.nodes.len());
-    let per_interval = scenario.mission.slots * n;
-    let total = scenario.mission.intervals * per_interval;
-    let mut ok = 0usize;
-    let mut min_margin = f64::INFINITY;
-    let mut min_sep: Option<f64> = None;
-    let mut max_err = 0.0f64;
-    let mut md_margin = f64::INFINITY;
-    let mut disguise = 0.0;
-    let mut positions: Vec<Point> = (0..uavs).map(|i| position(i, 0)).collect();
-    let mut prev: Vec<(f64, f64)> = (0..uavs)
-        .flat_map(|i| model.nodes.iter().map(move |q| (i, q)))
-        .map(|(i, q)| bearing(&positions[i], q))
-        .collect();
-    let mut sums = vec![0.0; uavs * m];
-    for k in 1..=total {
-        for (i, p) in positions.iter_mut().enumerate() {
-            *p = position(i, k);
-            max_err = max_err.max(error(i, k));
-        }
-        let c_db = scenario.eavesdropping.threshold_db_at(k.div_ceil(n));
-        let mut all = true;
-        for q in &model.nodes {
-            let margin = linear_to_db(model.budget.combined(&positions, q)) - c_db; // (3), (4)
-            min_margin = min_margin.min(margin);
-            all &= margin >= 0.0;
-        }
-        ok += usize::from(all);
-        if let Some(sep) = min_separation_m(&positions) {
-            min_sep = Some(min_sep.map_or(sep, |s| s.min(sep))); // (5)
-        }
-        for (i, p) in positions.iter().enumerate() {
-            for (j, q) in model.nodes.iter().enumerate() {
-                let next = bearing(p, q);
-                disguise += slot_change(model.eta, prev[i * m + j], next) / step_s; // (7)
-                prev[i * m + j] = next;
-                sums[i * m + j] += distance(p, q);
-            }
-        }
-        if k % per_interval == 0 {
-            for i in 0..uavs {
-                for j in 0..m {
-                    md_margin = md_margin.min(sums[i * m + j] / per_interval as f64 - model.mean_distance_min_m[i]); // (6)
-                }
-            }
-            sums.iter_mut().for_each(|s| *s = 0.0);
-        }
-    }
-    let t = total as f64;
+    let t = tally(scenario, &model, n, position);
+    let total = t.instants;
+    let max_err =
+        (1..=total).flat_map(|k| (0..uavs).map(move |i| (i, k))).map(|(i, k)| error(i, k)).fold(0.0, f64::max);
+    let tf = total as f64;
     ContinuousEvaluation {
         source: TrackSource::Segments,
         step_s,
         samples: total,
-        eavesdropping_time_ratio: ok as f64 / t,
-        min_snr_margin_db: min_margin,
-        min_separation_m: min_sep,
+        eavesdropping_time_ratio: t.eavesdropping_instants as f64 / tf, // (4)
+        min_snr_margin_db: t.min_snr_margin_db(),
+        min_separation_m: t.min_separation_m(), // (5)
         max_tracking_error_m: max_err,
-        min_mean_distance_margin_m: md_margin,
-        mean_disguise: disguise / (t * (uavs * m) as f64),
+        min_mean_distance_margin_m: t.min_mean_distance_margin_m(), // (6)
+        mean_disguise: t.change_sum / step_s / (tf * (uavs * m) as f64), // (7)
         bounds: None,
+        violations: t.counts,
     }
 }
 

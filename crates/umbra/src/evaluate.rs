@@ -1,22 +1,23 @@
 //! The evaluator: every metric and constraint margin, from recorded states alone.
 //!
 //! [`evaluate`] takes a scenario and a [`Trajectory`] (what was flown, however it was
-//! planned) and recomputes (3), (7), (9), (10), (11) and (12) at every step, plus a check
-//! that each step is one of (13)'s moves. Everything Umbra reports comes from here, never
+//! planned) and recomputes (3), (7), (9), (10), (11) and (12) at every step, with the
+//! per-instant kernel the between-slot checks also use at one sample per slot, plus a check
+//! that each step is one of (13)'s moves and that step 0 is the scenario's start. Every
+//! broken constraint is named ([`Violation`]). Everything Umbra reports comes from here, never
 //! from a planner's own claims.
 //!
 //! Steps are numbered as in trajectory.csv: step 0 is the start, steps 1..=K·L are the
 //! slots flown, and interval k holds steps k·L+1 ..= (k+1)·L. Per-step metrics (E, D, the
 //! margins) range over steps 1..=K·L.
 
+pub use crate::kernel::{MAX_LISTED_VIOLATIONS, Violation, ViolationCounts};
+
+use crate::kernel::{Tally, tally};
 use crate::mission::Trajectory;
-use crate::model::channel::linear_to_db;
-use crate::model::constraints::min_separation_m;
-use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::{Choice, wrap_angle};
-use crate::model::{Model, Point, distance};
+use crate::model::{Model, distance};
 use crate::scenario::Scenario;
-use std::fmt;
 
 /// Everything measured on a flown mission.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +46,14 @@ pub struct Evaluation {
     pub nodes: Vec<NodeEvaluation>,
     /// Whether every step is a move of (13).
     pub dynamics: DynamicsCheck,
+    /// Whether step 0 is the scenario's start state (within 10⁻⁶ m and 10⁻⁹ rad) for every UAV.
+    pub start_matches: bool,
+    /// How many times each constraint broke (steps for (10) and (11), (interval, UAV, node)
+    /// triples for (12), UAV-steps for (13), UAVs for the start).
+    pub violation_counts: ViolationCounts,
+    /// The first [`MAX_LISTED_VIOLATIONS`] violations, each named by step, pair or node, and
+    /// margin, in step order (the start and (13) after the constraints).
+    pub violations: Vec<Violation>,
 }
 
 /// One interval's figures.
@@ -93,156 +102,147 @@ pub struct DynamicsCheck {
     pub violations: usize,
 }
 
-/// Tolerances of [`DynamicsCheck`]: far above rounding, far below any real deviation.
+/// Tolerances of [`DynamicsCheck`] and of the start check: far above rounding, far below any
+/// real deviation.
 const POSITION_TOLERANCE_M: f64 = 1e-6;
 const TURN_TOLERANCE_RAD: f64 = 1e-9;
 
-/// A trajectory that does not fit the scenario.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct EvaluateError(pub String);
-
-impl fmt::Display for EvaluateError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "trajectory does not fit the scenario: {}", self.0)
-    }
+/// A trajectory (or fine track) that does not fit the scenario.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum EvaluateError {
+    /// Not one row of states per UAV.
+    #[error("{recorded} UAVs recorded, the scenario has {expected}")]
+    Uavs {
+        /// Rows recorded.
+        recorded: usize,
+        /// UAVs in the scenario.
+        expected: usize,
+    },
+    /// A UAV's row does not cover every instant 0..=K·L·n.
+    #[error("`{uav}` has {recorded} {what}; instants 0..={last} need {}", last + 1)]
+    Length {
+        /// The UAV's name.
+        uav: String,
+        /// `states` or `fine samples`.
+        what: &'static str,
+        /// Entries recorded.
+        recorded: usize,
+        /// The last instant index.
+        last: usize,
+    },
+    /// A position or heading that is NaN or infinite.
+    #[error("`{uav}` has a non-finite state at step {step}")]
+    NonFinite {
+        /// The UAV's name.
+        uav: String,
+        /// The step (or fine instant).
+        step: usize,
+    },
+    /// A fine track with no samples per slot.
+    #[error("a fine track needs at least one sample per slot")]
+    NoSamples,
 }
-
-impl std::error::Error for EvaluateError {}
 
 /// Evaluates a flown trajectory against a scenario. See the [module docs](self).
 pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluation, EvaluateError> {
-    let model = Model::new(scenario);
-    let (n, m) = (scenario.uavs.len(), scenario.nodes.len());
-    let slots = scenario.mission.slots;
-    let steps = scenario.mission.total_steps();
     check_shape(scenario, trajectory)?;
+    let model = Model::new(scenario);
+    let states = &trajectory.states;
+    let mut t = tally(scenario, &model, 1, |i, k| states[i][k].position_m);
+    let start_matches = check_start(scenario, trajectory, &mut t);
+    let dynamics = check_dynamics(&model, trajectory, &mut t);
+    Ok(from_tally(scenario, t, dynamics, start_matches))
+}
 
-    let eta = model.eta;
-    let mut ok_steps = 0usize;
-    let mut disguise_sum = 0.0;
-    let mut uav_disguise = vec![0.0; n];
-    let mut node_ok = vec![0usize; m];
-    let mut node_min = vec![f64::INFINITY; m];
-    let mut uav_md_margin = vec![f64::INFINITY; n];
-    let mut intervals = Vec::with_capacity(scenario.mission.intervals);
-    let mut prev: Vec<(f64, f64)> = (0..n)
-        .flat_map(|i| model.nodes.iter().map(move |q| (i, q)))
-        .map(|(i, q)| bearing(&trajectory.states[i][0].position_m, q))
-        .collect();
-    let mut positions: Vec<Point> = vec![[0.0; 3]; n];
-    let mut distance_sums = vec![0.0; n * m];
-
-    for k in 0..scenario.mission.intervals {
-        let mut iv = IntervalEvaluation {
-            objective: 0.0,
-            min_snr_margin_db: f64::INFINITY,
-            min_separation_m: None,
-            min_mean_distance_margin_m: f64::INFINITY,
-            eavesdropping_steps: 0,
-            feasible: true,
-        };
-        distance_sums.iter_mut().for_each(|d| *d = 0.0);
-        for step in k * slots + 1..=(k + 1) * slots {
-            for (p, s) in positions.iter_mut().zip(&trajectory.states) {
-                *p = s[step].position_m;
-            }
-            let c_db = scenario.eavesdropping.threshold_db_at(step);
-            let mut all_ok = true;
-            for (j, q) in model.nodes.iter().enumerate() {
-                let margin = linear_to_db(model.budget.combined(&positions, q)) - c_db; // (3), (10)
-                node_min[j] = node_min[j].min(margin);
-                iv.min_snr_margin_db = iv.min_snr_margin_db.min(margin);
-                if margin >= 0.0 {
-                    node_ok[j] += 1;
-                } else {
-                    all_ok = false;
-                }
-            }
-            if all_ok {
-                ok_steps += 1;
-                iv.eavesdropping_steps += 1;
-            }
-            if let Some(sep) = min_separation_m(&positions) {
-                // (11)
-                iv.min_separation_m = Some(iv.min_separation_m.map_or(sep, |s: f64| s.min(sep)));
-            }
-            for (i, p) in positions.iter().enumerate() {
-                for (j, q) in model.nodes.iter().enumerate() {
-                    let next = bearing(p, q);
-                    let change = slot_change(eta, prev[i * m + j], next);
-                    prev[i * m + j] = next;
-                    let g = change / model.slot_s; // (7)
-                    disguise_sum += g;
-                    uav_disguise[i] += g;
-                    iv.objective += change / model.mean_distance_min_m[i]; // (9)
-                    distance_sums[i * m + j] += distance(p, q);
-                }
-            }
-        }
-        for i in 0..n {
-            for j in 0..m {
-                let margin = distance_sums[i * m + j] / slots as f64 - model.mean_distance_min_m[i]; // (12)
-                iv.min_mean_distance_margin_m = iv.min_mean_distance_margin_m.min(margin);
-                uav_md_margin[i] = uav_md_margin[i].min(margin);
-            }
-        }
-        iv.feasible = iv.eavesdropping_steps == slots
-            && iv.min_separation_m.is_none_or(|d| d >= model.d_safe_m)
-            && iv.min_mean_distance_margin_m >= 0.0;
-        intervals.push(iv);
-    }
-
+fn from_tally(scenario: &Scenario, t: Tally, dynamics: DynamicsCheck, start_matches: bool) -> Evaluation {
+    let (n, m) = (scenario.uavs.len(), scenario.nodes.len());
+    let steps = t.instants;
     let steps_f = steps as f64;
-    Ok(Evaluation {
+    let tau = scenario.mission.slot_s;
+    let intervals: Vec<IntervalEvaluation> = t
+        .intervals
+        .iter()
+        .enumerate()
+        .map(|(k, iv)| IntervalEvaluation {
+            objective: iv.objective,
+            min_snr_margin_db: iv.min_snr_margin_db,
+            min_separation_m: iv.min_separation_m,
+            min_mean_distance_margin_m: iv.min_mean_distance_margin_m,
+            eavesdropping_steps: iv.eavesdropping_instants,
+            feasible: t.interval_feasible(k),
+        })
+        .collect();
+    Evaluation {
         steps,
-        eavesdropping_ratio: ok_steps as f64 / steps_f,
-        mean_disguise: disguise_sum / (steps_f * (n * m) as f64),
+        eavesdropping_ratio: t.eavesdropping_instants as f64 / steps_f,
+        mean_disguise: t.change_sum / tau / (steps_f * (n * m) as f64), // (7)
         objective: intervals.iter().map(|iv| iv.objective).sum(),
-        min_snr_margin_db: node_min.iter().copied().fold(f64::INFINITY, f64::min),
-        min_separation_m: intervals.iter().filter_map(|iv| iv.min_separation_m).reduce(f64::min),
-        min_mean_distance_margin_m: uav_md_margin.iter().copied().fold(f64::INFINITY, f64::min),
+        min_snr_margin_db: t.min_snr_margin_db(),
+        min_separation_m: t.min_separation_m(),
+        min_mean_distance_margin_m: t.min_mean_distance_margin_m(),
         infeasible_intervals: intervals.iter().filter(|iv| !iv.feasible).count(),
         uavs: (0..n)
             .map(|i| UavEvaluation {
-                mean_disguise: uav_disguise[i] / (steps_f * m as f64),
-                min_mean_distance_margin_m: uav_md_margin[i],
+                mean_disguise: t.uav_change[i] / tau / (steps_f * m as f64),
+                min_mean_distance_margin_m: t.uav_mean_distance_margin_m[i],
             })
             .collect(),
         nodes: (0..m)
             .map(|j| NodeEvaluation {
-                eavesdropping_ratio: node_ok[j] as f64 / steps_f,
-                min_snr_margin_db: node_min[j],
+                eavesdropping_ratio: t.node_ok[j] as f64 / steps_f,
+                min_snr_margin_db: t.node_min_margin_db[j],
             })
             .collect(),
         intervals,
-        dynamics: check_dynamics(&model, trajectory),
-    })
+        dynamics,
+        start_matches,
+        violation_counts: t.counts,
+        violations: t.violations,
+    }
 }
 
-/// Checks that `trajectory` holds every UAV of `scenario` at every step 0..=K·L.
+/// Checks that `trajectory` holds every UAV of `scenario` at every step 0..=K·L, with finite
+/// numbers only.
 pub(crate) fn check_shape(scenario: &Scenario, trajectory: &Trajectory) -> Result<(), EvaluateError> {
     let (n, steps) = (scenario.uavs.len(), scenario.mission.total_steps());
     if trajectory.states.len() != n {
-        return Err(EvaluateError(format!("{} UAVs recorded, the scenario has {n}", trajectory.states.len())));
+        return Err(EvaluateError::Uavs { recorded: trajectory.states.len(), expected: n });
     }
     for (i, s) in trajectory.states.iter().enumerate() {
+        let uav = || scenario.uavs[i].name.clone();
         if s.len() != steps + 1 {
-            return Err(EvaluateError(format!(
-                "`{}` has {} states; steps 0..={steps} need {}",
-                scenario.uavs[i].name,
-                s.len(),
-                steps + 1
-            )));
+            return Err(EvaluateError::Length { uav: uav(), what: "states", recorded: s.len(), last: steps });
+        }
+        if let Some(step) =
+            s.iter().position(|st| !st.position_m.iter().all(|x| x.is_finite()) || !st.heading_rad.is_finite())
+        {
+            return Err(EvaluateError::NonFinite { uav: uav(), step });
         }
     }
     Ok(())
 }
 
+/// Whether step 0 is the scenario's start for every UAV; lists the ones that are not.
+fn check_start(scenario: &Scenario, trajectory: &Trajectory, t: &mut Tally) -> bool {
+    let mut ok = true;
+    for (uav, (u, states)) in scenario.uavs.iter().zip(&trajectory.states).enumerate() {
+        let s = &states[0];
+        let position_error_m = distance(&s.position_m, &u.start.position_m);
+        let heading_error_rad = wrap_angle(s.heading_rad - u.start.heading_rad).abs();
+        if position_error_m > POSITION_TOLERANCE_M || heading_error_rad > TURN_TOLERANCE_RAD {
+            ok = false;
+            t.add(Violation::Start { uav, position_error_m, heading_error_rad });
+        }
+    }
+    ok
+}
+
 /// Compares every recorded step with the moves (13) allows.
-fn check_dynamics(model: &Model, trajectory: &Trajectory) -> DynamicsCheck {
+fn check_dynamics(model: &Model, trajectory: &Trajectory, t: &mut Tally) -> DynamicsCheck {
     let mut check = DynamicsCheck { max_position_error_m: 0.0, max_turn_error_rad: 0.0, violations: 0 };
-    for (kin, states) in model.kinematics.iter().zip(&trajectory.states) {
-        for w in states.windows(2) {
+    for (uav, (kin, states)) in model.kinematics.iter().zip(&trajectory.states).enumerate() {
+        for (step, w) in states.windows(2).enumerate() {
             let (a, b) = (&w[0], &w[1]);
             let expected = kin.advance(a, b.position_m[2]);
             let dz = b.position_m[2] - a.position_m[2];
@@ -256,11 +256,16 @@ fn check_dynamics(model: &Model, trajectory: &Trajectory) -> DynamicsCheck {
                 .fold(f64::INFINITY, f64::min);
             check.max_position_error_m = check.max_position_error_m.max(position_error);
             check.max_turn_error_rad = check.max_turn_error_rad.max(turn_error);
-            if position_error > POSITION_TOLERANCE_M
-                || turn_error > TURN_TOLERANCE_RAD
-                || !kin.airspace.contains(b.position_m[2])
-            {
+            let outside_band = !kin.airspace.contains(b.position_m[2]);
+            if position_error > POSITION_TOLERANCE_M || turn_error > TURN_TOLERANCE_RAD || outside_band {
                 check.violations += 1;
+                t.add(Violation::Dynamics {
+                    step: step + 1,
+                    uav,
+                    position_error_m: position_error,
+                    turn_error_rad: turn_error,
+                    outside_band,
+                });
             }
         }
     }

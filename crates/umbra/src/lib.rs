@@ -27,14 +27,17 @@
 //! let mut scenario = Scenario::from_toml_str(umbra::scenarios::CASE1).unwrap();
 //! scenario.mission.intervals = 2; // keep the example quick
 //! scenario.planner.samples = 500;
-//! let mut planner = plan::build(scenario.planner.kind, &scenario);
-//! let record = mission::fly(&scenario, planner.as_mut(), 1, &mut |_, _| {});
+//! let mut planner = plan::build(&scenario).unwrap();
+//! let record = mission::fly(&scenario, planner.as_mut()).unwrap();
 //! let eval = evaluate(&scenario, &record.trajectory).unwrap();
 //! assert_eq!(eval.steps, 30);
 //! assert_eq!(eval.dynamics.violations, 0);
 //! ```
 
 #![deny(missing_docs)]
+
+#[macro_use]
+mod planners;
 
 pub mod analysis;
 #[cfg(feature = "bench")]
@@ -43,6 +46,7 @@ pub mod continuous;
 pub mod evaluate;
 pub mod execution;
 pub mod experiment;
+mod kernel;
 pub mod mission;
 pub mod model;
 pub mod plan;

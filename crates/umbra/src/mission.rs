@@ -1,14 +1,20 @@
 //! Receding-horizon missions: plan an interval, fly it, start the next from where it ended.
 //!
-//! [`fly`] executes plans exactly as (13) predicts; [`fly_with`] takes any
-//! [`Execution`] (e.g. [`execution::Flight`], which flies the continuous model (1)), and
-//! [`fly_scenario`] the one the scenario's `[execution]` table names.
+//! [`fly`] flies a scenario as its `[execution]` table says, with its seed; [`fly_with`] takes
+//! any [`Execution`] (e.g. [`execution::Ideal`], which flies (13) exactly, or
+//! [`execution::Flight`], which flies the continuous model (1)) and an optional
+//! [`MissionObserver`] (`&mut ()` for none).
+//!
+//! The mission owns the loop, as argmin's executor does: it resets the planner, hands it one
+//! interval at a time, checks that each plan has one row of L controls and states per UAV,
+//! flies it, and records what was flown. A plan of the wrong shape is an error
+//! ([`MissionError::PlanShape`]), never a silently truncated trajectory.
 
-use crate::execution::{self, Execution, FineTrack, Ideal};
+use crate::execution::{self, Execution, FineTrack};
 use crate::model::dynamics::UavState;
-use crate::plan::{IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
+use crate::plan::{IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
 use crate::rng::Streams;
-use crate::scenario::{ExecutionKind, Scenario};
+use crate::scenario::{ExecutionKind, Scenario, ScenarioError};
 use std::time::{Duration, Instant};
 
 /// What was flown: `states[i][step]` for UAV i at steps 0..=K·L (step 0 is the start).
@@ -53,7 +59,7 @@ pub struct IntervalRecord {
 pub struct MissionRecord {
     /// The planner's name.
     pub planner: String,
-    /// The run's seed.
+    /// The run's seed (the scenario's `mission.seed`).
     pub seed: u64,
     /// States at every step.
     pub trajectory: Trajectory,
@@ -65,65 +71,137 @@ pub struct MissionRecord {
     pub track: Option<FineTrack>,
 }
 
-/// Flies the K intervals of `scenario` with `planner` and `seed`, executing each plan
-/// exactly as (13) predicts ([`Ideal`], whatever the scenario's `[execution]` says); calls
-/// `progress(done, total)` after each interval.
-pub fn fly(
-    scenario: &Scenario,
-    planner: &mut dyn Planner,
-    seed: u64,
-    progress: &mut dyn FnMut(usize, usize),
-) -> MissionRecord {
-    fly_with(scenario, planner, seed, &mut Ideal, progress)
+/// Why a mission could not be flown.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MissionError {
+    /// The scenario is not valid.
+    #[error("invalid scenario: {0}")]
+    Scenario(#[from] ScenarioError),
+    /// A planner returned a plan that does not have one row of L controls and L states per UAV
+    /// (for example a planner built for another scenario).
+    #[error("planner `{planner}`, interval {interval}: {detail}")]
+    PlanShape {
+        /// The planner's name.
+        planner: String,
+        /// The 0-based interval.
+        interval: usize,
+        /// What does not fit.
+        detail: String,
+    },
+    /// An execution returned flown states that do not have one row of L states per UAV.
+    #[error("execution `{execution}`, interval {interval}: {detail}")]
+    FlownShape {
+        /// The execution's kind.
+        execution: ExecutionKind,
+        /// The 0-based interval.
+        interval: usize,
+        /// What does not fit.
+        detail: String,
+    },
 }
 
-/// Flies `scenario` with the execution its `[execution]` table asks for
-/// ([`execution::build`]): [`fly`] for `ideal`, [`fly_with`] a [`execution::Flight`] for
-/// `flight`.
-pub fn fly_scenario(
-    scenario: &Scenario,
-    planner: &mut dyn Planner,
-    seed: u64,
-    progress: &mut dyn FnMut(usize, usize),
-) -> MissionRecord {
+/// Watches a mission as it flies. Every method has a no-op default; `()` watches nothing.
+pub trait MissionObserver {
+    /// Interval `done − 1` has been planned and flown; `total` is K.
+    fn interval_done(&mut self, done: usize, total: usize, record: &IntervalRecord) {
+        let _ = (done, total, record);
+    }
+}
+
+impl MissionObserver for () {}
+
+/// A [`MissionObserver`] that calls a closure with (intervals done, K) after each interval.
+pub struct Progress<F: FnMut(usize, usize)>(pub F);
+
+impl<F: FnMut(usize, usize)> MissionObserver for Progress<F> {
+    fn interval_done(&mut self, done: usize, total: usize, _: &IntervalRecord) {
+        (self.0)(done, total)
+    }
+}
+
+/// Flies the K intervals of `scenario` with `planner`, seeded by `mission.seed`, executing
+/// each plan as the scenario's `[execution]` table says ([`execution::build`]).
+pub fn fly(scenario: &Scenario, planner: &mut dyn Planner) -> Result<MissionRecord, MissionError> {
+    scenario.validate()?;
     let mut execution = execution::build(scenario);
-    fly_with(scenario, planner, seed, execution.as_mut(), progress)
+    fly_with(scenario, planner, execution.as_mut(), &mut ())
 }
 
-/// Flies the K intervals of `scenario` with `planner` and `seed`, executing each plan with
-/// `execution`: interval k is planned from the states `execution` actually reached at the
-/// end of interval k − 1, as the paper's simulation loop (Fig. 4) does. Calls
-/// `progress(done, total)` after each interval.
+/// Flies the K intervals of `scenario` with `planner`, seeded by `mission.seed`, executing each
+/// plan with `execution`: interval k is planned from the states `execution` actually reached
+/// at the end of interval k − 1, as the paper's simulation loop (Fig. 4) does. `observer` is
+/// told after each interval.
 pub fn fly_with(
     scenario: &Scenario,
     planner: &mut dyn Planner,
-    seed: u64,
     execution: &mut dyn Execution,
-    progress: &mut dyn FnMut(usize, usize),
-) -> MissionRecord {
-    let streams = Streams::new(seed);
+    observer: &mut dyn MissionObserver,
+) -> Result<MissionRecord, MissionError> {
+    scenario.validate()?;
+    let streams = Streams::new(scenario.mission.seed);
     let k_total = scenario.mission.intervals;
     let mut trajectory = Trajectory::starting_at(&scenario.start_states());
     let mut intervals = Vec::with_capacity(k_total);
+    planner.reset();
     for k in 0..k_total {
         let start = trajectory.last_states();
         let problem = IntervalProblem::new(scenario, &start, k);
         let t0 = Instant::now();
         let plan = planner.plan(&problem, &streams);
         let plan_time = t0.elapsed();
+        check_plan(scenario, &plan).map_err(|detail| MissionError::PlanShape {
+            planner: planner.name().to_string(),
+            interval: k,
+            detail,
+        })?;
         let flown = execution.fly(&problem, &plan, &streams);
+        check_rows(scenario, &flown, "flown states").map_err(|detail| MissionError::FlownShape {
+            execution: execution.kind(),
+            interval: k,
+            detail,
+        })?;
         for (states, f) in trajectory.states.iter_mut().zip(flown) {
             states.extend(f);
         }
-        intervals.push(IntervalRecord { status: plan.status, claim: plan.claim, search: plan.search, plan_time });
-        progress(k + 1, k_total);
+        let record = IntervalRecord { status: plan.status, claim: plan.claim, search: plan.search, plan_time };
+        observer.interval_done(k + 1, k_total, &record);
+        intervals.push(record);
     }
-    MissionRecord {
+    Ok(MissionRecord {
         planner: planner.name().to_string(),
-        seed,
+        seed: scenario.mission.seed,
         trajectory,
         intervals,
         execution: execution.kind(),
         track: execution.take_track(),
+    })
+}
+
+/// Whether `plan` has N rows of L controls and L finite states.
+fn check_plan(scenario: &Scenario, plan: &IntervalPlan) -> Result<(), String> {
+    check_rows(scenario, &plan.controls, "controls")?;
+    check_rows(scenario, &plan.states, "states")?;
+    for (i, row) in plan.states.iter().enumerate() {
+        if let Some(l) =
+            row.iter().position(|s| !s.position_m.iter().all(|x| x.is_finite()) || !s.heading_rad.is_finite())
+        {
+            return Err(format!("`{}` has a non-finite state at slot {}", scenario.uavs[i].name, l + 1));
+        }
+    }
+    Ok(())
+}
+
+/// Whether `rows` has one row of L entries per UAV of the scenario.
+fn check_rows<T>(scenario: &Scenario, rows: &[Vec<T>], what: &str) -> Result<(), String> {
+    let (n, l) = (scenario.uavs.len(), scenario.mission.slots);
+    if rows.len() != n {
+        return Err(format!("{what} for {} UAVs, the scenario has {n}", rows.len()));
+    }
+    match rows.iter().position(|r| r.len() != l) {
+        Some(i) => {
+            Err(format!("{what}: `{}` has {} slots, an interval has L = {l}", scenario.uavs[i].name, rows[i].len()))
+        }
+        None => Ok(()),
     }
 }

@@ -1,11 +1,10 @@
 //! Per-step figures of a flown mission, for plots and reports.
 //!
-//! [`Series::new`] recomputes, from a scenario and a [`Trajectory`] alone, what
+//! [`Series::new`] records, from a scenario and a [`Trajectory`] alone, what
 //! [`evaluate`](crate::evaluate()) aggregates: F_j of (3) in dB at every step and node, the
 //! threshold C of (10) that applies, δ_ih of (11), d_ij and the interval means of (12), and
-//! g_ij of (7) for every UAV, node and step. It uses the same model functions in the same
-//! order as the evaluator, so its aggregates ([`Series::eavesdropping_ratio`],
-//! [`Series::mean_disguise`], the minimum margins) equal the evaluator's exactly.
+//! g_ij of (7) for every UAV, node and step. Both come from the same per-instant kernel, so
+//! a figure can never mean one thing in a plot and another in metrics.json.
 //!
 //! [`LoneUavRegion`] is the set of horizontal positions from which one UAV at a given
 //! altitude alone meets (10) for every node: the intersection of one disc per node.
@@ -14,12 +13,10 @@
 //! Per-step vectors indexed by step have K·L + 1 entries; those of (7), which needs a
 //! previous state, have K·L entries, index `step − 1`.
 
-use crate::evaluate::EvaluateError;
+use crate::evaluate::{EvaluateError, check_shape};
+use crate::kernel::{Tally, sweep};
 use crate::mission::Trajectory;
-use crate::model::channel::linear_to_db;
-use crate::model::constraints::min_separation_m;
-use crate::model::disguise::{bearing, slot_change};
-use crate::model::{Model, Point, distance};
+use crate::model::{Model, Point};
 use crate::scenario::Scenario;
 
 /// Per-step figures of one flown mission. See the [module docs](self).
@@ -55,64 +52,46 @@ impl Series {
     /// Fails, like [`evaluate`](crate::evaluate()), when the trajectory does not have one
     /// row of K·L + 1 states per UAV of the scenario.
     pub fn new(scenario: &Scenario, trajectory: &Trajectory) -> Result<Self, EvaluateError> {
+        check_shape(scenario, trajectory)?;
         let model = Model::new(scenario);
         let (n, m) = (scenario.uavs.len(), scenario.nodes.len());
         let steps = scenario.mission.total_steps();
-        let slots = scenario.mission.slots;
-        if trajectory.states.len() != n {
-            return Err(EvaluateError(format!("{} UAVs recorded, the scenario has {n}", trajectory.states.len())));
-        }
-        if let Some((i, s)) = trajectory.states.iter().enumerate().find(|(_, s)| s.len() != steps + 1) {
-            return Err(EvaluateError(format!(
-                "`{}` has {} states; steps 0..={steps} need {}",
-                scenario.uavs[i].name,
-                s.len(),
-                steps + 1
-            )));
-        }
         let positions_m: Vec<Vec<Point>> =
             trajectory.states.iter().map(|s| s.iter().map(|st| st.position_m).collect()).collect();
-        let time_s = (0..=steps).map(|k| k as f64 * scenario.mission.slot_s).collect();
-        let threshold_db = (0..=steps).map(|k| scenario.eavesdropping.threshold_db_at(k.max(1))).collect();
+        let mut threshold_db = Vec::with_capacity(steps + 1);
         let mut snr_db = vec![Vec::with_capacity(steps + 1); m];
         let mut separation = Vec::with_capacity(steps + 1);
-        let mut at: Vec<Point> = vec![[0.0; 3]; n];
-        for step in 0..=steps {
-            for (p, s) in at.iter_mut().zip(&positions_m) {
-                *p = s[step];
-            }
-            for (j, q) in model.nodes.iter().enumerate() {
-                snr_db[j].push(linear_to_db(model.budget.combined(&at, q))); // (3)
-            }
-            if let Some(d) = min_separation_m(&at) {
-                separation.push(d); // (11)
-            }
-        }
         let mut distance_m = vec![vec![Vec::with_capacity(steps + 1); m]; n];
         let mut disguise = vec![vec![Vec::with_capacity(steps); m]; n];
-        let mut interval_mean_distance_m = vec![vec![Vec::with_capacity(scenario.mission.intervals); m]; n];
-        for (i, path) in positions_m.iter().enumerate() {
-            for (j, q) in model.nodes.iter().enumerate() {
-                let mut prev = bearing(&path[0], q);
-                distance_m[i][j].push(distance(&path[0], q));
-                let mut sum = 0.0;
-                for (step, p) in path.iter().enumerate().skip(1) {
-                    let next = bearing(p, q);
-                    disguise[i][j].push(slot_change(model.eta, prev, next) / model.slot_s); // (7)
-                    prev = next;
-                    let d = distance(p, q);
-                    distance_m[i][j].push(d);
-                    sum += d;
-                    if step % slots == 0 {
-                        interval_mean_distance_m[i][j].push(sum / slots as f64); // (12)
-                        sum = 0.0;
+        let mut tally = Tally::new(scenario, &model, 1);
+        sweep(
+            scenario,
+            &model,
+            1,
+            |i, k| positions_m[i][k],
+            |at| {
+                threshold_db.push(at.threshold_db);
+                for (j, s) in at.snr_db.iter().enumerate() {
+                    snr_db[j].push(*s); // (3)
+                }
+                if let Some((d, _, _)) = at.closest {
+                    separation.push(d); // (11)
+                }
+                for (ij, d) in at.distance.iter().enumerate() {
+                    distance_m[ij / m][ij % m].push(*d);
+                    if at.k > 0 {
+                        disguise[ij / m][ij % m].push(at.change[ij] / model.slot_s); // (7)
                     }
                 }
-            }
-        }
+                tally.visit(at);
+            },
+        );
+        let interval_mean_distance_m = (0..n)
+            .map(|i| (0..m).map(|j| tally.interval_mean_distance_m.iter().map(|v| v[i * m + j]).collect()).collect())
+            .collect(); // (12)
         Ok(Self {
-            slots,
-            time_s,
+            slots: scenario.mission.slots,
+            time_s: (0..=steps).map(|k| k as f64 * scenario.mission.slot_s).collect(),
             threshold_db,
             snr_db,
             positions_m,
@@ -140,47 +119,6 @@ impl Series {
         self.snr_db.iter().all(|s| s[step] - self.threshold_db[step] >= 0.0)
     }
 
-    /// E: the share of steps 1..=K·L at which (10) holds for every node.
-    pub fn eavesdropping_ratio(&self) -> f64 {
-        (1..=self.steps()).filter(|&k| self.eavesdropping_at(k)).count() as f64 / self.steps() as f64
-    }
-
-    /// D: the mean of g_ij over steps 1..=K·L, UAVs and nodes (summed in the evaluator's order).
-    pub fn mean_disguise(&self) -> f64 {
-        let mut sum = 0.0;
-        for k in 0..self.steps() {
-            for per_node in &self.disguise {
-                for g in per_node {
-                    sum += g[k];
-                }
-            }
-        }
-        let pairs: usize = self.disguise.iter().map(Vec::len).sum();
-        sum / (self.steps() * pairs) as f64
-    }
-
-    /// min over steps 1..=K·L and nodes of 10·log10 F_j − C, dB.
-    pub fn min_snr_margin_db(&self) -> f64 {
-        self.snr_db
-            .iter()
-            .flat_map(|s| (1..=self.steps()).map(move |k| s[k] - self.threshold_db[k]))
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    /// min over steps 1..=K·L of δ_ih, m; `None` for a lone UAV.
-    pub fn min_separation(&self) -> Option<f64> {
-        self.min_separation_m.as_ref().and_then(|s| s[1..].iter().copied().reduce(f64::min))
-    }
-
-    /// min over intervals, UAVs and nodes of (mean d_ij − D_i), m.
-    pub fn min_mean_distance_margin_m(&self) -> f64 {
-        self.interval_mean_distance_m
-            .iter()
-            .zip(&self.mean_distance_min_m)
-            .flat_map(|(per_node, d_min)| per_node.iter().flatten().map(move |mean| mean - d_min))
-            .fold(f64::INFINITY, f64::min)
-    }
-
     /// UAV i's g_ij over every node and step 1..=K·L, sorted ascending: the sample of its
     /// disguise CDF.
     pub fn disguise_sorted(&self, uav: usize) -> Vec<f64> {
@@ -196,9 +134,9 @@ impl Series {
     }
 }
 
-/// The largest threshold C of a scenario's schedule, dB.
+/// The largest threshold C of a scenario's mission, dB ([`crate::scenario::Eavesdropping::max_threshold_db`]).
 pub fn max_threshold_db(scenario: &Scenario) -> f64 {
-    scenario.eavesdropping.schedule.iter().map(|c| c.threshold_db).fold(scenario.eavesdropping.threshold_db, f64::max)
+    scenario.eavesdropping.max_threshold_db()
 }
 
 /// Where one UAV alone, at a given altitude, meets (10) for every node: within the lone
@@ -301,13 +239,16 @@ mod tests {
         let mut s = Scenario::from_toml_str(text).unwrap();
         s.mission.intervals = intervals;
         s.planner.samples = 300;
-        let mut p = plan::build(kind, &s);
-        let record = mission::fly(&s, p.as_mut(), 3, &mut |_, _| {});
+        let mut p = plan::build_as(kind, &s).unwrap();
+        let record = mission::fly(&s, p.as_mut()).unwrap();
         (s, record.trajectory)
     }
 
     #[test]
-    fn aggregates_equal_the_evaluator() {
+    fn figures_equal_the_model_functions_and_the_evaluator() {
+        use crate::model::channel::{LinkBudget, linear_to_db};
+        use crate::model::constraints::min_separation_m;
+        use crate::model::disguise::{bearing, slot_change};
         for (text, kind) in [
             (crate::scenarios::CASE1, PlannerKind::Random),
             (crate::scenarios::CASE5, PlannerKind::Random),
@@ -318,21 +259,34 @@ mod tests {
             let e = evaluate(&s, &t).unwrap();
             let series = Series::new(&s, &t).unwrap();
             assert_eq!(series.steps(), e.steps);
-            assert_eq!(series.eavesdropping_ratio(), e.eavesdropping_ratio);
-            assert_eq!(series.mean_disguise(), e.mean_disguise);
-            assert_eq!(series.min_snr_margin_db(), e.min_snr_margin_db);
-            assert_eq!(series.min_separation(), e.min_separation_m);
-            assert_eq!(series.min_mean_distance_margin_m(), e.min_mean_distance_margin_m);
-            assert_eq!(series.threshold_db[20], 3.5);
-            assert_eq!(series.threshold_db[0], 3.0);
-            for (i, u) in e.uavs.iter().enumerate() {
-                let mean = series.disguise_sorted(i).iter().sum::<f64>() / (e.steps * s.nodes.len()) as f64;
-                assert!((mean - u.mean_disguise).abs() <= 1e-12 * u.mean_disguise.abs().max(1.0));
+            assert_eq!((series.threshold_db[0], series.threshold_db[19], series.threshold_db[20]), (3.0, 3.0, 3.5));
+            let budget = LinkBudget::new(&s.channel);
+            for k in 0..=e.steps {
+                let at: Vec<Point> = t.states.iter().map(|st| st[k].position_m).collect();
+                for (j, n) in s.nodes.iter().enumerate() {
+                    assert_eq!(series.snr_db[j][k], linear_to_db(budget.combined(&at, &n.position_m)));
+                    for i in 0..s.uavs.len() {
+                        assert_eq!(series.distance_m[i][j][k], crate::model::distance(&at[i], &n.position_m));
+                        if k > 0 {
+                            let prev = bearing(&t.states[i][k - 1].position_m, &n.position_m);
+                            let g =
+                                slot_change(s.disguise.eta, prev, bearing(&at[i], &n.position_m)) / s.mission.slot_s;
+                            assert_eq!(series.disguise[i][j][k - 1], g);
+                        }
+                    }
+                }
+                if let Some(sep) = &series.min_separation_m {
+                    assert!((sep[k] - min_separation_m(&at).unwrap()).abs() < 1e-9);
+                }
             }
             for (j, nd) in e.nodes.iter().enumerate() {
                 let min =
                     (1..=e.steps).map(|k| series.snr_db[j][k] - series.threshold_db[k]).fold(f64::INFINITY, f64::min);
                 assert_eq!(min, nd.min_snr_margin_db);
+            }
+            for (i, u) in e.uavs.iter().enumerate() {
+                let mean = series.disguise_sorted(i).iter().sum::<f64>() / (e.steps * s.nodes.len()) as f64;
+                assert!((mean - u.mean_disguise).abs() <= 1e-12 * u.mean_disguise.abs().max(1.0));
             }
         }
     }

@@ -10,7 +10,8 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
 use umbra::bench::{Replay, case, paper_tree};
-use umbra::experiment::{fly_one, percentile};
+use umbra::experiment::paper::published;
+use umbra::experiment::{PlannerFactory, fly_one, percentile};
 use umbra::scenario::PlannerKind;
 
 /// Options of `bench`.
@@ -49,16 +50,21 @@ struct Report {
     scale_n20_m20_rrt_ms: Option<f64>,
 }
 
-/// The paper's Table III figure for a case's (N, M) at L = 15, when the table has it.
+/// The paper's Table III figure for a case's (N, M) at L = 15, when the table has it: its
+/// N rows hold M = 3, i.e. Cases 4 (N = 2) and 5 (N = 3).
 fn paper_seconds(case: usize, planner: PlannerKind) -> Option<f64> {
-    // Table III rows at L = 15, M = 3: N = 2 (Case 4) and N = 3 (Case 5).
-    match (case, planner) {
-        (4, PlannerKind::RrtPaper) => Some(0.52),
-        (5, PlannerKind::RrtPaper) => Some(0.63),
-        (4, PlannerKind::Complete) => Some(118.43),
-        (5, PlannerKind::Complete) => Some(189.56),
-        _ => None,
-    }
+    let n = match case {
+        4 => 2,
+        5 => 3,
+        _ => return None,
+    };
+    let (proposed, complete) = published().table3.at("N", n);
+    let s = match planner {
+        PlannerKind::RrtPaper => proposed,
+        PlannerKind::Complete => complete,
+        _ => return None,
+    };
+    s.is_finite().then_some(s)
 }
 
 /// Median of `reps` timings of `f`, in ms.
@@ -85,10 +91,12 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
             let mut s = case(n);
             s.mission.intervals = intervals;
             s.planner.budget_nodes = budget;
-            for kind in [PlannerKind::Rrt, PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Complete] {
-                let ms: Vec<f64> = (0..runs)
-                    .flat_map(|r| fly_one(&s, kind, r).intervals.into_iter().map(|i| i.plan_time.as_secs_f64() * 1e3))
-                    .collect();
+            for &kind in PlannerKind::ALL {
+                let factory = PlannerFactory::from(kind);
+                let mut ms = Vec::new();
+                for r in 0..runs {
+                    ms.extend(fly_one(&s, &factory, r).map_err(anyhow::Error::new)?.plan_ms());
+                }
                 rows.push(Row {
                     case: n,
                     planner: kind.name(),
@@ -112,11 +120,11 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
         let scale_ms = (!args.quick).then(|| {
             let mut s = scale.clone();
             s.mission.intervals = 3;
-            let r = fly_one(&s, PlannerKind::Rrt, 0);
-            percentile(&r.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3).collect::<Vec<_>>(), 0.5)
+            fly_one(&s, &PlannerKind::Rrt.into(), 0).map(|r| percentile(&r.plan_ms().collect::<Vec<_>>(), 0.5))
         });
+        let scale_ms = scale_ms.transpose().map_err(anyhow::Error::new)?;
         Ok(Report {
-            machine: super::reproduce::machine(),
+            machine: super::machine(),
             threads: args.threads,
             quick: args.quick,
             rows,
@@ -127,19 +135,17 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
         })
     })??;
 
-    println!(
+    outln!(
         "umbra bench — {} thread(s), {}{}",
         report.threads,
         report.machine,
         if report.quick { ", quick" } else { "" }
     );
-    println!(
-        "\nPlan time per interval (first {intervals} intervals × {runs} run(s); complete within {budget} nodes)\n"
-    );
-    println!("| case | planner | median ms | p95 ms | paper (Table III, MATLAB i7-7500U) |");
-    println!("|---|---|---|---|---|");
+    outln!("\nPlan time per interval (first {intervals} intervals × {runs} run(s); complete within {budget} nodes)\n");
+    outln!("| case | planner | median ms | p95 ms | paper (Table III, MATLAB i7-7500U) |");
+    outln!("|---|---|---|---|---|");
     for r in &report.rows {
-        println!(
+        outln!(
             "| {} | {} | {:.2} | {:.2} | {} |",
             r.case,
             r.planner,
@@ -148,18 +154,18 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
             r.paper_s.map_or("–".into(), |s| format!("{s} s"))
         );
     }
-    println!("\nTree growth, Case 5 uav1, R = 5000: {:.3} ms (median of {reps})", report.tree_growth_ms);
-    println!("Floor: the same R queries and inserts in kiddo's k-d tree: {:.3} ms", report.floor_ms);
-    println!("Tree growth / floor: {:.2}", report.tree_to_floor);
+    outln!("\nTree growth, Case 5 uav1, R = 5000: {:.3} ms (median of {reps})", report.tree_growth_ms);
+    outln!("Floor: the same R queries and inserts in kiddo's k-d tree: {:.3} ms", report.floor_ms);
+    outln!("Tree growth / floor: {:.2}", report.tree_to_floor);
     if let Some(ms) = report.scale_n20_m20_rrt_ms {
-        println!("scenarios/scale/n20-m20.toml, rrt: {ms:.1} ms median per interval (3 intervals)");
+        outln!("scenarios/scale/n20-m20.toml, rrt: {ms:.1} ms median per interval (3 intervals)");
     }
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&report)? + "\n";
         let tmp = path.with_extension("json.umbra-tmp");
         std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
         std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     Ok(())
 }

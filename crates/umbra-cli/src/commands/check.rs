@@ -11,8 +11,8 @@ pub fn check(path: &Path) -> Result<()> {
     let s = load_scenario(path)?;
     let m = &s.mission;
     let budget = LinkBudget::new(&s.channel);
-    println!("{}: valid scenario `{}`", path.display(), s.name);
-    println!(
+    outln!("{}: valid scenario `{}`", path.display(), s.name);
+    outln!(
         "  mission    {} intervals × {} slots × {} s = {} s (T = {} s per interval), seed {}",
         m.intervals,
         m.slots,
@@ -21,9 +21,9 @@ pub fn check(path: &Path) -> Result<()> {
         m.slots as f64 * m.slot_s,
         m.seed
     );
-    println!("  airspace   z in [{}, {}] m", s.airspace.z_min_m, s.airspace.z_max_m);
+    outln!("  airspace   z in [{}, {}] m", s.airspace.z_min_m, s.airspace.z_max_m);
     let c = &s.channel;
-    println!(
+    outln!(
         "  channel    P {} dBm, σ0² {} dBm, G0 {} dB, a {}, K {}, Ω {}: mean SNR {:.1} dB at 1 m",
         c.tx_power_dbm,
         c.noise_dbm,
@@ -34,17 +34,17 @@ pub fn check(path: &Path) -> Result<()> {
         umbra::model::channel::linear_to_db(budget.gain_at_1m)
     );
     let c_db = s.eavesdropping.threshold_db;
-    println!("  threshold  C = {c_db} dB: one UAV alone hears a node within {:.1} m", budget.range_m(c_db));
+    outln!("  threshold  C = {c_db} dB: one UAV alone hears a node within {:.1} m", budget.range_m(c_db));
     for ch in &s.eavesdropping.schedule {
-        println!(
+        outln!(
             "             C = {} dB from step {} ({:.1} m alone)",
             ch.threshold_db,
             ch.from_step,
             budget.range_m(ch.threshold_db)
         );
     }
-    println!("  disguise   η = {}; safety d_safe = {} m", s.disguise.eta, s.safety.d_safe_m);
-    println!(
+    outln!("  disguise   η = {}; safety d_safe = {} m", s.disguise.eta, s.safety.d_safe_m);
+    outln!(
         "  planner    {} (R = {}, β = {}, γ = {}; margins {} dB, {} m)",
         s.planner.kind,
         s.planner.samples,
@@ -55,7 +55,7 @@ pub fn check(path: &Path) -> Result<()> {
     );
     let x = &s.execution;
     match x.kind {
-        umbra::scenario::ExecutionKind::Flight => println!(
+        umbra::scenario::ExecutionKind::Flight => outln!(
             "  execution  flight, model (1) every {} s: wind {} m/s towards {}°, gusts σ {} m/s (T {} s), noise σ {} m",
             m.slot_s / x.samples_per_slot(m.slot_s) as f64,
             x.wind_mps,
@@ -64,20 +64,25 @@ pub fn check(path: &Path) -> Result<()> {
             x.gust_tau_s,
             x.noise_m
         ),
-        _ => println!("  execution  {} ((13) exactly)", x.kind),
+        _ => outln!("  execution  {} ((13) exactly)", x.kind),
     }
-    println!("  UAVs ({})", s.uavs.len());
+    outln!("  UAVs ({})", s.uavs.len());
     for u in &s.uavs {
         let [x, y, z] = u.start.position_m;
-        println!(
+        outln!(
             "    {:<8} start ({x}, {y}, {z}) m, heading {} rad; V {} m/s, U {} rad/s, W {} m/s, D {} m",
-            u.name, u.start.heading_rad, u.speed_mps, u.turn_rate_rps, u.climb_rate_mps, u.mean_distance_min_m
+            u.name,
+            u.start.heading_rad,
+            u.speed_mps,
+            u.turn_rate_rps,
+            u.climb_rate_mps,
+            u.mean_distance_min_m
         );
     }
-    println!("  nodes ({})", s.nodes.len());
+    outln!("  nodes ({})", s.nodes.len());
     for n in &s.nodes {
         let [x, y, z] = n.position_m;
-        println!("    {:<8} ({x}, {y}, {z}) m", n.name);
+        outln!("    {:<8} ({x}, {y}, {z}) m", n.name);
     }
     print_diagnosis(&s);
     Ok(())
@@ -85,12 +90,12 @@ pub fn check(path: &Path) -> Result<()> {
 
 fn print_diagnosis(s: &umbra::Scenario) {
     let d = umbra::analysis::diagnose(s);
-    println!("feasibility (at the largest threshold, C = {} dB)", d.max_threshold_db);
+    outln!("feasibility (at the largest threshold, C = {} dB)", d.max_threshold_db);
     if d.obstacles.is_empty() {
-        println!("  no proof of infeasibility found");
+        outln!("  no proof of infeasibility found");
     }
     for o in &d.obstacles {
-        println!("  INFEASIBLE: {}", o.describe(s));
+        outln!("  INFEASIBLE: {}", o.describe(s));
     }
     let describe = |p: &umbra::analysis::Placement| {
         format!(
@@ -101,22 +106,26 @@ fn print_diagnosis(s: &umbra::Scenario) {
         )
     };
     match &d.start_certified {
-        Some(p) => println!("  the start is certified: the team can loiter from it for ever ({})", describe(p)),
-        None => println!("  the start is not certified: loitering from it would break (10), (11) or (12) somewhere"),
+        Some(p) => outln!("  the start is certified: the team can loiter from it for ever ({})", describe(p)),
+        None => outln!("  the start is not certified: loitering from it would break (10), (11) or (12) somewhere"),
     }
     match &d.placement {
         Some(p) => {
-            println!("  certified loiter placement found ({}):", describe(p));
+            outln!("  certified loiter placement found ({}):", describe(p));
             for (u, c) in s.uavs.iter().zip(&p.circles) {
-                println!(
+                outln!(
                     "    {:<8} circle centre ({:.0}, {:.0}) m, radius {:.1} m, altitude {:.0} m",
-                    u.name, c.centre[0], c.centre[1], c.radius_m, c.z_m
+                    u.name,
+                    c.centre[0],
+                    c.centre[1],
+                    c.radius_m,
+                    c.z_m
                 );
             }
-            println!("  so E = 1 is attainable once the team reaches such circles (planner rrt keeps it from then on)");
+            outln!("  so E = 1 is attainable once the team reaches such circles (planner rrt keeps it from then on)");
         }
         None => {
-            println!("  no certified loiter placement found by search (not a proof): consider a lower C or smaller D_i")
+            outln!("  no certified loiter placement found by search (not a proof): consider a lower C or smaller D_i")
         }
     }
 }
@@ -130,6 +139,6 @@ pub fn evaluate(scenario_path: &Path, trajectory_path: &Path) -> Result<()> {
     let per_slot = umbra::continuous::segment_samples_per_slot(&scenario);
     let between = umbra::continuous::evaluate_segments(&scenario, &trajectory, per_slot)
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
-    print!("{}", files::metrics_json(&scenario, &eval, None, Some(&between))?);
+    out!("{}", files::metrics_json(&scenario, &eval, None, Some(&between))?);
     Ok(())
 }

@@ -1,24 +1,26 @@
 //! `umbra compare` (several planners, many runs, one scenario) and `umbra sweep` (the same
 //! for each value of one parameter).
 
-use super::{ScenarioArgs, out_dir, planner_list, with_threads};
+use super::{ScenarioArgs, machine, out_dir, planner_list, with_threads};
 use crate::input::{bad, set_keys};
 use crate::output::Staged;
 use crate::progress::Progress;
 use anyhow::Result;
 use clap::Args;
-use serde::Serialize;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use umbra::Scenario;
-use umbra::experiment::{self, RunResult, Summary, percentile, summarize};
+use umbra::experiment::{
+    self, ExperimentError, PairedDifference, PlannerFactory, PlannerSummary, RunResult, Summary, paired_difference,
+};
 use umbra::plan::PlanStatus;
 use umbra::scenario::PlannerKind;
 
 /// Options of `compare` and `sweep`.
 #[derive(Args, Clone, Debug)]
 pub struct CompareArgs {
-    /// Planners, comma-separated: rrt, rrt-paper, random, complete.
-    #[arg(long, default_value = "rrt,rrt-paper,random")]
+    /// Planners, comma-separated, each at most once.
+    #[arg(long, default_value = "rrt,rrt-paper,random", help = super::planners_help())]
     pub planners: String,
     /// Runs per planner; run r uses seed (scenario seed + r).
     #[arg(long, default_value_t = 100)]
@@ -36,22 +38,94 @@ pub struct CompareArgs {
     pub report: bool,
 }
 
+/// Where an experiment ran: workers asked for, threads used, the machine.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Setting {
+    /// `--jobs` as given (`None`: all cores).
+    pub jobs: Option<usize>,
+    /// Worker threads actually used.
+    pub threads: usize,
+    /// CPU, cores, OS.
+    pub machine: String,
+}
+
+impl Setting {
+    /// One Markdown line.
+    pub fn line(&self) -> String {
+        format!(
+            "Ran on {} with {} worker thread(s) (`--jobs {}`); figures other than plan times do not depend on either.",
+            self.machine,
+            self.threads,
+            self.jobs.map_or("all cores".to_string(), |j| j.to_string())
+        )
+    }
+}
+
+/// Maps an experiment's error to the CLI's kinds: bad input (exit 2) for planners and runs.
+pub fn experiment_error(e: ExperimentError) -> anyhow::Error {
+    match e {
+        ExperimentError::Planners(m) => bad(format!("--planners: {m}")),
+        ExperimentError::Runs { .. } => bad(format!("--runs: {e}")),
+        ExperimentError::Scenario(_) => bad(e.to_string()),
+        other => anyhow::Error::new(other),
+    }
+}
+
 /// Runs the experiment of `args` on `scenario` with a progress report.
 pub fn run_experiment(
     scenario: &Scenario,
     planners: &[PlannerKind],
     args: &CompareArgs,
     label: &str,
-) -> Result<Vec<RunResult>> {
-    if args.runs == 0 {
-        return Err(bad("--runs: must be at least 1"));
-    }
+) -> Result<(Vec<RunResult>, Setting)> {
+    let factories: Vec<PlannerFactory> = planners.iter().map(|&k| k.into()).collect();
+    experiment::check_experiment(&factories, args.runs).map_err(experiment_error)?;
     let progress = Progress::new(label, planners.len() * args.runs);
-    let results = with_threads(args.jobs, "--jobs", || {
-        experiment::compare(scenario, planners, args.runs, &|done| progress.tick(done))
+    let (results, threads) = with_threads(args.jobs, "--jobs", || {
+        (experiment::compare(scenario, &factories, args.runs, &progress), rayon::current_num_threads())
     })?;
     progress.finish();
-    Ok(results)
+    Ok((results.map_err(experiment_error)?, Setting { jobs: args.jobs, threads, machine: machine() }))
+}
+
+/// Paired differences of E and D between the first planner and each other one (runs of the
+/// same index share their seed).
+pub fn paired(planners: &[PlannerKind], results: &[RunResult]) -> Vec<PairedDifference> {
+    let Some((base, rest)) = planners.split_first() else { return Vec::new() };
+    let mut out = Vec::new();
+    for other in rest {
+        out.extend(paired_difference(results, base.name(), other.name(), "E", |r| r.evaluation.eavesdropping_ratio));
+        out.extend(paired_difference(results, base.name(), other.name(), "D", |r| r.evaluation.mean_disguise));
+    }
+    out
+}
+
+/// The paired-difference table.
+pub fn paired_table(diffs: &[PairedDifference]) -> String {
+    if diffs.is_empty() {
+        return String::new();
+    }
+    let mut t = String::from(
+        "Paired by run (run r of every planner uses seed scenario seed + r): the mean of b − a over runs with its 95% CI; an interval that excludes 0 means the planners differ at the 5% level.\n\n| metric | a | b | runs | mean b − a (95% CI) | differs |\n|---|---|---|---|---|---|\n",
+    );
+    for d in diffs {
+        let differs = match d.difference.ci95 {
+            Some(c) if d.difference.mean - c > 0.0 => "b > a",
+            Some(c) if d.difference.mean + c < 0.0 => "b < a",
+            Some(_) => "no",
+            None => "–",
+        };
+        let _ = writeln!(
+            t,
+            "| {} | {} | {} | {} | {} | {differs} |",
+            d.metric,
+            d.a,
+            d.b,
+            d.difference.n,
+            pm(&d.difference, 4)
+        );
+    }
+    t
 }
 
 /// `umbra compare`.
@@ -59,8 +133,10 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
     let scenario = args.scenario.load(Some(path))?;
     let planners = planner_list(&args.planners, "--planners")?;
     let out = out_dir(&args.out, &format!("compare-{}", scenario.name));
-    let results = run_experiment(&scenario, &planners, args, &format!("compare {}", scenario.name))?;
-    let summaries: Vec<PlannerSummary> = planners.iter().map(|&p| PlannerSummary::of(p, &results)).collect();
+    let (results, setting) = run_experiment(&scenario, &planners, args, &format!("compare {}", scenario.name))?;
+    let names: Vec<&str> = planners.iter().map(|p| p.name()).collect();
+    let summaries = PlannerSummary::all(&names, &results);
+    let diffs = paired(&planners, &results);
 
     let staged = Staged::new(&out)?;
     let groups = [(vec![], results.as_slice())];
@@ -73,34 +149,48 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
         "runs": args.runs,
         "run_seeds": "scenario seed + run index",
         "execution": scenario.execution.kind.name(),
+        "setting": setting,
         "planners": summaries,
+        "paired": diffs,
     });
     staged.write("compare.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let table = markdown_table(&summaries);
     let between = continuous_table(&scenario, &summaries);
     let md = format!(
-        "# {} — {} runs per planner\n\nSeeds {}..{} (scenario seed + run). E and D are means with 95% confidence intervals (Student's t) across runs; infeasible intervals are counted by the evaluator over all runs.\n\n{table}\n{between}",
+        "# {} — {} runs per planner\n\nSeeds {}..{} (scenario seed + run). E and D are means with 95% confidence intervals (Student's t) across runs (– where fewer than 2 runs leave it undefined); infeasible intervals are counted by the evaluator over all runs. {}\n\nRegenerate with `{}`.\n\n{table}\n{}\n{between}",
         scenario.name,
         args.runs,
         scenario.mission.seed,
-        experiment::run_seed(scenario.mission.seed, args.runs - 1)
+        experiment::run_seed(scenario.mission.seed, args.runs - 1),
+        setting.line(),
+        crate::report::command_line(),
+        paired_table(&diffs),
     );
     staged.write("compare.md", &md)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
     if args.report {
         let figures = crate::report::stats::compare_figures(&scenario, &summaries, &results)?;
-        crate::report::write_stats_page(&staged, &format!("Umbra compare: {}", scenario.name), &md, &figures)?;
+        let extra = crate::report::example_track(&scenario, &results)?;
+        crate::report::write_stats_page(
+            &staged,
+            &format!("Umbra compare: {}", scenario.name),
+            &md,
+            &figures,
+            Some(&scenario),
+            &extra,
+        )?;
     }
     let out = staged.commit()?;
-    println!("{table}");
-    println!("{between}");
-    println!(
+    outln!("{table}");
+    outln!("{}", paired_table(&diffs));
+    outln!("{between}");
+    outln!(
         "wrote {}/{{compare.csv, continuous.csv, timing.csv, compare.json, compare.md, scenario.toml}}",
         out.display()
     );
     if args.report {
-        println!(
-            "wrote {}/report.html and figures/{{compare_metrics, plan_times, disguise_cdf}}.{{svg, png}}",
+        outln!(
+            "wrote {}/report.html and figures/{{compare_metrics, plan_times, disguise_cdf, example_tracks}}.{{svg, png}}",
             out.display()
         );
     }
@@ -111,11 +201,12 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
 #[derive(Args, Clone, Debug)]
 pub struct SweepArgs {
     /// The parameter to vary: a scenario key such as `eavesdropping.threshold_db` or
-    /// `planner.samples`, or `uavs` (the first N UAVs of Case 6's roster, then a spiral) or
-    /// `nodes` (the first M of Case 5's nodes, extended; see `umbra::experiment::generate`).
+    /// `planner.samples`, or `uavs` (the scenario's own UAVs first, then the generator's
+    /// roster) or `nodes` (the scenario's own nodes first, then Case 5's layout, extended; see
+    /// `umbra::experiment::generate`).
     #[arg(long)]
     pub param: String,
-    /// Its values, comma-separated, e.g. `1,2,3,4,5,6`.
+    /// Its values, comma-separated, e.g. `1,2,3,4,5,6` (numbers are sorted; each at most once).
     #[arg(long)]
     pub values: String,
     #[command(flatten)]
@@ -128,42 +219,72 @@ pub fn sweep_point(base: &Scenario, param: &str, value: &str) -> Result<Scenario
         value
             .parse::<usize>()
             .ok()
-            .filter(|&v| v >= 1)
-            .ok_or_else(|| bad(format!("--values: `{value}` is not a count ≥ 1 for `{param}`")))
+            .filter(|&v| (1..=umbra::scenario::limits::MAX_UAVS).contains(&v))
+            .ok_or_else(|| bad(format!("--values: `{value}` is not a count from 1 to 10000 for `{param}`")))
     };
     match param {
         "uavs" => {
             experiment::generate::variant(base, Some(count()?), None).map_err(|e| bad(format!("uavs = {value}: {e}")))
         }
-        "nodes" => experiment::generate::variant(base, None, Some(experiment::generate::case_nodes(count()?)))
-            .map_err(|e| bad(format!("nodes = {value}: {e}"))),
+        "nodes" => {
+            experiment::generate::variant(base, None, Some(count()?)).map_err(|e| bad(format!("nodes = {value}: {e}")))
+        }
         key => set_keys(base, &[format!("{key}={value}")]),
     }
+}
+
+/// The values of `--values`, in increasing order when they are all numbers (as typed
+/// otherwise); a value given twice is an error.
+pub fn sweep_values(values: &str) -> Result<Vec<String>> {
+    let mut v: Vec<String> = values.split(',').map(str::trim).filter(|v| !v.is_empty()).map(String::from).collect();
+    if v.is_empty() {
+        return Err(bad("--values: give at least one value"));
+    }
+    if let Some(nums) = v.iter().map(|x| x.parse::<f64>().ok().filter(|f| f.is_finite())).collect::<Option<Vec<f64>>>()
+    {
+        let mut paired: Vec<(f64, String)> = nums.into_iter().zip(v).collect();
+        paired.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(w) = paired.windows(2).find(|w| w[0].0 == w[1].0) {
+            return Err(bad(format!("--values: `{}` and `{}` are the same value", w[0].1, w[1].1)));
+        }
+        v = paired.into_iter().map(|p| p.1).collect();
+    } else if let Some((k, x)) = v.iter().enumerate().find(|(k, x)| v[..*k].contains(x)) {
+        let _ = k;
+        return Err(bad(format!("--values: `{x}` is given twice")));
+    }
+    Ok(v)
 }
 
 /// `umbra sweep`.
 pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     let base = args.compare.scenario.load(Some(path))?;
     let planners = planner_list(&args.compare.planners, "--planners")?;
-    let values: Vec<&str> = args.values.split(',').map(str::trim).filter(|v| !v.is_empty()).collect();
-    if values.is_empty() {
-        return Err(bad("--values: give at least one value"));
-    }
+    let values = sweep_values(&args.values)?;
     let points = values.iter().map(|v| sweep_point(&base, &args.param, v)).collect::<Result<Vec<_>>>()?;
     let out = out_dir(&args.compare.out, &format!("sweep-{}-{}", base.name, args.param.replace(['.', '[', ']'], "_")));
+    let names: Vec<&str> = planners.iter().map(|p| p.name()).collect();
 
     let mut rows = Vec::new();
     let mut all_results = Vec::new();
     let mut json_points = Vec::new();
+    let mut setting = None;
     for (value, scenario) in values.iter().zip(&points) {
-        let results = run_experiment(scenario, &planners, &args.compare, &format!("sweep {} = {value}", args.param))?;
-        let summaries: Vec<PlannerSummary> = planners.iter().map(|&p| PlannerSummary::of(p, &results)).collect();
+        let (results, s) =
+            run_experiment(scenario, &planners, &args.compare, &format!("sweep {} = {value}", args.param))?;
+        setting.get_or_insert(s);
+        let summaries = PlannerSummary::all(&names, &results);
         for s in &summaries {
             rows.push((value.to_string(), s.clone()));
         }
-        json_points.push(serde_json::json!({ "value": value, "planners": summaries }));
+        json_points.push(serde_json::json!({
+            "value": value,
+            "scenario": format!("points/{}.toml", point_file(value)),
+            "planners": summaries,
+            "paired": paired(&planners, &results),
+        }));
         all_results.push((value.to_string(), results));
     }
+    let setting = setting.expect("at least one value");
 
     let staged = Staged::new(&out)?;
     let groups: Vec<(Vec<String>, &[RunResult])> =
@@ -176,13 +297,24 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
         "param": args.param,
         "seed": base.mission.seed,
         "runs": args.compare.runs,
+        "setting": setting,
         "points": json_points,
     });
     staged.write("sweep.json", serde_json::to_string_pretty(&json)? + "\n")?;
     let table = sweep_table(&args.param, &rows);
-    let md = format!("# Sweep of `{}` on {} — {} runs per point\n\n{table}", args.param, base.name, args.compare.runs);
+    let md = format!(
+        "# Sweep of `{}` on {} — {} runs per point\n\n{} Each point's scenario, exactly as flown, is in `points/`.\n\nRegenerate with `{}`.\n\n{table}",
+        args.param,
+        base.name,
+        args.compare.runs,
+        setting.line(),
+        crate::report::command_line()
+    );
     staged.write("sweep.md", &md)?;
     staged.write("scenario.toml", base.to_toml_string())?;
+    for (value, scenario) in values.iter().zip(&points) {
+        staged.write(&format!("points/{}.toml", point_file(value)), scenario.to_toml_string())?;
+    }
     if args.compare.report {
         let figures = crate::report::stats::sweep_figures(&args.param, &base.name, &rows)?;
         crate::report::write_stats_page(
@@ -190,15 +322,25 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
             &format!("Umbra sweep: {} on {}", args.param, base.name),
             &md,
             &figures,
+            Some(&base),
+            &[],
         )?;
     }
     let out = staged.commit()?;
-    println!("{table}");
-    println!("wrote {}/{{sweep.csv, continuous.csv, timing.csv, sweep.json, sweep.md, scenario.toml}}", out.display());
+    outln!("{table}");
+    outln!(
+        "wrote {}/{{sweep.csv, continuous.csv, timing.csv, sweep.json, sweep.md, scenario.toml, points/}}",
+        out.display()
+    );
     if args.compare.report {
-        println!("wrote {}/report.html and figures/sweep.{{svg, png}}", out.display());
+        outln!("wrote {}/report.html and figures/sweep.{{svg, png}}", out.display());
     }
     Ok(())
+}
+
+/// A file stem for a sweep value (`3.5` → `3.5`, `[0.0, 1.0]` → `_0.0__1.0_`).
+fn point_file(value: &str) -> String {
+    value.chars().map(|c| if c.is_ascii_alphanumeric() || "-.".contains(c) { c } else { '_' }).collect()
 }
 
 /// The header of compare.csv after any leading columns, exactly.
@@ -238,7 +380,7 @@ pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
             let max_gap = r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).reduce(f64::max);
             let mut row = values.clone();
             row.extend([
-                r.planner.name().to_string(),
+                r.planner.clone(),
                 r.run.to_string(),
                 r.seed.to_string(),
                 num(e.eavesdropping_ratio),
@@ -285,7 +427,7 @@ pub fn continuous_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
             let c = &r.continuous;
             let mut row = values.clone();
             row.extend([
-                r.planner.name().to_string(),
+                r.planner.clone(),
                 r.run.to_string(),
                 r.seed.to_string(),
                 c.source.word().to_string(),
@@ -313,7 +455,7 @@ pub fn timing_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
             for (k, iv) in r.intervals.iter().enumerate() {
                 let mut row = values.clone();
                 row.extend([
-                    r.planner.name().to_string(),
+                    r.planner.clone(),
                     r.run.to_string(),
                     k.to_string(),
                     num(iv.plan_time.as_secs_f64() * 1e3),
@@ -325,133 +467,12 @@ pub fn timing_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
-/// A planner's figures across runs.
-#[derive(Clone, Debug, Serialize)]
-pub struct PlannerSummary {
-    /// Planner name.
-    pub planner: String,
-    /// Runs.
-    pub runs: usize,
-    /// E across runs.
-    pub eavesdropping_ratio: Stat,
-    /// D across runs.
-    pub mean_disguise: Stat,
-    /// (9) across runs.
-    pub objective: Stat,
-    /// Intervals failing (10)–(12), over all runs (evaluator).
-    pub infeasible_intervals: usize,
-    /// Intervals flown, over all runs.
-    pub intervals: usize,
-    /// Runs with at least one infeasible interval.
-    pub runs_with_infeasible: usize,
-    /// Intervals the planner reported infeasible.
-    pub planner_infeasible_intervals: usize,
-    /// Intervals proven optimal (complete search).
-    pub optimal_intervals: usize,
-    /// Largest optimality gap reported (complete search).
-    pub max_gap: Option<f64>,
-    /// Plan time per interval over all runs, ms.
-    pub plan_ms: PlanMs,
-    /// The between-slot figures across runs (umbra::continuous).
-    pub continuous: ContinuousSummary,
-}
-
-/// Between-slot figures across runs.
-#[derive(Clone, Debug, Serialize)]
-pub struct ContinuousSummary {
-    /// `flight` (the flown track) or `segments` ((13)'s segments), for the first run.
-    pub source: String,
-    /// The fine step, s.
-    pub step_s: f64,
-    /// The continuous eavesdropping ratio across runs.
-    pub eavesdropping_time_ratio: Stat,
-    /// The smallest between-slot SNR margin of any run, dB.
-    pub min_snr_margin_db: f64,
-    /// The smallest between-slot separation of any run, m (`None` for a lone UAV).
-    pub min_separation_m: Option<f64>,
-    /// Each run's largest tracking error, across runs, m.
-    pub max_tracking_error_m: Stat,
-    /// Fine samples breaking a bound of (1), over all runs (`None` for segments).
-    pub bounds_violations: Option<usize>,
-}
-
-/// A [`Summary`] in serialisable form.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Stat {
-    /// Mean.
-    pub mean: f64,
-    /// Half-width of the 95% CI.
-    pub ci95: f64,
-    /// Standard deviation.
-    pub sd: f64,
-    /// Minimum.
-    pub min: f64,
-    /// Maximum.
-    pub max: f64,
-}
-
-impl From<Summary> for Stat {
-    fn from(s: Summary) -> Self {
-        Self { mean: s.mean, ci95: s.ci95, sd: s.sd, min: s.min, max: s.max }
+/// `0.987 ± 0.004`, or `0.987 ± –` when the interval is undefined (fewer than 2 runs).
+pub fn pm(s: &Summary, digits: usize) -> String {
+    match s.ci95 {
+        Some(c) => format!("{:.*} ± {:.*}", digits, s.mean, digits, c),
+        None => format!("{:.*} ± –", digits, s.mean),
     }
-}
-
-/// Plan-time percentiles, ms.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct PlanMs {
-    /// Median.
-    pub median: f64,
-    /// 95th percentile.
-    pub p95: f64,
-    /// Maximum.
-    pub max: f64,
-}
-
-impl PlannerSummary {
-    /// Summarises the runs of `planner` among `results`.
-    pub fn of(planner: PlannerKind, results: &[RunResult]) -> Self {
-        let rs: Vec<&RunResult> = results.iter().filter(|r| r.planner == planner).collect();
-        let stat = |f: &dyn Fn(&RunResult) -> f64| Stat::from(summarize(&rs.iter().map(|r| f(r)).collect::<Vec<_>>()));
-        let ms: Vec<f64> =
-            rs.iter().flat_map(|r| r.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)).collect();
-        Self {
-            planner: planner.name().to_string(),
-            runs: rs.len(),
-            eavesdropping_ratio: stat(&|r| r.evaluation.eavesdropping_ratio),
-            mean_disguise: stat(&|r| r.evaluation.mean_disguise),
-            objective: stat(&|r| r.evaluation.objective),
-            infeasible_intervals: rs.iter().map(|r| r.evaluation.infeasible_intervals).sum(),
-            intervals: rs.iter().map(|r| r.intervals.len()).sum(),
-            runs_with_infeasible: rs.iter().filter(|r| r.evaluation.infeasible_intervals > 0).count(),
-            planner_infeasible_intervals: rs.iter().map(|r| r.planner_infeasible()).sum(),
-            optimal_intervals: rs
-                .iter()
-                .map(|r| r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count())
-                .sum(),
-            max_gap: rs
-                .iter()
-                .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)))
-                .reduce(f64::max),
-            plan_ms: PlanMs { median: percentile(&ms, 0.5), p95: percentile(&ms, 0.95), max: percentile(&ms, 1.0) },
-            continuous: ContinuousSummary {
-                source: rs.first().map_or("", |r| r.continuous.source.word()).to_string(),
-                step_s: rs.first().map_or(f64::NAN, |r| r.continuous.step_s),
-                eavesdropping_time_ratio: stat(&|r| r.continuous.eavesdropping_time_ratio),
-                min_snr_margin_db: rs.iter().map(|r| r.continuous.min_snr_margin_db).fold(f64::INFINITY, f64::min),
-                min_separation_m: rs.iter().filter_map(|r| r.continuous.min_separation_m).reduce(f64::min),
-                max_tracking_error_m: stat(&|r| r.continuous.max_tracking_error_m),
-                bounds_violations: rs
-                    .iter()
-                    .map(|r| r.continuous.bounds.map(|b| b.violations))
-                    .try_fold(0, |acc, v| v.map(|v| acc + v)),
-            },
-        }
-    }
-}
-
-/// `0.987 ± 0.004`.
-pub fn pm(s: &Stat, digits: usize) -> String {
-    format!("{:.*} ± {:.*}", digits, s.mean, digits, s.ci95)
 }
 
 /// The Table II-like Markdown table.
@@ -496,7 +517,7 @@ pub fn continuous_table(scenario: &Scenario, summaries: &[PlannerSummary]) -> St
             c.min_snr_margin_db,
             c.min_separation_m.map_or("-".to_string(), |d| format!("{d:.1} m")),
             c.max_tracking_error_m.mean,
-            c.max_tracking_error_m.ci95,
+            c.max_tracking_error_m.ci95.unwrap_or(f64::NAN),
             c.max_tracking_error_m.max,
             c.bounds_violations.map_or("-".to_string(), |v| v.to_string()),
         );

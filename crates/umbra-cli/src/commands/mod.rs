@@ -7,7 +7,7 @@ pub mod generate;
 pub mod reproduce;
 pub mod run;
 
-use crate::input::{bad, load_scenario, set_keys};
+use crate::input::{bad, read_scenario, set_keys};
 use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -69,13 +69,29 @@ pub struct ExecutionArgs {
 }
 
 impl ExecutionArgs {
-    /// Applies the overrides to a scenario.
+    /// Applies the overrides to a scenario. A disturbance option with an `ideal` execution is
+    /// an error: it would be silently ignored.
     pub fn apply(&self, s: &mut Scenario) -> Result<()> {
         let x = &mut s.execution;
         if let Some(name) = &self.execution {
             x.kind = ExecutionKind::from_name(name.trim()).ok_or_else(|| {
                 bad(format!("--execution: unknown execution `{name}`; expected one of: {}", ExecutionKind::names()))
             })?;
+        }
+        if x.kind != ExecutionKind::Flight {
+            let given = [
+                ("--wind-mps", self.wind_mps),
+                ("--wind-dir-deg", self.wind_dir_deg),
+                ("--gust-mps", self.gust_mps),
+                ("--gust-tau-s", self.gust_tau_s),
+                ("--noise-m", self.noise_m),
+            ];
+            if let Some((flag, _)) = given.iter().find(|(_, v)| v.is_some()) {
+                return Err(bad(format!(
+                    "{flag}: has no effect with execution `{}`; add --execution flight (or set [execution] kind = \"flight\")",
+                    x.kind
+                )));
+            }
         }
         for (value, field) in [
             (self.fine_step_s, &mut x.fine_step_s),
@@ -94,15 +110,28 @@ impl ExecutionArgs {
 }
 
 impl ScenarioArgs {
-    /// Loads `path` (or the built-in demo when `None`) and applies the overrides.
+    /// Loads `path` (or the built-in demo when `None`), applies the overrides, and prints the
+    /// result's warnings ([`Scenario::warnings`]) on stderr, with the file's line where the key
+    /// comes from the file.
     pub fn load(&self, path: Option<&Path>) -> Result<Scenario> {
-        let s = match path {
-            Some(p) => load_scenario(p)?,
-            None => {
-                Scenario::from_toml_str(umbra::scenarios::CASE6).map_err(|e| anyhow::anyhow!("built-in demo: {e}"))?
-            }
+        let (s, in_file) = match path {
+            Some(p) => read_scenario(p)?,
+            None => (
+                Scenario::from_toml_str(umbra::scenarios::CASE6).map_err(|e| anyhow::anyhow!("built-in demo: {e}"))?,
+                Vec::new(),
+            ),
         };
-        self.apply(s)
+        let s = self.apply(s)?;
+        for mut w in s.warnings() {
+            match (path, in_file.iter().find(|f| f.key == w.key)) {
+                (Some(p), Some(f)) => {
+                    w.line = f.line;
+                    eprintln!("warning: {}: {w}", p.display());
+                }
+                _ => eprintln!("warning: {w}"),
+            }
+        }
+        Ok(s)
     }
 
     /// Applies the overrides to a scenario.
@@ -137,14 +166,44 @@ pub fn planner_kind(name: &str, flag: &str) -> Result<PlannerKind> {
         .ok_or_else(|| bad(format!("{flag}: unknown planner `{name}`; expected one of: {}", PlannerKind::names())))
 }
 
-/// Parses a comma-separated list of planner names.
+/// Parses a comma-separated list of planner names, each at most once.
 pub fn planner_list(list: &str, flag: &str) -> Result<Vec<PlannerKind>> {
     let kinds =
         list.split(',').filter(|s| !s.trim().is_empty()).map(|n| planner_kind(n, flag)).collect::<Result<Vec<_>>>()?;
     if kinds.is_empty() {
         return Err(bad(format!("{flag}: name at least one planner")));
     }
+    if let Some(k) = kinds.iter().enumerate().find_map(|(i, k)| kinds[..i].contains(k).then_some(k)) {
+        return Err(bad(format!(
+            "{flag}: `{k}` is named twice; each planner runs once per run index (use --runs for more runs)"
+        )));
+    }
     Ok(kinds)
+}
+
+/// The help text of a planner option: every built-in planner with its summary.
+pub fn planners_help() -> String {
+    let list: Vec<String> = PlannerKind::ALL.iter().map(|k| format!("{} ({})", k.name(), k.summary())).collect();
+    format!("Planners, comma-separated, each at most once: {}", list.join("; "))
+}
+
+/// The help text of `--planner`.
+pub fn planner_help() -> String {
+    format!("Planner to fly (overrides `[planner] kind`): {}", PlannerKind::names())
+}
+
+/// The CPU, core count and OS, for reports.
+pub fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!("{cpu}, {cores} logical cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
 }
 
 /// Runs `f` on a rayon pool of `threads` workers (all cores when `None`).

@@ -1,25 +1,22 @@
 //! `umbra reproduce`: the paper's experiments on the shipped scenarios, set beside the
 //! paper's published figures (data/paper/huang-savkin-ni-2021.toml).
 
-use super::compare::{PlannerSummary, Stat, pm};
+use super::compare::{experiment_error, pm};
 use super::{out_dir, with_threads};
 use crate::input::bad;
 use crate::output::Staged;
 use crate::progress::Progress;
 use crate::report::{self, stats};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
-use serde::Deserialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use umbra::Scenario;
-use umbra::experiment::{self, fig3, paper, percentile, summarize};
+use umbra::experiment::paper::{PaperMethod, Published as PaperData};
+use umbra::experiment::{self, PlannerFactory, PlannerSummary, Summary, fig3, paper, percentile, summarize};
 use umbra::plan::PlanStatus;
 use umbra::rng::{Purpose, Streams};
 use umbra::scenario::PlannerKind;
-
-/// The paper's published figures, embedded so `reproduce` needs no files.
-const PAPER: &str = include_str!("../../../../data/paper/huang-savkin-ni-2021.toml");
 
 /// Which experiment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -64,61 +61,6 @@ pub struct ReproduceArgs {
     pub out: Option<PathBuf>,
 }
 
-#[derive(Deserialize)]
-struct PaperData {
-    source: String,
-    table2: PaperTable2,
-    table3: PaperTable3,
-    table4: PaperTable4,
-    fig3: PaperFig3,
-    fig12: PaperFig12,
-}
-
-#[derive(Deserialize)]
-struct PaperTable2 {
-    proposed_e: Vec<f64>,
-    proposed_d: Vec<f64>,
-    random_e: Vec<f64>,
-    random_d: Vec<f64>,
-    complete_e: Vec<f64>,
-    complete_d: Vec<f64>,
-}
-
-#[derive(Deserialize)]
-struct PaperTable3 {
-    machine: String,
-    l_proposed_s: Vec<f64>,
-    l_complete_s: Vec<f64>,
-    n_proposed_s: Vec<f64>,
-    n_complete_s: Vec<f64>,
-    m_proposed_s: Vec<f64>,
-    m_complete_s: Vec<f64>,
-}
-
-#[derive(Deserialize)]
-struct PaperTable4 {
-    combination_n: Vec<usize>,
-    combination_n_fpo: Vec<f64>,
-    combination_m: Vec<usize>,
-    combination_m_fpo: Vec<f64>,
-    tree_r: Vec<usize>,
-    tree_gfpo: Vec<f64>,
-}
-
-#[derive(Deserialize)]
-struct PaperFig3 {
-    straight: f64,
-    orbit: f64,
-    random: f64,
-}
-
-#[derive(Deserialize)]
-struct PaperFig12 {
-    c_trend: String,
-    n_trend: String,
-    m_trend: String,
-}
-
 /// A section of reproduce.md and the CSV file that holds its numbers.
 struct Section {
     markdown: String,
@@ -140,26 +82,18 @@ fn case_scenarios() -> Result<Vec<Scenario>> {
         .collect()
 }
 
-/// The CPU, core count and OS, for reports.
-pub fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    format!("{cpu}, {cores} logical cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
-}
-
 /// `umbra reproduce`.
 pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
-    if args.runs == 0 || args.timing_runs == 0 {
-        return Err(bad("--runs and --timing-runs must be at least 1"));
+    if args.runs == 0 || args.timing_runs == 0 || args.complete_runs == 0 {
+        return Err(bad("--runs, --complete-runs and --timing-runs must be at least 1"));
     }
-    let paper: PaperData = toml::from_str(PAPER).context("embedded paper data")?;
+    if args.runs > experiment::MAX_RUNS
+        || args.timing_runs > experiment::MAX_RUNS
+        || args.complete_runs > experiment::MAX_RUNS
+    {
+        return Err(bad(format!("--runs, --complete-runs and --timing-runs must be at most {}", experiment::MAX_RUNS)));
+    }
+    let paper = paper::published();
     let out = out_dir(&args.out, "reproduce");
     let which: Vec<Experiment> = if args.what == Experiment::All {
         vec![Experiment::Table2, Experiment::Table3, Experiment::Table4, Experiment::Fig3, Experiment::Fig12]
@@ -182,7 +116,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
          Umbra's: this run, on {}.\n\nRegenerate with `umbra reproduce {} --runs {} --complete-runs {} --timing-runs {} --budget-nodes {}`. \
          Run r of a planner uses seed (scenario seed + r). Numbers are also in the CSV files beside this report.\n\n",
         paper.source,
-        machine(),
+        super::machine(),
         format!("{:?}", args.what).to_lowercase(),
         args.runs,
         args.complete_runs,
@@ -203,10 +137,10 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     }
     staged.write("reproduce.md", &md)?;
     let figures: Vec<report::plot::Rendered> = sections.iter().flat_map(|s| s.figures.iter().cloned()).collect();
-    report::write_stats_page(&staged, "Umbra beside Huang, Savkin & Ni (2021)", &md, &figures)?;
+    report::write_stats_page(&staged, "Umbra beside Huang, Savkin & Ni (2021)", &md, &figures, None, &[])?;
     let out = staged.commit()?;
-    println!("{md}");
-    println!(
+    outln!("{md}");
+    outln!(
         "wrote {}/reproduce.md, report.html, {} and figures/{{{}}}.{{svg, png}}",
         out.display(),
         sections.iter().map(|s| s.csv_name).collect::<Vec<_>>().join(", "),
@@ -234,10 +168,11 @@ fn runs(
     jobs: Option<usize>,
     label: &str,
 ) -> Result<Vec<experiment::RunResult>> {
+    let factories: Vec<PlannerFactory> = planners.iter().map(|&k| k.into()).collect();
     let progress = Progress::new(label, planners.len() * n);
-    let r = with_threads(jobs, "--jobs", || experiment::compare(scenario, planners, n, &|d| progress.tick(d)))?;
+    let r = with_threads(jobs, "--jobs", || experiment::compare(scenario, &factories, n, &progress))?;
     progress.finish();
-    Ok(r)
+    r.map_err(experiment_error)
 }
 
 fn with_budget(mut s: Scenario, args: &ReproduceArgs) -> Scenario {
@@ -248,9 +183,10 @@ fn with_budget(mut s: Scenario, args: &ReproduceArgs) -> Scenario {
 fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
     let p = &paper.table2;
     let mut md = String::from(
-        "## Table II — eavesdropping E and disguise D\n\nE and D are means ± 95% CI across runs. \
+        "## Table II — eavesdropping E and disguise D\n\nE and D are means ± 95% CI across runs (– where fewer than 2 runs leave the interval undefined). \
          `complete` is exact branch-and-bound within its node budget: *proven* counts the intervals whose optimum it proved, *gap* is the largest bound − objective.\n\n\
-         The last Umbra column is `rrt`, Umbra's recursively feasible planner (not in the paper).\n\n\
+         The last Umbra column is `rrt`, Umbra's recursively feasible planner (not in the paper). The paper reports no interval counts: its infeasible-interval cells \
+         are what its E implies (E = 1: no interval broke (10); E < 1: at least one did; – where it gives no E).\n\n\
          | case | metric | rrt-paper | random | complete | paper: proposed | paper: random | paper: complete | Umbra rrt |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -270,7 +206,9 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         "paper_d",
     ])?;
     let mut t2_points = Vec::new();
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
     for (k, case) in case_scenarios()?.into_iter().enumerate() {
+        let number = k + 1;
         let case = with_budget(case, args);
         let fast = runs(
             &case,
@@ -286,44 +224,39 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             args.jobs,
             &format!("table2 {} complete", case.name),
         )?;
-        let sums: Vec<PlannerSummary> = [
-            (PlannerKind::RrtPaper, &fast),
-            (PlannerKind::Random, &fast),
-            (PlannerKind::Complete, &slow),
-            (PlannerKind::Rrt, &fast),
-        ]
-        .iter()
-        .map(|(kind, rs)| PlannerSummary::of(*kind, rs))
-        .collect();
-        let papers =
-            [(p.proposed_e[k], p.proposed_d[k]), (p.random_e[k], p.random_d[k]), (p.complete_e[k], p.complete_d[k])];
-        for (s, paper) in sums.iter().zip(papers.into_iter().chain(std::iter::repeat((f64::NAN, f64::NAN)))) {
+        // Columns: the paper's three methods in its order, then rrt.
+        let sums: Vec<PlannerSummary> = PaperMethod::ALL
+            .iter()
+            .map(|m| m.planner())
+            .chain([PlannerKind::Rrt])
+            .map(|kind| PlannerSummary::of(kind.name(), if kind == PlannerKind::Complete { &slow } else { &fast }))
+            .collect();
+        let published: Vec<(f64, f64)> = PaperMethod::ALL.iter().map(|m| p.of(*m, number)).collect();
+        for (s, paper) in sums.iter().zip(published.iter().copied().chain(std::iter::repeat((f64::NAN, f64::NAN)))) {
             t2_points.push(stats::Table2Point {
-                case: k + 1,
+                case: number,
                 planner: s.planner.clone(),
-                e: (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95),
-                d: (s.mean_disguise.mean, s.mean_disguise.ci95),
+                e: stats::mean_ci(&s.eavesdropping_ratio),
+                d: stats::mean_ci(&s.mean_disguise),
                 paper,
             });
-        }
-        for (s, (pe, pd)) in sums.iter().zip(papers) {
             w.write_record([
-                (k + 1).to_string(),
+                number.to_string(),
                 s.planner.clone(),
                 s.runs.to_string(),
                 s.eavesdropping_ratio.mean.to_string(),
-                s.eavesdropping_ratio.ci95.to_string(),
+                opt(s.eavesdropping_ratio.ci95),
                 s.mean_disguise.mean.to_string(),
-                s.mean_disguise.ci95.to_string(),
+                opt(s.mean_disguise.ci95),
                 s.infeasible_intervals.to_string(),
                 s.intervals.to_string(),
                 s.optimal_intervals.to_string(),
-                s.max_gap.map_or(String::new(), |g| g.to_string()),
-                pe.to_string(),
-                pd.to_string(),
+                opt(s.max_gap),
+                paper.0.to_string(),
+                paper.1.to_string(),
             ])?;
         }
-        let cell = |s: &Stat| pm(s, 3);
+        let cell = |s: &Summary| pm(s, 3);
         let complete_note = format!(
             " ({} runs; proven {}/{}; gap ≤ {})",
             sums[2].runs,
@@ -331,17 +264,17 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             sums[2].intervals,
             sums[2].max_gap.map_or("–".into(), |g| format!("{g:.3}"))
         );
+        let [pp, pr, pc] = [published[0], published[1], published[2]];
         let _ = writeln!(
             md,
-            "| {} | E | {} | {} | {}{} | {} | {} | {} | {} |",
-            k + 1,
+            "| {number} | E | {} | {} | {}{} | {} | {} | {} | {} |",
             cell(&sums[0].eavesdropping_ratio),
             cell(&sums[1].eavesdropping_ratio),
             cell(&sums[2].eavesdropping_ratio),
             complete_note,
-            paper_num(p.proposed_e[k], 2),
-            paper_num(p.random_e[k], 2),
-            paper_num(p.complete_e[k], 2),
+            paper_num(pp.0, 2),
+            paper_num(pr.0, 2),
+            paper_num(pc.0, 2),
             cell(&sums[3].eavesdropping_ratio)
         );
         let _ = writeln!(
@@ -350,30 +283,35 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             cell(&sums[0].mean_disguise),
             cell(&sums[1].mean_disguise),
             cell(&sums[2].mean_disguise),
-            paper_num(p.proposed_d[k], 2),
-            paper_num(p.random_d[k], 2),
-            paper_num(p.complete_d[k], 2),
+            paper_num(pp.1, 2),
+            paper_num(pr.1, 2),
+            paper_num(pc.1, 2),
             cell(&sums[3].mean_disguise)
         );
         let ratio = |a: f64, b: f64| if a.is_nan() || b.is_nan() { "–".to_string() } else { format!("{:.3}", a / b) };
+        let base = sums[0].mean_disguise.mean;
         let _ = writeln!(
             md,
-            "| | D ÷ D(proposed) | 1 | {} | {} | 1 | {} | {} | {} |",
-            ratio(sums[1].mean_disguise.mean, sums[0].mean_disguise.mean),
-            ratio(sums[2].mean_disguise.mean, sums[0].mean_disguise.mean),
-            ratio(p.random_d[k], p.proposed_d[k]),
-            ratio(p.complete_d[k], p.proposed_d[k]),
-            ratio(sums[3].mean_disguise.mean, sums[0].mean_disguise.mean)
+            "| | D ÷ D(proposed) | 1 | {} | {} | {} | {} | {} | {} |",
+            ratio(sums[1].mean_disguise.mean, base),
+            ratio(sums[2].mean_disguise.mean, base),
+            ratio(pp.1, pp.1),
+            ratio(pr.1, pp.1),
+            ratio(pc.1, pp.1),
+            ratio(sums[3].mean_disguise.mean, base)
         );
+        let count = |s: &PlannerSummary| format!("{} of {}", s.infeasible_intervals, s.intervals);
+        let implied = |m: PaperMethod| p.infeasible_intervals(m, number).unwrap_or("–");
         let _ = writeln!(
             md,
-            "| | infeasible intervals | {} of {} | {} of {} | {} of {} | 0 | – | 0 |",
-            sums[0].infeasible_intervals,
-            sums[0].intervals,
-            sums[1].infeasible_intervals,
-            sums[1].intervals,
-            sums[2].infeasible_intervals,
-            sums[2].intervals
+            "| | infeasible intervals | {} | {} | {} | {} | {} | {} | {} |",
+            count(&sums[0]),
+            count(&sums[1]),
+            count(&sums[2]),
+            implied(PaperMethod::Proposed),
+            implied(PaperMethod::Random),
+            implied(PaperMethod::Complete),
+            count(&sums[3])
         );
     }
     Ok(Section {
@@ -409,12 +347,7 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
     let progress = Progress::new("table3", points.len());
     let mut t3_points = Vec::new();
     for (k, pt) in points.iter().enumerate() {
-        let idx = k % 4;
-        let (pp, pc) = match pt.axis {
-            "L" => (p.l_proposed_s[idx], p.l_complete_s[idx]),
-            "N" => (p.n_proposed_s[idx], p.n_complete_s[idx]),
-            _ => (p.m_proposed_s[idx], p.m_complete_s[idx]),
-        };
+        let (pp, pc) = p.at(pt.axis, pt.value as usize);
         let mut cells = Vec::new();
         // complete is timed over the first two intervals: its plans run to the node budget.
         let mut short = pt.scenario.clone();
@@ -423,11 +356,12 @@ fn table3(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             (PlannerKind::RrtPaper, args.timing_runs, pp, &pt.scenario),
             (PlannerKind::Complete, args.complete_runs, pc, &short),
         ] {
+            let factory = PlannerFactory::from(kind);
             let results = with_threads(args.jobs, "--jobs", || {
-                (0..n).map(|r| experiment::fly_one(scenario, kind, r)).collect::<Vec<_>>()
-            })?;
-            let ms: Vec<f64> =
-                results.iter().flat_map(|r| r.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)).collect();
+                (0..n).map(|r| experiment::fly_one(scenario, &factory, r)).collect::<Result<Vec<_>, _>>()
+            })?
+            .map_err(experiment_error)?;
+            let ms: Vec<f64> = results.iter().flat_map(|r| r.plan_ms()).collect();
             let optimal: usize =
                 results.iter().map(|r| r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count()).sum();
             let intervals: usize = results.iter().map(|r| r.intervals.len()).sum();
@@ -579,13 +513,13 @@ fn fig3_section(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             "| {} | {:.4}{} | {} |",
             pattern.name(),
             s.mean,
-            if n > 1 { format!(" ± {:.4}", s.ci95) } else { String::new() },
+            s.ci95.map_or(String::new(), |c| format!(" ± {c:.4}")),
             paper_value
         );
         w.write_record([
             pattern.name().to_string(),
             s.mean.to_string(),
-            s.ci95.to_string(),
+            s.ci95.map_or(String::new(), |c| c.to_string()),
             n.to_string(),
             paper_value.to_string(),
         ])?;
@@ -624,12 +558,12 @@ fn fig12(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             args.jobs,
             &format!("fig12 {} = {}", pt.axis, pt.value),
         )?;
-        let s = PlannerSummary::of(PlannerKind::RrtPaper, &results);
+        let s = PlannerSummary::of(PlannerKind::RrtPaper.name(), &results);
         f12_points.push(stats::Fig12Point {
             axis: pt.axis.to_string(),
             value: pt.value,
-            d: (s.mean_disguise.mean, s.mean_disguise.ci95),
-            e: (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95),
+            d: stats::mean_ci(&s.mean_disguise),
+            e: stats::mean_ci(&s.eavesdropping_ratio),
         });
         let _ = writeln!(
             md,
@@ -647,9 +581,9 @@ fn fig12(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             s.planner.clone(),
             s.runs.to_string(),
             s.mean_disguise.mean.to_string(),
-            s.mean_disguise.ci95.to_string(),
+            s.mean_disguise.ci95.map_or(String::new(), |c| c.to_string()),
             s.eavesdropping_ratio.mean.to_string(),
-            s.eavesdropping_ratio.ci95.to_string(),
+            s.eavesdropping_ratio.ci95.map_or(String::new(), |c| c.to_string()),
             s.infeasible_intervals.to_string(),
             s.intervals.to_string(),
         ])?;

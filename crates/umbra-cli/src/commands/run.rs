@@ -13,8 +13,7 @@ use umbra::{Scenario, mission, plan};
 /// Options of `run` and `demo`.
 #[derive(Args, Clone, Debug)]
 pub struct RunArgs {
-    /// Planner to fly (overrides `[planner] kind`): rrt, rrt-paper, random, complete.
-    #[arg(long)]
+    #[arg(long, help = super::planner_help())]
     pub planner: Option<String>,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
@@ -37,8 +36,8 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         scenario.planner.kind = planner_kind(name, "--planner")?;
     }
     let out = out_dir(&args.out, if path.is_none() { "demo" } else { &scenario.name });
-    let (record, eval) = with_threads(args.threads, "--threads", || fly(&scenario))?;
-    let eval = eval?;
+    let (flown, threads) = with_threads(args.threads, "--threads", || (fly(&scenario), rayon::current_num_threads()))?;
+    let (record, eval) = flown?;
     let between = umbra::continuous::evaluate_record(&scenario, &record)?;
 
     let staged = Staged::new(&out)?;
@@ -48,7 +47,7 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     }
     staged.write("metrics.json", files::metrics_json(&scenario, &eval, Some(&record), Some(&between))?)?;
     staged.write("intervals.csv", files::intervals_csv(&scenario, &eval, &record)?)?;
-    staged.write("timing.json", files::timing_json(&record)?)?;
+    staged.write("timing.json", files::timing_json(&record, threads)?)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
     let report = args.report || path.is_none();
     if report {
@@ -59,12 +58,12 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     print_summary(&scenario, &eval, &record);
     print_between_slots(&scenario, &between);
     let track = if record.track.is_some() { "track.csv, " } else { "" };
-    println!(
+    outln!(
         "  wrote {}/{{trajectory.csv, {track}metrics.json, intervals.csv, timing.json, scenario.toml}}",
         out.display()
     );
     if report {
-        println!(
+        outln!(
             "  wrote {}/report.html and figures/{{tracks, altitude, snr, disguise_cdf, separation}}.{{svg, png}}",
             out.display()
         );
@@ -72,18 +71,18 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn fly(scenario: &Scenario) -> (mission::MissionRecord, Result<umbra::Evaluation>) {
-    let mut planner = plan::build(scenario.planner.kind, scenario);
-    let record = mission::fly_scenario(scenario, planner.as_mut(), scenario.mission.seed, &mut |_, _| {});
-    let eval = umbra::evaluate(scenario, &record.trajectory).map_err(anyhow::Error::from);
-    (record, eval)
+fn fly(scenario: &Scenario) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
+    let mut planner = plan::build(scenario).map_err(|e| crate::input::bad(e.to_string()))?;
+    let record = mission::fly(scenario, planner.as_mut())?;
+    let eval = umbra::evaluate(scenario, &record.trajectory)?;
+    Ok((record, eval))
 }
 
 fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord) {
     let times: Vec<_> = r.intervals.iter().map(|i| i.plan_time).collect();
     let (median, p95, _) = files::plan_ms_stats(&times);
     let planner_infeasible = r.intervals.iter().filter(|i| i.status.is_infeasible()).count();
-    println!(
+    outln!(
         "{} · {} · seed {} · {} UAVs, {} nodes, {} intervals of {} slots",
         s.name,
         r.planner,
@@ -93,26 +92,28 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
         s.mission.intervals,
         s.mission.slots
     );
-    println!("  E  eavesdropping ratio        {:.3}", e.eavesdropping_ratio);
-    println!("  D  mean disguise (7)          {:.4}", e.mean_disguise);
-    println!("     objective (9)              {:.4}", e.objective);
-    println!("     min SNR margin (10)        {:.3} dB", e.min_snr_margin_db);
+    outln!("  E  eavesdropping ratio        {:.3}", e.eavesdropping_ratio);
+    outln!("  D  mean disguise (7)          {:.4}", e.mean_disguise);
+    outln!("     objective (9)              {:.4}", e.objective);
+    outln!("     min SNR margin (10)        {:.3} dB", e.min_snr_margin_db);
     match e.min_separation_m {
-        Some(d) => println!("     min separation (11)        {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
-        None => println!("     min separation (11)        - (one UAV)"),
+        Some(d) => outln!("     min separation (11)        {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
+        None => outln!("     min separation (11)        - (one UAV)"),
     }
-    println!("     min mean-distance margin   {:.1} m (12)", e.min_mean_distance_margin_m);
-    println!(
+    outln!("     min mean-distance margin   {:.1} m (12)", e.min_mean_distance_margin_m);
+    outln!(
         "     infeasible intervals       {} of {} (planner reported {})",
-        e.infeasible_intervals, s.mission.intervals, planner_infeasible
+        e.infeasible_intervals,
+        s.mission.intervals,
+        planner_infeasible
     );
-    println!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
+    outln!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
     if e.dynamics.violations > 0 {
         match r.execution {
             ExecutionKind::Flight => {
-                println!("     {} steps are not moves of (13) (expected: flight flies (1))", e.dynamics.violations)
+                outln!("     {} steps are not moves of (13) (expected: flight flies (1))", e.dynamics.violations)
             }
-            _ => println!("     WARNING: {} steps are not moves of (13)", e.dynamics.violations),
+            _ => outln!("     WARNING: {} steps are not moves of (13)", e.dynamics.violations),
         }
     }
 }
@@ -122,20 +123,25 @@ fn print_between_slots(s: &Scenario, c: &ContinuousEvaluation) {
         TrackSource::Flight => "flown track",
         _ => "(13)'s segments",
     };
-    println!("  between slots ({what}, every {} s)", c.step_s);
-    println!("     eavesdropping time ratio   {:.4}", c.eavesdropping_time_ratio);
-    println!("     min SNR margin (4)         {:.3} dB", c.min_snr_margin_db);
+    outln!("  between slots ({what}, every {} s)", c.step_s);
+    outln!("     eavesdropping time ratio   {:.4}", c.eavesdropping_time_ratio);
+    outln!("     min SNR margin (4)         {:.3} dB", c.min_snr_margin_db);
     match c.min_separation_m {
-        Some(d) => println!("     min separation (5)         {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
-        None => println!("     min separation (5)         - (one UAV)"),
+        Some(d) => outln!("     min separation (5)         {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
+        None => outln!("     min separation (5)         - (one UAV)"),
     }
     if c.source == TrackSource::Flight {
-        println!("     max tracking error         {:.2} m", c.max_tracking_error_m);
+        outln!("     max tracking error         {:.2} m", c.max_tracking_error_m);
     }
     if let Some(b) = &c.bounds {
-        println!(
+        outln!(
             "     bounds of (1)              v/V ≤ {:.3}, |u|/U ≤ {:.3}, |w|/W ≤ {:.3}, z in [{:.1}, {:.1}] m: {} violations",
-            b.max_speed_ratio, b.max_turn_ratio, b.max_climb_ratio, b.min_z_m, b.max_z_m, b.violations
+            b.max_speed_ratio,
+            b.max_turn_ratio,
+            b.max_climb_ratio,
+            b.min_z_m,
+            b.max_z_m,
+            b.violations
         );
     }
 }

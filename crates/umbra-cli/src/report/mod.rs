@@ -12,6 +12,9 @@ pub mod html;
 pub mod plot;
 pub mod run_figs;
 pub mod stats;
+mod stats_page;
+
+pub use stats_page::{example_track, write_stats_page};
 
 use crate::files;
 use crate::output::Staged;
@@ -183,7 +186,7 @@ fn metrics_rows(s: &Scenario, e: &Evaluation, r: &MissionRecord) -> Vec<Vec<Stri
     ]
 }
 
-fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
+pub(crate) fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
     let c = &s.channel;
     let row = |a: &str, b: String| vec![a.to_string(), b];
     let mut schedule = format!("{} dB", s.eavesdropping.threshold_db);
@@ -309,20 +312,4 @@ pub fn write_run(
         figures.iter().flat_map(|f| [format!("figures/{}.svg", f.name), format!("figures/{}.png", f.name)]).collect();
     names.push("report.html".into());
     Ok(names)
-}
-
-/// Writes `figures/*` and a `report.html` that shows `markdown` (the command's own .md
-/// report) and the figures; for `compare`, `sweep` and `reproduce`.
-pub fn write_stats_page(staged: &Staged, title: &str, markdown: &str, figures: &[Rendered]) -> Result<()> {
-    write_figures(staged, figures)?;
-    let mut page = Page::new(title);
-    page.h2("Figures");
-    for f in figures {
-        page.figure(f);
-    }
-    page.h2("Tables");
-    page.markdown(markdown);
-    page.h2("Regenerate");
-    page.raw(&format!("<pre>{}</pre>", esc(&command_line())));
-    staged.write("report.html", page.finish())
 }

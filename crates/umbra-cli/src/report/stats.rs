@@ -6,12 +6,12 @@ use super::plot::{
     AXIS, DrawResult, Figure, Rendered, TICK, chart, ecdf, extent, font, headroom, legend, line_glyph, log_tick,
     padded, planner_color, render, tick,
 };
-use crate::commands::compare::PlannerSummary;
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use umbra::Scenario;
 use umbra::experiment::RunResult;
+use umbra::experiment::{PlannerSummary, Summary};
 use umbra::series::Series;
 
 /// Tick labels for categorical axes drawn on f64 coordinates: the name at integers.
@@ -155,7 +155,7 @@ pub fn compare_figures(
     results: &[RunResult],
 ) -> Result<Vec<Rendered>> {
     let names: Vec<String> = summaries.iter().map(|s| s.planner.clone()).collect();
-    let by = |name: &str| -> Vec<&RunResult> { results.iter().filter(|r| r.planner.name() == name).collect() };
+    let by = |name: &str| -> Vec<&RunResult> { results.iter().filter(|r| r.planner == name).collect() };
     let panel =
         |title: &str, y: &'static str, f: &dyn Fn(&PlannerSummary) -> (f64, f64), g: &dyn Fn(&RunResult) -> f64| {
             MetricPanel {
@@ -177,13 +177,13 @@ pub fn compare_figures(
         e: panel(
             &format!("E per planner — {}", scenario.name),
             "eavesdropping ratio E",
-            &|s| (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95),
+            &|s| mean_ci(&s.eavesdropping_ratio),
             &|r| r.evaluation.eavesdropping_ratio,
         ),
         d: panel(
             &format!("D per planner — {}", scenario.name),
             "mean disguise D (7)",
-            &|s| (s.mean_disguise.mean, s.mean_disguise.ci95),
+            &|s| mean_ci(&s.mean_disguise),
             &|r| r.evaluation.mean_disguise,
         ),
     };
@@ -386,7 +386,59 @@ impl Figure for Panels {
     }
 }
 
-/// The figure of `sweep --report`: E and D against the swept value, per planner.
+/// (mean, half-width of the 95% CI), the half-width 0 where it is undefined (fewer than 2 runs:
+/// no band is drawn).
+pub fn mean_ci(s: &Summary) -> (f64, f64) {
+    (s.mean, s.ci95.unwrap_or(0.0))
+}
+
+/// A human axis label for a sweep parameter: the symbol and unit of the keys the paper names,
+/// else the key with the unit its suffix gives.
+pub fn param_label(param: &str) -> String {
+    let known = match param {
+        "uavs" => Some("N, UAVs"),
+        "nodes" => Some("M, ground nodes"),
+        "eavesdropping.threshold_db" => Some("threshold C (dB)"),
+        "mission.slots" => Some("L, slots per interval"),
+        "mission.slot_s" => Some("slot length τ (s)"),
+        "mission.intervals" => Some("K, intervals"),
+        "planner.samples" => Some("R, samples per tree"),
+        "planner.paths" => Some("β, candidate paths per UAV"),
+        "planner.combinations" => Some("γ, combinations"),
+        "planner.margin_db" => Some("planning SNR margin (dB)"),
+        "planner.margin_m" => Some("planning separation margin (m)"),
+        "safety.d_safe_m" => Some("d_safe (m)"),
+        "disguise.eta" => Some("angle weight η"),
+        "channel.path_loss_exponent" => Some("path-loss exponent a"),
+        "channel.rician_k" => Some("Rician factor K"),
+        "execution.wind_mps" => Some("wind speed (m/s)"),
+        "execution.gust_mps" => Some("gust σ (m/s)"),
+        "execution.noise_m" => Some("position noise σ (m)"),
+        _ => None,
+    };
+    if let Some(k) = known {
+        return k.to_string();
+    }
+    let units = [
+        ("_mps", "m/s"),
+        ("_rps", "rad/s"),
+        ("_dbm", "dBm"),
+        ("_db", "dB"),
+        ("_deg", "°"),
+        ("_m", "m"),
+        ("_s", "s"),
+        ("_rad", "rad"),
+    ];
+    for (suffix, unit) in units {
+        if let Some(stem) = param.strip_suffix(suffix) {
+            return format!("{} ({unit})", stem.replace('_', " "));
+        }
+    }
+    param.to_string()
+}
+
+/// The figure of `sweep --report`: E, D, infeasible intervals, the smallest SNR margin and the
+/// plan time against the swept value, per planner.
 pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummary)]) -> Result<Vec<Rendered>> {
     let mut values: Vec<String> = Vec::new();
     for (v, _) in rows {
@@ -410,57 +462,74 @@ pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummar
     let curves = |f: &dyn Fn(&PlannerSummary) -> (f64, f64)| -> Vec<Curve> {
         planners
             .iter()
-            .map(|p| Curve {
-                name: p.clone(),
-                color: planner_color(p),
-                points: rows
+            .map(|p| {
+                let mut points: Vec<(f64, f64, f64)> = rows
                     .iter()
                     .filter(|(_, s)| &s.planner == p)
                     .map(|(v, s)| {
                         let (m, c) = f(s);
                         (x_of(v), m, c)
                     })
-                    .collect(),
-                dashed: false,
+                    .collect();
+                // Lines join neighbours along x, whatever order the values came in.
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Curve { name: p.clone(), color: planner_color(p), points, dashed: false }
             })
             .collect()
     };
     let cats = numeric.is_none().then(|| values.clone());
-    let fig = Panels {
+    let label = param_label(param);
+    let panel = |title: &str,
+                 y_desc: &str,
+                 log_y: bool,
+                 clip: Option<(f64, f64)>,
+                 f: &dyn Fn(&PlannerSummary) -> (f64, f64)| CurvePanel {
+        title: format!("{title} — {scenario}"),
+        x_desc: label.clone(),
+        y_desc: y_desc.into(),
+        log_y,
+        categories: cats.clone(),
+        bars: false,
+        integer_x: false,
+        clip,
+        curves: curves(f),
+    };
+    let main = Panels {
         height: 560,
         panels: vec![
-            CurvePanel {
-                title: format!("E against {param} — {scenario}"),
-                x_desc: param.to_string(),
-                y_desc: "eavesdropping ratio E".into(),
-                log_y: false,
-                categories: cats.clone(),
-                bars: false,
-                integer_x: false,
-                clip: Some((0.0, 1.0)),
-                curves: curves(&|s| (s.eavesdropping_ratio.mean, s.eavesdropping_ratio.ci95)),
-            },
-            CurvePanel {
-                title: format!("D against {param} — {scenario}"),
-                x_desc: param.to_string(),
-                y_desc: "mean disguise D (7)".into(),
-                log_y: false,
-                categories: cats,
-                bars: false,
-                integer_x: false,
-                clip: None,
-                curves: curves(&|s| (s.mean_disguise.mean, s.mean_disguise.ci95)),
-            },
+            panel("E", "eavesdropping ratio E", false, Some((0.0, 1.0)), &|s| mean_ci(&s.eavesdropping_ratio)),
+            panel("D", "mean disguise D (7)", false, None, &|s| mean_ci(&s.mean_disguise)),
+        ],
+    };
+    let health = Panels {
+        height: 560,
+        panels: vec![
+            panel("Infeasible intervals", "share of intervals breaking (10)–(12)", false, Some((0.0, 1.0)), &|s| {
+                (s.infeasible_intervals as f64 / s.intervals.max(1) as f64, 0.0)
+            }),
+            panel("Smallest SNR margin", "min over steps of F_j − C (dB), mean of runs", false, None, &|s| {
+                mean_ci(&s.min_snr_margin_db)
+            }),
+            panel("Plan time", "median plan time per interval (ms, log)", true, None, &|s| (s.plan_ms.median, 0.0)),
         ],
     };
     let runs = rows.first().map_or(0, |r| r.1.runs);
-    Ok(vec![render(
-        "sweep",
-        format!(
-            "E (left) and D (right) against {param}, per planner: means over {runs} runs per point, shaded bands the 95% confidence intervals."
-        ),
-        &fig,
-    )?])
+    Ok(vec![
+        render(
+            "sweep",
+            format!(
+                "E (left) and D (right) against {label}, per planner: means over {runs} runs per point, shaded bands the 95% confidence intervals."
+            ),
+            &main,
+        )?,
+        render(
+            "sweep_health",
+            format!(
+                "Against {label}, per planner: the share of intervals in which the evaluator found (10), (11) or (12) broken (left), the mean over runs of each run's smallest SNR margin at slots with its 95% CI (middle; below 0 means (10) broke), and the median wall-clock plan time per interval on this machine (right, log scale)."
+            ),
+            &health,
+        )?,
+    ])
 }
 
 /// One planner's Table II figures on one case.

@@ -8,26 +8,113 @@
 pub mod fig3;
 pub mod generate;
 pub mod paper;
+mod summary;
+
+pub use summary::{
+    ContinuousSummary, PairedDifference, PlanMs, PlannerSummary, Summary, paired_difference, percentile, summarize,
+};
 
 use crate::continuous::{ContinuousEvaluation, evaluate_record};
-use crate::evaluate::{Evaluation, evaluate};
-use crate::mission::{IntervalRecord, Trajectory, fly_scenario};
-use crate::plan;
-use crate::scenario::{PlannerKind, Scenario};
+use crate::evaluate::{EvaluateError, Evaluation, evaluate};
+use crate::mission::{self, IntervalRecord, MissionError, Trajectory};
+use crate::plan::{self, Planner};
+use crate::scenario::{PlannerKind, Scenario, ScenarioError};
 use rayon::prelude::*;
-use statrs::distribution::{ContinuousCDF, StudentsT};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The most runs per planner an experiment accepts.
+pub const MAX_RUNS: usize = 1_000_000;
 
 /// The seed of run `run` of an experiment on a scenario with seed `base`.
 pub fn run_seed(base: u64, run: usize) -> u64 {
     base.wrapping_add(run as u64)
 }
 
+/// Makes a planner for a scenario: a name and an allocator, as OMPL's
+/// `Benchmark::addPlannerAllocator` takes. Built-in planners convert from [`PlannerKind`];
+/// any other [`Planner`] enters through [`PlannerFactory::new`].
+#[derive(Clone)]
+pub struct PlannerFactory {
+    name: String,
+    alloc: Arc<dyn Fn(&Scenario) -> Result<Box<dyn Planner>, ScenarioError> + Send + Sync>,
+}
+
+impl PlannerFactory {
+    /// A factory named `name` (as it appears in results) that builds planners with `alloc`.
+    pub fn new(
+        name: impl Into<String>,
+        alloc: impl Fn(&Scenario) -> Result<Box<dyn Planner>, ScenarioError> + Send + Sync + 'static,
+    ) -> Self {
+        Self { name: name.into(), alloc: Arc::new(alloc) }
+    }
+
+    /// The name results carry.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// A fresh planner for `scenario`.
+    pub fn build(&self, scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
+        (self.alloc)(scenario)
+    }
+}
+
+impl From<PlannerKind> for PlannerFactory {
+    fn from(kind: PlannerKind) -> Self {
+        Self::new(kind.name(), move |s| plan::build_as(kind, s))
+    }
+}
+
+impl std::fmt::Debug for PlannerFactory {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlannerFactory").field("name", &self.name).finish_non_exhaustive()
+    }
+}
+
+/// Why an experiment could not run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExperimentError {
+    /// The scenario is not valid, or a planner refused it.
+    #[error("invalid scenario: {0}")]
+    Scenario(#[from] ScenarioError),
+    /// No planner, or a planner named twice (its runs would be merged into one row).
+    #[error("{0}")]
+    Planners(String),
+    /// Runs outside 1..=[`MAX_RUNS`].
+    #[error("runs must be between 1 and {max}, got {runs}", max = MAX_RUNS)]
+    Runs {
+        /// The runs asked for.
+        runs: usize,
+    },
+    /// A mission failed (a planner returned a plan of the wrong shape).
+    #[error("{planner}, run {run}: {source}")]
+    Mission {
+        /// The planner's name.
+        planner: String,
+        /// The run index.
+        run: usize,
+        /// What went wrong.
+        source: MissionError,
+    },
+    /// The evaluator rejected a flown trajectory.
+    #[error("{planner}, run {run}: {source}")]
+    Evaluate {
+        /// The planner's name.
+        planner: String,
+        /// The run index.
+        run: usize,
+        /// What went wrong.
+        source: EvaluateError,
+    },
+}
+
 /// One flown run of one planner.
 #[derive(Clone, Debug)]
 pub struct RunResult {
-    /// The planner flown.
-    pub planner: PlannerKind,
+    /// The planner's name.
+    pub planner: String,
     /// Run index r, from 0.
     pub run: usize,
     /// Its seed, [`run_seed`].
@@ -48,99 +135,97 @@ impl RunResult {
     pub fn planner_infeasible(&self) -> usize {
         self.intervals.iter().filter(|i| i.status.is_infeasible()).count()
     }
+
+    /// Plan time of each interval, ms.
+    pub fn plan_ms(&self) -> impl Iterator<Item = f64> + '_ {
+        self.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)
+    }
+}
+
+/// Watches an experiment from any worker thread. `()` watches nothing.
+pub trait ExperimentObserver: Sync {
+    /// `done` of `total` runs have finished (in any order).
+    fn run_done(&self, done: usize, total: usize) {
+        let _ = (done, total);
+    }
+}
+
+impl ExperimentObserver for () {}
+
+/// Checks an experiment's planners (at least one, no name twice) and run count.
+pub fn check_experiment(planners: &[PlannerFactory], runs: usize) -> Result<(), ExperimentError> {
+    if planners.is_empty() {
+        return Err(ExperimentError::Planners("name at least one planner".into()));
+    }
+    for (k, p) in planners.iter().enumerate() {
+        if planners[..k].iter().any(|q| q.name() == p.name()) {
+            return Err(ExperimentError::Planners(format!(
+                "planner `{}` is named twice; each planner runs once per run index",
+                p.name()
+            )));
+        }
+    }
+    if runs == 0 || runs > MAX_RUNS {
+        return Err(ExperimentError::Runs { runs });
+    }
+    Ok(())
 }
 
 /// Flies `runs` runs of each planner on `scenario`, in parallel on the current rayon pool.
 ///
-/// `progress` is called (from any thread) with the number of runs finished so far.
-/// The results are in planner-major, run-minor order.
+/// `observer` is told (from any thread) how many runs have finished. The results are in
+/// planner-major, run-minor order, whatever the thread count.
 pub fn compare(
     scenario: &Scenario,
-    planners: &[PlannerKind],
+    planners: &[PlannerFactory],
     runs: usize,
-    progress: &(dyn Fn(usize) + Sync),
-) -> Vec<RunResult> {
-    let jobs: Vec<(PlannerKind, usize)> = planners.iter().flat_map(|&p| (0..runs).map(move |r| (p, r))).collect();
+    observer: &dyn ExperimentObserver,
+) -> Result<Vec<RunResult>, ExperimentError> {
+    check_experiment(planners, runs)?;
+    scenario.validate()?;
+    let total = planners.len() * runs;
+    let jobs: Vec<(&PlannerFactory, usize)> = planners.iter().flat_map(|p| (0..runs).map(move |r| (p, r))).collect();
     let done = AtomicUsize::new(0);
     jobs.into_par_iter()
-        .map(|(kind, run)| {
-            let result = fly_one(scenario, kind, run);
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        .map(|(factory, run)| {
+            let result = fly_one(scenario, factory, run);
+            observer.run_done(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             result
         })
         .collect()
 }
 
-/// Flies run `run` of planner `kind`, with the scenario's `[execution]`.
-pub fn fly_one(scenario: &Scenario, kind: PlannerKind, run: usize) -> RunResult {
-    let seed = run_seed(scenario.mission.seed, run);
-    let mut planner = plan::build(kind, scenario);
-    let record = fly_scenario(scenario, planner.as_mut(), seed, &mut |_, _| {});
-    // The mission recorded exactly K·L steps (and K·L·n fine steps) for every UAV, so
-    // evaluation cannot fail.
-    let evaluation = evaluate(scenario, &record.trajectory).unwrap_or_else(|e| unreachable!("{e}"));
-    let continuous = evaluate_record(scenario, &record).unwrap_or_else(|e| unreachable!("{e}"));
-    RunResult {
-        planner: kind,
+/// Flies run `run` of `factory`'s planner on `scenario` with seed [`run_seed`], with the
+/// scenario's `[execution]`, and evaluates it.
+pub fn fly_one(scenario: &Scenario, factory: &PlannerFactory, run: usize) -> Result<RunResult, ExperimentError> {
+    let mut s = scenario.clone();
+    s.mission.seed = run_seed(scenario.mission.seed, run);
+    let name = factory.name().to_string();
+    let mut planner = factory.build(&s)?;
+    let record = mission::fly(&s, planner.as_mut()).map_err(|source| ExperimentError::Mission {
+        planner: name.clone(),
         run,
-        seed,
+        source,
+    })?;
+    let evaluation = evaluate(&s, &record.trajectory).map_err(|source| ExperimentError::Evaluate {
+        planner: name.clone(),
+        run,
+        source: source.clone(),
+    })?;
+    let continuous = evaluate_record(&s, &record).map_err(|source| ExperimentError::Evaluate {
+        planner: name.clone(),
+        run,
+        source,
+    })?;
+    Ok(RunResult {
+        planner: name,
+        run,
+        seed: s.mission.seed,
         evaluation,
         intervals: record.intervals,
         trajectory: record.trajectory,
         continuous,
-    }
-}
-
-/// Mean with a 95% confidence interval (Student's t), and the extremes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Summary {
-    /// Sample size.
-    pub n: usize,
-    /// Arithmetic mean (summed in input order).
-    pub mean: f64,
-    /// Half-width of the 95% confidence interval of the mean: t(0.975, n−1)·s/√n; 0 for n < 2.
-    pub ci95: f64,
-    /// Sample standard deviation (n − 1); 0 for n < 2.
-    pub sd: f64,
-    /// Smallest value.
-    pub min: f64,
-    /// Largest value.
-    pub max: f64,
-}
-
-/// Summarises values (NaN when empty).
-pub fn summarize(values: &[f64]) -> Summary {
-    let n = values.len();
-    if n == 0 {
-        return Summary { n, mean: f64::NAN, ci95: f64::NAN, sd: f64::NAN, min: f64::NAN, max: f64::NAN };
-    }
-    let mean = values.iter().sum::<f64>() / n as f64;
-    let (sd, ci95) = if n < 2 {
-        (0.0, 0.0)
-    } else {
-        let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1) as f64;
-        let sd = var.sqrt();
-        let t = StudentsT::new(0.0, 1.0, (n - 1) as f64).map_or(f64::NAN, |d| d.inverse_cdf(0.975));
-        (sd, t * sd / (n as f64).sqrt())
-    };
-    Summary {
-        n,
-        mean,
-        ci95,
-        sd,
-        min: values.iter().copied().fold(f64::INFINITY, f64::min),
-        max: values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    }
-}
-
-/// Nearest-rank percentile (p in (0, 1]) of unsorted values; NaN when empty.
-pub fn percentile(values: &[f64], p: f64) -> f64 {
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1]
+    })
 }
 
 #[cfg(test)]
@@ -148,17 +233,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn summary_by_hand() {
-        // Values 1..=5: mean 3, s = √2.5 = 1.5811; t(0.975, 4) = 2.7764; half-width 1.9632.
-        let s = summarize(&[1.0, 2.0, 3.0, 4.0, 5.0]);
-        assert_eq!(s.mean, 3.0);
-        assert!((s.sd - 2.5f64.sqrt()).abs() < 1e-12);
-        assert!((s.ci95 - 2.776_445 * 2.5f64.sqrt() / 5f64.sqrt()).abs() < 1e-5);
-        assert_eq!((s.min, s.max), (1.0, 5.0));
-        assert_eq!(summarize(&[4.0]).ci95, 0.0);
-        assert!(summarize(&[]).mean.is_nan());
-        assert_eq!(percentile(&[5.0, 1.0, 3.0, 2.0, 4.0], 0.5), 3.0);
-        assert_eq!(percentile(&[5.0, 1.0, 3.0, 2.0, 4.0], 0.95), 5.0);
+    fn seeds_wrap() {
         assert_eq!(run_seed(u64::MAX, 2), 1);
+    }
+
+    #[test]
+    fn duplicate_planners_are_refused() {
+        let p: Vec<PlannerFactory> = [PlannerKind::Random, PlannerKind::Random].into_iter().map(Into::into).collect();
+        assert!(matches!(check_experiment(&p, 3), Err(ExperimentError::Planners(_))));
+        assert!(matches!(check_experiment(&p[..1], 0), Err(ExperimentError::Runs { runs: 0 })));
+        assert!(matches!(check_experiment(&p[..1], usize::MAX), Err(ExperimentError::Runs { .. })));
+        assert!(check_experiment(&p[..1], 3).is_ok());
     }
 }

@@ -6,7 +6,24 @@
 //! 1 m, which the paper folds into Ω.
 
 use super::{Point, distance_sq};
-use crate::scenario::Channel;
+
+/// The ground-to-air link budget of (3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Channel {
+    /// P, the nodes' transmit power in dBm. Paper: 20 dBm.
+    pub tx_power_dbm: f64,
+    /// σ0², the noise power in dBm. Paper: −80 dBm.
+    pub noise_dbm: f64,
+    /// G0, the large-scale gain at 1 m in dB, which the paper folds into Ω. Umbra: −40 dB
+    /// (free space at 1 m and 2.4 GHz).
+    pub reference_gain_db: f64,
+    /// a, the path-loss exponent. Umbra: 2.0 (line of sight); see the README for why.
+    pub path_loss_exponent: f64,
+    /// K, the Rician factor of the small-scale gain. Paper: 10.
+    pub rician_k: f64,
+    /// Ω, the mean of the small-scale power gain y = |h|². Umbra: 1.
+    pub omega: f64,
+}
 
 /// dB to a linear power ratio.
 #[inline]

@@ -32,7 +32,7 @@ pub fn mean_distance_m(path: &[Point], node: &Point) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::Channel;
+    use crate::model::channel::Channel;
 
     #[test]
     fn margins_by_hand() {

@@ -5,8 +5,23 @@
 //! u ∈ {−U_i, 0, +U_i}; the turn takes effect from the next slot, exactly as (13) writes
 //! it. A climb that would leave [Z_min, Z_max] is not an allowed control.
 
-use crate::scenario::{Airspace, Uav};
 use std::f64::consts::PI;
+
+/// Altitude band Z_min ≤ z ≤ Z_max of (1) and (13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Airspace {
+    /// Z_min in metres. Paper: 200 m.
+    pub z_min_m: f64,
+    /// Z_max in metres. Paper: 600 m.
+    pub z_max_m: f64,
+}
+
+impl Airspace {
+    /// Whether an altitude lies inside the closed band.
+    pub fn contains(&self, z_m: f64) -> bool {
+        z_m >= self.z_min_m && z_m <= self.z_max_m
+    }
+}
 
 /// A UAV's state at a slot instant: position and heading θ (from the x-axis, radians).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,12 +114,13 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
-    /// The increments of `uav` for slots of `slot_s` seconds.
-    pub fn new(uav: &Uav, slot_s: f64, airspace: Airspace) -> Self {
+    /// The increments of a UAV with speed V (m/s), climb rate W (m/s) and turn rate U
+    /// (rad/s) for slots of `slot_s` seconds.
+    pub fn new(speed_mps: f64, climb_rate_mps: f64, turn_rate_rps: f64, slot_s: f64, airspace: Airspace) -> Self {
         Self {
-            step_m: uav.speed_mps * slot_s,
-            climb_m: uav.climb_rate_mps * slot_s,
-            turn_rad: uav.turn_rate_rps * slot_s,
+            step_m: speed_mps * slot_s,
+            climb_m: climb_rate_mps * slot_s,
+            turn_rad: turn_rate_rps * slot_s,
             airspace,
         }
     }

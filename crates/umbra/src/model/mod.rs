@@ -28,12 +28,12 @@ pub fn distance(a: &Point, b: &Point) -> f64 {
     distance_sq(a, b).sqrt()
 }
 
-use crate::scenario::Scenario;
 use channel::LinkBudget;
 use dynamics::Kinematics;
 
 /// A scenario's numbers in the form hot loops want: per-UAV increments, the link budget,
-/// node points. Built once per run with [`Model::new`].
+/// node points. Built once per run with `Model::new(&scenario)` (defined beside
+/// [`crate::Scenario`], which depends on this module, never the reverse).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     /// Per UAV: V_i·τ, W_i·τ, U_i·τ and the band.
@@ -55,28 +55,6 @@ pub struct Model {
 }
 
 impl Model {
-    /// The model of a (valid) scenario.
-    pub fn new(s: &Scenario) -> Self {
-        Self {
-            kinematics: s.uavs.iter().map(|u| Kinematics::new(u, s.mission.slot_s, s.airspace)).collect(),
-            budget: LinkBudget::new(&s.channel),
-            nodes: s.nodes.iter().map(|n| n.position_m).collect(),
-            eta: s.disguise.eta,
-            d_safe_m: s.safety.d_safe_m,
-            mean_distance_min_m: s.uavs.iter().map(|u| u.mean_distance_min_m).collect(),
-            slots: s.mission.slots,
-            slot_s: s.mission.slot_s,
-        }
-    }
-
-    /// The model a planner plans against: d_safe raised by `[planner] margin_m`. (The
-    /// threshold margin is applied by [`crate::plan::IntervalProblem::thresholds_db`].)
-    pub fn planning(s: &Scenario) -> Self {
-        let mut m = Self::new(s);
-        m.d_safe_m += s.planner.margin_m;
-        m
-    }
-
     /// N.
     pub fn uav_count(&self) -> usize {
         self.kinematics.len()

@@ -1223,7 +1223,7 @@ mod tests {
         s.mission.intervals = 3;
         let fly = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-            pool.install(|| mission::fly(&s, &mut Complete::new(&s), s.mission.seed, &mut |_, _| {}))
+            pool.install(|| mission::fly(&s, &mut Complete::new(&s)).unwrap())
         };
         let record = fly(1);
         let again = fly(2);

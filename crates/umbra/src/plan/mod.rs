@@ -27,7 +27,7 @@ pub use rrt_paper::RrtPaper;
 
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::Streams;
-use crate::scenario::{PlannerKind, Scenario};
+use crate::scenario::{PlannerKind, Scenario, ScenarioError};
 use std::fmt;
 
 /// One interval to plan: slots `first_step ..= first_step + L − 1` of the mission.
@@ -53,14 +53,7 @@ impl<'a> IntervalProblem<'a> {
     /// plan's end state must be ready for): C + `[planner] margin_db`, dB.
     pub fn max_future_threshold_db(&self) -> f64 {
         let next = self.first_step + self.scenario.mission.slots;
-        let e = &self.scenario.eavesdropping;
-        let c = e
-            .schedule
-            .iter()
-            .filter(|c| c.from_step > next)
-            .map(|c| c.threshold_db)
-            .fold(e.threshold_db_at(next), f64::max);
-        c + self.scenario.planner.margin_db
+        self.scenario.eavesdropping.max_threshold_db_from(next) + self.scenario.planner.margin_db
     }
 
     /// The threshold a planner must meet at each slot l = 1..=L of the interval (index l − 1):
@@ -194,20 +187,45 @@ pub struct IntervalPlan {
 }
 
 /// A planner for one interval at a time; missions call it once per interval.
+///
+/// Implement it to fly your own method through Umbra's missions, evaluator and experiments
+/// ([`crate::experiment::PlannerFactory`]): return L controls and states per UAV, with the
+/// status you believe. The mission checks the plan's shape; the evaluator judges the rest.
 pub trait Planner: Send {
-    /// The planner's name as used on the command line.
-    fn name(&self) -> &'static str;
+    /// The planner's name as used on the command line and in output files.
+    fn name(&self) -> &str;
 
     /// Plans interval `problem.interval`, drawing randomness only from `streams`.
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan;
+
+    /// Forgets everything learned in earlier intervals, as OMPL's `clear()`: the next plan is
+    /// the one a freshly built planner would make. Missions call it before their first
+    /// interval.
+    fn reset(&mut self) {}
 }
 
-/// The planner of a kind, set up for a (valid) scenario with its `[planner]` settings.
-pub fn build(kind: PlannerKind, scenario: &Scenario) -> Box<dyn Planner> {
-    match kind {
-        PlannerKind::RrtPaper => Box::new(RrtPaper::new(scenario)),
-        PlannerKind::Rrt => Box::new(Rrt::new(scenario)),
-        PlannerKind::Random => Box::new(RandomFlight::new(scenario)),
-        PlannerKind::Complete => Box::new(Complete::new(scenario)),
-    }
+macro_rules! define_build {
+    ($($variant:ident, $name:literal, $ty:path, $summary:literal;)*) => {
+        /// The planner of `kind`, set up for a valid scenario.
+        fn build_kind(kind: PlannerKind, scenario: &Scenario) -> Box<dyn Planner> {
+            match kind {
+                $(PlannerKind::$variant => Box::new(<$ty>::new(scenario)),)*
+            }
+        }
+    };
+}
+
+with_planners!(define_build);
+
+/// The planner `scenario.planner.kind` names, set up with the scenario's `[planner]` settings,
+/// after validating the scenario (as OMPL's `Planner::setup` does).
+pub fn build(scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
+    build_as(scenario.planner.kind, scenario)
+}
+
+/// The planner of `kind` (whatever `scenario.planner.kind` says), set up with the scenario's
+/// other `[planner]` settings, after validating the scenario.
+pub fn build_as(kind: PlannerKind, scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
+    scenario.validate()?;
+    Ok(build_kind(kind, scenario))
 }

@@ -671,7 +671,8 @@ mod tests {
         s.mission.intervals = 5;
         s.planner.search_nodes = 1;
         s.planner.samples = 300;
-        let r = fly(&s, &mut Rrt::new(&s), 4, &mut |_, _| {});
+        s.mission.seed = 4;
+        let r = fly(&s, &mut Rrt::new(&s)).unwrap();
         assert!(
             r.intervals.iter().all(|i| i.status == PlanStatus::Feasible),
             "{:?}",
@@ -686,7 +687,8 @@ mod tests {
         s.mission.intervals = 4;
         s.planner.margin_db = 1.0;
         s.planner.margin_m = 30.0;
-        let r = fly(&s, &mut Rrt::new(&s), 2, &mut |_, _| {});
+        s.mission.seed = 2;
+        let r = fly(&s, &mut Rrt::new(&s)).unwrap();
         assert!(r.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
         let e = evaluate(&s, &r.trajectory).unwrap();
         assert!(e.min_snr_margin_db >= 1.0 - 1e-9, "{}", e.min_snr_margin_db);
@@ -697,7 +699,7 @@ mod tests {
     fn an_uncertified_start_is_reported_and_then_certified() {
         let s = case(include_str!("../../../../scenarios/variants/low-ceiling.toml"));
         assert!(crate::analysis::diagnose(&s).start_certified.is_none());
-        let r = fly(&s, &mut Rrt::new(&s), 1, &mut |_, _| {});
+        let r = fly(&s, &mut Rrt::new(&s)).unwrap();
         let statuses: Vec<PlanStatus> = r.intervals.iter().map(|i| i.status).collect();
         assert!(!statuses.iter().any(PlanStatus::is_infeasible), "{statuses:?}");
         let first_certified =
@@ -724,8 +726,7 @@ mod tests {
         let (p, o) = (distinct(&paper), distinct(&ours));
         assert!(o > 2 * p, "distinct leaf positions: Algorithm 1 {p}, rrt {o}");
         // The tracked (9) sums equal the candidates' own, on every leaf, with many nodes too.
-        let big =
-            crate::experiment::generate::variant(&s, None, Some(crate::experiment::generate::case_nodes(20))).unwrap();
+        let big = crate::experiment::generate::variant(&s, None, Some(20)).unwrap();
         for sc in [&s, &big] {
             let m = Model::new(sc);
             let t = grow(

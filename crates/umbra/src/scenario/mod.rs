@@ -4,9 +4,14 @@
 //! either way [`Scenario::validate`] decides whether it describes a problem Umbra can fly.
 //! Units are in the field names (`_m`, `_s`, `_mps`, `_rps`, `_db`, `_dbm`).
 
+mod overrides;
 mod parse;
 
-use crate::model::dynamics::UavState;
+use crate::model::Model;
+pub use crate::model::channel::Channel;
+use crate::model::channel::LinkBudget;
+pub use crate::model::dynamics::Airspace;
+use crate::model::dynamics::{Kinematics, UavState};
 use std::fmt;
 
 /// A whole problem instance: what the paper's Section III calls the given data.
@@ -57,40 +62,6 @@ impl MissionParams {
     }
 }
 
-/// Altitude band Z_min ≤ z ≤ Z_max of (1) and (13).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Airspace {
-    /// Z_min in metres. Paper: 200 m.
-    pub z_min_m: f64,
-    /// Z_max in metres. Paper: 600 m.
-    pub z_max_m: f64,
-}
-
-impl Airspace {
-    /// Whether an altitude lies inside the closed band.
-    pub fn contains(&self, z_m: f64) -> bool {
-        z_m >= self.z_min_m && z_m <= self.z_max_m
-    }
-}
-
-/// The ground-to-air link budget of (3).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Channel {
-    /// P, the nodes' transmit power in dBm. Paper: 20 dBm.
-    pub tx_power_dbm: f64,
-    /// σ0², the noise power in dBm. Paper: −80 dBm.
-    pub noise_dbm: f64,
-    /// G0, the large-scale gain at 1 m in dB, which the paper folds into Ω. Umbra: −40 dB
-    /// (free space at 1 m and 2.4 GHz).
-    pub reference_gain_db: f64,
-    /// a, the path-loss exponent. Umbra: 2.0 (line of sight); see the README for why.
-    pub path_loss_exponent: f64,
-    /// K, the Rician factor of the small-scale gain. Paper: 10.
-    pub rician_k: f64,
-    /// Ω, the mean of the small-scale power gain y = |h|². Umbra: 1.
-    pub omega: f64,
-}
-
 /// Threshold C of (4) and (10), with optional changes over time (Fig. 9).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Eavesdropping {
@@ -114,6 +85,21 @@ impl Eavesdropping {
     pub fn threshold_db_at(&self, step: usize) -> f64 {
         self.schedule.iter().rev().find(|c| c.from_step <= step).map_or(self.threshold_db, |c| c.threshold_db)
     }
+
+    /// The largest C in force at any step from `step` (1-based) on, dB: the threshold a plan
+    /// ending before `step` must leave the team ready for.
+    pub fn max_threshold_db_from(&self, step: usize) -> f64 {
+        self.schedule
+            .iter()
+            .filter(|c| c.from_step > step)
+            .map(|c| c.threshold_db)
+            .fold(self.threshold_db_at(step), f64::max)
+    }
+
+    /// The largest C of the mission (from step 1 on), dB.
+    pub fn max_threshold_db(&self) -> f64 {
+        self.max_threshold_db_from(1)
+    }
 }
 
 /// Weights of the disguise metric (7).
@@ -130,44 +116,51 @@ pub struct Safety {
     pub d_safe_m: f64,
 }
 
-/// The planners Umbra ships.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-#[non_exhaustive]
-pub enum PlannerKind {
-    /// Umbra's recursively feasible RRT planner, the default ([`crate::plan::Rrt`]).
-    Rrt,
-    /// Algorithm 1 exactly as published ([`crate::plan::RrtPaper`]).
-    RrtPaper,
-    /// The paper's first benchmark: uniformly random controls ([`crate::plan::RandomFlight`]).
-    Random,
-    /// The paper's second benchmark: exact search over every control sequence
-    /// ([`crate::plan::Complete`]).
-    Complete,
+macro_rules! define_planner_kind {
+    ($($variant:ident, $name:literal, $ty:path, $summary:literal;)*) => {
+        /// The planners Umbra ships (the list is in `planners.rs`; [`crate::plan::build`] makes
+        /// one).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        #[non_exhaustive]
+        pub enum PlannerKind {
+            $(
+                #[doc = concat!("`", $name, "`: ", $summary, " ([`", stringify!($ty), "`]).")]
+                $variant,
+            )*
+        }
+
+        impl PlannerKind {
+            /// Every kind, in the order they are documented.
+            pub const ALL: &'static [PlannerKind] = &[$(PlannerKind::$variant),*];
+
+            /// The name used in files and on the command line.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(PlannerKind::$variant => $name,)*
+                }
+            }
+
+            /// A one-line description, for help texts.
+            pub fn summary(self) -> &'static str {
+                match self {
+                    $(PlannerKind::$variant => $summary,)*
+                }
+            }
+        }
+    };
 }
 
+with_planners!(define_planner_kind);
+
 impl PlannerKind {
-    /// Every kind, in the order they are documented.
-    pub const ALL: [PlannerKind; 4] =
-        [PlannerKind::Rrt, PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Complete];
-
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Rrt => "rrt",
-            PlannerKind::RrtPaper => "rrt-paper",
-            PlannerKind::Random => "random",
-            PlannerKind::Complete => "complete",
-        }
-    }
-
     /// Parses a name as written in files and on the command line.
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|k| k.name() == name)
+        Self::ALL.iter().copied().find(|k| k.name() == name)
     }
 
     /// The valid names, comma-separated, for error messages.
     pub fn names() -> String {
-        Self::ALL.map(|k| k.name()).join(", ")
+        Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
     }
 }
 
@@ -228,7 +221,7 @@ pub enum ExecutionKind {
 
 impl ExecutionKind {
     /// Every kind, in the order they are documented.
-    pub const ALL: [ExecutionKind; 2] = [ExecutionKind::Ideal, ExecutionKind::Flight];
+    pub const ALL: &'static [ExecutionKind] = &[ExecutionKind::Ideal, ExecutionKind::Flight];
 
     /// The name used in files and on the command line.
     pub fn name(self) -> &'static str {
@@ -240,12 +233,12 @@ impl ExecutionKind {
 
     /// Parses a name as written in files and on the command line.
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|k| k.name() == name)
+        Self::ALL.iter().copied().find(|k| k.name() == name)
     }
 
     /// The valid names, comma-separated, for error messages.
     pub fn names() -> String {
-        Self::ALL.map(|k| k.name()).join(", ")
+        Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
     }
 }
 
@@ -382,7 +375,8 @@ impl fmt::Display for ScenarioError {
 impl std::error::Error for ScenarioError {}
 
 impl ScenarioError {
-    fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+    /// An error about `key` (a dotted path; empty for the whole scenario).
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
         Self { key: key.into(), line: None, message: message.into() }
     }
 }
@@ -417,6 +411,61 @@ impl Scenario {
     /// Errors name the key and, where the parser knows it, the line.
     pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
         parse::from_toml_str(text)
+    }
+
+    /// [`Scenario::from_toml_str`], and the scenario's [`Scenario::warnings`] with the line of
+    /// each key in `text`.
+    pub fn from_toml_str_with_warnings(text: &str) -> Result<(Self, Vec<ScenarioError>), ScenarioError> {
+        let s = parse::from_toml_str(text)?;
+        let warnings = s
+            .warnings()
+            .into_iter()
+            .map(|mut w| {
+                w.line = parse::line_of_key(text, &w.key);
+                w
+            })
+            .collect();
+        Ok((s, warnings))
+    }
+
+    /// Things that are valid but probably not meant: a heading beyond ±2π (degrees given
+    /// where radians are expected), or `[execution]` disturbances that an `ideal` execution
+    /// ignores. Each names its key.
+    pub fn warnings(&self) -> Vec<ScenarioError> {
+        let mut out = Vec::new();
+        for (i, u) in self.uavs.iter().enumerate() {
+            let h = u.start.heading_rad;
+            if h.abs() > std::f64::consts::TAU {
+                out.push(ScenarioError::new(
+                    format!("uav[{i}].heading_rad"),
+                    format!(
+                        "{h} is more than 2π in magnitude: headings are in radians (degrees? {h}° is {:.6} rad)",
+                        h.to_radians()
+                    ),
+                ));
+            }
+        }
+        let x = &self.execution;
+        if x.kind == ExecutionKind::Ideal {
+            let d = ExecutionParams::default();
+            for (key, value, default) in [
+                ("wind_mps", x.wind_mps, d.wind_mps),
+                ("wind_dir_deg", x.wind_dir_deg, d.wind_dir_deg),
+                ("gust_mps", x.gust_mps, d.gust_mps),
+                ("gust_tau_s", x.gust_tau_s, d.gust_tau_s),
+                ("noise_m", x.noise_m, d.noise_m),
+            ] {
+                if value != default {
+                    out.push(ScenarioError::new(
+                        format!("execution.{key}"),
+                        format!(
+                            "{value} has no effect with kind = \"ideal\" (set kind = \"flight\" to fly disturbances)"
+                        ),
+                    ));
+                }
+            }
+        }
+        out
     }
 
     /// The scenario written back as TOML in the same schema; it parses to an equal scenario.
@@ -595,5 +644,38 @@ impl Scenario {
     /// The index of the UAV with this name.
     pub fn uav_index(&self, name: &str) -> Option<usize> {
         self.uavs.iter().position(|u| u.name == name)
+    }
+}
+
+impl Uav {
+    /// This UAV's increments of (13) for slots of `slot_s` seconds in `airspace`.
+    pub fn kinematics(&self, slot_s: f64, airspace: Airspace) -> Kinematics {
+        Kinematics::new(self.speed_mps, self.climb_rate_mps, self.turn_rate_rps, slot_s, airspace)
+    }
+}
+
+// The model is built here, beside the scenario it reads, so that `model` never depends on
+// `scenario`.
+impl Model {
+    /// The model of a (valid) scenario.
+    pub fn new(s: &Scenario) -> Self {
+        Self {
+            kinematics: s.uavs.iter().map(|u| u.kinematics(s.mission.slot_s, s.airspace)).collect(),
+            budget: LinkBudget::new(&s.channel),
+            nodes: s.nodes.iter().map(|n| n.position_m).collect(),
+            eta: s.disguise.eta,
+            d_safe_m: s.safety.d_safe_m,
+            mean_distance_min_m: s.uavs.iter().map(|u| u.mean_distance_min_m).collect(),
+            slots: s.mission.slots,
+            slot_s: s.mission.slot_s,
+        }
+    }
+
+    /// The model a planner plans against: d_safe raised by `[planner] margin_m`. (The
+    /// threshold margin is applied by [`crate::plan::IntervalProblem::thresholds_db`].)
+    pub fn planning(s: &Scenario) -> Self {
+        let mut m = Self::new(s);
+        m.d_safe_m += s.planner.margin_m;
+        m
     }
 }

@@ -1,8 +1,22 @@
 //! Scenario fixtures shared by the integration tests.
 
 use umbra::Scenario;
+use umbra::mission::MissionRecord;
 use umbra::model::dynamics::UavState;
-use umbra::scenario::{Node, Uav};
+use umbra::scenario::{Node, PlannerKind, Uav};
+
+/// `s` flown by its own planner kind with `seed` (and its `[execution]`).
+pub fn fly_seeded(s: &Scenario, seed: u64) -> MissionRecord {
+    fly_kind(s, s.planner.kind, seed)
+}
+
+/// `s` flown by planner `kind` with `seed` (and its `[execution]`).
+pub fn fly_kind(s: &Scenario, kind: PlannerKind, seed: u64) -> MissionRecord {
+    let mut s = s.clone();
+    s.mission.seed = seed;
+    let mut p = umbra::plan::build_as(kind, &s).expect("valid scenario");
+    umbra::mission::fly(&s, p.as_mut()).expect("the mission flies")
+}
 
 /// A shipped paper case, optionally shortened (fewer intervals, fewer samples) for speed.
 pub fn case(text: &str, intervals: usize, samples: usize) -> Scenario {

@@ -1,12 +1,12 @@
 //! Flying plans with the continuous model (1), and checking between slots.
 
-use crate::fixtures::{Random, case};
+use crate::fixtures::{Random, case, fly_seeded};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use umbra::continuous::{TrackSource, evaluate_record, evaluate_segments, evaluate_track, segments};
 use umbra::execution::controller::{Command, Limits, step};
 use umbra::execution::{Execution, Flight};
-use umbra::mission::{Trajectory, fly_scenario, fly_with};
+use umbra::mission::{Trajectory, fly_with};
 use umbra::model::dynamics::{UavState, wrap_angle};
 use umbra::plan::{IntervalPlan, IntervalProblem, Planner};
 use umbra::rng::Streams;
@@ -69,8 +69,7 @@ proptest! {
         let mut s = Random { uavs, nodes, slots, intervals: 2, samples: 150, paths: 4, combinations: 10, layout }.build();
         s.execution.fine_step_s = step;
         let s = flying(s, wind, dir, gust, noise);
-        let mut p = plan::build(s.planner.kind, &s);
-        let r = fly_scenario(&s, p.as_mut(), seed, &mut |_, _| {});
+        let r = fly_seeded(&s, seed);
         let track = r.track.as_ref().expect("flight records a track");
         let c = evaluate_track(&s, track).unwrap();
         let b = c.bounds.unwrap();
@@ -94,10 +93,7 @@ fn flight_is_deterministic_across_thread_counts() {
     let s = flying(case(umbra::scenarios::CASE5, 3, 1000), 3.0, 30.0, 1.0, 0.5);
     let run = |threads: usize, seed: u64| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| {
-            let mut p = plan::build(s.planner.kind, &s);
-            fly_scenario(&s, p.as_mut(), seed, &mut |_, _| {})
-        })
+        pool.install(|| fly_seeded(&s, seed))
     };
     let one = run(1, 4);
     let two = run(2, 4);
@@ -124,8 +120,7 @@ fn without_disturbances_flight_tracks_the_plan_within_the_corner_bound() {
     for text in [umbra::scenarios::CASE5, umbra::scenarios::CASE1] {
         let s = flying(case(text, 4, 1500), 0.0, 0.0, 0.0, 0.0);
         let bound = corner_bound_m(&s);
-        let mut p = plan::build(s.planner.kind, &s);
-        let r = fly_scenario(&s, p.as_mut(), 2, &mut |_, _| {});
+        let r = fly_seeded(&s, 2);
         let c = evaluate_record(&s, &r).unwrap();
         assert_eq!(c.source, TrackSource::Flight);
         assert!(c.max_tracking_error_m <= bound + 1e-6, "{} > {bound}", c.max_tracking_error_m);
@@ -163,10 +158,12 @@ impl Planner for Recording {
 #[test]
 fn flight_plans_each_interval_from_the_actual_state() {
     let s = flying(case(umbra::scenarios::CASE5, 3, 1000), 3.0, 0.0, 0.0, 0.0);
-    let mut p = Recording { inner: plan::build(s.planner.kind, &s), starts: Vec::new() };
+    let mut s = s;
+    s.mission.seed = 7;
+    let mut p = Recording { inner: plan::build(&s).unwrap(), starts: Vec::new() };
     let mut x = Flight::new(&s);
     assert_eq!(x.kind(), ExecutionKind::Flight);
-    let r = fly_with(&s, &mut p, 7, &mut x, &mut |_, _| {});
+    let r = fly_with(&s, &mut p, &mut x, &mut ()).unwrap();
     let l = s.mission.slots;
     for (k, start) in p.starts.iter().enumerate() {
         for (i, st) in start.iter().enumerate() {
@@ -184,8 +181,7 @@ fn flight_plans_each_interval_from_the_actual_state() {
 #[test]
 fn segment_sampling_agrees_with_the_slot_evaluator_at_slot_instants() {
     let s = case(umbra::scenarios::CASE5, 3, 1500);
-    let mut p = plan::build(s.planner.kind, &s);
-    let r = fly_scenario(&s, p.as_mut(), 3, &mut |_, _| {});
+    let r = fly_seeded(&s, 3);
     assert!(r.track.is_none(), "ideal records no track");
     let e = evaluate(&s, &r.trajectory).unwrap();
     let one = evaluate_segments(&s, &r.trajectory, 1).unwrap();

@@ -1,8 +1,7 @@
 //! Whole missions on the shipped cases, checked through the evaluator.
 
-use crate::fixtures::case;
-use umbra::mission::fly;
-use umbra::{evaluate, plan};
+use crate::fixtures::{case, fly_seeded};
+use umbra::evaluate;
 
 /// Case 1 and Case 5 from their files: the trajectory follows (13), the evaluator's interval
 /// figures match what the planner claimed, and infeasible intervals are the ones the planner
@@ -11,8 +10,7 @@ use umbra::{evaluate, plan};
 fn cases_1_and_5_fly_and_evaluate_consistently() {
     for text in [umbra::scenarios::CASE1, umbra::scenarios::CASE5] {
         let s = case(text, 4, 2000);
-        let mut p = plan::build(s.planner.kind, &s);
-        let r = fly(&s, p.as_mut(), 3, &mut |_, _| {});
+        let r = fly_seeded(&s, 3);
         assert_eq!(r.trajectory.steps(), 60);
         let e = evaluate(&s, &r.trajectory).unwrap();
         assert_eq!(e.dynamics.violations, 0);
@@ -42,16 +40,12 @@ fn missions_are_deterministic_across_thread_counts() {
     let s = case(umbra::scenarios::CASE5, 2, 1500);
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| {
-            let mut p = plan::build(s.planner.kind, &s);
-            fly(&s, p.as_mut(), 11, &mut |_, _| {}).trajectory
-        })
+        pool.install(|| fly_seeded(&s, 11).trajectory)
     };
     let one = run(1);
     assert_eq!(one, run(2));
     assert_eq!(one, run(3));
-    let mut p = plan::build(s.planner.kind, &s);
-    assert_ne!(one, fly(&s, p.as_mut(), 12, &mut |_, _| {}).trajectory, "another seed, another flight");
+    assert_ne!(one, fly_seeded(&s, 12).trajectory, "another seed, another flight");
 }
 
 /// Every shipped case parses, validates, and writes back to TOML that parses to itself.

@@ -52,7 +52,7 @@ fn every_planner_meets_its_success_rate_on_the_shared_fixture() {
                 continue; // 9^N children per slot: the budget would only ever return the warm start
             }
             for run in 0..runs {
-                let r = fly_one(s, kind, run);
+                let r = fly_one(s, &kind.into(), run).expect("the run flies");
                 assert_eq!(r.evaluation.dynamics.violations, 0, "{kind} on {name}: not a move of (13)");
                 total += 1;
                 if r.evaluation.infeasible_intervals == 0 {

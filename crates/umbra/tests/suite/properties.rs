@@ -1,14 +1,13 @@
 //! Invariants over random inputs.
 
-use crate::fixtures::Random;
+use crate::fixtures::{Random, fly_kind};
 use proptest::prelude::*;
 use std::f64::consts::PI;
-use umbra::mission::fly;
+use umbra::evaluate;
 use umbra::model::dynamics::{Choice, Control, Kinematics, UavState};
 use umbra::plan::PlanStatus;
 use umbra::scenario::Airspace;
 use umbra::scenario::PlannerKind;
-use umbra::{evaluate, plan};
 
 fn choice() -> impl Strategy<Value = Choice> {
     prop_oneof![Just(Choice::Minus), Just(Choice::Zero), Just(Choice::Plus)]
@@ -66,8 +65,7 @@ proptest! {
     ) {
         let s = Random { uavs, nodes, slots, intervals, samples, paths, combinations, layout }.build();
         for kind in [PlannerKind::Rrt, PlannerKind::RrtPaper] {
-        let mut p = plan::build(kind, &s);
-        let r = fly(&s, p.as_mut(), seed, &mut |_, _| {});
+        let r = fly_kind(&s, kind, seed);
         let e = evaluate(&s, &r.trajectory).unwrap();
         prop_assert_eq!(e.dynamics.violations, 0);
         for (iv, rec) in e.intervals.iter().zip(&r.intervals) {

@@ -1,0 +1,250 @@
+//! Statistics of an experiment's runs: per-planner summaries with confidence intervals, and
+//! paired differences between planners flown on the same seeds.
+//!
+//! With `feature = "serde"` every summary type is `Serialize`, in the form compare.json holds.
+
+use super::RunResult;
+use crate::plan::PlanStatus;
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// Mean with a 95% confidence interval (Student's t), and the extremes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Summary {
+    /// Sample size.
+    pub n: usize,
+    /// Arithmetic mean (summed in input order); NaN when empty.
+    pub mean: f64,
+    /// Half-width of the 95% confidence interval of the mean, t(0.975, n−1)·s/√n; `None` for
+    /// n < 2, where it is undefined.
+    pub ci95: Option<f64>,
+    /// Sample standard deviation (n − 1 in the denominator); `None` for n < 2.
+    pub sd: Option<f64>,
+    /// Smallest value; NaN when empty.
+    pub min: f64,
+    /// Largest value; NaN when empty.
+    pub max: f64,
+}
+
+/// Summarises values.
+pub fn summarize(values: &[f64]) -> Summary {
+    let n = values.len();
+    if n == 0 {
+        return Summary { n, mean: f64::NAN, ci95: None, sd: None, min: f64::NAN, max: f64::NAN };
+    }
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let (sd, ci95) = if n < 2 {
+        (None, None)
+    } else {
+        let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1) as f64;
+        let sd = var.sqrt();
+        let t = StudentsT::new(0.0, 1.0, (n - 1) as f64).map_or(f64::NAN, |d| d.inverse_cdf(0.975));
+        (Some(sd), Some(t * sd / (n as f64).sqrt()))
+    };
+    Summary {
+        n,
+        mean,
+        ci95,
+        sd,
+        min: values.iter().copied().fold(f64::INFINITY, f64::min),
+        max: values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
+/// Nearest-rank percentile (p in (0, 1]) of unsorted values; NaN when empty.
+pub fn percentile(values: &[f64], p: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1]
+}
+
+/// Plan-time percentiles, ms (nearest rank).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PlanMs {
+    /// Median.
+    pub median: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+impl PlanMs {
+    /// The percentiles of `ms` (NaN when empty).
+    pub fn of(ms: &[f64]) -> Self {
+        Self { median: percentile(ms, 0.5), p95: percentile(ms, 0.95), max: percentile(ms, 1.0) }
+    }
+}
+
+/// Between-slot figures across runs ([`crate::continuous`]).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct ContinuousSummary {
+    /// `flight` (the flown track) or `segments` ((13)'s segments), for the first run.
+    pub source: String,
+    /// The fine step, s.
+    pub step_s: f64,
+    /// The continuous eavesdropping ratio across runs.
+    pub eavesdropping_time_ratio: Summary,
+    /// The smallest between-slot SNR margin of any run, dB.
+    pub min_snr_margin_db: f64,
+    /// The smallest between-slot separation of any run, m (`None` for a lone UAV).
+    pub min_separation_m: Option<f64>,
+    /// Each run's largest tracking error, across runs, m.
+    pub max_tracking_error_m: Summary,
+    /// Fine samples breaking a bound of (1), over all runs (`None` for segments).
+    pub bounds_violations: Option<usize>,
+}
+
+/// A planner's figures across runs: what compare.json holds per planner.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PlannerSummary {
+    /// Planner name.
+    pub planner: String,
+    /// Runs.
+    pub runs: usize,
+    /// E across runs.
+    pub eavesdropping_ratio: Summary,
+    /// D across runs.
+    pub mean_disguise: Summary,
+    /// (9) across runs.
+    pub objective: Summary,
+    /// Each run's smallest SNR margin at slots, dB, across runs.
+    pub min_snr_margin_db: Summary,
+    /// Intervals failing (10)–(12), over all runs (evaluator).
+    pub infeasible_intervals: usize,
+    /// Intervals flown, over all runs.
+    pub intervals: usize,
+    /// Runs with at least one infeasible interval.
+    pub runs_with_infeasible: usize,
+    /// Intervals the planner reported infeasible.
+    pub planner_infeasible_intervals: usize,
+    /// Intervals proven optimal (complete search).
+    pub optimal_intervals: usize,
+    /// Largest optimality gap reported (complete search).
+    pub max_gap: Option<f64>,
+    /// Plan time per interval over all runs, ms.
+    pub plan_ms: PlanMs,
+    /// The between-slot figures across runs.
+    pub continuous: ContinuousSummary,
+}
+
+impl PlannerSummary {
+    /// Summarises the runs of the planner named `planner` among `results` (in their order).
+    pub fn of(planner: &str, results: &[RunResult]) -> Self {
+        let rs: Vec<&RunResult> = results.iter().filter(|r| r.planner == planner).collect();
+        let stat = |f: &dyn Fn(&RunResult) -> f64| summarize(&rs.iter().map(|r| f(r)).collect::<Vec<_>>());
+        let ms: Vec<f64> = rs.iter().flat_map(|r| r.plan_ms()).collect();
+        Self {
+            planner: planner.to_string(),
+            runs: rs.len(),
+            eavesdropping_ratio: stat(&|r| r.evaluation.eavesdropping_ratio),
+            mean_disguise: stat(&|r| r.evaluation.mean_disguise),
+            objective: stat(&|r| r.evaluation.objective),
+            min_snr_margin_db: stat(&|r| r.evaluation.min_snr_margin_db),
+            infeasible_intervals: rs.iter().map(|r| r.evaluation.infeasible_intervals).sum(),
+            intervals: rs.iter().map(|r| r.intervals.len()).sum(),
+            runs_with_infeasible: rs.iter().filter(|r| r.evaluation.infeasible_intervals > 0).count(),
+            planner_infeasible_intervals: rs.iter().map(|r| r.planner_infeasible()).sum(),
+            optimal_intervals: rs
+                .iter()
+                .map(|r| r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count())
+                .sum(),
+            max_gap: rs
+                .iter()
+                .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)))
+                .reduce(f64::max),
+            plan_ms: PlanMs::of(&ms),
+            continuous: ContinuousSummary {
+                source: rs.first().map_or("", |r| r.continuous.source.word()).to_string(),
+                step_s: rs.first().map_or(f64::NAN, |r| r.continuous.step_s),
+                eavesdropping_time_ratio: stat(&|r| r.continuous.eavesdropping_time_ratio),
+                min_snr_margin_db: rs.iter().map(|r| r.continuous.min_snr_margin_db).fold(f64::INFINITY, f64::min),
+                min_separation_m: rs.iter().filter_map(|r| r.continuous.min_separation_m).reduce(f64::min),
+                max_tracking_error_m: stat(&|r| r.continuous.max_tracking_error_m),
+                bounds_violations: rs
+                    .iter()
+                    .map(|r| r.continuous.bounds.map(|b| b.violations))
+                    .try_fold(0, |acc, v| v.map(|v| acc + v)),
+            },
+        }
+    }
+
+    /// One summary per planner named in `planners`, in that order.
+    pub fn all(planners: &[&str], results: &[RunResult]) -> Vec<Self> {
+        planners.iter().map(|p| Self::of(p, results)).collect()
+    }
+}
+
+/// The difference `b − a` of one metric between two planners, paired by run (runs of the same
+/// index share their seed, so they face the same random streams of the scenario).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PairedDifference {
+    /// The metric's name.
+    pub metric: String,
+    /// The baseline planner.
+    pub a: String,
+    /// The planner compared with it.
+    pub b: String,
+    /// The per-run differences b − a, summarised (mean, 95% CI, …): a CI that excludes 0 says the
+    /// planners differ on this metric at the 5% level.
+    pub difference: Summary,
+}
+
+/// `b − a` of `metric` over the runs both planners flew with the same run index and seed,
+/// in run order; `None` when they share no run.
+pub fn paired_difference(
+    results: &[RunResult],
+    a: &str,
+    b: &str,
+    metric: &str,
+    value: impl Fn(&RunResult) -> f64,
+) -> Option<PairedDifference> {
+    let mut runs_a: Vec<&RunResult> = results.iter().filter(|r| r.planner == a).collect();
+    runs_a.sort_by_key(|r| r.run);
+    let diffs: Vec<f64> = runs_a
+        .iter()
+        .filter_map(|ra| {
+            results
+                .iter()
+                .find(|rb| rb.planner == b && rb.run == ra.run && rb.seed == ra.seed)
+                .map(|rb| value(rb) - value(ra))
+        })
+        .collect();
+    (!diffs.is_empty()).then(|| PairedDifference {
+        metric: metric.to_string(),
+        a: a.to_string(),
+        b: b.to_string(),
+        difference: summarize(&diffs),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_by_hand() {
+        // Values 1..=5: mean 3, s = √2.5 = 1.5811; t(0.975, 4) = 2.7764; half-width 1.9632.
+        let s = summarize(&[1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(s.mean, 3.0);
+        assert!((s.sd.unwrap() - 2.5f64.sqrt()).abs() < 1e-12);
+        assert!((s.ci95.unwrap() - 2.776_445 * 2.5f64.sqrt() / 5f64.sqrt()).abs() < 1e-5);
+        assert_eq!((s.min, s.max), (1.0, 5.0));
+        assert!(summarize(&[]).mean.is_nan());
+        assert_eq!(percentile(&[5.0, 1.0, 3.0, 2.0, 4.0], 0.5), 3.0);
+        assert_eq!(percentile(&[5.0, 1.0, 3.0, 2.0, 4.0], 0.95), 5.0);
+    }
+
+    #[test]
+    fn one_run_has_no_confidence_interval() {
+        let s = summarize(&[4.0]);
+        assert_eq!((s.n, s.mean, s.ci95, s.sd), (1, 4.0, None, None));
+    }
+}

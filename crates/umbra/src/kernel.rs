@@ -1,0 +1,388 @@
+//! The per-instant metric kernel: (3), (7), (10), (11) and the distances of (12) at one instant
+//! of a flown mission, computed once for the evaluator ([`crate::evaluate()`]), the
+//! between-slot checks ([`crate::continuous`]) and the per-step series ([`crate::series`]).
+//!
+//! A mission of K intervals of L slots, sampled n times per slot, has instants
+//! k = 0, 1, …, K·L·n at t = k·τ/n. Instant k belongs to step ⌈k/n⌉, whose threshold C
+//! applies, and instant k·n is slot instant (step) k. With n = 1 the instants are the slots.
+//! [`sweep`] computes every figure at every instant in order and hands each instant to a
+//! visitor; [`Tally`] is the visitor that aggregates them into a run's figures.
+
+use crate::model::channel::linear_to_db;
+use crate::model::disguise::{bearing, slot_change};
+use crate::model::{Model, Point, distance, distance_sq};
+use crate::scenario::Scenario;
+
+/// The most violations [`Tally`] lists one by one (it counts them all).
+pub const MAX_LISTED_VIOLATIONS: usize = 1000;
+
+/// Every figure at one instant.
+pub(crate) struct Instant<'b> {
+    /// Instant index k, 0..=K·L·n.
+    pub k: usize,
+    /// The step it belongs to, ⌈k/n⌉ (0 for k = 0).
+    pub step: usize,
+    /// C at that step, dB (at k = 0, the threshold of step 1).
+    pub threshold_db: f64,
+    /// Every UAV's position.
+    pub positions: &'b [Point],
+    /// 10·log10 F_j of (3), per node, dB.
+    pub snr_db: &'b [f64],
+    /// The closest pair (δ_ih of (11), i, h with h < i); `None` for a lone UAV.
+    pub closest: Option<(f64, usize, usize)>,
+    /// d_ij, index i·M + j.
+    pub distance: &'b [f64],
+    /// η·|Δα_ij| + |Δd_ij| since instant k − 1, index i·M + j (0 at k = 0): (7) times the
+    /// sampling step.
+    pub change: &'b [f64],
+}
+
+/// Computes every figure at instants 0..=K·L·n of `scenario`, with `position(i, k)` the
+/// position of UAV i at instant k, and calls `visit` with each instant in order.
+pub(crate) fn sweep(
+    scenario: &Scenario,
+    model: &Model,
+    n: usize,
+    position: impl Fn(usize, usize) -> Point,
+    mut visit: impl FnMut(&Instant<'_>),
+) {
+    let (uavs, m) = (model.uav_count(), model.nodes.len());
+    let total = scenario.mission.total_steps() * n;
+    let mut positions: Vec<Point> = vec![[0.0; 3]; uavs];
+    let mut snr_db = vec![0.0; m];
+    let mut dist = vec![0.0; uavs * m];
+    let mut change = vec![0.0; uavs * m];
+    let mut prev: Vec<(f64, f64)> = vec![(0.0, 0.0); uavs * m];
+    for k in 0..=total {
+        for (i, p) in positions.iter_mut().enumerate() {
+            *p = position(i, k);
+        }
+        let step = k.div_ceil(n);
+        for (j, q) in model.nodes.iter().enumerate() {
+            snr_db[j] = linear_to_db(model.budget.combined(&positions, q)); // (3)
+        }
+        let mut closest: Option<(f64, usize, usize)> = None;
+        for i in 0..uavs {
+            for h in 0..i {
+                let d2 = distance_sq(&positions[i], &positions[h]);
+                if closest.is_none_or(|(c, _, _)| d2 < c) {
+                    closest = Some((d2, i, h));
+                }
+            }
+        }
+        for (i, p) in positions.iter().enumerate() {
+            for (j, q) in model.nodes.iter().enumerate() {
+                let next = bearing(p, q);
+                let ij = i * m + j;
+                change[ij] = if k == 0 { 0.0 } else { slot_change(model.eta, prev[ij], next) }; // (7)
+                prev[ij] = next;
+                dist[ij] = next.1;
+            }
+        }
+        visit(&Instant {
+            k,
+            step,
+            threshold_db: scenario.eavesdropping.threshold_db_at(step.max(1)),
+            positions: &positions,
+            snr_db: &snr_db,
+            closest: closest.map(|(d2, i, h)| (d2.sqrt(), i, h)), // (11)
+            distance: &dist,
+            change: &change,
+        });
+    }
+}
+
+/// One constraint broken at one place, as the evaluator names it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Violation {
+    /// (10) (or (4) between slots): F_j < C at an instant.
+    Eavesdropping {
+        /// The step (slot) it belongs to.
+        step: usize,
+        /// Instant index (equal to `step` at one sample per slot).
+        instant: usize,
+        /// Node index.
+        node: usize,
+        /// 10·log10 F_j − C, dB (negative).
+        margin_db: f64,
+    },
+    /// (11) (or (5) between slots): two UAVs closer than d_safe at an instant.
+    Safety {
+        /// The step (slot) it belongs to.
+        step: usize,
+        /// Instant index.
+        instant: usize,
+        /// The pair (i, h), h < i.
+        uavs: (usize, usize),
+        /// δ_ih − d_safe, m (negative).
+        margin_m: f64,
+    },
+    /// (12) (or (6) between slots): an interval's mean distance below D_i.
+    MeanDistance {
+        /// The 0-based interval.
+        interval: usize,
+        /// UAV index.
+        uav: usize,
+        /// Node index.
+        node: usize,
+        /// mean d_ij − D_i, m (negative).
+        margin_m: f64,
+    },
+    /// A recorded step that is not a move of (13).
+    Dynamics {
+        /// The step (the move from step − 1 to step).
+        step: usize,
+        /// UAV index.
+        uav: usize,
+        /// Distance from the nearest position (13) allows, m.
+        position_error_m: f64,
+        /// Distance from the nearest heading change (13) allows, rad.
+        turn_error_rad: f64,
+        /// The altitude is outside [Z_min, Z_max].
+        outside_band: bool,
+    },
+    /// Step 0 is not the scenario's start state.
+    Start {
+        /// UAV index.
+        uav: usize,
+        /// Distance from the scenario's start position, m.
+        position_error_m: f64,
+        /// |wrapped heading difference|, rad.
+        heading_error_rad: f64,
+    },
+}
+
+/// How many times each constraint broke.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ViolationCounts {
+    /// Instants (steps at one sample per slot) at which some node has F_j < C.
+    pub eavesdropping: usize,
+    /// Instants at which some pair is closer than d_safe.
+    pub safety: usize,
+    /// (interval, UAV, node) triples whose mean distance is below D_i.
+    pub mean_distance: usize,
+    /// UAV-steps that are not moves of (13) (slot evaluation only).
+    pub dynamics: usize,
+    /// UAVs whose step 0 is not the scenario's start (slot evaluation only).
+    pub start: usize,
+}
+
+impl ViolationCounts {
+    /// The sum of all counts: 0 for a healthy run.
+    pub fn total(&self) -> usize {
+        self.eavesdropping + self.safety + self.mean_distance + self.dynamics + self.start
+    }
+}
+
+/// Per-interval figures accumulated by [`Tally`].
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct IntervalTally {
+    /// Σ (9) terms: change / D_i, over the interval's instants, UAVs and nodes.
+    pub objective: f64,
+    /// min 10·log10 F_j − C over its instants and nodes, dB.
+    pub min_snr_margin_db: f64,
+    /// min δ_ih over its instants, m.
+    pub min_separation_m: Option<f64>,
+    /// min over UAVs and nodes of (mean d_ij − D_i), m.
+    pub min_mean_distance_margin_m: f64,
+    /// Instants at which (10) holds for every node.
+    pub eavesdropping_instants: usize,
+}
+
+/// Aggregates [`sweep`]'s instants t > 0 into a run's figures.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Tally {
+    per_interval: usize,
+    m: usize,
+    d_safe_m: f64,
+    mean_distance_min_m: Vec<f64>,
+    /// Instants with t > 0 seen.
+    pub instants: usize,
+    /// Instants at which every node has F_j ≥ C.
+    pub eavesdropping_instants: usize,
+    /// Σ change over instants, UAVs and nodes (divide by the step and the count for D).
+    pub change_sum: f64,
+    /// Per UAV: Σ change over instants and nodes.
+    pub uav_change: Vec<f64>,
+    /// Per node: instants with F_j ≥ C.
+    pub node_ok: Vec<usize>,
+    /// Per node: min 10·log10 F_j − C, dB.
+    pub node_min_margin_db: Vec<f64>,
+    /// Per UAV: min over intervals and nodes of (mean d_ij − D_i), m.
+    pub uav_mean_distance_margin_m: Vec<f64>,
+    /// Per (interval, i·M + j): the mean of d_ij over the interval's instants, m.
+    pub interval_mean_distance_m: Vec<Vec<f64>>,
+    /// Per interval.
+    pub intervals: Vec<IntervalTally>,
+    /// How many times each constraint broke.
+    pub counts: ViolationCounts,
+    /// The first [`MAX_LISTED_VIOLATIONS`] violations, in order.
+    pub violations: Vec<Violation>,
+    sums: Vec<f64>,
+}
+
+impl Tally {
+    /// An empty tally for `n` samples per slot.
+    pub fn new(scenario: &Scenario, model: &Model, n: usize) -> Self {
+        let (uavs, m) = (model.uav_count(), model.nodes.len());
+        Self {
+            per_interval: scenario.mission.slots * n,
+            m,
+            d_safe_m: model.d_safe_m,
+            mean_distance_min_m: model.mean_distance_min_m.clone(),
+            instants: 0,
+            eavesdropping_instants: 0,
+            change_sum: 0.0,
+            uav_change: vec![0.0; uavs],
+            node_ok: vec![0; m],
+            node_min_margin_db: vec![f64::INFINITY; m],
+            uav_mean_distance_margin_m: vec![f64::INFINITY; uavs],
+            interval_mean_distance_m: Vec::with_capacity(scenario.mission.intervals),
+            intervals: Vec::with_capacity(scenario.mission.intervals),
+            counts: ViolationCounts::default(),
+            violations: Vec::new(),
+            sums: vec![0.0; uavs * m],
+        }
+    }
+
+    fn list(&mut self, v: Violation) {
+        if self.violations.len() < MAX_LISTED_VIOLATIONS {
+            self.violations.push(v);
+        }
+    }
+
+    /// Adds a violation found outside the sweep (dynamics, start).
+    pub fn add(&mut self, v: Violation) {
+        match v {
+            Violation::Dynamics { .. } => self.counts.dynamics += 1,
+            Violation::Start { .. } => self.counts.start += 1,
+            Violation::Eavesdropping { .. } | Violation::Safety { .. } | Violation::MeanDistance { .. } => {}
+        }
+        self.list(v);
+    }
+
+    /// Takes one instant of [`sweep`] (instant 0 is the start and is skipped).
+    pub fn visit(&mut self, at: &Instant<'_>) {
+        if at.k == 0 {
+            return;
+        }
+        let m = self.m;
+        if (at.k - 1) % self.per_interval == 0 {
+            self.intervals.push(IntervalTally {
+                objective: 0.0,
+                min_snr_margin_db: f64::INFINITY,
+                min_separation_m: None,
+                min_mean_distance_margin_m: f64::INFINITY,
+                eavesdropping_instants: 0,
+            });
+        }
+        self.instants += 1;
+        let mut all_ok = true;
+        let mut broken = Vec::new();
+        {
+            let iv = self.intervals.last_mut().expect("pushed above");
+            for (j, s) in at.snr_db.iter().enumerate() {
+                let margin = s - at.threshold_db; // (10)
+                self.node_min_margin_db[j] = self.node_min_margin_db[j].min(margin);
+                iv.min_snr_margin_db = iv.min_snr_margin_db.min(margin);
+                if margin >= 0.0 {
+                    self.node_ok[j] += 1;
+                } else {
+                    all_ok = false;
+                    broken.push(Violation::Eavesdropping { step: at.step, instant: at.k, node: j, margin_db: margin });
+                }
+            }
+            if all_ok {
+                self.eavesdropping_instants += 1;
+                iv.eavesdropping_instants += 1;
+            }
+            if let Some((d, _, _)) = at.closest {
+                iv.min_separation_m = Some(iv.min_separation_m.map_or(d, |s: f64| s.min(d))); // (11)
+            }
+            for (ij, c) in at.change.iter().enumerate() {
+                iv.objective += c / self.mean_distance_min_m[ij / m]; // (9)
+                self.uav_change[ij / m] += c;
+                self.change_sum += c;
+                self.sums[ij] += at.distance[ij];
+            }
+        }
+        if !all_ok {
+            self.counts.eavesdropping += 1;
+        }
+        if at.closest.is_some_and(|(d, _, _)| d < self.d_safe_m) {
+            self.counts.safety += 1;
+            let p = at.positions;
+            for i in 0..p.len() {
+                for h in 0..i {
+                    let d = distance(&p[i], &p[h]);
+                    if d < self.d_safe_m {
+                        broken.push(Violation::Safety {
+                            step: at.step,
+                            instant: at.k,
+                            uavs: (i, h),
+                            margin_m: d - self.d_safe_m,
+                        });
+                    }
+                }
+            }
+        }
+        for v in broken {
+            self.list(v);
+        }
+        if at.k % self.per_interval == 0 {
+            self.close_interval();
+        }
+    }
+
+    /// (12) (or (6)) at the end of an interval.
+    fn close_interval(&mut self) {
+        let k = self.intervals.len() - 1;
+        let count = self.per_interval as f64;
+        let means: Vec<f64> = self.sums.iter().map(|s| s / count).collect();
+        let mut worst = f64::INFINITY;
+        for (ij, mean) in means.iter().enumerate() {
+            let (i, j) = (ij / self.m, ij % self.m);
+            let margin = mean - self.mean_distance_min_m[i]; // (12)
+            worst = worst.min(margin);
+            self.uav_mean_distance_margin_m[i] = self.uav_mean_distance_margin_m[i].min(margin);
+            if margin < 0.0 {
+                self.counts.mean_distance += 1;
+                self.list(Violation::MeanDistance { interval: k, uav: i, node: j, margin_m: margin });
+            }
+        }
+        self.intervals[k].min_mean_distance_margin_m = worst;
+        self.interval_mean_distance_m.push(means);
+        self.sums.iter_mut().for_each(|s| *s = 0.0);
+    }
+
+    /// Whether interval `k` meets (10), (11) and (12) at every instant.
+    pub fn interval_feasible(&self, k: usize) -> bool {
+        let iv = &self.intervals[k];
+        iv.eavesdropping_instants == self.per_interval
+            && iv.min_separation_m.is_none_or(|d| d >= self.d_safe_m)
+            && iv.min_mean_distance_margin_m >= 0.0
+    }
+
+    /// min over instants and nodes of 10·log10 F_j − C, dB.
+    pub fn min_snr_margin_db(&self) -> f64 {
+        self.node_min_margin_db.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// min over instants and pairs of δ_ih, m; `None` for a lone UAV.
+    pub fn min_separation_m(&self) -> Option<f64> {
+        self.intervals.iter().filter_map(|iv| iv.min_separation_m).reduce(f64::min)
+    }
+
+    /// min over intervals, UAVs and nodes of (mean d_ij − D_i), m.
+    pub fn min_mean_distance_margin_m(&self) -> f64 {
+        self.uav_mean_distance_margin_m.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Tallies the instants of `position` at `n` samples per slot.
+pub(crate) fn tally(scenario: &Scenario, model: &Model, n: usize, position: impl Fn(usize, usize) -> Point) -> Tally {
+    let mut t = Tally::new(scenario, model, n);
+    sweep(scenario, model, n, position, |at| t.visit(at));
+    t
+}
