@@ -156,10 +156,11 @@ fn compare_and_sweep_reports_draw_their_plots() {
     let mut args = vec!["compare", &scenario, "--report", "--out", c.to_str().unwrap()];
     args.extend(common);
     ok(&umbra(&args));
-    check_figures(&c, &["compare_metrics", "plan_times", "disguise_cdf"]);
+    check_figures(&c, &["compare_metrics", "plan_times", "disguise_cdf", "example_tracks"]);
     let html = std::fs::read_to_string(c.join("report.html")).unwrap();
     check_self_contained(&html);
-    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 3);
+    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 4);
+    assert!(html.contains("scenario.toml") && html.contains("d_safe = 20 m"), "the compare report shows the scenario");
     assert!(c.join("compare.csv").exists());
 
     let s = dir.path().join("s");
@@ -167,7 +168,7 @@ fn compare_and_sweep_reports_draw_their_plots() {
     args.extend(["--out", s.to_str().unwrap()]);
     args.extend(common);
     ok(&umbra(&args));
-    check_figures(&s, &["sweep"]);
+    check_figures(&s, &["sweep", "sweep_health"]);
     check_self_contained(&std::fs::read_to_string(s.join("report.html")).unwrap());
 }
 
