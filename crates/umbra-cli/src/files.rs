@@ -72,7 +72,19 @@ pub fn track_csv(scenario: &Scenario, track: &FineTrack) -> Result<Vec<u8>> {
 /// Reads a trajectory.csv for `scenario`: every UAV at every step 0..=K·L, once.
 pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajectory> {
     let shown = path.display();
-    let mut r = csv::ReaderBuilder::new().from_path(path).map_err(|e| bad(format!("{shown}: cannot read: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| bad(format!("{shown}: cannot read: {e}")))?;
+    let mut r = csv::ReaderBuilder::new().from_reader(bytes.as_slice());
+    // Line numbers from byte offsets: the reader's own count is off by one after CRLF line
+    // ends, where it places a record at the `\n` that ends the line before.
+    let (mut counted_to, mut lines_before) = (0usize, 0usize);
+    let mut line_at = |byte: usize| {
+        let byte = if bytes.get(byte) == Some(&b'\n') { byte + 1 } else { byte }.min(bytes.len());
+        if byte >= counted_to {
+            lines_before += bytes[counted_to..byte].iter().filter(|&&b| b == b'\n').count();
+            counted_to = byte;
+        }
+        lines_before + 1
+    };
     let headers = r.headers().map_err(|e| bad(format!("{shown}: line 1: {e}")))?.clone();
     if headers.iter().ne(TRAJECTORY_HEADER) {
         return Err(bad(format!(
@@ -86,7 +98,7 @@ pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajector
     let mut cells: Vec<Option<UavState>> = vec![None; n * (steps + 1)];
     for rec in r.records() {
         let rec = rec.map_err(|e| bad(format!("{shown}: {e}")))?;
-        let line = rec.position().map_or(0, |p| p.line());
+        let line = rec.position().map_or(0, |p| line_at(p.byte() as usize));
         let at = |col: usize| rec.get(col).unwrap_or("");
         let field = |col: usize| -> Result<f64> {
             let text = at(col);
@@ -108,6 +120,14 @@ pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajector
         let Some(i) = scenario.uav_index(at(2)) else {
             return Err(bad(format!("{shown}: line {line}: column `uav`: `{}` is not a UAV of the scenario", at(2))));
         };
+        let t_s = field(1)?;
+        let expected_t = step as f64 * scenario.mission.slot_s;
+        if (t_s - expected_t).abs() > 1e-9 * expected_t.abs().max(1.0) {
+            return Err(bad(format!(
+                "{shown}: line {line}: column `t_s`: {t_s} is not step × τ = {step} × {} = {expected_t}",
+                scenario.mission.slot_s
+            )));
+        }
         let state = UavState { position_m: [field(3)?, field(4)?, field(5)?], heading_rad: field(6)? };
         let cell = &mut cells[step * n + i];
         if cell.is_some() {
@@ -153,8 +173,63 @@ struct Metrics<'a> {
     per_uav: Vec<PerUav<'a>>,
     per_node: Vec<PerNode<'a>>,
     execution: &'a str,
+    start_matches_scenario: bool,
+    violations: Counts,
     #[serde(skip_serializing_if = "Option::is_none")]
     continuous: Option<Continuous<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    violation_list: Option<Vec<serde_json::Value>>,
+}
+
+/// metrics.json's `violations` (and `continuous.violations`): how many times each constraint
+/// broke.
+#[derive(Serialize)]
+struct Counts {
+    eavesdropping: usize,
+    safety: usize,
+    mean_distance: usize,
+    dynamics: usize,
+    start: usize,
+    total: usize,
+}
+
+impl Counts {
+    fn of(c: &umbra::evaluate::ViolationCounts) -> Self {
+        Self {
+            eavesdropping: c.eavesdropping,
+            safety: c.safety,
+            mean_distance: c.mean_distance,
+            dynamics: c.dynamics,
+            start: c.start,
+            total: c.total(),
+        }
+    }
+}
+
+/// One violation as JSON, naming UAVs and nodes by name.
+fn violation_json(s: &Scenario, v: &umbra::evaluate::Violation) -> serde_json::Value {
+    use umbra::evaluate::Violation;
+    let uav = |i: usize| s.uavs.get(i).map_or("?", |u| u.name.as_str());
+    let node = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
+    match *v {
+        Violation::Eavesdropping { step, node: j, margin_db, .. } => {
+            serde_json::json!({ "constraint": "eavesdropping", "step": step, "node": node(j), "margin_db": margin_db })
+        }
+        Violation::Safety { step, uavs: (i, h), margin_m, .. } => {
+            serde_json::json!({ "constraint": "safety", "step": step, "uavs": [uav(h), uav(i)], "margin_m": margin_m })
+        }
+        Violation::MeanDistance { interval, uav: i, node: j, margin_m } => serde_json::json!({
+            "constraint": "mean_distance", "interval": interval, "uav": uav(i), "node": node(j), "margin_m": margin_m
+        }),
+        Violation::Dynamics { step, uav: i, position_error_m, turn_error_rad, outside_band } => serde_json::json!({
+            "constraint": "dynamics", "step": step, "uav": uav(i), "position_error_m": position_error_m,
+            "turn_error_rad": turn_error_rad, "outside_band": outside_band
+        }),
+        Violation::Start { uav: i, position_error_m, heading_error_rad } => serde_json::json!({
+            "constraint": "start", "uav": uav(i), "position_error_m": position_error_m, "heading_error_rad": heading_error_rad
+        }),
+        _ => serde_json::json!({ "constraint": "other" }),
+    }
 }
 
 /// metrics.json's `continuous` object (umbra::continuous).
@@ -170,6 +245,7 @@ pub struct Continuous<'a> {
     min_mean_distance_margin_m: f64,
     mean_disguise: f64,
     bounds: Option<Bounds>,
+    violations: Counts,
 }
 
 #[derive(Serialize)]
@@ -203,6 +279,7 @@ impl<'a> Continuous<'a> {
                 max_z_m: b.max_z_m,
                 violations: b.violations,
             }),
+            violations: Counts::of(&c.violations),
         }
     }
 }
@@ -231,7 +308,8 @@ struct PerNode<'a> {
 /// metrics.json: every figure from the evaluator, plus what produced it, and the
 /// between-slot figures `continuous` when given.
 ///
-/// `record` is `None` when evaluating a trajectory Umbra did not plan.
+/// `record` is `None` when evaluating a trajectory Umbra did not plan; the JSON then also
+/// lists the violations one by one (`violation_list`).
 pub fn metrics_json(
     scenario: &Scenario,
     eval: &Evaluation,
@@ -283,7 +361,10 @@ pub fn metrics_json(
             })
             .collect(),
         execution: record.map_or("external", |r| r.execution.name()),
+        start_matches_scenario: eval.start_matches,
+        violations: Counts::of(&eval.violation_counts),
         continuous: continuous.map(Continuous::of),
+        violation_list: record.is_none().then(|| eval.violations.iter().map(|v| violation_json(scenario, v)).collect()),
     };
     Ok(serde_json::to_string_pretty(&m)? + "\n")
 }

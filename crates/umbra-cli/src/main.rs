@@ -2,7 +2,8 @@
 //!
 //! The binary is thin: it parses arguments, reads and writes files, and calls the
 //! `umbra` library. Exit codes: 0 success, 2 bad input (arguments, scenario, trajectory
-//! files), 1 anything else (for example a disk that cannot be written).
+//! files), 3 `umbra check` proved the scenario infeasible, 1 anything else (for example a
+//! disk that cannot be written).
 
 /// `outln!` that ends the process quietly (exit 0) when stdout is a closed pipe
 /// (`umbra check … | head -1`), as a Unix filter should, instead of panicking.
@@ -78,17 +79,21 @@ enum Command {
         #[command(flatten)]
         bench: commands::bench::BenchArgs,
     },
-    /// Validate a scenario and describe it.
+    /// Validate a scenario and describe it; exit 3 when it is provably infeasible.
     Check {
         /// The scenario file (TOML).
         scenario: PathBuf,
     },
-    /// Recompute every metric of a recorded trajectory.csv against a scenario.
+    /// Recompute every metric of a recorded trajectory.csv against a scenario, and name every
+    /// broken constraint.
     Evaluate {
         /// The scenario file (TOML).
         scenario: PathBuf,
         /// A trajectory.csv, as `umbra run` writes it (or any tool writing that header).
         trajectory: PathBuf,
+        /// Print metrics.json (with the listed violations) instead of the summary.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -106,10 +111,14 @@ fn main() -> ExitCode {
         }
         Command::Bench { bench } => commands::bench::bench(&bench),
         Command::Check { scenario } => commands::check::check(&scenario),
-        Command::Evaluate { scenario, trajectory } => commands::check::evaluate(&scenario, &trajectory),
+        Command::Evaluate { scenario, trajectory, json } => commands::check::evaluate(&scenario, &trajectory, json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(err) if err.downcast_ref::<commands::check::ProvenInfeasible>().is_some() => {
+            eprintln!("{err}");
+            ExitCode::from(3)
+        }
         Err(err) => {
             eprintln!("error: {err:#}");
             if err.downcast_ref::<input::BadInput>().is_some() { ExitCode::from(2) } else { ExitCode::from(1) }

@@ -1,8 +1,11 @@
-//! Writing an output directory so that a failed run leaves nothing behind.
+//! Writing an output directory so that a failed run leaves nothing behind, and a reused one
+//! holds exactly one run's files.
 //!
-//! Files are written into a hidden staging directory beside the target. On success, a new
-//! target directory is created by renaming the staging directory; an existing one receives
-//! each file by rename (replacing files of the same name, leaving others alone).
+//! Files are written into a hidden staging directory beside the target. On success the
+//! staging directory becomes the target: an existing target is moved aside first and removed
+//! after, so no file of an earlier run survives. Only directories Umbra wrote (they hold the
+//! marker file [`MARKER`]) or empty ones are ever replaced; any other existing directory is
+//! refused before any work starts.
 
 use anyhow::{Context, Result};
 use std::fs;
@@ -23,6 +26,18 @@ pub fn print_out(args: std::fmt::Arguments<'_>) {
     }
 }
 
+/// The file that marks a directory as an Umbra output directory, which a later run may replace.
+pub const MARKER: &str = ".umbra-output";
+
+/// Whether an existing `dir` may be replaced: empty, or written by Umbra.
+fn replaceable(dir: &Path) -> Result<bool> {
+    if dir.join(MARKER).is_file() {
+        return Ok(true);
+    }
+    let mut entries = fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))?;
+    Ok(entries.next().is_none())
+}
+
 /// A staging directory that becomes `target` on [`Staged::commit`] and vanishes otherwise.
 pub struct Staged {
     target: PathBuf,
@@ -33,8 +48,21 @@ pub struct Staged {
 }
 
 impl Staged {
-    /// Starts staging files for `target`.
+    /// Starts staging files for `target`. An existing `target` must be a directory that is
+    /// empty or that Umbra wrote; otherwise this is a bad-input error, before any work is done.
     pub fn new(target: &Path) -> Result<Self> {
+        if target.exists() {
+            if !target.is_dir() {
+                return Err(crate::input::bad(format!("--out {}: exists and is not a directory", target.display())));
+            }
+            if !replaceable(target)? {
+                return Err(crate::input::bad(format!(
+                    "--out {}: the directory is not empty and was not written by umbra (no {MARKER} file); \
+                     choose a new or empty directory: umbra replaces its output directory whole",
+                    target.display()
+                )));
+            }
+        }
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -48,6 +76,8 @@ impl Staged {
             fs::remove_dir_all(&staging).ok();
         }
         fs::create_dir(&staging).with_context(|| format!("cannot create {}", staging.display()))?;
+        fs::write(staging.join(MARKER), format!("written by umbra {}\n", env!("CARGO_PKG_VERSION")))
+            .with_context(|| format!("cannot write {}", staging.display()))?;
         Ok(Self { target: target.to_path_buf(), staging, created, committed: false })
     }
 
@@ -65,34 +95,26 @@ impl Staged {
         fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))
     }
 
-    /// Moves the staged files into place.
+    /// Makes the staging directory the target, replacing an earlier output directory whole.
     pub fn commit(mut self) -> Result<PathBuf> {
-        if !self.target.exists() {
-            fs::rename(&self.staging, &self.target)
-                .with_context(|| format!("cannot move results to {}", self.target.display()))?;
-        } else {
-            if !self.target.is_dir() {
-                anyhow::bail!("{} exists and is not a directory", self.target.display());
+        let moved = |e: std::io::Error| anyhow::anyhow!("cannot move results to {}: {e}", self.target.display());
+        if self.target.exists() {
+            if !self.target.is_dir() || !replaceable(&self.target)? {
+                anyhow::bail!("{} changed during the run and is no longer an umbra output directory; nothing written", self.target.display());
             }
-            move_into(&self.staging, &self.target)?;
-            fs::remove_dir_all(&self.staging).ok();
+            let old = self.staging.with_extension("umbra-old");
+            fs::rename(&self.target, &old).map_err(moved)?;
+            if let Err(e) = fs::rename(&self.staging, &self.target) {
+                fs::rename(&old, &self.target).ok();
+                return Err(moved(e));
+            }
+            fs::remove_dir_all(&old).ok();
+        } else {
+            fs::rename(&self.staging, &self.target).map_err(moved)?;
         }
         self.committed = true;
         Ok(self.target.clone())
     }
-}
-
-fn move_into(from: &Path, to: &Path) -> Result<()> {
-    for entry in fs::read_dir(from).with_context(|| format!("cannot read {}", from.display()))? {
-        let entry = entry?;
-        let dest = to.join(entry.file_name());
-        if entry.file_type()?.is_dir() && dest.is_dir() {
-            move_into(&entry.path(), &dest)?;
-        } else {
-            fs::rename(entry.path(), &dest).with_context(|| format!("cannot move results to {}", dest.display()))?;
-        }
-    }
-    Ok(())
 }
 
 impl Drop for Staged {

@@ -6,7 +6,20 @@ use anyhow::Result;
 use std::path::Path;
 use umbra::model::channel::LinkBudget;
 
-/// `umbra check`: validate and describe.
+/// `umbra check` proved that no plan can meet (10)–(12) throughout: exit status 3.
+#[derive(Debug)]
+pub struct ProvenInfeasible(pub usize);
+
+impl std::fmt::Display for ProvenInfeasible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "umbra check: the scenario is provably infeasible ({} proof(s) above); exit status 3", self.0)
+    }
+}
+
+impl std::error::Error for ProvenInfeasible {}
+
+/// `umbra check`: validate and describe; [`ProvenInfeasible`] when a proof of infeasibility
+/// is found.
 pub fn check(path: &Path) -> Result<()> {
     let s = load_scenario(path)?;
     let m = &s.mission;
@@ -84,11 +97,15 @@ pub fn check(path: &Path) -> Result<()> {
         let [x, y, z] = n.position_m;
         outln!("    {:<8} ({x}, {y}, {z}) m", n.name);
     }
-    print_diagnosis(&s);
+    let proofs = print_diagnosis(&s);
+    if proofs > 0 {
+        return Err(anyhow::Error::new(ProvenInfeasible(proofs)));
+    }
     Ok(())
 }
 
-fn print_diagnosis(s: &umbra::Scenario) {
+/// Prints the feasibility diagnosis; returns the number of proofs of infeasibility.
+fn print_diagnosis(s: &umbra::Scenario) -> usize {
     let d = umbra::analysis::diagnose(s);
     outln!("feasibility (at the largest threshold, C = {} dB)", d.max_threshold_db);
     if d.obstacles.is_empty() {
@@ -128,10 +145,12 @@ fn print_diagnosis(s: &umbra::Scenario) {
             outln!("  no certified loiter placement found by search (not a proof): consider a lower C or smaller D_i")
         }
     }
+    d.obstacles.len()
 }
 
-/// `umbra evaluate`: metrics.json of an existing trajectory, on stdout.
-pub fn evaluate(scenario_path: &Path, trajectory_path: &Path) -> Result<()> {
+/// `umbra evaluate`: the figures of an existing trajectory and every broken constraint, as a
+/// summary or (`--json`) as metrics.json with the listed violations, on stdout.
+pub fn evaluate(scenario_path: &Path, trajectory_path: &Path, json: bool) -> Result<()> {
     let scenario = load_scenario(scenario_path)?;
     let trajectory = files::read_trajectory_csv(trajectory_path, &scenario)?;
     let eval =
@@ -139,6 +158,27 @@ pub fn evaluate(scenario_path: &Path, trajectory_path: &Path) -> Result<()> {
     let per_slot = umbra::continuous::segment_samples_per_slot(&scenario);
     let between = umbra::continuous::evaluate_segments(&scenario, &trajectory, per_slot)
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
-    out!("{}", files::metrics_json(&scenario, &eval, None, Some(&between))?);
+    if json {
+        out!("{}", files::metrics_json(&scenario, &eval, None, Some(&between))?);
+        return Ok(());
+    }
+    outln!(
+        "{} · {} against {} · {} UAVs, {} nodes, {} intervals of {} slots",
+        scenario.name,
+        trajectory_path.display(),
+        scenario_path.display(),
+        scenario.uavs.len(),
+        scenario.nodes.len(),
+        scenario.mission.intervals,
+        scenario.mission.slots
+    );
+    super::run::print_figures(&scenario, &eval, None);
+    super::run::print_violations(&scenario, &eval, false);
+    outln!(
+        "  between slots ((13)'s segments, every {} s): eavesdropping time ratio {:.4}, min separation {}",
+        between.step_s,
+        between.eavesdropping_time_ratio,
+        between.min_separation_m.map_or("-".into(), |d| format!("{d:.1} m"))
+    );
     Ok(())
 }

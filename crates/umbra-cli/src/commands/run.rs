@@ -78,6 +78,7 @@ fn fly(scenario: &Scenario) -> Result<(mission::MissionRecord, umbra::Evaluation
     Ok((record, eval))
 }
 
+/// The terminal summary of a run: what flew, the evaluator's figures, and the plan times.
 fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord) {
     let times: Vec<_> = r.intervals.iter().map(|i| i.plan_time).collect();
     let (median, p95, _) = files::plan_ms_stats(&times);
@@ -92,6 +93,13 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
         s.mission.intervals,
         s.mission.slots
     );
+    print_figures(s, e, Some(planner_infeasible));
+    outln!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
+    print_violations(s, e, r.execution == ExecutionKind::Flight);
+}
+
+/// The evaluator's figures, as `run` and `evaluate` print them.
+pub fn print_figures(s: &Scenario, e: &umbra::Evaluation, planner_infeasible: Option<usize>) {
     outln!("  E  eavesdropping ratio        {:.3}", e.eavesdropping_ratio);
     outln!("  D  mean disguise (7)          {:.4}", e.mean_disguise);
     outln!("     objective (9)              {:.4}", e.objective);
@@ -101,19 +109,81 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
         None => outln!("     min separation (11)        - (one UAV)"),
     }
     outln!("     min mean-distance margin   {:.1} m (12)", e.min_mean_distance_margin_m);
-    outln!(
-        "     infeasible intervals       {} of {} (planner reported {})",
-        e.infeasible_intervals,
-        s.mission.intervals,
-        planner_infeasible
-    );
-    outln!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
-    if e.dynamics.violations > 0 {
-        match r.execution {
-            ExecutionKind::Flight => {
-                outln!("     {} steps are not moves of (13) (expected: flight flies (1))", e.dynamics.violations)
+    let by_planner = planner_infeasible.map_or(String::new(), |p| format!(" (planner reported {p})"));
+    outln!("     infeasible intervals       {} of {}{by_planner}", e.infeasible_intervals, s.mission.intervals);
+}
+
+/// How many violations the terminal lists one by one, per constraint.
+const SHOWN_VIOLATIONS: usize = 10;
+
+/// Every broken constraint, counted, and the first few of each kind named by step, pair or
+/// node, and margin. Under `flight`, steps that are not moves of (13) are expected.
+pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
+    use umbra::evaluate::Violation;
+    let c = &e.violation_counts;
+    if c.total() == 0 {
+        outln!("     violations                 none: (10)–(12) hold at every step, every step is a move of (13)");
+        return;
+    }
+    let uav = |i: usize| s.uavs.get(i).map_or("?", |u| u.name.as_str());
+    let node = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
+    let kinds: [(&str, usize, &dyn Fn(&Violation) -> Option<String>); 5] = [
+        ("(10) eavesdropping: steps with F_j < C", c.eavesdropping, &|v| match *v {
+            Violation::Eavesdropping { step, node: j, margin_db, .. } => {
+                Some(format!("step {step}, {}: F − C = {margin_db:.3} dB", node(j)))
             }
-            _ => outln!("     WARNING: {} steps are not moves of (13)", e.dynamics.violations),
+            _ => None,
+        }),
+        ("(11) safety: steps with a pair closer than d_safe", c.safety, &|v| match *v {
+            Violation::Safety { step, uavs: (i, h), margin_m, .. } => {
+                Some(format!("step {step}, {}–{}: δ − d_safe = {margin_m:.2} m", uav(h), uav(i)))
+            }
+            _ => None,
+        }),
+        ("(12) mean distance: (interval, UAV, node) below D_i", c.mean_distance, &|v| match *v {
+            Violation::MeanDistance { interval, uav: i, node: j, margin_m } => Some(format!(
+                "interval {interval} (steps {}–{}), {} from {}: mean − D = {margin_m:.2} m",
+                interval * s.mission.slots + 1,
+                (interval + 1) * s.mission.slots,
+                uav(i),
+                node(j)
+            )),
+            _ => None,
+        }),
+        ("steps that are not moves of (13)", c.dynamics, &|v| match *v {
+            Violation::Dynamics { step, uav: i, position_error_m, turn_error_rad, outside_band } => Some(format!(
+                "step {step}, {}: position off by {position_error_m:.3} m, turn off by {turn_error_rad:.4} rad{}",
+                uav(i),
+                if outside_band { ", outside the altitude band" } else { "" }
+            )),
+            _ => None,
+        }),
+        ("step 0 differs from the scenario's start", c.start, &|v| match *v {
+            Violation::Start { uav: i, position_error_m, heading_error_rad } => Some(format!(
+                "{}: {position_error_m:.3} m and {heading_error_rad:.4} rad from its start",
+                uav(i)
+            )),
+            _ => None,
+        }),
+    ];
+    for (what, count, describe) in kinds {
+        if count == 0 {
+            continue;
+        }
+        let expected = flight && what.contains("(13)");
+        outln!(
+            "     {count} {what}{}",
+            if expected { " (expected: flight flies model (1), not (13))" } else { "" }
+        );
+        if expected {
+            continue;
+        }
+        let listed: Vec<String> = e.violations.iter().filter_map(|v| describe(v)).collect();
+        for line in listed.iter().take(SHOWN_VIOLATIONS) {
+            outln!("       {line}");
+        }
+        if count > SHOWN_VIOLATIONS.min(listed.len()) {
+            outln!("       … (every one in `umbra evaluate … --json`, up to {})", umbra::evaluate::MAX_LISTED_VIOLATIONS);
         }
     }
 }
