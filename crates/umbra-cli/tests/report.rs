@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const FIGURES: [&str; 5] = ["tracks", "altitude", "snr", "disguise_cdf", "separation"];
+/// The figures of every run: (a)–(e) at slot instants, then SNR and separation between slots.
+const FIGURES: [&str; 7] =
+    ["tracks", "altitude", "snr", "disguise_cdf", "separation", "snr_between", "separation_between"];
 
 fn umbra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
@@ -89,9 +91,16 @@ fn run_report_writes_every_figure_and_a_self_contained_page() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     check_self_contained(&html);
     assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), FIGURES.len());
-    for needle in
-        ["id=\"umbra-data\"", "id=\"view3d\"", "OrbitControls", "uav3", "node3", "eavesdropping ratio", "d_safe"]
-    {
+    for needle in [
+        "id=\"umbra-data\"",
+        "id=\"view3d\"",
+        "OrbitControls",
+        "uav3",
+        "node3",
+        "eavesdropping ratio",
+        "d_safe",
+        "Between slots",
+    ] {
         assert!(html.contains(needle), "report.html lacks {needle}");
     }
     // The run's other outputs are still there and unchanged in form.
@@ -169,6 +178,275 @@ fn compare_and_sweep_reports_draw_their_plots() {
     ok(&umbra(&args));
     check_figures(&s, &["sweep"]);
     check_self_contained(&std::fs::read_to_string(s.join("report.html")).unwrap());
+}
+
+/// One `<text>` element of a plotters SVG: its anchor point, font size, anchor and content.
+#[derive(Debug)]
+struct SvgText {
+    x: f64,
+    y: f64,
+    size: f64,
+    anchor: String,
+    rotated: bool,
+    text: String,
+}
+
+fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let at = tag.find(&key)? + key.len();
+    Some(&tag[at..at + tag[at..].find('"')?])
+}
+
+fn num(tag: &str, name: &str) -> f64 {
+    attr(tag, name).and_then(|v| v.parse().ok()).unwrap_or_else(|| panic!("no numeric {name} in {tag}"))
+}
+
+fn svg_texts(svg: &str) -> Vec<SvgText> {
+    svg.split("<text")
+        .skip(1)
+        .map(|rest| {
+            let end = rest.find('>').unwrap();
+            let tag = &rest[..end];
+            let body = &rest[end + 1..rest.find("</text>").unwrap()];
+            SvgText {
+                x: num(tag, "x"),
+                y: num(tag, "y"),
+                size: num(tag, "font-size"),
+                anchor: attr(tag, "text-anchor").unwrap_or("start").to_string(),
+                rotated: tag.contains("transform="),
+                text: body.trim().replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">"),
+            }
+        })
+        .collect()
+}
+
+/// The SVG's width and height.
+fn svg_size(svg: &str) -> (f64, f64) {
+    let tag = &svg[..svg.find('>').unwrap()];
+    (num(tag, "width"), num(tag, "height"))
+}
+
+/// The plot rectangle (x0, y0, x1, y1): the extent of the light mesh lines, which span it.
+fn plot_rect(svg: &str) -> (f64, f64, f64, f64) {
+    let mut r = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for rest in svg.split("<line").skip(1) {
+        let tag = &rest[..rest.find('>').unwrap()];
+        if attr(tag, "opacity") != Some("0.05") {
+            continue;
+        }
+        for (x, y) in [("x1", "y1"), ("x2", "y2")] {
+            let (x, y) = (num(tag, x), num(tag, y));
+            r = (r.0.min(x), r.1.min(y), r.2.max(x), r.3.max(y));
+        }
+    }
+    assert!(r.0 < r.2 && r.1 < r.3, "no mesh lines in the SVG");
+    r
+}
+
+/// The width of `text` at `size`, from DejaVu Sans's advance widths rounded up by class.
+fn text_width(text: &str, size: f64) -> f64 {
+    let em: f64 = text
+        .chars()
+        .map(|c| match c {
+            ' ' | 'i' | 'l' | 'j' | '\'' | '.' | ',' | ':' | ';' | '|' | '!' => 0.32,
+            't' | 'f' | 'r' | '(' | ')' | '[' | ']' | '-' => 0.42,
+            'm' | 'w' | 'M' | 'W' | '—' => 1.0,
+            c if c.is_ascii_uppercase() => 0.78,
+            _ => 0.64,
+        })
+        .sum();
+    em * size
+}
+
+/// Every text (but the rotated y-axis description) lies within the figure.
+fn assert_text_in_frame(name: &str, svg: &str) {
+    let (w, h) = svg_size(svg);
+    for t in svg_texts(svg).iter().filter(|t| !t.rotated) {
+        let width = text_width(&t.text, t.size);
+        let left = match t.anchor.as_str() {
+            "middle" => t.x - width / 2.0,
+            "end" => t.x - width,
+            _ => t.x,
+        };
+        assert!(
+            left >= -1.0 && left + width <= w + 1.0 && t.y >= 0.0 && t.y + t.size <= h + 1.0,
+            "{name}: text {:?} spills past the {w}×{h} frame",
+            t
+        );
+    }
+}
+
+/// The y-axis tick labels (numeric texts right-aligned left of the plot), top first.
+fn y_ticks(svg: &str) -> Vec<(f64, String)> {
+    let (x0, ..) = plot_rect(svg);
+    let mut ticks: Vec<(f64, String)> = svg_texts(svg)
+        .into_iter()
+        .filter(|t| t.anchor == "end" && t.x < x0 && t.text.parse::<f64>().is_ok())
+        .map(|t| (t.y, t.text))
+        .collect();
+    ticks.sort_by(|a, b| a.0.total_cmp(&b.0));
+    ticks
+}
+
+/// Distinct stroke colours of the 2-px lines (the data lines; legend symbols are 3 px),
+/// black excluded.
+fn line_colours(svg: &str) -> std::collections::BTreeSet<String> {
+    svg.split("<polyline")
+        .skip(1)
+        .map(|rest| &rest[..rest.find('>').unwrap()])
+        .filter(|tag| attr(tag, "stroke-width") == Some("2"))
+        .filter_map(|tag| attr(tag, "stroke").map(str::to_ascii_lowercase))
+        .filter(|c| c != "#000000")
+        .collect()
+}
+
+fn generate(dir: &Path, uavs: usize) -> PathBuf {
+    let path = dir.join(format!("n{uavs}.toml"));
+    let n = uavs.to_string();
+    ok(&umbra(&["generate", "--uavs", &n, "--nodes", "10", "--out", path.to_str().unwrap()]));
+    path
+}
+
+#[test]
+fn fifty_uav_figures_keep_legends_beside_the_plot_and_give_every_uav_its_own_colour() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = generate(dir.path(), 50);
+    let out = dir.path().join("r");
+    ok(&umbra(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--report",
+        "--set",
+        "mission.intervals=2",
+        "--set",
+        "planner.samples=500",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    check_figures(&out, &FIGURES);
+    let read = |name: &str| std::fs::read_to_string(out.join(format!("figures/{name}.svg"))).unwrap();
+    let names: Vec<String> = (1..=50).map(|i| format!("uav{i}")).collect();
+    for fig in FIGURES {
+        let svg = read(fig);
+        assert_text_in_frame(fig, &svg);
+        let (_, y0, x1, y1) = plot_rect(&svg);
+        let texts = svg_texts(&svg);
+        // Legend labels: UAV names (with a suffix in the CDF), node curves and the limits.
+        let legend: Vec<&SvgText> = texts
+            .iter()
+            .filter(|t| {
+                t.text.starts_with("F at ")
+                    || t.text.starts_with("threshold C")
+                    || t.text.starts_with("d_safe")
+                    || t.text.starts_with("airspace band")
+                    || (fig != "tracks" && t.text.starts_with("uav"))
+            })
+            .collect();
+        for t in &legend {
+            assert!(t.x > x1, "{fig}: legend text {:?} lies on the plot (right edge {x1})", t);
+        }
+        if fig == "tracks" {
+            // Each name is in the legend beside the plot (and, for a large team, at its start).
+            for n in &names {
+                assert!(
+                    texts.iter().any(|t| &t.text == n && t.x > x1 && t.y >= y0 && t.y <= y1),
+                    "tracks: no legend entry {n}"
+                );
+            }
+        }
+        if ["altitude", "disguise_cdf"].contains(&fig) {
+            for n in &names {
+                assert!(legend.iter().any(|t| t.text == *n || t.text.starts_with(&format!("{n} "))), "{fig}: no {n}");
+            }
+        }
+    }
+    // The CDF's y-axis is exactly [0, 1]: "1" at the top of the plot, "0" at the bottom.
+    let cdf = read("disguise_cdf");
+    let (_, y0, _, y1) = plot_rect(&cdf);
+    let ticks = y_ticks(&cdf);
+    let (top, bottom) = (ticks.first().unwrap(), ticks.last().unwrap());
+    assert_eq!(top.1, "1", "CDF y ticks {ticks:?}");
+    assert!((top.0 - y0).abs() <= 3.0, "the CDF's 1 is not at the top of the plot ({y0}): {ticks:?}");
+    assert_eq!(bottom.1, "0");
+    assert!((bottom.0 - y1).abs() <= 3.0, "the CDF's 0 is not at the bottom ({y1}): {ticks:?}");
+    assert!(ticks.iter().all(|(_, v)| v.parse::<f64>().unwrap() <= 1.0), "{ticks:?}");
+    // Fifty UAVs, fifty colours, in the tracks and the altitude figure alike.
+    for fig in ["tracks", "altitude", "disguise_cdf"] {
+        let colours = line_colours(&read(fig));
+        assert!(colours.len() >= 50, "{fig}: {} distinct line colours for 50 UAVs: {colours:?}", colours.len());
+    }
+}
+
+#[test]
+fn small_team_figures_keep_one_legend_column_and_exact_cdf_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    short_report(&out);
+    for fig in FIGURES {
+        let svg = std::fs::read_to_string(out.join(format!("figures/{fig}.svg"))).unwrap();
+        assert_text_in_frame(fig, &svg);
+        let (w, _) = svg_size(&svg);
+        // The legend's panel is one column: the figure stays page-wide.
+        assert!(w <= 1200.0, "{fig} is {w} px wide for three UAVs");
+        let (_, _, x1, _) = plot_rect(&svg);
+        for t in svg_texts(&svg).iter().filter(|t| t.text.starts_with("uav") || t.text.starts_with("F at ")) {
+            assert!(t.x > x1, "{fig}: legend text {:?} on the plot", t);
+        }
+    }
+    let cdf = std::fs::read_to_string(out.join("figures/disguise_cdf.svg")).unwrap();
+    assert_eq!(y_ticks(&cdf).first().map(|t| t.1.as_str()), Some("1"));
+    assert_eq!(line_colours(&std::fs::read_to_string(out.join("figures/tracks.svg")).unwrap()).len(), 3);
+}
+
+#[test]
+fn flight_report_shows_tracking_error_bounds_and_why_every_step_breaks_13() {
+    let dir = tempfile::tempdir().unwrap();
+    let flight = dir.path().join("flight");
+    let common = ["--report", "--set", "mission.intervals=2", "--set", "planner.samples=500"];
+    let case5 = repo("scenarios/paper/case5.toml");
+    let mut args = vec!["run", &case5, "--execution", "flight", "--wind-mps", "5", "--gust-mps", "1"];
+    args.extend(common);
+    args.extend(["--out", flight.to_str().unwrap()]);
+    ok(&umbra(&args));
+    check_figures(&flight, &["tracking_error", "snr_between", "separation_between"]);
+    let html = std::fs::read_to_string(flight.join("report.html")).unwrap();
+    check_self_contained(&html);
+    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), FIGURES.len() + 1);
+    for needle in [
+        "id=\"fig-tracking_error\"",
+        "id=\"fig-snr_between\"",
+        "id=\"fig-separation_between\"",
+        "id=\"flight-note\"",
+        "flight flies model (1), not (13)",
+        "max tracking error",
+        "Bounds of model (1)",
+        "speed v / V_i",
+        "flight: model (1)",
+    ] {
+        assert!(html.contains(needle), "the flight report lacks {needle}");
+    }
+    // Every step of the flight breaks (13), and the page says how many and why.
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(flight.join("metrics.json")).unwrap()).unwrap();
+    let violations = metrics["dynamics"]["violations"].as_u64().unwrap();
+    assert!(violations > 0, "{metrics}");
+    assert!(html.contains(&format!("counts {violations} of 90 steps")), "the note does not give {violations} of 90");
+    let svg = std::fs::read_to_string(flight.join("figures/tracking_error.svg")).unwrap();
+    assert!(svg.contains("Tracking error") && svg.contains("uav3 (max "), "tracking_error.svg");
+    assert_eq!(line_colours(&svg).len(), 3, "one line per UAV");
+
+    // An ideal run has the between-slot panels along (13)'s segments, and no tracking error.
+    let ideal = dir.path().join("ideal");
+    let mut args = vec!["run", &case5];
+    args.extend(common);
+    args.extend(["--out", ideal.to_str().unwrap()]);
+    ok(&umbra(&args));
+    check_figures(&ideal, &FIGURES);
+    assert!(!ideal.join("figures/tracking_error.svg").exists());
+    let html = std::fs::read_to_string(ideal.join("report.html")).unwrap();
+    assert!(!html.to_lowercase().contains("tracking error"), "an ideal report claims a tracking error");
+    assert!(!html.contains("flight-note") && !html.contains("Bounds of model (1)</h3>"));
+    assert!(html.contains("straight segments"), "the ideal report does not say what it samples");
 }
 
 fn find_chromium() -> Option<PathBuf> {

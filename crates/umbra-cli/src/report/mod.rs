@@ -1,7 +1,9 @@
 //! Figures and self-contained HTML reports (`--report`; docs/report.md).
 //!
-//! - [`write_run`]: the five figures of one run, SVG and PNG, and report.html with the
-//!   metrics, the scenario's parameters and an interactive 3-D view.
+//! - [`write_run`]: the figures of one run, SVG and PNG ((a)–(e) at slot instants, then the
+//!   between-slot panels), and report.html with the metrics, the between-slot figures and
+//!   (under flight) the bounds of model (1), the scenario's parameters and an interactive 3-D
+//!   view.
 //! - [`stats`]: figures of `compare`, `sweep` and `reproduce`.
 //!
 //! Every number comes from the evaluator or from [`umbra::series::Series`], which
@@ -17,9 +19,11 @@ use crate::files;
 use crate::output::Staged;
 use anyhow::Result;
 use html::{Page, esc};
-use plot::{Rendered, hex, node_color, render, uav_color};
-use run_figs::RunData;
+use plot::{Legended, Rendered, hex, node_color, render, uav_color};
+use run_figs::{FineData, RunData};
+use umbra::continuous::{BoundsCheck, ContinuousEvaluation, TrackSource};
 use umbra::model::channel::{LinkBudget, linear_to_db};
+use umbra::scenario::ExecutionKind;
 use umbra::series::Series;
 use umbra::{Evaluation, Scenario, mission::MissionRecord};
 
@@ -46,7 +50,7 @@ fn shell_quote(a: &str) -> String {
     }
 }
 
-/// The five run figures.
+/// The five run figures at slot instants, (a)–(e).
 pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
     let s = d.scenario;
     let c_note = if s.eavesdropping.schedule.is_empty() {
@@ -60,14 +64,22 @@ pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
             .collect();
         format!("C = {} dB, then {}.", s.eavesdropping.threshold_db, changes.join(", "))
     };
+    let n = s.uavs.len();
+    let pens = if n > run_figs::LARGE_TEAM {
+        " Past ten UAVs the colours continue with ones picked to be as distinct as possible, and each further group of ten UAVs has its own dash pattern."
+    } else {
+        ""
+    };
+    let names = if n > run_figs::LARGE_TEAM { " Each start is labelled with its UAV's name." } else { "" };
+    let pooled = if n > run_figs::LARGE_TEAM { " The thick black line pools every UAV." } else { "" };
     Ok(vec![
         render(
             "tracks",
             format!(
-                "(a) Horizontal tracks, one colour per UAV (the same in every figure); squares mark the starts, dots the ends, triangles the nodes. {}",
+                "(a) Horizontal tracks, one colour per UAV (the same in every figure); squares mark the starts, dots the ends, triangles the nodes.{names}{pens} {}",
                 d.region_note()
             ),
-            &run_figs::Tracks(d),
+            &Legended(run_figs::Tracks(d)),
         )?,
         render(
             "altitude",
@@ -75,29 +87,75 @@ pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
                 "(b) Altitude of each UAV against time, within the airspace band [{}, {}] m.",
                 s.airspace.z_min_m, s.airspace.z_max_m
             ),
-            &run_figs::Altitude(d),
+            &Legended(run_figs::Altitude(d)),
         )?,
         render(
             "snr",
             format!(
-                "(c) Eavesdropping SNR F_j of (3) at each node against time; the thick line is the minimum over nodes, which (10) requires to stay above the threshold. {c_note}"
+                "(c) Eavesdropping SNR F_j of (3) at each node against time, at slot instants; the thick line is the minimum over nodes, which (10) requires to stay above the threshold. {c_note}"
             ),
-            &run_figs::Snr(d),
+            &Legended(run_figs::Snr(d)),
         )?,
         render(
             "disguise_cdf",
-            "(d) Empirical CDF of the disguise metric g_ij of (7) per UAV, over every node and step; curves further right mean faster-changing angles and distances, i.e. better disguise.",
-            &run_figs::DisguiseCdf(d),
+            format!(
+                "(d) Empirical CDF of the disguise metric g_ij of (7) per UAV, over every node and step; curves further right mean faster-changing angles and distances, i.e. better disguise.{pooled}"
+            ),
+            &Legended(run_figs::DisguiseCdf(d)),
         )?,
         render(
             "separation",
             format!(
-                "(e) Smallest distance between any two UAVs against time; (11) requires it to stay above d_safe = {} m.",
+                "(e) Smallest distance between any two UAVs against time, at slot instants; (11) requires it to stay above d_safe = {} m.",
                 s.safety.d_safe_m
             ),
-            &run_figs::Separation(d),
+            &Legended(run_figs::Separation(d)),
         )?,
     ])
+}
+
+/// The between-slot figures: under `flight` (f) the tracking error, then the SNR and the
+/// separation at every fine instant; for an ideal run the last two, along (13)'s segments.
+pub fn between_figures(f: &FineData<'_>, c: &ContinuousEvaluation) -> Result<Vec<Rendered>> {
+    let s = f.scenario;
+    let mut letters = ["(f)", "(g)", "(h)"].into_iter();
+    let mut out = Vec::new();
+    if let Some(errors) = &f.tracking_error_m {
+        let worst = errors.iter().flatten().copied().fold(0.0, f64::max);
+        let summary =
+            if errors.len() > run_figs::LARGE_TEAM { " The thick black line is the maximum over UAVs." } else { "" };
+        out.push(render(
+            "tracking_error",
+            format!(
+                "(f) Tracking error: the distance ‖p_i(t) − r_i(t)‖ between where each UAV flew and where its plan put it at the same instant, at every fine instant (h = {} s) of the flown track, each line through the highest value of every pixel-wide run of instants; the largest is {worst:.2} m.{summary} The planners plan at slot instants with (13); flight flies model (1) under the controller and the disturbances, and the next interval starts from where the UAVs actually are.",
+                f.step_s
+            ),
+            &Legended(run_figs::TrackingError(f, letters.next().unwrap_or(""))),
+        )?);
+    }
+    let l = letters.next().unwrap_or("");
+    out.push(render(
+        "snr_between",
+        format!(
+            "{l} Eavesdropping SNR F_j at every fine instant between slots, along {}: what the paper's (4) asks for all t, where (10) checks only slot instants. Share of instants with F_j ≥ C at every node: {:.4}; smallest margin {:.3} dB. Each line is drawn through the lowest value of every pixel-wide run of instants, so no dip is lost.",
+            f.source_note(),
+            c.eavesdropping_time_ratio,
+            c.min_snr_margin_db
+        ),
+        &Legended(run_figs::SnrBetween(f, l)),
+    )?);
+    let l = letters.next().unwrap_or("");
+    out.push(render(
+        "separation_between",
+        format!(
+            "{l} Smallest distance between any two UAVs at every fine instant, along {}: (5) over time, with d_safe = {} m. Smallest: {}.",
+            f.source_note(),
+            s.safety.d_safe_m,
+            c.min_separation_m.map_or("– (one UAV)".to_string(), |d| format!("{d:.1} m"))
+        ),
+        &Legended(run_figs::SeparationBetween(f, l)),
+    )?);
+    Ok(out)
 }
 
 /// The 3-D view's data: positions, colours, per-step link and node status.
@@ -178,7 +236,14 @@ fn metrics_rows(s: &Scenario, e: &Evaluation, r: &MissionRecord) -> Vec<Vec<Stri
             format!("{}", e.infeasible_intervals),
             &format!("of {} (planner reported {planner_infeasible})", s.mission.intervals),
         ),
-        row("steps not moves of (13)", format!("{}", e.dynamics.violations), "dynamics check"),
+        match r.execution {
+            ExecutionKind::Flight => row(
+                "steps not moves of (13)",
+                format!("{}", e.dynamics.violations),
+                "dynamics check of (13); expected under flight, which flies model (1), not (13) (see below)",
+            ),
+            _ => row("steps not moves of (13)", format!("{}", e.dynamics.violations), "dynamics check"),
+        },
         row("plan time per interval", format!("{median:.2}"), &format!("ms median (p95 {p95:.2} ms); wall clock")),
     ]
 }
@@ -219,6 +284,7 @@ fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
         row("threshold C (10)", schedule),
         row("disguise (7)", format!("η = {}", s.disguise.eta)),
         row("safety (11)", format!("d_safe = {} m", s.safety.d_safe_m)),
+        row("execution", execution_note(s)),
         row(
             "planner",
             format!(
@@ -234,6 +300,95 @@ fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
     ]
 }
 
+/// The `[execution]` table in words.
+fn execution_note(s: &Scenario) -> String {
+    let x = &s.execution;
+    match x.kind {
+        ExecutionKind::Flight => format!(
+            "flight: model (1) integrated every h = {} s under a tracking controller; wind {} m/s towards {}°, gusts σ = {} m/s (correlation {} s), position noise σ = {} m",
+            s.mission.slot_s / x.samples_per_slot(s.mission.slot_s) as f64,
+            x.wind_mps,
+            x.wind_dir_deg,
+            x.gust_mps,
+            x.gust_tau_s,
+            x.noise_m
+        ),
+        _ => format!("{}: the plans are flown exactly as (13) predicts", x.kind),
+    }
+}
+
+/// Why a flight's dynamics check of (13) counts every step, for report.html.
+fn flight_note(e: &Evaluation, steps: usize) -> String {
+    format!(
+        "This run flew its plans with model (1) (execution flight): a tracking controller follows each interval's planned path at a fine step, under the disturbances of the scenario, and each interval is planned from where the UAVs actually are. The figures above and (a)–(e) below are the evaluator's, from the flown states at slot instants. Its dynamics check of (13) counts {} of {steps} steps as \"dynamics violations\": under flight every step counts, and this is expected, because flight flies model (1), not (13): a flown step is almost never exactly a move of (13) (its heading at a slot instant is part-way round a turn, and the position is off the plan by the tracking error). What applies to a flight are the bounds of model (1) and the between-slot figures, in the section \"Between slots\".",
+        e.dynamics.violations
+    )
+}
+
+fn between_rows(s: &Scenario, e: &Evaluation, c: &ContinuousEvaluation) -> Vec<Vec<String>> {
+    let row = |a: &str, b: String, m: &str| vec![a.to_string(), b, m.to_string()];
+    let mut rows = vec![
+        row(
+            "eavesdropping time ratio (4)",
+            format!("{:.4}", c.eavesdropping_time_ratio),
+            &format!(
+                "share of fine instants with F_j ≥ C at every node (E at slot instants: {:.4})",
+                e.eavesdropping_ratio
+            ),
+        ),
+        row(
+            "min SNR margin (4)",
+            format!("{:.3}", c.min_snr_margin_db),
+            "dB, min over fine instants and nodes of F_j − C",
+        ),
+        row(
+            "min separation (5)",
+            c.min_separation_m.map_or("–".into(), |d| format!("{d:.1}")),
+            &format!("m, min over fine instants and pairs; d_safe = {} m", s.safety.d_safe_m),
+        ),
+        row(
+            "min mean-distance margin (6)",
+            format!("{:.1}", c.min_mean_distance_margin_m),
+            "m, interval mean of d_ij over fine instants − D_i",
+        ),
+        row(
+            "mean disguise at the fine step",
+            format!("{:.4}", c.mean_disguise),
+            &format!(
+                "(7) as a rate over the fine step, (η·|Δα| + |Δd|)/h with h = {} s (D, over slots: {:.4})",
+                c.step_s, e.mean_disguise
+            ),
+        ),
+    ];
+    if c.source == TrackSource::Flight {
+        rows.insert(
+            3,
+            row(
+                "max tracking error",
+                format!("{:.2}", c.max_tracking_error_m),
+                "m, max over fine instants and UAVs of the distance from the planned position",
+            ),
+        );
+    }
+    rows
+}
+
+fn bounds_rows(s: &Scenario, b: &BoundsCheck) -> Vec<Vec<String>> {
+    let row = |a: &str, v: String, m: &str| vec![a.to_string(), v, m.to_string()];
+    let a = &s.airspace;
+    vec![
+        row("speed v / V_i", format!("{:.3}", b.max_speed_ratio), "max over fine steps and UAVs (airspeed; ≤ 1)"),
+        row("turn rate |u| / U_i", format!("{:.3}", b.max_turn_ratio), "max over fine steps and UAVs (≤ 1)"),
+        row("climb rate |w| / W_i", format!("{:.3}", b.max_climb_ratio), "max over fine steps and UAVs (≤ 1)"),
+        row(
+            "altitude flown",
+            format!("{:.1} – {:.1}", b.min_z_m, b.max_z_m),
+            &format!("m, within [Z_min, Z_max] = [{}, {}] m", a.z_min_m, a.z_max_m),
+        ),
+        row("violations", format!("{}", b.violations), "fine samples, of any UAV, breaking a bound"),
+    ]
+}
+
 /// Writes the run figures (`figures/*.svg`, `figures/*.png`) and `report.html`; returns the
 /// names written.
 pub fn write_run(
@@ -246,6 +401,11 @@ pub fn write_run(
     let data = RunData::new(scenario, series);
     let figures = run_figures(&data)?;
     write_figures(staged, &figures)?;
+    let continuous = umbra::continuous::evaluate_record(scenario, record)?;
+    let fine = FineData::new(scenario, record);
+    let between = between_figures(&fine, &continuous)?;
+    write_figures(staged, &between)?;
+    let flight = record.execution == ExecutionKind::Flight;
 
     let mut page = Page::new(&format!("Umbra: {} · {} · seed {}", scenario.name, record.planner, record.seed));
     page.p(&format!(
@@ -257,6 +417,12 @@ pub fn write_run(
     ));
     page.h2("Metrics (the evaluator)");
     page.table(&["figure", "value", "meaning"], &metrics_rows(scenario, eval, record));
+    if flight {
+        page.raw(&format!(
+            "<p id=\"flight-note\">{}</p>",
+            esc(&flight_note(eval, scenario.uavs.len() * scenario.mission.total_steps()))
+        ));
+    }
     page.h2("3-D view");
     let mut legend = String::from("Drag to orbit, scroll to zoom, right-drag to pan. ");
     for (i, u) in scenario.uavs.iter().enumerate() {
@@ -267,6 +433,31 @@ pub fn write_run(
     page.view3d(&view_data(scenario, &data.series), &legend);
     page.h2("Figures");
     for f in &figures {
+        page.figure(f);
+    }
+    page.h2("Between slots");
+    page.p(&match continuous.source {
+        TrackSource::Flight => format!(
+            "The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t. These figures are computed at every fine instant (h = {} s) of the flown track, the true positions of model (1), and compared with the plan at the same instant (umbra::continuous over record.track).",
+            continuous.step_s
+        ),
+        _ => format!(
+            "The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t. An ideal run flies (13)'s straight segments between slot states: these figures sample them every h = {} s (umbra::continuous::segments), which is what a slot-only check misses.",
+            continuous.step_s
+        ),
+    });
+    page.table(&["figure", "value", "meaning"], &between_rows(scenario, eval, &continuous));
+    match &continuous.bounds {
+        Some(b) => {
+            page.raw("<h3>Bounds of model (1)</h3>");
+            page.p("Every fine step of the flown track against the bounds of (1): airspeed at most V_i, turn rate at most U_i, climb rate at most W_i, altitude within the airspace band. Ratios at most 1 mean the controller kept every command within the UAV's limits.");
+            page.table(&["bound", "value", "meaning"], &bounds_rows(scenario, b));
+        }
+        None => {
+            page.p("The bounds of model (1) are not checked for an ideal run: (13)'s segments are not flights of (1) (their heading jumps at slot instants); the evaluator's dynamics check of (13) above applies instead.");
+        }
+    }
+    for f in &between {
         page.figure(f);
     }
     page.h2("Scenario");
@@ -305,8 +496,11 @@ pub fn write_run(
         esc(include_str!("../../assets/three/VERSION").trim())
     ));
     staged.write("report.html", page.finish())?;
-    let mut names: Vec<String> =
-        figures.iter().flat_map(|f| [format!("figures/{}.svg", f.name), format!("figures/{}.png", f.name)]).collect();
+    let mut names: Vec<String> = figures
+        .iter()
+        .chain(&between)
+        .flat_map(|f| [format!("figures/{}.svg", f.name), format!("figures/{}.png", f.name)])
+        .collect();
     names.push("report.html".into());
     Ok(names)
 }

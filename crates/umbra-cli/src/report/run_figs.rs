@@ -1,13 +1,36 @@
-//! The figures of one run: the paper's four panels (Figs. 5–10) and the separation.
+//! The figures of one run: the paper's four panels (Figs. 5–10), the separation, and the
+//! between-slot panels (tracking error under `flight`, SNR and separation at every fine
+//! instant).
+//!
+//! Every figure keeps its legend in a panel beside the plot ([`Panel`]), so any team size
+//! leaves the data uncovered; see docs/report.md.
 
 use super::plot::{
-    AXIS, DrawResult, Figure, LIMIT, TICK, area_glyph, chart, ecdf, extent, font, headroom, legend, line_glyph,
-    node_color, padded, tick, uav_color,
+    AXIS, DrawResult, Entry, Glyph, Keep, LIMIT, PLOT_MARGIN, PLOT_MARGIN_RIGHT, Panel, Pen, TICK, X_LABEL_AREA,
+    Y_LABEL_AREA, decimate, draw_line, ecdf, extent, font, node_color, node_pen, padded, plot_chart, series_entries,
+    tick, uav_color, uav_pen,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use umbra::Scenario;
+use umbra::continuous::{TrackSource, segment_samples_per_slot, segments};
+use umbra::execution::FineTrack;
+use umbra::mission::MissionRecord;
+use umbra::model::channel::{LinkBudget, linear_to_db};
+use umbra::model::constraints::min_separation_m;
+use umbra::model::{Point, distance};
 use umbra::series::{LoneUavRegion, Series, max_threshold_db};
+
+/// Teams larger than this get, in the tracks figure, each UAV's name at its start, in the
+/// disguise CDF a pooled curve and in the tracking error the maximum over UAVs: with this many
+/// colours the legend alone is hard to match.
+pub const LARGE_TEAM: usize = 10;
+
+/// Points per line of a between-slot figure ([`decimate`]): about one per pixel column.
+const FINE_BUCKETS: usize = 760;
+
+/// Most fine samples (UAVs × instants) the between-slot figures of an ideal run compute.
+const MAX_FIGURE_SAMPLES: usize = 2_000_000;
 
 /// Everything the run figures need.
 pub struct RunData<'a> {
@@ -43,21 +66,114 @@ impl<'a> RunData<'a> {
             ),
         }
     }
+
+    fn uav_names(&self) -> Vec<String> {
+        self.scenario.uavs.iter().map(|u| u.name.clone()).collect()
+    }
 }
 
-fn title(d: &RunData<'_>, what: &str) -> String {
-    format!("{what} — {}", d.scenario.name)
+fn title(scenario: &Scenario, what: &str) -> String {
+    format!("{what} — {}", scenario.name)
 }
+
+/// The plot area's size in pixels inside the axes of [`plot_chart`] on `area`.
+fn plot_px<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> (f64, f64) {
+    let (w, h) = area.dim_in_pixel();
+    (
+        f64::from(w.saturating_sub(Y_LABEL_AREA + PLOT_MARGIN + PLOT_MARGIN_RIGHT).max(1)),
+        f64::from(h.saturating_sub(X_LABEL_AREA + 2 * PLOT_MARGIN).max(1)),
+    )
+}
+
+/// The mesh with the shared look.
+fn mesh<DB: DrawingBackend>(
+    c: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    x_desc: &str,
+    y_desc: &str,
+    y_fmt: &dyn Fn(&f64) -> String,
+) -> DrawResult<DB> {
+    c.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(y_fmt)
+        .label_style(font(TICK))
+        .axis_desc_style(font(AXIS))
+        .light_line_style(BLACK.mix(0.05))
+        .draw()
+}
+
+/// The threshold C over `time_s` (following its schedule) as a step line.
+fn threshold_steps(time_s: &[f64], threshold_db: &[f64], half_step_s: f64) -> Vec<(f64, f64)> {
+    let mut steps = Vec::new();
+    for (k, (&t, &cdb)) in time_s.iter().zip(threshold_db).enumerate() {
+        if k > 0 && cdb != threshold_db[k - 1] {
+            steps.push((t - half_step_s, threshold_db[k - 1]));
+            steps.push((t - half_step_s, cdb));
+        }
+        if k == 0 || k == time_s.len() - 1 {
+            steps.push((t, cdb));
+        }
+    }
+    steps
+}
+
+const SOLID_BLACK: Pen = Pen { color: RGBColor(0, 0, 0), dash: super::plot::Dash::Solid };
+const LIMIT_PEN: Pen = Pen { color: LIMIT, dash: super::plot::Dash::Dashed { on: 10, off: 6 } };
 
 /// (a) Horizontal tracks.
 pub struct Tracks<'a, 'b>(pub &'b RunData<'a>);
 
-impl Figure for Tracks<'_, '_> {
-    fn size(&self) -> (u32, u32) {
-        (1000, 900)
+impl Panel for Tracks<'_, '_> {
+    fn height(&self) -> u32 {
+        900
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+    fn base_width(&self) -> u32 {
+        900
+    }
+
+    fn title(&self) -> String {
+        title(self.0.scenario, "(a) Horizontal movement")
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        let d = self.0;
+        let mut e = Vec::new();
+        match &d.region_polygon {
+            Some(_) => e.push(Entry::new(
+                format!(
+                    "lone UAV meets (10) for all nodes (z\u{a0}=\u{a0}{:.0}\u{a0}m, C\u{a0}=\u{a0}{}\u{a0}dB)",
+                    d.region.altitude_m, d.region.threshold_db
+                ),
+                Glyph::Area(RGBColor(0x2c, 0xa0, 0x2c).mix(0.28)),
+            )),
+            None if d.region.discs.iter().any(Option::is_some) => e.push(Entry::new(
+                format!(
+                    "lone range of each node (z\u{a0}=\u{a0}{:.0}\u{a0}m, C\u{a0}=\u{a0}{}\u{a0}dB): no common region",
+                    d.region.altitude_m, d.region.threshold_db
+                ),
+                Glyph::Line(
+                    Pen { color: RGBColor(0x60, 0x60, 0x60), dash: super::plot::Dash::Dashed { on: 6, off: 6 } },
+                    1,
+                ),
+            )),
+            None => {}
+        }
+        let names = d.uav_names();
+        e.extend(series_entries(&names, |i| names[i].clone(), uav_pen));
+        e.push(Entry::new("start (square), end (dot)", Glyph::StartEnd));
+        if !d.scenario.nodes.is_empty() {
+            e.push(Entry::new("ground node", Glyph::Triangle));
+        }
+        e
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let d = self.0;
         let s = &d.series;
         let xs = s.positions_m.iter().flatten().map(|p| p[0]).chain(d.scenario.nodes.iter().map(|n| n.position_m[0]));
@@ -68,47 +184,27 @@ impl Figure for Tracks<'_, '_> {
             None => d.region.discs.iter().flatten().flat_map(|&([x, y], r)| [[x - r, y - r], [x + r, y + r]]).collect(),
         };
         let extra = || d.region_polygon.iter().flatten().chain(&circles);
-        let (mut x0, mut x1) = extent(xs.chain(extra().map(|p| p[0])));
-        let (mut y0, mut y1) = extent(ys.chain(extra().map(|p| p[1])));
+        let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
+        let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
         // Equal scales on both axes: widen the narrower range to the plot area's aspect.
-        let (w, h) = self.size();
-        let (pw, ph) = (f64::from(w - 78 - 40), f64::from(h - 52 - 70));
-        let cx = (x0 + x1) / 2.0;
-        // Room below the data for the legend (lower right): the data keep the top 1 − room.
-        let entries = d.scenario.uavs.len() + 3;
-        let room = ((entries as f64 * 22.0 + 30.0) / ph).min(0.5);
-        let (mut sx, mut sy) = ((x1 - x0).max(100.0) * 1.08, (y1 - y0).max(100.0) * 1.08 / (1.0 - room));
+        let (pw, ph) = plot_px(area);
+        let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let (mut sx, mut sy) = ((x1 - x0).max(100.0) * 1.08, (y1 - y0).max(100.0) * 1.08);
         if sx / pw > sy / ph {
             sy = sx * ph / pw;
         } else {
             sx = sy * pw / ph;
         }
-        // Top edge just above the data's top; the rest of the height goes below.
-        let top = y1 + 0.5 * (sy * (1.0 - room) - (y1 - y0));
-        (x0, x1, y0, y1) = (cx - sx / 2.0, cx + sx / 2.0, top - sy, top);
-
-        let mut c = chart(root, &title(d, "(a) Horizontal movement")).build_cartesian_2d(x0..x1, y0..y1)?;
-        c.configure_mesh()
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style(font(TICK))
-            .axis_desc_style(font(AXIS))
-            .light_line_style(BLACK.mix(0.05))
-            .draw()?;
-        let region_style = RGBColor(0x2c, 0xa0, 0x2c).mix(0.28).filled();
+        let mut c =
+            plot_chart(area).build_cartesian_2d((cx - sx / 2.0)..(cx + sx / 2.0), (cy - sy / 2.0)..(cy + sy / 2.0))?;
+        mesh(&mut c, "x (m)", "y (m)", &tick)?;
+        let green = RGBColor(0x2c, 0xa0, 0x2c);
         match &d.region_polygon {
             Some(poly) => {
                 let pts: Vec<(f64, f64)> = poly.iter().map(|p| (p[0], p[1])).collect();
                 let outline: Vec<(f64, f64)> = pts.iter().copied().chain(pts.first().copied()).collect();
-                c.draw_series(std::iter::once(PathElement::new(outline, RGBColor(0x2c, 0xa0, 0x2c).stroke_width(1))))?;
-                c.draw_series(std::iter::once(Polygon::new(pts, region_style)))?
-                    .label(format!(
-                        "lone UAV meets (10) for all nodes (z = {:.0} m, C = {} dB)",
-                        d.region.altitude_m, d.region.threshold_db
-                    ))
-                    .legend(area_glyph(region_style));
+                c.draw_series(std::iter::once(PathElement::new(outline, green.stroke_width(1))))?;
+                c.draw_series(std::iter::once(Polygon::new(pts, green.mix(0.28).filled())))?;
             }
             None => {
                 for (j, disc) in d.region.discs.iter().enumerate() {
@@ -119,214 +215,407 @@ impl Figure for Tracks<'_, '_> {
                                 (qx + r * a.cos(), qy + r * a.sin())
                             })
                             .collect();
-                        let style = node_color(j).mix(0.6).stroke_width(1);
-                        let series = c.draw_series(DashedLineSeries::new(pts, 6, 6, style))?;
-                        if j == 0 {
-                            series
-                                .label(format!(
-                                    "lone range of each node (z = {:.0} m, C = {} dB): no common region",
-                                    d.region.altitude_m, d.region.threshold_db
-                                ))
-                                .legend(line_glyph(BLACK.mix(0.5).stroke_width(1)));
-                        }
+                        c.draw_series(DashedLineSeries::new(pts, 6, 6, node_color(j).mix(0.6).stroke_width(1)))?;
                     }
                 }
             }
         }
         for (i, path) in s.positions_m.iter().enumerate() {
+            draw_line(&mut c, path.iter().map(|p| (p[0], p[1])), uav_pen(i), 1.0, 2)?;
+        }
+        // Markers above every track, so no track hides another's start.
+        let large = d.scenario.uavs.len() > LARGE_TEAM;
+        for (i, path) in s.positions_m.iter().enumerate() {
             let col = uav_color(i);
-            c.draw_series(LineSeries::new(path.iter().map(|p| (p[0], p[1])), col.stroke_width(2)))?
-                .label(d.scenario.uavs[i].name.clone())
-                .legend(line_glyph(col.stroke_width(3)));
             let [sx, sy, _] = path[0];
+            let (outer, inner) = if large { (5, 3) } else { (6, 4) };
             c.draw_series(std::iter::once(
                 EmptyElement::at((sx, sy))
-                    + Rectangle::new([(-6, -6), (6, 6)], BLACK.filled())
-                    + Rectangle::new([(-4, -4), (4, 4)], col.filled()),
+                    + Rectangle::new([(-outer, -outer), (outer, outer)], BLACK.filled())
+                    + Rectangle::new([(-inner, -inner), (inner, inner)], col.filled()),
             ))?;
             if let Some(&[ex, ey, _]) = path.last() {
-                c.draw_series(std::iter::once(Circle::new((ex, ey), 4, col.filled())))?;
+                c.draw_series(std::iter::once(Circle::new((ex, ey), if large { 3 } else { 4 }, col.filled())))?;
             }
         }
-        c.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label("start (square), end (dot)")
-            .legend(|(x, y)| Rectangle::new([(x + 6, y - 6), (x + 18, y + 6)], BLACK.filled()));
+        if large {
+            // The name beside each start: colours alone cannot tell fifty UAVs apart.
+            for (i, path) in s.positions_m.iter().enumerate() {
+                let [sx, sy, _] = path[0];
+                let label = d.scenario.uavs[i].name.clone();
+                c.draw_series(std::iter::once(
+                    EmptyElement::at((sx, sy)) + Text::new(label, (6, -14), font(11).color(&uav_color(i).mix(0.95))),
+                ))?;
+            }
+        }
         for (j, n) in d.scenario.nodes.iter().enumerate() {
             let [qx, qy, _] = n.position_m;
             let col = node_color(j);
-            let series = c.draw_series(std::iter::once(
+            c.draw_series(std::iter::once(
                 EmptyElement::at((qx, qy))
                     + TriangleMarker::new((0, 0), 10, col.filled())
                     + Text::new(n.name.clone(), (10, 6), font(16).color(&col)),
             ))?;
-            if j == 0 {
-                series
-                    .label("ground node")
-                    .legend(|(x, y)| TriangleMarker::new((x + 12, y), 8, BLACK.mix(0.8).filled()));
-            }
         }
-        legend(&mut c, SeriesLabelPosition::LowerRight)
+        Ok(())
     }
 }
 
 /// (b) Altitude against time.
 pub struct Altitude<'a, 'b>(pub &'b RunData<'a>);
 
-impl Figure for Altitude<'_, '_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+impl Panel for Altitude<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, "(b) Altitude")
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        let a = self.0.scenario.airspace;
+        let mut e =
+            vec![Entry::new(format!("airspace band {}–{} m", a.z_min_m, a.z_max_m), Glyph::Area(BLUE.mix(0.12)))];
+        let names = self.0.uav_names();
+        e.extend(series_entries(&names, |i| names[i].clone(), uav_pen));
+        e
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let d = self.0;
         let s = &d.series;
         let a = d.scenario.airspace;
         let t1 = *s.time_s.last().unwrap_or(&1.0);
         let pad = 0.05 * (a.z_max_m - a.z_min_m);
-        let top = headroom(a.z_min_m - pad, a.z_max_m + pad, d.scenario.uavs.len() + 1, 500.0);
-        let mut c = chart(root, &title(d, "(b) Altitude")).build_cartesian_2d(0.0..t1, (a.z_min_m - pad)..top)?;
-        c.configure_mesh()
-            .x_desc("time t (s)")
-            .y_desc("altitude z (m)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style(font(TICK))
-            .axis_desc_style(font(AXIS))
-            .light_line_style(BLACK.mix(0.05))
-            .draw()?;
-        let band = BLUE.mix(0.06).filled();
-        c.draw_series(std::iter::once(Rectangle::new([(0.0, a.z_min_m), (t1, a.z_max_m)], band)))?
-            .label(format!("airspace band {}–{} m", a.z_min_m, a.z_max_m))
-            .legend(area_glyph(band));
+        let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, (a.z_min_m - pad)..(a.z_max_m + pad))?;
+        mesh(&mut c, "time t (s)", "altitude z (m)", &tick)?;
+        c.draw_series(std::iter::once(Rectangle::new([(0.0, a.z_min_m), (t1, a.z_max_m)], BLUE.mix(0.06).filled())))?;
         for z in [a.z_min_m, a.z_max_m] {
             c.draw_series(DashedLineSeries::new([(0.0, z), (t1, z)], 8, 5, BLACK.mix(0.6).stroke_width(1)))?;
         }
         for (i, path) in s.positions_m.iter().enumerate() {
-            let col = uav_color(i);
-            c.draw_series(LineSeries::new(s.time_s.iter().zip(path).map(|(&t, p)| (t, p[2])), col.stroke_width(2)))?
-                .label(d.scenario.uavs[i].name.clone())
-                .legend(line_glyph(col.stroke_width(3)));
+            draw_line(&mut c, s.time_s.iter().zip(path).map(|(&t, p)| (t, p[2])), uav_pen(i), 1.0, 2)?;
         }
-        legend(&mut c, SeriesLabelPosition::UpperRight)
+        Ok(())
     }
 }
 
 /// (c) F_j against time.
 pub struct Snr<'a, 'b>(pub &'b RunData<'a>);
 
-impl Figure for Snr<'_, '_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+fn snr_entries(scenario: &Scenario) -> Vec<Entry> {
+    let names: Vec<String> = scenario.nodes.iter().map(|q| q.name.clone()).collect();
+    let mut e = series_entries(&names, |j| format!("F at {}", names[j]), node_pen);
+    e.push(Entry::new("min over nodes", Glyph::Line(SOLID_BLACK, 3)));
+    e.push(Entry::new("threshold C (10)", Glyph::Line(LIMIT_PEN, 2)));
+    e
+}
+
+impl Panel for Snr<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, "(c) Eavesdropping SNR F_j (3)")
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        snr_entries(self.0.scenario)
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let d = self.0;
         let s = &d.series;
         let t1 = *s.time_s.last().unwrap_or(&1.0);
         let (lo, hi) = extent(s.snr_db.iter().flatten().copied().chain(s.threshold_db.iter().copied()));
-        let y = padded(lo, hi, 0.05);
-        let top = headroom(y.start, y.end, d.scenario.nodes.len() + 2, 500.0);
-        let mut c =
-            chart(root, &title(d, "(c) Eavesdropping SNR F_j (3)")).build_cartesian_2d(0.0..t1, y.start..top)?;
-        c.configure_mesh()
-            .x_desc("time t (s)")
-            .y_desc("F_j (dB)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style(font(TICK))
-            .axis_desc_style(font(AXIS))
-            .light_line_style(BLACK.mix(0.05))
-            .draw()?;
+        let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, padded(lo, hi, 0.05))?;
+        mesh(&mut c, "time t (s)", "F_j (dB)", &tick)?;
         for (j, snr) in s.snr_db.iter().enumerate() {
-            let col = node_color(j);
-            c.draw_series(LineSeries::new(
-                s.time_s.iter().copied().zip(snr.iter().copied()),
-                col.mix(0.8).stroke_width(2),
-            ))?
-            .label(format!("F at {}", d.scenario.nodes[j].name))
-            .legend(line_glyph(col.stroke_width(2)));
+            draw_line(&mut c, s.time_s.iter().copied().zip(snr.iter().copied()), node_pen(j), 0.8, 2)?;
         }
-        let min = s.min_snr_db();
-        c.draw_series(LineSeries::new(s.time_s.iter().copied().zip(min), BLACK.stroke_width(3)))?
-            .label("min over nodes")
-            .legend(line_glyph(BLACK.stroke_width(3)));
-        // C follows its schedule: a step line.
-        let mut steps = Vec::new();
-        for (k, (&t, &cdb)) in s.time_s.iter().zip(&s.threshold_db).enumerate() {
-            if k > 0 && cdb != s.threshold_db[k - 1] {
-                steps.push((t - d.scenario.mission.slot_s / 2.0, s.threshold_db[k - 1]));
-                steps.push((t - d.scenario.mission.slot_s / 2.0, cdb));
-            }
-            if k == 0 || k == s.time_s.len() - 1 {
-                steps.push((t, cdb));
-            }
-        }
-        c.draw_series(DashedLineSeries::new(steps, 10, 6, LIMIT.stroke_width(2)))?
-            .label("threshold C (10)")
-            .legend(line_glyph(LIMIT.stroke_width(2)));
-        legend(&mut c, SeriesLabelPosition::UpperRight)
+        draw_line(&mut c, s.time_s.iter().copied().zip(s.min_snr_db()), SOLID_BLACK, 1.0, 3)?;
+        let steps = threshold_steps(&s.time_s, &s.threshold_db, d.scenario.mission.slot_s / 2.0);
+        draw_line(&mut c, steps, LIMIT_PEN, 1.0, 2)
     }
 }
 
 /// (d) CDF of the disguise metric (7) per UAV.
 pub struct DisguiseCdf<'a, 'b>(pub &'b RunData<'a>);
 
-impl Figure for DisguiseCdf<'_, '_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let d = self.0;
-        let sorted: Vec<Vec<f64>> = (0..d.scenario.uavs.len()).map(|i| d.series.disguise_sorted(i)).collect();
-        let (lo, hi) = extent(sorted.iter().flatten().copied());
-        let top = headroom(0.0, 1.02, sorted.len(), 480.0);
-        let y_fmt = |v: &f64| if *v > 1.0 + 1e-9 { String::new() } else { tick(v) };
-        let mut c = chart(root, &title(d, "(d) CDF of disguise g_ij (7)"))
-            .build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..top)?;
-        c.configure_mesh()
-            .x_desc("g_ij = (η·|Δα| + |Δd|)/τ (m/s; angle term weighted by η)")
-            .y_desc("CDF (share of steps × nodes)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&y_fmt)
-            .label_style(font(TICK))
-            .axis_desc_style(font(AXIS))
-            .light_line_style(BLACK.mix(0.05))
-            .draw()?;
-        for (i, v) in sorted.iter().enumerate() {
-            let col = uav_color(i);
-            let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
-            c.draw_series(LineSeries::new(ecdf(v, 600), col.stroke_width(2)))?
-                .label(format!("{} (mean {mean:.2})", d.scenario.uavs[i].name))
-                .legend(line_glyph(col.stroke_width(3)));
+impl DisguiseCdf<'_, '_> {
+    fn sorted(&self) -> Vec<Vec<f64>> {
+        (0..self.0.scenario.uavs.len()).map(|i| self.0.series.disguise_sorted(i)).collect()
+    }
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn pooled(sorted: &[Vec<f64>]) -> Vec<f64> {
+    let mut all: Vec<f64> = sorted.iter().flatten().copied().collect();
+    all.sort_by(f64::total_cmp);
+    all
+}
+
+impl Panel for DisguiseCdf<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, "(d) CDF of disguise g_ij (7)")
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        let sorted = self.sorted();
+        let names = self.0.uav_names();
+        let mut e = series_entries(&names, |i| format!("{} (mean {:.2})", names[i], mean(&sorted[i])), uav_pen);
+        if names.len() > LARGE_TEAM {
+            e.push(Entry::new(format!("all UAVs (mean {:.2})", mean(&pooled(&sorted))), Glyph::Line(SOLID_BLACK, 3)));
         }
-        legend(&mut c, SeriesLabelPosition::UpperLeft)
+        e
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let sorted = self.sorted();
+        let (lo, hi) = extent(sorted.iter().flatten().copied());
+        // A CDF runs from 0 to 1: the axis shows exactly that.
+        let mut c = plot_chart(area).build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..1.0)?;
+        mesh(
+            &mut c,
+            "g_ij = (η·|Δα| + |Δd|)/τ (m/s; angle term weighted by η)",
+            "CDF (share of steps × nodes)",
+            &tick,
+        )?;
+        for (i, v) in sorted.iter().enumerate() {
+            draw_line(&mut c, ecdf(v, 600), uav_pen(i), 1.0, 2)?;
+        }
+        if sorted.len() > LARGE_TEAM {
+            draw_line(&mut c, ecdf(&pooled(&sorted), 600), SOLID_BLACK, 1.0, 3)?;
+        }
+        Ok(())
     }
 }
 
 /// (e) Minimum separation against time.
 pub struct Separation<'a, 'b>(pub &'b RunData<'a>);
 
-impl Figure for Separation<'_, '_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let d = self.0;
-        let s = &d.series;
-        let t1 = *s.time_s.last().unwrap_or(&1.0);
+fn separation_entries(d_safe_m: f64, lone: bool, what: &str) -> Vec<Entry> {
+    let mut e = Vec::new();
+    if !lone {
+        e.push(Entry::new(what, Glyph::Line(SOLID_BLACK, 2)));
+    }
+    e.push(Entry::new(format!("d_safe = {d_safe_m} m"), Glyph::Line(LIMIT_PEN, 2)));
+    e
+}
+
+/// A separation plot: `sep` against `time_s` (empty for a lone UAV) with d_safe.
+fn plot_separation<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    time_s: &[f64],
+    sep: &[f64],
+    d_safe_m: f64,
+    y_desc: &str,
+) -> DrawResult<DB> {
+    let t1 = *time_s.last().unwrap_or(&1.0);
+    let (_, hi) = extent(sep.iter().copied().chain([d_safe_m]));
+    let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, 0.0..hi * 1.05)?;
+    mesh(&mut c, "time t (s)", y_desc, &tick)?;
+    if sep.is_empty() {
+        c.draw_series(std::iter::once(Text::new(
+            "one UAV: no pairs to separate",
+            (0.3 * t1, 0.6 * hi),
+            font(20).color(&BLACK.mix(0.7)),
+        )))?;
+    } else {
+        draw_line(&mut c, decimate(time_s, sep, FINE_BUCKETS, Keep::Lowest), SOLID_BLACK, 1.0, 2)?;
+    }
+    draw_line(&mut c, [(0.0, d_safe_m), (t1, d_safe_m)], LIMIT_PEN, 1.0, 2)
+}
+
+impl Panel for Separation<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, "(e) Minimum separation (11)")
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        let s = &self.0.series;
+        separation_entries(s.d_safe_m, s.min_separation_m.is_none(), "min δ_ih over UAV pairs")
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let s = &self.0.series;
         let sep = s.min_separation_m.as_deref().unwrap_or(&[]);
-        let (_, hi) = extent(sep.iter().copied().chain([s.d_safe_m]));
-        let top = headroom(0.0, hi * 1.05, 2, 500.0);
-        let mut c = chart(root, &title(d, "(e) Minimum separation (11)")).build_cartesian_2d(0.0..t1, 0.0..top)?;
-        c.configure_mesh()
-            .x_desc("time t (s)")
-            .y_desc("min over pairs δ_ih (m)")
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .label_style(font(TICK))
-            .axis_desc_style(font(AXIS))
-            .light_line_style(BLACK.mix(0.05))
-            .draw()?;
-        if sep.is_empty() {
-            c.draw_series(std::iter::once(Text::new(
-                "one UAV: no pairs to separate",
-                (0.3 * t1, 0.6 * hi),
-                font(20).color(&BLACK.mix(0.7)),
-            )))?;
-        } else {
-            c.draw_series(LineSeries::new(s.time_s.iter().copied().zip(sep.iter().copied()), BLACK.stroke_width(2)))?
-                .label("min δ_ih over UAV pairs")
-                .legend(line_glyph(BLACK.stroke_width(2)));
+        plot_separation(area, &s.time_s, sep, s.d_safe_m, "min over pairs δ_ih (m)")
+    }
+}
+
+/// The mission at every fine instant: the flown track (`flight`) or (13)'s straight segments
+/// between slot states (`ideal`), with the figures the between-slot panels draw.
+pub struct FineData<'a> {
+    /// The scenario as run.
+    pub scenario: &'a Scenario,
+    /// Flown track or sampled segments.
+    pub source: TrackSource,
+    /// h, s.
+    pub step_s: f64,
+    /// t of every fine instant, s.
+    pub time_s: Vec<f64>,
+    /// F_j of (3), dB: `snr_db[j][k]` at node j and instant k.
+    pub snr_db: Vec<Vec<f64>>,
+    /// C at each instant (that of step ⌈k/n⌉).
+    pub threshold_db: Vec<f64>,
+    /// min over pairs of δ_ih at each instant; `None` for a lone UAV.
+    pub min_separation_m: Option<Vec<f64>>,
+    /// ‖p_i(t) − r_i(t)‖ per UAV and instant, m: flown against planned position (`flight` only).
+    pub tracking_error_m: Option<Vec<Vec<f64>>>,
+}
+
+impl<'a> FineData<'a> {
+    /// The fine-instant figures of `record`: its flown track, or, for an ideal run, (13)'s
+    /// segments sampled at the between-slot step (coarser for huge missions, so that at most
+    /// [`MAX_FIGURE_SAMPLES`] samples are computed).
+    pub fn new(scenario: &'a Scenario, record: &MissionRecord) -> Self {
+        match &record.track {
+            Some(track) => Self::of_track(scenario, track, TrackSource::Flight),
+            None => {
+                let per_uav = scenario.uavs.len().max(1).saturating_mul(scenario.mission.total_steps().max(1));
+                let n = segment_samples_per_slot(scenario).min(MAX_FIGURE_SAMPLES / per_uav).max(1);
+                Self::of_track(scenario, &segments(scenario, &record.trajectory, n), TrackSource::Segments)
+            }
         }
-        c.draw_series(DashedLineSeries::new([(0.0, s.d_safe_m), (t1, s.d_safe_m)], 10, 6, LIMIT.stroke_width(2)))?
-            .label(format!("d_safe = {} m", s.d_safe_m))
-            .legend(line_glyph(LIMIT.stroke_width(2)));
-        legend(&mut c, SeriesLabelPosition::UpperRight)
+    }
+
+    fn of_track(scenario: &'a Scenario, track: &FineTrack, source: TrackSource) -> Self {
+        let instants = track.instants();
+        let n = track.per_slot.max(1);
+        let budget = LinkBudget::new(&scenario.channel);
+        let mut positions: Vec<Point> = vec![[0.0; 3]; track.samples.len()];
+        let mut snr_db = vec![Vec::with_capacity(instants); scenario.nodes.len()];
+        let mut sep = Vec::with_capacity(instants);
+        let mut threshold_db = Vec::with_capacity(instants);
+        for k in 0..instants {
+            for (p, s) in positions.iter_mut().zip(&track.samples) {
+                *p = s[k].position_m;
+            }
+            for (j, q) in scenario.nodes.iter().enumerate() {
+                snr_db[j].push(linear_to_db(budget.combined(&positions, &q.position_m)));
+            }
+            threshold_db.push(scenario.eavesdropping.threshold_db_at(k.div_ceil(n)));
+            if let Some(d) = min_separation_m(&positions) {
+                sep.push(d);
+            }
+        }
+        let tracking_error_m = (source == TrackSource::Flight).then(|| {
+            track.samples.iter().map(|s| s.iter().map(|f| distance(&f.position_m, &f.reference_m)).collect()).collect()
+        });
+        Self {
+            scenario,
+            source,
+            step_s: track.step_s,
+            time_s: (0..instants).map(|k| track.time_s(k)).collect(),
+            snr_db,
+            threshold_db,
+            min_separation_m: (track.samples.len() > 1).then_some(sep),
+            tracking_error_m,
+        }
+    }
+
+    /// The minimum over nodes of F_j at each instant.
+    pub fn min_snr_db(&self) -> Vec<f64> {
+        (0..self.time_s.len()).map(|k| self.snr_db.iter().map(|s| s[k]).fold(f64::INFINITY, f64::min)).collect()
+    }
+
+    /// What the instants are, for captions.
+    pub fn source_note(&self) -> String {
+        match self.source {
+            TrackSource::Flight => format!("the flown track of model (1), every h = {} s", self.step_s),
+            _ => format!("(13)'s straight segments between slot states, sampled every h = {} s", self.step_s),
+        }
+    }
+}
+
+/// Tracking error against time (`flight` only).
+pub struct TrackingError<'a, 'b>(pub &'b FineData<'a>, pub &'static str);
+
+impl TrackingError<'_, '_> {
+    fn errors(&self) -> &[Vec<f64>] {
+        self.0.tracking_error_m.as_deref().unwrap_or(&[])
+    }
+}
+
+impl Panel for TrackingError<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, &format!("{} Tracking error", self.1))
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        let names: Vec<String> = self.0.scenario.uavs.iter().map(|u| u.name.clone()).collect();
+        let errors = self.errors();
+        let max = |i: usize| errors.get(i).map_or(0.0, |e| e.iter().copied().fold(0.0, f64::max));
+        let mut e = series_entries(&names, |i| format!("{} (max {:.1} m)", names[i], max(i)), uav_pen);
+        if names.len() > LARGE_TEAM {
+            e.push(Entry::new("max over UAVs", Glyph::Line(SOLID_BLACK, 3)));
+        }
+        e
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let f = self.0;
+        let t1 = *f.time_s.last().unwrap_or(&1.0);
+        let (_, hi) = extent(self.errors().iter().flatten().copied().chain([1e-3]));
+        let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, 0.0..hi * 1.05)?;
+        mesh(&mut c, "time t (s)", "‖p_i(t) − r_i(t)‖ (m)", &tick)?;
+        let errors = self.errors();
+        for (i, e) in errors.iter().enumerate() {
+            draw_line(&mut c, decimate(&f.time_s, e, FINE_BUCKETS, Keep::Highest), uav_pen(i), 1.0, 2)?;
+        }
+        if errors.len() > LARGE_TEAM {
+            let worst: Vec<f64> =
+                (0..f.time_s.len()).map(|k| errors.iter().map(|e| e[k]).fold(0.0, f64::max)).collect();
+            draw_line(&mut c, decimate(&f.time_s, &worst, FINE_BUCKETS, Keep::Highest), SOLID_BLACK, 1.0, 3)?;
+        }
+        Ok(())
+    }
+}
+
+/// F_j at every fine instant.
+pub struct SnrBetween<'a, 'b>(pub &'b FineData<'a>, pub &'static str);
+
+impl Panel for SnrBetween<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, &format!("{} SNR F_j between slots (4)", self.1))
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        snr_entries(self.0.scenario)
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let f = self.0;
+        let t1 = *f.time_s.last().unwrap_or(&1.0);
+        let (lo, hi) = extent(f.snr_db.iter().flatten().copied().chain(f.threshold_db.iter().copied()));
+        let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, padded(lo, hi, 0.05))?;
+        mesh(&mut c, "time t (s)", "F_j (dB)", &tick)?;
+        for (j, snr) in f.snr_db.iter().enumerate() {
+            draw_line(&mut c, decimate(&f.time_s, snr, FINE_BUCKETS, Keep::Lowest), node_pen(j), 0.8, 2)?;
+        }
+        draw_line(&mut c, decimate(&f.time_s, &f.min_snr_db(), FINE_BUCKETS, Keep::Lowest), SOLID_BLACK, 1.0, 3)?;
+        let steps = threshold_steps(&f.time_s, &f.threshold_db, 0.0);
+        draw_line(&mut c, steps, LIMIT_PEN, 1.0, 2)
+    }
+}
+
+/// The smallest separation at every fine instant.
+pub struct SeparationBetween<'a, 'b>(pub &'b FineData<'a>, pub &'static str);
+
+impl Panel for SeparationBetween<'_, '_> {
+    fn title(&self) -> String {
+        title(self.0.scenario, &format!("{} Minimum separation between slots (5)", self.1))
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        separation_entries(
+            self.0.scenario.safety.d_safe_m,
+            self.0.min_separation_m.is_none(),
+            "min δ_ih over UAV pairs",
+        )
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let f = self.0;
+        let sep = f.min_separation_m.as_deref().unwrap_or(&[]);
+        plot_separation(area, &f.time_s, sep, f.scenario.safety.d_safe_m, "min over pairs δ_ih (m)")
     }
 }
