@@ -100,7 +100,10 @@ impl Staged {
         let moved = |e: std::io::Error| anyhow::anyhow!("cannot move results to {}: {e}", self.target.display());
         if self.target.exists() {
             if !self.target.is_dir() || !replaceable(&self.target)? {
-                anyhow::bail!("{} changed during the run and is no longer an umbra output directory; nothing written", self.target.display());
+                anyhow::bail!(
+                    "{} changed during the run and is no longer an umbra output directory; nothing written",
+                    self.target.display()
+                );
             }
             let old = self.staging.with_extension("umbra-old");
             fs::rename(&self.target, &old).map_err(moved)?;

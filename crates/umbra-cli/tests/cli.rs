@@ -264,7 +264,7 @@ mod runs {
         assert!(o.status.success(), "{}", stderr(&o));
         assert_eq!(std::fs::read(a.join("trajectory.csv")).unwrap(), std::fs::read(b.join("trajectory.csv")).unwrap());
 
-        let o = umbra(&["evaluate", copy.to_str().unwrap(), a.join("trajectory.csv").to_str().unwrap()]);
+        let o = umbra(&["evaluate", copy.to_str().unwrap(), a.join("trajectory.csv").to_str().unwrap(), "--json"]);
         assert!(o.status.success(), "{}", stderr(&o));
         let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         let m: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("metrics.json")).unwrap()).unwrap();
@@ -279,6 +279,8 @@ mod runs {
             "per_uav",
             "per_node",
             "dynamics",
+            "violations",
+            "start_matches_scenario",
         ] {
             assert_eq!(ev[k], m[k], "{k}");
         }
@@ -465,7 +467,8 @@ mod experiments {
         assert!(o.status.success(), "{}", stderr(&o));
         let csv = std::fs::read_to_string(out.join("fig3.csv")).unwrap();
         assert!(csv.starts_with("pattern,mean_disguise,ci95,runs,paper\nstraight line,"), "{csv}");
-        assert!(out.join("table4.csv").is_file(), "earlier files stay");
+        assert!(!out.join("table4.csv").exists(), "the directory holds one run's files: table4.csv went with its run");
+        assert!(out.join(".umbra-output").is_file());
         let o = umbra(&["reproduce", "table9"]);
         assert_eq!(o.status.code(), Some(2));
     }

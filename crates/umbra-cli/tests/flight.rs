@@ -161,8 +161,12 @@ fn ideal_runs_check_between_slots_on_the_segments() {
     // `evaluate` does the same for any trajectory.csv.
     let o = umbra(&["evaluate", c5.to_str().unwrap(), out.join("trajectory.csv").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "the shortened run does not fit the 10-interval scenario");
-    let o =
-        umbra(&["evaluate", out.join("scenario.toml").to_str().unwrap(), out.join("trajectory.csv").to_str().unwrap()]);
+    let o = umbra(&[
+        "evaluate",
+        out.join("scenario.toml").to_str().unwrap(),
+        out.join("trajectory.csv").to_str().unwrap(),
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(ev["continuous"], m["continuous"]);

@@ -50,9 +50,7 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     staged.write("timing.json", files::timing_json(&record, threads)?)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
     let report = args.report || path.is_none();
-    if report {
-        crate::report::write_run(&staged, &scenario, &eval, &record)?;
-    }
+    let written = if report { crate::report::write_run(&staged, &scenario, &eval, &record)? } else { Vec::new() };
     let out = staged.commit()?;
 
     print_summary(&scenario, &eval, &record);
@@ -63,10 +61,11 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         out.display()
     );
     if report {
-        outln!(
-            "  wrote {}/report.html and figures/{{tracks, altitude, snr, disguise_cdf, separation}}.{{svg, png}}",
-            out.display()
-        );
+        let figures: Vec<&str> = written
+            .iter()
+            .filter_map(|n| n.strip_prefix("figures/").and_then(|n| n.strip_suffix(".svg")))
+            .collect();
+        outln!("  wrote {}/report.html and figures/{{{}}}.{{svg, png}}", out.display(), figures.join(", "));
     }
     Ok(())
 }
@@ -159,10 +158,9 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             _ => None,
         }),
         ("step 0 differs from the scenario's start", c.start, &|v| match *v {
-            Violation::Start { uav: i, position_error_m, heading_error_rad } => Some(format!(
-                "{}: {position_error_m:.3} m and {heading_error_rad:.4} rad from its start",
-                uav(i)
-            )),
+            Violation::Start { uav: i, position_error_m, heading_error_rad } => {
+                Some(format!("{}: {position_error_m:.3} m and {heading_error_rad:.4} rad from its start", uav(i)))
+            }
             _ => None,
         }),
     ];
@@ -171,10 +169,7 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             continue;
         }
         let expected = flight && what.contains("(13)");
-        outln!(
-            "     {count} {what}{}",
-            if expected { " (expected: flight flies model (1), not (13))" } else { "" }
-        );
+        outln!("     {count} {what}{}", if expected { " (expected: flight flies model (1), not (13))" } else { "" });
         if expected {
             continue;
         }
@@ -183,7 +178,10 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             outln!("       {line}");
         }
         if count > SHOWN_VIOLATIONS.min(listed.len()) {
-            outln!("       … (every one in `umbra evaluate … --json`, up to {})", umbra::evaluate::MAX_LISTED_VIOLATIONS);
+            outln!(
+                "       … (every one in `umbra evaluate … --json`, up to {})",
+                umbra::evaluate::MAX_LISTED_VIOLATIONS
+            );
         }
     }
 }
