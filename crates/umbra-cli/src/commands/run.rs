@@ -61,10 +61,8 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         out.display()
     );
     if report {
-        let figures: Vec<&str> = written
-            .iter()
-            .filter_map(|n| n.strip_prefix("figures/").and_then(|n| n.strip_suffix(".svg")))
-            .collect();
+        let figures: Vec<&str> =
+            written.iter().filter_map(|n| n.strip_prefix("figures/").and_then(|n| n.strip_suffix(".svg"))).collect();
         outln!("  wrote {}/report.html and figures/{{{}}}.{{svg, png}}", out.display(), figures.join(", "));
     }
     Ok(())
