@@ -6,6 +6,7 @@
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
+//! - `regressions`: the library's conventions, one test per defect they guard against.
 
 mod evaluator;
 mod fixtures;
@@ -13,3 +14,4 @@ mod flight;
 mod missions;
 mod planners;
 mod properties;
+mod regressions;
