@@ -16,7 +16,7 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// The "Done when" command of issue 7, on a shorter mission (3 intervals, R = 1000).
+/// The documented flight example (docs/flight.md), on a shorter mission (3 intervals, R = 1000).
 fn done_when(out: &Path, threads: &str) -> Output {
     let c5 = repo("scenarios/paper/case5.toml");
     umbra(&[

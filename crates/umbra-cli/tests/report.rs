@@ -50,7 +50,7 @@ fn short_report(out: &Path) {
     ok(&o);
 }
 
-/// The full Case 5 run of the acceptance check (10 intervals; about half a second in release).
+/// The full Case 5 run with its report (10 intervals; about half a second in release).
 fn case5_report(out: &Path) {
     ok(&umbra(&["run", &repo("scenarios/paper/case5.toml"), "--report", "--out", out.to_str().unwrap()]));
 }

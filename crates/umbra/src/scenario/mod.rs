@@ -609,6 +609,18 @@ impl Scenario {
             for (axis, v) in ["x", "y", "z"].iter().zip(n.position_m) {
                 finite(&format!("{} ({axis})", key("position_m")), v)?;
             }
+            // A node inside the band could be flown through: d_ij = 0 makes (3) infinite.
+            let z = n.position_m[2];
+            if a.contains(z) {
+                return Err(ScenarioError::new(
+                    key("position_m"),
+                    format!(
+                        "the node's altitude {z} m lies inside the airspace [{}, {}] m, where a UAV could fly through it; \
+                         nodes must lie below z_min_m (or above z_max_m)",
+                        a.z_min_m, a.z_max_m
+                    ),
+                ));
+            }
         }
         for (k, (name, key)) in names.iter().enumerate() {
             if let Some((_, first)) = names[..k].iter().find(|(n, _)| n == name) {

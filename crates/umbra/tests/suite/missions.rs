@@ -29,8 +29,14 @@ fn cases_1_and_5_fly_and_evaluate_consistently() {
         // The whole-run figures are the interval figures aggregated.
         let obj: f64 = e.intervals.iter().map(|iv| iv.objective).sum();
         assert!((e.objective - obj).abs() < 1e-12 * (1.0 + obj));
-        assert!(e.eavesdropping_ratio >= 0.0 && e.eavesdropping_ratio <= 1.0);
-        assert!(e.mean_disguise > 0.0);
+        // E is the share of steps at which every node hears C: the intervals' counts over K·L,
+        // and no node's own share can be lower.
+        let ok: usize = e.intervals.iter().map(|iv| iv.eavesdropping_steps).sum();
+        assert_eq!(e.eavesdropping_ratio, ok as f64 / e.steps as f64);
+        assert!(e.nodes.iter().all(|n| n.eavesdropping_ratio >= e.eavesdropping_ratio));
+        // D is the mean over UAVs of each UAV's mean over nodes and steps (equal weights).
+        let per_uav = e.uavs.iter().map(|u| u.mean_disguise).sum::<f64>() / e.uavs.len() as f64;
+        assert!((e.mean_disguise - per_uav).abs() < 1e-12 * e.mean_disguise, "{} vs {per_uav}", e.mean_disguise);
     }
 }
 

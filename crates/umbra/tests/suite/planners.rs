@@ -11,7 +11,7 @@ use umbra::scenario::PlannerKind;
 /// shares are exact; measured: rrt 52/52, rrt-paper 48/52, random 39/52, complete 8/10.
 const EXPECTATIONS: [(PlannerKind, f64, usize); 4] = [
     (PlannerKind::Rrt, 1.0, 4),
-    // Algorithm 1 as published dead-ends, more often over longer missions (issue 4).
+    // Algorithm 1 as published dead-ends, more often over longer missions (docs/planners.md).
     (PlannerKind::RrtPaper, 0.85, 4),
     // Random flight enforces nothing.
     (PlannerKind::Random, 0.6, 4),

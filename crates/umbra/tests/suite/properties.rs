@@ -54,11 +54,12 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
 
-    /// On random scenarios, rrt-paper never panics, flies only moves of (13), and the
-    /// evaluator's per-interval figures equal the planner's own claims.
+    /// On random scenarios, rrt and rrt-paper never panic, fly only moves of (13), and the
+    /// evaluator's per-interval figures equal the planners' own claims; over missions of at
+    /// least 5 intervals, rrt never leaves its certified set once it is in it.
     #[test]
     fn evaluator_agrees_with_planner_claims(
-        uavs in 1usize..4, nodes in 1usize..4, slots in 1usize..8, intervals in 1usize..3,
+        uavs in 1usize..4, nodes in 1usize..4, slots in 1usize..8, intervals in 5usize..8,
         samples in 1usize..300, paths in 1usize..8, combinations in 1usize..30,
         layout in proptest::collection::vec(0.0..1.0f64, 12),
         seed in any::<u64>(),
