@@ -1,4 +1,4 @@
-//! Benchmarks of the planning hot paths (issue 5). Run with
+//! Benchmarks of the planning hot paths. Run with
 //! `cargo bench -p umbra --features bench --bench planning`.
 
 use divan::{Bencher, black_box};

@@ -294,7 +294,7 @@ fn grow(
 }
 
 /// The exact combination search over per-UAV candidates.
-struct Search<'a> {
+struct CombinationSearch<'a> {
     model: &'a Model,
     sets: &'a [Vec<Cand>],
     /// Linear thresholds per slot, with a relative slack so pruning never cuts a feasible
@@ -317,7 +317,7 @@ struct Search<'a> {
     best: Option<(f64, Vec<usize>)>,
 }
 
-impl<'a> Search<'a> {
+impl<'a> CombinationSearch<'a> {
     fn new(
         model: &'a Model,
         sets: &'a [Vec<Cand>],
@@ -524,11 +524,11 @@ impl<'a> Search<'a> {
 /// One interval's candidate paths per UAV: what tree growth and path selection produce and
 /// the combination search consumes.
 #[derive(Clone, Debug)]
-pub struct CandidateSets {
+pub struct RrtCandidates {
     sets: Vec<Vec<Cand>>,
 }
 
-impl CandidateSets {
+impl RrtCandidates {
     /// Candidates per UAV.
     pub fn sizes(&self) -> Vec<usize> {
         self.sets.iter().map(Vec::len).collect()
@@ -549,7 +549,7 @@ impl Planner for Rrt {
 impl Rrt {
     /// Tree growth and path selection for every UAV, in parallel (each UAV has its own
     /// streams, so the result does not depend on the thread count).
-    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> CandidateSets {
+    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> RrtCandidates {
         let k = problem.interval;
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
@@ -566,11 +566,11 @@ impl Rrt {
                 self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams)
             })
             .collect();
-        CandidateSets { sets }
+        RrtCandidates { sets }
     }
 
     /// The combination search over `sets`, then the fallback.
-    pub fn choose(&mut self, sets: &CandidateSets, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    pub fn choose(&mut self, sets: &RrtCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
         let sets = &sets.sets;
         let k = problem.interval;
         let n = self.model.uav_count();
@@ -580,7 +580,8 @@ impl Rrt {
             |chosen: &[usize]| -> Vec<&Candidate> { chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect() };
 
         for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
-            let mut search = Search::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
+            let mut search =
+                CombinationSearch::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
             if certify {
                 // The all-loiter plan is certified whenever the last plan was: start from it,
                 // so the guarantee does not depend on the search budget.

@@ -40,11 +40,11 @@ pub struct RrtPaper {
 
 /// One interval's candidate paths per UAV (lines 1–4 of Algorithm 1), for lines 5–11.
 #[derive(Clone, Debug)]
-pub struct CandidateSets {
+pub struct PaperCandidates {
     sets: Vec<UavCandidates>,
 }
 
-impl CandidateSets {
+impl PaperCandidates {
     /// Candidates per UAV.
     pub fn sizes(&self) -> Vec<usize> {
         self.sets.iter().map(|s| s.candidates.len()).collect()
@@ -149,9 +149,9 @@ impl Planner for RrtPaper {
 impl RrtPaper {
     /// Lines 1–4: the trees are independent, so they grow in parallel; each has its own
     /// stream, so the result does not depend on the thread count.
-    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> CandidateSets {
+    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> PaperCandidates {
         let k = problem.interval;
-        CandidateSets {
+        PaperCandidates {
             sets: (0..self.model.uav_count())
                 .into_par_iter()
                 .map(|i| self.candidates_for(i, &problem.start[i], k, streams))
@@ -160,7 +160,7 @@ impl RrtPaper {
     }
 
     /// Lines 5–11: γ random combinations of `sets`, and the fallback.
-    pub fn choose(&self, sets: &CandidateSets, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    pub fn choose(&self, sets: &PaperCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
         let sets = &sets.sets;
         let k = problem.interval;
         let thresholds = problem.thresholds_db();
