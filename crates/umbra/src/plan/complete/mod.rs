@@ -19,8 +19,9 @@
 //! - **Incumbents.** rrt-paper's plan when `warm_start` is on and it is feasible; children
 //!   are tried best bound first, so the first descent is a greedy plan.
 //! - **Budget.** `budget_nodes` expanded nodes (deterministic) and optionally `budget_s`
-//!   seconds; the status says whether the optimum was proved ([`PlanStatus::Optimal`]) or
-//!   not ([`PlanStatus::BestFound`], with a proven bound and gap), or why no plan was found.
+//!   seconds per interval, shared by the search and, when it finds no plan, the diagnosis of
+//!   why; the status says whether the optimum was proved ([`PlanStatus::Optimal`]) or not
+//!   ([`PlanStatus::BestFound`], with a proven bound and gap), or why no plan was found.
 //!
 //! The search is in `search.rs`, its bounds in `bounds.rs`, the causes of infeasibility in
 //! `diagnosis.rs`.
@@ -105,8 +106,10 @@ impl Planner for Complete {
             return plan;
         }
 
-        // No feasible plan: find out why, and what to fly instead.
-        let diag = diagnose(model, start, &thresholds, self.budget_nodes, deadline);
+        // No feasible plan: find out why, and what to fly instead, within what the search left
+        // of the interval's budget.
+        let left = self.budget_nodes.saturating_sub(out.nodes);
+        let diag = diagnose(model, start, &thresholds, left, deadline);
         let mut fallbacks: Vec<(Vec<Candidate>, Score)> = warm.into_iter().collect();
         fallbacks.extend(diag.plans.iter().map(|c| build(model, start, &thresholds, c)));
         if fallbacks.is_empty() {

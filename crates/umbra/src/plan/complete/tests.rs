@@ -246,9 +246,8 @@ fn budgets_give_proven_bounds_and_never_a_worse_plan() {
             let plan = run(&s);
             let r = plan.search.unwrap();
             let label = format!("warm={warm} budget={budget}");
-            // The search stays within its budget; a diagnosis after it within another.
-            let most = if plan.status.is_infeasible() { 2 * budget } else { budget };
-            assert!(r.nodes <= most, "{label}: {} nodes", r.nodes);
+            // The search and any diagnosis after it share the budget.
+            assert!(r.nodes <= budget, "{label}: {} nodes", r.nodes);
             assert!(plan.states[0].len() == 12 && plan.controls[0].len() == 12, "{label}");
             // The bound is proven: it is at least the true optimum.
             assert!(r.bound >= best - 1e-12, "{label}: bound {} below the optimum {best}", r.bound);
@@ -275,13 +274,51 @@ fn budgets_give_proven_bounds_and_never_a_worse_plan() {
     assert_eq!(plan.states[0].len(), 12);
 }
 
+/// One node budget per interval: the diagnosis gets only what the search left of it, whether
+/// the search proved infeasibility or ran out, and still names a cause and returns a plan.
+#[test]
+fn complete_diagnosis_shares_the_interval_budget() {
+    let hard = |case: &str, slots: usize, threshold_db: f64, scale: f64, budget: u64| {
+        let mut s = shortened(case, slots, 5);
+        s.eavesdropping.threshold_db = threshold_db;
+        s.uavs.iter_mut().for_each(|u| u.mean_distance_min_m *= scale);
+        s.planner.warm_start = false;
+        s.planner.budget_nodes = budget;
+        s.validate().unwrap();
+        s
+    };
+    // Proven infeasible within the budget; a separate diagnosis budget made it 201 nodes.
+    let proven = hard(scenarios::CASE3, 15, 7.0, 1.6, 200);
+    let plan = run(&proven);
+    let r = plan.search.unwrap();
+    assert_eq!((r.bound, r.gap), (f64::NEG_INFINITY, 0.0), "infeasibility is proven");
+    assert!(r.nodes <= 200, "{} nodes", r.nodes);
+    // With ten times the budget the diagnosis decides every relaxation: the same cause.
+    let ample = run(&hard(scenarios::CASE3, 15, 7.0, 1.6, 2000));
+    assert!(ample.search.unwrap().nodes < 2000);
+    assert_eq!(ample.status, PlanStatus::Infeasible(Infeasibility::Eavesdropping));
+    assert_eq!(plan.status, ample.status);
+    // The search spends the whole budget without a plan: nothing is left, and the cause is
+    // the documented unproven one. A separate diagnosis budget made it 4000 nodes.
+    let spent = hard(scenarios::CASE4, 8, 4.0, 1.3, 2000);
+    let plan = run(&spent);
+    let r = plan.search.unwrap();
+    assert_eq!(r.nodes, 2000);
+    assert_eq!(r.gap, f64::INFINITY, "not proven");
+    assert_eq!(plan.status, PlanStatus::Infeasible(Infeasibility::Eavesdropping));
+    // No relaxation was searched and warm start is off: straight and level flight, all 8 slots.
+    assert_eq!((plan.states.len(), plan.controls.len()), (2, 2));
+    assert!(plan.states.iter().all(|p| p.len() == 8));
+    assert!(plan.controls.iter().flatten().all(|c| *c == Control::STRAIGHT));
+}
+
 #[test]
 fn large_teams_return_within_budget() {
     let mut s = shortened(scenarios::CASE6, 15, 5);
     s.planner.budget_nodes = 5000;
     let plan = run(&s);
     let r = plan.search.unwrap();
-    assert!(r.nodes <= 5000 + 5000, "search and diagnosis each stay within the budget: {}", r.nodes);
+    assert!(r.nodes <= 5000, "search and diagnosis together stay within the budget: {}", r.nodes);
     assert!(plan.states.iter().all(|p| p.len() == 15) && plan.states.len() == 5);
     if plan.status == PlanStatus::BestFound {
         assert!(r.bound >= plan.claim.objective);
