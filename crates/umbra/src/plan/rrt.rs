@@ -306,9 +306,13 @@ struct CombinationSearch<'a> {
     snr_suffix: Vec<Vec<f64>>,
     cert_suffix: Vec<Vec<f64>>,
     obj_suffix: Vec<f64>,
-    /// (11) compatibility cache per (i, h < i) pair: 0 unknown, 1 compatible, 2 not.
+    /// (11) cache, one row per candidate (candidate a of UAV i is number `offsets[i] + a`):
+    /// one cell per candidate of the UAVs before i, 0 unknown, 1 compatible, 2 not. A row is
+    /// allocated when the search first checks its candidate, so candidates never tried cost
+    /// nothing: the search touches few of them, while all rows together would hold
+    /// Σ_i |cands_i|·Σ_{h<i} |cands_h| cells.
     compat: Vec<Vec<u8>>,
-    /// offsets[h]: the candidates of UAVs before h, for indexing `compat`.
+    /// offsets[h]: the candidates of UAVs before h, for numbering all candidates.
     offsets: Vec<usize>,
     thresholds_db: &'a [f64],
     cert_db: f64,
@@ -358,7 +362,6 @@ impl<'a> CombinationSearch<'a> {
                 Some(*acc)
             }))
             .collect();
-        let compat = (0..n).map(|i| vec![0u8; sets[i].len() * offsets[i]]).collect();
         Self {
             model,
             sets,
@@ -368,7 +371,7 @@ impl<'a> CombinationSearch<'a> {
             snr_suffix,
             cert_suffix,
             obj_suffix,
-            compat,
+            compat: vec![Vec::new(); offsets[n]],
             offsets,
             thresholds_db,
             cert_db,
@@ -383,15 +386,26 @@ impl<'a> CombinationSearch<'a> {
         c.path.mean_distance_margin_m >= 0.0 && (!certify || (c.loiter.is_some() && c.cert_distance_ok))
     }
 
-    /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
-    /// certifying, on the circles.
+    /// (11) between candidate a of UAV i and candidate b of UAV h < i, from the cache, which
+    /// computes it on first use.
     fn compatible(&mut self, i: usize, a: usize, h: usize, b: usize) -> bool {
-        let idx = a * self.offsets[i] + self.offsets[h] + b;
-        match self.compat[i][idx] {
+        let (row, cell) = (self.offsets[i] + a, self.offsets[h] + b);
+        if self.compat[row].is_empty() {
+            self.compat[row] = vec![0; self.offsets[i]];
+        }
+        match self.compat[row][cell] {
             1 => return true,
             2 => return false,
             _ => {}
         }
+        let ok = self.pair_ok(i, a, h, b);
+        self.compat[row][cell] = if ok { 1 } else { 2 };
+        ok
+    }
+
+    /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
+    /// certifying, on the circles.
+    fn pair_ok(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
         let (ca, cb) = (&self.sets[i][a], &self.sets[h][b]);
         let d_safe = self.model.d_safe_m;
         let d2 = d_safe * d_safe;
@@ -407,7 +421,6 @@ impl<'a> CombinationSearch<'a> {
                 _ => false,
             };
         }
-        self.compat[i][idx] = if ok { 1 } else { 2 };
         ok
     }
 
@@ -705,6 +718,65 @@ mod tests {
             statuses.iter().position(|s| *s == PlanStatus::Feasible).expect("reaches a certified state");
         assert!(statuses[first_certified..].iter().all(|s| *s == PlanStatus::Feasible));
         assert_eq!(evaluate(&s, &r.trajectory).unwrap().infeasible_intervals, 0);
+    }
+
+    /// The candidate sets of interval 0 of Case 6's layout with `n` UAVs, and its thresholds.
+    fn large_team(n: usize) -> (Rrt, RrtCandidates, Vec<f64>, f64) {
+        let case6 = case(crate::scenarios::CASE6);
+        let mut s = crate::experiment::generate::variant(&case6, Some(n), None).unwrap();
+        s.planner.samples = 200;
+        let rrt = Rrt::new(&s);
+        let start = s.start_states();
+        let problem = IntervalProblem::new(&s, &start, 0);
+        let sets = rrt.candidate_sets(&problem, &Streams::new(1));
+        (rrt, sets, problem.thresholds_db(), problem.max_future_threshold_db())
+    }
+
+    #[test]
+    fn the_compatibility_cache_grows_with_the_candidates_tried() {
+        let (rrt, sets, thresholds, cert_db) = large_team(200);
+        let sizes = sets.sizes();
+        // What a cache over every pair holds: Σ_i |cands_i|·Σ_{h<i} |cands_h|.
+        let full: usize = (0..sizes.len()).map(|i| sizes[i] * sizes[..i].iter().sum::<usize>()).sum();
+        for certify in [true, false] {
+            let mut search = CombinationSearch::new(&rrt.model, &sets.sets, &thresholds, cert_db, certify, 20_000);
+            search.run();
+            let rows: Vec<usize> = (0..search.compat.len()).filter(|&r| !search.compat[r].is_empty()).collect();
+            let cells: usize = rows.iter().map(|&r| search.compat[r].len()).sum();
+            // One row per candidate the search tried, at most one per node.
+            assert!(!rows.is_empty() && rows.len() as u64 <= search.nodes_used, "{} rows", rows.len());
+            assert!(cells * 10 < full, "certify={certify}: {cells} of {full} cells allocated");
+        }
+    }
+
+    #[test]
+    fn the_lazy_compatibility_cache_leaves_the_search_unchanged() {
+        // Against a cache filled for every pair before the search starts.
+        let (rrt, sets, thresholds, cert_db) = large_team(40);
+        for certify in [true, false] {
+            for budget in [300, 20_000] {
+                let run = |prefill: bool| {
+                    let mut search =
+                        CombinationSearch::new(&rrt.model, &sets.sets, &thresholds, cert_db, certify, budget);
+                    if prefill {
+                        for i in 0..sets.sets.len() {
+                            for a in 0..sets.sets[i].len() {
+                                let row: Vec<u8> = (0..i)
+                                    .flat_map(|h| (0..sets.sets[h].len()).map(move |b| (h, b)))
+                                    .map(|(h, b)| if search.pair_ok(i, a, h, b) { 1 } else { 2 })
+                                    .collect();
+                                search.compat[search.offsets[i] + a] = row;
+                            }
+                        }
+                    }
+                    search.run();
+                    (search.best, search.nodes_used)
+                };
+                let (lazy, eager) = (run(false), run(true));
+                assert!(lazy.0.is_some(), "certify={certify} budget={budget}: the search finds a combination");
+                assert_eq!(lazy, eager, "certify={certify} budget={budget}");
+            }
+        }
     }
 
     #[test]
