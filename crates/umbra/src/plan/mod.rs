@@ -200,6 +200,10 @@ pub trait Planner: Send {
 
     /// Plans interval `problem.interval`, drawing randomness only from `streams`.
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan;
+
+    /// Forgets everything learned in earlier intervals, as OMPL's `clear()`: the next plan is
+    /// the one a freshly built planner would make. Missions call it before their first interval.
+    fn reset(&mut self) {}
 }
 
 /// The planner of a kind, set up for a (valid) scenario with its `[planner]` settings.

@@ -22,7 +22,8 @@
 //!    against (10) (plan slots and loiter circles) while a combination is being built.
 //!    Budget: `planner.search_nodes` (default 20 000) candidates tried. The search
 //!    starts from the all-loiter combination (the turns certified last interval, else all
-//!    left, else all right) as its incumbent, so the guarantee does not depend on the budget.
+//!    clockwise, else all anticlockwise) as its incumbent, so the guarantee does not depend on
+//!    the budget.
 //! 5. **A deterministic fallback.** Without a certified feasible combination it flies the
 //!    best feasible one (status `feasible-uncertified`); without any, the combination with the
 //!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
@@ -557,6 +558,11 @@ impl Planner for Rrt {
         let sets = self.candidate_sets(problem, streams);
         self.choose(&sets, problem, streams)
     }
+
+    /// Forgets the turns certified at the end of the last plan.
+    fn reset(&mut self) {
+        self.certified_turns = None;
+    }
 }
 
 impl Rrt {
@@ -776,6 +782,63 @@ mod tests {
                 assert!(lazy.0.is_some(), "certify={certify} budget={budget}: the search finds a combination");
                 assert_eq!(lazy, eager, "certify={certify} budget={budget}");
             }
+        }
+    }
+
+    #[test]
+    fn rrt_reset_forgets_the_last_missions_certified_turns() {
+        // Case 2 with a one-candidate search budget: every plan is the all-loiter incumbent.
+        let mut b = case(crate::scenarios::CASE2);
+        b.planner.search_nodes = 1;
+        b.planner.samples = 300;
+        // Another mission of the same team: uav2 80 m to uav1's right on the same heading. Both
+        // turning clockwise (circles of radius 31.3 and 26.1 m), the circles come within
+        // 80 − 2·31.3 = 17.4 m, below d_safe = 20 m; anticlockwise they keep 80 − 2·26.1 = 27.9 m.
+        let mut a = b.clone();
+        a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
+        a.uavs[1].start.heading_rad = 0.0;
+        a.mission.intervals = 2;
+        a.validate().unwrap();
+        let mut planner = Rrt::new(&a);
+        let flown = fly(&a, &mut planner, 1, &mut |_, _| {});
+        assert!(flown.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
+        assert_eq!(planner.certified_turns, Some(vec![Choice::Plus; 2]));
+
+        let start = b.start_states();
+        let problem = IntervalProblem::new(&b, &start, 0);
+        let streams = Streams::new(b.mission.seed);
+        let fresh = Rrt::new(&b).plan(&problem, &streams);
+        // Both ways are certified at Case 2's start: a fresh planner tries clockwise first, a
+        // used one the turns it certified last.
+        let turns = |p: &IntervalPlan| p.controls.iter().flatten().map(|c| (c.turn, c.climb)).collect::<Vec<_>>();
+        assert_eq!(fresh.status, PlanStatus::Feasible);
+        assert_eq!(turns(&fresh), vec![(Choice::Minus, Choice::Zero); 30]);
+        let stale = planner.clone().plan(&problem, &streams);
+        assert_eq!(turns(&stale), vec![(Choice::Plus, Choice::Zero); 30]);
+        planner.reset();
+        assert_eq!(planner.plan(&problem, &streams), fresh);
+    }
+
+    #[test]
+    fn every_planner_after_reset_plans_as_a_fresh_one() {
+        use crate::scenario::PlannerKind;
+        let mut b = case(crate::scenarios::CASE2);
+        b.planner.samples = 300;
+        b.planner.search_nodes = 1; // rrt: the incumbent is the plan, as above
+        b.planner.budget_nodes = 2000;
+        let mut a = b.clone();
+        a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
+        a.uavs[1].start.heading_rad = 0.0;
+        a.mission.intervals = 2;
+        let start = b.start_states();
+        let problem = IntervalProblem::new(&b, &start, 0);
+        let streams = Streams::new(b.mission.seed);
+        for kind in [PlannerKind::Rrt, PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Complete] {
+            let mut planner = crate::plan::build(kind, &a);
+            fly(&a, planner.as_mut(), 1, &mut |_, _| {});
+            planner.reset();
+            let fresh = crate::plan::build(kind, &b).plan(&problem, &streams);
+            assert_eq!(planner.plan(&problem, &streams), fresh, "{kind:?}");
         }
     }
 

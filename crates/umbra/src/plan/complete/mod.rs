@@ -74,6 +74,11 @@ impl Planner for Complete {
         "complete"
     }
 
+    /// The search keeps nothing between intervals; only the warm start might.
+    fn reset(&mut self) {
+        self.warm.reset();
+    }
+
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
         let deadline = self.budget_s.map(|s| Instant::now() + Duration::from_secs_f64(s.clamp(0.0, 1e9)));
         let thresholds = problem.thresholds_db();
