@@ -209,7 +209,8 @@ mod tests {
             let a = 0.37 * k as f64;
             let w = wrap_angle(a);
             assert!(w > -PI && w <= PI);
-            assert!(((a - w) / (2.0 * PI)).round() * 2.0 * PI - (a - w) < 1e-12);
+            // a − w is a whole number of turns, to rounding in either direction.
+            assert!((((a - w) / (2.0 * PI)).round() * 2.0 * PI - (a - w)).abs() < 1e-12, "{a} → {w}");
         }
     }
 
