@@ -22,7 +22,8 @@
 //!    against (10) (plan slots and loiter circles) while a combination is being built.
 //!    Budget: `planner.search_nodes` (default 20 000) candidates tried. The search
 //!    starts from the all-loiter combination (the turns certified last interval, else all
-//!    left, else all right) as its incumbent, so the guarantee does not depend on the budget.
+//!    clockwise, else all anticlockwise) as its incumbent, so the guarantee does not depend on
+//!    the budget.
 //! 5. **A deterministic fallback.** Without a certified feasible combination it flies the
 //!    best feasible one (status `feasible-uncertified`); without any, the combination with the
 //!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
@@ -294,7 +295,7 @@ fn grow(
 }
 
 /// The exact combination search over per-UAV candidates.
-struct Search<'a> {
+struct CombinationSearch<'a> {
     model: &'a Model,
     sets: &'a [Vec<Cand>],
     /// Linear thresholds per slot, with a relative slack so pruning never cuts a feasible
@@ -306,9 +307,13 @@ struct Search<'a> {
     snr_suffix: Vec<Vec<f64>>,
     cert_suffix: Vec<Vec<f64>>,
     obj_suffix: Vec<f64>,
-    /// (11) compatibility cache per (i, h < i) pair: 0 unknown, 1 compatible, 2 not.
+    /// (11) cache, one row per candidate (candidate a of UAV i is number `offsets[i] + a`):
+    /// one cell per candidate of the UAVs before i, 0 unknown, 1 compatible, 2 not. A row is
+    /// allocated when the search first checks its candidate, so candidates never tried cost
+    /// nothing: the search touches few of them, while all rows together would hold
+    /// Σ_i |cands_i|·Σ_{h<i} |cands_h| cells.
     compat: Vec<Vec<u8>>,
-    /// offsets[h]: the candidates of UAVs before h, for indexing `compat`.
+    /// offsets[h]: the candidates of UAVs before h, for numbering all candidates.
     offsets: Vec<usize>,
     thresholds_db: &'a [f64],
     cert_db: f64,
@@ -317,7 +322,7 @@ struct Search<'a> {
     best: Option<(f64, Vec<usize>)>,
 }
 
-impl<'a> Search<'a> {
+impl<'a> CombinationSearch<'a> {
     fn new(
         model: &'a Model,
         sets: &'a [Vec<Cand>],
@@ -358,7 +363,6 @@ impl<'a> Search<'a> {
                 Some(*acc)
             }))
             .collect();
-        let compat = (0..n).map(|i| vec![0u8; sets[i].len() * offsets[i]]).collect();
         Self {
             model,
             sets,
@@ -368,7 +372,7 @@ impl<'a> Search<'a> {
             snr_suffix,
             cert_suffix,
             obj_suffix,
-            compat,
+            compat: vec![Vec::new(); offsets[n]],
             offsets,
             thresholds_db,
             cert_db,
@@ -383,15 +387,26 @@ impl<'a> Search<'a> {
         c.path.mean_distance_margin_m >= 0.0 && (!certify || (c.loiter.is_some() && c.cert_distance_ok))
     }
 
-    /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
-    /// certifying, on the circles.
+    /// (11) between candidate a of UAV i and candidate b of UAV h < i, from the cache, which
+    /// computes it on first use.
     fn compatible(&mut self, i: usize, a: usize, h: usize, b: usize) -> bool {
-        let idx = a * self.offsets[i] + self.offsets[h] + b;
-        match self.compat[i][idx] {
+        let (row, cell) = (self.offsets[i] + a, self.offsets[h] + b);
+        if self.compat[row].is_empty() {
+            self.compat[row] = vec![0; self.offsets[i]];
+        }
+        match self.compat[row][cell] {
             1 => return true,
             2 => return false,
             _ => {}
         }
+        let ok = self.pair_ok(i, a, h, b);
+        self.compat[row][cell] = if ok { 1 } else { 2 };
+        ok
+    }
+
+    /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
+    /// certifying, on the circles.
+    fn pair_ok(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
         let (ca, cb) = (&self.sets[i][a], &self.sets[h][b]);
         let d_safe = self.model.d_safe_m;
         let d2 = d_safe * d_safe;
@@ -407,7 +422,6 @@ impl<'a> Search<'a> {
                 _ => false,
             };
         }
-        self.compat[i][idx] = if ok { 1 } else { 2 };
         ok
     }
 
@@ -524,11 +538,11 @@ impl<'a> Search<'a> {
 /// One interval's candidate paths per UAV: what tree growth and path selection produce and
 /// the combination search consumes.
 #[derive(Clone, Debug)]
-pub struct CandidateSets {
+pub struct RrtCandidates {
     sets: Vec<Vec<Cand>>,
 }
 
-impl CandidateSets {
+impl RrtCandidates {
     /// Candidates per UAV.
     pub fn sizes(&self) -> Vec<usize> {
         self.sets.iter().map(Vec::len).collect()
@@ -544,12 +558,17 @@ impl Planner for Rrt {
         let sets = self.candidate_sets(problem, streams);
         self.choose(&sets, problem, streams)
     }
+
+    /// Forgets the turns certified at the end of the last plan.
+    fn reset(&mut self) {
+        self.certified_turns = None;
+    }
 }
 
 impl Rrt {
     /// Tree growth and path selection for every UAV, in parallel (each UAV has its own
     /// streams, so the result does not depend on the thread count).
-    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> CandidateSets {
+    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> RrtCandidates {
         let k = problem.interval;
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
@@ -566,11 +585,11 @@ impl Rrt {
                 self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams)
             })
             .collect();
-        CandidateSets { sets }
+        RrtCandidates { sets }
     }
 
     /// The combination search over `sets`, then the fallback.
-    pub fn choose(&mut self, sets: &CandidateSets, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    pub fn choose(&mut self, sets: &RrtCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
         let sets = &sets.sets;
         let k = problem.interval;
         let n = self.model.uav_count();
@@ -580,7 +599,8 @@ impl Rrt {
             |chosen: &[usize]| -> Vec<&Candidate> { chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect() };
 
         for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
-            let mut search = Search::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
+            let mut search =
+                CombinationSearch::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
             if certify {
                 // The all-loiter plan is certified whenever the last plan was: start from it,
                 // so the guarantee does not depend on the search budget.
@@ -706,6 +726,124 @@ mod tests {
             statuses.iter().position(|s| *s == PlanStatus::Feasible).expect("reaches a certified state");
         assert!(statuses[first_certified..].iter().all(|s| *s == PlanStatus::Feasible));
         assert_eq!(evaluate(&s, &r.trajectory).unwrap().infeasible_intervals, 0);
+    }
+
+    /// The candidate sets of interval 0 of Case 6's layout with `n` UAVs, and its thresholds.
+    fn large_team(n: usize) -> (Rrt, RrtCandidates, Vec<f64>, f64) {
+        let case6 = case(crate::scenarios::CASE6);
+        let mut s = crate::experiment::generate::variant(&case6, Some(n), None).unwrap();
+        s.planner.samples = 200;
+        let rrt = Rrt::new(&s);
+        let start = s.start_states();
+        let problem = IntervalProblem::new(&s, &start, 0);
+        let sets = rrt.candidate_sets(&problem, &Streams::new(1));
+        (rrt, sets, problem.thresholds_db(), problem.max_future_threshold_db())
+    }
+
+    #[test]
+    fn the_compatibility_cache_grows_with_the_candidates_tried() {
+        let (rrt, sets, thresholds, cert_db) = large_team(200);
+        let sizes = sets.sizes();
+        // What a cache over every pair holds: Σ_i |cands_i|·Σ_{h<i} |cands_h|.
+        let full: usize = (0..sizes.len()).map(|i| sizes[i] * sizes[..i].iter().sum::<usize>()).sum();
+        for certify in [true, false] {
+            let mut search = CombinationSearch::new(&rrt.model, &sets.sets, &thresholds, cert_db, certify, 20_000);
+            search.run();
+            let rows: Vec<usize> = (0..search.compat.len()).filter(|&r| !search.compat[r].is_empty()).collect();
+            let cells: usize = rows.iter().map(|&r| search.compat[r].len()).sum();
+            // One row per candidate the search tried, at most one per node.
+            assert!(!rows.is_empty() && rows.len() as u64 <= search.nodes_used, "{} rows", rows.len());
+            assert!(cells * 10 < full, "certify={certify}: {cells} of {full} cells allocated");
+        }
+    }
+
+    #[test]
+    fn the_lazy_compatibility_cache_leaves_the_search_unchanged() {
+        // Against a cache filled for every pair before the search starts.
+        let (rrt, sets, thresholds, cert_db) = large_team(40);
+        for certify in [true, false] {
+            for budget in [300, 20_000] {
+                let run = |prefill: bool| {
+                    let mut search =
+                        CombinationSearch::new(&rrt.model, &sets.sets, &thresholds, cert_db, certify, budget);
+                    if prefill {
+                        for i in 0..sets.sets.len() {
+                            for a in 0..sets.sets[i].len() {
+                                let row: Vec<u8> = (0..i)
+                                    .flat_map(|h| (0..sets.sets[h].len()).map(move |b| (h, b)))
+                                    .map(|(h, b)| if search.pair_ok(i, a, h, b) { 1 } else { 2 })
+                                    .collect();
+                                search.compat[search.offsets[i] + a] = row;
+                            }
+                        }
+                    }
+                    search.run();
+                    (search.best, search.nodes_used)
+                };
+                let (lazy, eager) = (run(false), run(true));
+                assert!(lazy.0.is_some(), "certify={certify} budget={budget}: the search finds a combination");
+                assert_eq!(lazy, eager, "certify={certify} budget={budget}");
+            }
+        }
+    }
+
+    #[test]
+    fn rrt_reset_forgets_the_last_missions_certified_turns() {
+        // Case 2 with a one-candidate search budget: every plan is the all-loiter incumbent.
+        let mut b = case(crate::scenarios::CASE2);
+        b.planner.search_nodes = 1;
+        b.planner.samples = 300;
+        // Another mission of the same team: uav2 80 m to uav1's right on the same heading. Both
+        // turning clockwise (circles of radius 31.3 and 26.1 m), the circles come within
+        // 80 − 2·31.3 = 17.4 m, below d_safe = 20 m; anticlockwise they keep 80 − 2·26.1 = 27.9 m.
+        let mut a = b.clone();
+        a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
+        a.uavs[1].start.heading_rad = 0.0;
+        a.mission.intervals = 2;
+        a.validate().unwrap();
+        let mut planner = Rrt::new(&a);
+        a.mission.seed = 1;
+        let flown = fly(&a, &mut planner).unwrap();
+        assert!(flown.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
+        assert_eq!(planner.certified_turns, Some(vec![Choice::Plus; 2]));
+
+        let start = b.start_states();
+        let problem = IntervalProblem::new(&b, &start, 0);
+        let streams = Streams::new(b.mission.seed);
+        let fresh = Rrt::new(&b).plan(&problem, &streams);
+        // Both ways are certified at Case 2's start: a fresh planner tries clockwise first, a
+        // used one the turns it certified last.
+        let turns = |p: &IntervalPlan| p.controls.iter().flatten().map(|c| (c.turn, c.climb)).collect::<Vec<_>>();
+        assert_eq!(fresh.status, PlanStatus::Feasible);
+        assert_eq!(turns(&fresh), vec![(Choice::Minus, Choice::Zero); 30]);
+        let stale = planner.clone().plan(&problem, &streams);
+        assert_eq!(turns(&stale), vec![(Choice::Plus, Choice::Zero); 30]);
+        planner.reset();
+        assert_eq!(planner.plan(&problem, &streams), fresh);
+    }
+
+    #[test]
+    fn every_planner_after_reset_plans_as_a_fresh_one() {
+        use crate::scenario::PlannerKind;
+        let mut b = case(crate::scenarios::CASE2);
+        b.planner.samples = 300;
+        b.planner.search_nodes = 1; // rrt: the incumbent is the plan, as above
+        b.planner.budget_nodes = 2000;
+        let mut a = b.clone();
+        a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
+        a.uavs[1].start.heading_rad = 0.0;
+        a.mission.intervals = 2;
+        let start = b.start_states();
+        let problem = IntervalProblem::new(&b, &start, 0);
+        let streams = Streams::new(b.mission.seed);
+        a.mission.seed = 1;
+        for &kind in PlannerKind::ALL {
+            let mut planner = crate::plan::build_as(kind, &a).unwrap();
+            fly(&a, planner.as_mut()).unwrap();
+            planner.reset();
+            let fresh = crate::plan::build_as(kind, &b).unwrap().plan(&problem, &streams);
+            assert_eq!(planner.plan(&problem, &streams), fresh, "{kind:?}");
+        }
     }
 
     #[test]

@@ -76,21 +76,26 @@ fn fly_honours_the_scenarios_execution_and_seed() {
 /// it first (rrt used to keep the last mission's certified turns).
 #[test]
 fn a_reused_planner_flies_like_a_fresh_one() {
-    for text in [umbra::scenarios::CASE5, umbra::scenarios::CASE6] {
-        let mut s = case(text, 3, 500);
-        // With a one-candidate search budget the incumbent decides the plan, so anything
-        // remembered from the last mission would show.
-        s.planner.search_nodes = 1;
-        let mut reused = plan::build_as(PlannerKind::Rrt, &s).unwrap();
-        let mut other = s.clone();
-        other.mission.seed = 99;
-        mission::fly(&other, reused.as_mut()).unwrap();
-        let second = mission::fly(&s, reused.as_mut()).unwrap();
-        let fresh = mission::fly(&s, plan::build_as(PlannerKind::Rrt, &s).unwrap().as_mut()).unwrap();
-        assert_eq!(second.trajectory, fresh.trajectory);
+    // Case 2 with a one-candidate search, so the incumbent (the certified turns) is the plan.
+    let mut b = case(umbra::scenarios::CASE2, 2, 300);
+    b.planner.search_nodes = 1;
+    b.planner.budget_nodes = 2000;
+    // First a mission of the same team with uav2 80 m to uav1's right on the same heading:
+    // only anticlockwise circles keep d_safe there, so it ends certified anticlockwise, while
+    // a fresh planner at Case 2's start tries clockwise first.
+    let mut a = b.clone();
+    a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
+    a.uavs[1].start.heading_rad = 0.0;
+    for &kind in PlannerKind::ALL {
+        let mut reused = plan::build_as(kind, &b).unwrap();
+        mission::fly(&a, reused.as_mut()).unwrap();
+        let second = mission::fly(&b, reused.as_mut()).unwrap();
+        let fresh = mission::fly(&b, plan::build_as(kind, &b).unwrap().as_mut()).unwrap();
+        assert_eq!(second.trajectory, fresh.trajectory, "{kind}");
         assert_eq!(
             second.intervals.iter().map(|i| i.status).collect::<Vec<_>>(),
-            fresh.intervals.iter().map(|i| i.status).collect::<Vec<_>>()
+            fresh.intervals.iter().map(|i| i.status).collect::<Vec<_>>(),
+            "{kind}"
         );
     }
 }
