@@ -2,7 +2,7 @@
 //! `cargo bench -p umbra --features bench --bench planning`.
 
 use divan::{Bencher, black_box};
-use umbra::bench::{Replay, case, first_interval, paper_tree};
+use umbra::bench::{Replay, case, first_interval, paper_tree, placement_search, team};
 use umbra::plan::{IntervalProblem, Rrt, RrtPaper};
 use umbra::rng::Streams;
 use umbra::scenario::PlannerKind;
@@ -104,4 +104,11 @@ mod interval {
         s.planner.budget_nodes = 100_000;
         b.bench(|| first_interval(&s, PlannerKind::Complete).claim.objective);
     }
+}
+
+/// `umbra check`'s certified loiter-placement search, 20 UAVs (`umbra generate --uavs 20`).
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn placement_search_n20(b: Bencher) {
+    let s = team(20);
+    b.bench(|| placement_search(black_box(&s)).map(|p| p.snr_margin_db));
 }

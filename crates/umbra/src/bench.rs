@@ -5,6 +5,7 @@
 //! nearest-neighbour work alone with a good general index: kiddo's k-d tree answering the
 //! same R queries, and taking the same inserts, as Algorithm 1's tree growth does.
 
+use crate::analysis::Placement;
 use crate::model::{Model, Point};
 use crate::plan::tree::{Cylinder, Tree, grow_paper};
 use crate::plan::{IntervalPlan, IntervalProblem, NearestIndex};
@@ -95,6 +96,17 @@ impl Replay {
         }
         sum
     }
+}
+
+/// `umbra generate --uavs n`'s scenario: Case 5 with the first `n` UAVs of the roster.
+pub fn team(n: usize) -> Scenario {
+    crate::experiment::generate::variant(&case(5), Some(n), None)
+        .unwrap_or_else(|e| unreachable!("the roster's {n} UAVs: {e}"))
+}
+
+/// The certified loiter-placement search of `umbra check`, on `s`.
+pub fn placement_search(s: &Scenario) -> Option<Placement> {
+    crate::analysis::find_placement(s)
 }
 
 /// Plans the first interval of `s` from its start with planner `kind` (seed 1).
