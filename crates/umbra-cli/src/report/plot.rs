@@ -393,11 +393,6 @@ pub fn legend<'a, DB: DrawingBackend + 'a, X: Ranged + 'a, Y: Ranged + 'a>(
         .draw()
 }
 
-/// The legend glyph of a line of `style`.
-pub fn line_glyph(style: ShapeStyle) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
-    move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style)
-}
-
 /// A chart on a plot area split off by [`split_legend`]: the shared margins and label areas,
 /// no caption (the title spans the whole figure).
 pub fn plot_chart<'a, 'b, DB: DrawingBackend>(area: &'a DrawingArea<DB, Shift>) -> ChartBuilder<'a, 'b, DB> {

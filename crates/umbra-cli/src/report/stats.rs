@@ -3,8 +3,8 @@
 //! numbers, the Fig. 12 curves).
 
 use super::plot::{
-    AXIS, DrawResult, Figure, Rendered, TICK, chart, ecdf, extent, font, headroom, legend, line_glyph, log_tick,
-    padded, planner_color, render, tick,
+    AXIS, Dash, DrawResult, Entry, Figure, Glyph, Legended, Panel, Pen, Rendered, TICK, chart, ecdf, extent, font,
+    headroom, legend, log_tick, padded, planner_color, plot_chart, render, tick,
 };
 use anyhow::Result;
 use plotters::coord::Shift;
@@ -91,7 +91,8 @@ impl Figure for CompareMetrics<'_> {
     }
 }
 
-/// Overlaid empirical CDFs, one per named sample.
+/// Overlaid empirical CDFs, one per named sample, on a y-axis from exactly 0 to 1, with the
+/// legend beside the plot.
 pub struct Cdfs {
     title: String,
     x_desc: String,
@@ -100,39 +101,45 @@ pub struct Cdfs {
     curves: Vec<(String, RGBColor, Vec<f64>)>,
 }
 
-impl Figure for Cdfs {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+impl Panel for Cdfs {
+    fn title(&self) -> String {
+        self.title.clone()
+    }
+
+    fn entries(&self) -> Vec<Entry> {
+        self.curves
+            .iter()
+            .map(|(name, col, _)| Entry::new(name.clone(), Glyph::Line(Pen { color: *col, dash: Dash::Solid }, 3)))
+            .collect()
+    }
+
+    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
         let (lo, hi) = extent(self.curves.iter().flat_map(|c| c.2.iter().copied()).filter(|v| !self.log_x || *v > 0.0));
         let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (1.0, 10.0) };
-        // Room above CDF = 1 for the legend; no tick labels there.
-        let top = headroom(0.0, 1.02, self.curves.len(), 480.0);
-        let y_fmt = |v: &f64| if *v > 1.0 + 1e-9 { String::new() } else { tick(v) };
         macro_rules! body {
             ($c:expr) => {{
                 let mut c = $c;
                 c.configure_mesh()
                     .x_desc(self.x_desc.as_str())
                     .x_label_formatter(&log_tick)
-                    .y_label_formatter(&y_fmt)
+                    .y_label_formatter(&tick)
                     .y_desc("CDF")
                     .label_style(font(TICK))
                     .axis_desc_style(font(AXIS))
                     .light_line_style(BLACK.mix(0.05))
                     .draw()?;
-                for (name, col, v) in &self.curves {
+                for (_, col, v) in &self.curves {
                     let pts: Vec<(f64, f64)> = ecdf(v, 600).into_iter().filter(|p| !self.log_x || p.0 > 0.0).collect();
-                    c.draw_series(LineSeries::new(pts, col.stroke_width(2)))?
-                        .label(name.clone())
-                        .legend(line_glyph(col.stroke_width(3)));
+                    c.draw_series(LineSeries::new(pts, col.stroke_width(2)))?;
                 }
-                legend(&mut c, SeriesLabelPosition::UpperLeft)
+                Ok(())
             }};
         }
         if self.log_x {
             let hi = if hi > lo { hi } else { lo * 10.0 };
-            body!(chart(root, &self.title).build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), 0.0..top)?)
+            body!(plot_chart(area).build_cartesian_2d((lo / 1.5..hi * 1.5).log_scale(), 0.0..1.0)?)
         } else {
-            body!(chart(root, &self.title).build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..top)?)
+            body!(plot_chart(area).build_cartesian_2d(padded(lo.min(0.0), hi, 0.02), 0.0..1.0)?)
         }
     }
 }
@@ -219,12 +226,12 @@ pub fn compare_figures(
         render(
             "plan_times",
             "Distribution (empirical CDF) of the wall-clock plan time of every interval of every run, per planner.",
-            &times,
+            &Legended(times),
         )?,
         render(
             "disguise_cdf",
             "Empirical CDF of g_ij of (7) pooled over every UAV, node, step and run, per planner; further right is better disguise.",
-            &cdf,
+            &Legended(cdf),
         )?,
     ])
 }
@@ -359,7 +366,14 @@ impl CurvePanel {
             let top = 10f64.powf(headroom(y0.log10(), y1.log10(), entries, plot_px));
             body!(chart(area, &self.title).build_cartesian_2d(xr, (y0..top).log_scale())?)
         } else {
-            let y = padded(y0, y1, 0.06);
+            let mut y = padded(y0, y1, 0.06);
+            // A clipped quantity (a share, E) never shows values it cannot take.
+            if let Some((a, b)) = self.clip {
+                y = y.start.max(a)..y.end.min(b);
+                if y.end - y.start < 1e-9 * (b - a) {
+                    y = a..a + 0.1 * (b - a);
+                }
+            }
             body!(chart(area, &self.title).build_cartesian_2d(xr, y.start..headroom(y.start, y.end, entries, plot_px))?)
         }
     }
