@@ -41,7 +41,7 @@ mod phases {
     fn rrt_paper_paths(b: Bencher) {
         let s = case(5);
         let start = s.start_states();
-        let p = RrtPaper::new(&s);
+        let p = RrtPaper::new(&s).unwrap();
         b.bench(|| p.candidate_sets(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).sizes());
     }
 
@@ -49,7 +49,7 @@ mod phases {
     fn rrt_paper_combinations(b: Bencher) {
         let s = case(5);
         let start = s.start_states();
-        let p = RrtPaper::new(&s);
+        let p = RrtPaper::new(&s).unwrap();
         let problem = IntervalProblem::new(&s, &start, 0);
         let sets = p.candidate_sets(&problem, &Streams::new(1));
         b.bench(|| p.choose(&sets, &problem, &Streams::new(1)).claim.objective);
@@ -59,7 +59,7 @@ mod phases {
     fn rrt_paths(b: Bencher) {
         let s = case(5);
         let start = s.start_states();
-        let p = Rrt::new(&s);
+        let p = Rrt::new(&s).unwrap();
         b.bench(|| p.candidate_sets(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).sizes());
     }
 
@@ -68,8 +68,8 @@ mod phases {
         let s = case(5);
         let start = s.start_states();
         let problem = IntervalProblem::new(&s, &start, 0);
-        let sets = Rrt::new(&s).candidate_sets(&problem, &Streams::new(1));
-        b.with_inputs(|| Rrt::new(&s))
+        let sets = Rrt::new(&s).unwrap().candidate_sets(&problem, &Streams::new(1));
+        b.with_inputs(|| Rrt::new(&s).unwrap())
             .bench_local_refs(|p| p.choose(&sets, &problem, &Streams::new(1)).claim.objective);
     }
 }

@@ -13,7 +13,7 @@ use crate::model::disguise::{bearing, slot_change};
 use crate::model::{Model, Point, distance, distance_sq};
 use crate::scenario::Scenario;
 
-/// The most violations [`Tally`] lists one by one (it counts them all).
+/// The most violations an evaluation lists one by one (it counts them all).
 pub const MAX_LISTED_VIOLATIONS: usize = 1000;
 
 /// Every figure at one instant.
@@ -268,7 +268,7 @@ impl Tally {
             return;
         }
         let m = self.m;
-        if (at.k - 1) % self.per_interval == 0 {
+        if (at.k - 1).is_multiple_of(self.per_interval) {
             self.intervals.push(IntervalTally {
                 objective: 0.0,
                 min_snr_margin_db: f64::INFINITY,
@@ -330,7 +330,7 @@ impl Tally {
         for v in broken {
             self.list(v);
         }
-        if at.k % self.per_interval == 0 {
+        if at.k.is_multiple_of(self.per_interval) {
             self.close_interval();
         }
     }

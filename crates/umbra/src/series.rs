@@ -265,12 +265,11 @@ mod tests {
                 let at: Vec<Point> = t.states.iter().map(|st| st[k].position_m).collect();
                 for (j, n) in s.nodes.iter().enumerate() {
                     assert_eq!(series.snr_db[j][k], linear_to_db(budget.combined(&at, &n.position_m)));
-                    for i in 0..s.uavs.len() {
-                        assert_eq!(series.distance_m[i][j][k], crate::model::distance(&at[i], &n.position_m));
+                    for (i, p) in at.iter().enumerate() {
+                        assert_eq!(series.distance_m[i][j][k], crate::model::distance(p, &n.position_m));
                         if k > 0 {
                             let prev = bearing(&t.states[i][k - 1].position_m, &n.position_m);
-                            let g =
-                                slot_change(s.disguise.eta, prev, bearing(&at[i], &n.position_m)) / s.mission.slot_s;
+                            let g = slot_change(s.disguise.eta, prev, bearing(p, &n.position_m)) / s.mission.slot_s;
                             assert_eq!(series.disguise[i][j][k - 1], g);
                         }
                     }

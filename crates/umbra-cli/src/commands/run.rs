@@ -124,7 +124,8 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
     }
     let uav = |i: usize| s.uavs.get(i).map_or("?", |u| u.name.as_str());
     let node = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
-    let kinds: [(&str, usize, &dyn Fn(&Violation) -> Option<String>); 5] = [
+    type Describe<'a> = &'a dyn Fn(&Violation) -> Option<String>;
+    let kinds: [(&str, usize, Describe); 5] = [
         ("(10) eavesdropping: steps with F_j < C", c.eavesdropping, &|v| match *v {
             Violation::Eavesdropping { step, node: j, margin_db, .. } => {
                 Some(format!("step {step}, {}: F − C = {margin_db:.3} dB", node(j)))
@@ -171,7 +172,7 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
         if expected {
             continue;
         }
-        let listed: Vec<String> = e.violations.iter().filter_map(|v| describe(v)).collect();
+        let listed: Vec<String> = e.violations.iter().filter_map(describe).collect();
         for line in listed.iter().take(SHOWN_VIOLATIONS) {
             outln!("       {line}");
         }

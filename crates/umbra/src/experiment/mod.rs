@@ -37,8 +37,11 @@ pub fn run_seed(base: u64, run: usize) -> u64 {
 #[derive(Clone)]
 pub struct PlannerFactory {
     name: String,
-    alloc: Arc<dyn Fn(&Scenario) -> Result<Box<dyn Planner>, ScenarioError> + Send + Sync>,
+    alloc: Arc<Allocator>,
 }
+
+/// What a [`PlannerFactory`] calls to make a planner for a scenario.
+pub type Allocator = dyn Fn(&Scenario) -> Result<Box<dyn Planner>, ScenarioError> + Send + Sync;
 
 impl PlannerFactory {
     /// A factory named `name` (as it appears in results) that builds planners with `alloc`.

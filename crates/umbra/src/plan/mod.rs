@@ -206,11 +206,11 @@ pub trait Planner: Send {
 
 macro_rules! define_build {
     ($($variant:ident, $name:literal, $ty:path, $summary:literal;)*) => {
-        /// The planner of `kind`, set up for a valid scenario.
-        fn build_kind(kind: PlannerKind, scenario: &Scenario) -> Box<dyn Planner> {
-            match kind {
-                $(PlannerKind::$variant => Box::new(<$ty>::new(scenario)),)*
-            }
+        /// The planner of `kind`, set up for `scenario` (each constructor validates it).
+        fn build_kind(kind: PlannerKind, scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
+            Ok(match kind {
+                $(PlannerKind::$variant => Box::new(<$ty>::new(scenario)?),)*
+            })
         }
     };
 }
@@ -226,6 +226,5 @@ pub fn build(scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
 /// The planner of `kind` (whatever `scenario.planner.kind` says), set up with the scenario's
 /// other `[planner]` settings, after validating the scenario.
 pub fn build_as(kind: PlannerKind, scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
-    scenario.validate()?;
-    Ok(build_kind(kind, scenario))
+    build_kind(kind, scenario)
 }

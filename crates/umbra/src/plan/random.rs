@@ -10,7 +10,7 @@ use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
 use crate::model::Model;
 use crate::model::dynamics::Control;
 use crate::rng::{Purpose, Streams};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 
 /// Uniformly random controls. See the [module docs](self).
@@ -20,9 +20,10 @@ pub struct RandomFlight {
 }
 
 impl RandomFlight {
-    /// The planner for a (valid) scenario.
-    pub fn new(scenario: &Scenario) -> Self {
-        Self { model: Model::new(scenario) }
+    /// The planner for `scenario`; validates the scenario.
+    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        scenario.validate()?;
+        Ok(Self { model: Model::new(scenario) })
     }
 }
 
@@ -68,7 +69,7 @@ mod tests {
         // Start at the ceiling: climbing is not allowed at step 1, so only 6 controls are.
         s.uavs[0].start.position_m[2] = 600.0;
         let start = s.start_states();
-        let plan = RandomFlight::new(&s).plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(5));
+        let plan = RandomFlight::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(5));
         let mut counts = std::collections::BTreeMap::new();
         for c in &plan.controls[0] {
             *counts.entry(*c).or_insert(0usize) += 1;

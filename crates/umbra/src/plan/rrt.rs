@@ -38,7 +38,7 @@ use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::dynamics::{Choice, Kinematics, UavState};
 use crate::model::{Model, Point};
 use crate::rng::{Purpose, Streams, UmbraRng};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 use rayon::prelude::*;
 
@@ -71,16 +71,18 @@ struct Cand {
 }
 
 impl Rrt {
-    /// The planner for a (valid) scenario, with R, β, γ and the search budget from `[planner]`.
-    pub fn new(scenario: &Scenario) -> Self {
-        Self {
+    /// The planner for `scenario`, with R, β, γ and the search budget from `[planner]`;
+    /// validates the scenario.
+    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        scenario.validate()?;
+        Ok(Self {
             model: Model::planning(scenario),
             samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
             search_nodes: scenario.planner.search_nodes,
             certified_turns: None,
-        }
+        })
     }
 
     fn cand(&self, i: usize, start: &UavState, path: Candidate, turn: Choice) -> Cand {
@@ -692,7 +694,7 @@ mod tests {
         s.planner.search_nodes = 1;
         s.planner.samples = 300;
         s.mission.seed = 4;
-        let r = fly(&s, &mut Rrt::new(&s)).unwrap();
+        let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
         assert!(
             r.intervals.iter().all(|i| i.status == PlanStatus::Feasible),
             "{:?}",
@@ -708,7 +710,7 @@ mod tests {
         s.planner.margin_db = 1.0;
         s.planner.margin_m = 30.0;
         s.mission.seed = 2;
-        let r = fly(&s, &mut Rrt::new(&s)).unwrap();
+        let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
         assert!(r.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
         let e = evaluate(&s, &r.trajectory).unwrap();
         assert!(e.min_snr_margin_db >= 1.0 - 1e-9, "{}", e.min_snr_margin_db);
@@ -719,7 +721,7 @@ mod tests {
     fn an_uncertified_start_is_reported_and_then_certified() {
         let s = case(include_str!("../../../../scenarios/variants/low-ceiling.toml"));
         assert!(crate::analysis::diagnose(&s).start_certified.is_none());
-        let r = fly(&s, &mut Rrt::new(&s)).unwrap();
+        let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
         let statuses: Vec<PlanStatus> = r.intervals.iter().map(|i| i.status).collect();
         assert!(!statuses.iter().any(PlanStatus::is_infeasible), "{statuses:?}");
         let first_certified =
@@ -733,7 +735,7 @@ mod tests {
         let case6 = case(crate::scenarios::CASE6);
         let mut s = crate::experiment::generate::variant(&case6, Some(n), None).unwrap();
         s.planner.samples = 200;
-        let rrt = Rrt::new(&s);
+        let rrt = Rrt::new(&s).unwrap();
         let start = s.start_states();
         let problem = IntervalProblem::new(&s, &start, 0);
         let sets = rrt.candidate_sets(&problem, &Streams::new(1));
@@ -801,7 +803,7 @@ mod tests {
         a.uavs[1].start.heading_rad = 0.0;
         a.mission.intervals = 2;
         a.validate().unwrap();
-        let mut planner = Rrt::new(&a);
+        let mut planner = Rrt::new(&a).unwrap();
         a.mission.seed = 1;
         let flown = fly(&a, &mut planner).unwrap();
         assert!(flown.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
@@ -810,7 +812,7 @@ mod tests {
         let start = b.start_states();
         let problem = IntervalProblem::new(&b, &start, 0);
         let streams = Streams::new(b.mission.seed);
-        let fresh = Rrt::new(&b).plan(&problem, &streams);
+        let fresh = Rrt::new(&b).unwrap().plan(&problem, &streams);
         // Both ways are certified at Case 2's start: a fresh planner tries clockwise first, a
         // used one the turns it certified last.
         let turns = |p: &IntervalPlan| p.controls.iter().flatten().map(|c| (c.turn, c.climb)).collect::<Vec<_>>();

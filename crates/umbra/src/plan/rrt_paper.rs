@@ -25,7 +25,7 @@ use super::{Infeasibility, IntervalPlan, IntervalProblem, PlanStatus, Planner};
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::{Purpose, Streams, UmbraRng};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 use rayon::prelude::*;
 
@@ -59,14 +59,16 @@ struct UavCandidates {
 }
 
 impl RrtPaper {
-    /// The planner for a (valid) scenario, with R, β and γ from its `[planner]` table.
-    pub fn new(scenario: &Scenario) -> Self {
-        Self {
+    /// The planner for `scenario`, with R, β and γ from its `[planner]` table; validates the
+    /// scenario.
+    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        scenario.validate()?;
+        Ok(Self {
             model: Model::planning(scenario),
             samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
-        }
+        })
     }
 
     /// Lines 2–3 of Algorithm 1 for UAV `i`.

@@ -40,7 +40,7 @@ use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner, RrtPaper, Search
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::Streams;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use diagnosis::diagnose;
 use search::{ControlSearch, Rules};
 use std::cmp::Ordering;
@@ -57,15 +57,15 @@ pub struct Complete {
 }
 
 impl Complete {
-    /// The planner for a (valid) scenario, with its budget from `[planner]`.
-    pub fn new(scenario: &Scenario) -> Self {
-        Self {
+    /// The planner for `scenario`, with its budget from `[planner]`; validates the scenario.
+    pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        Ok(Self {
             model: Model::planning(scenario),
-            warm: RrtPaper::new(scenario),
+            warm: RrtPaper::new(scenario)?,
             budget_nodes: scenario.planner.budget_nodes.max(1),
             budget_s: scenario.planner.budget_s,
             warm_start: scenario.planner.warm_start,
-        }
+        })
     }
 }
 

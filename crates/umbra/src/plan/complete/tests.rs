@@ -21,7 +21,7 @@ fn shortened(text: &str, slots: usize, uavs: usize) -> Scenario {
 
 fn run(s: &Scenario) -> IntervalPlan {
     let start = s.start_states();
-    Complete::new(s).plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed))
+    Complete::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed))
 }
 
 /// Every control sequence of UAV i: 9^L paths (fewer at the band's edges), no pruning.
@@ -332,7 +332,7 @@ fn evaluator_agrees_with_the_claims_and_results_repeat() {
     s.mission.intervals = 3;
     let fly = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| mission::fly(&s, &mut Complete::new(&s)).unwrap())
+        pool.install(|| mission::fly(&s, &mut Complete::new(&s).unwrap()).unwrap())
     };
     let record = fly(1);
     let again = fly(2);
@@ -558,10 +558,10 @@ fn measure() {
         let problem = IntervalProblem::new(&s, &start, 0);
         let streams = Streams::new(s.mission.seed);
         let t0 = Instant::now();
-        let rrt = RrtPaper::new(&s).plan(&problem, &streams);
+        let rrt = RrtPaper::new(&s).unwrap().plan(&problem, &streams);
         let rrt_s = t0.elapsed().as_secs_f64();
         let t0 = Instant::now();
-        let plan = Complete::new(&s).plan(&problem, &streams);
+        let plan = Complete::new(&s).unwrap().plan(&problem, &streams);
         let secs = t0.elapsed().as_secs_f64();
         let r = plan.search.unwrap();
         println!(
