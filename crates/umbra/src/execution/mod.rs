@@ -19,6 +19,7 @@ pub mod controller;
 pub mod disturbance;
 mod flight;
 
+pub use crate::scenario::ExecutionKind;
 pub use flight::Flight;
 
 use crate::model::Point;

@@ -395,7 +395,7 @@ proptest::proptest! {
         let (g, hd) = step_bounds(eta, s, r, rho);
         proptest::prop_assert!(gain <= g * (1.0 + 1e-9) + 1e-9, "gain {} > bound {}", gain, g);
         proptest::prop_assert!((bb.1 - ba.1).abs() <= hd * (1.0 + 1e-9) + 1e-9);
-        // The generic per-slot bound of the brief: s + 2η·asin(min(1, s/2r)) is looser.
+        // The generic per-slot bound s + 2η·asin(min(1, s/2r)) (each term at its maximum) is looser.
         let generic = s + 2.0 * eta * (s / (2.0 * r)).min(1.0).asin();
         proptest::prop_assert!(g <= generic * (1.0 + 1e-12) + 1e-12);
     }
