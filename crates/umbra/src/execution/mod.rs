@@ -26,7 +26,7 @@ use crate::model::Point;
 use crate::model::dynamics::UavState;
 use crate::plan::{IntervalPlan, IntervalProblem};
 use crate::rng::Streams;
-use crate::scenario::{ExecutionKind, Scenario};
+use crate::scenario::Scenario;
 
 /// One UAV at one fine instant of a flown track.
 #[derive(Clone, Copy, Debug, PartialEq)]
