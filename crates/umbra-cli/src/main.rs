@@ -17,7 +17,6 @@ macro_rules! out {
 }
 
 mod commands;
-mod files;
 mod input;
 mod output;
 mod progress;

@@ -1,9 +1,9 @@
 //! `umbra check` and `umbra evaluate`: describe a scenario; measure a recorded trajectory.
 
-use crate::files;
 use crate::input::{bad, load_scenario};
 use anyhow::Result;
 use std::path::Path;
+use umbra::format::run as files;
 use umbra::model::channel::LinkBudget;
 
 /// `umbra check` proved that no plan can meet (10)–(12) throughout: exit status 3.
@@ -152,7 +152,10 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
 /// summary or (`--json`) as metrics.json with the listed violations, on stdout.
 pub fn evaluate(scenario_path: &Path, trajectory_path: &Path, json: bool) -> Result<()> {
     let scenario = load_scenario(scenario_path)?;
-    let trajectory = files::read_trajectory_csv(trajectory_path, &scenario)?;
+    let bytes =
+        std::fs::read(trajectory_path).map_err(|e| bad(format!("{}: cannot read: {e}", trajectory_path.display())))?;
+    let trajectory = files::read_trajectory_csv(&bytes, &scenario)
+        .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
     let eval =
         umbra::evaluate(&scenario, &trajectory).map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
     let per_slot = umbra::continuous::segment_samples_per_slot(&scenario);

@@ -1,12 +1,12 @@
 //! `umbra run` and `umbra demo`: plan and fly one mission, write its outputs.
 
 use super::{ScenarioArgs, out_dir, planner_kind, with_threads};
-use crate::files;
 use crate::output::Staged;
 use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::continuous::{ContinuousEvaluation, TrackSource};
+use umbra::format::run as files;
 use umbra::scenario::ExecutionKind;
 use umbra::{Scenario, mission, plan};
 

@@ -18,13 +18,13 @@ mod stats_page;
 
 pub use stats_page::{example_track, write_stats_page};
 
-use crate::files;
 use crate::output::Staged;
 use anyhow::Result;
 use html::{Page, esc};
 use plot::{Legended, Rendered, hex, node_color, render, uav_color};
 use run_figs::{FineData, RunData};
 use umbra::continuous::{BoundsCheck, ContinuousEvaluation, TrackSource};
+use umbra::format::run as files;
 use umbra::model::channel::{LinkBudget, linear_to_db};
 use umbra::scenario::ExecutionKind;
 use umbra::series::Series;

@@ -1,25 +1,17 @@
-//! The file formats Umbra writes and reads: trajectory.csv, track.csv, metrics.json,
-//! intervals.csv, timing.json. Their exact columns and keys are documented in the README; other tools
-//! depend on them, so change them only by adding.
+//! One run's files: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
 
-use crate::input::bad;
-use anyhow::Result;
+use super::{FormatError, Result, num};
+use crate::continuous::ContinuousEvaluation;
+use crate::evaluate::Evaluation;
+use crate::execution::FineTrack;
+use crate::mission::{MissionRecord, Trajectory};
+use crate::model::dynamics::UavState;
+use crate::scenario::Scenario;
 use serde::Serialize;
-use std::path::Path;
 use std::time::Duration;
-use umbra::continuous::ContinuousEvaluation;
-use umbra::execution::FineTrack;
-use umbra::mission::{MissionRecord, Trajectory};
-use umbra::model::dynamics::UavState;
-use umbra::{Evaluation, Scenario};
 
 /// The header of trajectory.csv, exactly.
 pub const TRAJECTORY_HEADER: [&str; 7] = ["step", "t_s", "uav", "x_m", "y_m", "z_m", "heading_rad"];
-
-/// Shortest text that parses back to the same f64.
-fn num(x: f64) -> String {
-    format!("{x}")
-}
 
 /// trajectory.csv: one row per UAV per step, step-major, full precision.
 pub fn trajectory_csv(scenario: &Scenario, trajectory: &Trajectory) -> Result<Vec<u8>> {
@@ -69,11 +61,11 @@ pub fn track_csv(scenario: &Scenario, track: &FineTrack) -> Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
-/// Reads a trajectory.csv for `scenario`: every UAV at every step 0..=K·L, once.
-pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajectory> {
-    let shown = path.display();
-    let bytes = std::fs::read(path).map_err(|e| bad(format!("{shown}: cannot read: {e}")))?;
-    let mut r = csv::ReaderBuilder::new().from_reader(bytes.as_slice());
+/// Reads a trajectory.csv for `scenario`: every UAV at every step 0..=K·L, once, with
+/// `t_s` = step·τ and finite numbers. Errors name the line and the column.
+pub fn read_trajectory_csv(bytes: &[u8], scenario: &Scenario) -> Result<Trajectory> {
+    let bad = |line: usize, message: String| FormatError::Read { line: Some(line), message };
+    let mut r = csv::ReaderBuilder::new().from_reader(bytes);
     // Line numbers from byte offsets: the reader's own count is off by one after CRLF line
     // ends, where it places a record at the `\n` that ends the line before.
     let (mut counted_to, mut lines_before) = (0usize, 0usize);
@@ -85,53 +77,51 @@ pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajector
         }
         lines_before + 1
     };
-    let headers = r.headers().map_err(|e| bad(format!("{shown}: line 1: {e}")))?.clone();
+    let headers = r.headers().map_err(|e| bad(1, e.to_string()))?.clone();
     if headers.iter().ne(TRAJECTORY_HEADER) {
-        return Err(bad(format!(
-            "{shown}: line 1: the header must be exactly `{}`, got `{}`",
-            TRAJECTORY_HEADER.join(","),
-            headers.iter().collect::<Vec<_>>().join(",")
-        )));
+        return Err(bad(
+            1,
+            format!(
+                "the header must be exactly `{}`, got `{}`",
+                TRAJECTORY_HEADER.join(","),
+                headers.iter().collect::<Vec<_>>().join(",")
+            ),
+        ));
     }
     let steps = scenario.mission.total_steps();
     let n = scenario.uavs.len();
     let mut cells: Vec<Option<UavState>> = vec![None; n * (steps + 1)];
     for rec in r.records() {
-        let rec = rec.map_err(|e| bad(format!("{shown}: {e}")))?;
+        let rec = rec
+            .map_err(|e| FormatError::Read { line: e.position().map(|p| p.line() as usize), message: e.to_string() })?;
         let line = rec.position().map_or(0, |p| line_at(p.byte() as usize));
         let at = |col: usize| rec.get(col).unwrap_or("");
         let field = |col: usize| -> Result<f64> {
             let text = at(col);
             text.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                bad(format!(
-                    "{shown}: line {line}: column `{}`: `{text}` is not a finite number",
-                    TRAJECTORY_HEADER[col]
-                ))
+                bad(line, format!("column `{}`: `{text}` is not a finite number", TRAJECTORY_HEADER[col]))
             })
         };
-        let step: usize = at(0)
-            .parse()
-            .map_err(|_| bad(format!("{shown}: line {line}: column `step`: `{}` is not a step number", at(0))))?;
+        let step: usize =
+            at(0).parse().map_err(|_| bad(line, format!("column `step`: `{}` is not a step number", at(0))))?;
         if step > steps {
-            return Err(bad(format!(
-                "{shown}: line {line}: column `step`: {step} is beyond the mission's last step {steps}"
-            )));
+            return Err(bad(line, format!("column `step`: {step} is beyond the mission's last step {steps}")));
         }
         let Some(i) = scenario.uav_index(at(2)) else {
-            return Err(bad(format!("{shown}: line {line}: column `uav`: `{}` is not a UAV of the scenario", at(2))));
+            return Err(bad(line, format!("column `uav`: `{}` is not a UAV of the scenario", at(2))));
         };
         let t_s = field(1)?;
         let expected_t = step as f64 * scenario.mission.slot_s;
         if (t_s - expected_t).abs() > 1e-9 * expected_t.abs().max(1.0) {
-            return Err(bad(format!(
-                "{shown}: line {line}: column `t_s`: {t_s} is not step × τ = {step} × {} = {expected_t}",
-                scenario.mission.slot_s
-            )));
+            return Err(bad(
+                line,
+                format!("column `t_s`: {t_s} is not step × τ = {step} × {} = {expected_t}", scenario.mission.slot_s),
+            ));
         }
         let state = UavState { position_m: [field(3)?, field(4)?, field(5)?], heading_rad: field(6)? };
         let cell = &mut cells[step * n + i];
         if cell.is_some() {
-            return Err(bad(format!("{shown}: line {line}: `{}` at step {step} appears twice", at(2))));
+            return Err(bad(line, format!("`{}` at step {step} appears twice", at(2))));
         }
         *cell = Some(state);
     }
@@ -141,7 +131,10 @@ pub fn read_trajectory_csv(path: &Path, scenario: &Scenario) -> Result<Trajector
             match cells[step * n + i] {
                 Some(c) => s.push(c),
                 None => {
-                    return Err(bad(format!("{shown}: no row for `{}` at step {step}", scenario.uavs[i].name)));
+                    return Err(FormatError::Read {
+                        line: None,
+                        message: format!("no row for `{}` at step {step}", scenario.uavs[i].name),
+                    });
                 }
             }
         }
@@ -194,7 +187,7 @@ struct Counts {
 }
 
 impl Counts {
-    fn of(c: &umbra::evaluate::ViolationCounts) -> Self {
+    fn of(c: &crate::evaluate::ViolationCounts) -> Self {
         Self {
             eavesdropping: c.eavesdropping,
             safety: c.safety,
@@ -207,8 +200,8 @@ impl Counts {
 }
 
 /// One violation as JSON, naming UAVs and nodes by name.
-fn violation_json(s: &Scenario, v: &umbra::evaluate::Violation) -> serde_json::Value {
-    use umbra::evaluate::Violation;
+fn violation_json(s: &Scenario, v: &crate::evaluate::Violation) -> serde_json::Value {
+    use crate::evaluate::Violation;
     let uav = |i: usize| s.uavs.get(i).map_or("?", |u| u.name.as_str());
     let node = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
     match *v {
@@ -228,7 +221,6 @@ fn violation_json(s: &Scenario, v: &umbra::evaluate::Violation) -> serde_json::V
         Violation::Start { uav: i, position_error_m, heading_error_rad } => serde_json::json!({
             "constraint": "start", "uav": uav(i), "position_error_m": position_error_m, "heading_error_rad": heading_error_rad
         }),
-        _ => serde_json::json!({ "constraint": "other" }),
     }
 }
 
@@ -394,7 +386,7 @@ pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRec
     let opt = |x: Option<f64>| x.map_or(String::new(), num);
     for (k, (iv, rec)) in eval.intervals.iter().zip(&record.intervals).enumerate() {
         let cause = match rec.status {
-            umbra::PlanStatus::Infeasible(c) => c.code(scenario),
+            crate::plan::PlanStatus::Infeasible(c) => c.code(scenario),
             _ => String::new(),
         };
         w.write_record([
@@ -419,7 +411,7 @@ pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRec
 /// Median, 95th percentile and maximum of plan times, in ms (nearest-rank percentiles).
 pub fn plan_ms_stats(times: &[Duration]) -> (f64, f64, f64) {
     let ms: Vec<f64> = times.iter().map(|d| d.as_secs_f64() * 1e3).collect();
-    let p = umbra::experiment::PlanMs::of(&ms);
+    let p = crate::experiment::PlanMs::of(&ms);
     (p.median, p.p95, p.max)
 }
 
