@@ -133,12 +133,12 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
     let scenario = args.scenario.load(Some(path))?;
     let planners = planner_list(&args.planners, "--planners")?;
     let out = out_dir(&args.out, &format!("compare-{}", scenario.name));
+    let staged = Staged::new(&out)?; // refuses an unusable --out before any work
     let (results, setting) = run_experiment(&scenario, &planners, args, &format!("compare {}", scenario.name))?;
     let names: Vec<&str> = planners.iter().map(|p| p.name()).collect();
     let summaries = PlannerSummary::all(&names, &results);
     let diffs = paired(&planners, &results);
 
-    let staged = Staged::new(&out)?;
     let groups = [(vec![], results.as_slice())];
     staged.write("compare.csv", runs_csv(&[], &groups)?)?;
     staged.write("continuous.csv", continuous_csv(&[], &groups)?)?;
@@ -264,6 +264,7 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     let out = out_dir(&args.compare.out, &format!("sweep-{}-{}", base.name, args.param.replace(['.', '[', ']'], "_")));
     let names: Vec<&str> = planners.iter().map(|p| p.name()).collect();
 
+    let staged = Staged::new(&out)?; // refuses an unusable --out before any work
     let mut rows = Vec::new();
     let mut all_results = Vec::new();
     let mut json_points = Vec::new();
@@ -286,7 +287,6 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     }
     let setting = setting.expect("at least one value");
 
-    let staged = Staged::new(&out)?;
     let groups: Vec<(Vec<String>, &[RunResult])> =
         all_results.iter().map(|(v, r)| (vec![args.param.clone(), v.clone()], r.as_slice())).collect();
     staged.write("sweep.csv", runs_csv(&["param", "value"], &groups)?)?;

@@ -100,6 +100,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     } else {
         vec![args.what]
     };
+    let staged = Staged::new(&out)?; // refuses an unusable --out before any work
     let mut sections = Vec::new();
     for w in which {
         sections.push(match w {
@@ -131,7 +132,6 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         md += "\n";
     }
     md += DIFFERENCES;
-    let staged = Staged::new(&out)?;
     for s in &sections {
         staged.write(s.csv_name, &s.csv)?;
     }

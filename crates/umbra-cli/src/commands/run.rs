@@ -36,11 +36,11 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         scenario.planner.kind = planner_kind(name, "--planner")?;
     }
     let out = out_dir(&args.out, if path.is_none() { "demo" } else { &scenario.name });
+    let staged = Staged::new(&out)?; // refuses an unusable --out before any work
     let (flown, threads) = with_threads(args.threads, "--threads", || (fly(&scenario), rayon::current_num_threads()))?;
     let (record, eval) = flown?;
     let between = umbra::continuous::evaluate_record(&scenario, &record)?;
 
-    let staged = Staged::new(&out)?;
     staged.write("trajectory.csv", files::trajectory_csv(&scenario, &record.trajectory)?)?;
     if let Some(track) = &record.track {
         staged.write("track.csv", files::track_csv(&scenario, track)?)?;

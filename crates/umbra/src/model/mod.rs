@@ -52,6 +52,10 @@ pub struct Model {
     pub slots: usize,
     /// τ, s.
     pub slot_s: f64,
+    /// ρ: how far a flown position may be from its planned one, m (0 for the evaluator). A
+    /// planner that plans against it takes each UAV's SNR at d + ρ and its distances for (12)
+    /// at d − ρ (see [`crate::plan::candidates`]); it raises d_safe by 2ρ itself.
+    pub deviation_m: f64,
 }
 
 impl Model {

@@ -4,6 +4,18 @@
 //! combination: the UAV's own (9) term, its per-slot, per-node SNR terms of (3), and its
 //! (12) margin. [`score`] then adds them up for a combination in O(L·(M·N + N²)), the
 //! cost the paper derives for line 7 of Algorithm 1.
+//!
+//! **Between slots.** Under (13) a UAV flies a straight segment at constant velocity within a
+//! slot. Its distance to a node is convex along the segment, so it is largest at an end: the
+//! smaller of the SNR terms at the two ends bounds the UAV's term of (3) from below over the
+//! whole slot (`snr_low`), and the sum of those bounds F_j from below, exactly for a lone UAV:
+//! (4) between slots. Two UAVs' distance over a slot is the minimum of a quadratic
+//! ([`crate::model::constraints::segment_min_distance_sq`]): (5) between slots. [`score_checked`]
+//! checks either or both ([`Checks`]).
+//!
+//! **Deviation.** With `Model::deviation_m` = ρ > 0 (a flown position within ρ of the planned
+//! one), the SNR terms are taken at d + ρ and the (12) distances at d − ρ, so the constraints
+//! hold for every flown position within ρ.
 
 use super::ops::{NoOps, Ops};
 use super::{IntervalPlan, PlanClaim, PlanStatus};
@@ -22,8 +34,14 @@ pub struct Candidate {
     pub controls: Vec<Control>,
     /// This UAV's share of (9): (1/D_i)·Σ_j Σ_l (η|Δα| + |Δd|).
     pub objective: f64,
-    /// Linear SNR of this UAV at node j in slot l, at index `l·M + j` (one term of (3)).
+    /// Linear SNR of this UAV at node j in slot l, at index `l·M + j` (one term of (3)), at
+    /// distance d + ρ.
     pub snr: Vec<f64>,
+    /// The smaller of the terms at the two ends of slot l's segment, index `l·M + j`: a lower
+    /// bound on this UAV's term of (3) at every instant of the slot.
+    pub snr_low: Vec<f64>,
+    /// The position at the start of the interval (slot 0).
+    pub start_m: Point,
     /// min_j (mean_l d_ij − D_i): the (12) margin, m.
     pub mean_distance_margin_m: f64,
 }
@@ -81,16 +99,31 @@ impl Candidate {
         points.extend(states.iter().map(|s| s.position_m));
         let d_min = model.mean_distance_min_m[uav];
         let objective = if with_objective { path_objective(model.eta, d_min, &points, &model.nodes) } else { 0.0 };
-        let mut snr = Vec::with_capacity(states.len() * model.nodes.len());
+        let rho = model.deviation_m;
+        let term = |p: &Point, q: &Point| {
+            if rho > 0.0 {
+                let d = crate::model::distance(p, q) + rho;
+                model.budget.snr_at_sq(d * d)
+            } else {
+                model.budget.snr(p, q)
+            }
+        };
+        let m = model.nodes.len();
+        let mut snr = Vec::with_capacity(states.len() * m);
         for s in &states {
-            snr.extend(model.nodes.iter().map(|q| model.budget.snr(&s.position_m, q)));
+            snr.extend(model.nodes.iter().map(|q| term(&s.position_m, q))); // (3)
+        }
+        let mut snr_low = Vec::with_capacity(snr.len());
+        snr_low.extend(model.nodes.iter().zip(&snr).map(|(q, s)| s.min(term(&start.position_m, q))));
+        for l in 1..states.len() {
+            snr_low.extend((0..m).map(|j| snr[l * m + j].min(snr[(l - 1) * m + j]))); // (4) over the slot
         }
         let mean_distance_margin_m = model
             .nodes
             .iter()
-            .map(|q| crate::model::constraints::mean_distance_m(&points[1..], q) - d_min) // (12)
+            .map(|q| crate::model::constraints::mean_distance_m(&points[1..], q) - rho - d_min) // (12)
             .fold(f64::INFINITY, f64::min);
-        Self { states, controls, objective, snr, mean_distance_margin_m }
+        Self { states, controls, objective, snr, snr_low, start_m: start.position_m, mean_distance_margin_m }
     }
 }
 
@@ -156,10 +189,64 @@ impl Score {
     }
 }
 
+/// Which constraints a score also checks between slots, on (13)'s straight segments.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Checks {
+    /// (10) on segments, through `snr_low`: (4) at every instant.
+    pub segment_eavesdropping: bool,
+    /// (11) on segments, through the closed-form closest approach: (5) at every instant.
+    pub segment_safety: bool,
+}
+
+impl Checks {
+    /// Slot instants only, as the paper's (10)–(12).
+    pub const SLOTS: Checks = Checks { segment_eavesdropping: false, segment_safety: false };
+    /// (10) and (11) at every instant.
+    pub const CONTINUOUS: Checks = Checks { segment_eavesdropping: true, segment_safety: true };
+}
+
 /// Scores a combination (one candidate per UAV, in team order) over slots with thresholds
 /// `thresholds_db` (C at each slot, dB).
 pub fn score(model: &Model, thresholds_db: &[f64], picks: &[&Candidate]) -> Score {
     score_with(model, thresholds_db, picks, &mut NoOps)
+}
+
+/// [`score`], with (10) and (11) also checked between slots as `checks` says: the margins
+/// are then the smallest over slots and segments.
+pub fn score_checked(model: &Model, thresholds_db: &[f64], picks: &[&Candidate], checks: Checks) -> Score {
+    let mut s = score(model, thresholds_db, picks);
+    let m = model.nodes.len();
+    if checks.segment_eavesdropping {
+        for (l, c_db) in thresholds_db.iter().enumerate() {
+            for j in 0..m {
+                let f: f64 = picks.iter().map(|c| c.snr_low[l * m + j]).sum(); // (3) bounded over the slot
+                s.snr_margin_db = s.snr_margin_db.min(linear_to_db(f) - c_db); // (4)
+            }
+        }
+    }
+    if checks.segment_safety && picks.len() > 1 {
+        let mut sep_sq = f64::INFINITY;
+        for i in 0..picks.len() {
+            for h in 0..i {
+                sep_sq = sep_sq.min(segment_separation_sq(picks[i], picks[h])); // (5)
+            }
+        }
+        s.separation_m = s.separation_m.map(|d| d.min(sep_sq.sqrt()));
+    }
+    s
+}
+
+/// The smallest squared distance between two candidates over every slot's segment (slot
+/// instants included): (11) at every instant of the interval.
+pub fn segment_separation_sq(a: &Candidate, b: &Candidate) -> f64 {
+    let mut prev = (a.start_m, b.start_m);
+    let mut best = f64::INFINITY;
+    for (sa, sb) in a.states.iter().zip(&b.states) {
+        let (pa, pb) = (sa.position_m, sb.position_m);
+        best = best.min(crate::model::constraints::segment_min_distance_sq(&prev.0, &pa, &prev.1, &pb));
+        prev = (pa, pb);
+    }
+    best
 }
 
 /// [`score`], counting its operations into `ops` (Table IV).

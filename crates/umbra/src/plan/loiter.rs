@@ -115,6 +115,12 @@ impl Loiter {
         horizontal.hypot(self.z_m - other.z_m)
     }
 
+    /// How far inside the circle the chords between consecutive slot positions come: between
+    /// slots (13) flies the chord, whose midpoint is r·|cos(δ/2)| from the centre, δ = U_i·τ.
+    pub fn sagitta_m(&self, kin: &Kinematics) -> f64 {
+        self.radius_m * (1.0 - (0.5 * kin.turn_rad).cos().abs())
+    }
+
     /// `slots` slots of loitering from `start` (which must lie on the circle): its states and
     /// controls under (13).
     pub fn fly(&self, kin: &Kinematics, start: &UavState, slots: usize) -> (Vec<UavState>, Vec<Control>) {

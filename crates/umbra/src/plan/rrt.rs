@@ -29,7 +29,7 @@
 //!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
 //!    the greedy pick and γ random draws, and reports the cause.
 
-use super::candidates::{Candidate, Score, plan_of, score};
+use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked, segment_separation_sq};
 use super::loiter::{Loiter, LoiterTurns};
 use super::ops::NoOps;
 use super::tree::{Cylinder, Tree, Turns, steer_with};
@@ -62,10 +62,13 @@ pub struct Rrt {
 struct Cand {
     path: Candidate,
     loiter: Option<Loiter>,
-    /// Worst-case SNR of the loiter circle at each node (linear); 0 without a circle.
+    /// Worst-case SNR of the loiter circle at each node (linear), at the farthest point plus
+    /// 2ρ; 0 without a circle. Chords lie inside the circle, so they are covered too.
     cert_snr: Vec<f64>,
-    /// The circle keeps (12) at every point: min distance ≥ D_i for every node.
+    /// The circle keeps (12) at every point: min distance − 2ρ ≥ D_i for every node.
     cert_distance_ok: bool,
+    /// How far the circle's chords (flown between slots) come inside it, m.
+    sagitta_m: f64,
     /// Loitering from the interval's start.
     is_loiter: bool,
 }
@@ -75,8 +78,13 @@ impl Rrt {
     /// validates the scenario.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
         scenario.validate()?;
+        let mut model = Model::planning(scenario);
+        // Paths: every flown position within ρ of its plan, so two UAVs keep 2ρ more.
+        let rho = scenario.planner.deviation_m;
+        model.deviation_m = rho;
+        model.d_safe_m += 2.0 * rho;
         Ok(Self {
-            model: Model::planning(scenario),
+            model,
             samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
@@ -89,14 +97,22 @@ impl Rrt {
         let m = &self.model;
         let end = path.states.last().copied().unwrap_or(*start);
         let loiter = Loiter::from_state(&m.kinematics[i], &end, turn);
-        let (cert_snr, cert_distance_ok) = match &loiter {
+        let rho = self.cert_rho();
+        let (cert_snr, cert_distance_ok, sagitta_m) = match &loiter {
             Some(l) => (
-                m.nodes.iter().map(|q| m.budget.snr_at_sq(l.max_distance_m(q).powi(2))).collect(),
-                m.nodes.iter().all(|q| l.min_distance_m(q) >= m.mean_distance_min_m[i] + CERT_SLACK),
+                m.nodes.iter().map(|q| m.budget.snr_at_sq((l.max_distance_m(q) + rho).powi(2))).collect(),
+                m.nodes.iter().all(|q| l.min_distance_m(q) - rho >= m.mean_distance_min_m[i] + CERT_SLACK),
+                l.sagitta_m(&m.kinematics[i]),
             ),
-            None => (vec![0.0; m.nodes.len()], false),
+            None => (vec![0.0; m.nodes.len()], false, 0.0),
         };
-        Cand { path, loiter, cert_snr, cert_distance_ok, is_loiter: false }
+        Cand { path, loiter, cert_snr, cert_distance_ok, sagitta_m, is_loiter: false }
+    }
+
+    /// The deviation the terminal certificate covers: 2ρ, since the next interval starts
+    /// within ρ of the planned end and must itself be certified with a margin of ρ.
+    fn cert_rho(&self) -> f64 {
+        2.0 * self.model.deviation_m
     }
 
     /// An upper bound on the SNR UAV `h` can give node j at slot l (index l·M + j), and on its
@@ -145,7 +161,7 @@ impl Rrt {
             let end = tree.state(v);
             for turn in [Choice::Minus, Choice::Plus] {
                 if let Some(l) = Loiter::from_state_along(&turns, kin, end, tree.dir(v), turn)
-                    && m.nodes.iter().all(|q| l.min_distance_m(q) >= d_min + CERT_SLACK)
+                    && m.nodes.iter().all(|q| l.min_distance_m(q) - self.cert_rho() >= d_min + CERT_SLACK)
                 {
                     ranked.push(Ranked { disguise: tree.disguise_sum(v).unwrap_or(0.0), v, turn });
                 }
@@ -160,7 +176,7 @@ impl Rrt {
             thresholds.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, m_nodes)).collect();
         let cert_min = db_to_linear(cert_db) * slack;
         let admissible = |c: &Cand| {
-            c.path.snr.iter().zip(&others.0).zip(&plan_min).all(|((s, o), min)| s + o >= *min)
+            c.path.snr_low.iter().zip(&others.0).zip(&plan_min).all(|((s, o), min)| s + o >= *min)
                 && c.cert_snr.iter().zip(&others.1).all(|(s, o)| s + o >= cert_min)
         };
         let build = |v: u32, turn: Choice| {
@@ -345,7 +361,7 @@ impl<'a> CombinationSearch<'a> {
             let mut best_cert = vec![0.0f64; m];
             let mut best_obj = f64::NEG_INFINITY;
             for c in usable {
-                for (b, s) in best_snr.iter_mut().zip(&c.path.snr) {
+                for (b, s) in best_snr.iter_mut().zip(&c.path.snr_low) {
                     *b = b.max(*s);
                 }
                 for (b, s) in best_cert.iter_mut().zip(&c.cert_snr) {
@@ -406,21 +422,19 @@ impl<'a> CombinationSearch<'a> {
         ok
     }
 
-    /// (11) between candidate a of UAV i and candidate b of UAV h < i, on the plan and, when
-    /// certifying, on the circles.
+    /// (11) between candidate a of UAV i and candidate b of UAV h < i at every instant: on the
+    /// plan's segments and, when certifying, on the circles' chords (within their sagittas of
+    /// the circles), with 2ρ more for the circles of UAVs that start within ρ of their plans.
     fn pair_ok(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
         let (ca, cb) = (&self.sets[i][a], &self.sets[h][b]);
         let d_safe = self.model.d_safe_m;
-        let d2 = d_safe * d_safe;
-        let mut ok = ca
-            .path
-            .states
-            .iter()
-            .zip(&cb.path.states)
-            .all(|(x, y)| crate::model::distance_sq(&x.position_m, &y.position_m) >= d2); // (11)
+        let mut ok = segment_separation_sq(&ca.path, &cb.path) >= d_safe * d_safe; // (5), (11)
         if ok && self.certify {
             ok = match (&ca.loiter, &cb.loiter) {
-                (Some(la), Some(lb)) => la.min_separation_m(lb) >= d_safe + CERT_SLACK,
+                (Some(la), Some(lb)) => {
+                    la.min_separation_m(lb)
+                        >= d_safe + 2.0 * self.model.deviation_m + ca.sagitta_m + cb.sagitta_m + CERT_SLACK
+                }
                 _ => false,
             };
         }
@@ -472,7 +486,7 @@ impl<'a> CombinationSearch<'a> {
             let bound = &self.snr_suffix[i + 1];
             let mut ok = true;
             for e in 0..lm {
-                let s = here[e] + c.path.snr[e];
+                let s = here[e] + c.path.snr_low[e];
                 next[e] = s;
                 if s + bound[e] < self.plan_min[e] {
                     ok = false; // (10)
@@ -521,7 +535,7 @@ impl<'a> CombinationSearch<'a> {
             return;
         }
         let picks: Vec<&Candidate> = chosen.iter().enumerate().map(|(i, &k)| &self.sets[i][k].path).collect();
-        if !score(self.model, self.thresholds_db, &picks).is_feasible() {
+        if !score_checked(self.model, self.thresholds_db, &picks, Checks::CONTINUOUS).is_feasible() {
             return;
         }
         if self.certify {
@@ -649,7 +663,7 @@ impl Rrt {
             .iter()
             .map(|chosen| {
                 let picks: Vec<&Candidate> = chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
-                score(&self.model, thresholds, &picks)
+                score_checked(&self.model, thresholds, &picks, Checks::CONTINUOUS)
             })
             .collect();
         let any_10 = scored.iter().any(Score::meets_eavesdropping);
@@ -671,7 +685,7 @@ impl Rrt {
                 Infeasibility::EavesdroppingOrSafety
             });
         let picks: Vec<&Candidate> = tries[t].iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
-        plan_of(&picks, &scored[t], PlanStatus::Infeasible(cause))
+        plan_of(&picks, &score(&self.model, thresholds, &picks), PlanStatus::Infeasible(cause))
     }
 }
 

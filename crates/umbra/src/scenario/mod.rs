@@ -198,6 +198,11 @@ pub struct PlannerParams {
     pub margin_db: f64,
     /// Planners require δ_ih ≥ d_safe + `margin_m` (optional key `margin_m`, m, default 0).
     pub margin_m: f64,
+    /// `rrt`: ρ, how far a flown position may be from its planned one (optional key
+    /// `deviation_m`, m, default 0): plans keep (10)–(12) for every position within ρ of the
+    /// planned ones, and certificates for every start within ρ of the planned end
+    /// (docs/planners.md).
+    pub deviation_m: f64,
 }
 
 impl PlannerParams {
@@ -533,6 +538,7 @@ impl Scenario {
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
         non_negative("planner.margin_db", p.margin_db)?;
         non_negative("planner.margin_m", p.margin_m)?;
+        non_negative("planner.deviation_m", p.deviation_m)?;
         if p.search_nodes == 0 {
             return Err(ScenarioError::new("planner.search_nodes", "must be at least 1"));
         }
@@ -680,6 +686,7 @@ impl Model {
             mean_distance_min_m: s.uavs.iter().map(|u| u.mean_distance_min_m).collect(),
             slots: s.mission.slots,
             slot_s: s.mission.slot_s,
+            deviation_m: 0.0,
         }
     }
 

@@ -98,6 +98,8 @@ struct RawPlanner {
     margin_db: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
     margin_m: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    deviation_m: f64,
 }
 
 /// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
@@ -278,6 +280,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             search_nodes: raw.planner.search_nodes,
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
+            deviation_m: raw.planner.deviation_m,
         },
         execution,
         uavs,
@@ -325,6 +328,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             search_nodes: s.planner.search_nodes,
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
+            deviation_m: s.planner.deviation_m,
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.

@@ -35,7 +35,7 @@ mod search;
 #[cfg(test)]
 mod tests;
 
-use super::candidates::{Candidate, Score, plan_of, score};
+use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked};
 use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner, RrtPaper, SearchReport};
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
@@ -106,7 +106,7 @@ impl Planner for Complete {
             } else {
                 (PlanStatus::BestFound, out.open_bound.max(sc.objective))
             };
-            let mut plan = plan_of(&picks, &sc, status);
+            let mut plan = plan_of(&picks, &score(model, &thresholds, &picks), status);
             plan.search = Some(SearchReport { bound, gap: bound - sc.objective, nodes: out.nodes });
             return plan;
         }
@@ -127,9 +127,9 @@ impl Planner for Complete {
                 best = k;
             }
         }
-        let (candidates, sc) = fallbacks.swap_remove(best);
+        let (candidates, _) = fallbacks.swap_remove(best);
         let picks: Vec<&Candidate> = candidates.iter().collect();
-        let mut plan = plan_of(&picks, &sc, PlanStatus::Infeasible(diag.cause));
+        let mut plan = plan_of(&picks, &score(model, &thresholds, &picks), PlanStatus::Infeasible(diag.cause));
         // Proven: nothing feasible exists, and the bound is the maximum over an empty set.
         let (bound, gap) = if out.complete { (f64::NEG_INFINITY, 0.0) } else { (out.open_bound, f64::INFINITY) };
         plan.search = Some(SearchReport { bound, gap, nodes: out.nodes + diag.nodes });
@@ -157,9 +157,12 @@ fn build(model: &Model, start: &[UavState], thresholds: &[f64], controls: &[Cont
         })
         .collect();
     let picks: Vec<&Candidate> = candidates.iter().collect();
-    let sc = score(model, thresholds, &picks);
+    let sc = score_checked(model, thresholds, &picks, CHECKS);
     (candidates, sc)
 }
+
+/// What `complete` enforces beyond the slot instants: (11) on every segment.
+pub(super) const CHECKS: Checks = Checks { segment_eavesdropping: false, segment_safety: true };
 
 /// Another planner's plan as candidates and score, recomputed here.
 fn rescore(model: &Model, start: &[UavState], thresholds: &[f64], plan: IntervalPlan) -> (Vec<Candidate>, Score) {
@@ -171,6 +174,6 @@ fn rescore(model: &Model, start: &[UavState], thresholds: &[f64], plan: Interval
         .map(|(i, (states, controls))| Candidate::new(model, i, &start[i], states, controls))
         .collect();
     let picks: Vec<&Candidate> = candidates.iter().collect();
-    let sc = score(model, thresholds, &picks);
+    let sc = score_checked(model, thresholds, &picks, CHECKS);
     (candidates, sc)
 }

@@ -4,9 +4,10 @@
 
 use super::bounds::{BOUND_SLACK, UavConst};
 use crate::model::channel::{db_to_linear, linear_to_db};
+use crate::model::constraints::segment_min_distance_sq;
 use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
-use crate::model::{Model, Point, distance_sq};
+use crate::model::{Model, Point};
 use std::time::Instant;
 
 /// Expansions between two looks at the clock when `budget_s` is set.
@@ -395,7 +396,7 @@ impl<'m> ControlSearch<'m> {
             self.cd_pos[lambda * 3 + ci] = p;
             self.cd_gain[lambda * 3 + ci] = gain;
 
-            if self.rules.safety && !self.safe(l, i, &p) {
+            if self.rules.safety && !self.safe(l, i, &st.position_m, &p) {
                 continue;
             }
             if self.rules.eavesdropping && !self.eavesdrops(lambda, i, base) {
@@ -456,10 +457,16 @@ impl<'m> ControlSearch<'m> {
         self.frames[lambda] = frame;
     }
 
-    /// (11) between UAV i at `p` and the UAVs already placed in slot l + 1.
-    fn safe(&self, l: usize, i: usize, p: &Point) -> bool {
+    /// (11) at every instant of slot l + 1, between UAV i flying from `p0` to `p1` and the UAVs
+    /// already placed in that slot: their closest approach on (13)'s straight segments ((5)
+    /// between slots), which includes the slot instants.
+    fn safe(&self, l: usize, i: usize, p0: &Point, p1: &Point) -> bool {
         let n = self.team.len();
-        (0..i).all(|h| distance_sq(p, &self.lv_state[l * n + h].position_m).sqrt() >= self.m.d_safe_m)
+        let d2 = self.m.d_safe_m * self.m.d_safe_m;
+        (0..i).all(|h| {
+            let (h0, _) = self.before(l * n + h);
+            segment_min_distance_sq(p0, p1, &h0.position_m, &self.lv_state[l * n + h].position_m) >= d2
+        })
     }
 
     /// (10) once the slot is complete; before that, whether the UAVs still to place could

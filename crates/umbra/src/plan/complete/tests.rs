@@ -56,7 +56,7 @@ fn brute_force(s: &Scenario) -> (Option<f64>, usize, usize) {
     let mut pick = vec![0usize; sets.len()];
     'all: loop {
         let picks: Vec<&Candidate> = pick.iter().zip(&sets).map(|(&p, set)| &set[p]).collect();
-        let sc = score(&model, &thresholds, &picks);
+        let sc = score_checked(&model, &thresholds, &picks, CHECKS);
         total += 1;
         if sc.is_feasible() {
             feasible += 1;
@@ -181,10 +181,13 @@ fn matches_brute_force_when_constraints_bind() {
             s.uavs[0].mean_distance_min_m = 505.0;
         }
         _ => {
-            // (11): two UAVs 40 m apart fly 15 m apart after slot 1, so they must climb apart.
-            s.uavs[1].start.position_m = [40.0, -300.0, 400.0];
+            // (11) between slots: two UAVs 40 m apart along x and 15 m apart in y fly head-on and
+            // pass each other within slot 1. Their closest approach is 20.3 m when both climb
+            // apart (vertical gap 20 m·t), 16.6 m when only one does: with d_safe = 20 m they
+            // must both climb apart, although every slot instant alone would allow more.
+            s.uavs[1].start.position_m = [40.0, -285.0, 400.0];
             s.uavs[1].start.heading_rad = PI;
-            s.safety.d_safe_m = 22.0;
+            s.safety.d_safe_m = 20.0;
         }
     };
     for which in 0..4 {
