@@ -3,6 +3,7 @@
 use crate::fixtures::{Random, fly_kind};
 use proptest::prelude::*;
 use std::f64::consts::PI;
+use umbra::continuous::evaluate_segments;
 use umbra::evaluate;
 use umbra::model::dynamics::{Choice, Control, Kinematics, UavState};
 use umbra::plan::PlanStatus;
@@ -78,14 +79,26 @@ proptest! {
             if let (Some(a), Some(b)) = (iv.min_separation_m, c.min_separation_m) {
                 prop_assert!((a - b).abs() <= 1e-9);
             }
-            prop_assert_eq!(iv.feasible, !rec.status.is_infeasible());
+            if kind == PlannerKind::RrtPaper {
+                // Slot instants only, as published: its verdict is the evaluator's.
+                prop_assert_eq!(iv.feasible, !rec.status.is_infeasible());
+            } else if !rec.status.is_infeasible() {
+                // rrt checks between slots too, so it may refuse what the slots alone allow.
+                prop_assert!(iv.feasible);
+            }
         }
-        // rrt's recursive feasibility: after a certified interval, every interval is certified.
         if kind == PlannerKind::Rrt {
+            // Recursive feasibility: after a certified interval, every interval is certified.
             for w in r.intervals.windows(2) {
                 if w[0].status == PlanStatus::Feasible {
                     prop_assert_eq!(w[1].status, PlanStatus::Feasible);
                 }
+            }
+            // A mission without a fallback keeps (4) and (5) at every instant between slots.
+            if r.intervals.iter().all(|i| !i.status.is_infeasible()) {
+                let c = evaluate_segments(&s, &r.trajectory, 20).unwrap();
+                prop_assert_eq!(c.eavesdropping_time_ratio, 1.0, "{:?}", c);
+                prop_assert!(c.min_separation_m.is_none_or(|d| d >= s.safety.d_safe_m - 1e-9), "{:?}", c);
             }
         }
         }
