@@ -126,7 +126,8 @@ pub struct PlannerSummary {
     pub planner_infeasible_intervals: usize,
     /// Intervals proven optimal (complete search).
     pub optimal_intervals: usize,
-    /// Largest optimality gap reported (complete search).
+    /// Largest optimality gap reported (complete search) over intervals with a plan (an
+    /// interval without one has an infinite gap and counts as infeasible).
     pub max_gap: Option<f64>,
     /// Plan time per interval over all runs, ms.
     pub plan_ms: PlanMs,
@@ -158,6 +159,7 @@ impl PlannerSummary {
             max_gap: rs
                 .iter()
                 .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)))
+                .filter(|g| g.is_finite())
                 .reduce(f64::max),
             plan_ms: PlanMs::of(&ms),
             continuous: ContinuousSummary {

@@ -34,7 +34,8 @@ pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
         for r in *results {
             let e = &r.evaluation;
             let optimal = r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count();
-            let max_gap = r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).reduce(f64::max);
+            let max_gap =
+                r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).filter(|g| g.is_finite()).reduce(f64::max);
             let mut row = values.clone();
             row.extend([
                 r.planner.clone(),

@@ -400,8 +400,9 @@ pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRec
             opt(iv.min_separation_m),
             num(iv.min_mean_distance_margin_m),
             iv.feasible.to_string(),
-            opt(rec.search.map(|s| s.bound)),
-            opt(rec.search.map(|s| s.gap)),
+            // −∞ (infeasibility proven) and +∞ (no plan, not proven) are written as empty cells.
+            opt(rec.search.map(|s| s.bound).filter(|b| b.is_finite())),
+            opt(rec.search.map(|s| s.gap).filter(|g| g.is_finite())),
             rec.search.map_or(String::new(), |s| s.nodes.to_string()),
         ])?;
     }

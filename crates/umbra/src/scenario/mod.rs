@@ -351,6 +351,19 @@ pub mod limits {
     pub const MAX_SLOTS: usize = 10_000;
     /// Most fine-track samples a `flight` mission records, N·(K·L·⌈τ/fine_step_s⌉ + 1).
     pub const MAX_TRACK_SAMPLES: usize = 10_000_000;
+    /// Largest magnitude of a coordinate, and of the distance a UAV can fly in a mission, m
+    /// (a million km): every distance, angle and SNR computed from them is a finite number.
+    pub const MAX_EXTENT_M: f64 = 1e9;
+    /// Largest magnitude of a level in dB (powers, gains, thresholds, margins).
+    pub const MAX_LEVEL_DB: f64 = 1000.0;
+    /// Largest slot length τ, s.
+    pub const MAX_SLOT_S: f64 = 1e6;
+    /// Largest rate (speed, climb rate, wind, gusts), m/s, and turn rate, rad/s.
+    pub const MAX_RATE: f64 = 1e6;
+    /// Largest path-loss exponent a.
+    pub const MAX_PATH_LOSS_EXPONENT: f64 = 10.0;
+    /// Least distance between a node and the airspace band, m.
+    pub const MIN_NODE_GAP_M: f64 = 1e-3;
 }
 
 /// Why a scenario is not valid: the key it concerns and what is wrong.
@@ -398,6 +411,25 @@ fn positive(key: &str, v: f64) -> Result<(), ScenarioError> {
 fn non_negative(key: &str, v: f64) -> Result<(), ScenarioError> {
     finite(key, v)?;
     if v >= 0.0 { Ok(()) } else { Err(ScenarioError::new(key, format!("must be zero or more, got {v}"))) }
+}
+
+/// `v` is finite and at most `max` in magnitude: numbers beyond would make distances, angles
+/// or SNRs that a f64 cannot hold.
+fn at_most(key: &str, v: f64, max: f64) -> Result<(), ScenarioError> {
+    finite(key, v)?;
+    if v.abs() <= max {
+        Ok(())
+    } else {
+        Err(ScenarioError::new(
+            key,
+            format!("{} is beyond ±{max:e}, the range within which Umbra's distances and SNRs stay finite", short(v)),
+        ))
+    }
+}
+
+/// A number as a person reads it: `1e308`, not 309 digits.
+fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
 }
 
 fn count_in(key: &str, v: usize, max: usize) -> Result<(), ScenarioError> {
@@ -484,10 +516,11 @@ impl Scenario {
         count_in("mission.intervals", m.intervals, u32::MAX as usize)?;
         count_in("mission.slots", m.slots, limits::MAX_SLOTS)?;
         positive("mission.slot_s", m.slot_s)?;
+        at_most("mission.slot_s", m.slot_s, limits::MAX_SLOT_S)?;
 
         let a = &self.airspace;
-        finite("airspace.z_min_m", a.z_min_m)?;
-        finite("airspace.z_max_m", a.z_max_m)?;
+        at_most("airspace.z_min_m", a.z_min_m, limits::MAX_EXTENT_M)?;
+        at_most("airspace.z_max_m", a.z_max_m, limits::MAX_EXTENT_M)?;
         if a.z_min_m >= a.z_max_m {
             return Err(ScenarioError::new(
                 "airspace.z_max_m",
@@ -496,12 +529,15 @@ impl Scenario {
         }
 
         let c = &self.channel;
-        finite("channel.tx_power_dbm", c.tx_power_dbm)?;
-        finite("channel.noise_dbm", c.noise_dbm)?;
-        finite("channel.reference_gain_db", c.reference_gain_db)?;
+        at_most("channel.tx_power_dbm", c.tx_power_dbm, limits::MAX_LEVEL_DB)?;
+        at_most("channel.noise_dbm", c.noise_dbm, limits::MAX_LEVEL_DB)?;
+        at_most("channel.reference_gain_db", c.reference_gain_db, limits::MAX_LEVEL_DB)?;
         positive("channel.path_loss_exponent", c.path_loss_exponent)?;
+        at_most("channel.path_loss_exponent", c.path_loss_exponent, limits::MAX_PATH_LOSS_EXPONENT)?;
         non_negative("channel.rician_k", c.rician_k)?;
+        at_most("channel.rician_k", c.rician_k, 1e6)?;
         positive("channel.omega", c.omega)?;
+        at_most("channel.omega", c.omega, 1e12)?;
         let gain_db = c.tx_power_dbm + c.reference_gain_db - c.noise_dbm + 10.0 * c.omega.log10();
         if !(10f64.powf(gain_db / 10.0)).is_normal() {
             return Err(ScenarioError::new(
@@ -511,7 +547,7 @@ impl Scenario {
         }
 
         let e = &self.eavesdropping;
-        finite("eavesdropping.threshold_db", e.threshold_db)?;
+        at_most("eavesdropping.threshold_db", e.threshold_db, limits::MAX_LEVEL_DB)?;
         let mut last = 0;
         for (k, ch) in e.schedule.iter().enumerate() {
             let key = format!("eavesdropping.schedule[{k}]");
@@ -526,19 +562,24 @@ impl Scenario {
                 ));
             }
             last = ch.from_step;
-            finite(&format!("{key}.threshold_db"), ch.threshold_db)?;
+            at_most(&format!("{key}.threshold_db"), ch.threshold_db, limits::MAX_LEVEL_DB)?;
         }
 
         positive("disguise.eta", self.disguise.eta)?;
+        at_most("disguise.eta", self.disguise.eta, 1e9)?;
         non_negative("safety.d_safe_m", self.safety.d_safe_m)?;
+        at_most("safety.d_safe_m", self.safety.d_safe_m, limits::MAX_EXTENT_M)?;
 
         let p = &self.planner;
         count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
         count_in("planner.paths", p.paths, 1_000_000)?;
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
         non_negative("planner.margin_db", p.margin_db)?;
+        at_most("planner.margin_db", p.margin_db, limits::MAX_LEVEL_DB)?;
         non_negative("planner.margin_m", p.margin_m)?;
+        at_most("planner.margin_m", p.margin_m, limits::MAX_EXTENT_M)?;
         non_negative("planner.deviation_m", p.deviation_m)?;
+        at_most("planner.deviation_m", p.deviation_m, limits::MAX_EXTENT_M)?;
         if p.search_nodes == 0 {
             return Err(ScenarioError::new("planner.search_nodes", "must be at least 1"));
         }
@@ -547,15 +588,21 @@ impl Scenario {
         }
         if let Some(b) = p.budget_s {
             positive("planner.budget_s", b)?;
+            at_most("planner.budget_s", b, 1e9)?;
         }
 
         let x = &self.execution;
         positive("execution.fine_step_s", x.fine_step_s)?;
+        at_most("execution.fine_step_s", x.fine_step_s, limits::MAX_SLOT_S)?;
         non_negative("execution.wind_mps", x.wind_mps)?;
-        finite("execution.wind_dir_deg", x.wind_dir_deg)?;
+        at_most("execution.wind_mps", x.wind_mps, limits::MAX_RATE)?;
+        at_most("execution.wind_dir_deg", x.wind_dir_deg, 1e9)?;
         non_negative("execution.gust_mps", x.gust_mps)?;
+        at_most("execution.gust_mps", x.gust_mps, limits::MAX_RATE)?;
         positive("execution.gust_tau_s", x.gust_tau_s)?;
+        at_most("execution.gust_tau_s", x.gust_tau_s, 1e12)?;
         non_negative("execution.noise_m", x.noise_m)?;
+        at_most("execution.noise_m", x.noise_m, limits::MAX_EXTENT_M)?;
 
         count_in("uav", self.uavs.len(), limits::MAX_UAVS)?;
         count_in("node", self.nodes.len(), limits::MAX_NODES)?;
@@ -591,13 +638,36 @@ impl Scenario {
             }
             names.push((&u.name, key("name")));
             for (axis, v) in ["x", "y", "z"].iter().zip(u.start.position_m) {
-                finite(&format!("{} ({axis})", key("position_m")), v)?;
+                at_most(&format!("{} ({axis})", key("position_m")), v, limits::MAX_EXTENT_M)?;
             }
-            finite(&key("heading_rad"), u.start.heading_rad)?;
+            at_most(&key("heading_rad"), u.start.heading_rad, 1e6)?;
             positive(&key("speed_mps"), u.speed_mps)?;
+            at_most(&key("speed_mps"), u.speed_mps, limits::MAX_RATE)?;
             positive(&key("turn_rate_rps"), u.turn_rate_rps)?;
+            at_most(&key("turn_rate_rps"), u.turn_rate_rps, limits::MAX_RATE)?;
             positive(&key("climb_rate_mps"), u.climb_rate_mps)?;
+            at_most(&key("climb_rate_mps"), u.climb_rate_mps, limits::MAX_RATE)?;
             positive(&key("mean_distance_min_m"), u.mean_distance_min_m)?;
+            at_most(&key("mean_distance_min_m"), u.mean_distance_min_m, limits::MAX_EXTENT_M)?;
+            // Everywhere the UAV can fly stays within the representable extent.
+            let reach = u.speed_mps * m.slot_s * m.total_steps() as f64;
+            let far = u.start.position_m[0].abs().max(u.start.position_m[1].abs()) + reach;
+            if !(far <= limits::MAX_EXTENT_M) {
+                let (k, v) = if m.slot_s * m.total_steps() as f64 > limits::MAX_EXTENT_M / 1000.0 {
+                    ("mission.slot_s".to_string(), m.slot_s)
+                } else {
+                    (key("speed_mps"), u.speed_mps)
+                };
+                return Err(ScenarioError::new(
+                    k,
+                    format!(
+                        "{}: `{}` could fly {reach:e} m (V·τ·K·L) and reach {far:e} m from the origin, beyond the ±{:e} m within which Umbra's distances and SNRs stay finite",
+                        short(v),
+                        u.name,
+                        limits::MAX_EXTENT_M
+                    ),
+                ));
+            }
             let z = u.start.position_m[2];
             if !a.contains(z) {
                 return Err(ScenarioError::new(
@@ -613,17 +683,19 @@ impl Scenario {
             }
             names.push((&n.name, key("name")));
             for (axis, v) in ["x", "y", "z"].iter().zip(n.position_m) {
-                finite(&format!("{} ({axis})", key("position_m")), v)?;
+                at_most(&format!("{} ({axis})", key("position_m")), v, limits::MAX_EXTENT_M)?;
             }
             // A node inside the band could be flown through: d_ij = 0 makes (3) infinite.
             let z = n.position_m[2];
-            if a.contains(z) {
+            if z > a.z_min_m - limits::MIN_NODE_GAP_M && z < a.z_max_m + limits::MIN_NODE_GAP_M {
                 return Err(ScenarioError::new(
                     key("position_m"),
                     format!(
-                        "the node's altitude {z} m lies inside the airspace [{}, {}] m, where a UAV could fly through it; \
+                        "the node's altitude {z} m lies inside (or within {} m of) the airspace [{}, {}] m, where a UAV could fly through it; \
                          nodes must lie below z_min_m (or above z_max_m)",
-                        a.z_min_m, a.z_max_m
+                        limits::MIN_NODE_GAP_M,
+                        a.z_min_m,
+                        a.z_max_m
                     ),
                 ));
             }
@@ -636,6 +708,7 @@ impl Scenario {
                 ));
             }
         }
+        self.check_snr_range()?;
         let d_safe = self.safety.d_safe_m;
         for i in 0..self.uavs.len() {
             for h in 0..i {
@@ -649,6 +722,40 @@ impl Scenario {
                         ),
                     ));
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every SNR of (3) the mission can meet is a finite, positive number: at the farthest a
+    /// UAV can be from a node, and at the closest (a node's gap to the altitude band).
+    fn check_snr_range(&self) -> Result<(), ScenarioError> {
+        let budget = LinkBudget::new(&self.channel);
+        let steps = self.mission.total_steps() as f64;
+        let horizontal = |p: &[f64; 3]| p[0].abs().max(p[1].abs());
+        let uav_far = self
+            .uavs
+            .iter()
+            .map(|u| horizontal(&u.start.position_m) + u.speed_mps * self.mission.slot_s * steps)
+            .fold(0.0, f64::max);
+        let a = &self.airspace;
+        for (j, n) in self.nodes.iter().enumerate() {
+            let q = &n.position_m;
+            let h = std::f64::consts::SQRT_2 * (uav_far + horizontal(q));
+            let v = (a.z_max_m - q[2]).abs().max((a.z_min_m - q[2]).abs());
+            let far = budget.snr_at_sq(h * h + v * v);
+            let gap = (a.z_min_m - q[2]).max(q[2] - a.z_max_m);
+            let near = budget.snr_at_sq(gap * gap);
+            if !(far.is_normal() && near.is_finite()) {
+                return Err(ScenarioError::new(
+                    format!("node[{j}].position_m"),
+                    format!(
+                        "the mean SNR of (3) at `{}` would range from {far:e} (at {:e} m) to {near:e} (at {gap:e} m), outside what a f64 holds: \
+                         check channel (P, σ0², G0, a) and the extent of the scenario",
+                        n.name,
+                        (h * h + v * v).sqrt()
+                    ),
+                ));
             }
         }
         Ok(())

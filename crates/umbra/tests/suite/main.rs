@@ -4,6 +4,7 @@
 //! - `flight`: the continuous model (1), its bounds, determinism, tracking, and the
 //!   between-slot checks.
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
+//! - `outputs`: every number written is finite or a documented null, at the edges of validity.
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
 //! - `regressions`: the library's conventions, one test per defect they guard against.
@@ -12,6 +13,7 @@ mod evaluator;
 mod fixtures;
 mod flight;
 mod missions;
+mod outputs;
 mod planners;
 mod properties;
 mod regressions;
