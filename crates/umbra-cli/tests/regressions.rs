@@ -424,3 +424,69 @@ fn headings_in_degrees_are_warned_about() {
     let o = umbra(&["check", &repo("scenarios/paper/case2.toml")]);
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
 }
+
+#[test]
+fn every_output_file_reads_strictly_in_python() {
+    let dir = tempfile::tempdir().unwrap();
+    let c5 = repo("scenarios/paper/case5.toml");
+    let short = ["--set", "mission.intervals=2", "--set", "planner.samples=300", "--budget-nodes", "2000"];
+    let mut outs = Vec::new();
+    for planner in umbra::scenario::PlannerKind::ALL {
+        let out = dir.path().join(planner.name());
+        let mut args = vec!["run", &c5, "--planner", planner.name(), "--out", out.to_str().unwrap()];
+        args.extend(short);
+        ok(&umbra(&args));
+        outs.push(out);
+    }
+    let flight = dir.path().join("flight");
+    let mut args = vec!["run", &c5, "--execution", "flight", "--wind-mps", "4", "--out", flight.to_str().unwrap()];
+    args.extend(short);
+    ok(&umbra(&args));
+    let cmp = dir.path().join("compare");
+    let mut args =
+        vec!["compare", &c5, "--planners", "rrt,random,complete", "--runs", "1", "--out", cmp.to_str().unwrap()];
+    args.extend(short);
+    ok(&umbra(&args));
+    // A proven-infeasible complete run: search bounds of ±∞ must not leak into the files.
+    let loud = dir.path().join("loud");
+    let mut args = vec!["run", &c5, "--planner", "complete", "--set", "eavesdropping.threshold_db=40", "--out"];
+    args.push(loud.to_str().unwrap());
+    args.extend(short);
+    ok(&umbra(&args));
+    let e = dir.path().join("evaluate.json");
+    let o = umbra(&[
+        "evaluate",
+        loud.join("scenario.toml").to_str().unwrap(),
+        loud.join("trajectory.csv").to_str().unwrap(),
+        "--json",
+    ]);
+    ok(&o);
+    std::fs::write(&e, &o.stdout).unwrap();
+    outs.extend([flight, cmp, loud]);
+    let mut check = Command::new("python3");
+    check.arg(repo("tools/check_outputs.py")).args(&outs).arg(dir.path());
+    let o = check.output().expect("python3 runs");
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stderr(&o).contains(" 0 problems"), "{}", stderr(&o));
+}
+
+#[test]
+fn absurd_values_are_refused_naming_the_key() {
+    let c5 = repo("scenarios/paper/case5.toml");
+    for (set, key) in [
+        ("uav[0].speed_mps=1e308", "uav[0].speed_mps"),
+        ("mission.slot_s=1e300", "mission.slot_s"),
+        ("channel.tx_power_dbm=1e5", "channel.tx_power_dbm"),
+        ("channel.path_loss_exponent=50", "channel.path_loss_exponent"),
+        ("node[0].position_m=[0.0, 0.0, 300.0]", "node[0].position_m"),
+        ("uav[1].position_m=[2e9, 0.0, 400.0]", "uav[1].position_m (x)"),
+        ("execution.wind_mps=1e300", "execution.wind_mps"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let o = umbra(&["run", &c5, "--set", set, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{set}: {}", stderr(&o));
+        assert!(stderr(&o).contains(key), "{set}: {}", stderr(&o));
+        assert!(!out.exists(), "{set}: wrote output");
+    }
+}

@@ -1,6 +1,7 @@
 //! Integration tests of the umbra library, in one binary.
 //!
 //! - `evaluator`: hand-computed metrics of hand-made trajectories.
+//! - `fuzz`: arbitrary and mutated scenario files and trajectory.csv files never panic.
 //! - `flight`: the continuous model (1), its bounds, determinism, tracking, and the
 //!   between-slot checks.
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
@@ -12,6 +13,7 @@
 mod evaluator;
 mod fixtures;
 mod flight;
+mod fuzz;
 mod missions;
 mod outputs;
 mod planners;
