@@ -350,7 +350,7 @@ mod experiments {
         let mut lines = text.lines();
         assert_eq!(
             lines.next().unwrap(),
-            "planner,run,seed,eavesdropping_ratio,mean_disguise,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,infeasible_intervals,planner_infeasible_intervals,optimal_intervals,max_gap,dynamics_violations"
+            "planner,run,seed,eavesdropping_ratio,mean_disguise,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,infeasible_intervals,planner_infeasible_intervals,optimal_intervals,max_gap,dynamics_violations,uncertified_intervals"
         );
         let rows: Vec<&str> = lines.collect();
         assert_eq!(rows.len(), 8);

@@ -223,7 +223,7 @@ fn compare_accepts_flight_and_writes_continuous_csv() {
     assert!(rows[0].starts_with("rrt,0,1,flight,0.05,") && rows[0].ends_with(",0"), "{rows:?}");
     let csv = std::fs::read_to_string(a.join("compare.csv")).unwrap();
     assert!(csv.starts_with(
-        "planner,run,seed,eavesdropping_ratio,mean_disguise,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,infeasible_intervals,planner_infeasible_intervals,optimal_intervals,max_gap,dynamics_violations\n"
+        "planner,run,seed,eavesdropping_ratio,mean_disguise,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,infeasible_intervals,planner_infeasible_intervals,optimal_intervals,max_gap,dynamics_violations,uncertified_intervals\n"
     ));
     let md = std::fs::read_to_string(a.join("compare.md")).unwrap();
     assert!(md.contains("Between slots (the flown track") && md.contains("max tracking error"), "{md}");

@@ -37,6 +37,10 @@ pub struct ScenarioArgs {
     /// Planners require δ_ih ≥ d_safe + this many metres (overrides `[planner] margin_m`).
     #[arg(long)]
     pub margin_m: Option<f64>,
+    /// `rrt` plans for flown positions within this many metres of the planned ones
+    /// (overrides `[planner] deviation_m`; docs/planners.md).
+    #[arg(long)]
+    pub deviation_m: Option<f64>,
     #[command(flatten)]
     pub execution: ExecutionArgs,
 }
@@ -153,6 +157,9 @@ impl ScenarioArgs {
         }
         if let Some(m) = self.margin_m {
             s.planner.margin_m = m;
+        }
+        if let Some(d) = self.deviation_m {
+            s.planner.deviation_m = d;
         }
         self.execution.apply(&mut s)?;
         s.validate().map_err(|e| bad(format!("after overrides: {e}")))?;

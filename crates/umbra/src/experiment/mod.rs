@@ -139,6 +139,11 @@ impl RunResult {
         self.intervals.iter().filter(|i| i.status.is_infeasible()).count()
     }
 
+    /// Intervals the planner flew as feasible but without a certified end state (`rrt`).
+    pub fn uncertified(&self) -> usize {
+        self.intervals.iter().filter(|i| i.status == crate::plan::PlanStatus::FeasibleUncertified).count()
+    }
+
     /// Plan time of each interval, ms.
     pub fn plan_ms(&self) -> impl Iterator<Item = f64> + '_ {
         self.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)

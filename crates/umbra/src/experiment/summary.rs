@@ -122,8 +122,10 @@ pub struct PlannerSummary {
     pub intervals: usize,
     /// Runs with at least one infeasible interval.
     pub runs_with_infeasible: usize,
-    /// Intervals the planner reported infeasible.
+    /// Intervals the planner reported infeasible (its fallback flew).
     pub planner_infeasible_intervals: usize,
+    /// Intervals flown feasible but not certified (`rrt`).
+    pub uncertified_intervals: usize,
     /// Intervals proven optimal (complete search).
     pub optimal_intervals: usize,
     /// Largest optimality gap reported (complete search) over intervals with a plan (an
@@ -152,6 +154,7 @@ impl PlannerSummary {
             intervals: rs.iter().map(|r| r.intervals.len()).sum(),
             runs_with_infeasible: rs.iter().filter(|r| r.evaluation.infeasible_intervals > 0).count(),
             planner_infeasible_intervals: rs.iter().map(|r| r.planner_infeasible()).sum(),
+            uncertified_intervals: rs.iter().map(|r| r.uncertified()).sum(),
             optimal_intervals: rs
                 .iter()
                 .map(|r| r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count())

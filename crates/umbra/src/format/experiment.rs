@@ -5,7 +5,7 @@ use crate::experiment::RunResult;
 use crate::plan::PlanStatus;
 
 /// The header of compare.csv after any leading columns, exactly.
-pub const RUNS_HEADER: [&str; 14] = [
+pub const RUNS_HEADER: [&str; 15] = [
     "planner",
     "run",
     "seed",
@@ -20,6 +20,7 @@ pub const RUNS_HEADER: [&str; 14] = [
     "optimal_intervals",
     "max_gap",
     "dynamics_violations",
+    "uncertified_intervals",
 ];
 
 /// Runs grouped under leading columns: (values of the lead columns, runs).
@@ -52,6 +53,7 @@ pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
                 optimal.to_string(),
                 max_gap.map_or(String::new(), num),
                 e.dynamics.violations.to_string(),
+                r.uncertified().to_string(),
             ]);
             w.write_record(&row)?;
         }
