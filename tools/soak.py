@@ -60,6 +60,9 @@ def main():
          f"between slots {m_l['continuous']['eavesdropping_time_ratio']}", m_l["eavesdropping_ratio"] == 1.0),
     ]
     print(f"{args.scenario}, {args.planner}: wall {wall_s} (K={args.short}), {wall_l} (K={args.long})")
+    blocks = [statistics.median(ms_l[k:k + 1000]) for k in range(0, len(ms_l), 1000)]
+    print("median plan time per block of 1000 intervals, ms: " + ", ".join(f"{b:.2f}" for b in blocks))
+    print("(wall-clock figures: other load on the machine shows as blocks that are slower together)")
     ok = True
     for text, passed in checks:
         print(("ok   " if passed else "FAIL ") + text)
