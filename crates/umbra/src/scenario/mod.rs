@@ -652,7 +652,7 @@ impl Scenario {
             // Everywhere the UAV can fly stays within the representable extent.
             let reach = u.speed_mps * m.slot_s * m.total_steps() as f64;
             let far = u.start.position_m[0].abs().max(u.start.position_m[1].abs()) + reach;
-            if !(far <= limits::MAX_EXTENT_M) {
+            if far.is_nan() || far > limits::MAX_EXTENT_M {
                 let (k, v) = if m.slot_s * m.total_steps() as f64 > limits::MAX_EXTENT_M / 1000.0 {
                     ("mission.slot_s".to_string(), m.slot_s)
                 } else {
