@@ -5,7 +5,6 @@
 //! nearest-neighbour work alone with a good general index: kiddo's k-d tree answering the
 //! same R queries, and taking the same inserts, as Algorithm 1's tree growth does.
 
-use crate::analysis::Placement;
 use crate::model::{Model, Point};
 use crate::plan::tree::{Cylinder, Tree, grow_paper};
 use crate::plan::{IntervalPlan, IntervalProblem, NearestIndex};
@@ -104,9 +103,9 @@ pub fn team(n: usize) -> Scenario {
         .unwrap_or_else(|e| unreachable!("the roster's {n} UAVs: {e}"))
 }
 
-/// The certified loiter-placement search of `umbra check`, on `s`.
-pub fn placement_search(s: &Scenario) -> Option<Placement> {
-    crate::analysis::find_placement(s)
+/// The formation search of `umbra check` (and of `rrt`'s ingress), on `s`.
+pub fn placement_search(s: &Scenario) -> Option<crate::formation::Formation> {
+    crate::formation::search(s, s.eavesdropping.max_threshold_db(), &crate::formation::FormationSearch::default())
 }
 
 /// Plans the first interval of `s` from its start with planner `kind` (seed 1).

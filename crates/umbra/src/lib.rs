@@ -48,6 +48,7 @@ pub mod evaluate;
 pub mod execution;
 pub mod experiment;
 pub mod format;
+pub mod formation;
 mod kernel;
 pub mod mission;
 pub mod model;

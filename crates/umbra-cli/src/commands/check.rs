@@ -114,7 +114,7 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
     for o in &d.obstacles {
         outln!("  INFEASIBLE: {}", o.describe(s));
     }
-    let describe = |p: &umbra::analysis::Placement| {
+    let describe = |p: &umbra::formation::Formation| {
         format!(
             "worst-case margins {:.2} dB (10), {:.1} m (12){}",
             p.snr_margin_db,
@@ -126,24 +126,35 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
         Some(p) => outln!("  the start is certified: the team can loiter from it for ever ({})", describe(p)),
         None => outln!("  the start is not certified: loitering from it would break (10), (11) or (12) somewhere"),
     }
-    match &d.placement {
-        Some(p) => {
-            outln!("  certified loiter placement found ({}):", describe(p));
-            for (u, c) in s.uavs.iter().zip(&p.circles) {
+    match &d.formation {
+        Some(f) => {
+            if f.is_certified() {
+                outln!("  target formation, certified ({}):", describe(f));
+            } else {
+                outln!("  no certified formation found by search (not a proof); the best found ({}):", describe(f));
+            }
+            let bounds = d.arrival_lower_bound_s.clone().unwrap_or_default();
+            for ((u, c), lb) in s.uavs.iter().zip(&f.circles).zip(bounds.iter().chain(std::iter::repeat(&f64::NAN))) {
                 outln!(
-                    "    {:<8} circle centre ({:.0}, {:.0}) m, radius {:.1} m, altitude {:.0} m",
+                    "    {:<8} circle centre ({:.0}, {:.0}) m, radius {:.1} m, altitude {:.0} m; reachable in {:.1} s at the earliest",
                     u.name,
                     c.centre[0],
                     c.centre[1],
                     c.radius_m,
-                    c.z_m
+                    c.z_m,
+                    lb
                 );
             }
-            outln!("  so E = 1 is attainable once the team reaches such circles (planner rrt keeps it from then on)");
+            let team = bounds.iter().copied().fold(0.0, f64::max);
+            if f.is_certified() {
+                outln!(
+                    "  arrival lower bound {team:.1} s (straight-line distance to each circle less its radius, at V_i); planner rrt flies there when it starts out of reach, and keeps E = 1 from then on"
+                );
+            } else {
+                outln!("  consider a lower C or smaller D_i");
+            }
         }
-        None => {
-            outln!("  no certified loiter placement found by search (not a proof): consider a lower C or smaller D_i")
-        }
+        None => outln!("  no formation: a UAV turns a whole number of revolutions per slot, so it has no loiter circle"),
     }
     d.obstacles.len()
 }

@@ -1,0 +1,435 @@
+//! Target formations: one certified loiter circle per UAV, a place the team can fly to and
+//! then eavesdrop from for ever.
+//!
+//! A [`Formation`] is certified when every worst case holds over every point of every circle
+//! (and every chord flown between slots), at a threshold C: (10) at each circle's farthest
+//! point from each node, (12) at its nearest, (11) between every two circles' closest points
+//! less both chords' sagittas. A `slack_m` ε makes the certificate cover every circle within ε
+//! of the formation's (a UAV that arrives a little off, or flies a little off): SNR terms at
+//! the farthest point + ε, (12) at the nearest − ε, and 2ε more separation.
+//!
+//! [`search`] finds one by coordinate ascent over circle centres on a grid around the nodes,
+//! at several altitudes, from several seeded starts, then refines each circle on finer grids.
+//! A trial moves one UAV and is judged in O(M + N) from the other UAVs' terms. It returns the
+//! best formation found, certified or not, with its worst-case margins: not finding one is not
+//! a proof that none exists.
+
+use crate::model::channel::linear_to_db;
+use crate::model::dynamics::{Choice, Kinematics, UavState};
+use crate::model::{Model, Point};
+use crate::plan::loiter::Loiter;
+use crate::rng::{Purpose, Streams};
+use crate::scenario::Scenario;
+use rand::RngExt;
+
+/// A loiter circle per UAV, and how well it holds up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Formation {
+    /// UAV i's circle, in team order.
+    pub circles: Vec<Loiter>,
+    /// The threshold C it is certified against, dB.
+    pub threshold_db: f64,
+    /// ε, the displacement of every circle the certificate covers, m.
+    pub slack_m: f64,
+    /// Worst-case (10) margin over every point of every circle (each ε farther), dB.
+    pub snr_margin_db: f64,
+    /// Worst-case (12) margin: min over UAVs and nodes of (closest approach − ε − D_i), m.
+    pub distance_margin_m: f64,
+    /// Worst-case (11) margin: min over pairs of (closest approach − sagittas − 2ε − d_safe),
+    /// m; `None` for one UAV.
+    pub separation_margin_m: Option<f64>,
+    /// Sum of every shortfall (dB of (10) per node, hundreds of m of (11) per pair and (12)
+    /// per UAV and node): 0 when certified.
+    pub shortfall: f64,
+}
+
+impl Formation {
+    /// Every worst-case margin is non-negative.
+    pub fn is_certified(&self) -> bool {
+        self.snr_margin_db >= 0.0 && self.distance_margin_m >= 0.0 && self.separation_margin_m.is_none_or(|m| m >= 0.0)
+    }
+
+    /// The smallest margin, with metres counted at 50 m per dB: how far the formation is from
+    /// losing its certificate.
+    pub fn robustness(&self) -> f64 {
+        self.snr_margin_db.min(self.distance_margin_m / 50.0).min(self.separation_margin_m.map_or(f64::INFINITY, |m| m / 50.0))
+    }
+}
+
+/// The search's preference: a smaller shortfall; then a larger robustness up to
+/// [`ENOUGH_ROBUSTNESS`]; then a more compact formation (a smaller sum of the circles' distances
+/// to the nodes' centroid, so that a team coming from anywhere has less far to fly).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rank {
+    shortfall: f64,
+    robustness: f64,
+    spread_m: f64,
+}
+
+/// Robustness beyond this (1 dB, or 50 m) is not worth a less compact formation.
+pub const ENOUGH_ROBUSTNESS: f64 = 1.0;
+
+impl Rank {
+    fn of(f: &Formation, circles: &[Loiter], centroid: [f64; 2]) -> Self {
+        let spread_m = circles.iter().map(|c| (c.centre[0] - centroid[0]).hypot(c.centre[1] - centroid[1])).sum();
+        Self { shortfall: f.shortfall, robustness: f.robustness().min(ENOUGH_ROBUSTNESS), spread_m }
+    }
+
+    fn better_than(&self, o: &Rank) -> bool {
+        if (self.shortfall - o.shortfall).abs() > 1e-12 {
+            return self.shortfall < o.shortfall;
+        }
+        if (self.robustness - o.robustness).abs() > 1e-9 {
+            return self.robustness > o.robustness;
+        }
+        self.spread_m < o.spread_m - 1e-6
+    }
+}
+
+/// How [`search`] looks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FormationSearch {
+    /// ε, m (default 0).
+    pub slack_m: f64,
+    /// Starts beyond the first, deterministic one, each from circles drawn at random on the
+    /// grid (default 4); fewer for large teams, so that the search does about 1.5·10⁸
+    /// term evaluations (a few seconds at 50 UAVs over 50 nodes).
+    pub restarts: usize,
+    /// The seed of the random starts (default 1).
+    pub seed: u64,
+}
+
+impl Default for FormationSearch {
+    fn default() -> Self {
+        Self { slack_m: 0.0, restarts: 4, seed: 1 }
+    }
+}
+
+/// The worst-case margins of `circles` for a team with kinematics `kin` (for the chords'
+/// sagittas), at threshold `c_db`, with slack `slack_m`; every term from scratch.
+pub fn certify(model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Formation {
+    let mut shortfall = 0.0;
+    let mut snr_margin_db = f64::INFINITY;
+    for q in &model.nodes {
+        let f: f64 = circles.iter().map(|c| model.budget.snr_at_sq((c.max_distance_m(q) + slack_m).powi(2))).sum();
+        let m = linear_to_db(f) - c_db; // (10) at the circles' farthest points
+        snr_margin_db = snr_margin_db.min(m);
+        shortfall += (-m).max(0.0);
+    }
+    let mut distance_margin_m = f64::INFINITY;
+    for (c, d) in circles.iter().zip(&model.mean_distance_min_m) {
+        for q in &model.nodes {
+            let m = c.min_distance_m(q) - slack_m - d; // (12) at the circle's nearest point
+            distance_margin_m = distance_margin_m.min(m);
+            shortfall += (-m).max(0.0) / 100.0;
+        }
+    }
+    let sag: Vec<f64> = circles.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
+    let mut sep: Option<f64> = None;
+    for i in 0..circles.len() {
+        for h in 0..i {
+            let m = pair_margin(model, &circles[i], &circles[h], sag[i] + sag[h], slack_m); // (11)
+            sep = Some(sep.map_or(m, |s| s.min(m)));
+            shortfall += (-m).max(0.0) / 100.0;
+        }
+    }
+    Formation {
+        circles: circles.to_vec(),
+        threshold_db: c_db,
+        slack_m,
+        snr_margin_db,
+        distance_margin_m,
+        separation_margin_m: sep,
+        shortfall,
+    }
+}
+
+/// (11) between two circles flown as chords: closest approach − both sagittas − 2ε − d_safe.
+fn pair_margin(model: &Model, a: &Loiter, b: &Loiter, sagittas: f64, slack_m: f64) -> f64 {
+    a.min_separation_m(b) - sagittas - 2.0 * slack_m - model.d_safe_m
+}
+
+/// A UAV's circle, turning `turn`, centred at (x, y) at altitude z.
+fn shape(kin: &Kinematics, turn: Choice) -> Option<Loiter> {
+    Loiter::from_state(kin, &UavState { position_m: [0.0; 3], heading_rad: 0.0 }, turn)
+}
+
+/// The candidate centres: a grid around the nodes (50 m, coarser for wide layouts, about
+/// 3000 per altitude) at the floor, the middle and the ceiling of the band; and the grid step.
+fn grid(s: &Scenario, model: &Model, c_db: f64) -> (Vec<Point>, f64) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for q in &model.nodes {
+        for a in 0..2 {
+            lo[a] = lo[a].min(q[a]);
+            hi[a] = hi[a].max(q[a]);
+        }
+    }
+    let reach = model.budget.range_m(c_db).clamp(100.0, 5000.0);
+    let (wx, wy) = (hi[0] - lo[0] + 2.0 * reach, hi[1] - lo[1] + 2.0 * reach);
+    let step = (wx * wy / 3000.0).sqrt().max(50.0);
+    let a = &s.airspace;
+    let zs = [a.z_min_m, 0.5 * (a.z_min_m + a.z_max_m), a.z_max_m];
+    let (nx, ny) = ((wx / step) as usize + 1, (wy / step) as usize + 1);
+    let mut points = Vec::with_capacity(nx * ny * zs.len());
+    for ix in 0..nx {
+        for iy in 0..ny {
+            for &z in &zs {
+                points.push([lo[0] - reach + ix as f64 * step, lo[1] - reach + iy as f64 * step, z]);
+            }
+        }
+    }
+    (points, step)
+}
+
+/// The terms of [`certify`] that do not involve UAV `i`, so that a trial circle for UAV i is
+/// judged in O(M + N).
+struct Others {
+    /// Per node, Σ over the other UAVs of their SNR terms.
+    snr: Vec<f64>,
+    /// The other UAVs' (12) shortfall and worst margin.
+    distance: (f64, f64),
+    /// The other pairs' (11) shortfall and worst margin.
+    separation: (f64, f64),
+}
+
+impl Others {
+    fn new(model: &Model, circles: &[Loiter], sag: &[f64], i: usize, slack_m: f64) -> Self {
+        let n = circles.len();
+        let mut snr = vec![0.0; model.nodes.len()];
+        let mut distance = (0.0, f64::INFINITY);
+        for (h, c) in circles.iter().enumerate().filter(|(h, _)| *h != i) {
+            for (j, q) in model.nodes.iter().enumerate() {
+                snr[j] += model.budget.snr_at_sq((c.max_distance_m(q) + slack_m).powi(2));
+                let m = c.min_distance_m(q) - slack_m - model.mean_distance_min_m[h];
+                distance = (distance.0 + (-m).max(0.0) / 100.0, distance.1.min(m));
+            }
+        }
+        let mut separation = (0.0, f64::INFINITY);
+        for a in 0..n {
+            for b in 0..a {
+                if a != i && b != i {
+                    let m = pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m);
+                    separation = (separation.0 + (-m).max(0.0) / 100.0, separation.1.min(m));
+                }
+            }
+        }
+        Self { snr, distance, separation }
+    }
+
+    /// The team's figures with UAV i on `c` (its sagitta `sag_i`): a [`Formation`] without its
+    /// circles, whose shortfall and margins equal [`certify`]'s up to rounding.
+    fn trial(
+        &self,
+        model: &Model,
+        circles: &[Loiter],
+        sag: &[f64],
+        i: usize,
+        c: &Loiter,
+        c_db: f64,
+        slack_m: f64,
+    ) -> Formation {
+        let mut shortfall = self.distance.0 + self.separation.0;
+        let mut snr_margin_db = f64::INFINITY;
+        let mut distance_margin_m = self.distance.1;
+        for (j, q) in model.nodes.iter().enumerate() {
+            let f = self.snr[j] + model.budget.snr_at_sq((c.max_distance_m(q) + slack_m).powi(2));
+            let m = linear_to_db(f) - c_db; // (10)
+            snr_margin_db = snr_margin_db.min(m);
+            shortfall += (-m).max(0.0);
+            let d = c.min_distance_m(q) - slack_m - model.mean_distance_min_m[i]; // (12)
+            distance_margin_m = distance_margin_m.min(d);
+            shortfall += (-d).max(0.0) / 100.0;
+        }
+        let mut sep = (circles.len() > 1).then_some(self.separation.1);
+        for (h, other) in circles.iter().enumerate().filter(|(h, _)| *h != i) {
+            let m = pair_margin(model, c, other, sag[i] + sag[h], slack_m); // (11)
+            sep = Some(sep.map_or(m, |s| s.min(m)));
+            shortfall += (-m).max(0.0) / 100.0;
+        }
+        Formation {
+            circles: Vec::new(),
+            threshold_db: c_db,
+            slack_m,
+            snr_margin_db,
+            distance_margin_m,
+            separation_margin_m: sep,
+            shortfall,
+        }
+    }
+}
+
+/// The best formation [`search`] finds for `s` at threshold `c_db`, certified or not; `None`
+/// only when some UAV has no loiter circle (U_i·τ a whole number of turns).
+pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formation> {
+    let model = Model::new(s);
+    let n = s.uavs.len();
+    let shapes: Vec<Loiter> =
+        model.kinematics.iter().map(|k| shape(k, Choice::Plus)).collect::<Option<Vec<_>>>()?;
+    let sag: Vec<f64> = shapes.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
+    let (points, step) = grid(s, &model, c_db);
+    let at = |i: usize, p: &Point| Loiter { centre: [p[0], p[1]], z_m: p[2], ..shapes[i] };
+    let own_ok = |i: usize, c: &Loiter| {
+        model.nodes.iter().all(|q| c.min_distance_m(q) - opts.slack_m >= model.mean_distance_min_m[i])
+    };
+    let streams = Streams::new(opts.seed);
+    let centroid = {
+        let m = model.nodes.len() as f64;
+        [model.nodes.iter().map(|q| q[0]).sum::<f64>() / m, model.nodes.iter().map(|q| q[1]).sum::<f64>() / m]
+    };
+    let per_restart = 4.0 * n as f64 * points.len() as f64 * (model.nodes.len() + n) as f64;
+    let restarts = opts.restarts.min((1.5e8 / per_restart) as usize);
+    let mut best: Option<(Rank, Formation)> = None;
+    for restart in 0..=restarts {
+        let mut circles: Vec<Loiter> = Vec::with_capacity(n);
+        if restart == 0 {
+            // Each UAV where its own worst SNR is largest among the centres meeting (12).
+            for i in 0..n {
+                let own = |c: &Loiter| model.nodes.iter().map(|q| c.max_distance_m(q)).fold(0.0, f64::max);
+                let c = points
+                    .iter()
+                    .map(|p| at(i, p))
+                    .filter(|c| own_ok(i, c))
+                    .min_by(|a, b| own(a).total_cmp(&own(b)))
+                    .unwrap_or_else(|| at(i, &points[0]));
+                circles.push(c);
+            }
+        } else {
+            let mut rng = streams.rng(Purpose::Other, restart, 0);
+            for i in 0..n {
+                circles.push(at(i, &points[rng.random_range(0..points.len())]));
+            }
+        }
+        let mut current = certify(&model, &circles, c_db, opts.slack_m);
+        let mut rank = Rank::of(&current, &circles, centroid);
+        // Coordinate ascent on the grid, then on finer grids around each centre.
+        let mut moves: Vec<Point> = Vec::new();
+        for level in 0..4 {
+            if level > 0 {
+                let d = step / f64::powi(2.0, level);
+                let dz = (s.airspace.z_max_m - s.airspace.z_min_m) / f64::powi(2.0, level + 2);
+                moves = [-1.0, 0.0, 1.0]
+                    .iter()
+                    .flat_map(|&a| [-1.0, 0.0, 1.0].iter().flat_map(move |&b| [-1.0, 0.0, 1.0].map(move |c| [a * d, b * d, c * dz])))
+                    .filter(|m| *m != [0.0; 3])
+                    .collect();
+            }
+            for _sweep in 0..(if level == 0 { 4 } else { 8 }) {
+                let mut improved = false;
+                for i in 0..n {
+                    let others = Others::new(&model, &circles, &sag, i, opts.slack_m);
+                    let base = circles[i];
+                    let tries: Vec<Loiter> = if level == 0 {
+                        points.iter().map(|p| at(i, p)).collect()
+                    } else {
+                        moves
+                            .iter()
+                            .map(|m| [base.centre[0] + m[0], base.centre[1] + m[1], base.z_m + m[2]])
+                            .filter(|p| s.airspace.contains(p[2]))
+                            .map(|p| at(i, &p))
+                            .collect()
+                    };
+                    let spread_without = rank.spread_m - (base.centre[0] - centroid[0]).hypot(base.centre[1] - centroid[1]);
+                    let mut best_trial: Option<(Rank, Loiter)> = None;
+                    for c in tries {
+                        let t = others.trial(&model, &circles, &sag, i, &c, c_db, opts.slack_m);
+                        let r = Rank {
+                            shortfall: t.shortfall,
+                            robustness: t.robustness().min(ENOUGH_ROBUSTNESS),
+                            spread_m: spread_without + (c.centre[0] - centroid[0]).hypot(c.centre[1] - centroid[1]),
+                        };
+                        if r.better_than(best_trial.as_ref().map_or(&rank, |b| &b.0)) {
+                            best_trial = Some((r, c));
+                        }
+                    }
+                    if let Some((_, c)) = best_trial {
+                        circles[i] = c;
+                        let exact = certify(&model, &circles, c_db, opts.slack_m);
+                        let exact_rank = Rank::of(&exact, &circles, centroid);
+                        if exact_rank.better_than(&rank) {
+                            current = exact;
+                            rank = exact_rank;
+                            improved = true;
+                        } else {
+                            circles[i] = base;
+                        }
+                    }
+                }
+                if !improved {
+                    break;
+                }
+            }
+        }
+        if best.as_ref().is_none_or(|b| rank.better_than(&b.0)) {
+            best = Some((rank, current));
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// A lower bound on the time UAV `kin` needs from `start` to reach circle `c`: the horizontal
+/// distance to the circle (centre distance less radius) at speed V_i, or the climb at W_i,
+/// whichever is longer, s.
+pub fn arrival_lower_bound_s(kin: &Kinematics, slot_s: f64, start: &UavState, c: &Loiter) -> f64 {
+    let [x, y, z] = start.position_m;
+    let horizontal = ((x - c.centre[0]).hypot(y - c.centre[1]) - c.radius_m).max(0.0);
+    let v = kin.step_m / slot_s;
+    let w = kin.climb_m / slot_s;
+    (horizontal / v).max((z - c.z_m).abs() / w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_cases_have_certified_formations_that_certify_from_scratch() {
+        for (stem, text) in crate::scenarios::PAPER_CASES {
+            let s = Scenario::from_toml_str(text).unwrap();
+            let c = s.eavesdropping.max_threshold_db();
+            let f = search(&s, c, &FormationSearch::default()).unwrap();
+            assert!(f.is_certified(), "{stem}: {f:?}");
+            let again = certify(&Model::new(&s), &f.circles, c, 0.0);
+            assert_eq!(again, f, "{stem}: the reported figures are certify's");
+        }
+    }
+
+    #[test]
+    fn slack_and_restarts_only_make_the_certificate_stricter_or_the_search_better() {
+        let s = Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
+        let m = Model::new(&s);
+        let one = search(&s, 3.0, &FormationSearch { restarts: 0, ..Default::default() }).unwrap();
+        let more = search(&s, 3.0, &FormationSearch::default()).unwrap();
+        let centroid = [0.0, 650.0 / 3.0];
+        let (r1, r2) = (Rank::of(&one, &one.circles, centroid), Rank::of(&more, &more.circles, centroid));
+        assert!(!r1.better_than(&r2), "restarts keep the best: {one:?} vs {more:?}");
+        // The same circles with slack ε: every margin shrinks (SNR by the distance, (12) by ε,
+        // (11) by 2ε).
+        let tight = certify(&m, &more.circles, 3.0, 25.0);
+        assert!(tight.snr_margin_db < more.snr_margin_db);
+        assert!((tight.distance_margin_m - (more.distance_margin_m - 25.0)).abs() < 1e-9);
+        assert!((tight.separation_margin_m.unwrap() - (more.separation_margin_m.unwrap() - 50.0)).abs() < 1e-9);
+        // Determinism.
+        assert_eq!(search(&s, 3.0, &FormationSearch::default()).unwrap(), more);
+    }
+
+    #[test]
+    fn an_impossible_threshold_gives_the_best_uncertified_formation() {
+        let s = Scenario::from_toml_str(crate::scenarios::CASE6).unwrap();
+        let f = search(&s, 14.0, &FormationSearch { restarts: 1, ..Default::default() }).unwrap();
+        assert!(!f.is_certified() && f.shortfall > 0.0, "{f:?}");
+        assert!(f.snr_margin_db < 0.0 || f.distance_margin_m < 0.0 || f.separation_margin_m.unwrap() < 0.0);
+    }
+
+    #[test]
+    fn arrival_bound_by_hand() {
+        let s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        let m = Model::new(&s);
+        let c = Loiter { centre: [0.0, 1000.0], radius_m: 15.0, z_m: 300.0, turn: Choice::Plus };
+        let start = UavState { position_m: [0.0, -300.0, 400.0], heading_rad: 0.0 };
+        // 1300 − 15 = 1285 m at 30 m/s = 42.83 s; 100 m of climb at 10 m/s = 10 s.
+        let lb = arrival_lower_bound_s(&m.kinematics[0], 1.0, &start, &c);
+        assert!((lb - 1285.0 / 30.0).abs() < 1e-9, "{lb}");
+        let low = UavState { position_m: [0.0, 985.0, 201.0], heading_rad: 0.0 };
+        assert!((arrival_lower_bound_s(&m.kinematics[0], 1.0, &low, &c) - 9.9).abs() < 1e-9);
+    }
+}
