@@ -179,7 +179,8 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
             .collect();
         let f = formation::certify(model, &cs, c_db, 0.0);
         let better = best.as_ref().is_none_or(|b| {
-            f.shortfall < b.shortfall - 1e-12 || (f.shortfall <= b.shortfall + 1e-12 && f.snr_margin_db > b.snr_margin_db)
+            f.shortfall < b.shortfall - 1e-12
+                || (f.shortfall <= b.shortfall + 1e-12 && f.snr_margin_db > b.snr_margin_db)
         });
         if better {
             best = Some(f);

@@ -54,6 +54,20 @@ pub struct Evaluation {
     /// The first [`MAX_LISTED_VIOLATIONS`] violations, each named by step, pair or node, and
     /// margin, in step order (the start and (13) after the constraints).
     pub violations: Vec<Violation>,
+    /// How long eavesdropping took to begin and to last.
+    pub acquisition: Acquisition,
+}
+
+/// When (10) first held, and from when it held for good.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Acquisition {
+    /// The first step from which every later step meets (10) at every node; `None` when the
+    /// last step does not.
+    pub acquisition_step: Option<usize>,
+    /// The first step at which every node has F_j ≥ C; `None` when none does.
+    pub first_eavesdropping_step: Option<usize>,
+    /// E over the steps from `first_eavesdropping_step` on; `None` without one.
+    pub eavesdropping_ratio_after_first: Option<f64>,
 }
 
 /// One interval's figures.
@@ -197,6 +211,18 @@ fn from_tally(scenario: &Scenario, t: Tally, dynamics: DynamicsCheck, start_matc
         intervals,
         dynamics,
         start_matches,
+        acquisition: Acquisition {
+            acquisition_step: match t.last_lapse_instant {
+                None => Some(1),
+                Some(k) if k >= steps => None,
+                Some(k) => Some(k + 1),
+            },
+            first_eavesdropping_step: t.first_eavesdropping_instant,
+            // Every step before the first success fails, so all successes come from it on.
+            eavesdropping_ratio_after_first: t
+                .first_eavesdropping_instant
+                .map(|f| t.eavesdropping_instants as f64 / (steps - f + 1) as f64),
+        },
         violation_counts: t.counts,
         violations: t.violations,
     }

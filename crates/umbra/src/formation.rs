@@ -52,7 +52,9 @@ impl Formation {
     /// The smallest margin, with metres counted at 50 m per dB: how far the formation is from
     /// losing its certificate.
     pub fn robustness(&self) -> f64 {
-        self.snr_margin_db.min(self.distance_margin_m / 50.0).min(self.separation_margin_m.map_or(f64::INFINITY, |m| m / 50.0))
+        self.snr_margin_db
+            .min(self.distance_margin_m / 50.0)
+            .min(self.separation_margin_m.map_or(f64::INFINITY, |m| m / 50.0))
     }
 }
 
@@ -261,12 +263,15 @@ impl Others {
 /// The best formation [`search`] finds for `s` at threshold `c_db`, certified or not; `None`
 /// only when some UAV has no loiter circle (U_i·τ a whole number of turns).
 pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formation> {
-    let model = Model::new(s);
+    search_with(s, &Model::new(s), c_db, opts)
+}
+
+/// [`search`] against `model` (e.g. a planner's, whose d_safe includes its margins).
+pub fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearch) -> Option<Formation> {
     let n = s.uavs.len();
-    let shapes: Vec<Loiter> =
-        model.kinematics.iter().map(|k| shape(k, Choice::Plus)).collect::<Option<Vec<_>>>()?;
+    let shapes: Vec<Loiter> = model.kinematics.iter().map(|k| shape(k, Choice::Plus)).collect::<Option<Vec<_>>>()?;
     let sag: Vec<f64> = shapes.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
-    let (points, step) = grid(s, &model, c_db);
+    let (points, step) = grid(s, model, c_db);
     let at = |i: usize, p: &Point| Loiter { centre: [p[0], p[1]], z_m: p[2], ..shapes[i] };
     let own_ok = |i: usize, c: &Loiter| {
         model.nodes.iter().all(|q| c.min_distance_m(q) - opts.slack_m >= model.mean_distance_min_m[i])
@@ -299,7 +304,7 @@ pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formati
                 circles.push(at(i, &points[rng.random_range(0..points.len())]));
             }
         }
-        let mut current = certify(&model, &circles, c_db, opts.slack_m);
+        let mut current = certify(model, &circles, c_db, opts.slack_m);
         let mut rank = Rank::of(&current, &circles, centroid);
         // Coordinate ascent on the grid, then on finer grids around each centre.
         let mut moves: Vec<Point> = Vec::new();
@@ -309,14 +314,18 @@ pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formati
                 let dz = (s.airspace.z_max_m - s.airspace.z_min_m) / f64::powi(2.0, level + 2);
                 moves = [-1.0, 0.0, 1.0]
                     .iter()
-                    .flat_map(|&a| [-1.0, 0.0, 1.0].iter().flat_map(move |&b| [-1.0, 0.0, 1.0].map(move |c| [a * d, b * d, c * dz])))
+                    .flat_map(|&a| {
+                        [-1.0, 0.0, 1.0]
+                            .iter()
+                            .flat_map(move |&b| [-1.0, 0.0, 1.0].map(move |c| [a * d, b * d, c * dz]))
+                    })
                     .filter(|m| *m != [0.0; 3])
                     .collect();
             }
             for _sweep in 0..(if level == 0 { 4 } else { 8 }) {
                 let mut improved = false;
                 for i in 0..n {
-                    let others = Others::new(&model, &circles, &sag, i, opts.slack_m);
+                    let others = Others::new(model, &circles, &sag, i, opts.slack_m);
                     let base = circles[i];
                     let tries: Vec<Loiter> = if level == 0 {
                         points.iter().map(|p| at(i, p)).collect()
@@ -328,10 +337,11 @@ pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formati
                             .map(|p| at(i, &p))
                             .collect()
                     };
-                    let spread_without = rank.spread_m - (base.centre[0] - centroid[0]).hypot(base.centre[1] - centroid[1]);
+                    let spread_without =
+                        rank.spread_m - (base.centre[0] - centroid[0]).hypot(base.centre[1] - centroid[1]);
                     let mut best_trial: Option<(Rank, Loiter)> = None;
                     for c in tries {
-                        let t = others.trial(&model, &circles, &sag, i, &c, c_db, opts.slack_m);
+                        let t = others.trial(model, &circles, &sag, i, &c, c_db, opts.slack_m);
                         let r = Rank {
                             shortfall: t.shortfall,
                             robustness: t.robustness().min(ENOUGH_ROBUSTNESS),
@@ -343,7 +353,7 @@ pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formati
                     }
                     if let Some((_, c)) = best_trial {
                         circles[i] = c;
-                        let exact = certify(&model, &circles, c_db, opts.slack_m);
+                        let exact = certify(model, &circles, c_db, opts.slack_m);
                         let exact_rank = Rank::of(&exact, &circles, centroid);
                         if exact_rank.better_than(&rank) {
                             current = exact;

@@ -219,6 +219,10 @@ pub(crate) struct Tally {
     pub counts: ViolationCounts,
     /// The first [`MAX_LISTED_VIOLATIONS`] violations, in order.
     pub violations: Vec<Violation>,
+    /// The first instant at which every node has F_j ≥ C.
+    pub first_eavesdropping_instant: Option<usize>,
+    /// The last instant at which some node has F_j < C.
+    pub last_lapse_instant: Option<usize>,
     sums: Vec<f64>,
 }
 
@@ -242,6 +246,8 @@ impl Tally {
             intervals: Vec::with_capacity(scenario.mission.intervals),
             counts: ViolationCounts::default(),
             violations: Vec::new(),
+            first_eavesdropping_instant: None,
+            last_lapse_instant: None,
             sums: vec![0.0; uavs * m],
         }
     }
@@ -307,8 +313,11 @@ impl Tally {
                 self.sums[ij] += at.distance[ij];
             }
         }
-        if !all_ok {
+        if all_ok {
+            self.first_eavesdropping_instant.get_or_insert(at.k);
+        } else {
             self.counts.eavesdropping += 1;
+            self.last_lapse_instant = Some(at.k);
         }
         if at.closest.is_some_and(|(d, _, _)| d < self.d_safe_m) {
             self.counts.safety += 1;

@@ -12,7 +12,7 @@
 
 use crate::execution::{self, Execution, FineTrack};
 use crate::model::dynamics::UavState;
-use crate::plan::{IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
+use crate::plan::{IngressReport, IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
 use crate::rng::Streams;
 use crate::scenario::{ExecutionKind, Scenario, ScenarioError};
 use std::time::{Duration, Instant};
@@ -50,6 +50,8 @@ pub struct IntervalRecord {
     pub claim: PlanClaim,
     /// Bound, gap and node count, from exhaustive search.
     pub search: Option<SearchReport>,
+    /// The transit's targets, when the planner flew one (`rrt`'s ingress).
+    pub ingress: Option<IngressReport>,
     /// Wall-clock planning time. The only non-deterministic field of a record.
     pub plan_time: Duration,
 }
@@ -69,6 +71,50 @@ pub struct MissionRecord {
     pub execution: ExecutionKind,
     /// The fine-step track, when the execution records one (`flight`).
     pub track: Option<FineTrack>,
+}
+
+/// A lapse of a planner that certifies its plans (`rrt`): after its first certified interval,
+/// a run of intervals that did not end certified (uncertified, a transit, a fallback).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Lapse {
+    /// The first interval of the run (0-based).
+    pub interval: usize,
+    /// How many intervals it lasted.
+    pub intervals: usize,
+    /// Whether a certified interval followed (false: the mission ended first).
+    pub recovered: bool,
+}
+
+impl MissionRecord {
+    /// Intervals flown as a transit towards the target formation.
+    pub fn ingress_intervals(&self) -> usize {
+        self.intervals.iter().filter(|i| matches!(i.status, PlanStatus::Ingress { .. })).count()
+    }
+
+    /// The lower bound on arrival of the first transit (from its interval's start), s.
+    pub fn arrival_lower_bound_s(&self) -> Option<f64> {
+        self.intervals.iter().find_map(|i| i.ingress.as_ref().map(|g| g.lower_bound_s))
+    }
+
+    /// The lapses after the first certified interval; empty for planners that never certify.
+    pub fn lapses(&self) -> Vec<Lapse> {
+        let certified = |i: &IntervalRecord| i.status == PlanStatus::Feasible;
+        let Some(first) = self.intervals.iter().position(certified) else { return Vec::new() };
+        let mut out = Vec::new();
+        let mut k = first;
+        while k < self.intervals.len() {
+            if certified(&self.intervals[k]) {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < self.intervals.len() && !certified(&self.intervals[k]) {
+                k += 1;
+            }
+            out.push(Lapse { interval: start, intervals: k - start, recovered: k < self.intervals.len() });
+        }
+        out
+    }
 }
 
 /// Why a mission could not be flown.
@@ -164,7 +210,13 @@ pub fn fly_with(
         for (states, f) in trajectory.states.iter_mut().zip(flown) {
             states.extend(f);
         }
-        let record = IntervalRecord { status: plan.status, claim: plan.claim, search: plan.search, plan_time };
+        let record = IntervalRecord {
+            status: plan.status,
+            claim: plan.claim,
+            search: plan.search,
+            ingress: plan.ingress,
+            plan_time,
+        };
         observer.interval_done(k + 1, k_total, &record);
         intervals.push(record);
     }

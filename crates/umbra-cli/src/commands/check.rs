@@ -154,7 +154,9 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
                 outln!("  consider a lower C or smaller D_i");
             }
         }
-        None => outln!("  no formation: a UAV turns a whole number of revolutions per slot, so it has no loiter circle"),
+        None => {
+            outln!("  no formation: a UAV turns a whole number of revolutions per slot, so it has no loiter circle")
+        }
     }
     d.obstacles.len()
 }

@@ -166,6 +166,13 @@ struct Metrics<'a> {
     per_uav: Vec<PerUav<'a>>,
     per_node: Vec<PerNode<'a>>,
     execution: &'a str,
+    acquisition_step: Option<usize>,
+    time_to_first_eavesdrop_s: Option<f64>,
+    eavesdropping_ratio_after_acquisition: Option<f64>,
+    eavesdropping_ratio_after_first_eavesdrop: Option<f64>,
+    arrival_lower_bound_s: Option<f64>,
+    ingress_intervals: Option<usize>,
+    lapses: Option<Vec<serde_json::Value>>,
     start_matches_scenario: bool,
     violations: Counts,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -353,6 +360,18 @@ pub fn metrics_json(
             })
             .collect(),
         execution: record.map_or("external", |r| r.execution.name()),
+        acquisition_step: eval.acquisition.acquisition_step,
+        time_to_first_eavesdrop_s: eval.acquisition.first_eavesdropping_step.map(|k| k as f64 * scenario.mission.slot_s),
+        eavesdropping_ratio_after_acquisition: eval.acquisition.acquisition_step.map(|_| 1.0),
+        eavesdropping_ratio_after_first_eavesdrop: eval.acquisition.eavesdropping_ratio_after_first,
+        arrival_lower_bound_s: record.and_then(MissionRecord::arrival_lower_bound_s),
+        ingress_intervals: record.map(MissionRecord::ingress_intervals),
+        lapses: record.map(|r| {
+            r.lapses()
+                .iter()
+                .map(|l| serde_json::json!({ "interval": l.interval, "intervals": l.intervals, "recovered": l.recovered }))
+                .collect()
+        }),
         start_matches_scenario: eval.start_matches,
         violations: Counts::of(&eval.violation_counts),
         continuous: continuous.map(Continuous::of),
@@ -362,7 +381,7 @@ pub fn metrics_json(
 }
 
 /// The header of intervals.csv, exactly.
-pub const INTERVALS_HEADER: [&str; 13] = [
+pub const INTERVALS_HEADER: [&str; 14] = [
     "interval",
     "first_step",
     "last_step",
@@ -376,6 +395,7 @@ pub const INTERVALS_HEADER: [&str; 13] = [
     "bound",
     "gap",
     "nodes",
+    "eta_s",
 ];
 
 /// intervals.csv: the planner's status and cause beside the evaluator's figures.
@@ -387,6 +407,7 @@ pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRec
     for (k, (iv, rec)) in eval.intervals.iter().zip(&record.intervals).enumerate() {
         let cause = match rec.status {
             crate::plan::PlanStatus::Infeasible(c) => c.code(scenario),
+            crate::plan::PlanStatus::Ingress { .. } => "no-certified-plan-in-reach".to_string(),
             _ => String::new(),
         };
         w.write_record([
@@ -404,6 +425,7 @@ pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRec
             opt(rec.search.map(|s| s.bound).filter(|b| b.is_finite())),
             opt(rec.search.map(|s| s.gap).filter(|g| g.is_finite())),
             rec.search.map_or(String::new(), |s| s.nodes.to_string()),
+            rec.ingress.as_ref().map_or(String::new(), |g| num(g.eta_s)),
         ])?;
     }
     Ok(w.into_inner()?)

@@ -291,5 +291,6 @@ pub fn plan_of(picks: &[&Candidate], score: &Score, status: PlanStatus) -> Inter
         status,
         claim: score.claim(),
         search: None,
+        ingress: None,
     }
 }

@@ -12,6 +12,7 @@
 pub mod candidates;
 pub mod complete;
 pub mod index;
+pub mod ingress;
 pub mod loiter;
 pub mod ops;
 pub mod random;
@@ -119,6 +120,12 @@ pub enum PlanStatus {
     Unchecked,
     /// No plan meeting (10)–(12) was found; the plan returned is the planner's fallback.
     Infeasible(Infeasibility),
+    /// No certified plan was within reach: the plan is a transit towards the target formation
+    /// (planner `rrt`, [`ingress`]); `eta_s` is the latest estimated time to arrival after it.
+    Ingress {
+        /// Seconds to arrival after this interval, for the latest UAV.
+        eta_s: f64,
+    },
 }
 
 impl PlanStatus {
@@ -131,6 +138,7 @@ impl PlanStatus {
             PlanStatus::BestFound => "best-found",
             PlanStatus::Unchecked => "unchecked",
             PlanStatus::Infeasible(_) => "infeasible",
+            PlanStatus::Ingress { .. } => "ingress",
         }
     }
 
@@ -184,6 +192,28 @@ pub struct IntervalPlan {
     pub claim: PlanClaim,
     /// Bound, gap and node count, for exhaustive search.
     pub search: Option<SearchReport>,
+    /// The transit's targets, when the plan is one ([`PlanStatus::Ingress`]).
+    pub ingress: Option<IngressReport>,
+}
+
+impl IntervalPlan {
+    /// A plan of `controls` and the `states` they lead to, with `status`, no claims and no
+    /// search report: what an out-of-tree planner needs to build.
+    pub fn new(controls: Vec<Vec<Control>>, states: Vec<Vec<UavState>>, status: PlanStatus) -> Self {
+        Self { controls, states, status, claim: PlanClaim::default(), search: None, ingress: None }
+    }
+}
+
+/// What a transit flies to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IngressReport {
+    /// UAV i's target circle, in team order.
+    pub targets: Vec<loiter::Loiter>,
+    /// The least time the latest UAV needs from the interval's start to reach its circle, s
+    /// ([`ingress::arrival_lower_bound_s`]).
+    pub lower_bound_s: f64,
+    /// The latest estimated time to arrival after this interval, s.
+    pub eta_s: f64,
 }
 
 /// A planner for one interval at a time; missions call it once per interval.

@@ -30,6 +30,7 @@
 //!    the greedy pick and γ random draws, and reports the cause.
 
 use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked, segment_separation_sq};
+use super::ingress;
 use super::loiter::{Loiter, LoiterTurns};
 use super::ops::NoOps;
 use super::tree::{Cylinder, Tree, Turns, steer_with};
@@ -55,6 +56,11 @@ pub struct Rrt {
     search_nodes: u64,
     /// The turn of each UAV's certified circle at the end of the last plan, if it was certified.
     certified_turns: Option<Vec<Choice>>,
+    /// The target formation for transits, once searched, keyed by the threshold it is
+    /// certified at (`None` inside: none found).
+    formation: Option<(f64, Option<crate::formation::Formation>)>,
+    /// The targets of the transit under way.
+    transit: Option<ingress::Targets>,
 }
 
 /// A candidate path with its terminal loiter circle.
@@ -90,6 +96,8 @@ impl Rrt {
             combinations: scenario.planner.combinations,
             search_nodes: scenario.planner.search_nodes,
             certified_turns: None,
+            formation: None,
+            transit: None,
         })
     }
 
@@ -575,9 +583,11 @@ impl Planner for Rrt {
         self.choose(&sets, problem, streams)
     }
 
-    /// Forgets the turns certified at the end of the last plan.
+    /// Forgets the turns certified at the end of the last plan, the formation and the transit.
     fn reset(&mut self) {
         self.certified_turns = None;
+        self.formation = None;
+        self.transit = None;
     }
 }
 
@@ -641,12 +651,46 @@ impl Rrt {
                 self.certified_turns = certify.then(|| {
                     chosen.iter().zip(sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
                 });
+                if certify {
+                    self.transit = None;
+                }
                 let picks = picks_of(&chosen);
                 return plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
             }
         }
         self.certified_turns = None;
+        // Nothing feasible within reach: fly towards the target formation, if there is one.
+        if let Some(plan) = self.ingress(problem, &thresholds) {
+            return plan;
+        }
         self.fallback(sets, &thresholds, k, streams)
+    }
+
+    /// A transit towards the target formation ([`ingress`]), or `None` when no certified
+    /// formation exists. The formation covers a UAV that arrives within half a step of its
+    /// circle and then flies within ρ of its plans (slack 2ρ + max V_i·τ/2), so that a certified
+    /// plan is within reach when the transit arrives.
+    fn ingress(&mut self, problem: &IntervalProblem<'_>, thresholds: &[f64]) -> Option<IntervalPlan> {
+        let cert_db = problem.max_future_threshold_db();
+        if self.formation.as_ref().is_none_or(|(c, _)| *c < cert_db) {
+            let half_step = self.model.kinematics.iter().map(|k| 0.5 * k.step_m).fold(0.0, f64::max);
+            let opts = crate::formation::FormationSearch {
+                slack_m: 2.0 * self.model.deviation_m + half_step,
+                ..Default::default()
+            };
+            let found = crate::formation::search_with(problem.scenario, &self.model, cert_db, &opts)
+                .filter(crate::formation::Formation::is_certified);
+            self.formation = Some((cert_db, found));
+            self.transit = None;
+        }
+        let formation = self.formation.as_ref()?.1.as_ref()?;
+        let targets = self.transit.get_or_insert_with(|| ingress::assign(&self.model, problem.start, formation));
+        let lower_bound_s = ingress::arrival_lower_bound_s(&self.model, problem.start, targets);
+        let (paths, eta_s) = ingress::transit(&self.model, problem.start, targets);
+        let picks: Vec<&Candidate> = paths.iter().collect();
+        let mut plan = plan_of(&picks, &score(&self.model, thresholds, &picks), PlanStatus::Ingress { eta_s });
+        plan.ingress = Some(super::IngressReport { targets: targets.circles.clone(), lower_bound_s, eta_s });
+        Some(plan)
     }
     /// No feasible combination among the candidates: the one with the smallest shortfall.
     fn fallback(&self, sets: &[Vec<Cand>], thresholds: &[f64], interval: usize, streams: &Streams) -> IntervalPlan {

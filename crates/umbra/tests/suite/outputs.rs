@@ -10,17 +10,25 @@ use umbra::scenario::{ExecutionKind, PlannerKind};
 use umbra::{Scenario, continuous, evaluate, experiment, mission, plan};
 
 /// JSON keys whose value may be `null`, and why.
-const NULLABLE: [&str; 6] = [
-    "min_separation_m",             // one UAV: no pair
-    "planner_infeasible_intervals", // a trajectory Umbra did not plan
-    "bounds",                       // ideal execution: (1) is not flown
-    "ci95",                         // fewer than 2 runs
-    "sd",                           // fewer than 2 runs
-    "max_gap",                      // no exhaustive search
+const NULLABLE: [&str; 13] = [
+    "min_separation_m",                          // one UAV: no pair
+    "planner_infeasible_intervals",              // a trajectory Umbra did not plan
+    "bounds",                                    // ideal execution: (1) is not flown
+    "ci95",                                      // fewer than 2 runs
+    "sd",                                        // fewer than 2 runs
+    "max_gap",                                   // no exhaustive search
+    "acquisition_step",                          // (10) fails at the last step
+    "time_to_first_eavesdrop_s",                 // (10) never holds
+    "eavesdropping_ratio_after_acquisition",     // no acquisition
+    "eavesdropping_ratio_after_first_eavesdrop", // (10) never holds
+    "arrival_lower_bound_s",                     // no transit flown
+    "ingress_intervals",                         // a trajectory Umbra did not plan
+    "lapses",                                    // a trajectory Umbra did not plan
 ];
+const EMPTY_OK: [&str; 8] =
+    ["cause", "min_separation_m", "bound", "gap", "nodes", "max_gap", "bounds_violations", "eta_s"];
 
-/// CSV columns whose cell may be empty, and why.
-const EMPTY_OK: [&str; 7] = ["cause", "min_separation_m", "bound", "gap", "nodes", "max_gap", "bounds_violations"];
+// CSV columns whose cell may be empty: EMPTY_OK above (`eta_s`: not a transit).
 
 fn check_json(v: &serde_json::Value, key: &str, path: &str) -> Result<(), TestCaseError> {
     match v {
@@ -146,7 +154,7 @@ fn infinite_search_bounds_are_written_as_empty_cells() {
     let e = evaluate(&s, &r.trajectory).unwrap();
     let text = String::from_utf8(intervals_csv(&s, &e, &r).unwrap()).unwrap();
     let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(&row[10..], ["", "0", &report.nodes.to_string()], "{text}");
+    assert_eq!(&row[10..], ["", "0", &report.nodes.to_string(), ""], "{text}");
     let results = experiment::compare(&s, &[PlannerKind::Complete.into()], 1, &()).unwrap();
     let csv = String::from_utf8(runs_csv(&[], &[(vec![], results.as_slice())]).unwrap()).unwrap();
     let cells: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();

@@ -82,7 +82,7 @@ proptest! {
             if kind == PlannerKind::RrtPaper {
                 // Slot instants only, as published: its verdict is the evaluator's.
                 prop_assert_eq!(iv.feasible, !rec.status.is_infeasible());
-            } else if !rec.status.is_infeasible() {
+            } else if !rec.status.is_infeasible() && !matches!(rec.status, PlanStatus::Ingress { .. }) {
                 // rrt checks between slots too, so it may refuse what the slots alone allow.
                 prop_assert!(iv.feasible);
             }
@@ -94,8 +94,8 @@ proptest! {
                     prop_assert_eq!(w[1].status, PlanStatus::Feasible);
                 }
             }
-            // A mission without a fallback keeps (4) and (5) at every instant between slots.
-            if r.intervals.iter().all(|i| !i.status.is_infeasible()) {
+            // A mission without a fallback or a transit keeps (4) and (5) at every instant.
+            if r.intervals.iter().all(|i| matches!(i.status, PlanStatus::Feasible | PlanStatus::FeasibleUncertified)) {
                 let c = evaluate_segments(&s, &r.trajectory, 20).unwrap();
                 prop_assert_eq!(c.eavesdropping_time_ratio, 1.0, "{:?}", c);
                 prop_assert!(c.min_separation_m.is_none_or(|d| d >= s.safety.d_safe_m - 1e-9), "{:?}", c);

@@ -5,7 +5,7 @@ use umbra::experiment::{self, PlannerFactory, PlannerSummary};
 use umbra::mission::{self, MissionError, MissionObserver, Progress};
 use umbra::model::Model;
 use umbra::model::dynamics::{Control, UavState};
-use umbra::plan::{self, IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner};
+use umbra::plan::{self, IntervalPlan, IntervalProblem, PlanStatus, Planner};
 use umbra::rng::Streams;
 use umbra::scenario::{ExecutionKind, PlannerKind};
 use umbra::{Scenario, ScenarioError, evaluate};
@@ -142,13 +142,7 @@ impl Planner for StraightAndLevel {
                     .collect()
             })
             .collect();
-        IntervalPlan {
-            controls: vec![vec![Control::STRAIGHT; m.slots]; m.uav_count()],
-            states,
-            status: PlanStatus::Unchecked,
-            claim: PlanClaim::default(),
-            search: None,
-        }
+        IntervalPlan::new(vec![vec![Control::STRAIGHT; m.slots]; m.uav_count()], states, PlanStatus::Unchecked)
     }
 }
 
