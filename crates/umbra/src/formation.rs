@@ -220,6 +220,7 @@ impl Others {
 
     /// The team's figures with UAV i on `c` (its sagitta `sag_i`): a [`Formation`] without its
     /// circles, whose shortfall and margins equal [`certify`]'s up to rounding.
+    #[allow(clippy::too_many_arguments)]
     fn trial(
         &self,
         model: &Model,
