@@ -60,6 +60,18 @@
     return ring;
   });
 
+  // Target circles of a transit (rrt's ingress), dashed in each UAV's colour.
+  (data.targets || []).forEach(function (c) {
+    var pts = [];
+    for (var k = 0; k <= 90; k++) {
+      var a = 2 * Math.PI * k / 90;
+      pts.push(v([c.centre[0] + c.radius * Math.cos(a), c.centre[1] + c.radius * Math.sin(a), c.centre[2]]));
+    }
+    var g = new THREE.BufferGeometry().setFromPoints(pts);
+    var line = new THREE.Line(g, new THREE.LineDashedMaterial({ color: c.color, dashSize: 8, gapSize: 6 }));
+    line.computeLineDistances();
+    scene.add(line);
+  });
   var steps = data.steps;
   var uavs = data.uavs.map(function (u) {
     var pts = u.pos.map(v);
@@ -106,8 +118,10 @@
       if (good) ok++;
       ring.material.color.set(good ? 0x2ca02c : 0xd62728);
     });
+    var transit = (data.ingress_steps || []).some(function (r) { return k > r[0] && k <= r[1]; });
     label.textContent = 't = ' + (k * data.slot_s).toFixed(1) + ' s (step ' + k + ' of ' + steps + '); C = ' +
-      data.threshold_db[k] + ' dB; F_j \u2265 C at ' + ok + ' of ' + m + ' nodes';
+      data.threshold_db[k] + ' dB; F_j \u2265 C at ' + ok + ' of ' + m + ' nodes' +
+      (transit ? '; in transit to the target formation' : '');
     if (String(slider.value) !== String(k)) slider.value = String(k);
     render();
   }

@@ -162,7 +162,7 @@ pub fn between_figures(f: &FineData<'_>, c: &ContinuousEvaluation) -> Result<Vec
 }
 
 /// The 3-D view's data: positions, colours, per-step link and node status.
-fn view_data(scenario: &Scenario, series: &Series) -> serde_json::Value {
+fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Transit>) -> serde_json::Value {
     let budget = LinkBudget::new(&scenario.channel);
     let steps = series.steps();
     let (n, m) = (scenario.uavs.len(), scenario.nodes.len());
@@ -207,6 +207,10 @@ fn view_data(scenario: &Scenario, series: &Series) -> serde_json::Value {
         })).collect::<Vec<_>>(),
         "link_ok": link_ok,
         "node_ok": node_ok,
+        "targets": transit.map_or(Vec::new(), |t| t.targets.iter().enumerate().map(|(i, c)| serde_json::json!({
+            "centre": [c.centre[0], c.centre[1], c.z_m], "radius": c.radius_m, "color": hex(uav_color(i)),
+        })).collect::<Vec<_>>()),
+        "ingress_steps": transit.map_or(Vec::new(), |t| t.steps.iter().map(|r| [*r.start(), *r.end()]).collect::<Vec<_>>()),
     })
 }
 
@@ -401,7 +405,7 @@ pub fn write_run(
     record: &MissionRecord,
 ) -> Result<Vec<String>> {
     let series = Series::new(scenario, &record.trajectory)?;
-    let data = RunData::new(scenario, series);
+    let data = RunData::new(scenario, series).with_transit(record);
     let figures = run_figures(&data)?;
     write_figures(staged, &figures)?;
     let continuous = umbra::continuous::evaluate_record(scenario, record)?;
@@ -433,7 +437,7 @@ pub fn write_run(
             &format!("<span class=\"swatch\" style=\"background:{}\"></span>{} ", hex(uav_color(i)), esc(&u.name));
     }
     legend += "· cones: nodes (ring green while F_j ≥ C, red otherwise) · a line from a UAV to a node: that link alone meets C now · faint lines: the whole track.";
-    page.view3d(&view_data(scenario, &data.series), &legend);
+    page.view3d(&view_data(scenario, &data.series, data.transit.as_ref()), &legend);
     page.h2("Figures");
     for f in &figures {
         page.figure(f);

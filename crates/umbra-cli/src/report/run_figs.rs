@@ -42,6 +42,32 @@ pub struct RunData<'a> {
     pub region: LoneUavRegion,
     /// Its boundary, `None` when empty.
     pub region_polygon: Option<Vec<[f64; 2]>>,
+    /// The transit towards a target formation, when the planner flew one.
+    pub transit: Option<Transit>,
+}
+
+/// A transit (`rrt`'s ingress): where it flew to and when.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transit {
+    /// UAV i's target circle.
+    pub targets: Vec<umbra::plan::loiter::Loiter>,
+    /// The steps flown in transit intervals (the slots of every `ingress` interval).
+    pub steps: Vec<std::ops::RangeInclusive<usize>>,
+}
+
+impl Transit {
+    /// The transit of a mission, from its interval records; `None` when it flew none.
+    pub fn of(record: &MissionRecord, slots: usize) -> Option<Self> {
+        let targets = record.intervals.iter().rev().find_map(|i| i.ingress.as_ref())?.targets.clone();
+        let steps = record
+            .intervals
+            .iter()
+            .enumerate()
+            .filter(|(_, i)| matches!(i.status, umbra::PlanStatus::Ingress { .. }))
+            .map(|(k, _)| k * slots..=(k + 1) * slots)
+            .collect();
+        Some(Self { targets, steps })
+    }
 }
 
 impl<'a> RunData<'a> {
@@ -49,7 +75,13 @@ impl<'a> RunData<'a> {
     pub fn new(scenario: &'a Scenario, series: Series) -> Self {
         let region = LoneUavRegion::new(scenario, series.mean_altitude_m(), max_threshold_db(scenario));
         let region_polygon = region.boundary(180);
-        Self { scenario, series, region, region_polygon }
+        Self { scenario, series, region, region_polygon, transit: None }
+    }
+
+    /// With the transit `record` flew, if any.
+    pub fn with_transit(mut self, record: &MissionRecord) -> Self {
+        self.transit = Transit::of(record, self.scenario.mission.slots);
+        self
     }
 
     /// The caption's sentence about the lone-UAV region.
@@ -124,6 +156,8 @@ fn threshold_steps(time_s: &[f64], threshold_db: &[f64], half_step_s: f64) -> Ve
 
 const SOLID_BLACK: Pen = Pen { color: RGBColor(0, 0, 0), dash: super::plot::Dash::Solid };
 const LIMIT_PEN: Pen = Pen { color: LIMIT, dash: super::plot::Dash::Dashed { on: 10, off: 6 } };
+/// The transit's band beneath the tracks.
+const TRANSIT_PEN: Pen = Pen { color: RGBColor(0xd9, 0xd9, 0xd9), dash: super::plot::Dash::Solid };
 
 /// (a) Horizontal tracks.
 pub struct Tracks<'a, 'b>(pub &'b RunData<'a>);
@@ -167,6 +201,10 @@ impl Panel for Tracks<'_, '_> {
         let names = d.uav_names();
         e.extend(series_entries(&names, |i| names[i].clone(), uav_pen));
         e.push(Entry::new("start (square), end (dot)", Glyph::StartEnd));
+        if d.transit.is_some() {
+            e.push(Entry::new("transit to the target formation (ingress)", Glyph::Line(TRANSIT_PEN, 8)));
+            e.push(Entry::new("target circle (dashed, the UAV's colour)", Glyph::Line(LIMIT_PEN, 2)));
+        }
         if !d.scenario.nodes.is_empty() {
             e.push(Entry::new("ground node", Glyph::Triangle));
         }
@@ -183,7 +221,18 @@ impl Panel for Tracks<'_, '_> {
             Some(_) => Vec::new(),
             None => d.region.discs.iter().flatten().flat_map(|&([x, y], r)| [[x - r, y - r], [x + r, y + r]]).collect(),
         };
-        let extra = || d.region_polygon.iter().flatten().chain(&circles);
+        let targets: Vec<[f64; 2]> = d
+            .transit
+            .iter()
+            .flat_map(|t| &t.targets)
+            .flat_map(|c| {
+                [
+                    [c.centre[0] - c.radius_m, c.centre[1] - c.radius_m],
+                    [c.centre[0] + c.radius_m, c.centre[1] + c.radius_m],
+                ]
+            })
+            .collect();
+        let extra = || d.region_polygon.iter().flatten().chain(&circles).chain(&targets);
         let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
         let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
         // Equal scales on both axes: widen the narrower range to the plot area's aspect.
@@ -218,6 +267,24 @@ impl Panel for Tracks<'_, '_> {
                         c.draw_series(DashedLineSeries::new(pts, 6, 6, node_color(j).mix(0.6).stroke_width(1)))?;
                     }
                 }
+            }
+        }
+        if let Some(tr) = &d.transit {
+            // The transit's part of every track, as a wide pale band beneath it.
+            for path in &s.positions_m {
+                for r in &tr.steps {
+                    let part = path[*r.start()..=(*r.end()).min(path.len() - 1)].iter().map(|p| (p[0], p[1]));
+                    draw_line(&mut c, part, TRANSIT_PEN, 1.0, 8)?;
+                }
+            }
+            for (i, t) in tr.targets.iter().enumerate() {
+                let pts: Vec<(f64, f64)> = (0..=90)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 90.0;
+                        (t.centre[0] + t.radius_m * a.cos(), t.centre[1] + t.radius_m * a.sin())
+                    })
+                    .collect();
+                c.draw_series(DashedLineSeries::new(pts, 5, 4, uav_color(i).stroke_width(2)))?;
             }
         }
         for (i, path) in s.positions_m.iter().enumerate() {

@@ -63,3 +63,28 @@ fn shipped_cases_round_trip_through_toml() {
         assert_eq!(s, again, "{stem}");
     }
 }
+
+/// A team launched 2.2–2.5 km south of Case 5's nodes: rrt flies a transit to its target
+/// formation (status `ingress`), then plans normally; (10) holds at every step from the first
+/// at which it does, no later than 1.3 × the arrival lower bound + one interval, and (11) holds
+/// at every step and between steps.
+#[test]
+fn a_team_launched_far_away_flies_in_and_then_eavesdrops() {
+    let text = include_str!("../../../../scenarios/ingress/case5-south.toml");
+    let s = case(text, 14, 2000);
+    let r = fly_seeded(&s, 3);
+    let statuses: Vec<_> = r.intervals.iter().map(|i| i.status.word()).collect();
+    let transit = statuses.iter().take_while(|w| **w == "ingress").count();
+    assert!(transit >= 3, "{statuses:?}");
+    assert!(statuses[transit..].iter().all(|w| *w == "feasible"), "{statuses:?}");
+    let e = evaluate(&s, &r.trajectory).unwrap();
+    let lb = r.arrival_lower_bound_s().unwrap();
+    let acq = e.acquisition.acquisition_step.expect("acquired");
+    let t = s.mission.slots as f64 * s.mission.slot_s;
+    assert!(acq as f64 * s.mission.slot_s <= 1.3 * lb + t, "acquired at step {acq}, bound {lb} s");
+    assert_eq!(e.acquisition.eavesdropping_ratio_after_first, Some(1.0));
+    assert_eq!(e.violation_counts.safety, 0);
+    let c = umbra::continuous::evaluate_record(&s, &r).unwrap();
+    assert_eq!(c.violations.safety, 0, "{c:?}");
+    assert!(r.lapses().is_empty());
+}
