@@ -17,6 +17,8 @@
 //!   checks between slots, on the fine-step track.
 //! - [`experiment`]: many runs of several planners, seeds, statistics, sweeps.
 //! - [`format`]: the bytes of every file a run or an experiment writes, and the trajectory.csv reader.
+//! - [`geo`]: the local frame on the Earth (ENU at the scenario's `[origin]`, WGS84) and the
+//!   exports that field tools read: QGroundControl plans, MAVLink waypoint files, KML, GeoJSON.
 //!
 //! The library does no file or terminal I/O; the `umbra` binary does. Every random draw
 //! comes from a ChaCha8 stream derived from the run's seed ([`rng::Streams`]), so the same
@@ -48,6 +50,7 @@ pub mod evaluate;
 pub mod execution;
 pub mod experiment;
 pub mod format;
+pub mod geo;
 mod kernel;
 pub mod mission;
 pub mod model;

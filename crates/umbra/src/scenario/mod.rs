@@ -36,6 +36,9 @@ pub struct Scenario {
     /// How plans are flown: (13) exactly, or the continuous model (1) with disturbances
     /// (optional table `[execution]`; default ideal).
     pub execution: ExecutionParams,
+    /// Where the local frame lies on the Earth (optional table `[origin]`): x east, y north,
+    /// z up at this geodetic point ([`crate::geo`]). Needed by `position_geo` and the exports.
+    pub origin: Option<crate::geo::Origin>,
     /// The UAV team, in the order used everywhere (uav index i).
     pub uavs: Vec<Uav>,
     /// The ground nodes, in the order used everywhere (node index j).
@@ -541,6 +544,10 @@ impl Scenario {
         }
         if let Some(b) = p.budget_s {
             positive("planner.budget_s", b)?;
+        }
+
+        if let Some(o) = &self.origin {
+            o.check().map_err(|(k, m)| ScenarioError::new(format!("origin.{k}"), m))?;
         }
 
         let x = &self.execution;

@@ -4,7 +4,7 @@
 use super::{Scenario, ScenarioError};
 
 /// Top-level tables a scenario may omit, which an override creates when needed.
-const OPTIONAL_TABLES: [&str; 1] = ["execution"];
+const OPTIONAL_TABLES: [&str; 2] = ["execution", "origin"];
 
 impl Scenario {
     /// This scenario with each `(key, value)` applied in order: `key` is a dotted path with
@@ -62,6 +62,12 @@ fn set_path(doc: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), 
                 (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
                 (_, v) => v,
             };
+            // A position is given one way: setting one form replaces the other.
+            match name {
+                "position_geo" => drop(table.remove("position_m")),
+                "position_m" => drop(table.remove("position_geo")),
+                _ => {}
+            }
             table.insert(name.to_string(), value);
             return Ok(());
         }

@@ -21,6 +21,8 @@ struct RawScenario {
     planner: RawPlanner,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     execution: Option<RawExecution>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    origin: Option<RawOrigin>,
     uav: Vec<RawUav>,
     node: Vec<RawNode>,
 }
@@ -120,6 +122,17 @@ struct RawExecution {
     noise_m: f64,
 }
 
+/// `[origin]`: the geodetic point at the local frame's origin (crate::geo).
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawOrigin {
+    latitude_deg: f64,
+    longitude_deg: f64,
+    altitude_m: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    geoid_height_m: f64,
+}
+
 fn default_execution_kind() -> String {
     ExecutionKind::Ideal.name().to_string()
 }
@@ -152,7 +165,10 @@ fn yes() -> bool {
 #[serde(deny_unknown_fields)]
 struct RawUav {
     name: String,
-    position_m: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position_m: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position_geo: Option<Vec<f64>>,
     heading_rad: f64,
     speed_mps: f64,
     turn_rate_rps: f64,
@@ -164,7 +180,65 @@ struct RawUav {
 #[serde(deny_unknown_fields)]
 struct RawNode {
     name: String,
-    position_m: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position_m: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    position_geo: Option<Vec<f64>>,
+}
+
+/// The local position of a UAV or node given as `position_m` or as `position_geo`
+/// ([lat°, lon°, altitude m above mean sea level], which needs `[origin]`), never both.
+fn local_position(
+    key: &str,
+    position_m: Option<Vec<f64>>,
+    position_geo: Option<Vec<f64>>,
+    frame: Option<&crate::geo::Frame>,
+    metres: fn(&[f64]) -> Option<[f64; 3]>,
+    shape: &str,
+) -> Result<[f64; 3], ScenarioError> {
+    match (position_m, position_geo) {
+        (Some(_), Some(_)) => {
+            Err(ScenarioError::new(format!("{key}.position_geo"), "give `position_m` or `position_geo`, not both"))
+        }
+        (None, None) => Err(ScenarioError::new(
+            format!("{key}.position_m"),
+            "missing: give `position_m` (metres) or `position_geo` ([latitude °, longitude °, altitude m], with [origin])",
+        )),
+        (Some(m), None) => metres(&m).ok_or_else(|| {
+            ScenarioError::new(
+                format!("{key}.position_m"),
+                format!("must be {shape} in metres, got {} numbers", m.len()),
+            )
+        }),
+        (None, Some(g)) => {
+            let key = format!("{key}.position_geo");
+            let Some(frame) = frame else {
+                return Err(ScenarioError::new(
+                    key,
+                    "needs an [origin] table (latitude_deg, longitude_deg, altitude_m): without it there is no frame to place it in",
+                ));
+            };
+            let &[lat, lon, alt] = g.as_slice() else {
+                return Err(ScenarioError::new(
+                    key,
+                    format!(
+                        "must be [latitude °, longitude °, altitude m above mean sea level], got {} numbers",
+                        g.len()
+                    ),
+                ));
+            };
+            if !(lat.is_finite() && lon.is_finite() && alt.is_finite()) || lat.abs() > 90.0 || lon.abs() > 180.0 {
+                return Err(ScenarioError::new(
+                    key,
+                    format!(
+                        "[{lat}, {lon}, {alt}] is not a latitude in [−90, 90], a longitude in [−180, 180] and a finite altitude"
+                    ),
+                ));
+            }
+            let g = crate::geo::Geodetic { latitude_deg: lat, longitude_deg: lon, altitude_m: alt };
+            Ok(frame.to_local(&g))
+        }
+    }
 }
 
 pub(super) fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
@@ -208,14 +282,30 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             noise_m: x.noise_m,
         },
     };
+    let origin = match raw.origin {
+        None => None,
+        Some(o) => {
+            let origin = crate::geo::Origin {
+                latitude_deg: o.latitude_deg,
+                longitude_deg: o.longitude_deg,
+                altitude_m: o.altitude_m,
+                geoid_height_m: o.geoid_height_m,
+            };
+            origin.check().map_err(|(k, m)| ScenarioError::new(format!("origin.{k}"), m))?;
+            Some(origin)
+        }
+    };
+    let frame = origin.map(crate::geo::Frame::new);
     let mut uavs = Vec::with_capacity(raw.uav.len());
     for (i, u) in raw.uav.into_iter().enumerate() {
-        let position_m = <[f64; 3]>::try_from(u.position_m.as_slice()).map_err(|_| {
-            ScenarioError::new(
-                format!("uav[{i}].position_m"),
-                format!("must be [x, y, z] in metres, got {} numbers", u.position_m.len()),
-            )
-        })?;
+        let position_m = local_position(
+            &format!("uav[{i}]"),
+            u.position_m,
+            u.position_geo,
+            frame.as_ref(),
+            |m| <[f64; 3]>::try_from(m).ok(),
+            "[x, y, z]",
+        )?;
         uavs.push(Uav {
             name: u.name,
             start: UavState { position_m, heading_rad: u.heading_rad },
@@ -227,16 +317,18 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
     }
     let mut nodes = Vec::with_capacity(raw.node.len());
     for (j, n) in raw.node.into_iter().enumerate() {
-        let position_m = match n.position_m.as_slice() {
-            &[x, y] => [x, y, 0.0],
-            &[x, y, z] => [x, y, z],
-            other => {
-                return Err(ScenarioError::new(
-                    format!("node[{j}].position_m"),
-                    format!("must be [x, y] or [x, y, z] in metres, got {} numbers", other.len()),
-                ));
-            }
-        };
+        let position_m = local_position(
+            &format!("node[{j}]"),
+            n.position_m,
+            n.position_geo,
+            frame.as_ref(),
+            |m| match *m {
+                [x, y] => Some([x, y, 0.0]),
+                [x, y, z] => Some([x, y, z]),
+                _ => None,
+            },
+            "[x, y] or [x, y, z]",
+        )?;
         nodes.push(Node { name: n.name, position_m });
     }
     Ok(Scenario {
@@ -280,6 +372,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_m: raw.planner.margin_m,
         },
         execution,
+        origin,
         uavs,
         nodes,
     })
@@ -337,12 +430,19 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             gust_tau_s: s.execution.gust_tau_s,
             noise_m: s.execution.noise_m,
         }),
+        origin: s.origin.map(|o| RawOrigin {
+            latitude_deg: o.latitude_deg,
+            longitude_deg: o.longitude_deg,
+            altitude_m: o.altitude_m,
+            geoid_height_m: o.geoid_height_m,
+        }),
         uav: s
             .uavs
             .iter()
             .map(|u| RawUav {
                 name: u.name.clone(),
-                position_m: u.start.position_m.to_vec(),
+                position_m: Some(u.start.position_m.to_vec()),
+                position_geo: None,
                 heading_rad: u.start.heading_rad,
                 speed_mps: u.speed_mps,
                 turn_rate_rps: u.turn_rate_rps,
@@ -350,7 +450,11 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
                 mean_distance_min_m: u.mean_distance_min_m,
             })
             .collect(),
-        node: s.nodes.iter().map(|n| RawNode { name: n.name.clone(), position_m: n.position_m.to_vec() }).collect(),
+        node: s
+            .nodes
+            .iter()
+            .map(|n| RawNode { name: n.name.clone(), position_m: Some(n.position_m.to_vec()), position_geo: None })
+            .collect(),
     };
     toml::to_string(&raw).unwrap_or_else(|e| format!("# could not write the scenario as TOML: {e}\n"))
 }

@@ -1,0 +1,229 @@
+//! Umbra on the Earth: the local frame at a geodetic origin, and the mission files that field
+//! tools read.
+//!
+//! - [`frame`]: [`Origin`] (a scenario's `[origin]` table), [`Frame`] (East-North-Up at the
+//!   origin on WGS84: x east, y north, z up, headings anticlockwise from east) and the
+//!   [`Geodetic`] points it converts to and from. The altitude datum is mean sea level
+//!   ([`ALTITUDE_DATUM`]); the frame's docs say how ellipsoidal heights follow.
+//! - [`export`]: every export of one flown mission, as bytes, from [`GeoRun`]:
+//!   [`qgc`] (QGroundControl `.plan`, one per UAV), [`wpl`] ("QGC WPL 110" text missions, one
+//!   per UAV), [`kml`] (one `gx:Track` per UAV, for Google Earth) and [`geojson`] (RFC 7946).
+//!
+//! Like the rest of the library this writes no file: the binary puts the bytes on disk.
+
+pub mod frame;
+pub mod geojson;
+pub mod kml;
+pub mod qgc;
+pub mod wpl;
+
+pub use frame::{Frame, Geodetic, Origin, heading_from_yaw, yaw_from_heading};
+
+use crate::evaluate::Evaluation;
+use crate::mission::Trajectory;
+use crate::scenario::Scenario;
+
+/// The altitude datum of every altitude in a scenario and in the exports (GeoJSON converts
+/// to ellipsoidal heights, as RFC 7946 requires).
+pub const ALTITUDE_DATUM: &str = "altitude above mean sea level (orthometric, m), as MAV_FRAME_GLOBAL and KML absolute";
+
+/// Why a mission cannot be exported.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExportError {
+    /// The scenario has no `[origin]`, so its local frame is nowhere on the Earth.
+    #[error(
+        "the scenario has no [origin] table (latitude_deg, longitude_deg, altitude_m): its local frame is nowhere on the Earth, so there is nothing to export"
+    )]
+    NoOrigin,
+    /// A format name that is not one of [`ExportFormat::names`].
+    #[error("unknown export format `{0}`; expected all or a comma-separated list of: {names}", names = ExportFormat::names())]
+    UnknownFormat(String),
+    /// The trajectory does not belong to the scenario.
+    #[error("the trajectory has {got} UAVs, the scenario {want}")]
+    Shape {
+        /// UAVs in the trajectory.
+        got: usize,
+        /// UAVs in the scenario.
+        want: usize,
+    },
+}
+
+/// One export format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum ExportFormat {
+    /// QGroundControl `.plan` files, one per UAV ([`qgc`]).
+    Qgc,
+    /// "QGC WPL 110" text missions, one per UAV ([`wpl`]).
+    Wpl,
+    /// One KML document with a `gx:Track` per UAV ([`kml`]).
+    Kml,
+    /// One GeoJSON FeatureCollection ([`geojson`]).
+    GeoJson,
+}
+
+impl ExportFormat {
+    /// Every format, in the order they are written.
+    pub const ALL: &'static [ExportFormat] =
+        &[ExportFormat::Qgc, ExportFormat::Wpl, ExportFormat::Kml, ExportFormat::GeoJson];
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ExportFormat::Qgc => "qgc",
+            ExportFormat::Wpl => "wpl",
+            ExportFormat::Kml => "kml",
+            ExportFormat::GeoJson => "geojson",
+        }
+    }
+
+    /// The valid names, comma-separated.
+    pub fn names() -> String {
+        Self::ALL.iter().map(|f| f.name()).collect::<Vec<_>>().join(", ")
+    }
+
+    /// Parses `all` or a comma-separated list of names (each once, in [`Self::ALL`] order).
+    pub fn parse_list(list: &str) -> Result<Vec<ExportFormat>, ExportError> {
+        let mut out = Vec::new();
+        for word in list.split(',').map(str::trim).filter(|w| !w.is_empty()) {
+            if word == "all" {
+                out.extend_from_slice(Self::ALL);
+                continue;
+            }
+            let f = Self::ALL
+                .iter()
+                .copied()
+                .find(|f| f.name() == word)
+                .ok_or_else(|| ExportError::UnknownFormat(word.to_string()))?;
+            out.push(f);
+        }
+        if out.is_empty() {
+            return Err(ExportError::UnknownFormat(list.to_string()));
+        }
+        out.sort();
+        out.dedup();
+        Ok(out)
+    }
+}
+
+/// Colours of the exports that have styles (KML), as RGB: the report's, passed in by the
+/// binary so that a map and the report agree.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Style {
+    /// UAV i's colour (cycled when shorter than the team).
+    pub uav_rgb: Vec<[u8; 3]>,
+    /// The nodes' colour.
+    pub node_rgb: [u8; 3],
+}
+
+/// A flown mission placed on the Earth: the scenario, what was flown, the evaluator's figures,
+/// and every state and node as a [`Geodetic`] point.
+#[derive(Clone, Debug)]
+pub struct GeoRun<'a> {
+    /// The scenario (with an origin).
+    pub scenario: &'a Scenario,
+    /// What was flown (trajectory.csv).
+    pub trajectory: &'a Trajectory,
+    /// The evaluator's figures of that trajectory (E, D, per UAV and node).
+    pub evaluation: &'a Evaluation,
+    /// The frame at the scenario's origin.
+    pub frame: Frame,
+    /// `states[i][step]`: UAV i at each step, geodetic.
+    pub states: Vec<Vec<Geodetic>>,
+    /// Node j, geodetic.
+    pub nodes: Vec<Geodetic>,
+}
+
+impl<'a> GeoRun<'a> {
+    /// Places a flown mission on the Earth; an error when the scenario has no origin.
+    pub fn new(
+        scenario: &'a Scenario,
+        trajectory: &'a Trajectory,
+        evaluation: &'a Evaluation,
+    ) -> Result<Self, ExportError> {
+        let origin = scenario.origin.ok_or(ExportError::NoOrigin)?;
+        if trajectory.states.len() != scenario.uavs.len() {
+            return Err(ExportError::Shape { got: trajectory.states.len(), want: scenario.uavs.len() });
+        }
+        let frame = Frame::new(origin);
+        let states = trajectory
+            .states
+            .iter()
+            .map(|row| row.iter().map(|s| frame.to_geodetic(&s.position_m)).collect())
+            .collect();
+        let nodes = scenario.nodes.iter().map(|n| frame.to_geodetic(&n.position_m)).collect();
+        Ok(Self { scenario, trajectory, evaluation, frame, states, nodes })
+    }
+
+    /// The time of a step, s.
+    pub fn time_s(&self, step: usize) -> f64 {
+        step as f64 * self.scenario.mission.slot_s
+    }
+}
+
+/// One exported file: a relative path (`qgc/uav1.plan`) and its bytes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExportFile {
+    /// Path relative to the export directory, `/`-separated.
+    pub path: String,
+    /// The file's content.
+    pub bytes: Vec<u8>,
+}
+
+/// Every file of `formats` for a mission placed on the Earth, in a fixed order: the same run
+/// gives the same bytes.
+pub fn export(run: &GeoRun<'_>, formats: &[ExportFormat], style: &Style) -> Vec<ExportFile> {
+    let names = file_stems(run.scenario);
+    let mut out = Vec::new();
+    for &f in formats {
+        match f {
+            ExportFormat::Qgc => {
+                for (i, stem) in names.iter().enumerate() {
+                    out.push(ExportFile {
+                        path: format!("qgc/{stem}.plan"),
+                        bytes: qgc::plan_json(run, i).into_bytes(),
+                    });
+                }
+            }
+            ExportFormat::Wpl => {
+                for (i, stem) in names.iter().enumerate() {
+                    out.push(ExportFile {
+                        path: format!("wpl/{stem}.waypoints"),
+                        bytes: wpl::wpl_text(run, i).into_bytes(),
+                    });
+                }
+            }
+            ExportFormat::Kml => {
+                out.push(ExportFile { path: "mission.kml".into(), bytes: kml::kml(run, style).into_bytes() })
+            }
+            ExportFormat::GeoJson => {
+                out.push(ExportFile { path: "mission.geojson".into(), bytes: geojson::geojson(run).into_bytes() })
+            }
+        }
+    }
+    out
+}
+
+/// A file name for each UAV: its name with characters other than letters, digits, `-`, `_`
+/// and `.` replaced by `_`, made unique with `-<index>` where two would clash.
+pub fn file_stems(scenario: &Scenario) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(scenario.uavs.len());
+    for (i, u) in scenario.uavs.iter().enumerate() {
+        let mut stem: String =
+            u.name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
+        if stem.trim_matches('.').is_empty() {
+            stem = format!("uav{}", i + 1);
+        }
+        if out.contains(&stem) {
+            stem = format!("{stem}-{i}");
+        }
+        out.push(stem);
+    }
+    out
+}
+
+/// Shortest text that parses back to the same f64 (NaN never occurs: states are finite).
+pub(crate) fn num(x: f64) -> String {
+    crate::format::num(x)
+}
