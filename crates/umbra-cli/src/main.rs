@@ -83,6 +83,12 @@ enum Command {
         /// The scenario file (TOML).
         scenario: PathBuf,
     },
+    /// Write a run's mission for field tools: QGroundControl plans, MAVLink waypoint files, KML,
+    /// GeoJSON (the scenario needs an [origin]).
+    Export {
+        #[command(flatten)]
+        export: commands::export::ExportArgs,
+    },
     /// Recompute every metric of a recorded trajectory.csv against a scenario, and name every
     /// broken constraint.
     Evaluate {
@@ -109,6 +115,7 @@ fn main() -> ExitCode {
             commands::generate::generate(&generate, &format!("umbra {}", line.join(" ")))
         }
         Command::Bench { bench } => commands::bench::bench(&bench),
+        Command::Export { export } => commands::export::export(&export),
         Command::Check { scenario } => commands::check::check(&scenario),
         Command::Evaluate { scenario, trajectory, json } => commands::check::evaluate(&scenario, &trajectory, json),
     };

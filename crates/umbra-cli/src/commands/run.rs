@@ -27,6 +27,10 @@ pub struct RunArgs {
     /// (always on for `demo`).
     #[arg(long)]
     pub report: bool,
+    /// Also write the mission for field tools into DIR/export/: `all`, or a comma-separated
+    /// list of qgc, wpl, kml, geojson (the scenario needs an [origin]; docs/field.md).
+    #[arg(long, value_name = "FORMATS")]
+    pub export: Option<String>,
 }
 
 /// `umbra run` (with a scenario file) and `umbra demo` (with the built-in Case 6).
@@ -36,6 +40,15 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         scenario.planner.kind = planner_kind(name, "--planner")?;
     }
     let out = out_dir(&args.out, if path.is_none() { "demo" } else { &scenario.name });
+    let exports = match &args.export {
+        Some(list) => {
+            let formats = super::export::formats(list, "--export")?;
+            let what = path.map_or("built-in demo".into(), |p| p.display().to_string());
+            super::export::require_origin(&scenario, &what)?;
+            formats
+        }
+        None => Vec::new(),
+    };
     let (flown, threads) = with_threads(args.threads, "--threads", || (fly(&scenario), rayon::current_num_threads()))?;
     let (record, eval) = flown?;
     let between = umbra::continuous::evaluate_record(&scenario, &record)?;
@@ -51,6 +64,11 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     staged.write("scenario.toml", scenario.to_toml_string())?;
     let report = args.report || path.is_none();
     let written = if report { crate::report::write_run(&staged, &scenario, &eval, &record)? } else { Vec::new() };
+    let exported = if exports.is_empty() {
+        Vec::new()
+    } else {
+        super::export::write(&staged, "export/", &scenario, &record.trajectory, &eval, &exports)?
+    };
     let out = staged.commit()?;
 
     print_summary(&scenario, &eval, &record);
@@ -64,6 +82,9 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         let figures: Vec<&str> =
             written.iter().filter_map(|n| n.strip_prefix("figures/").and_then(|n| n.strip_suffix(".svg"))).collect();
         outln!("  wrote {}/report.html and figures/{{{}}}.{{svg, png}}", out.display(), figures.join(", "));
+    }
+    if !exported.is_empty() {
+        outln!("  wrote {}/{{{}}}", out.display(), exported.join(", "));
     }
     Ok(())
 }

@@ -3,8 +3,8 @@
 //!
 //! Tracks have one `<when>`/`<gx:coord>` pair per step 0..=K·L; mission time 0 is
 //! [`EPOCH`] (the mission has no date of its own). Altitudes are `absolute`: above mean sea
-//! level, KML's datum and Umbra's. Each UAV's style has its colour in the report; nodes share
-//! the report's node colour. `ExtendedData` carries the evaluator's figures.
+//! level, KML's datum and Umbra's. Each UAV's and each node's style has its colour in the
+//! report's figures. `ExtendedData` carries the evaluator's figures.
 
 use super::{ALTITUDE_DATUM, GeoRun, Style, num};
 use std::fmt::Write as _;
@@ -34,14 +34,17 @@ pub fn kml(run: &GeoRun<'_>, style: &Style) -> String {
         ALTITUDE_DATUM
     );
     for i in 0..s.uavs.len() {
-        let c = kml_colour(style.uav_rgb.get(i % style.uav_rgb.len().max(1)).copied().unwrap_or([0, 0, 0]));
+        let c = kml_colour(style.uav(i));
         let _ = writeln!(
             k,
             "<Style id=\"uav{i}\"><IconStyle><color>{c}</color></IconStyle><LineStyle><color>{c}</color><width>3</width></LineStyle></Style>"
         );
     }
-    let nc = kml_colour(style.node_rgb);
-    let _ = writeln!(k, "<Style id=\"node\"><IconStyle><color>{nc}</color><scale>1.2</scale></IconStyle></Style>");
+    for j in 0..s.nodes.len() {
+        let c = kml_colour(style.node(j));
+        let _ =
+            writeln!(k, "<Style id=\"node{j}\"><IconStyle><color>{c}</color><scale>1.2</scale></IconStyle></Style>");
+    }
     k.push_str("<Folder><name>UAVs</name>\n");
     for (i, uav) in s.uavs.iter().enumerate() {
         let _ = writeln!(k, "<Placemark><name>{}</name><styleUrl>#uav{i}</styleUrl>", esc(&uav.name));
@@ -71,7 +74,7 @@ pub fn kml(run: &GeoRun<'_>, style: &Style) -> String {
     }
     k.push_str("</Folder>\n<Folder><name>Nodes</name>\n");
     for (j, (node, g)) in s.nodes.iter().zip(&run.nodes).enumerate() {
-        let _ = write!(k, "<Placemark><name>{}</name><styleUrl>#node</styleUrl><ExtendedData>", esc(&node.name));
+        let _ = write!(k, "<Placemark><name>{}</name><styleUrl>#node{j}</styleUrl><ExtendedData>", esc(&node.name));
         if let Some(n) = e.nodes.get(j) {
             let _ = write!(
                 k,

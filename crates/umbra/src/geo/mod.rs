@@ -107,14 +107,30 @@ impl ExportFormat {
     }
 }
 
+impl Style {
+    /// UAV i's colour.
+    pub fn uav(&self, i: usize) -> [u8; 3] {
+        cycle(&self.uav_rgb, i)
+    }
+
+    /// Node j's colour.
+    pub fn node(&self, j: usize) -> [u8; 3] {
+        cycle(&self.node_rgb, j)
+    }
+}
+
+fn cycle(colours: &[[u8; 3]], i: usize) -> [u8; 3] {
+    if colours.is_empty() { [0, 0, 0] } else { colours[i % colours.len()] }
+}
+
 /// Colours of the exports that have styles (KML), as RGB: the report's, passed in by the
 /// binary so that a map and the report agree.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Style {
     /// UAV i's colour (cycled when shorter than the team).
     pub uav_rgb: Vec<[u8; 3]>,
-    /// The nodes' colour.
-    pub node_rgb: [u8; 3],
+    /// Node j's colour (cycled when shorter than the node list).
+    pub node_rgb: Vec<[u8; 3]>,
 }
 
 /// A flown mission placed on the Earth: the scenario, what was flown, the evaluator's figures,

@@ -1,0 +1,258 @@
+//! The geographic frame and the exports: `[origin]` and `position_geo`, conversions against
+//! PROJ, `umbra export` / `umbra run --export` read back by independent tools (pymavlink,
+//! pyogrio/GDAL, fastkml, a schema check of the .plan), and bad input.
+
+#[path = "../../../tools/python/python_env.rs"]
+mod python_env;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use umbra::Scenario;
+use umbra::geo::{Frame, Geodetic, Origin};
+
+fn umbra(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
+}
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn python_tool(python: &Path, script: &str, args: &[&Path]) -> Output {
+    Command::new(python).arg(repo(script)).args(args).output().expect("python runs")
+}
+
+/// Umbra's ENU ↔ geodetic conversions agree with PROJ to 1 mm within 20 km of the origin, at
+/// latitudes from −80° to 80°, with and without a geoid height, in both directions.
+#[test]
+fn conversions_agree_with_proj_to_a_millimetre_within_20_km() {
+    let Some(python) = python_env::python() else { return };
+    let mut csv = String::from("kind,lat0,lon0,alt0,geoid,e,n,u,lat,lon,alt\n");
+    let offsets = [-20_000.0, -14_142.0, -5_000.0, 0.0, 777.7, 9_000.0, 14_142.0, 20_000.0];
+    for (lat0, lon0, alt0, geoid) in [
+        (-80.0, 12.5, 40.0, -20.0),
+        (-33.87, 151.21, 58.0, 22.0),
+        (0.0, -78.5, 2_800.0, 27.0),
+        (47.629, 8.652, 395.0, 48.0),
+        (64.1, -21.9, 15.0, 65.0),
+        (80.0, -179.9, 0.0, 30.0),
+    ] {
+        let frame =
+            Frame::new(Origin { latitude_deg: lat0, longitude_deg: lon0, altitude_m: alt0, geoid_height_m: geoid });
+        for &e in &offsets {
+            for &n in &offsets {
+                if (e * e + n * n) > 20_000.0f64.powi(2) {
+                    continue;
+                }
+                for u in [-50.0, 0.0, 400.0, 3_000.0] {
+                    let g = frame.to_geodetic(&[e, n, u]);
+                    writeln!(
+                        csv,
+                        "to_geodetic,{lat0},{lon0},{alt0},{geoid},{e},{n},{u},{},{},{}",
+                        g.latitude_deg, g.longitude_deg, g.altitude_m
+                    )
+                    .unwrap();
+                    // A point given geodetically: 0.1° and 0.15° away, at altitude alt0 + u.
+                    let g = Geodetic {
+                        latitude_deg: lat0 + 0.1 * e / 20_000.0,
+                        longitude_deg: lon0 + 0.15 * n / 20_000.0,
+                        altitude_m: alt0 + u,
+                    };
+                    let p = frame.to_local(&g);
+                    writeln!(
+                        csv,
+                        "to_local,{lat0},{lon0},{alt0},{geoid},{},{},{},{},{},{}",
+                        p[0], p[1], p[2], g.latitude_deg, g.longitude_deg, g.altitude_m
+                    )
+                    .unwrap();
+                }
+            }
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("conversions.csv");
+    std::fs::write(&path, csv).unwrap();
+    let o = python_tool(&python, "tools/geo/check_frame.py", &[&path]);
+    eprintln!("{}", text(&o));
+    assert!(o.status.success(), "PROJ disagrees: {}", text(&o));
+}
+
+/// The shipped example: `umbra run scenarios/geo/case5.toml --export all` writes a .plan and a
+/// WPL per UAV, one KML and one GeoJSON, and every independent reader accepts them with the
+/// waypoints within 1e-7° and 1 cm of trajectory.csv (recomputed with PROJ).
+#[test]
+fn exports_of_the_geo_example_pass_every_independent_reader() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = umbra(&[
+        "run",
+        repo("scenarios/geo/case5.toml").to_str().unwrap(),
+        "--export",
+        "all",
+        "--set",
+        "mission.intervals=4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let export = out.join("export");
+    for f in [
+        "qgc/uav1.plan",
+        "qgc/uav2.plan",
+        "qgc/uav3.plan",
+        "wpl/uav1.waypoints",
+        "wpl/uav3.waypoints",
+        "mission.kml",
+        "mission.geojson",
+    ] {
+        assert!(export.join(f).is_file(), "{f} missing");
+    }
+    // The same files again from the run directory, byte for byte.
+    let again = dir.path().join("again");
+    let o = umbra(&["export", out.to_str().unwrap(), "--out", again.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    for f in ["qgc/uav2.plan", "wpl/uav2.waypoints", "mission.kml", "mission.geojson"] {
+        assert_eq!(std::fs::read(export.join(f)).unwrap(), std::fs::read(again.join(f)).unwrap(), "{f} differs");
+    }
+    let wpl = std::fs::read_to_string(export.join("wpl/uav1.waypoints")).unwrap();
+    assert!(wpl.starts_with("QGC WPL 110\n0\t1\t0\t16\t"), "{wpl:.80}");
+    assert_eq!(wpl.lines().count(), 1 + 2 + 4 * 15 + 1);
+    let Some(python) = python_env::python() else { return };
+    let o = python_tool(&python, "tools/geo/check_exports.py", &[&out, &export]);
+    eprintln!("{}", text(&o));
+    assert!(o.status.success(), "{}", text(&o));
+}
+
+/// Only the formats asked for are written, into --out.
+#[test]
+fn export_writes_the_formats_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let o = umbra(&[
+        "run",
+        repo("scenarios/geo/case5.toml").to_str().unwrap(),
+        "--set",
+        "mission.intervals=1",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!run.join("export").exists());
+    let out = dir.path().join("maps");
+    let o = umbra(&["export", run.to_str().unwrap(), "--format", "kml,geojson", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(out.join("mission.kml").is_file() && out.join("mission.geojson").is_file());
+    assert!(!out.join("qgc").exists() && !out.join("wpl").exists());
+    let g: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("mission.geojson")).unwrap()).unwrap();
+    let f = &g["features"][0];
+    assert_eq!(f["geometry"]["type"], "LineString");
+    assert_eq!(f["geometry"]["coordinates"].as_array().unwrap().len(), 16);
+    // RFC 7946: [lon, lat, h]; the site is at 8.6° E, 47.6° N; h = altitude + 48 m of geoid.
+    let c = &f["geometry"]["coordinates"][0];
+    assert!((c[0].as_f64().unwrap() - 8.645).abs() < 0.01 && (c[1].as_f64().unwrap() - 47.626).abs() < 0.01, "{c}");
+    assert!((c[2].as_f64().unwrap() - (395.0 + 400.0 + 48.0)).abs() < 0.1, "{c}");
+    assert_eq!(f["properties"]["speed_mps"], 30.0);
+    assert_eq!(f["properties"]["mean_distance_min_m"], 400.0);
+}
+
+/// Bad input: exit 2, a message naming the file and the key, nothing written.
+#[test]
+fn geo_bad_input_names_the_file_and_key_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(repo("scenarios/paper/case5.toml")).unwrap();
+    // position_geo without [origin].
+    let no_origin = base.replacen("position_m = [-500.0, 0.0, 0.0]", "position_geo = [47.6, 8.6, 395.0]", 1);
+    let path = dir.path().join("no-origin.toml");
+    std::fs::write(&path, &no_origin).unwrap();
+    let out = dir.path().join("out");
+    let o = umbra(&["run", path.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let line = no_origin.lines().position(|l| l.starts_with("position_geo")).unwrap() + 1;
+    let msg = text(&o);
+    assert!(
+        msg.contains("no-origin.toml")
+            && msg.contains("node[0].position_geo")
+            && msg.contains(&format!("line {line}"))
+            && msg.contains("[origin]"),
+        "{msg}"
+    );
+    assert!(!out.exists());
+    // --export on a scenario without an origin: refused before flying.
+    let o = umbra(&[
+        "run",
+        repo("scenarios/paper/case5.toml").to_str().unwrap(),
+        "--export",
+        "kml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("case5.toml") && text(&o).contains("origin"), "{}", text(&o));
+    assert!(!out.exists());
+    // An unknown format.
+    let o = umbra(&[
+        "run",
+        repo("scenarios/geo/case5.toml").to_str().unwrap(),
+        "--export",
+        "kml,shp",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--export") && text(&o).contains("`shp`"), "{}", text(&o));
+    assert!(!out.exists());
+    // Both forms of a position; an origin at a pole.
+    let geo = std::fs::read_to_string(repo("scenarios/geo/case5.toml")).unwrap();
+    for (bad, key) in [
+        (
+            geo.replacen(
+                "position_geo = [47.629000, 8.645348, 395.0]",
+                "position_geo = [47.629, 8.645, 395.0]\nposition_m = [0.0, 0.0]",
+                1,
+            ),
+            "node[0].position_geo",
+        ),
+        (geo.replacen("latitude_deg = 47.629", "latitude_deg = 90.0", 1), "origin.latitude_deg"),
+        (
+            geo.replacen("position_geo = [47.629000, 8.645348, 395.0]", "position_geo = [47.629, 8.645]", 1),
+            "node[0].position_geo",
+        ),
+    ] {
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, &bad).unwrap();
+        let o = umbra(&["check", path.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains(key) && text(&o).contains("line "), "{key}: {}", text(&o));
+    }
+    // export of a directory without a run in it.
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let o = umbra(&["export", empty.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("scenario.toml"), "{}", text(&o));
+    assert!(!empty.join("export").exists());
+}
+
+/// `position_geo` lands where `position_m` would: the example's nodes are Case 5's, to the
+/// centimetre-level rounding of their surveyed positions plus their terrain height.
+#[test]
+fn position_geo_places_nodes_in_the_local_frame() {
+    let s = Scenario::from_toml_str(&std::fs::read_to_string(repo("scenarios/geo/case5.toml")).unwrap()).unwrap();
+    let want = [[-500.0, 0.0, 0.0], [500.0, 0.0, 3.0], [0.0, 650.0, 7.0]];
+    for (n, w) in s.nodes.iter().zip(want) {
+        for k in 0..3 {
+            assert!((n.position_m[k] - w[k]).abs() < 0.1, "{}: {:?}", n.name, n.position_m);
+        }
+    }
+    // scenario.toml as run writes position_m and [origin], and parses back to the same scenario.
+    let again = Scenario::from_toml_str(&s.to_toml_string()).unwrap();
+    assert_eq!(again, s);
+    // --set may give a position either way.
+    let moved = s.with_overrides([("uav[0].position_geo", "[47.626302, 8.645349, 795.0]")]).unwrap();
+    assert!((moved.uavs[0].start.position_m[0] + 500.0).abs() < 0.1, "{:?}", moved.uavs[0].start);
+}

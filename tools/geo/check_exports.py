@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""Checks Umbra's exports of a run with independent readers.
+
+    python check_exports.py RUN_DIR EXPORT_DIR
+
+RUN_DIR holds scenario.toml and trajectory.csv (as `umbra run` writes them); EXPORT_DIR the
+files of `umbra export` (qgc/*.plan, wpl/*.waypoints, mission.kml, mission.geojson). Every
+expected position is recomputed here from trajectory.csv and the scenario's [origin] with
+PROJ (pyproj: ENU -> ECEF by the standard rotation, ECEF -> geodetic by PROJ), never with
+Umbra's code. Then:
+
+- pymavlink's mavwp.MAVWPLoader loads every WPL file; each waypoint is within 1e-7 degrees
+  and 1 cm of trajectory.csv;
+- each .plan is checked against the keys and types of QGroundControl's Plan file format,
+  and its waypoints against trajectory.csv the same way;
+- pyogrio (GDAL) reads the GeoJSON and the KML: feature counts and coordinates;
+- fastkml parses the KML: one gx:Track per UAV, with one <when> per step.
+
+Prints the largest deviations and exits 1 on the first failed check.
+"""
+
+import csv
+import json
+import math
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pyogrio
+from fastkml import kml as fkml
+from pymavlink import mavwp
+from pyproj import Transformer
+
+DEG_TOL = 1e-7  # degrees
+ALT_TOL = 0.01  # m
+
+TO_ECEF = Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
+
+
+def fail(msg):
+    print(f"FAIL: {msg}")
+    sys.exit(1)
+
+
+def enu_to_geodetic(origin, e, n, u):
+    """Local ENU (m) at the origin -> (lat, lon, altitude AMSL) with PROJ."""
+    lat0, lon0 = math.radians(origin["latitude_deg"]), math.radians(origin["longitude_deg"])
+    geoid = origin.get("geoid_height_m", 0.0)
+    x0, y0, z0 = TO_ECEF.transform(origin["longitude_deg"], origin["latitude_deg"], origin["altitude_m"] + geoid)
+    sl, cl, sp, cp = math.sin(lon0), math.cos(lon0), math.sin(lat0), math.cos(lat0)
+    dx = -sl * e - sp * cl * n + cp * cl * u
+    dy = cl * e - sp * sl * n + cp * sl * u
+    dz = cp * n + sp * u
+    lon, lat, h = TO_ECEF.transform(x0 + dx, y0 + dy, z0 + dz, direction="INVERSE")
+    return lat, lon, h - geoid
+
+
+def from_wkb(blobs):
+    """Coordinates of WKB Point / LineString geometries with z (ISO or extended WKB)."""
+    out = []
+    for b in blobs:
+        b = bytes(b)
+        order = "<" if b[0] == 1 else ">"
+        kind = int(np.frombuffer(b[1:5], dtype=order + "u4")[0])
+        if kind & 0x80000000:
+            base, has_z = kind & 0xFF, True
+        else:
+            base, has_z = kind % 1000, kind // 1000 in (1, 3)
+        if not has_z:
+            fail(f"geometry type {kind} has no z")
+        if base == 1:
+            out.append(np.frombuffer(b[5:29], dtype=order + "f8").reshape(1, 3))
+        elif base == 2:
+            n = int(np.frombuffer(b[5:9], dtype=order + "u4")[0])
+            out.append(np.frombuffer(b[9 : 9 + 24 * n], dtype=order + "f8").reshape(n, 3))
+        else:
+            fail(f"unexpected geometry type {kind}")
+    return out
+
+
+class Worst:
+    """The largest deviations seen, per check."""
+
+    def __init__(self):
+        self.deg = {}
+        self.alt = {}
+
+    def check(self, what, got, want):
+        """got, want: (lat, lon, alt)."""
+        d = max(abs(got[0] - want[0]), abs(got[1] - want[1]))
+        a = abs(got[2] - want[2])
+        self.deg[what] = max(self.deg.get(what, 0.0), d)
+        self.alt[what] = max(self.alt.get(what, 0.0), a)
+        if d > DEG_TOL or a > ALT_TOL:
+            fail(f"{what}: {got} differs from the recomputed {want} by {d:.3g} deg, {a:.3g} m")
+
+
+def main(run_dir, export_dir):
+    run_dir, export_dir = Path(run_dir), Path(export_dir)
+    scenario = tomllib.loads((run_dir / "scenario.toml").read_text())
+    origin = scenario.get("origin") or fail("scenario.toml has no [origin]")
+    geoid = origin.get("geoid_height_m", 0.0)
+    uavs = [u["name"] for u in scenario["uav"]]
+    steps = scenario["mission"]["intervals"] * scenario["mission"]["slots"]
+    slot_s = scenario["mission"]["slot_s"]
+    track = {u: [None] * (steps + 1) for u in uavs}
+    with open(run_dir / "trajectory.csv", newline="") as f:
+        for row in csv.DictReader(f):
+            track[row["uav"]][int(row["step"])] = enu_to_geodetic(
+                origin, float(row["x_m"]), float(row["y_m"]), float(row["z_m"])
+            )
+    nodes = {n["name"]: enu_to_geodetic(origin, *(n["position_m"] + [0.0])[:3]) for n in scenario["node"]}
+    speeds = {u["name"]: u["speed_mps"] for u in scenario["uav"]}
+    worst = Worst()
+    stems = {p.stem for p in (export_dir / "wpl").glob("*.waypoints")}
+    if stems != set(uavs):
+        fail(f"WPL files {sorted(stems)} are not one per UAV {uavs}")
+
+    # pymavlink: QGC WPL 110
+    for u in uavs:
+        loader = mavwp.MAVWPLoader()
+        count = loader.load(str(export_dir / "wpl" / f"{u}.waypoints"))
+        if count != steps + 3:
+            fail(f"{u}.waypoints: pymavlink loaded {count} items, expected home + speed + {steps + 1} waypoints")
+        items = [loader.wp(i) for i in range(count)]
+        if items[1].command != 178 or abs(items[1].param2 - speeds[u]) > 1e-12:
+            fail(f"{u}.waypoints: item 1 is not DO_CHANGE_SPEED to {speeds[u]} m/s")
+        wps = [w for w in items[2:] if w.command == 16]
+        if len(wps) != steps + 1 or any(w.frame != 0 for w in wps):
+            fail(f"{u}.waypoints: expected {steps + 1} NAV_WAYPOINTs in MAV_FRAME_GLOBAL")
+        for step, w in enumerate(wps):
+            worst.check(f"WPL {u}", (w.x, w.y, w.z), track[u][step])
+
+    # QGroundControl .plan: the documented keys and types
+    for u in uavs:
+        plan = json.loads((export_dir / "qgc" / f"{u}.plan").read_text())
+        expect = {"fileType": str, "version": int, "groundStation": str, "mission": dict, "geoFence": dict, "rallyPoints": dict}
+        for key, ty in expect.items():
+            if not isinstance(plan.get(key), ty):
+                fail(f"{u}.plan: `{key}` missing or not {ty.__name__}")
+        if plan["fileType"] != "Plan" or plan["version"] != 1:
+            fail(f"{u}.plan: fileType/version are {plan['fileType']}/{plan['version']}")
+        m = plan["mission"]
+        for key, ty in {"version": int, "items": list, "plannedHomePosition": list, "cruiseSpeed": (int, float),
+                        "hoverSpeed": (int, float), "firmwareType": int, "vehicleType": int,
+                        "globalPlanAltitudeMode": int}.items():
+            if not isinstance(m.get(key), ty):
+                fail(f"{u}.plan: mission.{key} missing or of the wrong type")
+        if m["version"] != 2 or len(m["plannedHomePosition"]) != 3 or m["cruiseSpeed"] != speeds[u]:
+            fail(f"{u}.plan: mission.version, plannedHomePosition or cruiseSpeed is wrong")
+        if plan["geoFence"] != {"circles": [], "polygons": [], "version": 2}:
+            fail(f"{u}.plan: geoFence is not empty version 2")
+        if plan["rallyPoints"] != {"points": [], "version": 2}:
+            fail(f"{u}.plan: rallyPoints is not empty version 2")
+        wps = []
+        for k, item in enumerate(m["items"]):
+            for key, ty in {"type": str, "command": int, "doJumpId": int, "frame": int, "params": list,
+                            "autoContinue": bool}.items():
+                if not isinstance(item.get(key), ty):
+                    fail(f"{u}.plan: items[{k}].{key} missing or of the wrong type")
+            if item["type"] != "SimpleItem" or len(item["params"]) != 7 or item["doJumpId"] != k + 1:
+                fail(f"{u}.plan: items[{k}] is not a SimpleItem with 7 params and doJumpId {k + 1}")
+            if item["command"] == 16:
+                if item["frame"] != 0 or item.get("AltitudeMode") != 2 or "AMSLAltAboveTerrain" not in item:
+                    fail(f"{u}.plan: items[{k}] is not MAV_FRAME_GLOBAL, AltitudeMode 2 (absolute)")
+                p = item["params"]
+                if p[6] != item["Altitude"]:
+                    fail(f"{u}.plan: items[{k}] Altitude differs from param 7")
+                wps.append((p[4], p[5], p[6]))
+            elif item["command"] != 178:
+                fail(f"{u}.plan: items[{k}] has command {item['command']}, expected 16 or 178")
+        if len(wps) != steps + 1:
+            fail(f"{u}.plan: {len(wps)} waypoints, expected {steps + 1}")
+        for step, w in enumerate(wps):
+            worst.check(f"plan {u}", w, track[u][step])
+
+    # pyogrio (GDAL): GeoJSON, heights ellipsoidal (altitude + geoid height)
+    gj = export_dir / "mission.geojson"
+    info = pyogrio.read_info(gj)
+    if info["features"] != len(uavs) + len(nodes):
+        fail(f"GeoJSON: GDAL reads {info['features']} features, expected {len(uavs) + len(nodes)}")
+    if "4326" not in (info["crs"] or ""):
+        fail(f"GeoJSON: GDAL's CRS is {info['crs']}, expected WGS84 (EPSG:4326)")
+    meta, fids, geoms, fields = pyogrio.raw.read(gj, return_fids=True)
+    names = list(fields[meta["fields"].tolist().index("name")])
+    for name, g in zip(names, from_wkb(geoms)):
+        coords = g
+        want = track[name] if name in track else [nodes[name]]
+        if len(coords) != len(want) or coords.shape[1] != 3:
+            fail(f"GeoJSON {name}: {coords.shape} coordinates, expected {len(want)} with z")
+        for c, w in zip(coords, want):
+            worst.check(f"GeoJSON {'uav' if name in track else 'node'}", (c[1], c[0], c[2] - geoid), w)
+
+    # pyogrio (GDAL): KML, one layer per folder
+    kml_path = export_dir / "mission.kml"
+    layers = [row[0] for row in pyogrio.list_layers(kml_path)]
+    if layers != ["UAVs", "Nodes"]:
+        fail(f"KML: GDAL sees layers {layers}, expected UAVs, Nodes")
+    for layer, expected in (("UAVs", track), ("Nodes", {k: [v] for k, v in nodes.items()})):
+        meta, _, geoms, fields = pyogrio.raw.read(kml_path, layer=layer)
+        got = list(fields[meta["fields"].tolist().index("Name")])
+        if sorted(got) != sorted(expected):
+            fail(f"KML layer {layer}: GDAL reads {got}")
+        for name, g in zip(got, from_wkb(geoms)):
+            coords = g
+            if len(coords) != len(expected[name]):
+                fail(f"KML {name}: GDAL reads {len(coords)} points, expected {len(expected[name])}")
+            for c, w in zip(coords, expected[name]):
+                worst.check(f"KML/GDAL {layer}", (c[1], c[0], c[2]), w)
+
+    # fastkml: the gx:Track elements, their time stamps and coordinates
+    doc = fkml.KML.parse(kml_path, strict=True)
+    placemarks = []
+
+    def walk(feature):
+        for f in getattr(feature, "features", []) or []:
+            if type(f).__name__ == "Placemark":
+                placemarks.append(f)
+            walk(f)
+
+    walk(doc)
+    if len(placemarks) != len(uavs) + len(nodes):
+        fail(f"fastkml: {len(placemarks)} placemarks, expected {len(uavs) + len(nodes)}")
+    tracks = 0
+    for p in placemarks:
+        if p.name in track:
+            t = p.kml_geometry
+            whens = [w.when.dt for w in t.track_items] if hasattr(t, "track_items") else None
+            if str(getattr(t, "altitude_mode", "")) != "AltitudeMode.absolute":
+                fail(f"fastkml: {p.name}'s track has altitude mode {getattr(t, 'altitude_mode', None)}, not absolute")
+            if whens is None or len(whens) != steps + 1:
+                fail(f"fastkml: {p.name} has no gx:Track of {steps + 1} time-stamped points")
+            dt = (whens[-1] - whens[0]).total_seconds()
+            if abs(dt - steps * slot_s) > 1e-3:
+                fail(f"fastkml: {p.name}'s track spans {dt} s, the mission {steps * slot_s} s")
+            for step, item in enumerate(t.track_items):
+                c = item.coord.coords[0]
+                worst.check("KML/fastkml track", (c[1], c[0], c[2]), track[p.name][step])
+            tracks += 1
+    if tracks != len(uavs):
+        fail(f"fastkml: {tracks} tracks, expected {len(uavs)}")
+
+    for what in worst.deg:
+        print(f"ok {what:22s} max |Δlat|,|Δlon| {worst.deg[what]:.2e} deg, max |Δalt| {worst.alt[what]:.2e} m")
+    print(f"ok: {len(uavs)} UAVs, {len(nodes)} nodes, {steps} steps; every reader accepted every file")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2])
