@@ -89,6 +89,16 @@ pub enum MissionError {
         /// What does not fit.
         detail: String,
     },
+    /// An execution could not fly a plan (for example, a vehicle stopped answering).
+    #[error("execution `{execution}`, interval {interval}: {detail}")]
+    Execution {
+        /// The execution's kind.
+        execution: ExecutionKind,
+        /// The 0-based interval.
+        interval: usize,
+        /// What went wrong.
+        detail: String,
+    },
     /// An execution returned flown states that do not have one row of L states per UAV.
     #[error("execution `{execution}`, interval {interval}: {detail}")]
     FlownShape {
@@ -124,7 +134,7 @@ impl<F: FnMut(usize, usize)> MissionObserver for Progress<F> {
 /// each plan as the scenario's `[execution]` table says ([`execution::build`]).
 pub fn fly(scenario: &Scenario, planner: &mut dyn Planner) -> Result<MissionRecord, MissionError> {
     scenario.validate()?;
-    let mut execution = execution::build(scenario);
+    let mut execution = execution::build(scenario)?;
     fly_with(scenario, planner, execution.as_mut(), &mut ())
 }
 
@@ -155,7 +165,11 @@ pub fn fly_with(
             interval: k,
             detail,
         })?;
-        let flown = execution.fly(&problem, &plan, &streams);
+        let flown = execution.fly(&problem, &plan, &streams).map_err(|e| MissionError::Execution {
+            execution: execution.kind(),
+            interval: k,
+            detail: e.0,
+        })?;
         check_rows(scenario, &flown, "flown states").map_err(|detail| MissionError::FlownShape {
             execution: execution.kind(),
             interval: k,

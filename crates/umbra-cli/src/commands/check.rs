@@ -35,6 +35,13 @@ pub fn check(path: &Path) -> Result<()> {
         m.seed
     );
     outln!("  airspace   z in [{}, {}] m", s.airspace.z_min_m, s.airspace.z_max_m);
+    if s.origin.is_some() {
+        outln!(
+            "  origin     {} (x east, y north, z up; geoid height {} m)",
+            super::export::origin_text(&s),
+            s.origin.map_or(0.0, |o| o.geoid_height_m)
+        );
+    }
     let c = &s.channel;
     outln!(
         "  channel    P {} dBm, σ0² {} dBm, G0 {} dB, a {}, K {}, Ω {}: mean SNR {:.1} dB at 1 m",
@@ -76,6 +83,10 @@ pub fn check(path: &Path) -> Result<()> {
             x.gust_mps,
             x.gust_tau_s,
             x.noise_m
+        ),
+        umbra::scenario::ExecutionKind::Mavlink => outln!(
+            "  execution  mavlink: external vehicles, position targets and state reads every {} s",
+            m.slot_s / x.samples_per_slot(m.slot_s) as f64
         ),
         _ => outln!("  execution  {} ((13) exactly)", x.kind),
     }

@@ -7,7 +7,6 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::continuous::{ContinuousEvaluation, TrackSource};
 use umbra::format::run as files;
-use umbra::scenario::ExecutionKind;
 use umbra::{Scenario, mission, plan};
 
 /// Options of `run` and `demo`.
@@ -113,7 +112,7 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
     );
     print_figures(s, e, Some(planner_infeasible));
     outln!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
-    print_violations(s, e, r.execution == ExecutionKind::Flight);
+    print_violations(s, e, r.execution.flies_continuously());
 }
 
 /// The evaluator's figures, as `run` and `evaluate` print them.

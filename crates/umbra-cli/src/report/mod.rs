@@ -240,7 +240,7 @@ fn metrics_rows(s: &Scenario, e: &Evaluation, r: &MissionRecord) -> Vec<Vec<Stri
             &format!("of {} (planner reported {planner_infeasible})", s.mission.intervals),
         ),
         match r.execution {
-            ExecutionKind::Flight => row(
+            k if k.flies_continuously() => row(
                 "steps not moves of (13)",
                 format!("{}", e.dynamics.violations),
                 "dynamics check of (13); expected under flight, which flies model (1), not (13) (see below)",
@@ -315,6 +315,10 @@ fn execution_note(s: &Scenario) -> String {
             x.gust_mps,
             x.gust_tau_s,
             x.noise_m
+        ),
+        ExecutionKind::Mavlink => format!(
+            "mavlink: external vehicles over MAVLink, a position target with velocity feed-forward every h = {} s and their state read back (docs/field.md)",
+            s.mission.slot_s / x.samples_per_slot(s.mission.slot_s) as f64
         ),
         _ => format!("{}: the plans are flown exactly as (13) predicts", x.kind),
     }
@@ -408,7 +412,7 @@ pub fn write_run(
     let fine = FineData::new(scenario, record);
     let between = between_figures(&fine, &continuous)?;
     write_figures(staged, &between)?;
-    let flight = record.execution == ExecutionKind::Flight;
+    let flight = record.execution.flies_continuously();
 
     let mut page = Page::new(&format!("Umbra: {} · {} · seed {}", scenario.name, record.planner, record.seed));
     page.p(&format!(

@@ -3,7 +3,7 @@
 
 use super::controller::{self, Gains, Limits, Reference};
 use super::disturbance::Disturbances;
-use super::{Execution, FineSample, FineTrack};
+use super::{Execution, ExecutionError, FineSample, FineTrack};
 use crate::model::dynamics::UavState;
 use crate::plan::{IntervalPlan, IntervalProblem};
 use crate::rng::{Purpose, Streams};
@@ -74,7 +74,12 @@ impl Execution for Flight {
         ExecutionKind::Flight
     }
 
-    fn fly(&mut self, problem: &IntervalProblem<'_>, plan: &IntervalPlan, streams: &Streams) -> Vec<Vec<UavState>> {
+    fn fly(
+        &mut self,
+        problem: &IntervalProblem<'_>,
+        plan: &IntervalPlan,
+        streams: &Streams,
+    ) -> Result<Vec<Vec<UavState>>, ExecutionError> {
         let n = self.per_slot;
         let k = problem.interval;
         let first = self.track.is_none();
@@ -144,7 +149,7 @@ impl Execution for Flight {
             }
             out.push(flown);
         }
-        out
+        Ok(out)
     }
 
     fn take_track(&mut self) -> Option<FineTrack> {

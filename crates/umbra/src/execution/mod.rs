@@ -11,6 +11,9 @@
 //!   records the fine-step track ([`FineTrack`]). The next interval is planned from the
 //!   actual state at the end of the interval.
 //!
+//! - `mavlink` (the `umbra-team` crate) flies external vehicles behind MAVLink; the library
+//!   does no I/O, so [`build`] cannot make it.
+//!
 //! [`crate::mission::fly_with`] runs a mission with any execution; [`build`] makes the one a
 //! scenario's `[execution]` table asks for. docs/flight.md describes the model, the
 //! controller and its gains, and the disturbances.
@@ -65,14 +68,25 @@ impl FineTrack {
     }
 }
 
+/// Why an execution could not fly a plan (for example, a vehicle stopped answering).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ExecutionError(pub String);
+
 /// How a mission flies each interval's plan.
 pub trait Execution: Send {
     /// The kind, as named on the command line.
     fn kind(&self) -> ExecutionKind;
 
     /// Flies `plan` from the actual states `problem.start`; returns each UAV's actual states at
-    /// slots 1..=L (`states[i][l − 1]`), from which the next interval is planned.
-    fn fly(&mut self, problem: &IntervalProblem<'_>, plan: &IntervalPlan, streams: &Streams) -> Vec<Vec<UavState>>;
+    /// slots 1..=L (`states[i][l − 1]`), from which the next interval is planned. An error
+    /// ends the mission.
+    fn fly(
+        &mut self,
+        problem: &IntervalProblem<'_>,
+        plan: &IntervalPlan,
+        streams: &Streams,
+    ) -> Result<Vec<Vec<UavState>>, ExecutionError>;
 
     /// The fine-step track flown so far (taken, leaving none), if this execution records one.
     fn take_track(&mut self) -> Option<FineTrack>;
@@ -87,8 +101,8 @@ impl Execution for Ideal {
         ExecutionKind::Ideal
     }
 
-    fn fly(&mut self, _: &IntervalProblem<'_>, plan: &IntervalPlan, _: &Streams) -> Vec<Vec<UavState>> {
-        plan.states.clone()
+    fn fly(&mut self, _: &IntervalProblem<'_>, plan: &IntervalPlan, _: &Streams) -> Result<Vec<Vec<UavState>>, ExecutionError> {
+        Ok(plan.states.clone())
     }
 
     fn take_track(&mut self) -> Option<FineTrack> {
@@ -96,10 +110,15 @@ impl Execution for Ideal {
     }
 }
 
-/// The execution a (valid) scenario's `[execution]` table asks for.
-pub fn build(scenario: &Scenario) -> Box<dyn Execution> {
+/// The execution a (valid) scenario's `[execution]` table asks for; an error naming
+/// `execution.kind` for `mavlink`, whose vehicles live outside the library.
+pub fn build(scenario: &Scenario) -> Result<Box<dyn Execution>, crate::ScenarioError> {
     match scenario.execution.kind {
-        ExecutionKind::Ideal => Box::new(Ideal),
-        ExecutionKind::Flight => Box::new(Flight::new(scenario)),
+        ExecutionKind::Ideal => Ok(Box::new(Ideal)),
+        ExecutionKind::Flight => Ok(Box::new(Flight::new(scenario))),
+        ExecutionKind::Mavlink => Err(crate::ScenarioError::new(
+            "execution.kind",
+            "`mavlink` flies external vehicles: run it with `umbra run --execution mavlink --mavlink URL` (the umbra-team crate), not in-process",
+        )),
     }
 }

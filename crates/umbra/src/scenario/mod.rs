@@ -220,18 +220,28 @@ pub enum ExecutionKind {
     /// The continuous model (1), integrated at a fine step, tracked by a controller, with
     /// wind, gusts and measurement noise ([`crate::execution::Flight`]).
     Flight,
+    /// External vehicles flown over MAVLink: position targets out, their state read back
+    /// (the `umbra-team` crate; the library itself does no I/O and cannot build it).
+    Mavlink,
 }
 
 impl ExecutionKind {
     /// Every kind, in the order they are documented.
-    pub const ALL: &'static [ExecutionKind] = &[ExecutionKind::Ideal, ExecutionKind::Flight];
+    pub const ALL: &'static [ExecutionKind] = &[ExecutionKind::Ideal, ExecutionKind::Flight, ExecutionKind::Mavlink];
 
     /// The name used in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             ExecutionKind::Ideal => "ideal",
             ExecutionKind::Flight => "flight",
+            ExecutionKind::Mavlink => "mavlink",
         }
+    }
+
+    /// Whether the flown states come from continuous flight (model (1) or a real vehicle)
+    /// rather than from (13): their steps are then not moves of (13), as expected.
+    pub fn flies_continuously(self) -> bool {
+        matches!(self, ExecutionKind::Flight | ExecutionKind::Mavlink)
     }
 
     /// Parses a name as written in files and on the command line.
@@ -255,7 +265,8 @@ impl fmt::Display for ExecutionKind {
 /// Every key is optional; the defaults are the `DEFAULT_*` constants (no wind, no noise).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExecutionParams {
-    /// `kind`: `ideal` (default) or `flight`.
+    /// `kind`: `ideal` (default), `flight`, or `mavlink` (external vehicles; `fine_step_s` is
+    /// then the period of position targets and state reads).
     pub kind: ExecutionKind,
     /// `fine_step_s`: the integration and control step of `flight`, and the sampling step of
     /// the between-slot check, s (default 0.05). The step used is τ/⌈τ/fine_step_s⌉, so slot
@@ -571,7 +582,7 @@ impl Scenario {
             ));
         }
 
-        if x.kind == ExecutionKind::Flight {
+        if x.kind.flies_continuously() {
             let samples = (m.total_steps() as f64 * x.samples_per_slot(m.slot_s) as f64 + 1.0) * self.uavs.len() as f64;
             if samples > limits::MAX_TRACK_SAMPLES as f64 {
                 return Err(ScenarioError::new(
