@@ -45,9 +45,10 @@ pub struct ScenarioArgs {
 /// How plans are flown: overrides of the scenario's `[execution]` table (docs/flight.md).
 #[derive(Args, Clone, Debug, Default)]
 pub struct ExecutionArgs {
-    /// How plans are flown: `ideal` ((13) exactly) or `flight` (model (1) at a fine step, with
-    /// a tracking controller and the disturbances below) (overrides `[execution] kind`).
-    #[arg(long, value_name = "ideal|flight")]
+    /// How plans are flown: `ideal` ((13) exactly), `flight` (model (1) at a fine step, with
+    /// a tracking controller and the disturbances below) or `mavlink` (vehicles behind MAVLink,
+    /// `umbra run` only: see --mavlink) (overrides `[execution] kind`).
+    #[arg(long, value_name = "ideal|flight|mavlink")]
     pub execution: Option<String>,
     /// Fine step of `flight` and of the between-slot check, s [default 0.05].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]

@@ -6,6 +6,7 @@ use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::continuous::{ContinuousEvaluation, TrackSource};
+use umbra::scenario::ExecutionKind;
 use umbra::format::run as files;
 use umbra::{Scenario, mission, plan};
 
@@ -30,6 +31,49 @@ pub struct RunArgs {
     /// list of qgc, wpl, kml, geojson (the scenario needs an [origin]; docs/field.md).
     #[arg(long, value_name = "FORMATS")]
     pub export: Option<String>,
+    /// With `--execution mavlink`: the vehicles' MAVLink address, `udpin:ADDR:PORT` or
+    /// `udpout:ADDR:PORT`; one for the team (UAV i is system id i + 1) or a comma-separated
+    /// list, one per UAV (docs/field.md).
+    #[arg(long, value_name = "URL[,URL…]")]
+    pub mavlink: Option<String>,
+    /// With `--execution mavlink`: `lockstep` (a simulator that flies each target's step on
+    /// request, faster than real time) or `realtime` (an autopilot) [default: lockstep].
+    #[arg(long, value_name = "lockstep|realtime")]
+    pub mavlink_pace: Option<String>,
+    /// With `--execution mavlink`: seconds to wait for a vehicle's heartbeat or state [default 10].
+    #[arg(long, value_name = "S")]
+    pub mavlink_timeout_s: Option<f64>,
+}
+
+impl RunArgs {
+    /// The MAVLink settings, checked against the execution kind.
+    fn mavlink_config(&self, scenario: &Scenario) -> Result<Option<umbra_team::MavlinkConfig>> {
+        use crate::input::bad;
+        if scenario.execution.kind != ExecutionKind::Mavlink {
+            if self.mavlink.is_some() || self.mavlink_pace.is_some() || self.mavlink_timeout_s.is_some() {
+                return Err(bad("--mavlink, --mavlink-pace and --mavlink-timeout-s need --execution mavlink"));
+            }
+            return Ok(None);
+        }
+        let urls = self.mavlink.as_deref().ok_or_else(|| {
+            bad("--execution mavlink: give the vehicles' address with --mavlink, e.g. --mavlink udpin:127.0.0.1:14540")
+        })?;
+        let mut c = umbra_team::MavlinkConfig {
+            urls: urls.split(',').map(|u| u.trim().to_string()).filter(|u| !u.is_empty()).collect(),
+            ..Default::default()
+        };
+        if let Some(p) = &self.mavlink_pace {
+            c.pace = umbra_team::Pace::from_name(p.trim())
+                .ok_or_else(|| bad(format!("--mavlink-pace: `{p}`: expected lockstep or realtime")))?;
+        }
+        if let Some(t) = self.mavlink_timeout_s {
+            if !(t.is_finite() && t > 0.0 && t < 86_400.0) {
+                return Err(bad(format!("--mavlink-timeout-s: must be a positive number of seconds, got {t}")));
+            }
+            c.timeout = std::time::Duration::from_secs_f64(t);
+        }
+        Ok(Some(c))
+    }
 }
 
 /// `umbra run` (with a scenario file) and `umbra demo` (with the built-in Case 6).
@@ -48,7 +92,15 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         }
         None => Vec::new(),
     };
-    let (flown, threads) = with_threads(args.threads, "--threads", || (fly(&scenario), rayon::current_num_threads()))?;
+    let mavlink = args.mavlink_config(&scenario)?;
+    if mavlink.is_some() && scenario.origin.is_none() {
+        let what = path.map_or("built-in demo".into(), |p| p.display().to_string());
+        return Err(crate::input::bad(format!(
+            "{what}: key `origin`: --execution mavlink flies vehicles in latitude, longitude and altitude: the scenario needs an [origin] table"
+        )));
+    }
+    let (flown, threads) =
+        with_threads(args.threads, "--threads", || (fly(&scenario, mavlink.as_ref()), rayon::current_num_threads()))?;
     let (record, eval) = flown?;
     let between = umbra::continuous::evaluate_record(&scenario, &record)?;
 
@@ -88,9 +140,21 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn fly(scenario: &Scenario) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
+fn fly(
+    scenario: &Scenario,
+    mavlink: Option<&umbra_team::MavlinkConfig>,
+) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
     let mut planner = plan::build(scenario).map_err(|e| crate::input::bad(e.to_string()))?;
-    let record = mission::fly(scenario, planner.as_mut())?;
+    let record = match mavlink {
+        None => mission::fly(scenario, planner.as_mut())?,
+        Some(config) => {
+            let mut vehicles = umbra_team::MavlinkVehicles::connect(scenario, config).map_err(|e| match e {
+                umbra_team::VehicleError::Config(m) => crate::input::bad(m),
+                other => anyhow::Error::new(other),
+            })?;
+            mission::fly_with(scenario, planner.as_mut(), &mut vehicles, &mut ())?
+        }
+    };
     let eval = umbra::evaluate(scenario, &record.trajectory)?;
     Ok((record, eval))
 }
