@@ -60,7 +60,11 @@ class Gains:
     along_per_s = 0.3  # along-track error -> airspeed correction, 1/s
     lookahead_s = 3.0  # cross-track guidance: aim one lookahead (V times this) ahead on the path, s
     course_per_s = 1.0  # course error -> turn rate, 1/s
-    bank_max_rad = math.radians(38.0)  # the autopilot's bank limit (level turns hold up to about 37°)
+    bank_max_rad = math.radians(35.0)  # the autopilot's bank limit (level turns hold up to about 37°)
+    bank_min_rad = math.radians(10.0)  # the bank limit at the stall speed
+    stall_mps = 17.0  # the J3Cub's stall speed, wings level (about 38 mph)
+    stall_margin_mps = 4.0  # the bank limit rises from bank_min to bank_max over this much speed above the stall
+    stall_dive_per_s = 1.0  # below stall + margin, descend at least this (m/s) per (m/s) of shortfall
     roll_per_s = 3.0  # bank error -> roll-rate command, 1/s
     roll_rate_max = 0.8  # roll-rate command limit, rad/s (full aileron rolls the J3Cub at about 0.87 rad/s)
     aileron_per_roll_rate = 1.15  # roll-rate command -> aileron feed-forward (norm per rad/s)
@@ -172,12 +176,17 @@ class Aircraft:
         course_c = course_p + math.atan2(cross, g.lookahead_s * max(v, 10.0))
         course = math.atan2(s["ve"], s["vn"])
         omega = clamp(self.turn_ff, -0.5, 0.5) + g.course_per_s * wrap(course_c - course)
-        bank_c = clamp(math.atan(v * omega / G), -g.bank_max_rad, g.bank_max_rad)
+        # Stall protection: near the stall, less bank (its stall speed rises as 1/sqrt(cos(bank))).
+        bank_max = g.bank_min_rad + (g.bank_max_rad - g.bank_min_rad) * clamp(
+            (v - g.stall_mps) / g.stall_margin_mps, 0.0, 1.0
+        )
+        bank_c = clamp(math.atan(v * omega / G), -bank_max, bank_max)
         speed_c = clamp(math.hypot(vn_sp, ve_sp) + g.along_per_s * along, g.speed_min_mps, g.speed_max_mps)
         # Vertical: climb command from the altitude error and the target's climb rate.
         climb_c = clamp(-vd_sp + g.alt_per_s * du, -g.climb_max_mps, g.climb_max_mps)
         # Energy first: below the path's speed, trade climb for airspeed.
         climb_c -= g.speed_to_climb * max(0.0, math.hypot(vn_sp, ve_sp) - s["vt"])
+        climb_c = min(climb_c, -g.stall_dive_per_s * (g.stall_mps + g.stall_margin_mps - s["vt"]))
         if DEBUG and self.steps % int(self.rate_hz) == 0:
             print(
                 f"t {self.t:6.1f} err h {math.hypot(dn, de):6.1f} u {du:+6.1f} bank_c {math.degrees(bank_c):+5.1f} "
@@ -219,9 +228,13 @@ class Aircraft:
         while self.steps < want:
             self.step()
 
-    def report(self, mav, sysid):
+    def report(self, mav, sysid, log=None):
         s = self.state()
         ms = int(round(self.t * 1000))
+        if log is not None:
+            log.write(
+                f"{ms},{sysid},{int(round(s['lat'] * 1e7))},{int(round(s['lon'] * 1e7))},{int(round(s['alt'] * 1000))}\n"
+            )
         mav.srcSystem, mav.srcComponent = sysid, 1
         hdg = int(round(math.degrees(s["psi"]) % 360 * 100)) % 36000
         mav.global_position_int_send(
@@ -254,6 +267,9 @@ def serve(args):
     port = conn.port.getsockname()[1]
     print(f"listening on udpin:{args.host}:{port}", flush=True)
     aircraft = {}
+    log = open(args.log, "w", buffering=1) if args.log else None  # line-buffered: complete when killed
+    if log is not None:
+        log.write("time_boot_ms,system,lat_e7,lon_e7,alt_mm\n")
     last = time.monotonic()
     served = 0
     while True:
@@ -262,6 +278,8 @@ def serve(args):
         if msg is None:
             if now - last > args.idle_timeout_s:
                 print(f"idle for {args.idle_timeout_s} s: {served} targets flown; exiting", flush=True)
+                if log is not None:
+                    log.close()
                 return
             continue
         last = now
@@ -285,7 +303,7 @@ def serve(args):
             else:
                 a.set_target(t, lat, lon, alt, v_ned)
                 a.advance_to(t)
-            a.report(conn.mav, sysid)
+            a.report(conn.mav, sysid, log)
             served += 1
 
 
@@ -336,7 +354,8 @@ def main():
     p.add_argument("--model", default="J3Cub")
     p.add_argument("--rate-hz", type=float, default=120.0)
     p.add_argument("--geoid-height-m", type=float, default=0.0, help="JSBSim's height = altitude + this")
-    p.add_argument("--idle-timeout-s", type=float, default=30.0)
+    p.add_argument("--idle-timeout-s", type=float, default=30.0, help="exit after this long without a message")
+    p.add_argument("--log", help="write every reported position (as sent: 1e-7 deg, mm) to this CSV file")
     p.add_argument("--measure", action="store_true", help="print the airframe's turn and climb limits and exit")
     args = p.parse_args()
     if args.measure:

@@ -6,8 +6,8 @@ use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::continuous::{ContinuousEvaluation, TrackSource};
-use umbra::scenario::ExecutionKind;
 use umbra::format::run as files;
+use umbra::scenario::ExecutionKind;
 use umbra::{Scenario, mission, plan};
 
 /// Options of `run` and `demo`.

@@ -101,7 +101,12 @@ impl Execution for Ideal {
         ExecutionKind::Ideal
     }
 
-    fn fly(&mut self, _: &IntervalProblem<'_>, plan: &IntervalPlan, _: &Streams) -> Result<Vec<Vec<UavState>>, ExecutionError> {
+    fn fly(
+        &mut self,
+        _: &IntervalProblem<'_>,
+        plan: &IntervalPlan,
+        _: &Streams,
+    ) -> Result<Vec<Vec<UavState>>, ExecutionError> {
         Ok(plan.states.clone())
     }
 

@@ -1,0 +1,210 @@
+//! `umbra run --execution mavlink` with the JSBSim vehicle (tools/vehicles/jsbsim_vehicle.py)
+//! behind the MAVLink interface, on loopback: a short mission faster than real time, the
+//! flown states read back from the vehicle, and bad input.
+
+#[path = "../../../tools/python/python_env.rs"]
+mod python_env;
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+use umbra::Scenario;
+use umbra::geo::Frame;
+
+fn umbra(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
+}
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// The simulator process, killed (and reaped) when dropped.
+struct Vehicle(Child);
+
+impl Drop for Vehicle {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Starts the JSBSim vehicle for `uavs` aircraft on a free loopback port; returns it and
+/// its port.
+fn start_vehicle(python: &Path, uavs: usize, log: &Path) -> (Vehicle, u16) {
+    let child = Command::new(python)
+        .arg(repo("tools/vehicles/jsbsim_vehicle.py"))
+        .args(["--uavs", &uavs.to_string(), "--geoid-height-m", "48", "--idle-timeout-s", "60", "--log"])
+        .arg(log)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the vehicle starts");
+    let mut v = Vehicle(child);
+    let stdout = v.0.stdout.take().expect("piped");
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if let Some(port) = line.strip_prefix("listening on udpin:127.0.0.1:") {
+                let _ = tx.send(port.trim().parse::<u16>().ok());
+                return;
+            }
+        }
+    });
+    let port = rx.recv_timeout(Duration::from_secs(30)).ok().flatten().expect("the vehicle prints its port");
+    (v, port)
+}
+
+/// The paper's loop with JSBSim: 3 UAVs, 3 intervals of 15 s flown at 120 Hz behind MAVLink,
+/// faster than real time; track.csv and trajectory.csv are what the aircraft reported, and
+/// the next intervals start from it.
+#[test]
+fn jsbsim_flies_a_short_mission_behind_mavlink_faster_than_real_time() {
+    let Some(python) = python_env::python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("vehicle.csv");
+    let (_vehicle, port) = start_vehicle(&python, 3, &log);
+    let out = dir.path().join("run");
+    let url = format!("udpout:127.0.0.1:{port}");
+    let scenario_path = repo("scenarios/jsbsim/case5.toml");
+    let t0 = Instant::now();
+    let o = umbra(&[
+        "run",
+        scenario_path.to_str().unwrap(),
+        "--execution",
+        "mavlink",
+        "--mavlink",
+        &url,
+        "--set",
+        "mission.intervals=3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let wall = t0.elapsed();
+    assert!(o.status.success(), "{}", text(&o));
+    // 45 s of flight; lockstep lets the simulation run as fast as it can.
+    assert!(wall < Duration::from_secs(45), "took {wall:?} for 45 s of flight");
+    eprintln!("3 intervals (45 s of flight) in {:.2} s\n{}", wall.as_secs_f64(), text(&o));
+
+    let metrics: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["execution"], "mavlink");
+    let c = &metrics["continuous"];
+    assert_eq!(c["source"], "flight");
+    assert_eq!(c["samples"], 3 * 15 * 20);
+    let e = c["eavesdropping_time_ratio"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&e), "{c}");
+    let track_err = c["max_tracking_error_m"].as_f64().unwrap();
+    assert!(track_err > 0.0 && track_err < 150.0, "the aircraft followed its plans: {track_err} m");
+
+    // track.csv: every UAV at every 0.05 s, as the aircraft reported it.
+    let scenario = Scenario::from_toml_str(&std::fs::read_to_string(&scenario_path).unwrap()).unwrap();
+    let frame = Frame::new(scenario.origin.unwrap());
+    let track = std::fs::read_to_string(out.join("track.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = track.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3 * (3 * 15 * 20 + 1));
+    let logged = std::fs::read_to_string(&log).unwrap();
+    let mut reported = std::collections::BTreeMap::new();
+    for l in logged.lines().skip(1) {
+        let f: Vec<i64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        reported.insert((f[0], f[1]), (f[2], f[3], f[4]));
+    }
+    let mut checked = 0;
+    for r in &rows {
+        let t_ms = (r[0].parse::<f64>().unwrap() * 1000.0).round() as i64;
+        let sys = scenario.uav_index(r[1]).unwrap() as i64 + 1;
+        let p: Vec<f64> = r[2..5].iter().map(|x| x.parse().unwrap()).collect();
+        let speed: f64 = r[6].parse().unwrap();
+        assert!((15.0..35.0).contains(&speed), "{r:?}: the J3Cub flies at 18–33 m/s");
+        // The position Umbra recorded is the one the aircraft sent, converted to the local frame.
+        let g = frame.to_geodetic(&[p[0], p[1], p[2]]);
+        let (lat, lon, alt) = reported[&(t_ms, sys)];
+        assert!((g.latitude_deg * 1e7 - lat as f64).abs() < 1e-3, "{r:?}");
+        assert!((g.longitude_deg * 1e7 - lon as f64).abs() < 1e-3, "{r:?}");
+        assert!((g.altitude_m * 1e3 - alt as f64).abs() < 1e-3, "{r:?}");
+        checked += 1;
+    }
+    assert_eq!(checked, rows.len());
+    // trajectory.csv's slot states are the track's slot instants (after step 0, the start).
+    let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    for l in traj.lines().skip(1).filter(|l| !l.starts_with("0,")) {
+        let f: Vec<&str> = l.split(',').collect();
+        let step: usize = f[0].parse().unwrap();
+        let k = step * 20 * 3 + scenario.uav_index(f[2]).unwrap();
+        assert_eq!(&rows[k][2..6], &f[3..7], "step {step}");
+    }
+}
+
+/// Bad input: exit 2 and nothing written; a vehicle that never answers: exit 1 naming the UAV,
+/// its system id and the address, and nothing written.
+#[test]
+fn mavlink_bad_input_and_a_silent_vehicle() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let jsb = repo("scenarios/jsbsim/case5.toml");
+    let paper = repo("scenarios/paper/case5.toml");
+    for (args, needle) in [
+        (vec!["run", jsb.to_str().unwrap(), "--execution", "mavlink"], "--mavlink"),
+        (vec!["run", jsb.to_str().unwrap(), "--mavlink", "udpout:127.0.0.1:9"], "--execution mavlink"),
+        (vec!["run", paper.to_str().unwrap(), "--execution", "mavlink", "--mavlink", "udpout:127.0.0.1:9"], "origin"),
+        (vec!["run", jsb.to_str().unwrap(), "--execution", "mavlink", "--mavlink", "tcp:127.0.0.1:9"], "udpin"),
+        (
+            vec![
+                "run",
+                jsb.to_str().unwrap(),
+                "--execution",
+                "mavlink",
+                "--mavlink",
+                "udpout:127.0.0.1:9,udpout:127.0.0.1:10",
+            ],
+            "one per UAV",
+        ),
+        (
+            vec![
+                "run",
+                jsb.to_str().unwrap(),
+                "--execution",
+                "mavlink",
+                "--mavlink",
+                "udpout:127.0.0.1:9",
+                "--mavlink-pace",
+                "fast",
+            ],
+            "lockstep",
+        ),
+    ] {
+        let mut a = args.clone();
+        a.extend(["--out", out.to_str().unwrap()]);
+        let o = umbra(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
+        assert!(!out.exists());
+    }
+    // Nothing listens on this port: no heartbeat comes back.
+    let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = socket.local_addr().unwrap().port();
+    let url = format!("udpout:127.0.0.1:{port}");
+    let o = umbra(&[
+        "run",
+        jsb.to_str().unwrap(),
+        "--execution",
+        "mavlink",
+        "--mavlink",
+        &url,
+        "--mavlink-timeout-s",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let msg = text(&o);
+    assert!(
+        msg.contains("HEARTBEAT") && msg.contains("`uav1`") && msg.contains("system 1") && msg.contains(&url),
+        "{msg}"
+    );
+    assert!(!out.exists());
+}
