@@ -108,6 +108,14 @@
     });
     label.textContent = 't = ' + (k * data.slot_s).toFixed(1) + ' s (step ' + k + ' of ' + steps + '); C = ' +
       data.threshold_db[k] + ' dB; F_j \u2265 C at ' + ok + ' of ' + m + ' nodes';
+    if (data.geo) {
+      // Where the UAVs are on the Earth (WGS84; altitude above mean sea level).
+      label.textContent += data.geo.uavs.map(function (g, i) {
+        var q = g[k];
+        return ' \u00b7 ' + data.uavs[i].name + ' ' + Math.abs(q[0]).toFixed(6) + (q[0] >= 0 ? '\u00b0 N ' : '\u00b0 S ') +
+          Math.abs(q[1]).toFixed(6) + (q[1] >= 0 ? '\u00b0 E ' : '\u00b0 W ') + q[2].toFixed(1) + ' m';
+      }).join('');
+    }
     if (String(slider.value) !== String(k)) slider.value = String(k);
     render();
   }

@@ -256,3 +256,43 @@ fn position_geo_places_nodes_in_the_local_frame() {
     let moved = s.with_overrides([("uav[0].position_geo", "[47.626302, 8.645349, 795.0]")]).unwrap();
     assert!((moved.uavs[0].start.position_m[0] + 500.0).abs() < 0.1, "{:?}", moved.uavs[0].start);
 }
+
+/// With an origin, the report's tracks figure has longitude and latitude axes and its 3-D view
+/// carries every UAV's latitude, longitude and altitude per step.
+#[test]
+fn the_report_shows_latitude_and_longitude_with_an_origin() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = umbra(&[
+        "run",
+        repo("scenarios/geo/case5.toml").to_str().unwrap(),
+        "--set",
+        "mission.intervals=1",
+        "--report",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let svg = std::fs::read_to_string(out.join("figures/tracks.svg")).unwrap();
+    assert!(svg.contains("latitude (° N, WGS84)") && svg.contains("longitude (° E, WGS84)"), "no geographic axes");
+    // The site lies at 8.64–8.66° E, 47.62–47.64° N: the tick labels are degrees there.
+    assert!(svg.contains("\n8.64") && svg.contains("\n47.62"), "no longitude or latitude ticks");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let start = html.find("\"geo\":{").expect("the 3-D view's geographic data");
+    // uav1 starts at (−500, −300, 400) m: 47.6263019° N, 8.6453486° E, 795.03 m (PROJ).
+    assert!(html[start..].contains("[47.6263019,8.6453486,795.03]"), "{}", &html[start..start + 300]);
+    // Without an origin there is none.
+    let plain = dir.path().join("plain");
+    let o = umbra(&[
+        "run",
+        repo("scenarios/paper/case1.toml").to_str().unwrap(),
+        "--set",
+        "mission.intervals=1",
+        "--report",
+        "--out",
+        plain.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(std::fs::read_to_string(plain.join("report.html")).unwrap().contains("\"geo\":null"));
+    assert!(!std::fs::read_to_string(plain.join("figures/tracks.svg")).unwrap().contains("latitude"));
+}

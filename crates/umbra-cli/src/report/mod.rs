@@ -79,8 +79,13 @@ pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
         render(
             "tracks",
             format!(
-                "(a) Horizontal tracks, one colour per UAV (the same in every figure); squares mark the starts, dots the ends, triangles the nodes.{names}{pens} {}",
-                d.region_note()
+                "(a) Horizontal tracks, one colour per UAV (the same in every figure); squares mark the starts, dots the ends, triangles the nodes.{names}{pens} {}{}",
+                d.region_note(),
+                if s.origin.is_some() {
+                    " The top and right axes give longitude and latitude (WGS84) along the lines through the middle of the view; x points east, y north."
+                } else {
+                    ""
+                }
             ),
             &Legended(run_figs::Tracks(d)),
         )?,
@@ -207,6 +212,27 @@ fn view_data(scenario: &Scenario, series: &Series) -> serde_json::Value {
         })).collect::<Vec<_>>(),
         "link_ok": link_ok,
         "node_ok": node_ok,
+        "geo": geo_view(scenario, series),
+    })
+}
+
+/// With an origin: every UAV's latitude, longitude and altitude at each step, for the 3-D
+/// view's label (`null` without one).
+fn geo_view(scenario: &Scenario, series: &Series) -> serde_json::Value {
+    let Some(origin) = scenario.origin else { return serde_json::Value::Null };
+    let frame = umbra::geo::Frame::new(origin);
+    let point = |p: &[f64; 3]| {
+        let g = frame.to_geodetic(p);
+        [
+            (g.latitude_deg * 1e7).round() / 1e7,
+            (g.longitude_deg * 1e7).round() / 1e7,
+            (g.altitude_m * 100.0).round() / 100.0,
+        ]
+    };
+    serde_json::json!({
+        "origin": [origin.latitude_deg, origin.longitude_deg, origin.altitude_m],
+        "datum": umbra::geo::ALTITUDE_DATUM,
+        "uavs": series.positions_m.iter().map(|path| path.iter().map(point).collect::<Vec<_>>()).collect::<Vec<_>>(),
     })
 }
 

@@ -26,6 +26,9 @@ use umbra::series::{LoneUavRegion, Series, max_threshold_db};
 /// colours the legend alone is hard to match.
 pub const LARGE_TEAM: usize = 10;
 
+/// Width of the latitude axis on the right of the tracks figure (with an origin), px.
+const GEO_LABEL_AREA: u32 = 96;
+
 /// Points per line of a between-slot figure ([`decimate`]): about one per pixel column.
 const FINE_BUCKETS: usize = 760;
 
@@ -186,8 +189,12 @@ impl Panel for Tracks<'_, '_> {
         let extra = || d.region_polygon.iter().flatten().chain(&circles);
         let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
         let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
+        // With an [origin], the top and right axes give longitude and latitude.
+        let frame = d.scenario.origin.map(umbra::geo::Frame::new);
+        let (geo_w, geo_h) = if frame.is_some() { (GEO_LABEL_AREA, X_LABEL_AREA) } else { (0, 0) };
         // Equal scales on both axes: widen the narrower range to the plot area's aspect.
         let (pw, ph) = plot_px(area);
+        let (pw, ph) = ((pw - f64::from(geo_w)).max(1.0), (ph - f64::from(geo_h)).max(1.0));
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
         let (mut sx, mut sy) = ((x1 - x0).max(100.0) * 1.08, (y1 - y0).max(100.0) * 1.08);
         if sx / pw > sy / ph {
@@ -195,9 +202,25 @@ impl Panel for Tracks<'_, '_> {
         } else {
             sx = sy * pw / ph;
         }
-        let mut c =
-            plot_chart(area).build_cartesian_2d((cx - sx / 2.0)..(cx + sx / 2.0), (cy - sy / 2.0)..(cy + sy / 2.0))?;
-        mesh(&mut c, "x (m)", "y (m)", &tick)?;
+        let mut builder = plot_chart(area);
+        if frame.is_some() {
+            builder.top_x_label_area_size(geo_h).right_y_label_area_size(geo_w);
+        }
+        let (xr, yr) = ((cx - sx / 2.0)..(cx + sx / 2.0), (cy - sy / 2.0)..(cy + sy / 2.0));
+        // Longitude along the line y = centre, latitude along x = centre: over a mission area
+        // both are linear in x and y to far better than a tick label shows. (The secondary
+        // coordinates take the top and right label areas; without an origin there are none.)
+        let (lon_r, lat_r) = match frame {
+            Some(f) => {
+                let lon = |x: f64| f.to_geodetic(&[x, cy, 0.0]).longitude_deg;
+                let lat = |y: f64| f.to_geodetic(&[cx, y, 0.0]).latitude_deg;
+                (lon(xr.start)..lon(xr.end), lat(yr.start)..lat(yr.end))
+            }
+            None => (xr.clone(), yr.clone()),
+        };
+        let mut c = builder.build_cartesian_2d(xr, yr)?.set_secondary_coord(lon_r, lat_r);
+        let (x_desc, y_desc) = if frame.is_some() { ("x east (m)", "y north (m)") } else { ("x (m)", "y (m)") };
+        mesh(&mut c, x_desc, y_desc, &tick)?;
         let green = RGBColor(0x2c, 0xa0, 0x2c);
         match &d.region_polygon {
             Some(poly) => {
@@ -256,6 +279,16 @@ impl Panel for Tracks<'_, '_> {
                     + TriangleMarker::new((0, 0), 10, col.filled())
                     + Text::new(n.name.clone(), (10, 6), font(16).color(&col)),
             ))?;
+        }
+        if frame.is_some() {
+            c.configure_secondary_axes()
+                .x_desc("longitude (° E, WGS84)")
+                .y_desc("latitude (° N, WGS84)")
+                .x_label_formatter(&|v| format!("{v:.4}"))
+                .y_label_formatter(&|v| format!("{v:.4}"))
+                .label_style(font(TICK))
+                .axis_desc_style(font(AXIS))
+                .draw()?;
         }
         Ok(())
     }
