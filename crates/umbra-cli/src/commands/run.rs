@@ -200,6 +200,10 @@ const SHOWN_VIOLATIONS: usize = 10;
 /// Every broken constraint, counted, and the first few of each kind named by step, pair or
 /// node, and margin. Under `flight`, steps that are not moves of (13) are expected.
 pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
+    let flown_by = match s.execution.kind {
+        ExecutionKind::Mavlink => "the vehicles fly",
+        _ => "flight flies model (1)",
+    };
     use umbra::evaluate::Violation;
     let c = &e.violation_counts;
     if c.total() == 0 {
@@ -252,7 +256,7 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             continue;
         }
         let expected = flight && what.contains("(13)");
-        outln!("     {count} {what}{}", if expected { " (expected: flight flies model (1), not (13))" } else { "" });
+        outln!("     {count} {what}{}", if expected { format!(" (expected: {flown_by}, not (13))") } else { String::new() });
         if expected {
             continue;
         }
