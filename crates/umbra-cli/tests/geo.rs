@@ -245,8 +245,8 @@ fn position_geo_places_nodes_in_the_local_frame() {
     let s = Scenario::from_toml_str(&std::fs::read_to_string(repo("scenarios/geo/case5.toml")).unwrap()).unwrap();
     let want = [[-500.0, 0.0, 0.0], [500.0, 0.0, 3.0], [0.0, 650.0, 7.0]];
     for (n, w) in s.nodes.iter().zip(want) {
-        for k in 0..3 {
-            assert!((n.position_m[k] - w[k]).abs() < 0.1, "{}: {:?}", n.name, n.position_m);
+        for (got, want) in n.position_m.iter().zip(w) {
+            assert!((got - want).abs() < 0.1, "{}: {:?}", n.name, n.position_m);
         }
     }
     // scenario.toml as run writes position_m and [origin], and parses back to the same scenario.

@@ -162,15 +162,21 @@ impl MavlinkVehicles {
         Ok(())
     }
 
+    /// Takes in a message that arrived on link `k` from system `sys`: a team-wide link carries
+    /// every UAV, a per-UAV link only its own.
+    fn take(&mut self, k: usize, sys: u8, msg: &mavlink::dialects::common::MavMessage) {
+        if let Some(i) = self.system_ids.iter().position(|&s| s == sys)
+            && (self.links.len() == 1 || i == k)
+        {
+            self.reported[i].update(msg);
+        }
+    }
+
     /// Takes in every message waiting (each link at most until its read timeout).
     fn drain(&mut self) {
         for k in 0..self.links.len() {
             while let Some((sys, msg)) = self.links[k].recv() {
-                if let Some(i) = self.system_ids.iter().position(|&s| s == sys) {
-                    if self.links.len() == 1 || i == k {
-                        self.reported[i].update(&msg);
-                    }
-                }
+                self.take(k, sys, &msg);
                 if self.links.len() > 1 {
                     break;
                 }
@@ -193,11 +199,8 @@ impl MavlinkVehicles {
                 )));
             }
             for k in 0..self.links.len() {
-                if let Some((sys, msg)) = self.links[k].recv()
-                    && let Some(i) = self.system_ids.iter().position(|&s| s == sys)
-                    && (self.links.len() == 1 || i == k)
-                {
-                    self.reported[i].update(&msg);
+                if let Some((sys, msg)) = self.links[k].recv() {
+                    self.take(k, sys, &msg);
                 }
             }
         }

@@ -16,7 +16,7 @@
 //! - [`evaluate()`]: every metric, recomputed from what was flown; [`continuous`]: the same
 //!   checks between slots, on the fine-step track.
 //! - [`experiment`]: many runs of several planners, seeds, statistics, sweeps.
-//! - [`format`]: the bytes of every file a run or an experiment writes, and the trajectory.csv reader.
+//! - [`format`](mod@format): the bytes of every file a run or an experiment writes, and the trajectory.csv reader.
 //! - [`geo`]: the local frame on the Earth (ENU at the scenario's `[origin]`, WGS84) and the
 //!   exports that field tools read: QGroundControl plans, MAVLink waypoint files, KML, GeoJSON.
 //!

@@ -33,8 +33,8 @@ pub fn formats(list: &str, flag: &str) -> Result<Vec<ExportFormat>> {
 pub fn style(scenario: &Scenario) -> Style {
     use crate::report::plot::{node_color, uav_color};
     Style {
-        uav_rgb: (0..scenario.uavs.len()).map(|i| uav_color(i)).map(|c| [c.0, c.1, c.2]).collect(),
-        node_rgb: (0..scenario.nodes.len()).map(|j| node_color(j)).map(|c| [c.0, c.1, c.2]).collect(),
+        uav_rgb: (0..scenario.uavs.len()).map(uav_color).map(|c| [c.0, c.1, c.2]).collect(),
+        node_rgb: (0..scenario.nodes.len()).map(node_color).map(|c| [c.0, c.1, c.2]).collect(),
     }
 }
 

@@ -256,7 +256,10 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             continue;
         }
         let expected = flight && what.contains("(13)");
-        outln!("     {count} {what}{}", if expected { format!(" (expected: {flown_by}, not (13))") } else { String::new() });
+        outln!(
+            "     {count} {what}{}",
+            if expected { format!(" (expected: {flown_by}, not (13))") } else { String::new() }
+        );
         if expected {
             continue;
         }
