@@ -184,6 +184,22 @@ fn mavlink_bad_input_and_a_silent_vehicle() {
         assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
         assert!(!out.exists());
     }
+    // compare and sweep fly in-process: no vehicles.
+    let o = umbra(&[
+        "compare",
+        jsb.to_str().unwrap(),
+        "--planners",
+        "rrt",
+        "--runs",
+        "1",
+        "--execution",
+        "mavlink",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("only `umbra run`"), "{}", text(&o));
+    assert!(!out.exists());
     // Nothing listens on this port: no heartbeat comes back.
     let socket = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     let port = socket.local_addr().unwrap().port();

@@ -130,7 +130,7 @@ pub fn paired_table(diffs: &[PairedDifference]) -> String {
 
 /// `umbra compare`.
 pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
-    let scenario = args.scenario.load(Some(path))?;
+    let scenario = args.scenario.load_in_process(Some(path))?;
     let planners = planner_list(&args.planners, "--planners")?;
     let out = out_dir(&args.out, &format!("compare-{}", scenario.name));
     let (results, setting) = run_experiment(&scenario, &planners, args, &format!("compare {}", scenario.name))?;
@@ -257,7 +257,7 @@ pub fn sweep_values(values: &str) -> Result<Vec<String>> {
 
 /// `umbra sweep`.
 pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
-    let base = args.compare.scenario.load(Some(path))?;
+    let base = args.compare.scenario.load_in_process(Some(path))?;
     let planners = planner_list(&args.compare.planners, "--planners")?;
     let values = sweep_values(&args.values)?;
     let points = values.iter().map(|v| sweep_point(&base, &args.param, v)).collect::<Result<Vec<_>>>()?;

@@ -136,6 +136,18 @@ impl ScenarioArgs {
         Ok(s)
     }
 
+    /// [`ScenarioArgs::load`] for commands that fly many missions in-process (`compare`,
+    /// `sweep`): an execution over MAVLink is refused, since only `umbra run` has vehicles.
+    pub fn load_in_process(&self, path: Option<&Path>) -> Result<Scenario> {
+        let s = self.load(path)?;
+        if s.execution.kind == ExecutionKind::Mavlink {
+            return Err(bad(
+                "execution `mavlink`: only `umbra run` flies vehicles over MAVLink (--mavlink); compare and sweep fly ideal or flight",
+            ));
+        }
+        Ok(s)
+    }
+
     /// Applies the overrides to a scenario.
     pub fn apply(&self, mut s: Scenario) -> Result<Scenario> {
         if !self.set.is_empty() {
