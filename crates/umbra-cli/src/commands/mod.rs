@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod check;
 pub mod compare;
+pub mod export;
 pub mod generate;
 pub mod reproduce;
 pub mod run;
@@ -48,9 +49,10 @@ pub struct ScenarioArgs {
 /// How plans are flown: overrides of the scenario's `[execution]` table (docs/flight.md).
 #[derive(Args, Clone, Debug, Default)]
 pub struct ExecutionArgs {
-    /// How plans are flown: `ideal` ((13) exactly) or `flight` (model (1) at a fine step, with
-    /// a tracking controller and the disturbances below) (overrides `[execution] kind`).
-    #[arg(long, value_name = "ideal|flight")]
+    /// How plans are flown: `ideal` ((13) exactly), `flight` (model (1) at a fine step, with
+    /// a tracking controller and the disturbances below) or `mavlink` (vehicles behind MAVLink,
+    /// `umbra run` only: see --mavlink) (overrides `[execution] kind`).
+    #[arg(long, value_name = "ideal|flight|mavlink")]
     pub execution: Option<String>,
     /// Fine step of `flight` and of the between-slot check, s [default 0.05].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -134,6 +136,18 @@ impl ScenarioArgs {
                 }
                 _ => eprintln!("warning: {w}"),
             }
+        }
+        Ok(s)
+    }
+
+    /// [`ScenarioArgs::load`] for commands that fly many missions in-process (`compare`,
+    /// `sweep`): an execution over MAVLink is refused, since only `umbra run` has vehicles.
+    pub fn load_in_process(&self, path: Option<&Path>) -> Result<Scenario> {
+        let s = self.load(path)?;
+        if s.execution.kind == ExecutionKind::Mavlink {
+            return Err(bad(
+                "execution `mavlink`: only `umbra run` flies vehicles over MAVLink (--mavlink); compare and sweep fly ideal or flight",
+            ));
         }
         Ok(s)
     }

@@ -27,6 +27,53 @@ pub struct RunArgs {
     /// (always on for `demo`).
     #[arg(long)]
     pub report: bool,
+    /// Also write the mission for field tools into DIR/export/: `all`, or a comma-separated
+    /// list of qgc, wpl, kml, geojson (the scenario needs an [origin]; docs/field.md).
+    #[arg(long, value_name = "FORMATS")]
+    pub export: Option<String>,
+    /// With `--execution mavlink`: the vehicles' MAVLink address, `udpin:ADDR:PORT` or
+    /// `udpout:ADDR:PORT`; one for the team (UAV i is system id i + 1) or a comma-separated
+    /// list, one per UAV (docs/field.md).
+    #[arg(long, value_name = "URL[,URL…]")]
+    pub mavlink: Option<String>,
+    /// With `--execution mavlink`: `lockstep` (a simulator that flies each target's step on
+    /// request, faster than real time) or `realtime` (an autopilot) [default: lockstep].
+    #[arg(long, value_name = "lockstep|realtime")]
+    pub mavlink_pace: Option<String>,
+    /// With `--execution mavlink`: seconds to wait for a vehicle's heartbeat or state [default 10].
+    #[arg(long, value_name = "S")]
+    pub mavlink_timeout_s: Option<f64>,
+}
+
+impl RunArgs {
+    /// The MAVLink settings, checked against the execution kind.
+    fn mavlink_config(&self, scenario: &Scenario) -> Result<Option<umbra_team::MavlinkConfig>> {
+        use crate::input::bad;
+        if scenario.execution.kind != ExecutionKind::Mavlink {
+            if self.mavlink.is_some() || self.mavlink_pace.is_some() || self.mavlink_timeout_s.is_some() {
+                return Err(bad("--mavlink, --mavlink-pace and --mavlink-timeout-s need --execution mavlink"));
+            }
+            return Ok(None);
+        }
+        let urls = self.mavlink.as_deref().ok_or_else(|| {
+            bad("--execution mavlink: give the vehicles' address with --mavlink, e.g. --mavlink udpin:127.0.0.1:14540")
+        })?;
+        let mut c = umbra_team::MavlinkConfig {
+            urls: urls.split(',').map(|u| u.trim().to_string()).filter(|u| !u.is_empty()).collect(),
+            ..Default::default()
+        };
+        if let Some(p) = &self.mavlink_pace {
+            c.pace = umbra_team::Pace::from_name(p.trim())
+                .ok_or_else(|| bad(format!("--mavlink-pace: `{p}`: expected lockstep or realtime")))?;
+        }
+        if let Some(t) = self.mavlink_timeout_s {
+            if !(t.is_finite() && t > 0.0 && t < 86_400.0) {
+                return Err(bad(format!("--mavlink-timeout-s: must be a positive number of seconds, got {t}")));
+            }
+            c.timeout = std::time::Duration::from_secs_f64(t);
+        }
+        Ok(Some(c))
+    }
 }
 
 /// `umbra run` (with a scenario file) and `umbra demo` (with the built-in Case 6).
@@ -36,8 +83,25 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
         scenario.planner.kind = planner_kind(name, "--planner")?;
     }
     let out = out_dir(&args.out, if path.is_none() { "demo" } else { &scenario.name });
+    let exports = match &args.export {
+        Some(list) => {
+            let formats = super::export::formats(list, "--export")?;
+            let what = path.map_or("built-in demo".into(), |p| p.display().to_string());
+            super::export::require_origin(&scenario, &what)?;
+            formats
+        }
+        None => Vec::new(),
+    };
+    let mavlink = args.mavlink_config(&scenario)?;
+    if mavlink.is_some() && scenario.origin.is_none() {
+        let what = path.map_or("built-in demo".into(), |p| p.display().to_string());
+        return Err(crate::input::bad(format!(
+            "{what}: key `origin`: --execution mavlink flies vehicles in latitude, longitude and altitude: the scenario needs an [origin] table"
+        )));
+    }
     let staged = Staged::new(&out)?; // refuses an unusable --out before any work
-    let (flown, threads) = with_threads(args.threads, "--threads", || (fly(&scenario), rayon::current_num_threads()))?;
+    let (flown, threads) =
+        with_threads(args.threads, "--threads", || (fly(&scenario, mavlink.as_ref()), rayon::current_num_threads()))?;
     let (record, eval) = flown?;
     let between = umbra::continuous::evaluate_record(&scenario, &record)?;
 
@@ -51,6 +115,11 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     staged.write("scenario.toml", scenario.to_toml_string())?;
     let report = args.report || path.is_none();
     let written = if report { crate::report::write_run(&staged, &scenario, &eval, &record)? } else { Vec::new() };
+    let exported = if exports.is_empty() {
+        Vec::new()
+    } else {
+        super::export::write(&staged, "export/", &scenario, &record.trajectory, &eval, &exports)?
+    };
     let out = staged.commit()?;
 
     print_summary(&scenario, &eval, &record);
@@ -65,12 +134,27 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
             written.iter().filter_map(|n| n.strip_prefix("figures/").and_then(|n| n.strip_suffix(".svg"))).collect();
         outln!("  wrote {}/report.html and figures/{{{}}}.{{svg, png}}", out.display(), figures.join(", "));
     }
+    if !exported.is_empty() {
+        outln!("  wrote {}/{{{}}}", out.display(), exported.join(", "));
+    }
     Ok(())
 }
 
-fn fly(scenario: &Scenario) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
+fn fly(
+    scenario: &Scenario,
+    mavlink: Option<&umbra_team::MavlinkConfig>,
+) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
     let mut planner = plan::build(scenario).map_err(|e| crate::input::bad(e.to_string()))?;
-    let record = mission::fly(scenario, planner.as_mut())?;
+    let record = match mavlink {
+        None => mission::fly(scenario, planner.as_mut())?,
+        Some(config) => {
+            let mut vehicles = umbra_team::MavlinkVehicles::connect(scenario, config).map_err(|e| match e {
+                umbra_team::VehicleError::Config(m) => crate::input::bad(m),
+                other => anyhow::Error::new(other),
+            })?;
+            mission::fly_with(scenario, planner.as_mut(), &mut vehicles, &mut ())?
+        }
+    };
     let eval = umbra::evaluate(scenario, &record.trajectory)?;
     Ok((record, eval))
 }
@@ -92,7 +176,7 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
     );
     print_figures(s, e, Some(planner_infeasible));
     outln!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
-    print_violations(s, e, r.execution == ExecutionKind::Flight);
+    print_violations(s, e, r.execution.flies_continuously());
 }
 
 /// The evaluator's figures, as `run` and `evaluate` print them.
@@ -116,6 +200,10 @@ const SHOWN_VIOLATIONS: usize = 10;
 /// Every broken constraint, counted, and the first few of each kind named by step, pair or
 /// node, and margin. Under `flight`, steps that are not moves of (13) are expected.
 pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
+    let flown_by = match s.execution.kind {
+        ExecutionKind::Mavlink => "the vehicles fly",
+        _ => "flight flies model (1)",
+    };
     use umbra::evaluate::Violation;
     let c = &e.violation_counts;
     if c.total() == 0 {
@@ -168,7 +256,10 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             continue;
         }
         let expected = flight && what.contains("(13)");
-        outln!("     {count} {what}{}", if expected { " (expected: flight flies model (1), not (13))" } else { "" });
+        outln!(
+            "     {count} {what}{}",
+            if expected { format!(" (expected: {flown_by}, not (13))") } else { String::new() }
+        );
         if expected {
             continue;
         }

@@ -79,8 +79,13 @@ pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
         render(
             "tracks",
             format!(
-                "(a) Horizontal tracks, one colour per UAV (the same in every figure); squares mark the starts, dots the ends, triangles the nodes.{names}{pens} {}",
-                d.region_note()
+                "(a) Horizontal tracks, one colour per UAV (the same in every figure); squares mark the starts, dots the ends, triangles the nodes.{names}{pens} {}{}",
+                d.region_note(),
+                if s.origin.is_some() {
+                    " The top and right axes give longitude and latitude (WGS84) along the lines through the middle of the view; x points east, y north."
+                } else {
+                    ""
+                }
             ),
             &Legended(run_figs::Tracks(d)),
         )?,
@@ -211,6 +216,27 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
             "centre": [c.centre[0], c.centre[1], c.z_m], "radius": c.radius_m, "color": hex(uav_color(i)),
         })).collect::<Vec<_>>()),
         "ingress_steps": transit.map_or(Vec::new(), |t| t.steps.iter().map(|r| [*r.start(), *r.end()]).collect::<Vec<_>>()),
+        "geo": geo_view(scenario, series),
+    })
+}
+
+/// With an origin: every UAV's latitude, longitude and altitude at each step, for the 3-D
+/// view's label (`null` without one).
+fn geo_view(scenario: &Scenario, series: &Series) -> serde_json::Value {
+    let Some(origin) = scenario.origin else { return serde_json::Value::Null };
+    let frame = umbra::geo::Frame::new(origin);
+    let point = |p: &[f64; 3]| {
+        let g = frame.to_geodetic(p);
+        [
+            (g.latitude_deg * 1e7).round() / 1e7,
+            (g.longitude_deg * 1e7).round() / 1e7,
+            (g.altitude_m * 100.0).round() / 100.0,
+        ]
+    };
+    serde_json::json!({
+        "origin": [origin.latitude_deg, origin.longitude_deg, origin.altitude_m],
+        "datum": umbra::geo::ALTITUDE_DATUM,
+        "uavs": series.positions_m.iter().map(|path| path.iter().map(point).collect::<Vec<_>>()).collect::<Vec<_>>(),
     })
 }
 
@@ -244,7 +270,7 @@ fn metrics_rows(s: &Scenario, e: &Evaluation, r: &MissionRecord) -> Vec<Vec<Stri
             &format!("of {} (planner reported {planner_infeasible})", s.mission.intervals),
         ),
         match r.execution {
-            ExecutionKind::Flight => row(
+            k if k.flies_continuously() => row(
                 "steps not moves of (13)",
                 format!("{}", e.dynamics.violations),
                 "dynamics check of (13); expected under flight, which flies model (1), not (13) (see below)",
@@ -319,6 +345,10 @@ fn execution_note(s: &Scenario) -> String {
             x.gust_mps,
             x.gust_tau_s,
             x.noise_m
+        ),
+        ExecutionKind::Mavlink => format!(
+            "mavlink: external vehicles over MAVLink, a position target with velocity feed-forward every h = {} s and their state read back (docs/field.md)",
+            s.mission.slot_s / x.samples_per_slot(s.mission.slot_s) as f64
         ),
         _ => format!("{}: the plans are flown exactly as (13) predicts", x.kind),
     }
@@ -412,7 +442,7 @@ pub fn write_run(
     let fine = FineData::new(scenario, record);
     let between = between_figures(&fine, &continuous)?;
     write_figures(staged, &between)?;
-    let flight = record.execution == ExecutionKind::Flight;
+    let flight = record.execution.flies_continuously();
 
     let mut page = Page::new(&format!("Umbra: {} · {} · seed {}", scenario.name, record.planner, record.seed));
     page.p(&format!(
