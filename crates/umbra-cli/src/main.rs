@@ -63,6 +63,12 @@ enum Command {
         #[command(flatten)]
         sweep: commands::compare::SweepArgs,
     },
+    /// Combine the outputs of `compare` or `sweep` run with `--shard K/N` into one experiment's
+    /// tables, byte for byte those of the unsharded run.
+    Merge {
+        #[command(flatten)]
+        merge: commands::shard::MergeArgs,
+    },
     /// Rerun the paper's experiments (Tables II–IV, Figs. 3 and 12) beside its published figures.
     Reproduce {
         #[command(flatten)]
@@ -103,6 +109,7 @@ fn main() -> ExitCode {
         Command::Demo { run } => commands::run::run(None, &run),
         Command::Compare { scenario, compare } => commands::compare::compare(&scenario, &compare),
         Command::Sweep { scenario, sweep } => commands::compare::sweep(&scenario, &sweep),
+        Command::Merge { merge } => commands::shard::merge(&merge),
         Command::Reproduce { reproduce } => commands::reproduce::reproduce(&reproduce),
         Command::Generate { generate } => {
             let line: Vec<String> = std::env::args().skip(1).collect();

@@ -27,7 +27,7 @@ pub fn print_out(args: std::fmt::Arguments<'_>) {
 }
 
 /// The file that marks a directory as an Umbra output directory, which a later run may replace.
-pub const MARKER: &str = ".umbra-output";
+pub const MARKER: &str = umbra::format::OUTPUT_MARKER;
 
 /// Whether an existing `dir` may be replaced: empty, or written by Umbra.
 fn replaceable(dir: &Path) -> Result<bool> {
@@ -76,7 +76,7 @@ impl Staged {
             fs::remove_dir_all(&staging).ok();
         }
         fs::create_dir(&staging).with_context(|| format!("cannot create {}", staging.display()))?;
-        fs::write(staging.join(MARKER), format!("written by umbra {}\n", env!("CARGO_PKG_VERSION")))
+        fs::write(staging.join(MARKER), umbra::format::output_marker())
             .with_context(|| format!("cannot write {}", staging.display()))?;
         Ok(Self { target: target.to_path_buf(), staging, created, committed: false })
     }

@@ -14,6 +14,7 @@ use umbra::experiment::{
     self, ExperimentError, PairedDifference, PlannerFactory, PlannerSummary, RunResult, Summary, paired_difference,
 };
 use umbra::format::experiment::{continuous_csv, runs_csv, timing_csv};
+use umbra::format::shard::ShardManifest;
 use umbra::scenario::PlannerKind;
 
 /// Options of `compare` and `sweep`.
@@ -36,6 +37,10 @@ pub struct CompareArgs {
     /// Also write figures (figures/*.svg and *.png) and a self-contained report.html.
     #[arg(long)]
     pub report: bool,
+    /// Run only the K-th of N disjoint slices of the runs (`K/N`, from 1), or `auto` from
+    /// SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT; `umbra merge` combines the shards.
+    #[arg(long, value_name = "K/N|auto")]
+    pub shard: Option<String>,
 }
 
 /// Where an experiment ran: workers asked for, threads used, the machine.
@@ -80,9 +85,10 @@ pub fn run_experiment(
 ) -> Result<(Vec<RunResult>, Setting)> {
     let factories: Vec<PlannerFactory> = planners.iter().map(|&k| k.into()).collect();
     experiment::check_experiment(&factories, args.runs).map_err(experiment_error)?;
-    let progress = Progress::new(label, planners.len() * args.runs);
+    let shard = super::shard::resolve(args.shard.as_deref(), args.runs)?;
+    let progress = Progress::new(label, planners.len() * shard.runs(args.runs).len());
     let (results, threads) = with_threads(args.jobs, "--jobs", || {
-        (experiment::compare(scenario, &factories, args.runs, &progress), rayon::current_num_threads())
+        (experiment::compare_runs(scenario, &factories, args.runs, shard, &progress), rayon::current_num_threads())
     })?;
     progress.finish();
     Ok((results.map_err(experiment_error)?, Setting { jobs: args.jobs, threads, machine: machine() }))
@@ -168,6 +174,11 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
     );
     staged.write("compare.md", &md)?;
     staged.write("scenario.toml", scenario.to_toml_string())?;
+    if args.shard.is_some() {
+        let shard = super::shard::resolve(args.shard.as_deref(), args.runs)?;
+        let manifest = ShardManifest::new("compare", &scenario.name, &names, args.runs, shard);
+        staged.write("shard.json", manifest.to_json()?)?;
+    }
     if args.report {
         let figures = crate::report::stats::compare_figures(&scenario, &summaries, &results)?;
         let extra = crate::report::example_track(&scenario, &results)?;
@@ -314,6 +325,14 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
     staged.write("scenario.toml", base.to_toml_string())?;
     for (value, scenario) in values.iter().zip(&points) {
         staged.write(&format!("points/{}.toml", point_file(value)), scenario.to_toml_string())?;
+    }
+    if args.compare.shard.is_some() {
+        let shard = super::shard::resolve(args.compare.shard.as_deref(), args.compare.runs)?;
+        let mut manifest = ShardManifest::new("sweep", &base.name, &names, args.compare.runs, shard);
+        manifest.param = Some(args.param.clone());
+        manifest.values = values.clone();
+        manifest.files = values.iter().map(|v| format!("points/{}.toml", point_file(v))).collect();
+        staged.write("shard.json", manifest.to_json()?)?;
     }
     if args.compare.report {
         let figures = crate::report::stats::sweep_figures(&args.param, &base.name, &rows)?;

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod generate;
 pub mod reproduce;
 pub mod run;
+pub mod shard;
 
 use crate::input::{bad, read_scenario, set_keys};
 use anyhow::Result;

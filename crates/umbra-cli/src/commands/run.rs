@@ -41,14 +41,9 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     let between = umbra::continuous::evaluate_record(&scenario, &record)?;
 
     let staged = Staged::new(&out)?;
-    staged.write("trajectory.csv", files::trajectory_csv(&scenario, &record.trajectory)?)?;
-    if let Some(track) = &record.track {
-        staged.write("track.csv", files::track_csv(&scenario, track)?)?;
+    for (name, bytes) in files::run_files(&scenario, &record, &eval, &between, threads)? {
+        staged.write(name, bytes)?;
     }
-    staged.write("metrics.json", files::metrics_json(&scenario, &eval, Some(&record), Some(&between))?)?;
-    staged.write("intervals.csv", files::intervals_csv(&scenario, &eval, &record)?)?;
-    staged.write("timing.json", files::timing_json(&record, threads)?)?;
-    staged.write("scenario.toml", scenario.to_toml_string())?;
     let report = args.report || path.is_none();
     let written = if report { crate::report::write_run(&staged, &scenario, &eval, &record)? } else { Vec::new() };
     let out = staged.commit()?;

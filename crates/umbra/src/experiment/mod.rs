@@ -8,8 +8,10 @@
 pub mod fig3;
 pub mod generate;
 pub mod paper;
+pub mod shard;
 mod summary;
 
+pub use shard::Shard;
 pub use summary::{
     ContinuousSummary, PairedDifference, PlanMs, PlannerSummary, Summary, paired_difference, percentile, summarize,
 };
@@ -184,10 +186,24 @@ pub fn compare(
     runs: usize,
     observer: &dyn ExperimentObserver,
 ) -> Result<Vec<RunResult>, ExperimentError> {
+    compare_runs(scenario, planners, runs, Shard::WHOLE, observer)
+}
+
+/// [`compare`] of only the runs of `shard` ([`Shard::runs`]) among `runs` per planner, in
+/// planner-major, run-minor order. Each run is the one [`compare`] flies at its index.
+pub fn compare_runs(
+    scenario: &Scenario,
+    planners: &[PlannerFactory],
+    runs: usize,
+    shard: Shard,
+    observer: &dyn ExperimentObserver,
+) -> Result<Vec<RunResult>, ExperimentError> {
     check_experiment(planners, runs)?;
     scenario.validate()?;
-    let total = planners.len() * runs;
-    let jobs: Vec<(&PlannerFactory, usize)> = planners.iter().flat_map(|p| (0..runs).map(move |r| (p, r))).collect();
+    let slice = shard.runs(runs);
+    let total = planners.len() * slice.len();
+    let jobs: Vec<(&PlannerFactory, usize)> =
+        planners.iter().flat_map(|p| slice.clone().map(move |r| (p, r))).collect();
     let done = AtomicUsize::new(0);
     jobs.into_par_iter()
         .map(|(factory, run)| {

@@ -1,6 +1,6 @@
 //! The files of many runs: compare.csv (and sweep.csv), continuous.csv, timing.csv.
 
-use super::{Result, num};
+use super::{Cell, Result, cells_csv, num};
 use crate::experiment::RunResult;
 use crate::plan::PlanStatus;
 
@@ -28,34 +28,48 @@ pub type Groups<'a> = [(Vec<String>, &'a [RunResult])];
 /// One row per planner and run, after the `lead` columns of its group. No wall-clock
 /// columns, so the bytes do not depend on `--jobs`.
 pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(lead.iter().copied().chain(RUNS_HEADER))?;
+    grouped_csv(lead, &RUNS_HEADER, groups, run_cells)
+}
+
+/// A run's row of compare.csv, in [`RUNS_HEADER`] order.
+pub fn run_cells(r: &RunResult) -> Vec<Cell> {
+    let e = &r.evaluation;
+    let optimal = r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count();
+    let max_gap = r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).reduce(f64::max);
+    vec![
+        Cell::Text(r.planner.clone()),
+        Cell::Int(r.run as u64),
+        Cell::Int(r.seed),
+        Cell::Num(e.eavesdropping_ratio),
+        Cell::Num(e.mean_disguise),
+        Cell::Num(e.objective),
+        Cell::Num(e.min_snr_margin_db),
+        Cell::opt(e.min_separation_m),
+        Cell::Num(e.min_mean_distance_margin_m),
+        Cell::Int(e.infeasible_intervals as u64),
+        Cell::Int(r.planner_infeasible() as u64),
+        Cell::Int(optimal as u64),
+        Cell::opt(max_gap),
+        Cell::Int(e.dynamics.violations as u64),
+    ]
+}
+
+/// The rows of `groups`, each after its group's lead values, under `lead` + `header`.
+fn grouped_csv(
+    lead: &[&str],
+    header: &[&str],
+    groups: &Groups<'_>,
+    cells: impl Fn(&RunResult) -> Vec<Cell>,
+) -> Result<Vec<u8>> {
+    let mut rows = Vec::new();
     for (values, results) in groups {
         for r in *results {
-            let e = &r.evaluation;
-            let optimal = r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count();
-            let max_gap = r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).reduce(f64::max);
-            let mut row = values.clone();
-            row.extend([
-                r.planner.clone(),
-                r.run.to_string(),
-                r.seed.to_string(),
-                num(e.eavesdropping_ratio),
-                num(e.mean_disguise),
-                num(e.objective),
-                num(e.min_snr_margin_db),
-                e.min_separation_m.map_or(String::new(), num),
-                num(e.min_mean_distance_margin_m),
-                e.infeasible_intervals.to_string(),
-                r.planner_infeasible().to_string(),
-                optimal.to_string(),
-                max_gap.map_or(String::new(), num),
-                e.dynamics.violations.to_string(),
-            ]);
-            w.write_record(&row)?;
+            let mut row: Vec<Cell> = values.iter().cloned().map(Cell::Text).collect();
+            row.extend(cells(r));
+            rows.push(row);
         }
     }
-    Ok(w.into_inner()?)
+    cells_csv(lead.iter().chain(header).copied(), &rows)
 }
 
 /// The header of continuous.csv after any leading columns, exactly: the between-slot figures
@@ -77,30 +91,26 @@ pub const CONTINUOUS_HEADER: [&str; 12] = [
 
 /// One row per planner and run with its between-slot figures, after the `lead` columns.
 pub fn continuous_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(lead.iter().copied().chain(CONTINUOUS_HEADER))?;
-    for (values, results) in groups {
-        for r in *results {
-            let c = &r.continuous;
-            let mut row = values.clone();
-            row.extend([
-                r.planner.clone(),
-                r.run.to_string(),
-                r.seed.to_string(),
-                c.source.word().to_string(),
-                num(c.step_s),
-                num(c.eavesdropping_time_ratio),
-                num(c.min_snr_margin_db),
-                c.min_separation_m.map_or(String::new(), num),
-                num(c.max_tracking_error_m),
-                num(c.min_mean_distance_margin_m),
-                num(c.mean_disguise),
-                c.bounds.map_or(String::new(), |b| b.violations.to_string()),
-            ]);
-            w.write_record(&row)?;
-        }
-    }
-    Ok(w.into_inner()?)
+    grouped_csv(lead, &CONTINUOUS_HEADER, groups, continuous_cells)
+}
+
+/// A run's row of continuous.csv, in [`CONTINUOUS_HEADER`] order.
+pub fn continuous_cells(r: &RunResult) -> Vec<Cell> {
+    let c = &r.continuous;
+    vec![
+        Cell::Text(r.planner.clone()),
+        Cell::Int(r.run as u64),
+        Cell::Int(r.seed),
+        Cell::Text(c.source.word().to_string()),
+        Cell::Num(c.step_s),
+        Cell::Num(c.eavesdropping_time_ratio),
+        Cell::Num(c.min_snr_margin_db),
+        Cell::opt(c.min_separation_m),
+        Cell::Num(c.max_tracking_error_m),
+        Cell::Num(c.min_mean_distance_margin_m),
+        Cell::Num(c.mean_disguise),
+        c.bounds.map_or(Cell::Empty, |b| Cell::Int(b.violations as u64)),
+    ]
 }
 
 /// One row per planner, run and interval with its plan time, after the `lead` columns.

@@ -5,11 +5,24 @@
 //!
 //! - [`run`]: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
 //! - [`experiment`]: compare.csv (and sweep.csv), continuous.csv, timing.csv.
+//! - [`shard`]: shard.json, which a sharded experiment writes, and merging shards' tables.
+//!
+//! Table rows are also given as typed [`Cell`]s (e.g. [`experiment::run_cells`]), for callers
+//! that want the numbers rather than the text, such as the Python package.
 //!
 //! Numbers are written in the shortest form that parses back to the same `f64`.
 
 pub mod experiment;
 pub mod run;
+pub mod shard;
+
+/// The file that marks a directory as one Umbra wrote (and may replace whole).
+pub const OUTPUT_MARKER: &str = ".umbra-output";
+
+/// The contents of [`OUTPUT_MARKER`].
+pub fn output_marker() -> String {
+    format!("written by umbra {}\n", env!("CARGO_PKG_VERSION"))
+}
 
 /// Why a file could not be read or written.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -48,6 +61,49 @@ impl<W> From<csv::IntoInnerError<W>> for FormatError {
 
 /// The result of a serialiser or reader.
 pub type Result<T> = std::result::Result<T, FormatError>;
+
+/// One cell of a table file, typed: what a CSV row holds before it is text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cell {
+    /// A name or word.
+    Text(String),
+    /// A count, index or seed.
+    Int(u64),
+    /// A number, written in the shortest form that parses back to it.
+    Num(f64),
+    /// `true` or `false`.
+    Bool(bool),
+    /// No value (an empty field), e.g. the separation of a lone UAV.
+    Empty,
+}
+
+impl Cell {
+    /// The cell as it is written in a CSV file.
+    pub fn text(&self) -> String {
+        match self {
+            Cell::Text(t) => t.clone(),
+            Cell::Int(i) => i.to_string(),
+            Cell::Num(x) => num(*x),
+            Cell::Bool(b) => b.to_string(),
+            Cell::Empty => String::new(),
+        }
+    }
+
+    /// [`Cell::Num`], or [`Cell::Empty`] for `None`.
+    pub fn opt(x: Option<f64>) -> Cell {
+        x.map_or(Cell::Empty, Cell::Num)
+    }
+}
+
+/// Writes `header` then each row of cells as CSV.
+pub(crate) fn cells_csv<'a>(header: impl IntoIterator<Item = &'a str>, rows: &[Vec<Cell>]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for row in rows {
+        w.write_record(row.iter().map(Cell::text))?;
+    }
+    Ok(w.into_inner()?)
+}
 
 /// Shortest text that parses back to the same f64.
 pub(crate) fn num(x: f64) -> String {

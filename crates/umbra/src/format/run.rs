@@ -1,6 +1,6 @@
 //! One run's files: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
 
-use super::{FormatError, Result, num};
+use super::{Cell, FormatError, Result, cells_csv, num};
 use crate::continuous::ContinuousEvaluation;
 use crate::evaluate::Evaluation;
 use crate::execution::FineTrack;
@@ -380,32 +380,39 @@ pub const INTERVALS_HEADER: [&str; 13] = [
 
 /// intervals.csv: the planner's status and cause beside the evaluator's figures.
 pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRecord) -> Result<Vec<u8>> {
+    cells_csv(INTERVALS_HEADER, &interval_cells(scenario, eval, record))
+}
+
+/// The rows of intervals.csv, in [`INTERVALS_HEADER`] order.
+pub fn interval_cells(scenario: &Scenario, eval: &Evaluation, record: &MissionRecord) -> Vec<Vec<Cell>> {
     let slots = scenario.mission.slots;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(INTERVALS_HEADER)?;
-    let opt = |x: Option<f64>| x.map_or(String::new(), num);
-    for (k, (iv, rec)) in eval.intervals.iter().zip(&record.intervals).enumerate() {
-        let cause = match rec.status {
-            crate::plan::PlanStatus::Infeasible(c) => c.code(scenario),
-            _ => String::new(),
-        };
-        w.write_record([
-            k.to_string(),
-            (k * slots + 1).to_string(),
-            ((k + 1) * slots).to_string(),
-            rec.status.word().to_string(),
-            cause,
-            num(iv.objective),
-            num(iv.min_snr_margin_db),
-            opt(iv.min_separation_m),
-            num(iv.min_mean_distance_margin_m),
-            iv.feasible.to_string(),
-            opt(rec.search.map(|s| s.bound)),
-            opt(rec.search.map(|s| s.gap)),
-            rec.search.map_or(String::new(), |s| s.nodes.to_string()),
-        ])?;
-    }
-    Ok(w.into_inner()?)
+    let int = |i: usize| Cell::Int(i as u64);
+    eval.intervals
+        .iter()
+        .zip(&record.intervals)
+        .enumerate()
+        .map(|(k, (iv, rec))| {
+            let cause = match rec.status {
+                crate::plan::PlanStatus::Infeasible(c) => Cell::Text(c.code(scenario)),
+                _ => Cell::Empty,
+            };
+            vec![
+                int(k),
+                int(k * slots + 1),
+                int((k + 1) * slots),
+                Cell::Text(rec.status.word().to_string()),
+                cause,
+                Cell::Num(iv.objective),
+                Cell::Num(iv.min_snr_margin_db),
+                Cell::opt(iv.min_separation_m),
+                Cell::Num(iv.min_mean_distance_margin_m),
+                Cell::Bool(iv.feasible),
+                Cell::opt(rec.search.map(|s| s.bound)),
+                Cell::opt(rec.search.map(|s| s.gap)),
+                rec.search.map_or(Cell::Empty, |s| Cell::Int(s.nodes)),
+            ]
+        })
+        .collect()
 }
 
 /// Median, 95th percentile and maximum of plan times, in ms (nearest-rank percentiles).
@@ -426,4 +433,26 @@ pub fn timing_json(record: &MissionRecord, threads: usize) -> Result<String> {
         "threads": threads,
     });
     Ok(serde_json::to_string_pretty(&v)? + "\n")
+}
+
+/// Every file `umbra run` writes for a flown mission, as (name, bytes), in the order listed in
+/// the README: trajectory.csv, track.csv (`flight` only), metrics.json, intervals.csv,
+/// timing.json (`threads`: the planner's worker threads) and scenario.toml. Figures, the report
+/// and the [`super::OUTPUT_MARKER`] are the writer's.
+pub fn run_files(
+    scenario: &Scenario,
+    record: &MissionRecord,
+    eval: &Evaluation,
+    continuous: &ContinuousEvaluation,
+    threads: usize,
+) -> Result<Vec<(&'static str, Vec<u8>)>> {
+    let mut files = vec![("trajectory.csv", trajectory_csv(scenario, &record.trajectory)?)];
+    if let Some(track) = &record.track {
+        files.push(("track.csv", track_csv(scenario, track)?));
+    }
+    files.push(("metrics.json", metrics_json(scenario, eval, Some(record), Some(continuous))?.into_bytes()));
+    files.push(("intervals.csv", intervals_csv(scenario, eval, record)?));
+    files.push(("timing.json", timing_json(record, threads)?.into_bytes()));
+    files.push(("scenario.toml", scenario.to_toml_string().into_bytes()));
+    Ok(files)
 }

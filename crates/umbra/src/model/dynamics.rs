@@ -56,6 +56,16 @@ impl Choice {
             Choice::Plus => 1.0,
         }
     }
+
+    /// The choice of sign −1, 0 or +1; `None` for any other number.
+    pub fn from_sign(sign: i64) -> Option<Choice> {
+        match sign {
+            -1 => Some(Choice::Minus),
+            0 => Some(Choice::Zero),
+            1 => Some(Choice::Plus),
+            _ => None,
+        }
+    }
 }
 
 /// A control of (13): a turn choice u and a climb choice w.

@@ -11,6 +11,7 @@
 
 pub mod candidates;
 pub mod complete;
+pub mod given;
 pub mod index;
 pub mod loiter;
 pub mod ops;
@@ -20,6 +21,7 @@ pub mod rrt_paper;
 pub mod tree;
 
 pub use complete::Complete;
+pub use given::{IllegalControls, plan_from_controls};
 pub use index::NearestIndex;
 pub use random::RandomFlight;
 pub use rrt::Rrt;
