@@ -5,7 +5,7 @@
 use crate::convert::cells;
 use crate::planner::{ErrorSlot, PyPlanner, planner_name};
 use crate::run::{kind_of, with_threads};
-use crate::scenario::{PyScenario, key_error, scenario_error};
+use crate::scenario::{PyScenario, scenario_error};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
@@ -59,7 +59,6 @@ fn raise(e: ExperimentError, errors: &ErrorSlot) -> PyErr {
     }
     match e {
         ExperimentError::Scenario(e) => scenario_error(&e, None),
-        ExperimentError::Runs { .. } => key_error("runs", e.to_string()),
         other => PyValueError::new_err(other.to_string()),
     }
 }

@@ -1,10 +1,25 @@
 """Type stubs of umbra's native module (the Rust extension)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "Problem",
+    "Run",
+    "Scenario",
+    "ScenarioError",
+    "__version__",
+    "check_compare",
+    "columns",
+    "compare_rows",
+    "evaluate",
+    "fly_row",
+    "read_trajectory",
+    "run",
+]
 
 __version__: str
 
@@ -22,6 +37,7 @@ class ScenarioError(ValueError):
     path: Optional[str]
     """The file it was read from, if any."""
 
+@final
 class Scenario:
     """A validated scenario: the team, the nodes, the channel (3), the constraints (10)-(12),
     the mission's K intervals of L slots, the planner's settings and ``[execution]``."""
@@ -50,9 +66,10 @@ class Scenario:
     def planner(self) -> str: ...
     @property
     def execution(self) -> str: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     def __reduce__(self) -> Tuple[Any, Tuple[str]]: ...
 
+@final
 class Problem:
     """One interval for a Python planner: the scenario, the team's start states, the
     thresholds of (10) to plan for and a seed for the planner's own randomness."""
@@ -73,6 +90,7 @@ class Problem:
     def seed(self) -> int: ...
     def fly(self, controls: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 
+@final
 class Run:
     """One flown mission, its evaluation, and the files ``umbra run`` writes for it."""
 
