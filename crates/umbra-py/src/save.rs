@@ -16,8 +16,8 @@ fn os(what: &str, path: &Path, e: std::io::Error) -> PyErr {
 pub fn save(dir: &Path, files: &[(&str, Vec<u8>)]) -> PyResult<()> {
     if dir.exists() {
         let ours = dir.join(OUTPUT_MARKER).is_file();
-        let empty = fs::read_dir(dir).map_err(|e| os("read", dir, e))?.next().is_none();
-        if !dir.is_dir() || !(ours || empty) {
+        let empty = || fs::read_dir(dir).map(|mut d| d.next().is_none()).unwrap_or(false);
+        if !dir.is_dir() || !(ours || empty()) {
             return Err(PyFileExistsError::new_err(format!(
                 "{}: exists and was not written by umbra (no {OUTPUT_MARKER} file); choose a new or empty directory",
                 dir.display()

@@ -59,9 +59,12 @@ pub fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
             t.insert(k.extract::<String>()?, toml_value(key, &x)?);
         }
         Value::Table(t)
+    } else if let Ok(i) = v.call_method0("__index__").and_then(|i| i.extract::<i64>()) {
+        // NumPy integers and other integer types.
+        Value::Integer(i)
     } else if let Ok(f) = v.call_method0("__float__").and_then(|f| f.extract::<f64>()) {
-        // NumPy scalars and other numbers.
-        if v.call_method0("__index__").is_ok() { Value::Integer(f as i64) } else { Value::Float(f) }
+        // Other numbers.
+        Value::Float(f)
     } else {
         return Err(key_error(
             key,

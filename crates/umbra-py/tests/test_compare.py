@@ -99,3 +99,11 @@ def test_dask_local_cluster_gives_the_local_results(small: Path) -> None:
         ran_on = client.run(lambda: 1)
     assert len(ran_on) == 2
     same(local, remote)
+
+
+def test_dataframe_when_pandas_is_installed(small: Path) -> None:
+    pd = pytest.importorskip("pandas")
+    s = umbra.Scenario.load(small)
+    frame = umbra.compare(s, ["random"], 2)
+    assert isinstance(frame, pd.DataFrame)
+    same({k: frame[k].to_numpy() for k in frame.columns}, umbra.compare(s, ["random"], 2, as_frame=False))

@@ -104,6 +104,9 @@ def test_save_replaces_only_its_own_directories(tmp_path: Path) -> None:
     with pytest.raises(FileExistsError, match="not written by umbra"):
         run.save(foreign)
     assert [p.name for p in foreign.iterdir()] == ["notes.txt"]
+    with pytest.raises(FileExistsError):
+        run.save(foreign / "notes.txt")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "out"]
 
 
 def test_readme_script_prints_the_cli_figures(umbra_bin: str, tmp_path: Path) -> None:

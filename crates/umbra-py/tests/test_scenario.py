@@ -45,6 +45,10 @@ def test_overrides_apply_and_validate() -> None:
     doc["planner"]["samples"], doc["uav"][1]["speed_mps"] = 5000, 25.0
     doc["planner"]["kind"], doc["uav"][0]["position_m"] = "rrt", [-500.0, -300.0, 400.0]
     assert doc == tomllib.loads(s.to_toml())
+    # NumPy scalars are numbers.
+    n = s.with_overrides({"planner.samples": np.int64(700), "safety.d_safe_m": np.float32(25.5)})
+    assert tomllib.loads(n.to_toml())["planner"]["samples"] == 700
+    assert tomllib.loads(n.to_toml())["safety"]["d_safe_m"] == 25.5
     # A string that looks like a number stays a string, and is refused for a number key.
     with pytest.raises(umbra.ScenarioError) as e:
         s.with_overrides({"planner.samples": "1000"})

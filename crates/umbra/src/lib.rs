@@ -16,7 +16,7 @@
 //! - [`evaluate()`]: every metric, recomputed from what was flown; [`continuous`]: the same
 //!   checks between slots, on the fine-step track.
 //! - [`experiment`]: many runs of several planners, seeds, statistics, sweeps.
-//! - [`format`]: the bytes of every file a run or an experiment writes, and the trajectory.csv reader.
+//! - [`format`](mod@format): the bytes of every file a run or an experiment writes, and the trajectory.csv reader.
 //!
 //! The library does no file or terminal I/O; the `umbra` binary does. Every random draw
 //! comes from a ChaCha8 stream derived from the run's seed ([`rng::Streams`]), so the same

@@ -266,7 +266,7 @@ fn merge_table(shards: &[ShardInput], table: &str) -> Result<Vec<u8>, MergeError
             w.write_record(rec)?;
         }
     }
-    Ok(w.into_inner().map_err(|e| MergeError(e.to_string()))?)
+    w.into_inner().map_err(|e| MergeError(e.to_string()))
 }
 
 impl From<csv::Error> for MergeError {
