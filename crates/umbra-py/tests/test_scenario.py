@@ -118,3 +118,15 @@ def test_bad_trajectories() -> None:
     # float32 and lists are converted.
     assert umbra.evaluate(s, good.astype(np.float32))["steps"] == 15
     assert umbra.evaluate(s, good.tolist()) == umbra.evaluate(s, good)
+
+
+def test_warnings_and_bad_trajectory_files(tmp_path: Path) -> None:
+    degrees = tmp_path / "degrees.toml"
+    degrees.write_text(case(1).read_text().replace("heading_rad = 0.0", "heading_rad = 90.0", 1))
+    with pytest.warns(UserWarning, match=r"uav\[0\]\.heading_rad"):
+        umbra.Scenario.load(degrees)
+    s = umbra.Scenario.load(case(1)).with_overrides({"mission.intervals": 1})
+    csv = tmp_path / "trajectory.csv"
+    csv.write_text("step,t_s,uav,x_m,y_m,z_m,heading_rad\n0,0,uav1,0,-300,400,0\n1,1,uav1,30,-300,four,0\n")
+    with pytest.raises(ValueError, match=r"trajectory.csv: line 3: column `z_m`: `four` is not a finite number"):
+        umbra.read_trajectory(s, csv)
