@@ -122,11 +122,14 @@ pub struct PlannerSummary {
     pub intervals: usize,
     /// Runs with at least one infeasible interval.
     pub runs_with_infeasible: usize,
-    /// Intervals the planner reported infeasible.
+    /// Intervals the planner reported infeasible (its fallback flew).
     pub planner_infeasible_intervals: usize,
+    /// Intervals flown feasible but not certified (`rrt`).
+    pub uncertified_intervals: usize,
     /// Intervals proven optimal (complete search).
     pub optimal_intervals: usize,
-    /// Largest optimality gap reported (complete search).
+    /// Largest optimality gap reported (complete search) over intervals with a plan (an
+    /// interval without one has an infinite gap and counts as infeasible).
     pub max_gap: Option<f64>,
     /// Plan time per interval over all runs, ms.
     pub plan_ms: PlanMs,
@@ -151,6 +154,7 @@ impl PlannerSummary {
             intervals: rs.iter().map(|r| r.intervals.len()).sum(),
             runs_with_infeasible: rs.iter().filter(|r| r.evaluation.infeasible_intervals > 0).count(),
             planner_infeasible_intervals: rs.iter().map(|r| r.planner_infeasible()).sum(),
+            uncertified_intervals: rs.iter().map(|r| r.uncertified()).sum(),
             optimal_intervals: rs
                 .iter()
                 .map(|r| r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count())
@@ -158,6 +162,7 @@ impl PlannerSummary {
             max_gap: rs
                 .iter()
                 .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)))
+                .filter(|g| g.is_finite())
                 .reduce(f64::max),
             plan_ms: PlanMs::of(&ms),
             continuous: ContinuousSummary {

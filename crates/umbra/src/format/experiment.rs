@@ -5,7 +5,7 @@ use crate::experiment::RunResult;
 use crate::plan::PlanStatus;
 
 /// The header of compare.csv after any leading columns, exactly.
-pub const RUNS_HEADER: [&str; 14] = [
+pub const RUNS_HEADER: [&str; 15] = [
     "planner",
     "run",
     "seed",
@@ -20,6 +20,7 @@ pub const RUNS_HEADER: [&str; 14] = [
     "optimal_intervals",
     "max_gap",
     "dynamics_violations",
+    "uncertified_intervals",
 ];
 
 /// Runs grouped under leading columns: (values of the lead columns, runs).
@@ -35,7 +36,7 @@ pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
 pub fn run_cells(r: &RunResult) -> Vec<Cell> {
     let e = &r.evaluation;
     let optimal = r.intervals.iter().filter(|i| i.status == PlanStatus::Optimal).count();
-    let max_gap = r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).reduce(f64::max);
+    let max_gap = r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)).filter(|g| g.is_finite()).reduce(f64::max);
     vec![
         Cell::Text(r.planner.clone()),
         Cell::Int(r.run as u64),
@@ -51,6 +52,7 @@ pub fn run_cells(r: &RunResult) -> Vec<Cell> {
         Cell::Int(optimal as u64),
         Cell::opt(max_gap),
         Cell::Int(e.dynamics.violations as u64),
+        Cell::Int(r.uncertified() as u64),
     ]
 }
 

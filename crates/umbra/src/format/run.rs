@@ -407,8 +407,9 @@ pub fn interval_cells(scenario: &Scenario, eval: &Evaluation, record: &MissionRe
                 Cell::opt(iv.min_separation_m),
                 Cell::Num(iv.min_mean_distance_margin_m),
                 Cell::Bool(iv.feasible),
-                Cell::opt(rec.search.map(|s| s.bound)),
-                Cell::opt(rec.search.map(|s| s.gap)),
+                // −∞ (infeasibility proven) and +∞ (no plan, not proven) are written as empty cells.
+                Cell::opt(rec.search.map(|s| s.bound).filter(|b| b.is_finite())),
+                Cell::opt(rec.search.map(|s| s.gap).filter(|g| g.is_finite())),
                 rec.search.map_or(Cell::Empty, |s| Cell::Int(s.nodes)),
             ]
         })

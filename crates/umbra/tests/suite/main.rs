@@ -1,9 +1,11 @@
 //! Integration tests of the umbra library, in one binary.
 //!
 //! - `evaluator`: hand-computed metrics of hand-made trajectories.
+//! - `fuzz`: arbitrary and mutated scenario files and trajectory.csv files never panic.
 //! - `flight`: the continuous model (1), its bounds, determinism, tracking, and the
 //!   between-slot checks.
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
+//! - `outputs`: every number written is finite or a documented null, at the edges of validity.
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
 //! - `regressions`: the library's conventions, one test per defect they guard against.
@@ -11,7 +13,9 @@
 mod evaluator;
 mod fixtures;
 mod flight;
+mod fuzz;
 mod missions;
+mod outputs;
 mod planners;
 mod properties;
 mod regressions;
