@@ -126,8 +126,12 @@ impl PyScenario {
     /// A new scenario with keys overridden, e.g. `{"planner.samples": 1000,
     /// "uav[1].speed_mps": 20}` (dotted paths, arrays indexed from 0, as `--set`), validated
     /// as a file is. Raises `ScenarioError` naming the key.
-    fn with_overrides(&self, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
-        let pairs = overrides.iter().map(|(k, v)| Ok((k.extract::<String>()?, v))).collect::<PyResult<Vec<_>>>()?;
+    fn with_overrides(&self, overrides: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let pairs = overrides
+            .call_method0("items")?
+            .try_iter()?
+            .map(|kv| kv?.extract::<(String, Bound<'_, PyAny>)>())
+            .collect::<PyResult<Vec<_>>>()?;
         Ok(Self { inner: self.overridden(pairs)? })
     }
 

@@ -45,7 +45,10 @@ def test_overrides_apply_and_validate() -> None:
     doc["planner"]["samples"], doc["uav"][1]["speed_mps"] = 5000, 25.0
     doc["planner"]["kind"], doc["uav"][0]["position_m"] = "rrt", [-500.0, -300.0, 400.0]
     assert doc == tomllib.loads(s.to_toml())
-    # NumPy scalars are numbers.
+    # Any mapping; NumPy scalars are numbers.
+    from types import MappingProxyType
+
+    assert s.with_overrides(MappingProxyType({"planner.samples": 1000})) == s.with_overrides({"planner.samples": 1000})
     n = s.with_overrides({"planner.samples": np.int64(700), "safety.d_safe_m": np.float32(25.5)})
     assert tomllib.loads(n.to_toml())["planner"]["samples"] == 700
     assert tomllib.loads(n.to_toml())["safety"]["d_safe_m"] == 25.5
