@@ -11,6 +11,7 @@
 
 pub mod candidates;
 pub mod complete;
+pub mod given;
 pub mod index;
 pub mod ingress;
 pub mod loiter;
@@ -21,6 +22,7 @@ pub mod rrt_paper;
 pub mod tree;
 
 pub use complete::Complete;
+pub use given::{IllegalControls, plan_from_controls};
 pub use index::NearestIndex;
 pub use random::RandomFlight;
 pub use rrt::Rrt;
