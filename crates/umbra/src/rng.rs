@@ -29,6 +29,8 @@ pub enum Purpose {
     Execution = 5,
     /// Anything a planner needs beyond the above.
     Other = 6,
+    /// Rician fading draws of the evaluator's decoded fraction.
+    Fading = 7,
 }
 
 /// The streams of one run: a seed, from which [`Streams::rng`] derives each stream.

@@ -91,7 +91,7 @@ pub fn ring(m: usize, radius_m: f64) -> Vec<Node> {
     (0..m)
         .map(|j| {
             let a = PI + TAU * j as f64 / m as f64;
-            Node { name: format!("node{}", j + 1), position_m: [radius_m * a.cos(), radius_m * a.sin(), 0.0] }
+            Node { name: format!("node{}", j + 1), position_m: [radius_m * a.cos(), radius_m * a.sin(), 0.0], track: None }
         })
         .collect()
 }
@@ -108,7 +108,7 @@ pub fn case_nodes(m: usize) -> Vec<Node> {
                 let a = j as f64 * PI * (3.0 - 5f64.sqrt());
                 [1000.0 * a.cos(), 1000.0 * a.sin()]
             });
-            Node { name: format!("node{}", j + 1), position_m: [x, y, 0.0] }
+            Node { name: format!("node{}", j + 1), position_m: [x, y, 0.0], track: None }
         })
         .collect()
 }

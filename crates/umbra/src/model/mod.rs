@@ -1,4 +1,6 @@
-//! The paper's model (Section III and (9)–(13)): dynamics, channel, disguise, constraints.
+//! The paper's model (Section III and (9)–(13)): dynamics, channel, disguise, constraints; and
+//! what Umbra adds to it: moving nodes and obstacles ([`track`], [`obstacle`]) and outage under
+//! Rician fading ([`outage`]).
 //!
 //! Everything here is a pure function of positions and parameters; planners and the
 //! evaluator share it, so a metric can never mean one thing in a planner and another
@@ -8,7 +10,11 @@ pub mod channel;
 pub mod constraints;
 pub mod disguise;
 pub mod dynamics;
+pub mod obstacle;
+pub mod outage;
 pub mod rician;
+pub mod track;
+pub mod world;
 
 /// A position in metres, `[x, y, z]`, in the scenario's local frame (z up).
 pub type Point = [f64; 3];
@@ -56,11 +62,61 @@ pub struct Model {
     /// planner that plans against it takes each UAV's SNR at d + ρ and its distances for (12)
     /// at d − ρ (see [`crate::plan::candidates`]); it raises d_safe by 2ρ itself.
     pub deviation_m: f64,
+    /// Obstacles and node tracks (shared, read-only).
+    pub world: std::sync::Arc<world::World>,
+    /// The nodes over the interval being planned ([`Model::set_interval`]); empty for stationary
+    /// nodes and for the evaluator, which reads [`Model::world`] at every instant.
+    pub frame: world::Frame,
+    /// Candidates check every segment against the obstacles (`rrt`, `complete`); the others
+    /// leave it to the evaluator (`rrt-paper` removes samples and vertices inside them itself).
+    pub check_obstacles: bool,
+    /// The outage criterion a planner plans for (`rrt`); `None`: the mean criterion (10).
+    pub outage: Option<outage::OutageLimit>,
 }
 
 impl Model {
     /// N.
     pub fn uav_count(&self) -> usize {
         self.kinematics.len()
+    }
+
+    /// The node positions at slot l (0..=L) of the interval being planned.
+    #[inline]
+    pub fn nodes_at(&self, l: usize) -> &[Point] {
+        let m = self.nodes.len();
+        if self.frame.nodes.is_empty() { &self.nodes } else { &self.frame.nodes[l * m..(l + 1) * m] }
+    }
+
+    /// The polyline node j follows over the next interval (a single point when stationary): what a
+    /// terminal certificate must hold against.
+    #[inline]
+    pub fn cert_nodes(&self, j: usize) -> &[Point] {
+        match self.frame.windows.get(j) {
+            Some(w) => w,
+            None => std::slice::from_ref(&self.nodes[j]),
+        }
+    }
+
+    /// The time of slot l (0..=L) of the interval being planned, s.
+    #[inline]
+    pub fn slot_time_s(&self, l: usize) -> f64 {
+        self.frame.start_s + l as f64 * self.slot_s
+    }
+
+    /// Makes this model plan the interval whose slot 0 is mission step `first_step − 1`: the
+    /// frame of node positions (known or predicted) and the clock of moving obstacles.
+    pub fn set_interval(&mut self, first_step: usize) {
+        let start_s = first_step.saturating_sub(1) as f64 * self.slot_s;
+        self.frame = self.world.frame(&self.nodes, start_s, self.slots, self.slot_s);
+    }
+
+    /// Whether a straight segment of (13) in slot l (1..=L) of the interval being planned, from
+    /// `a` to `b`, keeps `margin_m` from every obstacle; always true when the model does not
+    /// check obstacles.
+    #[inline]
+    pub fn slot_clear(&self, l: usize, a: &Point, b: &Point, margin_m: f64) -> bool {
+        !self.check_obstacles
+            || self.world.obstacles.is_empty()
+            || self.world.segment_clear(a, b, self.slot_time_s(l - 1), self.slot_time_s(l), margin_m)
     }
 }

@@ -6,12 +6,15 @@
 
 mod overrides;
 mod parse;
+mod world;
 
 use crate::model::Model;
 pub use crate::model::channel::Channel;
 use crate::model::channel::LinkBudget;
 pub use crate::model::dynamics::Airspace;
 use crate::model::dynamics::{Kinematics, UavState};
+pub use crate::model::obstacle::{Obstacle, Shape};
+pub use crate::model::track::{Track, Waypoint};
 use std::fmt;
 
 /// A whole problem instance: what the paper's Section III calls the given data.
@@ -43,6 +46,8 @@ pub struct Scenario {
     pub uavs: Vec<Uav>,
     /// The ground nodes, in the order used everywhere (node index j).
     pub nodes: Vec<Node>,
+    /// Obstacles and no-fly zones (`[[obstacle]]`, optional): no UAV may ever be inside one.
+    pub obstacles: Vec<Obstacle>,
 }
 
 /// Receding-horizon settings: K intervals of L slots of τ seconds.
@@ -65,13 +70,74 @@ impl MissionParams {
     }
 }
 
-/// Threshold C of (4) and (10), with optional changes over time (Fig. 9).
+/// Threshold C of (4) and (10), with optional changes over time (Fig. 9), and the criterion
+/// that judges it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Eavesdropping {
     /// C in dB from step 1. Paper: 3 dB.
     pub threshold_db: f64,
     /// Later thresholds, in increasing `from_step` order.
     pub schedule: Vec<ThresholdChange>,
+    /// `criterion`: the mean SNR against C, (10) (the paper's, the default), or the outage
+    /// probability under Rician fading against ε.
+    pub criterion: Criterion,
+    /// `fading_draws`: Rician fading draws per slot and node for the evaluator's decoded fraction
+    /// under the outage criterion (default 1000).
+    pub fading_draws: usize,
+}
+
+/// How (10) is judged at each slot and node.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Criterion {
+    /// F_j ≥ C with F_j the mean combined SNR (3): the paper's (10).
+    #[default]
+    Mean,
+    /// P(F_j < C) ≤ ε with F_j the combined SNR under independent Rician fading (O8).
+    Outage {
+        /// ε, `outage_max`.
+        max: f64,
+    },
+}
+
+impl Criterion {
+    /// The word used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Mean => "mean",
+            Criterion::Outage { .. } => "outage",
+        }
+    }
+
+    /// ε under the outage criterion.
+    pub fn outage_max(self) -> Option<f64> {
+        match self {
+            Criterion::Outage { max } => Some(max),
+            Criterion::Mean => None,
+        }
+    }
+}
+
+/// What planners know of the nodes' tracks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum NodeTracks {
+    /// Every track is known in advance (the paper's assumption for what it observes).
+    #[default]
+    Known,
+    /// Tracks are unknown beyond the present: planners predict each node at constant velocity
+    /// from its position now and its velocity over the last slot, and `rrt` certifies nothing.
+    Unknown,
+}
+
+impl NodeTracks {
+    /// The word used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            NodeTracks::Known => "known",
+            NodeTracks::Unknown => "unknown",
+        }
+    }
 }
 
 /// From `from_step` on (inclusive), the threshold is `threshold_db`.
@@ -84,6 +150,9 @@ pub struct ThresholdChange {
 }
 
 impl Eavesdropping {
+    /// Default of `fading_draws`.
+    pub const DEFAULT_FADING_DRAWS: usize = 1000;
+
     /// C in dB at a step (1-based): the last schedule entry at or before it, else the base.
     pub fn threshold_db_at(&self, step: usize) -> f64 {
         self.schedule.iter().rev().find(|c| c.from_step <= step).map_or(self.threshold_db, |c| c.threshold_db)
@@ -206,6 +275,9 @@ pub struct PlannerParams {
     /// planned ones, and certificates for every start within ρ of the planned end
     /// (docs/planners.md).
     pub deviation_m: f64,
+    /// `node_tracks`: whether planners know moving nodes' tracks in advance (`known`, the
+    /// default) or predict them (`unknown`).
+    pub node_tracks: NodeTracks,
 }
 
 impl PlannerParams {
@@ -347,8 +419,10 @@ pub struct Uav {
 pub struct Node {
     /// Unique name, e.g. `node1`.
     pub name: String,
-    /// q_j in metres; the paper's nodes are on the ground (z = 0).
+    /// q_j in metres at t = 0; the paper's nodes are on the ground (z = 0).
     pub position_m: [f64; 3],
+    /// How it moves (`velocity_mps` or `[[node.track]]`); `None`: stationary, as in the paper.
+    pub track: Option<Track>,
 }
 
 /// Upper limits that keep a valid scenario within memory and index widths.
@@ -378,6 +452,16 @@ pub mod limits {
     pub const MAX_PATH_LOSS_EXPONENT: f64 = 10.0;
     /// Least distance between a node and the airspace band, m.
     pub const MIN_NODE_GAP_M: f64 = 1e-3;
+    /// Most obstacles.
+    pub const MAX_OBSTACLES: usize = 1000;
+    /// Most vertices of an obstacle's footprint.
+    pub const MAX_VERTICES: usize = 10_000;
+    /// Most waypoints of a track.
+    pub const MAX_WAYPOINTS: usize = 100_000;
+    /// Most fading draws per slot and node.
+    pub const MAX_FADING_DRAWS: usize = 1_000_000;
+    /// Largest Rician factor K under the outage criterion (its inversion is tested to K = 60).
+    pub const MAX_OUTAGE_RICIAN_K: f64 = 100.0;
 }
 
 /// Why a scenario is not valid: the key it concerns and what is wrong.
@@ -726,6 +810,7 @@ impl Scenario {
                 ));
             }
         }
+        self.validate_world()?;
         self.check_snr_range()?;
         let d_safe = self.safety.d_safe_m;
         for i in 0..self.uavs.len() {
@@ -757,9 +842,11 @@ impl Scenario {
             .map(|u| horizontal(&u.start.position_m) + u.speed_mps * self.mission.slot_s * steps)
             .fold(0.0, f64::max);
         let a = &self.airspace;
+        let duration = self.mission.slot_s * steps;
         for (j, n) in self.nodes.iter().enumerate() {
             let q = &n.position_m;
-            let h = std::f64::consts::SQRT_2 * (uav_far + horizontal(q));
+            let moved = n.track.as_ref().map_or(0.0, |t| t.excursion_m(duration));
+            let h = std::f64::consts::SQRT_2 * (uav_far + horizontal(q) + moved);
             let v = (a.z_max_m - q[2]).abs().max((a.z_min_m - q[2]).abs());
             let far = budget.snr_at_sq(h * h + v * v);
             let gap = (a.z_min_m - q[2]).max(q[2] - a.z_max_m);
@@ -812,6 +899,14 @@ impl Model {
             slots: s.mission.slots,
             slot_s: s.mission.slot_s,
             deviation_m: 0.0,
+            world: std::sync::Arc::new(crate::model::world::World {
+                obstacles: s.obstacles.clone(),
+                node_tracks: s.nodes.iter().map(|n| n.track.clone()).collect(),
+                tracks_known: s.planner.node_tracks == NodeTracks::Known,
+            }),
+            frame: crate::model::world::Frame::default(),
+            check_obstacles: false,
+            outage: None,
         }
     }
 

@@ -1,10 +1,12 @@
 //! The TOML schema of scenario files, and errors that name the key and the line.
 
 use super::{
-    Airspace, Channel, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node, PlannerKind,
-    PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
+    Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node,
+    NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
 };
 use crate::model::dynamics::UavState;
+use crate::model::obstacle::{Obstacle, Shape};
+use crate::model::track::{Track, Waypoint};
 use serde::{Deserialize, Serialize};
 use toml::de::{DeTable, DeValue};
 
@@ -25,6 +27,8 @@ struct RawScenario {
     origin: Option<RawOrigin>,
     uav: Vec<RawUav>,
     node: Vec<RawNode>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    obstacle: Vec<RawObstacle>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -60,6 +64,64 @@ struct RawEavesdropping {
     threshold_db: f64,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     schedule: Vec<RawThresholdChange>,
+    #[serde(default = "default_criterion", skip_serializing_if = "is_mean")]
+    criterion: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    outage_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fading_draws: Option<usize>,
+}
+
+fn default_criterion() -> String {
+    Criterion::Mean.name().to_string()
+}
+
+fn is_mean(c: &str) -> bool {
+    c == Criterion::Mean.name()
+}
+
+fn default_node_tracks() -> String {
+    NodeTracks::Known.name().to_string()
+}
+
+fn is_known(c: &str) -> bool {
+    c == NodeTracks::Known.name()
+}
+
+/// A waypoint of a node's track.
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawWaypoint {
+    t_s: f64,
+    position_m: Vec<f64>,
+}
+
+/// A waypoint of an obstacle's track: the offset of its shape.
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawOffset {
+    t_s: f64,
+    offset_m: Vec<f64>,
+}
+
+/// `[[obstacle]]`.
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawObstacle {
+    name: String,
+    kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    footprint_m: Option<Vec<Vec<f64>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    centre_m: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    radius_m: Option<f64>,
+    z_min_m: f64,
+    z_max_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    velocity_mps: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    track: Vec<RawOffset>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -102,6 +164,8 @@ struct RawPlanner {
     margin_m: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
     deviation_m: f64,
+    #[serde(default = "default_node_tracks", skip_serializing_if = "is_known")]
+    node_tracks: String,
 }
 
 /// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
@@ -186,6 +250,147 @@ struct RawNode {
     position_m: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     position_geo: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    velocity_mps: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    track: Vec<RawWaypoint>,
+}
+
+/// [x, y] (z = 0) or [x, y, z].
+fn point_of(v: &[f64]) -> Option<[f64; 3]> {
+    match *v {
+        [x, y] => Some([x, y, 0.0]),
+        [x, y, z] => Some([x, y, z]),
+        _ => None,
+    }
+}
+
+/// A node's track from its `velocity_mps` or `[[node.track]]` (not both), given its position
+/// at t = 0 when it has one.
+fn node_track(j: usize, n: &mut RawNode) -> Result<Option<Track>, ScenarioError> {
+    let key = |f: &str| format!("node[{j}].{f}");
+    match (n.velocity_mps.take(), std::mem::take(&mut n.track)) {
+        (None, w) if w.is_empty() => Ok(None),
+        (Some(_), w) if !w.is_empty() => {
+            Err(ScenarioError::new(key("velocity_mps"), "give `velocity_mps` or `[[node.track]]`, not both"))
+        }
+        (Some(v), _) => {
+            let v = point_of(&v).ok_or_else(|| {
+                ScenarioError::new(key("velocity_mps"), format!("must be [vx, vy] or [vx, vy, vz] in m/s, got {} numbers", v.len()))
+            })?;
+            Ok(Some(Track::Velocity { start_m: [0.0; 3], velocity_mps: v }))
+        }
+        (None, w) => {
+            let mut out = Vec::with_capacity(w.len());
+            for (k, p) in w.into_iter().enumerate() {
+                let position_m = point_of(&p.position_m).ok_or_else(|| {
+                    ScenarioError::new(
+                        format!("node[{j}].track[{k}].position_m"),
+                        format!("must be [x, y] or [x, y, z] in metres, got {} numbers", p.position_m.len()),
+                    )
+                })?;
+                out.push(Waypoint { t_s: p.t_s, position_m });
+            }
+            Ok(Some(Track::Waypoints(out)))
+        }
+    }
+}
+
+fn obstacle_of(k: usize, o: RawObstacle) -> Result<Obstacle, ScenarioError> {
+    let key = |f: &str| format!("obstacle[{k}].{f}");
+    let pair = |f: &str, v: &[f64]| -> Result<[f64; 2], ScenarioError> {
+        match *v {
+            [x, y] => Ok([x, y]),
+            _ => Err(ScenarioError::new(key(f), format!("must be [x, y] in metres, got {} numbers", v.len()))),
+        }
+    };
+    let shape = match o.kind.as_str() {
+        "prism" => {
+            if o.centre_m.is_some() || o.radius_m.is_some() {
+                return Err(ScenarioError::new(key("kind"), "a prism has `footprint_m`, not `centre_m` or `radius_m`"));
+            }
+            let f = o
+                .footprint_m
+                .ok_or_else(|| ScenarioError::new(key("footprint_m"), "missing: a prism needs `footprint_m = [[x, y], …]`"))?;
+            Shape::Prism { footprint_m: f.iter().map(|v| pair("footprint_m", v)).collect::<Result<_, _>>()? }
+        }
+        "cylinder" => {
+            if o.footprint_m.is_some() {
+                return Err(ScenarioError::new(key("kind"), "a cylinder has `centre_m` and `radius_m`, not `footprint_m`"));
+            }
+            let c = o.centre_m.ok_or_else(|| ScenarioError::new(key("centre_m"), "missing: a cylinder needs `centre_m = [x, y]`"))?;
+            let r = o.radius_m.ok_or_else(|| ScenarioError::new(key("radius_m"), "missing: a cylinder needs `radius_m`"))?;
+            Shape::Cylinder { centre_m: pair("centre_m", &c)?, radius_m: r }
+        }
+        other => {
+            return Err(ScenarioError::new(key("kind"), format!("unknown obstacle kind `{other}`; expected prism or cylinder")));
+        }
+    };
+    let track = match (o.velocity_mps, o.track) {
+        (None, w) if w.is_empty() => None,
+        (Some(_), w) if !w.is_empty() => {
+            return Err(ScenarioError::new(key("velocity_mps"), "give `velocity_mps` or `[[obstacle.track]]`, not both"));
+        }
+        (Some(v), _) => Some(Track::Velocity {
+            start_m: [0.0; 3],
+            velocity_mps: point_of(&v).ok_or_else(|| {
+                ScenarioError::new(key("velocity_mps"), format!("must be [vx, vy] or [vx, vy, vz] in m/s, got {} numbers", v.len()))
+            })?,
+        }),
+        (None, w) => Some(Track::Waypoints(
+            w.into_iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    Ok(Waypoint {
+                        t_s: p.t_s,
+                        position_m: point_of(&p.offset_m).ok_or_else(|| {
+                            ScenarioError::new(
+                                format!("obstacle[{k}].track[{i}].offset_m"),
+                                format!("must be [dx, dy] or [dx, dy, dz] in metres, got {} numbers", p.offset_m.len()),
+                            )
+                        })?,
+                    })
+                })
+                .collect::<Result<_, ScenarioError>>()?,
+        )),
+    };
+    Ok(Obstacle { name: o.name, shape, z_min_m: o.z_min_m, z_max_m: o.z_max_m, track })
+}
+
+fn raw_obstacle(o: &Obstacle) -> RawObstacle {
+    let (kind, footprint_m, centre_m, radius_m) = match &o.shape {
+        Shape::Prism { footprint_m } => ("prism", Some(footprint_m.iter().map(|v| v.to_vec()).collect()), None, None),
+        Shape::Cylinder { centre_m, radius_m } => ("cylinder", None, Some(centre_m.to_vec()), Some(*radius_m)),
+    };
+    let (velocity_mps, track) = match &o.track {
+        None => (None, Vec::new()),
+        Some(Track::Velocity { velocity_mps, .. }) => (Some(velocity_mps.to_vec()), Vec::new()),
+        Some(Track::Waypoints(w)) => {
+            (None, w.iter().map(|p| RawOffset { t_s: p.t_s, offset_m: p.position_m.to_vec() }).collect())
+        }
+    };
+    RawObstacle {
+        name: o.name.clone(),
+        kind: kind.to_string(),
+        footprint_m,
+        centre_m,
+        radius_m,
+        z_min_m: o.z_min_m,
+        z_max_m: o.z_max_m,
+        velocity_mps,
+        track,
+    }
+}
+
+fn raw_node(n: &Node) -> RawNode {
+    let (position_m, velocity_mps, track) = match &n.track {
+        None => (Some(n.position_m.to_vec()), None, Vec::new()),
+        Some(Track::Velocity { velocity_mps, .. }) => (Some(n.position_m.to_vec()), Some(velocity_mps.to_vec()), Vec::new()),
+        Some(Track::Waypoints(w)) => {
+            (None, None, w.iter().map(|p| RawWaypoint { t_s: p.t_s, position_m: p.position_m.to_vec() }).collect())
+        }
+    };
+    RawNode { name: n.name.clone(), position_m, position_geo: None, velocity_mps, track }
 }
 
 /// The local position of a UAV or node given as `position_m` or as `position_geo`
@@ -318,21 +523,67 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
         });
     }
     let mut nodes = Vec::with_capacity(raw.node.len());
-    for (j, n) in raw.node.into_iter().enumerate() {
-        let position_m = local_position(
-            &format!("node[{j}]"),
-            n.position_m,
-            n.position_geo,
-            frame.as_ref(),
-            |m| match *m {
-                [x, y] => Some([x, y, 0.0]),
-                [x, y, z] => Some([x, y, z]),
-                _ => None,
-            },
-            "[x, y] or [x, y, z]",
-        )?;
-        nodes.push(Node { name: n.name, position_m });
+    for (j, mut n) in raw.node.into_iter().enumerate() {
+        let track = node_track(j, &mut n)?;
+        let waypoints = matches!(track, Some(Track::Waypoints(_)));
+        // With waypoints the position at t = 0 is the track's; `position_m`, if given, must agree.
+        let given = (n.position_m.is_some() || n.position_geo.is_some() || !waypoints)
+            .then(|| local_position(&format!("node[{j}]"), n.position_m, n.position_geo, frame.as_ref(), point_of, "[x, y] or [x, y, z]"))
+            .transpose()?;
+        let (position_m, track) = match track {
+            Some(Track::Velocity { velocity_mps, .. }) => {
+                let p = given.unwrap_or_default();
+                (p, Some(Track::Velocity { start_m: p, velocity_mps }))
+            }
+            Some(t @ Track::Waypoints(_)) => {
+                let at0 = t.at(0.0);
+                if let Some(p) = given
+                    && crate::model::distance(&p, &at0) > 1e-6
+                {
+                    return Err(ScenarioError::new(
+                        format!("node[{j}].position_m"),
+                        format!("{p:?} is not the track's position at t = 0, {at0:?}: omit it, or give the track's"),
+                    ));
+                }
+                (at0, Some(t))
+            }
+            None => (given.unwrap_or_default(), None),
+        };
+        nodes.push(Node { name: n.name, position_m, track });
     }
+    let obstacles = raw.obstacle.into_iter().enumerate().map(|(k, o)| obstacle_of(k, o)).collect::<Result<_, _>>()?;
+    let criterion = match (raw.eavesdropping.criterion.as_str(), raw.eavesdropping.outage_max) {
+        ("mean", None) => Criterion::Mean,
+        ("mean", Some(_)) => {
+            return Err(ScenarioError::new(
+                "eavesdropping.outage_max",
+                "applies only with criterion = \"outage\"",
+            ));
+        }
+        ("outage", Some(max)) => Criterion::Outage { max },
+        ("outage", None) => {
+            return Err(ScenarioError::new(
+                "eavesdropping.outage_max",
+                "missing: criterion = \"outage\" needs outage_max = ε (e.g. 0.05)",
+            ));
+        }
+        (other, _) => {
+            return Err(ScenarioError::new(
+                "eavesdropping.criterion",
+                format!("unknown criterion `{other}`; expected mean or outage"),
+            ));
+        }
+    };
+    let node_tracks = match raw.planner.node_tracks.as_str() {
+        "known" => NodeTracks::Known,
+        "unknown" => NodeTracks::Unknown,
+        other => {
+            return Err(ScenarioError::new(
+                "planner.node_tracks",
+                format!("unknown value `{other}`; expected known or unknown"),
+            ));
+        }
+    };
     Ok(Scenario {
         name: raw.name,
         mission: MissionParams {
@@ -358,6 +609,8 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
                 .into_iter()
                 .map(|c| ThresholdChange { from_step: c.from_step, threshold_db: c.threshold_db })
                 .collect(),
+            criterion,
+            fading_draws: raw.eavesdropping.fading_draws.unwrap_or(Eavesdropping::DEFAULT_FADING_DRAWS),
         },
         disguise: Disguise { eta: raw.disguise.eta },
         safety: Safety { d_safe_m: raw.safety.d_safe_m },
@@ -373,11 +626,13 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
+            node_tracks,
         },
         execution,
         origin,
         uavs,
         nodes,
+        obstacles,
     })
 }
 
@@ -407,6 +662,10 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
                 .iter()
                 .map(|c| RawThresholdChange { from_step: c.from_step, threshold_db: c.threshold_db })
                 .collect(),
+            criterion: s.eavesdropping.criterion.name().to_string(),
+            outage_max: s.eavesdropping.criterion.outage_max(),
+            fading_draws: (s.eavesdropping.fading_draws != Eavesdropping::DEFAULT_FADING_DRAWS)
+                .then_some(s.eavesdropping.fading_draws),
         },
         disguise: RawDisguise { eta: s.disguise.eta },
         safety: RawSafety { d_safe_m: s.safety.d_safe_m },
@@ -422,6 +681,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
+            node_tracks: s.planner.node_tracks.name().to_string(),
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.
@@ -454,11 +714,8 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
                 mean_distance_min_m: u.mean_distance_min_m,
             })
             .collect(),
-        node: s
-            .nodes
-            .iter()
-            .map(|n| RawNode { name: n.name.clone(), position_m: Some(n.position_m.to_vec()), position_geo: None })
-            .collect(),
+        node: s.nodes.iter().map(raw_node).collect(),
+        obstacle: s.obstacles.iter().map(raw_obstacle).collect(),
     };
     toml::to_string(&raw).unwrap_or_else(|e| format!("# could not write the scenario as TOML: {e}\n"))
 }

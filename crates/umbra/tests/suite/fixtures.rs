@@ -68,6 +68,7 @@ impl Random {
             .map(|j| Node {
                 name: format!("node{}", j + 1),
                 position_m: [1200.0 * v(j + 8) - 600.0, 1200.0 * v(j + 9) - 600.0, 0.0],
+                track: None,
             })
             .collect();
         s.validate().expect("generated scenario is valid");

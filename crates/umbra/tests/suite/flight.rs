@@ -231,7 +231,7 @@ fn segment_sampling_catches_what_slot_instants_miss() {
         mean_distance_min_m: 100.0,
     };
     s.uavs = vec![uav("a", 300.0, 0.0), uav("b", -900.0, 0.0)];
-    s.nodes = vec![Node { name: "q".into(), position_m: [0.0, 0.0, 0.0] }];
+    s.nodes = vec![Node { name: "q".into(), position_m: [0.0, 0.0, 0.0], track: None }];
     s.validate().unwrap();
     let at = |x: f64, y: f64| UavState { position_m: [x, y, 400.0], heading_rad: 0.0 };
     let t = Trajectory { states: vec![vec![at(300.0, 0.0), at(900.0, 0.0)], vec![at(-900.0, 0.0), at(-300.0, 0.0)]] };
