@@ -1,7 +1,8 @@
 //! Verification between slots: the paper's constraints at every fine instant, not only at
 //! slot instants.
 //!
-//! The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t.
+//! The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t, and so
+//! must the obstacles (checked here at every fine instant, and exactly on every segment).
 //! [`evaluate_track`] recomputes the figures over a [`FineTrack`] (what `flight` flew, every
 //! fine step h), and [`evaluate_segments`] does the same for an ideal run by sampling (13)'s
 //! straight segments between slot instants at h: what a slot-only check misses.
@@ -68,6 +69,13 @@ pub struct ContinuousEvaluation {
     /// Fine instants at which (4) or (5) breaks, and (interval, UAV, node) triples breaking
     /// (6): a run's between-slot health in one place (`dynamics` and `start` are 0 here).
     pub violations: ViolationCounts,
+    /// min over fine instants, UAVs and obstacles of the signed distance (O1), m; `None` without
+    /// obstacles.
+    pub min_obstacle_clearance_m: Option<f64>,
+    /// (UAV, segment) pairs whose straight segment enters an obstacle, decided exactly (O2): (13)'s
+    /// segments between slots for an ideal run, the fine steps of a flown track; `None` without
+    /// obstacles.
+    pub obstacle_segments: Option<usize>,
 }
 
 /// The bounds of (1) checked over every fine step of a flown track.
@@ -125,7 +133,33 @@ pub fn evaluate_track(scenario: &Scenario, track: &FineTrack) -> Result<Continuo
     );
     e.source = TrackSource::Flight;
     e.bounds = Some(bounds(scenario, track));
+    e.obstacle_segments = obstacle_segments(scenario, n, track.step_s, |i, k| track.samples[i][k].position_m);
     Ok(e)
+}
+
+/// (UAV, segment) pairs that enter an obstacle, over the `n`-per-slot fine steps of `position`,
+/// whole slot segments at a time when the points between them lie on (13)'s straight segments.
+fn obstacle_segments(
+    scenario: &Scenario,
+    n: usize,
+    step_s: f64,
+    position: impl Fn(usize, usize) -> Point,
+) -> Option<usize> {
+    if scenario.obstacles.is_empty() {
+        return None;
+    }
+    let world = crate::model::Model::new(scenario).world;
+    let total = scenario.mission.total_steps() * n;
+    let mut count = 0;
+    for i in 0..scenario.uavs.len() {
+        for k in 1..=total {
+            let (a, b) = (position(i, k - 1), position(i, k));
+            if world.segment_hit(&a, &b, (k - 1) as f64 * step_s, k as f64 * step_s).is_some() {
+                count += 1;
+            }
+        }
+    }
+    Some(count)
 }
 
 /// Evaluates an ideal run between slots: (13)'s straight segments between consecutive slot
@@ -137,8 +171,11 @@ pub fn evaluate_segments(
 ) -> Result<ContinuousEvaluation, EvaluateError> {
     let n = per_slot.max(1);
     crate::evaluate::check_shape(scenario, trajectory)?;
-    let e =
+    let mut e =
         core(scenario, n, scenario.mission.slot_s / n as f64, |i, k| segment_point(trajectory, i, k, n), |_, _| 0.0);
+    // (13)'s segments whole: one check per UAV and slot.
+    e.obstacle_segments =
+        obstacle_segments(scenario, 1, scenario.mission.slot_s, |i, k| trajectory.states[i][k].position_m);
     Ok(e)
 }
 
@@ -251,6 +288,8 @@ fn core(
         mean_disguise: t.change_sum / step_s / (tf * (uavs * m) as f64), // (7)
         bounds: None,
         violations: t.counts,
+        min_obstacle_clearance_m: t.min_obstacle_clearance_m,
+        obstacle_segments: None,
     }
 }
 

@@ -1,7 +1,8 @@
 //! The evaluator: every metric and constraint margin, from recorded states alone.
 //!
 //! [`evaluate`] takes a scenario and a [`Trajectory`] (what was flown, however it was
-//! planned) and recomputes (3), (7), (9), (10), (11) and (12) at every step, with the
+//! planned) and recomputes (3), (7), (9), (10), (11) and (12) at every step (and the obstacles
+//! and the outage criterion where the scenario has them), with the
 //! per-instant kernel the between-slot checks also use at one sample per slot, plus a check
 //! that each step is one of (13)'s moves and that step 0 is the scenario's start. Every
 //! broken constraint is named ([`Violation`]). Everything Umbra reports comes from here, never
@@ -56,6 +57,31 @@ pub struct Evaluation {
     pub violations: Vec<Violation>,
     /// How long eavesdropping took to begin and to last.
     pub acquisition: Acquisition,
+    /// min over steps, UAVs and obstacles of the signed distance to the obstacle (O1), m
+    /// (negative: inside); `None` without obstacles.
+    pub min_obstacle_clearance_m: Option<f64>,
+    /// Under the outage criterion: the outage probabilities and the decoded fraction.
+    pub outage: Option<OutageEvaluation>,
+}
+
+/// The outage criterion's figures (O8): exact outage probabilities per node and step, and how
+/// often seeded Rician fading draws decode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutageEvaluation {
+    /// ε.
+    pub outage_max: f64,
+    /// Fading draws per step and node.
+    pub fading_draws: usize,
+    /// max over steps and nodes of P(F_j < C).
+    pub max_outage_probability: f64,
+    /// Per node: max over steps of P(F_j < C).
+    pub node_max_outage: Vec<f64>,
+    /// Per node: the share of (step, draw) pairs at which the drawn F_j reaches C.
+    pub node_decoded_fraction: Vec<f64>,
+    /// The share of (step, draw) pairs at which every node's drawn F_j reaches C.
+    pub decoded_fraction: f64,
+    /// P(F_j < C) at steps 1..=K·L, index (step − 1)·M + j.
+    pub per_step: Vec<f64>,
 }
 
 /// When (10) first held, and from when it held for good.
@@ -159,6 +185,11 @@ pub enum EvaluateError {
 }
 
 /// Evaluates a flown trajectory against a scenario. See the [module docs](self).
+///
+/// Node positions are those of their tracks at each step; obstacles are checked at each step
+/// (the segments between steps are [`crate::continuous`]'s). Under the outage criterion a step
+/// meets (10) when every node's exact P(F_j < C) is at most ε, and [`Evaluation::outage`] holds
+/// the probabilities and the decoded fraction of seeded fading draws.
 pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluation, EvaluateError> {
     check_shape(scenario, trajectory)?;
     let model = Model::new(scenario);
@@ -166,7 +197,59 @@ pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluati
     let mut t = tally(scenario, &model, 1, |i, k| states[i][k].position_m);
     let start_matches = check_start(scenario, trajectory, &mut t);
     let dynamics = check_dynamics(&model, trajectory, &mut t);
-    Ok(from_tally(scenario, t, dynamics, start_matches))
+    let outage = scenario.eavesdropping.criterion.outage_max().map(|max| {
+        let (node_decoded_fraction, decoded_fraction) = decoded(scenario, &model, trajectory);
+        OutageEvaluation {
+            outage_max: max,
+            fading_draws: scenario.eavesdropping.fading_draws,
+            max_outage_probability: t.node_max_outage.iter().copied().fold(0.0, f64::max),
+            node_max_outage: t.node_max_outage.clone(),
+            node_decoded_fraction,
+            decoded_fraction,
+            per_step: std::mem::take(&mut t.outage_series),
+        }
+    });
+    let mut e = from_tally(scenario, t, dynamics, start_matches);
+    e.outage = outage;
+    Ok(e)
+}
+
+/// Seeded Rician fading at every step and node (stream: step, node): per node the share of draws
+/// whose F_j reaches C, and the share of (step, draw) pairs at which every node's does.
+fn decoded(scenario: &Scenario, model: &Model, trajectory: &Trajectory) -> (Vec<f64>, f64) {
+    use crate::model::channel::db_to_linear;
+    use crate::rng::{Purpose, Streams};
+    let streams = Streams::new(scenario.mission.seed);
+    let (m, draws) = (model.nodes.len(), scenario.eavesdropping.fading_draws);
+    let gain = crate::model::rician::RicianGain::new(scenario.channel.rician_k, 1.0);
+    let steps = scenario.mission.total_steps();
+    let mut node_ok = vec![0usize; m];
+    let mut joint = 0usize;
+    let mut all = vec![true; draws];
+    let mut terms = vec![0.0; trajectory.states.len()];
+    for step in 1..=steps {
+        let t_s = step as f64 * scenario.mission.slot_s;
+        let c = db_to_linear(scenario.eavesdropping.threshold_db_at(step));
+        all.iter_mut().for_each(|a| *a = true);
+        for j in 0..m {
+            let q = model.world.node_at(j, t_s, &model.nodes[j]);
+            for (t, states) in terms.iter_mut().zip(&trajectory.states) {
+                *t = model.budget.snr(&states[step].position_m, &q); // (3)
+            }
+            let mut rng = streams.rng(Purpose::Fading, step, j);
+            for a in all.iter_mut() {
+                let f: f64 = terms.iter().map(|w| w * gain.sample(&mut rng)).sum();
+                if f >= c {
+                    node_ok[j] += 1;
+                } else {
+                    *a = false;
+                }
+            }
+        }
+        joint += all.iter().filter(|a| **a).count();
+    }
+    let total = (steps * draws) as f64;
+    (node_ok.iter().map(|&k| k as f64 / total).collect(), joint as f64 / total)
 }
 
 fn from_tally(scenario: &Scenario, t: Tally, dynamics: DynamicsCheck, start_matches: bool) -> Evaluation {
@@ -225,6 +308,8 @@ fn from_tally(scenario: &Scenario, t: Tally, dynamics: DynamicsCheck, start_matc
         },
         violation_counts: t.counts,
         violations: t.violations,
+        min_obstacle_clearance_m: t.min_obstacle_clearance_m,
+        outage: None,
     }
 }
 

@@ -39,14 +39,19 @@ pub struct Formation {
     /// m; `None` for one UAV.
     pub separation_margin_m: Option<f64>,
     /// Sum of every shortfall (dB of (10) per node, hundreds of m of (11) per pair and (12)
-    /// per UAV and node): 0 when certified.
+    /// per UAV and node, 1 per circle that meets an obstacle): 0 when certified.
     pub shortfall: f64,
+    /// Every circle's chords keep ε from every obstacle (O3).
+    pub obstacles_clear: bool,
 }
 
 impl Formation {
-    /// Every worst-case margin is non-negative.
+    /// Every worst-case margin is non-negative, and no circle meets an obstacle.
     pub fn is_certified(&self) -> bool {
-        self.snr_margin_db >= 0.0 && self.distance_margin_m >= 0.0 && self.separation_margin_m.is_none_or(|m| m >= 0.0)
+        self.snr_margin_db >= 0.0
+            && self.distance_margin_m >= 0.0
+            && self.separation_margin_m.is_none_or(|m| m >= 0.0)
+            && self.obstacles_clear
     }
 
     /// The smallest margin, with metres counted at 50 m per dB: how far the formation is from
@@ -107,23 +112,49 @@ impl Default for FormationSearch {
     }
 }
 
+/// The threshold increase under which a formation certified for the mean criterion meets the
+/// outage criterion the model plans for: 10·log10 of the single-link factor (O7), dB; 0 under
+/// the mean criterion.
+pub fn outage_margin_db(model: &Model) -> f64 {
+    model.outage.map_or(0.0, |o| {
+        crate::model::channel::linear_to_db(crate::model::outage::single_link_factor(o.rician_k, o.max))
+    })
+}
+
+/// One circle's SNR term at node j at its farthest point from the node's positions, ε farther.
+fn circle_snr(model: &Model, c: &Loiter, j: usize, slack_m: f64) -> f64 {
+    model.budget.snr_at_sq((c.max_distance_to(model.cert_nodes(j)) + slack_m).powi(2))
+}
+
+/// Whether circle `c` of a UAV with kinematics `kin` keeps ε from every obstacle over the next
+/// interval (for ever, for stationary obstacles).
+fn circle_clear(model: &Model, c: &Loiter, kin: &Kinematics, slack_m: f64) -> bool {
+    c.clear_of(&model.world, c.sagitta_m(kin), model.slot_time_s(model.slots), model.slot_time_s(2 * model.slots), slack_m)
+}
+
 /// The worst-case margins of `circles` for a team with kinematics `kin` (for the chords'
-/// sagittas), at threshold `c_db`, with slack `slack_m`; every term from scratch.
+/// sagittas), at threshold `c_db`, with slack `slack_m`; every term from scratch. Moving nodes are
+/// taken over the next interval of the one `model` is set to.
 pub fn certify(model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Formation {
     let mut shortfall = 0.0;
     let mut snr_margin_db = f64::INFINITY;
-    for q in &model.nodes {
-        let f: f64 = circles.iter().map(|c| model.budget.snr_at_sq((c.max_distance_m(q) + slack_m).powi(2))).sum();
+    for j in 0..model.nodes.len() {
+        let f: f64 = circles.iter().map(|c| circle_snr(model, c, j, slack_m)).sum();
         let m = linear_to_db(f) - c_db; // (10) at the circles' farthest points
         snr_margin_db = snr_margin_db.min(m);
         shortfall += (-m).max(0.0);
     }
     let mut distance_margin_m = f64::INFINITY;
-    for (c, d) in circles.iter().zip(&model.mean_distance_min_m) {
-        for q in &model.nodes {
-            let m = c.min_distance_m(q) - slack_m - d; // (12) at the circle's nearest point
+    let mut obstacles_clear = true;
+    for ((c, d), kin) in circles.iter().zip(&model.mean_distance_min_m).zip(&model.kinematics) {
+        for j in 0..model.nodes.len() {
+            let m = c.min_distance_to(model.cert_nodes(j)) - slack_m - d; // (12) at the circle's nearest point
             distance_margin_m = distance_margin_m.min(m);
             shortfall += (-m).max(0.0) / 100.0;
+        }
+        if !circle_clear(model, c, kin, slack_m) {
+            obstacles_clear = false;
+            shortfall += 1.0;
         }
     }
     let sag: Vec<f64> = circles.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
@@ -143,6 +174,7 @@ pub fn certify(model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Fo
         distance_margin_m,
         separation_margin_m: sep,
         shortfall,
+        obstacles_clear,
     }
 }
 
@@ -160,7 +192,7 @@ fn shape(kin: &Kinematics, turn: Choice) -> Option<Loiter> {
 /// 3000 per altitude) at the floor, the middle and the ceiling of the band; and the grid step.
 fn grid(s: &Scenario, model: &Model, c_db: f64) -> (Vec<Point>, f64) {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for q in &model.nodes {
+    for q in (0..model.nodes.len()).flat_map(|j| model.cert_nodes(j)) {
         for a in 0..2 {
             lo[a] = lo[a].min(q[a]);
             hi[a] = hi[a].max(q[a]);
@@ -192,6 +224,8 @@ struct Others {
     distance: (f64, f64),
     /// The other pairs' (11) shortfall and worst margin.
     separation: (f64, f64),
+    /// The other circles' obstacle shortfall, and whether they are all clear.
+    obstacles: (f64, bool),
 }
 
 impl Others {
@@ -199,11 +233,15 @@ impl Others {
         let n = circles.len();
         let mut snr = vec![0.0; model.nodes.len()];
         let mut distance = (0.0, f64::INFINITY);
+        let mut obstacles = (0.0, true);
         for (h, c) in circles.iter().enumerate().filter(|(h, _)| *h != i) {
-            for (j, q) in model.nodes.iter().enumerate() {
-                snr[j] += model.budget.snr_at_sq((c.max_distance_m(q) + slack_m).powi(2));
-                let m = c.min_distance_m(q) - slack_m - model.mean_distance_min_m[h];
+            for j in 0..model.nodes.len() {
+                snr[j] += circle_snr(model, c, j, slack_m);
+                let m = c.min_distance_to(model.cert_nodes(j)) - slack_m - model.mean_distance_min_m[h];
                 distance = (distance.0 + (-m).max(0.0) / 100.0, distance.1.min(m));
+            }
+            if !circle_clear(model, c, &model.kinematics[h], slack_m) {
+                obstacles = (obstacles.0 + 1.0, false);
             }
         }
         let mut separation = (0.0, f64::INFINITY);
@@ -215,7 +253,7 @@ impl Others {
                 }
             }
         }
-        Self { snr, distance, separation }
+        Self { snr, distance, separation, obstacles }
     }
 
     /// The team's figures with UAV i on `c` (its sagitta `sag_i`): a [`Formation`] without its
@@ -231,15 +269,20 @@ impl Others {
         c_db: f64,
         slack_m: f64,
     ) -> Formation {
-        let mut shortfall = self.distance.0 + self.separation.0;
+        let mut shortfall = self.distance.0 + self.separation.0 + self.obstacles.0;
         let mut snr_margin_db = f64::INFINITY;
         let mut distance_margin_m = self.distance.1;
-        for (j, q) in model.nodes.iter().enumerate() {
-            let f = self.snr[j] + model.budget.snr_at_sq((c.max_distance_m(q) + slack_m).powi(2));
+        let mut obstacles_clear = self.obstacles.1;
+        if !circle_clear(model, c, &model.kinematics[i], slack_m) {
+            obstacles_clear = false;
+            shortfall += 1.0;
+        }
+        for j in 0..model.nodes.len() {
+            let f = self.snr[j] + circle_snr(model, c, j, slack_m);
             let m = linear_to_db(f) - c_db; // (10)
             snr_margin_db = snr_margin_db.min(m);
             shortfall += (-m).max(0.0);
-            let d = c.min_distance_m(q) - slack_m - model.mean_distance_min_m[i]; // (12)
+            let d = c.min_distance_to(model.cert_nodes(j)) - slack_m - model.mean_distance_min_m[i]; // (12)
             distance_margin_m = distance_margin_m.min(d);
             shortfall += (-d).max(0.0) / 100.0;
         }
@@ -257,6 +300,7 @@ impl Others {
             distance_margin_m,
             separation_margin_m: sep,
             shortfall,
+            obstacles_clear,
         }
     }
 }
@@ -274,13 +318,15 @@ pub fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearc
     let sag: Vec<f64> = shapes.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
     let (points, step) = grid(s, model, c_db);
     let at = |i: usize, p: &Point| Loiter { centre: [p[0], p[1]], z_m: p[2], ..shapes[i] };
+    let m_nodes = model.nodes.len();
     let own_ok = |i: usize, c: &Loiter| {
-        model.nodes.iter().all(|q| c.min_distance_m(q) - opts.slack_m >= model.mean_distance_min_m[i])
+        (0..m_nodes).all(|j| c.min_distance_to(model.cert_nodes(j)) - opts.slack_m >= model.mean_distance_min_m[i])
     };
     let streams = Streams::new(opts.seed);
     let centroid = {
-        let m = model.nodes.len() as f64;
-        [model.nodes.iter().map(|q| q[0]).sum::<f64>() / m, model.nodes.iter().map(|q| q[1]).sum::<f64>() / m]
+        let m = m_nodes as f64;
+        let first = |j: usize| model.cert_nodes(j)[0];
+        [(0..m_nodes).map(|j| first(j)[0]).sum::<f64>() / m, (0..m_nodes).map(|j| first(j)[1]).sum::<f64>() / m]
     };
     let per_restart = 4.0 * n as f64 * points.len() as f64 * (model.nodes.len() + n) as f64;
     let restarts = opts.restarts.min((1.5e8 / per_restart) as usize);
@@ -290,7 +336,7 @@ pub fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearc
         if restart == 0 {
             // Each UAV where its own worst SNR is largest among the centres meeting (12).
             for i in 0..n {
-                let own = |c: &Loiter| model.nodes.iter().map(|q| c.max_distance_m(q)).fold(0.0, f64::max);
+                let own = |c: &Loiter| (0..m_nodes).map(|j| c.max_distance_to(model.cert_nodes(j))).fold(0.0, f64::max);
                 let c = points
                     .iter()
                     .map(|p| at(i, p))

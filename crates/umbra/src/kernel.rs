@@ -8,10 +8,11 @@
 //! [`sweep`] computes every figure at every instant in order and hands each instant to a
 //! visitor; [`Tally`] is the visitor that aggregates them into a run's figures.
 
-use crate::model::channel::linear_to_db;
+use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::disguise::{bearing, slot_change};
+use crate::model::outage::{chernoff_bound, outage_probability};
 use crate::model::{Model, Point, distance, distance_sq};
-use crate::scenario::Scenario;
+use crate::scenario::{Criterion, Scenario};
 
 /// The most violations an evaluation lists one by one (it counts them all).
 pub const MAX_LISTED_VIOLATIONS: usize = 1000;
@@ -35,6 +36,15 @@ pub(crate) struct Instant<'b> {
     /// η·|Δα_ij| + |Δd_ij| since instant k − 1, index i·M + j (0 at k = 0): (7) times the
     /// sampling step.
     pub change: &'b [f64],
+    /// Under the outage criterion, P(F_j < C) per node (O5); between slots, where the Chernoff
+    /// bound (O6) already shows it at most ε, that bound. Empty under the mean criterion.
+    pub outage: &'b [f64],
+    /// The UAV closest to (or deepest inside) an obstacle: (signed distance (O1), UAV, obstacle);
+    /// `None` without obstacles.
+    pub obstacle: Option<(f64, usize, usize)>,
+    /// Per UAV, its smallest signed distance to any obstacle and that obstacle (empty without
+    /// obstacles).
+    pub clearances: &'b [(f64, usize)],
 }
 
 /// Computes every figure at instants 0..=K·L·n of `scenario`, with `position(i, k)` the
@@ -53,14 +63,51 @@ pub(crate) fn sweep(
     let mut dist = vec![0.0; uavs * m];
     let mut change = vec![0.0; uavs * m];
     let mut prev: Vec<(f64, f64)> = vec![(0.0, 0.0); uavs * m];
+    let world = &model.world;
+    let moving = world.has_moving_nodes();
+    let mut nodes: Vec<Point> = model.nodes.clone();
+    let outage_max = scenario.eavesdropping.criterion.outage_max();
+    let rician_k = scenario.channel.rician_k;
+    let mut outage = vec![0.0; if outage_max.is_some() { m } else { 0 }];
+    let mut terms = vec![0.0; uavs];
+    let mut clearances: Vec<(f64, usize)> = Vec::new();
+    let step_s = scenario.mission.slot_s / n as f64;
     for k in 0..=total {
         for (i, p) in positions.iter_mut().enumerate() {
             *p = position(i, k);
         }
         let step = k.div_ceil(n);
-        for (j, q) in model.nodes.iter().enumerate() {
-            snr_db[j] = linear_to_db(model.budget.combined(&positions, q)); // (3)
+        let threshold_db = scenario.eavesdropping.threshold_db_at(step.max(1));
+        let t_s = k as f64 * step_s;
+        if moving {
+            for (j, q) in nodes.iter_mut().enumerate() {
+                *q = world.node_at(j, t_s, &model.nodes[j]);
+            }
         }
+        for (j, q) in nodes.iter().enumerate() {
+            snr_db[j] = linear_to_db(model.budget.combined(&positions, q)); // (3)
+            if let Some(max) = outage_max {
+                for (t, p) in terms.iter_mut().zip(&positions) {
+                    *t = model.budget.snr(p, q);
+                }
+                let c = db_to_linear(threshold_db);
+                // (O8): exact at slots; between them the bound decides where it suffices.
+                outage[j] = if n > 1 && chernoff_bound(&terms, rician_k, c) <= max {
+                    chernoff_bound(&terms, rician_k, c)
+                } else {
+                    outage_probability(&terms, rician_k, c)
+                };
+            }
+        }
+        if world.has_obstacles() {
+            clearances.clear();
+            clearances.extend(positions.iter().map(|p| world.clearance(p, t_s).unwrap_or((f64::INFINITY, 0))));
+        }
+        let obstacle = clearances
+            .iter()
+            .enumerate()
+            .map(|(i, &(d, o))| (d, i, o))
+            .fold(None, |b: Option<(f64, usize, usize)>, c| if b.is_none_or(|b| c.0 < b.0) { Some(c) } else { b });
         let mut closest: Option<(f64, usize, usize)> = None;
         for i in 0..uavs {
             for h in 0..i {
@@ -71,7 +118,7 @@ pub(crate) fn sweep(
             }
         }
         for (i, p) in positions.iter().enumerate() {
-            for (j, q) in model.nodes.iter().enumerate() {
+            for (j, q) in nodes.iter().enumerate() {
                 let next = bearing(p, q);
                 let ij = i * m + j;
                 change[ij] = if k == 0 { 0.0 } else { slot_change(model.eta, prev[ij], next) }; // (7)
@@ -82,12 +129,15 @@ pub(crate) fn sweep(
         visit(&Instant {
             k,
             step,
-            threshold_db: scenario.eavesdropping.threshold_db_at(step.max(1)),
+            threshold_db,
             positions: &positions,
             snr_db: &snr_db,
             closest: closest.map(|(d2, i, h)| (d2.sqrt(), i, h)), // (11)
             distance: &dist,
             change: &change,
+            outage: &outage,
+            obstacle,
+            clearances: &clearances,
         });
     }
 }
@@ -142,6 +192,30 @@ pub enum Violation {
         /// The altitude is outside [Z_min, Z_max].
         outside_band: bool,
     },
+    /// Under the outage criterion: P(F_j < C) > ε at an instant (O8).
+    Outage {
+        /// The step (slot) it belongs to.
+        step: usize,
+        /// Instant index.
+        instant: usize,
+        /// Node index.
+        node: usize,
+        /// P(F_j < C) (between slots, where only the bound was needed, the bound).
+        probability: f64,
+    },
+    /// A UAV strictly inside an obstacle at an instant (O1).
+    Obstacle {
+        /// The step (slot) it belongs to.
+        step: usize,
+        /// Instant index.
+        instant: usize,
+        /// UAV index.
+        uav: usize,
+        /// Obstacle index.
+        obstacle: usize,
+        /// Its signed distance to the obstacle, m (negative: minus the depth).
+        clearance_m: f64,
+    },
     /// Step 0 is not the scenario's start state.
     Start {
         /// UAV index.
@@ -166,12 +240,14 @@ pub struct ViolationCounts {
     pub dynamics: usize,
     /// UAVs whose step 0 is not the scenario's start (slot evaluation only).
     pub start: usize,
+    /// Instants at which some UAV is strictly inside an obstacle.
+    pub obstacle: usize,
 }
 
 impl ViolationCounts {
     /// The sum of all counts: 0 for a healthy run.
     pub fn total(&self) -> usize {
-        self.eavesdropping + self.safety + self.mean_distance + self.dynamics + self.start
+        self.eavesdropping + self.safety + self.mean_distance + self.dynamics + self.start + self.obstacle
     }
 }
 
@@ -188,12 +264,15 @@ pub(crate) struct IntervalTally {
     pub min_mean_distance_margin_m: f64,
     /// Instants at which (10) holds for every node.
     pub eavesdropping_instants: usize,
+    /// Instants at which some UAV is inside an obstacle.
+    pub obstacle_instants: usize,
 }
 
 /// Aggregates [`sweep`]'s instants t > 0 into a run's figures.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Tally {
     per_interval: usize,
+    per_slot: usize,
     m: usize,
     d_safe_m: f64,
     mean_distance_min_m: Vec<f64>,
@@ -223,6 +302,15 @@ pub(crate) struct Tally {
     pub first_eavesdropping_instant: Option<usize>,
     /// The last instant at which some node has F_j < C.
     pub last_lapse_instant: Option<usize>,
+    /// min over instants, UAVs and obstacles of the signed distance (O1), m; `None` without
+    /// obstacles.
+    pub min_obstacle_clearance_m: Option<f64>,
+    /// Under the outage criterion, per node: the largest P(F_j < C) over instants.
+    pub node_max_outage: Vec<f64>,
+    /// Under the outage criterion at one sample per slot: P(F_j < C) at steps 1..=K·L, index
+    /// (step − 1)·M + j.
+    pub outage_series: Vec<f64>,
+    criterion: Criterion,
     sums: Vec<f64>,
 }
 
@@ -232,6 +320,7 @@ impl Tally {
         let (uavs, m) = (model.uav_count(), model.nodes.len());
         Self {
             per_interval: scenario.mission.slots * n,
+            per_slot: n,
             m,
             d_safe_m: model.d_safe_m,
             mean_distance_min_m: model.mean_distance_min_m.clone(),
@@ -248,6 +337,10 @@ impl Tally {
             violations: Vec::new(),
             first_eavesdropping_instant: None,
             last_lapse_instant: None,
+            min_obstacle_clearance_m: None,
+            node_max_outage: vec![0.0; m],
+            outage_series: Vec::new(),
+            criterion: scenario.eavesdropping.criterion,
             sums: vec![0.0; uavs * m],
         }
     }
@@ -263,7 +356,11 @@ impl Tally {
         match v {
             Violation::Dynamics { .. } => self.counts.dynamics += 1,
             Violation::Start { .. } => self.counts.start += 1,
-            Violation::Eavesdropping { .. } | Violation::Safety { .. } | Violation::MeanDistance { .. } => {}
+            Violation::Eavesdropping { .. }
+            | Violation::Safety { .. }
+            | Violation::MeanDistance { .. }
+            | Violation::Outage { .. }
+            | Violation::Obstacle { .. } => {}
         }
         self.list(v);
     }
@@ -281,6 +378,7 @@ impl Tally {
                 min_separation_m: None,
                 min_mean_distance_margin_m: f64::INFINITY,
                 eavesdropping_instants: 0,
+                obstacle_instants: 0,
             });
         }
         self.instants += 1;
@@ -292,11 +390,37 @@ impl Tally {
                 let margin = s - at.threshold_db; // (10)
                 self.node_min_margin_db[j] = self.node_min_margin_db[j].min(margin);
                 iv.min_snr_margin_db = iv.min_snr_margin_db.min(margin);
-                if margin >= 0.0 {
+                let ok = match self.criterion {
+                    Criterion::Outage { max } => {
+                        let p = at.outage[j];
+                        self.node_max_outage[j] = self.node_max_outage[j].max(p);
+                        if p > max {
+                            broken.push(Violation::Outage { step: at.step, instant: at.k, node: j, probability: p });
+                        }
+                        p <= max // (O8)
+                    }
+                    _ => {
+                        if margin < 0.0 {
+                            broken.push(Violation::Eavesdropping {
+                                step: at.step,
+                                instant: at.k,
+                                node: j,
+                                margin_db: margin,
+                            });
+                        }
+                        margin >= 0.0
+                    }
+                };
+                if ok {
                     self.node_ok[j] += 1;
                 } else {
                     all_ok = false;
-                    broken.push(Violation::Eavesdropping { step: at.step, instant: at.k, node: j, margin_db: margin });
+                }
+            }
+            if let Some((d, _, _)) = at.obstacle {
+                self.min_obstacle_clearance_m = Some(self.min_obstacle_clearance_m.map_or(d, |c: f64| c.min(d)));
+                if d < 0.0 {
+                    iv.obstacle_instants += 1;
                 }
             }
             if all_ok {
@@ -336,6 +460,17 @@ impl Tally {
                 }
             }
         }
+        if at.obstacle.is_some_and(|(d, _, _)| d < 0.0) {
+            self.counts.obstacle += 1;
+            for (uav, &(d, obstacle)) in at.clearances.iter().enumerate() {
+                if d < 0.0 {
+                    broken.push(Violation::Obstacle { step: at.step, instant: at.k, uav, obstacle, clearance_m: d });
+                }
+            }
+        }
+        if !at.outage.is_empty() && self.per_slot == 1 {
+            self.outage_series.extend_from_slice(at.outage);
+        }
         for v in broken {
             self.list(v);
         }
@@ -371,6 +506,7 @@ impl Tally {
         iv.eavesdropping_instants == self.per_interval
             && iv.min_separation_m.is_none_or(|d| d >= self.d_safe_m)
             && iv.min_mean_distance_margin_m >= 0.0
+            && iv.obstacle_instants == 0
     }
 
     /// min over instants and nodes of 10·log10 F_j − C, dB.

@@ -174,6 +174,18 @@ struct Metrics<'a> {
     ingress_intervals: Option<usize>,
     lapses: Option<Vec<serde_json::Value>>,
     start_matches_scenario: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_obstacle_clearance_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    criterion: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    outage_max: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_outage_probability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    decoded_fraction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fading_draws: Option<usize>,
     violations: Counts,
     #[serde(skip_serializing_if = "Option::is_none")]
     continuous: Option<Continuous<'a>>,
@@ -190,17 +202,21 @@ struct Counts {
     mean_distance: usize,
     dynamics: usize,
     start: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    obstacle: Option<usize>,
     total: usize,
 }
 
 impl Counts {
-    fn of(c: &crate::evaluate::ViolationCounts) -> Self {
+    /// The counts; `obstacle` only for a scenario with obstacles.
+    fn of(c: &crate::evaluate::ViolationCounts, obstacles: bool) -> Self {
         Self {
             eavesdropping: c.eavesdropping,
             safety: c.safety,
             mean_distance: c.mean_distance,
             dynamics: c.dynamics,
             start: c.start,
+            obstacle: obstacles.then_some(c.obstacle),
             total: c.total(),
         }
     }
@@ -228,6 +244,13 @@ fn violation_json(s: &Scenario, v: &crate::evaluate::Violation) -> serde_json::V
         Violation::Start { uav: i, position_error_m, heading_error_rad } => serde_json::json!({
             "constraint": "start", "uav": uav(i), "position_error_m": position_error_m, "heading_error_rad": heading_error_rad
         }),
+        Violation::Outage { step, node: j, probability, .. } => serde_json::json!({
+            "constraint": "outage", "step": step, "node": node(j), "outage_probability": probability
+        }),
+        Violation::Obstacle { step, uav: i, obstacle, clearance_m, .. } => serde_json::json!({
+            "constraint": "obstacle", "step": step, "uav": uav(i),
+            "obstacle": s.obstacles.get(obstacle).map_or("?", |o| o.name.as_str()), "clearance_m": clearance_m
+        }),
     }
 }
 
@@ -244,6 +267,10 @@ pub struct Continuous<'a> {
     min_mean_distance_margin_m: f64,
     mean_disguise: f64,
     bounds: Option<Bounds>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_obstacle_clearance_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    obstacle_segments: Option<usize>,
     violations: Counts,
 }
 
@@ -278,7 +305,9 @@ impl<'a> Continuous<'a> {
                 max_z_m: b.max_z_m,
                 violations: b.violations,
             }),
-            violations: Counts::of(&c.violations),
+            min_obstacle_clearance_m: c.min_obstacle_clearance_m,
+            obstacle_segments: c.obstacle_segments,
+            violations: Counts::of(&c.violations, c.obstacle_segments.is_some()),
         }
     }
 }
@@ -302,6 +331,10 @@ struct PerNode<'a> {
     name: &'a str,
     eavesdropping_ratio: f64,
     min_snr_margin_db: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_outage_probability: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    decoded_fraction: Option<f64>,
 }
 
 /// metrics.json: every figure from the evaluator, plus what produced it, and the
@@ -353,10 +386,13 @@ pub fn metrics_json(
             .nodes
             .iter()
             .zip(&eval.nodes)
-            .map(|(n, e)| PerNode {
+            .enumerate()
+            .map(|(j, (n, e))| PerNode {
                 name: &n.name,
                 eavesdropping_ratio: e.eavesdropping_ratio,
                 min_snr_margin_db: e.min_snr_margin_db,
+                max_outage_probability: eval.outage.as_ref().map(|o| o.node_max_outage[j]),
+                decoded_fraction: eval.outage.as_ref().map(|o| o.node_decoded_fraction[j]),
             })
             .collect(),
         execution: record.map_or("external", |r| r.execution.name()),
@@ -373,11 +409,38 @@ pub fn metrics_json(
                 .collect()
         }),
         start_matches_scenario: eval.start_matches,
-        violations: Counts::of(&eval.violation_counts),
+        min_obstacle_clearance_m: eval.min_obstacle_clearance_m,
+        criterion: eval.outage.as_ref().map(|_| scenario.eavesdropping.criterion.name()),
+        outage_max: eval.outage.as_ref().map(|o| o.outage_max),
+        max_outage_probability: eval.outage.as_ref().map(|o| o.max_outage_probability),
+        decoded_fraction: eval.outage.as_ref().map(|o| o.decoded_fraction),
+        fading_draws: eval.outage.as_ref().map(|o| o.fading_draws),
+        violations: Counts::of(&eval.violation_counts, !scenario.obstacles.is_empty()),
         continuous: continuous.map(Continuous::of),
         violation_list: record.is_none().then(|| eval.violations.iter().map(|v| violation_json(scenario, v)).collect()),
     };
     Ok(serde_json::to_string_pretty(&m)? + "\n")
+}
+
+/// The header of outage.csv, exactly.
+pub const OUTAGE_HEADER: [&str; 4] = ["step", "t_s", "node", "outage_probability"];
+
+/// outage.csv (outage criterion only): P(F_j < C) at every step 1..=K·L and node, step-major.
+pub fn outage_csv(scenario: &Scenario, eval: &Evaluation) -> Result<Option<Vec<u8>>> {
+    let Some(o) = &eval.outage else { return Ok(None) };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(OUTAGE_HEADER)?;
+    let m = scenario.nodes.len();
+    for (k, p) in o.per_step.iter().enumerate() {
+        let step = k / m + 1;
+        w.write_record([
+            step.to_string(),
+            num(step as f64 * scenario.mission.slot_s),
+            scenario.nodes[k % m].name.clone(),
+            num(*p),
+        ])?;
+    }
+    Ok(Some(w.into_inner()?))
 }
 
 /// The header of intervals.csv, exactly.
@@ -460,6 +523,7 @@ pub fn timing_json(record: &MissionRecord, threads: usize) -> Result<String> {
 
 /// Every file `umbra run` writes for a flown mission, as (name, bytes), in the order listed in
 /// the README: trajectory.csv, track.csv (`flight` only), metrics.json, intervals.csv,
+/// outage.csv (outage criterion only),
 /// timing.json (`threads`: the planner's worker threads) and scenario.toml. Figures, the report
 /// and the [`super::OUTPUT_MARKER`] are the writer's.
 pub fn run_files(
@@ -475,6 +539,9 @@ pub fn run_files(
     }
     files.push(("metrics.json", metrics_json(scenario, eval, Some(record), Some(continuous))?.into_bytes()));
     files.push(("intervals.csv", intervals_csv(scenario, eval, record)?));
+    if let Some(bytes) = outage_csv(scenario, eval)? {
+        files.push(("outage.csv", bytes));
+    }
     files.push(("timing.json", timing_json(record, threads)?.into_bytes()));
     files.push(("scenario.toml", scenario.to_toml_string().into_bytes()));
     Ok(files)

@@ -53,6 +53,26 @@ pub fn path_objective(eta: f64, mean_distance_min_m: f64, path: &[Point], nodes:
     total / mean_distance_min_m // (9)
 }
 
+/// [`path_objective`] with nodes that move: `nodes_at(l)` holds the nodes at path point l, so
+/// that each change of (9) is between the UAV–node geometry of consecutive slots.
+pub fn path_objective_along<'a>(
+    eta: f64,
+    mean_distance_min_m: f64,
+    path: &[Point],
+    nodes_at: impl Fn(usize) -> &'a [Point],
+) -> f64 {
+    let mut total = 0.0;
+    for j in 0..nodes_at(0).len() {
+        let mut prev = bearing(&path[0], &nodes_at(0)[j]);
+        for (l, p) in path.iter().enumerate().skip(1) {
+            let next = bearing(p, &nodes_at(l)[j]);
+            total += slot_change(eta, prev, next);
+            prev = next;
+        }
+    }
+    total / mean_distance_min_m // (9)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -103,11 +103,29 @@ impl Model {
         self.frame.start_s + l as f64 * self.slot_s
     }
 
-    /// Makes this model plan the interval whose slot 0 is mission step `first_step − 1`: the
+    /// Makes this model plan the interval whose first slot is mission step `first_step`: the
     /// frame of node positions (known or predicted) and the clock of moving obstacles.
     pub fn set_interval(&mut self, first_step: usize) {
         let start_s = first_step.saturating_sub(1) as f64 * self.slot_s;
         self.frame = self.world.frame(&self.nodes, start_s, self.slots, self.slot_s);
+        self.frame.first_step = first_step;
+    }
+
+    /// Whether planning the interval of `first_step` needs [`Model::set_interval`] first: something
+    /// moves, and the frame is another interval's.
+    pub fn needs_interval(&self, first_step: usize) -> bool {
+        self.world.moves() && self.frame.first_step != first_step
+    }
+
+    /// This model set to the interval of `first_step`, borrowed when nothing needs to change.
+    pub fn at_interval(&self, first_step: usize) -> std::borrow::Cow<'_, Model> {
+        if self.needs_interval(first_step) {
+            let mut m = self.clone();
+            m.set_interval(first_step);
+            std::borrow::Cow::Owned(m)
+        } else {
+            std::borrow::Cow::Borrowed(self)
+        }
     }
 
     /// Whether a straight segment of (13) in slot l (1..=L) of the interval being planned, from

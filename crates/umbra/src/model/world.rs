@@ -28,6 +28,8 @@ pub struct World {
 /// The nodes as a planner sees them over one interval (empty vectors: stationary nodes).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Frame {
+    /// The mission step of the interval's first slot (0: no interval set).
+    pub first_step: usize,
     /// Time of the interval's slot 0, s.
     pub start_s: f64,
     /// Node positions at slots 0..=L of the interval, index l·M + j; empty when every node is
@@ -50,6 +52,11 @@ impl World {
     /// Whether there is any obstacle.
     pub fn has_obstacles(&self) -> bool {
         !self.obstacles.is_empty()
+    }
+
+    /// Whether anything moves (a node or an obstacle): planning then depends on the interval.
+    pub fn moves(&self) -> bool {
+        self.has_moving_nodes() || self.obstacles.iter().any(Obstacle::is_moving)
     }
 
     /// Node j's position at time `t_s` (`fixed`: its position when it has no track).
@@ -135,7 +142,7 @@ impl World {
                 breaks.push((l, (t - t0) / slot_s, (0..m).map(|j| at(j, t)).collect()));
             }
         }
-        Frame { start_s, nodes, windows, breaks }
+        Frame { first_step: 0, start_s, nodes, windows, breaks }
     }
 }
 

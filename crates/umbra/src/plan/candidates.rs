@@ -20,7 +20,7 @@
 use super::ops::{NoOps, Ops};
 use super::{IntervalPlan, PlanClaim, PlanStatus};
 use crate::model::channel::linear_to_db;
-use crate::model::disguise::path_objective;
+use crate::model::disguise::{path_objective, path_objective_along};
 use crate::model::dynamics::{Control, UavState};
 use crate::model::{Model, Point, distance_sq};
 use std::cmp::Ordering;
@@ -44,6 +44,9 @@ pub struct Candidate {
     pub start_m: Point,
     /// min_j (mean_l d_ij − D_i): the (12) margin, m.
     pub mean_distance_margin_m: f64,
+    /// Every slot's segment keeps ρ from every obstacle (O2); true when the model does not check
+    /// obstacles.
+    pub obstacle_clear: bool,
 }
 
 impl Candidate {
@@ -98,7 +101,12 @@ impl Candidate {
         points.push(start.position_m);
         points.extend(states.iter().map(|s| s.position_m));
         let d_min = model.mean_distance_min_m[uav];
-        let objective = if with_objective { path_objective(model.eta, d_min, &points, &model.nodes) } else { 0.0 };
+        let moving = !model.frame.nodes.is_empty();
+        let objective = match (with_objective, moving) {
+            (false, _) => 0.0,
+            (true, false) => path_objective(model.eta, d_min, &points, &model.nodes),
+            (true, true) => path_objective_along(model.eta, d_min, &points, |l| model.nodes_at(l)),
+        };
         let rho = model.deviation_m;
         let term = |p: &Point, q: &Point| {
             if rho > 0.0 {
@@ -110,20 +118,49 @@ impl Candidate {
         };
         let m = model.nodes.len();
         let mut snr = Vec::with_capacity(states.len() * m);
-        for s in &states {
-            snr.extend(model.nodes.iter().map(|q| term(&s.position_m, q))); // (3)
+        for (l, s) in states.iter().enumerate() {
+            snr.extend(model.nodes_at(l + 1).iter().map(|q| term(&s.position_m, q))); // (3)
         }
         let mut snr_low = Vec::with_capacity(snr.len());
-        snr_low.extend(model.nodes.iter().zip(&snr).map(|(q, s)| s.min(term(&start.position_m, q))));
+        snr_low.extend(model.nodes_at(0).iter().zip(&snr).map(|(q, s)| s.min(term(&start.position_m, q))));
         for l in 1..states.len() {
             snr_low.extend((0..m).map(|j| snr[l * m + j].min(snr[(l - 1) * m + j]))); // (4) over the slot
         }
-        let mean_distance_margin_m = model
-            .nodes
-            .iter()
-            .map(|q| crate::model::constraints::mean_distance_m(&points[1..], q) - rho - d_min) // (12)
-            .fold(f64::INFINITY, f64::min);
-        Self { states, controls, objective, snr, snr_low, start_m: start.position_m, mean_distance_margin_m }
+        // Where a node track turns inside a slot, the relative motion bends: the distance is
+        // convex on each side, so the turn is one more place its maximum may be.
+        for (l, frac, at) in model.frame.breaks.iter().filter(|b| b.0 <= states.len()) {
+            let (a, b) = (&points[l - 1], &points[*l]);
+            let p = [0, 1, 2].map(|x| a[x] + frac * (b[x] - a[x]));
+            for (j, q) in at.iter().enumerate() {
+                let e = &mut snr_low[(l - 1) * m + j];
+                *e = e.min(term(&p, q));
+            }
+        }
+        let mean_distance_margin_m = if moving {
+            (0..m)
+                .map(|j| {
+                    let sum: f64 = (1..points.len()).map(|l| crate::model::distance(&points[l], &model.nodes_at(l)[j])).sum();
+                    sum / (points.len() - 1) as f64 - rho - d_min // (12)
+                })
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            model
+                .nodes
+                .iter()
+                .map(|q| crate::model::constraints::mean_distance_m(&points[1..], q) - rho - d_min) // (12)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let obstacle_clear = (1..points.len()).all(|l| model.slot_clear(l, &points[l - 1], &points[l], rho));
+        Self {
+            states,
+            controls,
+            objective,
+            snr,
+            snr_low,
+            start_m: start.position_m,
+            mean_distance_margin_m,
+            obstacle_clear,
+        }
     }
 }
 
@@ -138,6 +175,9 @@ pub struct Score {
     pub mean_distance_margin_m: f64,
     /// (9).
     pub objective: f64,
+    /// Every candidate keeps clear of every obstacle (O2) (always, for planners that leave
+    /// obstacles to the evaluator).
+    pub obstacle_clear: bool,
     /// d_safe, kept to judge (11).
     d_safe_m: f64,
 }
@@ -158,16 +198,17 @@ impl Score {
         self.mean_distance_margin_m >= 0.0
     }
 
-    /// (10), (11) and (12) all hold.
+    /// (10), (11) and (12) all hold, and no obstacle is entered.
     pub fn is_feasible(&self) -> bool {
-        self.meets_eavesdropping() && self.meets_safety() && self.meets_mean_distance()
+        self.meets_eavesdropping() && self.meets_safety() && self.meets_mean_distance() && self.obstacle_clear
     }
 
-    /// Compares fallbacks: the smaller shortfall on (10) first, then on (11), then on (12),
-    /// then the larger (9). `Greater` means `self` is the better fallback.
+    /// Compares fallbacks: clear of obstacles first, then the smaller shortfall on (10), then on
+    /// (11), then on (12), then the larger (9). `Greater` means `self` is the better fallback.
     pub fn fallback_cmp(&self, other: &Score) -> Ordering {
         let shortfalls = |s: &Score| {
             [
+                if s.obstacle_clear { 0.0 } else { -1.0 },
                 s.snr_margin_db.min(0.0),
                 s.separation_m.map_or(0.0, |d| (d - s.d_safe_m).min(0.0)),
                 s.mean_distance_margin_m.min(0.0),
@@ -279,8 +320,27 @@ pub fn score_with<O: Ops>(model: &Model, thresholds_db: &[f64], picks: &[&Candid
         separation_m: (picks.len() > 1).then(|| sep_sq.sqrt()),
         mean_distance_margin_m: picks.iter().map(|c| c.mean_distance_margin_m).fold(f64::INFINITY, f64::min),
         objective: picks.iter().map(|c| c.objective).sum(), // (9)
+        obstacle_clear: picks.iter().all(|c| c.obstacle_clear),
         d_safe_m: model.d_safe_m,
     }
+}
+
+/// Whether a combination meets the outage criterion the model plans for (O8), by the Chernoff
+/// bound (O6) on each UAV's lowest term over each slot (`snr_low`): since the bound only falls
+/// as any term grows, that covers every instant of the slot, slot instants included. True under
+/// the mean criterion.
+pub fn meets_outage(model: &Model, thresholds_db: &[f64], picks: &[&Candidate]) -> bool {
+    let Some(limit) = model.outage else { return true };
+    let m = model.nodes.len();
+    let mut terms = vec![0.0; picks.len()];
+    thresholds_db.iter().enumerate().all(|(l, c_db)| {
+        (0..m).all(|j| {
+            for (t, c) in terms.iter_mut().zip(picks) {
+                *t = c.snr_low[l * m + j];
+            }
+            limit.meets(&terms, *c_db)
+        })
+    })
 }
 
 /// The plan that flies `picks`, with the given status and the combination's score as claim.

@@ -20,7 +20,9 @@
 //!   arrival, latest first; each keeps (11) over every segment ((5) between slots) against the
 //!   UAVs already planned, taking the best control that does, or the one that keeps them
 //!   farthest apart if none does. A control that would bring a UAV within D_i of a node costs
-//!   extra, so (12) is kept where it binds.
+//!   extra, so (12) is kept where it binds. A control whose segment enters an obstacle is taken
+//!   only when every control's does (the transit is greedy: it does not plan around a no-fly
+//!   zone in its way).
 //! - **Disguise.** Far from the nodes a UAV is not yet observed, so (9) means little during a
 //!   transit: the transit ignores it, and the evaluator still reports it.
 
@@ -144,7 +146,7 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> (Vec<Can
                     .map(|s2| eta(i, &s2))
                     .fold(f64::INFINITY, f64::min);
                 let near = model
-                    .nodes
+                    .nodes_at(l + 1)
                     .iter()
                     .map(|q| (model.mean_distance_min_m[i] + model.deviation_m - distance(&s1.position_m, q)).max(0.0))
                     .fold(0.0, f64::max);
@@ -167,6 +169,10 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> (Vec<Can
                     })
                     .fold(f64::INFINITY, f64::min)
             };
+            // Never into an obstacle (O2) while another control keeps out of them all.
+            let clear = |s1: &UavState| model.slot_clear(l + 1, &state.position_m, &s1.position_m, model.deviation_m);
+            let any_clear = options.iter().any(|o| clear(&o.2));
+            let options: Vec<_> = options.into_iter().filter(|o| !any_clear || clear(&o.2)).collect();
             let chosen = options
                 .iter()
                 .find(|(_, _, s1)| clearance(s1) >= d2)

@@ -101,6 +101,40 @@ impl Loiter {
         (h * h + v * v).sqrt()
     }
 
+    /// The largest distance from any point of the circle to any point of the polyline `track`
+    /// (a node's positions over an interval): the distance is convex along each piece, so its
+    /// vertices suffice. For one point, [`Loiter::max_distance_m`].
+    pub fn max_distance_to(&self, track: &[Point]) -> f64 {
+        track.iter().map(|q| self.max_distance_m(q)).fold(0.0, f64::max)
+    }
+
+    /// A lower bound on the smallest distance from any point of the circle to any point of the
+    /// polyline `track`: per piece, √(max(h − r, 0)² + v²) with h the least horizontal distance
+    /// from the centre to the piece and v the least altitude gap along it. Exact for one point
+    /// ([`Loiter::min_distance_m`]).
+    pub fn min_distance_to(&self, track: &[Point]) -> f64 {
+        if let [q] = track {
+            return self.min_distance_m(q);
+        }
+        track
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (&w[0], &w[1]);
+                let h = crate::model::obstacle::point_segment_distance(self.centre, [a[0], a[1]], [b[0], b[1]]);
+                let (lo, hi) = (a[2].min(b[2]), a[2].max(b[2]));
+                let v = if self.z_m < lo { lo - self.z_m } else if self.z_m > hi { self.z_m - hi } else { 0.0 };
+                (h - self.radius_m).max(0.0).hypot(v)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether the band the circle's chords sweep (from its sagitta inside to the circle) keeps
+    /// `margin_m` from every obstacle of `world` over [`t0_s`, `t1_s`] (O3).
+    pub fn clear_of(&self, world: &crate::model::world::World, sagitta_m: f64, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
+        world.obstacles.is_empty()
+            || world.ring_clear(self.centre, self.z_m, self.radius_m - sagitta_m, self.radius_m, t0_s, t1_s, margin_m)
+    }
+
     /// The smallest distance between any point of this circle and any point of `other`.
     pub fn min_separation_m(&self, other: &Loiter) -> f64 {
         let gap = (self.centre[0] - other.centre[0]).hypot(self.centre[1] - other.centre[1]);

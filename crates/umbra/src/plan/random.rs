@@ -33,6 +33,9 @@ impl Planner for RandomFlight {
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        if self.model.needs_interval(problem.first_step) {
+            self.model.set_interval(problem.first_step);
+        }
         let m = &self.model;
         let candidates: Vec<Candidate> = (0..m.uav_count())
             .map(|i| {

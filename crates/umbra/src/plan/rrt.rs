@@ -29,11 +29,11 @@
 //!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
 //!    the greedy pick and γ random draws, and reports the cause.
 
-use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked, segment_separation_sq};
+use super::candidates::{Candidate, Checks, Score, meets_outage, plan_of, score, score_checked, segment_separation_sq};
 use super::ingress;
 use super::loiter::{Loiter, LoiterTurns};
 use super::ops::NoOps;
-use super::tree::{Cylinder, Tree, Turns, steer_with};
+use super::tree::{Cylinder, Env, Tree, Turns, steer_with};
 use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanStatus, Planner};
 use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::dynamics::{Choice, Kinematics, UavState};
@@ -89,6 +89,11 @@ impl Rrt {
         let rho = scenario.planner.deviation_m;
         model.deviation_m = rho;
         model.d_safe_m += 2.0 * rho;
+        // Obstacles on every segment; the outage criterion by its Chernoff bound.
+        model.check_obstacles = true;
+        model.outage = scenario.eavesdropping.criterion.outage_max().map(|max| {
+            crate::model::outage::OutageLimit { rician_k: scenario.channel.rician_k, max }
+        });
         Ok(Self {
             model,
             samples: scenario.planner.samples,
@@ -106,12 +111,22 @@ impl Rrt {
         let end = path.states.last().copied().unwrap_or(*start);
         let loiter = Loiter::from_state(&m.kinematics[i], &end, turn);
         let rho = self.cert_rho();
+        // Against each node's positions over the next interval (its one position when stationary),
+        // and clear of every obstacle over it (for ever, for stationary ones).
+        let window = (m.slot_time_s(m.slots), m.slot_time_s(2 * m.slots));
         let (cert_snr, cert_distance_ok, sagitta_m) = match &loiter {
-            Some(l) => (
-                m.nodes.iter().map(|q| m.budget.snr_at_sq((l.max_distance_m(q) + rho).powi(2))).collect(),
-                m.nodes.iter().all(|q| l.min_distance_m(q) - rho >= m.mean_distance_min_m[i] + CERT_SLACK),
-                l.sagitta_m(&m.kinematics[i]),
-            ),
+            Some(l) => {
+                let sagitta_m = l.sagitta_m(&m.kinematics[i]);
+                (
+                    (0..m.nodes.len())
+                        .map(|j| m.budget.snr_at_sq((l.max_distance_to(m.cert_nodes(j)) + rho).powi(2)))
+                        .collect(),
+                    (0..m.nodes.len())
+                        .all(|j| l.min_distance_to(m.cert_nodes(j)) - rho >= m.mean_distance_min_m[i] + CERT_SLACK)
+                        && l.clear_of(&m.world, sagitta_m, window.0, window.1, rho),
+                    sagitta_m,
+                )
+            }
             None => (vec![0.0; m.nodes.len()], false, 0.0),
         };
         Cand { path, loiter, cert_snr, cert_distance_ok, sagitta_m, is_loiter: false }
@@ -135,8 +150,8 @@ impl Rrt {
             let d = (crate::model::distance(&start.position_m, q) - l as f64 * step).max(floor(q));
             if d > 0.0 { m.budget.snr_at_sq(d * d) } else { f64::INFINITY }
         };
-        let slots: Vec<f64> = (1..=m.slots).flat_map(|l| m.nodes.iter().map(move |q| bound(l, q))).collect();
-        let cert = m.nodes.iter().map(|q| bound(m.slots, q)).collect();
+        let slots: Vec<f64> = (1..=m.slots).flat_map(|l| m.nodes_at(l).iter().map(move |q| bound(l, q))).collect();
+        let cert = m.nodes_at(m.slots).iter().map(|q| bound(m.slots, q)).collect();
         (slots, cert)
     }
 
@@ -157,7 +172,7 @@ impl Rrt {
         let kin = &m.kinematics[i];
         let d_min = m.mean_distance_min_m[i];
         let mut rng = streams.rng(Purpose::Tree, interval, i);
-        let tree = grow(kin, *start, &m.nodes, m.eta, self.samples, m.slots, &mut rng);
+        let tree = grow(kin, *start, Env::of(m), m.eta, self.samples, m.slots, &mut rng, m.deviation_m);
 
         // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere.
         let turns = LoiterTurns::of(kin);
@@ -169,7 +184,7 @@ impl Rrt {
             let end = tree.state(v);
             for turn in [Choice::Minus, Choice::Plus] {
                 if let Some(l) = Loiter::from_state_along(&turns, kin, end, tree.dir(v), turn)
-                    && m.nodes.iter().all(|q| l.min_distance_m(q) - self.cert_rho() >= d_min + CERT_SLACK)
+                    && (0..m.nodes.len()).all(|j| l.min_distance_to(m.cert_nodes(j)) - self.cert_rho() >= d_min + CERT_SLACK)
                 {
                     ranked.push(Ranked { disguise: tree.disguise_sum(v).unwrap_or(0.0), v, turn });
                 }
@@ -284,22 +299,26 @@ impl Ord for Ranked {
 
 /// Grows a tree like Algorithm 1 but indexes each vertex by the point one step ahead along
 /// its heading, so that vertices sharing a position but not a heading all stay extendable.
-/// Vertices `slots` deep are leaves; each vertex tracks its (9) sum.
+/// Vertices `slots` deep are leaves; each vertex tracks its (9) sum. A vertex whose segment from
+/// its parent comes within `margin_m` of an obstacle of `env` is not added (O2): paths are pruned
+/// as they grow.
+#[allow(clippy::too_many_arguments)]
 fn grow(
     kin: &Kinematics,
     root: UavState,
-    nodes: &[Point],
+    env: Env<'_>,
     eta: f64,
     samples: usize,
     slots: usize,
     rng: &mut UmbraRng,
+    margin_m: f64,
 ) -> Tree {
     let region = Cylinder::around(&root, kin, slots);
     let mut index = NearestIndex::new();
     let key = |s: &UavState, [c, sn]: [f64; 2]| {
         [s.position_m[0] + kin.step_m * c, s.position_m[1] + kin.step_m * sn, s.position_m[2]]
     };
-    let mut tree = Tree::tracking_disguise(root, nodes, eta, samples + 1);
+    let mut tree = Tree::tracking_disguise(root, env.nodes(0), eta, samples + 1);
     index.insert(0, key(&root, tree.dir(0)));
     // Equal keys can never both be nearest (ties go to the older vertex). A key is the
     // position and heading, so twins share their parent, climb and turn: a 9-bit mask per
@@ -310,7 +329,11 @@ fn grow(
         let target = region.sample(rng);
         let Some((v, _)) = index.nearest(&target) else { break };
         let (control, next) = steer_with(kin, tree.state(v), tree.dir(v), &turns, &target, &mut NoOps);
-        let id = tree.push(v, control, next, nodes);
+        let depth = tree.depth(v) + 1;
+        if !env.segment_clear(&tree.state(v).position_m, &next.position_m, depth, margin_m) {
+            continue;
+        }
+        let id = tree.push(v, control, next, env.nodes(depth));
         let bit = 1u16 << (3 * control.turn as u16 + control.climb as u16);
         if tree.depth(id) < slots as u32 && indexed[v as usize] & bit == 0 {
             indexed[v as usize] |= bit;
@@ -410,7 +433,9 @@ impl<'a> CombinationSearch<'a> {
 
     /// Whether a candidate may take part: (12) on the path, and on its circle when certifying.
     fn usable(c: &Cand, certify: bool) -> bool {
-        c.path.mean_distance_margin_m >= 0.0 && (!certify || (c.loiter.is_some() && c.cert_distance_ok))
+        c.path.mean_distance_margin_m >= 0.0
+            && c.path.obstacle_clear
+            && (!certify || (c.loiter.is_some() && c.cert_distance_ok))
     }
 
     /// (11) between candidate a of UAV i and candidate b of UAV h < i, from the cache, which
@@ -543,13 +568,19 @@ impl<'a> CombinationSearch<'a> {
             return;
         }
         let picks: Vec<&Candidate> = chosen.iter().enumerate().map(|(i, &k)| &self.sets[i][k].path).collect();
-        if !score_checked(self.model, self.thresholds_db, &picks, Checks::CONTINUOUS).is_feasible() {
+        if !score_checked(self.model, self.thresholds_db, &picks, Checks::CONTINUOUS).is_feasible()
+            || !meets_outage(self.model, self.thresholds_db, &picks)
+        {
             return;
         }
         if self.certify {
             let cert_ok = self.model.nodes.iter().enumerate().all(|(j, _)| {
                 let f: f64 = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).sum();
                 linear_to_db(f) - self.cert_db >= CERT_SLACK // (10) on every circle point
+                    && self.model.outage.is_none_or(|o| {
+                        let terms: Vec<f64> = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).collect();
+                        o.meets(&terms, self.cert_db + CERT_SLACK) // (O8) on every circle point
+                    })
             });
             if !cert_ok {
                 return;
@@ -579,6 +610,9 @@ impl Planner for Rrt {
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        if self.model.needs_interval(problem.first_step) {
+            self.model.set_interval(problem.first_step);
+        }
         let sets = self.candidate_sets(problem, streams);
         self.choose(&sets, problem, streams)
     }
@@ -595,6 +629,11 @@ impl Rrt {
     /// Tree growth and path selection for every UAV, in parallel (each UAV has its own
     /// streams, so the result does not depend on the thread count).
     pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> RrtCandidates {
+        if self.model.needs_interval(problem.first_step) {
+            let mut this = self.clone();
+            this.model.set_interval(problem.first_step);
+            return this.candidate_sets(problem, streams);
+        }
         let k = problem.interval;
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
@@ -616,6 +655,11 @@ impl Rrt {
 
     /// The combination search over `sets`, then the fallback.
     pub fn choose(&mut self, sets: &RrtCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        if self.model.needs_interval(problem.first_step) {
+            self.model.set_interval(problem.first_step);
+        }
+        // Predicted node tracks prove nothing: a plan certified against them is only feasible.
+        let uncertain = !self.model.world.tracks_known && self.model.world.has_moving_nodes();
         let sets = &sets.sets;
         let k = problem.interval;
         let n = self.model.uav_count();
@@ -655,6 +699,7 @@ impl Rrt {
                     self.transit = None;
                 }
                 let picks = picks_of(&chosen);
+                let status = if uncertain { PlanStatus::FeasibleUncertified } else { status };
                 return plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
             }
         }
@@ -671,8 +716,10 @@ impl Rrt {
     /// circle and then flies within ρ of its plans (slack 2ρ + max V_i·τ/2), so that a certified
     /// plan is within reach when the transit arrives.
     fn ingress(&mut self, problem: &IntervalProblem<'_>, thresholds: &[f64]) -> Option<IntervalPlan> {
-        let cert_db = problem.max_future_threshold_db();
-        if self.formation.as_ref().is_none_or(|(c, _)| *c < cert_db) {
+        // Under the outage criterion the formation meets its sufficient mean condition (O7).
+        let cert_db = problem.max_future_threshold_db() + crate::formation::outage_margin_db(&self.model);
+        // Moving nodes: the formation of this interval's next one.
+        if self.formation.as_ref().is_none_or(|(c, _)| *c < cert_db) || self.model.world.has_moving_nodes() {
             let half_step = self.model.kinematics.iter().map(|k| 0.5 * k.step_m).fold(0.0, f64::max);
             let opts = crate::formation::FormationSearch {
                 slack_m: 2.0 * self.model.deviation_m + half_step,
@@ -920,7 +967,7 @@ mod tests {
         let paper =
             grow_paper(&m.kinematics[0], s.uavs[0].start, &m.nodes, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0));
         let ours =
-            grow(&m.kinematics[0], s.uavs[0].start, &m.nodes, m.eta, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0));
+            grow(&m.kinematics[0], s.uavs[0].start, Env::of(&m), m.eta, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0), 0.0);
         let (p, o) = (distinct(&paper), distinct(&ours));
         assert!(o > 2 * p, "distinct leaf positions: Algorithm 1 {p}, rrt {o}");
         // The tracked (9) sums equal the candidates' own, on every leaf, with many nodes too.
@@ -930,11 +977,12 @@ mod tests {
             let t = grow(
                 &m.kinematics[0],
                 sc.uavs[0].start,
-                &m.nodes,
+                Env::of(&m),
                 m.eta,
                 2000,
                 15,
                 &mut streams.rng(Purpose::Tree, 0, 0),
+                0.0,
             );
             for v in t.at_depth(15) {
                 let (states, controls) = t.path(v);

@@ -13,6 +13,12 @@
 //! Parameters (`[planner]`): `samples` = R (5000), `paths` = β (20), `combinations` = γ
 //! (100). This planner is the faithful reference: it is not improved here.
 //!
+//! With obstacles it applies exactly the extension the paper names (Section IV): samples and
+//! vertices inside an obstacle are removed from the trees ([`super::tree::grow_paper_in`]).
+//! Nothing else changes: segments between vertices are not checked, and the evaluator judges
+//! what it flies. With moving nodes its trees and (9)–(12) use the nodes' positions at each slot;
+//! it plans the mean (10), as published, whatever the scenario's criterion.
+//!
 //! When no combination is valid the status names the cause, and the plan is the drawn
 //! combination with the smallest shortfall on (10), then (11), then (12), then the largest
 //! (9). When a UAV has no path meeting (12), its β paths with the largest (12) margins
@@ -20,7 +26,8 @@
 //! path continues straight and level to L slots.
 
 use super::candidates::{Candidate, Score, plan_of, score};
-use super::tree::{Tree, grow_paper};
+use super::ops::NoOps;
+use super::tree::{Env, Tree, grow_paper_in};
 use super::{Infeasibility, IntervalPlan, IntervalProblem, PlanStatus, Planner};
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
@@ -71,18 +78,17 @@ impl RrtPaper {
         })
     }
 
-    /// Lines 2–3 of Algorithm 1 for UAV `i`.
-    fn candidates_for(&self, i: usize, start: &UavState, interval: usize, streams: &Streams) -> UavCandidates {
-        let m = &self.model;
+    /// Lines 2–3 of Algorithm 1 for UAV `i`, in the interval `m` is set to.
+    fn candidates_for(&self, m: &Model, i: usize, start: &UavState, interval: usize, streams: &Streams) -> UavCandidates {
         let kin = &m.kinematics[i];
         let slots = m.slots;
         let mut tree_rng = streams.rng(Purpose::Tree, interval, i);
-        let tree = grow_paper(kin, *start, &m.nodes, self.samples, slots, &mut tree_rng);
+        let tree = grow_paper_in(kin, *start, Env::of(m), self.samples, slots, &mut tree_rng, &mut NoOps);
         let d_min = m.mean_distance_min_m[i];
         let leaves: Vec<u32> = tree.at_depth(slots as u32).collect();
         if leaves.is_empty() {
             return UavCandidates {
-                candidates: vec![self.straight_extension(i, start, &tree)],
+                candidates: vec![self.straight_extension(m, i, start, &tree)],
                 problem: Some(Infeasibility::NoPath { uav: i }),
             };
         }
@@ -110,7 +116,7 @@ impl RrtPaper {
     }
 
     /// The deepest root path (smallest id on ties), continued straight and level to L slots.
-    fn straight_extension(&self, i: usize, start: &UavState, tree: &Tree) -> Candidate {
+    fn straight_extension(&self, m: &Model, i: usize, start: &UavState, tree: &Tree) -> Candidate {
         let deepest = (0..tree.len() as u32).max_by_key(|&v| (tree.depth(v), std::cmp::Reverse(v))).unwrap_or(0);
         let (mut states, mut controls) = tree.path(deepest);
         let kin = &self.model.kinematics[i];
@@ -121,7 +127,7 @@ impl RrtPaper {
             states.push(next);
             controls.push(Control::STRAIGHT);
         }
-        Candidate::new(&self.model, i, start, states, controls)
+        Candidate::new(m, i, start, states, controls)
     }
 }
 
@@ -153,10 +159,11 @@ impl RrtPaper {
     /// stream, so the result does not depend on the thread count.
     pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> PaperCandidates {
         let k = problem.interval;
+        let model = self.model.at_interval(problem.first_step);
         PaperCandidates {
             sets: (0..self.model.uav_count())
                 .into_par_iter()
-                .map(|i| self.candidates_for(i, &problem.start[i], k, streams))
+                .map(|i| self.candidates_for(&model, i, &problem.start[i], k, streams))
                 .collect(),
         }
     }

@@ -4,9 +4,56 @@ use super::NearestIndex;
 use super::ops::{NoOps, Ops};
 use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
-use crate::model::{Point, distance};
+use crate::model::{Model, Point, distance};
 use crate::rng::UmbraRng;
 use rand::RngExt;
+
+/// What a tree grows among: the nodes at each depth of the interval, and its obstacles.
+#[derive(Clone, Copy, Debug)]
+pub struct Env<'a> {
+    model: Option<&'a Model>,
+    nodes: &'a [Point],
+}
+
+impl<'a> Env<'a> {
+    /// Stationary nodes at `nodes`, no obstacles.
+    pub fn fixed(nodes: &'a [Point]) -> Self {
+        Self { model: None, nodes }
+    }
+
+    /// The nodes and obstacles of the interval `model` is set to ([`Model::set_interval`]).
+    pub fn of(model: &'a Model) -> Self {
+        Self { model: Some(model), nodes: &model.nodes }
+    }
+
+    /// The nodes at slot `depth` of the interval.
+    #[inline]
+    pub fn nodes(&self, depth: u32) -> &'a [Point] {
+        match self.model {
+            Some(m) => m.nodes_at(depth as usize),
+            None => self.nodes,
+        }
+    }
+
+    /// Whether `p` is strictly inside an obstacle at slot `depth` of the interval (O1).
+    #[inline]
+    pub fn inside(&self, p: &Point, depth: u32) -> bool {
+        self.model.is_some_and(|m| {
+            let t = m.slot_time_s(depth as usize);
+            m.world.obstacles.iter().any(|o| o.contains(p, t))
+        })
+    }
+
+    /// Whether the segment of slot `depth` (from depth − 1 to depth), `a` → `b`, keeps `margin_m`
+    /// from every obstacle (O2).
+    #[inline]
+    pub fn segment_clear(&self, a: &Point, b: &Point, depth: u32, margin_m: f64) -> bool {
+        self.model.is_none_or(|m| {
+            m.world.obstacles.is_empty()
+                || m.world.segment_clear(a, b, m.slot_time_s(depth as usize - 1), m.slot_time_s(depth as usize), margin_m)
+        })
+    }
+}
 
 /// A tree of states reachable under (13), rooted at a UAV's state at the interval start.
 ///
@@ -355,9 +402,25 @@ pub fn grow_paper_with<O: Ops>(
     rng: &mut UmbraRng,
     ops: &mut O,
 ) -> Tree {
+    grow_paper_in(kin, root, Env::fixed(nodes), samples, slots, rng, ops)
+}
+
+/// [`grow_paper_with`] among the nodes and obstacles of `env`, with the paper's extension to
+/// obstacles (Section IV: "removing samples that encounter any obstacles"): a sample inside an
+/// obstacle, at the time of the vertex it would grow, is dropped, and so is a new vertex inside
+/// one. Nothing else changes; without obstacles the tree is [`grow_paper`]'s.
+pub fn grow_paper_in<O: Ops>(
+    kin: &Kinematics,
+    root: UavState,
+    env: Env<'_>,
+    samples: usize,
+    slots: usize,
+    rng: &mut UmbraRng,
+    ops: &mut O,
+) -> Tree {
     let region = Cylinder::around(&root, kin, slots);
     let mut index = NearestIndex::new();
-    let mut tree = Tree::with_capacity(root, nodes, samples + 1);
+    let mut tree = Tree::with_capacity(root, env.nodes(0), samples + 1);
     index.insert(0, root.position_m);
     // A vertex at exactly the position of an indexed one can never be nearest (ties go to
     // the older vertex), so it is not indexed: this changes no result, only the work.
@@ -369,8 +432,15 @@ pub fn grow_paper_with<O: Ops>(
     for _ in 0..samples {
         let target = region.sample_with(rng, ops);
         let Some((v, _)) = index.nearest_with(&target, ops) else { break };
+        let depth = tree.depth(v) + 1;
+        if env.inside(&target, depth) {
+            continue;
+        }
         let (control, next) = steer_with(kin, tree.state(v), tree.dir(v), &turns, &target, ops);
-        let id = tree.push_with(v, control, next, nodes, ops);
+        if env.inside(&next.position_m, depth) {
+            continue;
+        }
+        let id = tree.push_with(v, control, next, env.nodes(depth), ops);
         let bit = 1u8 << (control.climb as u8);
         if tree.depth(id) < leaf_depth && climbs_indexed[v as usize] & bit == 0 {
             climbs_indexed[v as usize] |= bit;

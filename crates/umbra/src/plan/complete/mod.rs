@@ -15,7 +15,8 @@
 //!   these bounds cannot beat the incumbent is cut.
 //! - **Pruning.** (10) and (11) the moment a slot breaks them (with a look-ahead on (10)
 //!   while a slot is being filled), (12) as soon as even flying away as fast as possible
-//!   cannot bring the mean distance up to D_i.
+//!   cannot bring the mean distance up to D_i, and any move whose segment enters an obstacle
+//!   (exactly, [`crate::model::obstacle`]). Nodes must be stationary: the bounds assume it.
 //! - **Incumbents.** rrt-paper's plan when `warm_start` is on and it is feasible; children
 //!   are tried best bound first, so the first descent is a greedy plan.
 //! - **Budget.** `budget_nodes` expanded nodes (deterministic) and optionally `budget_s`
@@ -59,9 +60,23 @@ pub struct Complete {
 impl Complete {
     /// The planner for `scenario`, with its budget from `[planner]`; validates the scenario.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        let warm = RrtPaper::new(scenario)?;
+        // Its bounds on (9) and (12) assume the nodes stand still.
+        if let Some((j, n)) = scenario.nodes.iter().enumerate().find(|(_, n)| n.track.is_some()) {
+            let key = match n.track {
+                Some(crate::model::track::Track::Velocity { .. }) => format!("node[{j}].velocity_mps"),
+                _ => format!("node[{j}].track"),
+            };
+            return Err(ScenarioError::new(
+                key,
+                format!("planner `complete` bounds (9) and (12) for stationary nodes only, and `{}` moves", n.name),
+            ));
+        }
+        let mut model = Model::planning(scenario);
+        model.check_obstacles = true;
         Ok(Self {
-            model: Model::planning(scenario),
-            warm: RrtPaper::new(scenario)?,
+            model,
+            warm,
             budget_nodes: scenario.planner.budget_nodes.max(1),
             budget_s: scenario.planner.budget_s,
             warm_start: scenario.planner.warm_start,
@@ -80,6 +95,9 @@ impl Planner for Complete {
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        if self.model.needs_interval(problem.first_step) {
+            self.model.set_interval(problem.first_step);
+        }
         let deadline = self.budget_s.map(|s| Instant::now() + Duration::from_secs_f64(s.clamp(0.0, 1e9)));
         let thresholds = problem.thresholds_db();
         let model = &self.model;

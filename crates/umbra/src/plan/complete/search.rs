@@ -399,6 +399,9 @@ impl<'m> ControlSearch<'m> {
             if self.rules.safety && !self.safe(l, i, &st.position_m, &p) {
                 continue;
             }
+            if !self.m.slot_clear(l + 1, &st.position_m, &p, 0.0) {
+                continue; // an obstacle on the segment (O2)
+            }
             if self.rules.eavesdropping && !self.eavesdrops(lambda, i, base) {
                 continue;
             }
