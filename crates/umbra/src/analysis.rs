@@ -5,7 +5,10 @@
 //! - **Proofs of infeasibility** ([`Obstacle`]), each a bound that no plan can beat:
 //!   a node that even the whole team hovering at the altitude floor directly above it
 //!   cannot hear at C; a first slot that (10) cannot meet from the start states (every UAV
-//!   closes at most one step); a lone UAV whose D_i exceeds its hearing range.
+//!   closes at most one step); a lone UAV whose D_i exceeds its hearing range; a node under a
+//!   no-fly zone that no UAV can come close enough to; a UAV whose every first move enters an
+//!   obstacle. Under the outage criterion the (10) proofs use the necessary condition
+//!   Σ_i w_ij ≥ (1 − ε)·C (Markov's inequality: P(F ≥ C) ≤ E[F]/C).
 //! - **Whether the start is certified**: whether the team could loiter from its start states
 //!   forever with (10)–(12) holding (the terminal set of planner `rrt`).
 //! - **A target formation** ([`crate::formation`]), found by a deterministic search: circles,
@@ -15,7 +18,7 @@
 
 use crate::formation::{self, Formation, FormationSearch};
 use crate::model::channel::linear_to_db;
-use crate::model::dynamics::{Choice, UavState};
+use crate::model::dynamics::{Choice, Control, UavState};
 use crate::model::{Model, Point, distance};
 use crate::plan::loiter::Loiter;
 use crate::scenario::Scenario;
@@ -44,6 +47,26 @@ pub enum Obstacle {
         /// The best F_j at step 1, dB.
         best_db: f64,
     },
+    /// Node `node` lies under stationary no-fly zones that span the whole altitude band: no UAV
+    /// comes within `closest_m` of it, where the team gives at best `best_db`.
+    Shadowed {
+        /// Node index.
+        node: usize,
+        /// The threshold, dB.
+        threshold_db: f64,
+        /// The closest any UAV can be, m.
+        closest_m: f64,
+        /// The best F_j, dB.
+        best_db: f64,
+    },
+    /// Every move (13) allows UAV `uav` in its first slot enters obstacle `obstacle` (or
+    /// another): a collision cannot be avoided.
+    Blocked {
+        /// UAV index.
+        uav: usize,
+        /// The obstacle its straight-and-level move enters.
+        obstacle: usize,
+    },
     /// A lone UAV must average at least D_1 from `node` but hears it only within `range_m`.
     LoneRange {
         /// Node index.
@@ -67,6 +90,15 @@ impl Obstacle {
             Obstacle::FirstSlot { node, threshold_db, best_db } => format!(
                 "from the start states, `{}` cannot reach C = {threshold_db} dB at step 1 (best F = {best_db:.2} dB with every UAV closing a full step): (10) fails at once",
                 name(*node)
+            ),
+            Obstacle::Shadowed { node, threshold_db, closest_m, best_db } => format!(
+                "`{}` lies under no-fly zones spanning the whole altitude band: no UAV comes within {closest_m:.1} m of it, where even the whole team gives F = {best_db:.2} dB < C = {threshold_db} dB: (10) is infeasible",
+                name(*node)
+            ),
+            Obstacle::Blocked { uav, obstacle } => format!(
+                "every move of `{}` in its first slot enters an obstacle (straight and level enters `{}`): a collision cannot be avoided",
+                s.uavs.get(*uav).map_or("?", |u| u.name.as_str()),
+                s.obstacles.get(*obstacle).map_or("?", |o| o.name.as_str())
             ),
             Obstacle::LoneRange { node, mean_distance_min_m, range_m } => format!(
                 "the lone UAV must average at least D = {mean_distance_min_m} m from `{}` but hears it only within {range_m:.1} m: (10) and (12) cannot both hold",
@@ -104,22 +136,54 @@ fn floor_gap(s: &Scenario, q: &Point) -> f64 {
     (s.airspace.z_min_m - q[2]).max(0.0).max(q[2] - s.airspace.z_max_m)
 }
 
+/// The closest a UAV can come to node `q` when it lies under stationary obstacles that span the
+/// whole altitude band: √(depth² + gap²), depth the largest horizontal distance from the node to
+/// the edge of such an obstacle around it; `None` when none covers it.
+fn shadow(s: &Scenario, q: &Point) -> Option<f64> {
+    let a = &s.airspace;
+    let depth = s
+        .obstacles
+        .iter()
+        .filter(|o| o.track.is_none() && o.z_min_m <= a.z_min_m && o.z_max_m >= a.z_max_m)
+        .map(|o| o.depth_below_m([q[0], q[1]]))
+        .fold(0.0, f64::max);
+    (depth > 0.0).then(|| depth.hypot(floor_gap(s, q)))
+}
+
 /// Diagnoses a (valid) scenario. Deterministic.
 pub fn diagnose(s: &Scenario) -> Diagnosis {
-    let model = Model::new(s);
+    let mut model = Model::new(s);
+    // Moving nodes: certificates over the second interval, as the first plan's.
+    model.set_interval(1);
+    model.outage = s
+        .eavesdropping
+        .criterion
+        .outage_max()
+        .map(|max| crate::model::outage::OutageLimit { rician_k: s.channel.rician_k, max });
     let e = &s.eavesdropping;
     let max_threshold_db = e.max_threshold_db();
+    // (10) needs at least this much of C from the mean: all of it, or (1 − ε) under the outage
+    // criterion (Markov).
+    let necessary_db = e.criterion.outage_max().map_or(0.0, |eps| linear_to_db(1.0 - eps));
     let mut obstacles = Vec::new();
     let n = s.uavs.len() as f64;
     for (j, q) in model.nodes.iter().enumerate() {
         let h = floor_gap(s, q);
         if h > 0.0 {
             let best_db = linear_to_db(n * model.budget.snr_at_sq(h * h));
-            if best_db < max_threshold_db {
+            if best_db < max_threshold_db + necessary_db {
                 obstacles.push(Obstacle::Unreachable { node: j, threshold_db: max_threshold_db, best_db });
             }
         }
-        let c1 = e.threshold_db_at(1);
+        if s.nodes[j].track.is_none()
+            && let Some(closest_m) = shadow(s, q)
+        {
+            let best_db = linear_to_db(n * model.budget.snr_at_sq(closest_m * closest_m));
+            if h > 0.0 && best_db < max_threshold_db + necessary_db {
+                obstacles.push(Obstacle::Shadowed { node: j, threshold_db: max_threshold_db, closest_m, best_db });
+            }
+        }
+        let c1 = e.threshold_db_at(1) + necessary_db;
         let f1: f64 = s
             .uavs
             .iter()
@@ -130,7 +194,11 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
             })
             .sum();
         if linear_to_db(f1) < c1 {
-            obstacles.push(Obstacle::FirstSlot { node: j, threshold_db: c1, best_db: linear_to_db(f1) });
+            obstacles.push(Obstacle::FirstSlot {
+                node: j,
+                threshold_db: e.threshold_db_at(1),
+                best_db: linear_to_db(f1),
+            });
         }
         if s.uavs.len() == 1 {
             let range_m = model.budget.range_m(max_threshold_db);
@@ -143,8 +211,20 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
             }
         }
     }
-    let start_certified = best_start(&model, &s.start_states(), max_threshold_db).filter(Formation::is_certified);
-    let formation = formation::search(s, max_threshold_db, &FormationSearch::default());
+    for (i, (u, kin)) in s.uavs.iter().zip(&model.kinematics).enumerate() {
+        let hit = |c: Control| {
+            kin.step(&u.start, c).map(|next| model.world.segment_hit(&u.start.position_m, &next.position_m, 0.0, s.mission.slot_s))
+        };
+        if kin.allowed(&u.start).all(|c| hit(c).flatten().is_some())
+            && let Some(Some(obstacle)) = hit(Control::STRAIGHT)
+        {
+            obstacles.push(Obstacle::Blocked { uav: i, obstacle });
+        }
+    }
+    // Under the outage criterion, certificates at the threshold of its sufficient condition (O7).
+    let cert_db = max_threshold_db + formation::outage_margin_db(&model);
+    let start_certified = best_start(&model, &s.start_states(), cert_db).filter(Formation::is_certified);
+    let formation = formation::search_with(s, &model, cert_db, &FormationSearch::default());
     let arrival_lower_bound_s = formation.as_ref().map(|f| {
         s.uavs
             .iter()

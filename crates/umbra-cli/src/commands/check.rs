@@ -104,15 +104,78 @@ pub fn check(path: &Path) -> Result<()> {
         );
     }
     outln!("  nodes ({})", s.nodes.len());
+    let duration = m.total_steps() as f64 * m.slot_s;
     for n in &s.nodes {
         let [x, y, z] = n.position_m;
-        outln!("    {:<8} ({x}, {y}, {z}) m", n.name);
+        outln!("    {:<8} ({x}, {y}, {z}) m{}", n.name, n.track.as_ref().map_or(String::new(), |t| track_text(t, duration)));
+    }
+    if s.nodes.iter().any(|n| n.track.is_some()) {
+        outln!(
+            "  node tracks {}",
+            match s.planner.node_tracks {
+                umbra::scenario::NodeTracks::Unknown =>
+                    "unknown beyond the present: planners predict each node at constant velocity; rrt certifies nothing",
+                _ => "known in advance: rrt certifies its circles against the nodes' positions over the next interval",
+            }
+        );
+    }
+    if !s.obstacles.is_empty() {
+        outln!("  obstacles ({})", s.obstacles.len());
+        for o in &s.obstacles {
+            let shape = match &o.shape {
+                umbra::scenario::Shape::Prism { footprint_m } => {
+                    let b = o.footprint_box();
+                    format!("prism of {} vertices in x [{}, {}], y [{}, {}]", footprint_m.len(), b[0], b[2], b[1], b[3])
+                }
+                umbra::scenario::Shape::Cylinder { centre_m, radius_m } => {
+                    format!("cylinder at ({}, {}), radius {radius_m}", centre_m[0], centre_m[1])
+                }
+            };
+            outln!(
+                "    {:<8} {shape} m, z in [{}, {}] m{}",
+                o.name,
+                o.z_min_m,
+                o.z_max_m,
+                o.track.as_ref().map_or(", stationary".to_string(), |t| track_text(t, duration))
+            );
+        }
+    }
+    if let Some(eps) = s.eavesdropping.criterion.outage_max() {
+        let r = umbra::model::outage::single_link_factor(s.channel.rician_k, eps);
+        outln!(
+            "  criterion  outage: P(F_j < C) ≤ {eps} at every slot and node under Rician fading (K = {}); rrt plans with its Chernoff bound; mean SNRs summing to {:.2} dB above C meet it in any team",
+            s.channel.rician_k,
+            umbra::model::channel::linear_to_db(r)
+        );
     }
     let proofs = print_diagnosis(&s);
     if proofs > 0 {
         return Err(anyhow::Error::new(ProvenInfeasible(proofs)));
     }
     Ok(())
+}
+
+/// A track in a few words: its waypoints and speeds, or its velocity.
+fn track_text(t: &umbra::scenario::Track, duration_s: f64) -> String {
+    match t {
+        umbra::scenario::Track::Velocity { velocity_mps: v, .. } => {
+            format!("; moving at ({}, {}, {}) m/s ({:.1} m/s)", v[0], v[1], v[2], (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        }
+        umbra::scenario::Track::Waypoints(w) => {
+            let speeds: Vec<f64> = w
+                .windows(2)
+                .map(|p| umbra::model::distance(&p[0].position_m, &p[1].position_m) / (p[1].t_s - p[0].t_s))
+                .collect();
+            let (lo, hi) = speeds.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+            format!(
+                "; track of {} waypoints, t {}–{} s{} (mission {duration_s} s)",
+                w.len(),
+                w[0].t_s,
+                w[w.len() - 1].t_s,
+                if speeds.is_empty() { String::new() } else { format!(", {lo:.1}–{hi:.1} m/s") }
+            )
+        }
+    }
 }
 
 /// Prints the feasibility diagnosis; returns the number of proofs of infeasibility.
@@ -133,8 +196,13 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
             p.separation_margin_m.map_or(String::new(), |m| format!(", {m:.1} m (11)"))
         )
     };
+    let horizon = if s.nodes.iter().any(|n| n.track.is_some()) || s.obstacles.iter().any(|o| o.track.is_some()) {
+        "over the next interval"
+    } else {
+        "for ever"
+    };
     match &d.start_certified {
-        Some(p) => outln!("  the start is certified: the team can loiter from it for ever ({})", describe(p)),
+        Some(p) => outln!("  the start is certified: the team can loiter from it {horizon} ({})", describe(p)),
         None => outln!("  the start is not certified: loitering from it would break (10), (11) or (12) somewhere"),
     }
     match &d.formation {

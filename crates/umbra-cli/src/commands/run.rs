@@ -185,6 +185,21 @@ pub fn print_figures(s: &Scenario, e: &umbra::Evaluation, planner_infeasible: Op
         None => outln!("     min separation (11)        - (one UAV)"),
     }
     outln!("     min mean-distance margin   {:.1} m (12)", e.min_mean_distance_margin_m);
+    if let Some(c) = e.min_obstacle_clearance_m {
+        outln!("     min obstacle clearance     {c:.1} m (at slots)");
+    }
+    if let Some(o) = &e.outage {
+        outln!(
+            "     outage criterion           ε = {}: max P(F < C) = {:.4}; decoded under fading {:.4} of slots (every node at once; {} draws each)",
+            o.outage_max,
+            o.max_outage_probability,
+            o.decoded_fraction,
+            o.fading_draws
+        );
+        for (n, (p, d)) in s.nodes.iter().zip(o.node_max_outage.iter().zip(&o.node_decoded_fraction)) {
+            outln!("       {:<8} max P(F < C) {p:.4}, decoded {d:.4}", n.name);
+        }
+    }
     let by_planner = planner_infeasible.map_or(String::new(), |p| format!(" (planner reported {p})"));
     outln!("     infeasible intervals       {} of {}{by_planner}", e.infeasible_intervals, s.mission.intervals);
 }
@@ -208,10 +223,26 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
     let uav = |i: usize| s.uavs.get(i).map_or("?", |u| u.name.as_str());
     let node = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
     type Describe<'a> = &'a dyn Fn(&Violation) -> Option<String>;
-    let kinds: [(&str, usize, Describe); 5] = [
-        ("(10) eavesdropping: steps with F_j < C", c.eavesdropping, &|v| match *v {
-            Violation::Eavesdropping { step, node: j, margin_db, .. } => {
-                Some(format!("step {step}, {}: F − C = {margin_db:.3} dB", node(j)))
+    let obstacle = |k: usize| s.obstacles.get(k).map_or("?", |o| o.name.as_str());
+    let ten = match s.eavesdropping.criterion.outage_max() {
+        Some(_) => "(10) eavesdropping: steps with P(F_j < C) > ε",
+        None => "(10) eavesdropping: steps with F_j < C",
+    };
+    let kinds: [(&str, usize, Describe); 6] = [
+        (ten, c.eavesdropping, &|v| {
+            match *v {
+                Violation::Eavesdropping { step, node: j, margin_db, .. } => {
+                    Some(format!("step {step}, {}: F − C = {margin_db:.3} dB", node(j)))
+                }
+                Violation::Outage { step, node: j, probability, .. } => {
+                    Some(format!("step {step}, {}: P(F < C) = {probability:.4}", node(j)))
+                }
+                _ => None,
+            }
+        }),
+        ("obstacles: steps with a UAV inside one", c.obstacle, &|v| match *v {
+            Violation::Obstacle { step, uav: i, obstacle: k, clearance_m, .. } => {
+                Some(format!("step {step}, {} in {}: {:.2} m deep", uav(i), obstacle(k), -clearance_m))
             }
             _ => None,
         }),
@@ -282,6 +313,9 @@ fn print_between_slots(s: &Scenario, c: &ContinuousEvaluation) {
     match c.min_separation_m {
         Some(d) => outln!("     min separation (5)         {d:.1} m (d_safe {} m)", s.safety.d_safe_m),
         None => outln!("     min separation (5)         - (one UAV)"),
+    }
+    if let (Some(d), Some(k)) = (c.min_obstacle_clearance_m, c.obstacle_segments) {
+        outln!("     min obstacle clearance     {d:.1} m; {k} segments enter an obstacle (exact check)");
     }
     if c.source == TrackSource::Flight {
         outln!("     max tracking error         {:.2} m", c.max_tracking_error_m);
