@@ -1,7 +1,9 @@
 // Umbra report: the interactive 3-D view (three.js, vendored in assets/three/).
 // Reads the JSON in <script id="umbra-data">; orbit and zoom with the mouse (OrbitControls),
 // the slider moves the UAVs in time, and a link is drawn from a UAV to a node while that
-// link alone meets the threshold C. Node rings are green while F_j >= C (all UAVs), red otherwise.
+// link alone meets the threshold C. Node rings are green while F_j >= C (all UAVs; under the
+// outage criterion, while P(F_j < C) <= eps), red otherwise. Moving nodes and moving obstacles
+// are drawn where they are at the slider's time; obstacles are translucent grey solids.
 (function () {
   'use strict';
   var data = JSON.parse(document.getElementById('umbra-data').textContent);
@@ -47,17 +49,50 @@
   scene.add(grid);
 
   var dot = span * 0.012;
+  // A node's position at step k: its track's when it moves.
+  function nodeAt(n, k) { return n.track ? n.track[k] : n.pos; }
+  var nodeCones = [];
   var nodeRings = data.nodes.map(function (n) {
     var cone = new THREE.Mesh(new THREE.ConeGeometry(dot * 1.3, dot * 3.5, 16),
       new THREE.MeshLambertMaterial({ color: n.color }));
     cone.position.copy(v(n.pos)).add(new THREE.Vector3(0, dot * 1.75, 0));
     scene.add(cone);
+    nodeCones.push(cone);
     var ring = new THREE.Mesh(new THREE.RingGeometry(dot * 2.2, dot * 3.0, 40),
       new THREE.MeshBasicMaterial({ color: 0x2ca02c, side: THREE.DoubleSide }));
     ring.rotation.x = -Math.PI / 2;
     ring.position.copy(v(n.pos)).add(new THREE.Vector3(0, 1, 0));
     scene.add(ring);
+    if (n.track) {
+      var g = new THREE.BufferGeometry().setFromPoints(n.track.map(function (p) { return v([p[0], p[1], 0.5]); }));
+      var line = new THREE.Line(g, new THREE.LineDashedMaterial({ color: n.color, dashSize: 10, gapSize: 6 }));
+      line.computeLineDistances();
+      scene.add(line);
+    }
     return ring;
+  });
+
+  // Obstacles: translucent walls between z_min and z_max (clipped to the view), outlined.
+  var ceiling = Math.max(hi[2], 1) * 1.25;
+  var obstacles = (data.obstacles || []).map(function (o) {
+    var group = new THREE.Group();
+    var z0 = Math.max(o.z[0], 0), z1 = Math.min(o.z[1], ceiling);
+    var f = o.footprint, walls = [];
+    for (var i = 0; i < f.length; i++) {
+      var a = f[i], b = f[(i + 1) % f.length];
+      var p = [v([a[0], a[1], z0]), v([b[0], b[1], z0]), v([b[0], b[1], z1]), v([a[0], a[1], z1])];
+      walls.push(p[0], p[1], p[2], p[0], p[2], p[3]);
+    }
+    var wg = new THREE.BufferGeometry().setFromPoints(walls);
+    wg.computeVertexNormals();
+    group.add(new THREE.Mesh(wg, new THREE.MeshLambertMaterial({
+      color: 0x707070, transparent: true, opacity: 0.35, side: THREE.DoubleSide, depthWrite: false })));
+    [z0, z1].forEach(function (z) {
+      var g = new THREE.BufferGeometry().setFromPoints(f.map(function (q) { return v([q[0], q[1], z]); }));
+      group.add(new THREE.LineLoop(g, new THREE.LineBasicMaterial({ color: 0x505050 })));
+    });
+    scene.add(group);
+    return { group: group, offsets: o.offsets };
   });
 
   // Target circles of a transit (rrt's ingress), dashed in each UAV's colour.
@@ -109,8 +144,17 @@
       u.links.forEach(function (line, j) {
         var on = data.link_ok[k].charAt(i * m + j) === '1';
         line.visible = on;
-        if (on) line.geometry.setFromPoints([p, v(data.nodes[j].pos)]);
+        if (on) line.geometry.setFromPoints([p, v(nodeAt(data.nodes[j], k))]);
       });
+    });
+    data.nodes.forEach(function (n, j) {
+      if (!n.track) return;
+      var q = v(nodeAt(n, k));
+      nodeCones[j].position.copy(q).add(new THREE.Vector3(0, dot * 1.75, 0));
+      nodeRings[j].position.copy(q).add(new THREE.Vector3(0, 1, 0));
+    });
+    obstacles.forEach(function (o) {
+      if (o.offsets) o.group.position.copy(v(o.offsets[k]));
     });
     var ok = 0;
     nodeRings.forEach(function (ring, j) {
@@ -120,7 +164,7 @@
     });
     var transit = (data.ingress_steps || []).some(function (r) { return k > r[0] && k <= r[1]; });
     label.textContent = 't = ' + (k * data.slot_s).toFixed(1) + ' s (step ' + k + ' of ' + steps + '); C = ' +
-      data.threshold_db[k] + ' dB; F_j \u2265 C at ' + ok + ' of ' + m + ' nodes' +
+      data.threshold_db[k] + ' dB; ' + (data.criterion || 'F_j \u2265 C') + ' at ' + ok + ' of ' + m + ' nodes' +
       (transit ? '; in transit to the target formation' : '');
     if (data.geo) {
       // Where the UAVs are on the Earth (WGS84; altitude above mean sea level).

@@ -213,7 +213,8 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
     }
     for (i, (u, kin)) in s.uavs.iter().zip(&model.kinematics).enumerate() {
         let hit = |c: Control| {
-            kin.step(&u.start, c).map(|next| model.world.segment_hit(&u.start.position_m, &next.position_m, 0.0, s.mission.slot_s))
+            kin.step(&u.start, c)
+                .map(|next| model.world.segment_hit(&u.start.position_m, &next.position_m, 0.0, s.mission.slot_s))
         };
         if kin.allowed(&u.start).all(|c| hit(c).flatten().is_some())
             && let Some(Some(obstacle)) = hit(Control::STRAIGHT)

@@ -129,7 +129,13 @@ fn circle_snr(model: &Model, c: &Loiter, j: usize, slack_m: f64) -> f64 {
 /// Whether circle `c` of a UAV with kinematics `kin` keeps ε from every obstacle over the next
 /// interval (for ever, for stationary obstacles).
 fn circle_clear(model: &Model, c: &Loiter, kin: &Kinematics, slack_m: f64) -> bool {
-    c.clear_of(&model.world, c.sagitta_m(kin), model.slot_time_s(model.slots), model.slot_time_s(2 * model.slots), slack_m)
+    c.clear_of(
+        &model.world,
+        c.sagitta_m(kin),
+        model.slot_time_s(model.slots),
+        model.slot_time_s(2 * model.slots),
+        slack_m,
+    )
 }
 
 /// The worst-case margins of `circles` for a team with kinematics `kin` (for the chords'

@@ -44,6 +44,14 @@ pub struct Series {
     pub mean_distance_min_m: Vec<f64>,
     /// d_safe of (11), m.
     pub d_safe_m: f64,
+    /// `node_positions_m[j][step]`: node j's position (its track's, when it moves), steps
+    /// 0..=K·L.
+    pub node_positions_m: Vec<Vec<Point>>,
+    /// Under the outage criterion, `outage[j][step]`: P(F_j < C) (O5), steps 0..=K·L.
+    pub outage: Option<Vec<Vec<f64>>>,
+    /// With obstacles, per step 0..=K·L: the smallest signed distance of any UAV to any
+    /// obstacle (O1), m.
+    pub obstacle_clearance_m: Option<Vec<f64>>,
 }
 
 impl Series {
@@ -63,6 +71,8 @@ impl Series {
         let mut separation = Vec::with_capacity(steps + 1);
         let mut distance_m = vec![vec![Vec::with_capacity(steps + 1); m]; n];
         let mut disguise = vec![vec![Vec::with_capacity(steps); m]; n];
+        let mut outage = vec![Vec::with_capacity(steps + 1); m];
+        let mut clearance = Vec::with_capacity(steps + 1);
         let mut tally = Tally::new(scenario, &model, 1);
         sweep(
             scenario,
@@ -77,6 +87,12 @@ impl Series {
                 if let Some((d, _, _)) = at.closest {
                     separation.push(d); // (11)
                 }
+                for (o, p) in outage.iter_mut().zip(at.outage) {
+                    o.push(*p); // (O5)
+                }
+                if let Some((d, _, _)) = at.obstacle {
+                    clearance.push(d); // (O1)
+                }
                 for (ij, d) in at.distance.iter().enumerate() {
                     distance_m[ij / m][ij % m].push(*d);
                     if at.k > 0 {
@@ -86,6 +102,10 @@ impl Series {
                 tally.visit(at);
             },
         );
+        let tau = scenario.mission.slot_s;
+        let node_positions_m = (0..m)
+            .map(|j| (0..=steps).map(|k| model.world.node_at(j, k as f64 * tau, &model.nodes[j])).collect())
+            .collect();
         let interval_mean_distance_m = (0..n)
             .map(|i| (0..m).map(|j| tally.interval_mean_distance_m.iter().map(|v| v[i * m + j]).collect()).collect())
             .collect(); // (12)
@@ -101,6 +121,9 @@ impl Series {
             interval_mean_distance_m,
             mean_distance_min_m: model.mean_distance_min_m,
             d_safe_m: model.d_safe_m,
+            node_positions_m,
+            outage: scenario.eavesdropping.criterion.outage_max().map(|_| outage),
+            obstacle_clearance_m: (!scenario.obstacles.is_empty()).then_some(clearance),
         })
     }
 
@@ -114,9 +137,19 @@ impl Series {
         (0..=self.steps()).map(|k| self.snr_db.iter().map(|s| s[k]).fold(f64::INFINITY, f64::min)).collect()
     }
 
-    /// Whether (10) holds for every node at `step`.
+    /// Whether (10) holds for every node at `step` (under the mean criterion; see
+    /// [`Series::node_ok`]).
     pub fn eavesdropping_at(&self, step: usize) -> bool {
         self.snr_db.iter().all(|s| s[step] - self.threshold_db[step] >= 0.0)
+    }
+
+    /// Whether node j meets (10) at `step` under the scenario's criterion: F_j ≥ C, or under the
+    /// outage criterion P(F_j < C) ≤ `outage_max`.
+    pub fn node_ok(&self, j: usize, step: usize, outage_max: Option<f64>) -> bool {
+        match (&self.outage, outage_max) {
+            (Some(o), Some(max)) => o[j][step] <= max,
+            _ => self.snr_db[j][step] - self.threshold_db[step] >= 0.0,
+        }
     }
 
     /// UAV i's g_ij over every node and step 1..=K·L, sorted ascending: the sample of its

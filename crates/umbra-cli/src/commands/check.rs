@@ -107,7 +107,11 @@ pub fn check(path: &Path) -> Result<()> {
     let duration = m.total_steps() as f64 * m.slot_s;
     for n in &s.nodes {
         let [x, y, z] = n.position_m;
-        outln!("    {:<8} ({x}, {y}, {z}) m{}", n.name, n.track.as_ref().map_or(String::new(), |t| track_text(t, duration)));
+        outln!(
+            "    {:<8} ({x}, {y}, {z}) m{}",
+            n.name,
+            n.track.as_ref().map_or(String::new(), |t| track_text(t, duration))
+        );
     }
     if s.nodes.iter().any(|n| n.track.is_some()) {
         outln!(
@@ -159,7 +163,13 @@ pub fn check(path: &Path) -> Result<()> {
 fn track_text(t: &umbra::scenario::Track, duration_s: f64) -> String {
     match t {
         umbra::scenario::Track::Velocity { velocity_mps: v, .. } => {
-            format!("; moving at ({}, {}, {}) m/s ({:.1} m/s)", v[0], v[1], v[2], (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            format!(
+                "; moving at ({}, {}, {}) m/s ({:.1} m/s)",
+                v[0],
+                v[1],
+                v[2],
+                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+            )
         }
         umbra::scenario::Track::Waypoints(w) => {
             let speeds: Vec<f64> = w

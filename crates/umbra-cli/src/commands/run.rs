@@ -229,16 +229,14 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
         None => "(10) eavesdropping: steps with F_j < C",
     };
     let kinds: [(&str, usize, Describe); 6] = [
-        (ten, c.eavesdropping, &|v| {
-            match *v {
-                Violation::Eavesdropping { step, node: j, margin_db, .. } => {
-                    Some(format!("step {step}, {}: F − C = {margin_db:.3} dB", node(j)))
-                }
-                Violation::Outage { step, node: j, probability, .. } => {
-                    Some(format!("step {step}, {}: P(F < C) = {probability:.4}", node(j)))
-                }
-                _ => None,
+        (ten, c.eavesdropping, &|v| match *v {
+            Violation::Eavesdropping { step, node: j, margin_db, .. } => {
+                Some(format!("step {step}, {}: F − C = {margin_db:.3} dB", node(j)))
             }
+            Violation::Outage { step, node: j, probability, .. } => {
+                Some(format!("step {step}, {}: P(F < C) = {probability:.4}", node(j)))
+            }
+            _ => None,
         }),
         ("obstacles: steps with a UAV inside one", c.obstacle, &|v| match *v {
             Violation::Obstacle { step, uav: i, obstacle: k, clearance_m, .. } => {

@@ -15,6 +15,7 @@ pub mod plot;
 pub mod run_figs;
 pub mod stats;
 mod stats_page;
+pub mod world_figs;
 
 pub use stats_page::{example_track, write_stats_page};
 
@@ -75,7 +76,7 @@ pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
     };
     let names = if n > run_figs::LARGE_TEAM { " Each start is labelled with its UAV's name." } else { "" };
     let pooled = if n > run_figs::LARGE_TEAM { " The thick black line pools every UAV." } else { "" };
-    Ok(vec![
+    let mut figures = vec![
         render(
             "tracks",
             format!(
@@ -119,7 +120,21 @@ pub fn run_figures(d: &RunData<'_>) -> Result<Vec<Rendered>> {
             ),
             &Legended(run_figs::Separation(d)),
         )?,
-    ])
+    ];
+    if let Some(eps) = s.eavesdropping.criterion.outage_max() {
+        figures.insert(
+            3,
+            render(
+                "outage",
+                format!(
+                    "(c′) Outage probability P(F_j < C) of the MRC-combined SNR under independent Rician fading (K = {}) at each node against time, exact (characteristic-function inversion), on a log scale; the outage criterion requires it to stay at most ε = {eps}. {c_note}",
+                    s.channel.rician_k
+                ),
+                &Legended(world_figs::Outage(d)),
+            )?,
+        );
+    }
+    Ok(figures)
 }
 
 /// The between-slot figures: under `flight` (f) the tracking error, then the SNR and the
@@ -177,16 +192,16 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
             (0..n * m)
                 .map(|ij| {
                     let snr =
-                        linear_to_db(budget.snr(&series.positions_m[ij / m][k], &scenario.nodes[ij % m].position_m));
+                        linear_to_db(budget.snr(&series.positions_m[ij / m][k], &series.node_positions_m[ij % m][k]));
                     if snr - c >= 0.0 { '1' } else { '0' }
                 })
                 .collect()
         })
         .collect();
-    let node_ok: Vec<String> = (0..=steps)
-        .map(|k| (0..m).map(|j| if series.snr_db[j][k] - series.threshold_db[k] >= 0.0 { '1' } else { '0' }).collect())
-        .collect();
-    let all = series.positions_m.iter().flatten().copied().chain(scenario.nodes.iter().map(|q| q.position_m));
+    let eps = scenario.eavesdropping.criterion.outage_max();
+    let node_ok: Vec<String> =
+        (0..=steps).map(|k| (0..m).map(|j| if series.node_ok(j, k, eps) { '1' } else { '0' }).collect()).collect();
+    let all = series.positions_m.iter().flatten().copied().chain(series.node_positions_m.iter().flatten().copied());
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in all {
         for a in 0..3 {
@@ -207,9 +222,15 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
             "color": hex(uav_color(i)),
             "pos": series.positions_m[i].iter().map(round).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
-        "nodes": scenario.nodes.iter().enumerate().map(|(j, q)| serde_json::json!({
-            "name": q.name, "color": hex(node_color(j)), "pos": q.position_m,
-        })).collect::<Vec<_>>(),
+        "nodes": scenario.nodes.iter().enumerate().map(|(j, q)| {
+            let mut v = serde_json::json!({ "name": q.name, "color": hex(node_color(j)), "pos": q.position_m });
+            if q.track.is_some() {
+                v["track"] = series.node_positions_m[j].iter().map(round).collect::<Vec<_>>().into();
+            }
+            v
+        }).collect::<Vec<_>>(),
+        "obstacles": obstacles_view(scenario),
+        "criterion": eps.map_or("F_j \u{2265} C".to_string(), |e| format!("P(F_j < C) \u{2264} {e}")),
         "link_ok": link_ok,
         "node_ok": node_ok,
         "targets": transit.map_or(Vec::new(), |t| t.targets.iter().enumerate().map(|(i, c)| serde_json::json!({
@@ -218,6 +239,38 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
         "ingress_steps": transit.map_or(Vec::new(), |t| t.steps.iter().map(|r| [*r.start(), *r.end()]).collect::<Vec<_>>()),
         "geo": geo_view(scenario, series),
     })
+}
+
+/// The obstacles for the 3-D view: each footprint (a cylinder's as 48 points), its altitude
+/// range and, when it moves, its offset at every step.
+fn obstacles_view(scenario: &Scenario) -> serde_json::Value {
+    let steps = scenario.mission.total_steps();
+    scenario
+        .obstacles
+        .iter()
+        .map(|o| {
+            let footprint: Vec<[f64; 2]> = match &o.shape {
+                umbra::scenario::Shape::Prism { footprint_m } => footprint_m.clone(),
+                umbra::scenario::Shape::Cylinder { centre_m, radius_m } => (0..48)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 48.0;
+                        [centre_m[0] + radius_m * a.cos(), centre_m[1] + radius_m * a.sin()]
+                    })
+                    .collect(),
+            };
+            let mut v = serde_json::json!({
+                "name": o.name, "footprint": footprint, "z": [o.z_min_m, o.z_max_m],
+            });
+            if o.track.is_some() {
+                v["offsets"] = (0..=steps)
+                    .map(|k| o.offset_at(k as f64 * scenario.mission.slot_s).map(|x| (x * 100.0).round() / 100.0))
+                    .collect::<Vec<_>>()
+                    .into();
+            }
+            v
+        })
+        .collect::<Vec<_>>()
+        .into()
 }
 
 /// With an origin: every UAV's latitude, longitude and altitude at each step, for the 3-D

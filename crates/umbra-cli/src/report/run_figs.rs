@@ -76,7 +76,11 @@ impl Transit {
 impl<'a> RunData<'a> {
     /// Computes the per-step figures and the lone-UAV region.
     pub fn new(scenario: &'a Scenario, series: Series) -> Self {
-        let region = LoneUavRegion::new(scenario, series.mean_altitude_m(), max_threshold_db(scenario));
+        let mut region = LoneUavRegion::new(scenario, series.mean_altitude_m(), max_threshold_db(scenario));
+        // Around moving nodes the region moves too: it is not drawn.
+        if scenario.nodes.iter().any(|n| n.track.is_some()) {
+            region.discs.iter_mut().for_each(|d| *d = None);
+        }
         let region_polygon = region.boundary(180);
         Self { scenario, series, region, region_polygon, transit: None }
     }
@@ -90,6 +94,9 @@ impl<'a> RunData<'a> {
     /// The caption's sentence about the lone-UAV region.
     pub fn region_note(&self) -> String {
         let r = &self.region;
+        if self.scenario.nodes.iter().any(|n| n.track.is_some()) {
+            return "The nodes move (dashed tracks, triangles where they start and end), so the region where one UAV alone meets (10) moves with them and is not drawn.".into();
+        }
         match &self.region_polygon {
             Some(_) => format!(
                 "Shaded: where one UAV alone at the team's mean altitude ({:.0} m) meets (10) for every node at the largest threshold of the schedule, C = {} dB (within {:.0} m of every node in 3-D).",
@@ -211,6 +218,7 @@ impl Panel for Tracks<'_, '_> {
         if !d.scenario.nodes.is_empty() {
             e.push(Entry::new("ground node", Glyph::Triangle));
         }
+        e.extend(super::world_figs::world_entries(d.scenario));
         e
     }
 
@@ -235,7 +243,8 @@ impl Panel for Tracks<'_, '_> {
                 ]
             })
             .collect();
-        let extra = || d.region_polygon.iter().flatten().chain(&circles).chain(&targets);
+        let world = super::world_figs::world_points(d);
+        let extra = || d.region_polygon.iter().flatten().chain(&circles).chain(&targets).chain(&world);
         let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
         let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
         // With an [origin], the top and right axes give longitude and latitude.
@@ -292,6 +301,8 @@ impl Panel for Tracks<'_, '_> {
                 }
             }
         }
+        super::world_figs::draw_obstacles(&mut c, d)?;
+        super::world_figs::draw_node_tracks(&mut c, d)?;
         if let Some(tr) = &d.transit {
             // The transit's part of every track, as a wide pale band beneath it.
             for path in &s.positions_m {

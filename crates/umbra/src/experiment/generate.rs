@@ -91,7 +91,11 @@ pub fn ring(m: usize, radius_m: f64) -> Vec<Node> {
     (0..m)
         .map(|j| {
             let a = PI + TAU * j as f64 / m as f64;
-            Node { name: format!("node{}", j + 1), position_m: [radius_m * a.cos(), radius_m * a.sin(), 0.0], track: None }
+            Node {
+                name: format!("node{}", j + 1),
+                position_m: [radius_m * a.cos(), radius_m * a.sin(), 0.0],
+                track: None,
+            }
         })
         .collect()
 }

@@ -290,9 +290,8 @@ impl Obstacle {
                 let n = footprint_m.len();
                 segment_enters_polygon(p0, p1, footprint_m)
                     || (c > 0.0
-                        && (0..n).any(|k| {
-                            segment_segment_distance(p0, p1, footprint_m[k], footprint_m[(k + 1) % n]) < c
-                        }))
+                        && (0..n)
+                            .any(|k| segment_segment_distance(p0, p1, footprint_m[k], footprint_m[(k + 1) % n]) < c))
             }
         }
     }
@@ -329,7 +328,9 @@ impl Obstacle {
             let yb = [centre[0] - ob[0], centre[1] - ob[1]];
             let (d_min, d_max) = match &self.shape {
                 Shape::Cylinder { centre_m, radius_m } => {
-                    let far = (ya[0] - centre_m[0]).hypot(ya[1] - centre_m[1]).max((yb[0] - centre_m[0]).hypot(yb[1] - centre_m[1]));
+                    let far = (ya[0] - centre_m[0])
+                        .hypot(ya[1] - centre_m[1])
+                        .max((yb[0] - centre_m[0]).hypot(yb[1] - centre_m[1]));
                     ((point_segment_distance(*centre_m, ya, yb) - radius_m).max(0.0), far + radius_m)
                 }
                 Shape::Prism { footprint_m } => {
@@ -362,10 +363,11 @@ impl Obstacle {
             Shape::Cylinder { centre_m, radius_m } => {
                 [centre_m[0] - radius_m, centre_m[1] - radius_m, centre_m[0] + radius_m, centre_m[1] + radius_m]
             }
-            Shape::Prism { footprint_m } => footprint_m.iter().fold(
-                [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
-                |b, v| [b[0].min(v[0]), b[1].min(v[1]), b[2].max(v[0]), b[3].max(v[1])],
-            ),
+            Shape::Prism { footprint_m } => {
+                footprint_m.iter().fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, v| {
+                    [b[0].min(v[0]), b[1].min(v[1]), b[2].max(v[0]), b[3].max(v[1])]
+                })
+            }
         }
     }
 
@@ -396,7 +398,14 @@ mod tests {
         Obstacle {
             name: "ell".into(),
             shape: Shape::Prism {
-                footprint_m: vec![[0.0, 0.0], [200.0, 0.0], [200.0, 100.0], [100.0, 100.0], [100.0, 200.0], [0.0, 200.0]],
+                footprint_m: vec![
+                    [0.0, 0.0],
+                    [200.0, 0.0],
+                    [200.0, 100.0],
+                    [100.0, 100.0],
+                    [100.0, 200.0],
+                    [0.0, 200.0],
+                ],
             },
             z_min_m: 100.0,
             z_max_m: 300.0,
@@ -481,7 +490,9 @@ mod tests {
         let (mut hits, mut misses) = (0, 0);
         for o in &shapes {
             for _ in 0..400 {
-                let mut p = || [rng.random_range(-100.0..300.0), rng.random_range(-100.0..300.0), rng.random_range(50.0..450.0)];
+                let mut p = || {
+                    [rng.random_range(-100.0..300.0), rng.random_range(-100.0..300.0), rng.random_range(50.0..450.0)]
+                };
                 let (a, b) = (p(), p());
                 let exact = o.segment_hits(&a, &b, 0.0, 1.0, 0.0);
                 let sampled = sampled_min(o, &a, &b, 0.0, 1.0);
@@ -546,11 +557,13 @@ mod tests {
     #[test]
     fn simple_polygons_only() {
         assert!(check_simple(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).is_ok());
-        assert!(check_simple(match &ell().shape {
-            Shape::Prism { footprint_m } => footprint_m,
-            _ => unreachable!(),
-        })
-        .is_ok());
+        assert!(
+            check_simple(match &ell().shape {
+                Shape::Prism { footprint_m } => footprint_m,
+                _ => unreachable!(),
+            })
+            .is_ok()
+        );
         // A bow tie crosses itself.
         assert!(check_simple(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).is_err());
         // Two vertices, a repeated vertex, a flat polygon.

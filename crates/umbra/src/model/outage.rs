@@ -336,10 +336,15 @@ mod tests {
                 let phat = below as f64 / draws as f64;
                 let nf = draws as f64;
                 let centre = (phat + z999 * z999 / (2.0 * nf)) / (1.0 + z999 * z999 / nf);
-                let half = z999 / (1.0 + z999 * z999 / nf)
-                    * (phat * (1.0 - phat) / nf + z999 * z999 / (4.0 * nf * nf)).sqrt();
+                let half =
+                    z999 / (1.0 + z999 * z999 / nf) * (phat * (1.0 - phat) / nf + z999 * z999 / (4.0 * nf * nf)).sqrt();
                 let inside = (p - centre).abs() <= half;
-                if !inside { eprintln!("set {set}: K {k:.3} terms {terms:?} C {c:.4}: exact {p:e} mc {phat:e} cb {:e}", chernoff_bound(&terms, k, c)); }
+                if !inside {
+                    eprintln!(
+                        "set {set}: K {k:.3} terms {terms:?} C {c:.4}: exact {p:e} mc {phat:e} cb {:e}",
+                        chernoff_bound(&terms, k, c)
+                    );
+                }
                 let z = (phat - p) / (p * (1.0 - p) / nf).sqrt().max(1e-300);
                 (inside, z.abs())
             })

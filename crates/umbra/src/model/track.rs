@@ -43,9 +43,11 @@ impl Track {
     /// The position at time `t_s`.
     pub fn at(&self, t_s: f64) -> Point {
         match self {
-            Track::Velocity { start_m, velocity_mps } => {
-                [start_m[0] + t_s * velocity_mps[0], start_m[1] + t_s * velocity_mps[1], start_m[2] + t_s * velocity_mps[2]]
-            }
+            Track::Velocity { start_m, velocity_mps } => [
+                start_m[0] + t_s * velocity_mps[0],
+                start_m[1] + t_s * velocity_mps[1],
+                start_m[2] + t_s * velocity_mps[2],
+            ],
             Track::Waypoints(w) => {
                 let Some(first) = w.first() else { return [0.0; 3] };
                 if t_s <= first.t_s {

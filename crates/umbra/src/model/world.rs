@@ -92,7 +92,16 @@ impl World {
     /// Whether the annulus r_in ≤ |x − centre| ≤ r_out at altitude `z_m` stays out of every
     /// obstacle inflated by `margin_m` over [`t0_s`, `t1_s`]. (O3)
     #[allow(clippy::too_many_arguments)]
-    pub fn ring_clear(&self, centre: [f64; 2], z_m: f64, r_in_m: f64, r_out_m: f64, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
+    pub fn ring_clear(
+        &self,
+        centre: [f64; 2],
+        z_m: f64,
+        r_in_m: f64,
+        r_out_m: f64,
+        t0_s: f64,
+        t1_s: f64,
+        margin_m: f64,
+    ) -> bool {
         self.obstacles.iter().all(|o| !o.ring_hits(centre, z_m, r_in_m, r_out_m, t0_s, t1_s, margin_m))
     }
 
@@ -129,9 +138,8 @@ impl World {
             nodes.extend((0..m).map(|j| at(j, t)));
         }
         let (w0, w1) = (start_s + slots as f64 * slot_s, start_s + 2.0 * slots as f64 * slot_s);
-        let windows = (0..m)
-            .map(|j| tracks[j].as_ref().map_or_else(|| vec![fixed[j]], |tr| tr.polyline(w0, w1)))
-            .collect();
+        let windows =
+            (0..m).map(|j| tracks[j].as_ref().map_or_else(|| vec![fixed[j]], |tr| tr.polyline(w0, w1))).collect();
         let mut breaks = Vec::new();
         for l in 1..=slots {
             let (t0, t1) = (start_s + (l - 1) as f64 * slot_s, start_s + l as f64 * slot_s);

@@ -139,7 +139,8 @@ impl Candidate {
         let mean_distance_margin_m = if moving {
             (0..m)
                 .map(|j| {
-                    let sum: f64 = (1..points.len()).map(|l| crate::model::distance(&points[l], &model.nodes_at(l)[j])).sum();
+                    let sum: f64 =
+                        (1..points.len()).map(|l| crate::model::distance(&points[l], &model.nodes_at(l)[j])).sum();
                     sum / (points.len() - 1) as f64 - rho - d_min // (12)
                 })
                 .fold(f64::INFINITY, f64::min)

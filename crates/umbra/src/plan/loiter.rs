@@ -122,7 +122,13 @@ impl Loiter {
                 let (a, b) = (&w[0], &w[1]);
                 let h = crate::model::obstacle::point_segment_distance(self.centre, [a[0], a[1]], [b[0], b[1]]);
                 let (lo, hi) = (a[2].min(b[2]), a[2].max(b[2]));
-                let v = if self.z_m < lo { lo - self.z_m } else if self.z_m > hi { self.z_m - hi } else { 0.0 };
+                let v = if self.z_m < lo {
+                    lo - self.z_m
+                } else if self.z_m > hi {
+                    self.z_m - hi
+                } else {
+                    0.0
+                };
                 (h - self.radius_m).max(0.0).hypot(v)
             })
             .fold(f64::INFINITY, f64::min)
@@ -130,7 +136,14 @@ impl Loiter {
 
     /// Whether the band the circle's chords sweep (from its sagitta inside to the circle) keeps
     /// `margin_m` from every obstacle of `world` over [`t0_s`, `t1_s`] (O3).
-    pub fn clear_of(&self, world: &crate::model::world::World, sagitta_m: f64, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
+    pub fn clear_of(
+        &self,
+        world: &crate::model::world::World,
+        sagitta_m: f64,
+        t0_s: f64,
+        t1_s: f64,
+        margin_m: f64,
+    ) -> bool {
         world.obstacles.is_empty()
             || world.ring_clear(self.centre, self.z_m, self.radius_m - sagitta_m, self.radius_m, t0_s, t1_s, margin_m)
     }

@@ -91,9 +91,11 @@ impl Rrt {
         model.d_safe_m += 2.0 * rho;
         // Obstacles on every segment; the outage criterion by its Chernoff bound.
         model.check_obstacles = true;
-        model.outage = scenario.eavesdropping.criterion.outage_max().map(|max| {
-            crate::model::outage::OutageLimit { rician_k: scenario.channel.rician_k, max }
-        });
+        model.outage = scenario
+            .eavesdropping
+            .criterion
+            .outage_max()
+            .map(|max| crate::model::outage::OutageLimit { rician_k: scenario.channel.rician_k, max });
         Ok(Self {
             model,
             samples: scenario.planner.samples,
@@ -184,7 +186,8 @@ impl Rrt {
             let end = tree.state(v);
             for turn in [Choice::Minus, Choice::Plus] {
                 if let Some(l) = Loiter::from_state_along(&turns, kin, end, tree.dir(v), turn)
-                    && (0..m.nodes.len()).all(|j| l.min_distance_to(m.cert_nodes(j)) - self.cert_rho() >= d_min + CERT_SLACK)
+                    && (0..m.nodes.len())
+                        .all(|j| l.min_distance_to(m.cert_nodes(j)) - self.cert_rho() >= d_min + CERT_SLACK)
                 {
                     ranked.push(Ranked { disguise: tree.disguise_sum(v).unwrap_or(0.0), v, turn });
                 }
@@ -966,8 +969,16 @@ mod tests {
         let streams = Streams::new(1);
         let paper =
             grow_paper(&m.kinematics[0], s.uavs[0].start, &m.nodes, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0));
-        let ours =
-            grow(&m.kinematics[0], s.uavs[0].start, Env::of(&m), m.eta, 5000, 15, &mut streams.rng(Purpose::Tree, 0, 0), 0.0);
+        let ours = grow(
+            &m.kinematics[0],
+            s.uavs[0].start,
+            Env::of(&m),
+            m.eta,
+            5000,
+            15,
+            &mut streams.rng(Purpose::Tree, 0, 0),
+            0.0,
+        );
         let (p, o) = (distinct(&paper), distinct(&ours));
         assert!(o > 2 * p, "distinct leaf positions: Algorithm 1 {p}, rrt {o}");
         // The tracked (9) sums equal the candidates' own, on every leaf, with many nodes too.

@@ -79,7 +79,14 @@ impl RrtPaper {
     }
 
     /// Lines 2–3 of Algorithm 1 for UAV `i`, in the interval `m` is set to.
-    fn candidates_for(&self, m: &Model, i: usize, start: &UavState, interval: usize, streams: &Streams) -> UavCandidates {
+    fn candidates_for(
+        &self,
+        m: &Model,
+        i: usize,
+        start: &UavState,
+        interval: usize,
+        streams: &Streams,
+    ) -> UavCandidates {
         let kin = &m.kinematics[i];
         let slots = m.slots;
         let mut tree_rng = streams.rng(Purpose::Tree, interval, i);

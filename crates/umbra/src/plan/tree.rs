@@ -50,7 +50,13 @@ impl<'a> Env<'a> {
     pub fn segment_clear(&self, a: &Point, b: &Point, depth: u32, margin_m: f64) -> bool {
         self.model.is_none_or(|m| {
             m.world.obstacles.is_empty()
-                || m.world.segment_clear(a, b, m.slot_time_s(depth as usize - 1), m.slot_time_s(depth as usize), margin_m)
+                || m.world.segment_clear(
+                    a,
+                    b,
+                    m.slot_time_s(depth as usize - 1),
+                    m.slot_time_s(depth as usize),
+                    margin_m,
+                )
         })
     }
 }

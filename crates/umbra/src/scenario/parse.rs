@@ -276,7 +276,10 @@ fn node_track(j: usize, n: &mut RawNode) -> Result<Option<Track>, ScenarioError>
         }
         (Some(v), _) => {
             let v = point_of(&v).ok_or_else(|| {
-                ScenarioError::new(key("velocity_mps"), format!("must be [vx, vy] or [vx, vy, vz] in m/s, got {} numbers", v.len()))
+                ScenarioError::new(
+                    key("velocity_mps"),
+                    format!("must be [vx, vy] or [vx, vy, vz] in m/s, got {} numbers", v.len()),
+                )
             })?;
             Ok(Some(Track::Velocity { start_m: [0.0; 3], velocity_mps: v }))
         }
@@ -309,32 +312,48 @@ fn obstacle_of(k: usize, o: RawObstacle) -> Result<Obstacle, ScenarioError> {
             if o.centre_m.is_some() || o.radius_m.is_some() {
                 return Err(ScenarioError::new(key("kind"), "a prism has `footprint_m`, not `centre_m` or `radius_m`"));
             }
-            let f = o
-                .footprint_m
-                .ok_or_else(|| ScenarioError::new(key("footprint_m"), "missing: a prism needs `footprint_m = [[x, y], …]`"))?;
+            let f = o.footprint_m.ok_or_else(|| {
+                ScenarioError::new(key("footprint_m"), "missing: a prism needs `footprint_m = [[x, y], …]`")
+            })?;
             Shape::Prism { footprint_m: f.iter().map(|v| pair("footprint_m", v)).collect::<Result<_, _>>()? }
         }
         "cylinder" => {
             if o.footprint_m.is_some() {
-                return Err(ScenarioError::new(key("kind"), "a cylinder has `centre_m` and `radius_m`, not `footprint_m`"));
+                return Err(ScenarioError::new(
+                    key("kind"),
+                    "a cylinder has `centre_m` and `radius_m`, not `footprint_m`",
+                ));
             }
-            let c = o.centre_m.ok_or_else(|| ScenarioError::new(key("centre_m"), "missing: a cylinder needs `centre_m = [x, y]`"))?;
-            let r = o.radius_m.ok_or_else(|| ScenarioError::new(key("radius_m"), "missing: a cylinder needs `radius_m`"))?;
+            let c = o
+                .centre_m
+                .ok_or_else(|| ScenarioError::new(key("centre_m"), "missing: a cylinder needs `centre_m = [x, y]`"))?;
+            let r = o
+                .radius_m
+                .ok_or_else(|| ScenarioError::new(key("radius_m"), "missing: a cylinder needs `radius_m`"))?;
             Shape::Cylinder { centre_m: pair("centre_m", &c)?, radius_m: r }
         }
         other => {
-            return Err(ScenarioError::new(key("kind"), format!("unknown obstacle kind `{other}`; expected prism or cylinder")));
+            return Err(ScenarioError::new(
+                key("kind"),
+                format!("unknown obstacle kind `{other}`; expected prism or cylinder"),
+            ));
         }
     };
     let track = match (o.velocity_mps, o.track) {
         (None, w) if w.is_empty() => None,
         (Some(_), w) if !w.is_empty() => {
-            return Err(ScenarioError::new(key("velocity_mps"), "give `velocity_mps` or `[[obstacle.track]]`, not both"));
+            return Err(ScenarioError::new(
+                key("velocity_mps"),
+                "give `velocity_mps` or `[[obstacle.track]]`, not both",
+            ));
         }
         (Some(v), _) => Some(Track::Velocity {
             start_m: [0.0; 3],
             velocity_mps: point_of(&v).ok_or_else(|| {
-                ScenarioError::new(key("velocity_mps"), format!("must be [vx, vy] or [vx, vy, vz] in m/s, got {} numbers", v.len()))
+                ScenarioError::new(
+                    key("velocity_mps"),
+                    format!("must be [vx, vy] or [vx, vy, vz] in m/s, got {} numbers", v.len()),
+                )
             })?,
         }),
         (None, w) => Some(Track::Waypoints(
@@ -385,7 +404,9 @@ fn raw_obstacle(o: &Obstacle) -> RawObstacle {
 fn raw_node(n: &Node) -> RawNode {
     let (position_m, velocity_mps, track) = match &n.track {
         None => (Some(n.position_m.to_vec()), None, Vec::new()),
-        Some(Track::Velocity { velocity_mps, .. }) => (Some(n.position_m.to_vec()), Some(velocity_mps.to_vec()), Vec::new()),
+        Some(Track::Velocity { velocity_mps, .. }) => {
+            (Some(n.position_m.to_vec()), Some(velocity_mps.to_vec()), Vec::new())
+        }
         Some(Track::Waypoints(w)) => {
             (None, None, w.iter().map(|p| RawWaypoint { t_s: p.t_s, position_m: p.position_m.to_vec() }).collect())
         }
@@ -528,7 +549,16 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
         let waypoints = matches!(track, Some(Track::Waypoints(_)));
         // With waypoints the position at t = 0 is the track's; `position_m`, if given, must agree.
         let given = (n.position_m.is_some() || n.position_geo.is_some() || !waypoints)
-            .then(|| local_position(&format!("node[{j}]"), n.position_m, n.position_geo, frame.as_ref(), point_of, "[x, y] or [x, y, z]"))
+            .then(|| {
+                local_position(
+                    &format!("node[{j}]"),
+                    n.position_m,
+                    n.position_geo,
+                    frame.as_ref(),
+                    point_of,
+                    "[x, y] or [x, y, z]",
+                )
+            })
             .transpose()?;
         let (position_m, track) = match track {
             Some(Track::Velocity { velocity_mps, .. }) => {
@@ -555,10 +585,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
     let criterion = match (raw.eavesdropping.criterion.as_str(), raw.eavesdropping.outage_max) {
         ("mean", None) => Criterion::Mean,
         ("mean", Some(_)) => {
-            return Err(ScenarioError::new(
-                "eavesdropping.outage_max",
-                "applies only with criterion = \"outage\"",
-            ));
+            return Err(ScenarioError::new("eavesdropping.outage_max", "applies only with criterion = \"outage\""));
         }
         ("outage", Some(max)) => Criterion::Outage { max },
         ("outage", None) => {

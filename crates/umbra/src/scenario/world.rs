@@ -29,10 +29,7 @@ fn check_track(key: &str, track: &Track, positions: &str) -> Result<(), Scenario
                     return Err(ScenarioError::new(tkey, format!("must be zero or more, got {}", p.t_s)));
                 }
                 if p.t_s <= last {
-                    return Err(ScenarioError::new(
-                        tkey,
-                        format!("times must increase: {} follows {last}", p.t_s),
-                    ));
+                    return Err(ScenarioError::new(tkey, format!("times must increase: {} follows {last}", p.t_s)));
                 }
                 last = p.t_s;
                 for (axis, v) in ["x", "y", "z"].iter().zip(p.position_m) {
@@ -163,7 +160,10 @@ impl Scenario {
             if let Some(track) = &o.track {
                 check_track(&key("track"), track, "offset_m")?;
                 if track.excursion_m(duration) > limits::MAX_EXTENT_M {
-                    return Err(ScenarioError::new(key("track"), format!("moves beyond ±{:e} m", limits::MAX_EXTENT_M)));
+                    return Err(ScenarioError::new(
+                        key("track"),
+                        format!("moves beyond ±{:e} m", limits::MAX_EXTENT_M),
+                    ));
                 }
             }
         }
