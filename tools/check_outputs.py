@@ -14,7 +14,7 @@ import pathlib
 import sys
 
 # Columns that hold words, not numbers.
-WORDS = {"uav", "status", "cause", "planner", "source", "param", "value", "feasible"}
+WORDS = {"uav", "node", "status", "cause", "planner", "source", "param", "value", "feasible"}
 # Columns that may be empty (documented in the README and docs/experiments.md).
 EMPTY_OK = {"cause", "min_separation_m", "bound", "gap", "nodes", "max_gap", "bounds_violations", "eta_s"}
 

@@ -120,6 +120,48 @@ mod bad_input {
                 ),
                 vec!["eavesdropping.schedule[0].from_step"],
             ),
+            (
+                "bow-tie no-fly zone",
+                format!(
+                    "{c5}\n[[obstacle]]\nname = \"z\"\nkind = \"prism\"\nfootprint_m = [[0.0, 0.0], [100.0, 100.0], [100.0, 0.0], [0.0, 100.0]]\nz_min_m = 0.0\nz_max_m = 1000.0\n"
+                ),
+                vec!["obstacle[0].footprint_m", "not simple", "line 81"],
+            ),
+            (
+                "start inside an obstacle",
+                format!(
+                    "{c5}\n[[obstacle]]\nname = \"z\"\nkind = \"cylinder\"\ncentre_m = [0.0, 250.0]\nradius_m = 30.0\nz_min_m = 0.0\nz_max_m = 1000.0\n"
+                ),
+                vec!["uav[2].position_m", "starts inside obstacle `z`", "line 59"],
+            ),
+            (
+                "track times",
+                edit(
+                    &c5,
+                    "[[node]]\nname = \"node3\"\nposition_m = [0.0, 650.0, 0.0]\n",
+                    "[[node]]\nname = \"node3\"\n[[node.track]]\nt_s = 10.0\nposition_m = [0.0, 650.0]\n[[node.track]]\nt_s = 5.0\nposition_m = [0.0, 700.0]\n",
+                ),
+                vec!["node[2].track[1].t_s", "times must increase", "line 80"],
+            ),
+            (
+                "outage without its bound",
+                edit(&c5, "threshold_db = 3.0  # C\n", "threshold_db = 3.0\ncriterion = \"outage\"\n"),
+                vec!["eavesdropping.outage_max", "missing"],
+            ),
+            (
+                "outage bound of 1",
+                edit(
+                    &c5,
+                    "threshold_db = 3.0  # C\n",
+                    "threshold_db = 3.0\ncriterion = \"outage\"\noutage_max = 1.0\n",
+                ),
+                vec!["eavesdropping.outage_max", "strictly between 0 and 1", "line 27"],
+            ),
+            (
+                "unknown obstacle kind",
+                format!("{c5}\n[[obstacle]]\nname = \"z\"\nkind = \"sphere\"\nz_min_m = 0.0\nz_max_m = 1.0\n"),
+                vec!["obstacle[0].kind", "sphere"],
+            ),
         ]
     }
 
@@ -471,5 +513,66 @@ mod experiments {
         assert!(out.join(".umbra-output").is_file());
         let o = umbra(&["reproduce", "table9"]);
         assert_eq!(o.status.code(), Some(2));
+    }
+}
+
+/// Obstacles, moving nodes and the outage criterion through the binary.
+mod world {
+    use super::*;
+
+    #[test]
+    fn check_proves_a_node_under_a_no_fly_zone_unreachable() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("shadow.toml");
+        // Case 1's node under a no-fly disc of 800 m: one UAV gets within 824.6 m at best (1.67 dB).
+        let text = case(1).replacen("[0.0, -300.0, 400.0]", "[0.0, -900.0, 400.0]", 1)
+            + "\n[[obstacle]]\nname = \"dome\"\nkind = \"cylinder\"\ncentre_m = [0.0, 0.0]\nradius_m = 800.0\nz_min_m = 0.0\nz_max_m = 1000.0\n";
+        std::fs::write(&file, text).unwrap();
+        let o = umbra(&["check", file.to_str().unwrap()]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(3), "{out}{}", stderr(&o));
+        assert!(out.contains("lies under no-fly zones") && out.contains("824.6 m"), "{out}");
+        assert!(out.contains("dome     cylinder at (0, 0), radius 800"), "{out}");
+    }
+
+    #[test]
+    fn the_outage_criterion_writes_outage_csv_and_its_figures() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let o = umbra(&[
+            "run",
+            repo("scenarios/extensions/case5-outage.toml").to_str().unwrap(),
+            "--set",
+            "mission.intervals=2",
+            "--set",
+            "planner.samples=500",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let csv = std::fs::read_to_string(out.join("outage.csv")).unwrap();
+        assert!(csv.starts_with("step,t_s,node,outage_probability\n1,1,node1,"), "{csv}");
+        assert_eq!(csv.lines().count(), 1 + 2 * 15 * 3);
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+        assert_eq!(m["criterion"], "outage");
+        assert!(m["max_outage_probability"].as_f64().unwrap() <= 0.05);
+        assert!(m["per_node"][2]["decoded_fraction"].as_f64().unwrap() >= 0.95);
+        let check = Command::new("python3").arg(repo("tools/check_outputs.py")).arg(&out).output().unwrap();
+        assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stdout));
+        // The paper's cases write none of it.
+        let plain = dir.path().join("p");
+        let o = umbra(&[
+            "run",
+            repo("scenarios/paper/case1.toml").to_str().unwrap(),
+            "--set",
+            "mission.intervals=1",
+            "--out",
+            plain.to_str().unwrap(),
+        ]);
+        assert!(o.status.success());
+        assert!(!plain.join("outage.csv").exists());
+        let text = std::fs::read_to_string(plain.join("metrics.json")).unwrap();
+        assert!(!text.contains("outage") && !text.contains("obstacle"), "{text}");
     }
 }

@@ -306,4 +306,44 @@ mod tests {
         s.uavs[0].start.position_m = [2000.0, 0.0, 400.0];
         assert!(diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::FirstSlot { .. })));
     }
+
+    fn zone(shape: crate::model::obstacle::Shape) -> crate::model::obstacle::Obstacle {
+        crate::model::obstacle::Obstacle { name: "zone".into(), shape, z_min_m: 0.0, z_max_m: 1000.0, track: None }
+    }
+
+    #[test]
+    fn no_fly_zones_prove_what_they_can() {
+        use crate::model::obstacle::Shape;
+        // Case 1's node under a no-fly disc of 800 m: no UAV comes within √(800² + 200²) = 824.6 m,
+        // where one UAV gives 10·log10(1e6/680 000) = 1.675 dB < 3 dB.
+        let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        s.uavs[0].start.position_m = [0.0, -900.0, 400.0];
+        s.obstacles.push(zone(Shape::Cylinder { centre_m: [0.0, 0.0], radius_m: 800.0 }));
+        s.validate().unwrap();
+        let d = diagnose(&s);
+        let shadow = d.obstacles.iter().find_map(|o| match o {
+            Obstacle::Shadowed { closest_m, best_db, .. } => Some((*closest_m, *best_db)),
+            _ => None,
+        });
+        let (closest, best) = shadow.expect("a proof");
+        assert!(
+            (closest - 800f64.hypot(200.0)).abs() < 1e-9 && (best - 10.0 * (1e6f64 / 680_000.0).log10()).abs() < 1e-9
+        );
+        // 500 m is close enough (539 m: 5.37 dB): no proof.
+        s.obstacles[0].shape = Shape::Cylinder { centre_m: [0.0, 0.0], radius_m: 500.0 };
+        s.uavs[0].start.position_m = [0.0, -600.0, 400.0];
+        assert!(!diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::Shadowed { .. })));
+        // A wall 5 m ahead of Case 1's UAV (heading east at 30 m/s), across the whole band: every
+        // first move enters it.
+        let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        s.obstacles.push(zone(Shape::Prism {
+            footprint_m: vec![[5.0, -400.0], [100.0, -400.0], [100.0, -200.0], [5.0, -200.0]],
+        }));
+        s.validate().unwrap();
+        assert!(diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::Blocked { uav: 0, obstacle: 0 })));
+        // 40 m ahead, beyond the first step: nothing is proven.
+        s.obstacles[0].shape =
+            Shape::Prism { footprint_m: vec![[40.0, -400.0], [100.0, -400.0], [100.0, -200.0], [40.0, -200.0]] };
+        assert!(diagnose(&s).obstacles.is_empty());
+    }
 }

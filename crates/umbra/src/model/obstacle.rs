@@ -183,10 +183,6 @@ pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), String> {
             return Err(format!("vertices {k} and {} coincide", (k + 1) % n));
         }
     }
-    let area: f64 = (0..n).map(|k| cross(poly[k], poly[(k + 1) % n])).sum::<f64>() / 2.0;
-    if area == 0.0 {
-        return Err("the polygon has zero area".into());
-    }
     for i in 0..n {
         for j in i + 1..n {
             let (a0, a1) = (poly[i], poly[(i + 1) % n]);
@@ -207,6 +203,10 @@ pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), String> {
                 return Err(format!("edges {i} and {j} cross or touch: the polygon is not simple"));
             }
         }
+    }
+    let area: f64 = (0..n).map(|k| cross(poly[k], poly[(k + 1) % n])).sum::<f64>() / 2.0;
+    if area == 0.0 {
+        return Err("the polygon has zero area".into());
     }
     Ok(())
 }

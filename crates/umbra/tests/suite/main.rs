@@ -9,6 +9,7 @@
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
 //! - `regressions`: the library's conventions, one test per defect they guard against.
+//! - `world`: moving nodes, obstacles and the outage criterion, by hand and end to end.
 
 mod evaluator;
 mod fixtures;
@@ -19,3 +20,4 @@ mod outputs;
 mod planners;
 mod properties;
 mod regressions;
+mod world;

@@ -5,8 +5,8 @@
 use crate::fixtures::Random;
 use proptest::prelude::*;
 use umbra::format::experiment::{continuous_csv, runs_csv, timing_csv};
-use umbra::format::run::{intervals_csv, metrics_json, timing_json, track_csv, trajectory_csv};
-use umbra::scenario::{ExecutionKind, PlannerKind};
+use umbra::format::run::{intervals_csv, metrics_json, outage_csv, timing_json, track_csv, trajectory_csv};
+use umbra::scenario::{Criterion, ExecutionKind, Obstacle, PlannerKind, Shape, Track};
 use umbra::{Scenario, continuous, evaluate, experiment, mission, plan};
 
 /// JSON keys whose value may be `null`, and why.
@@ -103,11 +103,30 @@ proptest! {
         power in prop_oneof![Just(-500.0), Just(20.0), Just(500.0)],
         exponent in prop_oneof![Just(0.5), Just(2.0), Just(9.0)],
         flight in any::<bool>(),
+        world in any::<bool>(),
         seed in any::<u64>(),
     ) {
         let base = Random { uavs, nodes, slots, intervals: 2, samples: 40, paths: 3, combinations: 5, layout }.build();
         let Some(mut s) = edge_scenario(base, speed, slot_s, power, exponent) else { return Ok(()) };
         s.mission.seed = seed;
+        if world {
+            // An obstacle over the first node, a moving node, and the outage criterion.
+            let [x, y, _] = s.nodes[0].position_m;
+            s.obstacles.push(Obstacle {
+                name: "o".into(),
+                shape: Shape::Cylinder { centre_m: [x, y], radius_m: 60.0 },
+                z_min_m: 0.0,
+                z_max_m: 450.0,
+                track: Some(Track::Velocity { start_m: [0.0; 3], velocity_mps: [3.0, 0.0, 0.0] }),
+            });
+            let q = s.nodes[nodes - 1].position_m;
+            s.nodes[nodes - 1].track = Some(Track::Velocity { start_m: q, velocity_mps: [0.0, 4.0, 0.0] });
+            s.eavesdropping.criterion = Criterion::Outage { max: 0.05 };
+            s.eavesdropping.fading_draws = 20;
+            if s.validate().is_err() {
+                return Ok(());
+            }
+        }
         if flight {
             s.execution.kind = ExecutionKind::Flight;
             s.execution.fine_step_s = s.mission.slot_s / 4.0;
@@ -116,7 +135,12 @@ proptest! {
             s.execution.noise_m = 0.5;
         }
         for &kind in PlannerKind::ALL {
-            let mut p = plan::build_as(kind, &s).unwrap();
+            let mut p = match plan::build_as(kind, &s) {
+                Ok(p) => p,
+                // `complete` refuses moving nodes (its bounds assume them stationary).
+                Err(_) if world && kind == PlannerKind::Complete => continue,
+                Err(e) => panic!("{kind:?}: {e}"),
+            };
             let r = mission::fly(&s, p.as_mut()).unwrap();
             let e = evaluate(&s, &r.trajectory).unwrap();
             let c = continuous::evaluate_record(&s, &r).unwrap();
@@ -125,6 +149,9 @@ proptest! {
                 check_csv(&track_csv(&s, t).unwrap(), "track.csv")?;
             }
             check_csv(&intervals_csv(&s, &e, &r).unwrap(), "intervals.csv")?;
+            if let Some(bytes) = outage_csv(&s, &e).unwrap() {
+                check_csv(&bytes, "outage.csv")?;
+            }
             check_text_json(&metrics_json(&s, &e, Some(&r), Some(&c)).unwrap(), "metrics.json")?;
             check_text_json(&metrics_json(&s, &e, None, Some(&c)).unwrap(), "metrics.json of evaluate")?;
             check_text_json(&timing_json(&r, 1).unwrap(), "timing.json")?;
