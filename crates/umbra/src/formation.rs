@@ -134,7 +134,7 @@ fn circle_clear(model: &Model, c: &Loiter, kin: &Kinematics, slack_m: f64) -> bo
         c.sagitta_m(kin),
         model.slot_time_s(model.slots),
         model.slot_time_s(2 * model.slots),
-        slack_m,
+        slack_m + model.obstacle_margin_m,
     )
 }
 

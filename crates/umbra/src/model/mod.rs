@@ -72,6 +72,9 @@ pub struct Model {
     pub check_obstacles: bool,
     /// The outage criterion a planner plans for (`rrt`); `None`: the mean criterion (10).
     pub outage: Option<outage::OutageLimit>,
+    /// How far planners that check obstacles keep from them beyond ρ, m (`[planner] margin_m`;
+    /// 0 for the evaluator).
+    pub obstacle_margin_m: f64,
 }
 
 impl Model {
@@ -129,12 +132,18 @@ impl Model {
     }
 
     /// Whether a straight segment of (13) in slot l (1..=L) of the interval being planned, from
-    /// `a` to `b`, keeps `margin_m` from every obstacle; always true when the model does not
-    /// check obstacles.
+    /// `a` to `b`, keeps `margin_m` plus [`Model::obstacle_margin_m`] from every obstacle; always
+    /// true when the model does not check obstacles.
     #[inline]
     pub fn slot_clear(&self, l: usize, a: &Point, b: &Point, margin_m: f64) -> bool {
         !self.check_obstacles
             || self.world.obstacles.is_empty()
-            || self.world.segment_clear(a, b, self.slot_time_s(l - 1), self.slot_time_s(l), margin_m)
+            || self.world.segment_clear(
+                a,
+                b,
+                self.slot_time_s(l - 1),
+                self.slot_time_s(l),
+                margin_m + self.obstacle_margin_m,
+            )
     }
 }

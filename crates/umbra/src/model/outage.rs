@@ -140,8 +140,10 @@ pub fn outage_probability(terms: &[f64], k: f64, threshold: f64) -> f64 {
     // Gaussian decay e^(μ(1 − θ²)) dominates the essential singularities at s = −(K+1)/u_i. Where
     // it passes one, |Λ| ≤ e^(−NK + Σ_i K/(2·|Im z_i|)) (z_i = u_i·s/(K+1)) while
     // |e^s| = e^(−(K+1)/u_i); with N links alike the product's exponent is at most
-    // N²K²/(64μ) − NK, which μ ≥ NK/32 keeps below −NK/2.
-    let mu = saddlepoint(&u, k).max(1.0).max(u.len() as f64 * k / 32.0);
+    // N²K²/(64μ) − NK, which μ ≥ NK/16 keeps at −3NK/4 or below. Links of very different means
+    // pass their singularities apart, so N counts the links alike: (Σ u_i)²/Σ u_i².
+    let n_alike = u.iter().sum::<f64>().powi(2) / u.iter().map(|x| x * x).sum::<f64>();
+    let mu = saddlepoint(&u, k).max(1.0).max(n_alike * k / 16.0);
     let f = |theta: f64| -> f64 {
         let s = C64::new(mu * (1.0 - theta * theta), 2.0 * mu * theta);
         let e = s.add(log_laplace_c(&u, k, s)).sub(C64::new(1.0, theta).ln());
@@ -257,7 +259,7 @@ mod tests {
     #[test]
     fn one_link_agrees_with_the_marcum_q_closed_form() {
         let mut worst: f64 = 0.0;
-        for k in [0.0, 0.5, 1.0, 3.0, 10.0, 20.0, 40.0, 60.0] {
+        for k in [0.0, 0.5, 1.0, 3.0, 10.0, 20.0, 40.0, 60.0, 100.0] {
             for q in [0.01, 0.05, 0.2, 0.4, 0.6, 0.8, 0.95, 1.0, 1.2, 1.6, 2.5, 4.0] {
                 let exact = outage_probability(&[1.0 / q], k, 1.0);
                 let reference = marcum_cdf(k, q);
@@ -267,11 +269,63 @@ mod tests {
                 assert!(chernoff_bound(&[1.0 / q], k, 1.0) >= exact, "K {k} q {q}");
             }
         }
+        eprintln!("largest |difference| from the one-link closed form: {worst:e}");
         assert!(worst < 1e-11, "worst one-link error {worst}");
         // Scale invariance: only w/C matters.
         let a = outage_probability(&[3.0], 10.0, 2.0);
         let b = outage_probability(&[1.5], 10.0, 1.0);
         assert!((a - b).abs() < 1e-14);
+    }
+
+    /// P(Σ λ_i χ'²_2(2K) < x) by Ruben's series of central χ² distributions (an independent
+    /// exact method, with β = min λ_i so that every coefficient is positive and they sum to 1).
+    fn ruben(terms: &[f64], k: f64, x: f64) -> f64 {
+        let lambda: Vec<f64> = terms.iter().map(|w| w / (2.0 * (k + 1.0))).collect();
+        let beta = lambda.iter().copied().fold(f64::INFINITY, f64::min);
+        let n = 2.0 * lambda.len() as f64;
+        let delta = 2.0 * k;
+        let mut a = vec![lambda.iter().map(|l| beta / l).product::<f64>() * (-0.5 * delta * lambda.len() as f64).exp()];
+        let g = |j: usize| -> f64 {
+            lambda
+                .iter()
+                .map(|l| {
+                    let r = 1.0 - beta / l;
+                    2.0 * r.powi(j as i32) + j as f64 * delta * (beta / l) * r.powi(j as i32 - 1)
+                })
+                .sum()
+        };
+        let gs: Vec<f64> = (1..4000).map(g).collect();
+        let mut total = a[0] * statrs::function::gamma::gamma_lr(n / 2.0, x / (2.0 * beta));
+        let mut mass = a[0];
+        for j in 1..4000 {
+            let next = (0..j).map(|r| gs[j - r - 1] * a[r]).sum::<f64>() / (2.0 * j as f64);
+            a.push(next);
+            mass += next;
+            total += next * statrs::function::gamma::gamma_lr(n / 2.0 + j as f64, x / (2.0 * beta));
+            if 1.0 - mass < 1e-16 {
+                break;
+            }
+        }
+        total
+    }
+
+    #[test]
+    fn weighted_sums_agree_with_rubens_series() {
+        let mut rng = crate::rng::UmbraRng::seed_from_u64(5);
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            let n = rng.random_range(1..7);
+            let k = rng.random_range(0.0..50.0);
+            // Means within a factor 10 of each other, so that the series converges in a few
+            // hundred terms.
+            let terms: Vec<f64> = (0..n).map(|_| rng.random_range(0.3..3.0)).collect();
+            let c = rng.random_range(0.15..1.3) * terms.iter().sum::<f64>();
+            let (exact, reference) = (outage_probability(&terms, k, c), ruben(&terms, k, c));
+            worst = worst.max((exact - reference).abs());
+            assert!((exact - reference).abs() < 1e-10, "{terms:?} K {k} C {c}: {exact} vs {reference}");
+        }
+        eprintln!("largest |difference| from Ruben's series over 200 link sets: {worst:e}");
+        assert!(worst < 1e-11, "worst {worst}");
     }
 
     #[test]

@@ -125,7 +125,7 @@ impl Rrt {
                         .collect(),
                     (0..m.nodes.len())
                         .all(|j| l.min_distance_to(m.cert_nodes(j)) - rho >= m.mean_distance_min_m[i] + CERT_SLACK)
-                        && l.clear_of(&m.world, sagitta_m, window.0, window.1, rho),
+                        && l.clear_of(&m.world, sagitta_m, window.0, window.1, rho + m.obstacle_margin_m),
                     sagitta_m,
                 )
             }

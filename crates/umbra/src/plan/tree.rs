@@ -45,7 +45,7 @@ impl<'a> Env<'a> {
     }
 
     /// Whether the segment of slot `depth` (from depth − 1 to depth), `a` → `b`, keeps `margin_m`
-    /// from every obstacle (O2).
+    /// (plus the model's [`Model::obstacle_margin_m`]) from every obstacle (O2).
     #[inline]
     pub fn segment_clear(&self, a: &Point, b: &Point, depth: u32, margin_m: f64) -> bool {
         self.model.is_none_or(|m| {
@@ -55,7 +55,7 @@ impl<'a> Env<'a> {
                     b,
                     m.slot_time_s(depth as usize - 1),
                     m.slot_time_s(depth as usize),
-                    margin_m,
+                    margin_m + m.obstacle_margin_m,
                 )
         })
     }

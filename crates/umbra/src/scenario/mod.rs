@@ -268,7 +268,8 @@ pub struct PlannerParams {
     /// Planners require F_j ≥ C + `margin_db` at slots (optional key `margin_db`, dB,
     /// default 0). The evaluator still judges against C.
     pub margin_db: f64,
-    /// Planners require δ_ih ≥ d_safe + `margin_m` (optional key `margin_m`, m, default 0).
+    /// Planners require δ_ih ≥ d_safe + `margin_m` (optional key `margin_m`, m, default 0), and
+    /// those that check obstacles (`rrt`, `complete`) keep `margin_m` from them.
     pub margin_m: f64,
     /// `rrt`: ρ, how far a flown position may be from its planned one (optional key
     /// `deviation_m`, m, default 0): plans keep (10)–(12) for every position within ρ of the
@@ -907,14 +908,17 @@ impl Model {
             frame: crate::model::world::Frame::default(),
             check_obstacles: false,
             outage: None,
+            obstacle_margin_m: 0.0,
         }
     }
 
-    /// The model a planner plans against: d_safe raised by `[planner] margin_m`. (The
-    /// threshold margin is applied by [`crate::plan::IntervalProblem::thresholds_db`].)
+    /// The model a planner plans against: d_safe raised by `[planner] margin_m`, and the same
+    /// margin kept from obstacles. (The threshold margin is applied by
+    /// [`crate::plan::IntervalProblem::thresholds_db`].)
     pub fn planning(s: &Scenario) -> Self {
         let mut m = Self::new(s);
         m.d_safe_m += s.planner.margin_m;
+        m.obstacle_margin_m = s.planner.margin_m;
         m
     }
 }
