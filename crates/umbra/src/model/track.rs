@@ -59,7 +59,7 @@ impl Track {
                     return w[w.len() - 1].position_m;
                 }
                 let (a, b) = (&w[k - 1], &w[k]);
-                lerp(&a.position_m, &b.position_m, (t_s - a.t_s) / (b.t_s - a.t_s))
+                lerp(&a.position_m, &b.position_m, (t_s - a.t_s) / (b.t_s - a.t_s)) // (T1)
             }
         }
     }

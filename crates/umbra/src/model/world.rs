@@ -120,7 +120,7 @@ impl World {
             let q = track.at(now_s - slot_s);
             [0, 1, 2].map(|x| (p[x] - q[x]) / slot_s)
         };
-        Some(Track::Velocity { start_m: [0, 1, 2].map(|x| p[x] - v[x] * now_s), velocity_mps: v })
+        Some(Track::Velocity { start_m: [0, 1, 2].map(|x| p[x] - v[x] * now_s), velocity_mps: v }) // (T2)
     }
 
     /// The frame of the interval whose slot 0 is at `start_s`, of `slots` slots of `slot_s`, for
