@@ -8,7 +8,7 @@
 //!   closes at most one step); a lone UAV whose D_i exceeds its hearing range; a node under a
 //!   no-fly zone that no UAV can come close enough to; a UAV whose every first move enters an
 //!   obstacle. Under the outage criterion the (10) proofs use the necessary condition
-//!   Σ_i w_ij ≥ (1 − ε)·C (Markov's inequality: P(F ≥ C) ≤ E[F]/C).
+//!   Σ_i w_ij ≥ (1 − ε)·C (Markov's inequality: P(F ≥ C) ≤ E\[F\]/C).
 //! - **Whether the start is certified**: whether the team could loiter from its start states
 //!   forever with (10)–(12) holding (the terminal set of planner `rrt`).
 //! - **A target formation** ([`crate::formation`]), found by a deterministic search: circles,

@@ -231,7 +231,7 @@ fn decoded(scenario: &Scenario, model: &Model, trajectory: &Trajectory) -> (Vec<
         let t_s = step as f64 * scenario.mission.slot_s;
         let c = db_to_linear(scenario.eavesdropping.threshold_db_at(step));
         all.iter_mut().for_each(|a| *a = true);
-        for j in 0..m {
+        for (j, ok) in node_ok.iter_mut().enumerate() {
             let q = model.world.node_at(j, t_s, &model.nodes[j]);
             for (t, states) in terms.iter_mut().zip(&trajectory.states) {
                 *t = model.budget.snr(&states[step].position_m, &q); // (3)
@@ -240,7 +240,7 @@ fn decoded(scenario: &Scenario, model: &Model, trajectory: &Trajectory) -> (Vec<
             for a in all.iter_mut() {
                 let f: f64 = terms.iter().map(|w| w * gain.sample(&mut rng)).sum();
                 if f >= c {
-                    node_ok[j] += 1;
+                    *ok += 1;
                 } else {
                     *a = false;
                 }

@@ -241,8 +241,8 @@ impl Others {
         let mut distance = (0.0, f64::INFINITY);
         let mut obstacles = (0.0, true);
         for (h, c) in circles.iter().enumerate().filter(|(h, _)| *h != i) {
-            for j in 0..model.nodes.len() {
-                snr[j] += circle_snr(model, c, j, slack_m);
+            for (j, f) in snr.iter_mut().enumerate() {
+                *f += circle_snr(model, c, j, slack_m);
                 let m = c.min_distance_to(model.cert_nodes(j)) - slack_m - model.mean_distance_min_m[h];
                 distance = (distance.0 + (-m).max(0.0) / 100.0, distance.1.min(m));
             }
