@@ -49,6 +49,7 @@
         slider.value = String(Math.floor(Number(slider.max) / 2));
         slider.dispatchEvent(new Event('input'));
         out.step = view.step;
+        out.world = view.world || null;
         out.canvas = true;
         out.canvas_width = cv.width;
         out.canvas_height = cv.height;

@@ -175,6 +175,11 @@
       }).join('');
     }
     if (String(slider.value) !== String(k)) slider.value = String(k);
+    // Where the obstacles and nodes are drawn now (three.js coordinates), for the self-test.
+    view.world = {
+      obstacles: obstacles.map(function (o) { return [o.group.position.x, o.group.position.y, o.group.position.z]; }),
+      nodes: nodeCones.map(function (c) { return [c.position.x, c.position.z]; })
+    };
     render();
   }
   view.setStep = setStep;

@@ -574,3 +574,29 @@ fn selftest_catches_a_broken_page() {
     assert_eq!(r["images_loaded"].as_u64().unwrap() + 1, r["images"].as_u64().unwrap(), "{r}");
     assert!(r["errors"].as_array().unwrap().iter().any(|e| e.as_str().unwrap().contains("undefinedFunction")), "{r}");
 }
+
+#[test]
+fn the_3d_view_draws_obstacles_and_moving_nodes_where_they_are_at_the_slider() {
+    let Some(chromium) = find_chromium() else {
+        return; // covered by the message of report_renders_in_headless_chromium
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("mix");
+    ok(&umbra(&["run", &repo("scenarios/extensions/mix.toml"), "--report", "--out", out.to_str().unwrap()]));
+    let (r, _) = selftest(&chromium, &out.join("report.html"), dir.path());
+    assert_eq!(r["errors"], serde_json::json!([]), "console errors on the page: {r}");
+    assert!(r["frames"].as_u64().unwrap_or(0) >= 2 && r["step"] == 75, "{r}");
+    // At step 75 (t = 75 s): the stationary zone at offset 0; the crossing cylinder, from
+    // (0, −1200) at 0 s to (0, 600) at 150 s, offset by (0, −300): three.js (x, z, −y).
+    let w = &r["world"];
+    assert_eq!(w["obstacles"][0], serde_json::json!([0, 0, 0]), "{r}");
+    assert_eq!(w["obstacles"][1], serde_json::json!([0, 0, 300]), "{r}");
+    // The convoy's lead is 35/40 of the way along its second leg, (0, 0) → (424.26, 424.26), at
+    // 75 s: (371.23, 371.23), three.js x = 371.23, z = −371.23; the depot stays at (200, 500).
+    let lead = w["nodes"][0].as_array().unwrap();
+    assert!(
+        (lead[0].as_f64().unwrap() - 371.23).abs() < 0.01 && (lead[1].as_f64().unwrap() + 371.23).abs() < 0.01,
+        "{r}"
+    );
+    assert_eq!(w["nodes"][2], serde_json::json!([200, -500]), "{r}");
+}

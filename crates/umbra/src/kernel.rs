@@ -92,11 +92,8 @@ pub(crate) fn sweep(
                 }
                 let c = db_to_linear(threshold_db);
                 // (O8): exact at slots; between them the bound decides where it suffices.
-                outage[j] = if n > 1 && chernoff_bound(&terms, rician_k, c) <= max {
-                    chernoff_bound(&terms, rician_k, c)
-                } else {
-                    outage_probability(&terms, rician_k, c)
-                };
+                let bound = if n > 1 { chernoff_bound(&terms, rician_k, c) } else { 1.0 };
+                outage[j] = if bound <= max { bound } else { outage_probability(&terms, rician_k, c) };
             }
         }
         if world.has_obstacles() {

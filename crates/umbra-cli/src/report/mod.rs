@@ -332,6 +332,33 @@ fn metrics_rows(s: &Scenario, e: &Evaluation, r: &MissionRecord) -> Vec<Vec<Stri
         },
         row("plan time per interval", format!("{median:.2}"), &format!("ms median (p95 {p95:.2} ms); wall clock")),
     ]
+    .into_iter()
+    .chain(e.min_obstacle_clearance_m.map(|c| {
+        row(
+            "min obstacle clearance",
+            format!("{c:.1}"),
+            &format!("m, at slots; {} steps with a UAV inside an obstacle", e.violation_counts.obstacle),
+        )
+    }))
+    .chain(e.outage.iter().flat_map(|o| {
+        [
+            row(
+                "max outage probability",
+                format!("{:.4}", o.max_outage_probability),
+                &format!("max over steps and nodes of P(F_j < C), exact; the criterion allows ε = {}", o.outage_max),
+            ),
+            row(
+                "decoded fraction",
+                format!("{:.4}", o.decoded_fraction),
+                &format!(
+                    "share of (step, draw) pairs at which every node decodes under seeded Rician fading ({} draws per step and node); per node {}",
+                    o.fading_draws,
+                    o.node_decoded_fraction.iter().map(|d| format!("{d:.4}")).collect::<Vec<_>>().join(", ")
+                ),
+            ),
+        ]
+    }))
+    .collect()
 }
 
 pub(crate) fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
