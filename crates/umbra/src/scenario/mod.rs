@@ -6,7 +6,10 @@
 
 mod overrides;
 mod parse;
+mod parse_world;
 mod world;
+
+pub use world::{Criterion, NodeTracks};
 
 use crate::model::Model;
 pub use crate::model::channel::Channel;
@@ -84,60 +87,6 @@ pub struct Eavesdropping {
     /// `fading_draws`: Rician fading draws per slot and node for the evaluator's decoded fraction
     /// under the outage criterion (default 1000).
     pub fading_draws: usize,
-}
-
-/// How (10) is judged at each slot and node.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-#[non_exhaustive]
-pub enum Criterion {
-    /// F_j ≥ C with F_j the mean combined SNR (3): the paper's (10).
-    #[default]
-    Mean,
-    /// P(F_j < C) ≤ ε with F_j the combined SNR under independent Rician fading (O8).
-    Outage {
-        /// ε, `outage_max`.
-        max: f64,
-    },
-}
-
-impl Criterion {
-    /// The word used in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Criterion::Mean => "mean",
-            Criterion::Outage { .. } => "outage",
-        }
-    }
-
-    /// ε under the outage criterion.
-    pub fn outage_max(self) -> Option<f64> {
-        match self {
-            Criterion::Outage { max } => Some(max),
-            Criterion::Mean => None,
-        }
-    }
-}
-
-/// What planners know of the nodes' tracks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[non_exhaustive]
-pub enum NodeTracks {
-    /// Every track is known in advance (the paper's assumption for what it observes).
-    #[default]
-    Known,
-    /// Tracks are unknown beyond the present: planners predict each node at constant velocity
-    /// from its position now and its velocity over the last slot, and `rrt` certifies nothing.
-    Unknown,
-}
-
-impl NodeTracks {
-    /// The word used in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            NodeTracks::Known => "known",
-            NodeTracks::Unknown => "unknown",
-        }
-    }
 }
 
 /// From `from_step` on (inclusive), the threshold is `threshold_db`.

@@ -1,8 +1,63 @@
-//! Validation of what the paper leaves out: node tracks, obstacles and the outage criterion.
+//! What the paper leaves out: the criterion of (10), what planners know of node tracks, and the
+//! validation of node tracks, obstacles and the outage criterion.
 
-use super::{Criterion, Scenario, ScenarioError, at_most, limits, positive};
+use super::{Scenario, ScenarioError, at_most, limits, positive};
 use crate::model::obstacle::{Shape, check_simple};
 use crate::model::track::Track;
+
+/// How (10) is judged at each slot and node.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[non_exhaustive]
+pub enum Criterion {
+    /// F_j ≥ C with F_j the mean combined SNR (3): the paper's (10).
+    #[default]
+    Mean,
+    /// P(F_j < C) ≤ ε with F_j the combined SNR under independent Rician fading (O8).
+    Outage {
+        /// ε, `outage_max`.
+        max: f64,
+    },
+}
+
+impl Criterion {
+    /// The word used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Mean => "mean",
+            Criterion::Outage { .. } => "outage",
+        }
+    }
+
+    /// ε under the outage criterion.
+    pub fn outage_max(self) -> Option<f64> {
+        match self {
+            Criterion::Outage { max } => Some(max),
+            Criterion::Mean => None,
+        }
+    }
+}
+
+/// What planners know of the nodes' tracks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum NodeTracks {
+    /// Every track is known in advance (the paper's assumption for what it observes).
+    #[default]
+    Known,
+    /// Tracks are unknown beyond the present: planners predict each node at constant velocity
+    /// from its position now and its velocity over the last slot, and `rrt` certifies nothing.
+    Unknown,
+}
+
+impl NodeTracks {
+    /// The word used in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            NodeTracks::Known => "known",
+            NodeTracks::Unknown => "unknown",
+        }
+    }
+}
 
 /// A track's waypoints: times finite, at least 0 and strictly increasing; positions finite and
 /// within the extent. `key` is the track's key (`node[0].track`).
