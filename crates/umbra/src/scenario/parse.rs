@@ -1,10 +1,12 @@
 //! The TOML schema of scenario files, and errors that name the key and the line.
 
+use super::parse_world::{RawObstacle, RawWaypoint, node_track, obstacle_of, point_of, raw_node, raw_obstacle};
 use super::{
-    Airspace, Channel, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node, PlannerKind,
-    PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
+    Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node,
+    NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
 };
 use crate::model::dynamics::UavState;
+use crate::model::track::Track;
 use serde::{Deserialize, Serialize};
 use toml::de::{DeTable, DeValue};
 
@@ -25,6 +27,8 @@ struct RawScenario {
     origin: Option<RawOrigin>,
     uav: Vec<RawUav>,
     node: Vec<RawNode>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    obstacle: Vec<RawObstacle>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -60,6 +64,28 @@ struct RawEavesdropping {
     threshold_db: f64,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     schedule: Vec<RawThresholdChange>,
+    #[serde(default = "default_criterion", skip_serializing_if = "is_mean")]
+    criterion: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    outage_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    fading_draws: Option<usize>,
+}
+
+fn default_criterion() -> String {
+    Criterion::Mean.name().to_string()
+}
+
+fn is_mean(c: &str) -> bool {
+    c == Criterion::Mean.name()
+}
+
+fn default_node_tracks() -> String {
+    NodeTracks::Known.name().to_string()
+}
+
+fn is_known(c: &str) -> bool {
+    c == NodeTracks::Known.name()
 }
 
 #[derive(Deserialize, Serialize)]
@@ -102,6 +128,8 @@ struct RawPlanner {
     margin_m: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
     deviation_m: f64,
+    #[serde(default = "default_node_tracks", skip_serializing_if = "is_known")]
+    node_tracks: String,
 }
 
 /// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
@@ -180,12 +208,16 @@ struct RawUav {
 
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-struct RawNode {
-    name: String,
+pub(super) struct RawNode {
+    pub(super) name: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    position_m: Option<Vec<f64>>,
+    pub(super) position_m: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    position_geo: Option<Vec<f64>>,
+    pub(super) position_geo: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) velocity_mps: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(super) track: Vec<RawWaypoint>,
 }
 
 /// The local position of a UAV or node given as `position_m` or as `position_geo`
@@ -318,21 +350,73 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
         });
     }
     let mut nodes = Vec::with_capacity(raw.node.len());
-    for (j, n) in raw.node.into_iter().enumerate() {
-        let position_m = local_position(
-            &format!("node[{j}]"),
-            n.position_m,
-            n.position_geo,
-            frame.as_ref(),
-            |m| match *m {
-                [x, y] => Some([x, y, 0.0]),
-                [x, y, z] => Some([x, y, z]),
-                _ => None,
-            },
-            "[x, y] or [x, y, z]",
-        )?;
-        nodes.push(Node { name: n.name, position_m });
+    for (j, mut n) in raw.node.into_iter().enumerate() {
+        let track = node_track(j, &mut n)?;
+        let waypoints = matches!(track, Some(Track::Waypoints(_)));
+        // With waypoints the position at t = 0 is the track's; `position_m`, if given, must agree.
+        let given = (n.position_m.is_some() || n.position_geo.is_some() || !waypoints)
+            .then(|| {
+                local_position(
+                    &format!("node[{j}]"),
+                    n.position_m,
+                    n.position_geo,
+                    frame.as_ref(),
+                    point_of,
+                    "[x, y] or [x, y, z]",
+                )
+            })
+            .transpose()?;
+        let (position_m, track) = match track {
+            Some(Track::Velocity { velocity_mps, .. }) => {
+                let p = given.unwrap_or_default();
+                (p, Some(Track::Velocity { start_m: p, velocity_mps }))
+            }
+            Some(t @ Track::Waypoints(_)) => {
+                let at0 = t.at(0.0);
+                if let Some(p) = given
+                    && crate::model::distance(&p, &at0) > 1e-6
+                {
+                    return Err(ScenarioError::new(
+                        format!("node[{j}].position_m"),
+                        format!("{p:?} is not the track's position at t = 0, {at0:?}: omit it, or give the track's"),
+                    ));
+                }
+                (at0, Some(t))
+            }
+            None => (given.unwrap_or_default(), None),
+        };
+        nodes.push(Node { name: n.name, position_m, track });
     }
+    let obstacles = raw.obstacle.into_iter().enumerate().map(|(k, o)| obstacle_of(k, o)).collect::<Result<_, _>>()?;
+    let criterion = match (raw.eavesdropping.criterion.as_str(), raw.eavesdropping.outage_max) {
+        ("mean", None) => Criterion::Mean,
+        ("mean", Some(_)) => {
+            return Err(ScenarioError::new("eavesdropping.outage_max", "applies only with criterion = \"outage\""));
+        }
+        ("outage", Some(max)) => Criterion::Outage { max },
+        ("outage", None) => {
+            return Err(ScenarioError::new(
+                "eavesdropping.outage_max",
+                "missing: criterion = \"outage\" needs outage_max = ε (e.g. 0.05)",
+            ));
+        }
+        (other, _) => {
+            return Err(ScenarioError::new(
+                "eavesdropping.criterion",
+                format!("unknown criterion `{other}`; expected mean or outage"),
+            ));
+        }
+    };
+    let node_tracks = match raw.planner.node_tracks.as_str() {
+        "known" => NodeTracks::Known,
+        "unknown" => NodeTracks::Unknown,
+        other => {
+            return Err(ScenarioError::new(
+                "planner.node_tracks",
+                format!("unknown value `{other}`; expected known or unknown"),
+            ));
+        }
+    };
     Ok(Scenario {
         name: raw.name,
         mission: MissionParams {
@@ -358,6 +442,8 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
                 .into_iter()
                 .map(|c| ThresholdChange { from_step: c.from_step, threshold_db: c.threshold_db })
                 .collect(),
+            criterion,
+            fading_draws: raw.eavesdropping.fading_draws.unwrap_or(Eavesdropping::DEFAULT_FADING_DRAWS),
         },
         disguise: Disguise { eta: raw.disguise.eta },
         safety: Safety { d_safe_m: raw.safety.d_safe_m },
@@ -373,11 +459,13 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
+            node_tracks,
         },
         execution,
         origin,
         uavs,
         nodes,
+        obstacles,
     })
 }
 
@@ -407,6 +495,10 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
                 .iter()
                 .map(|c| RawThresholdChange { from_step: c.from_step, threshold_db: c.threshold_db })
                 .collect(),
+            criterion: s.eavesdropping.criterion.name().to_string(),
+            outage_max: s.eavesdropping.criterion.outage_max(),
+            fading_draws: (s.eavesdropping.fading_draws != Eavesdropping::DEFAULT_FADING_DRAWS)
+                .then_some(s.eavesdropping.fading_draws),
         },
         disguise: RawDisguise { eta: s.disguise.eta },
         safety: RawSafety { d_safe_m: s.safety.d_safe_m },
@@ -422,6 +514,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
+            node_tracks: s.planner.node_tracks.name().to_string(),
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.
@@ -454,11 +547,8 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
                 mean_distance_min_m: u.mean_distance_min_m,
             })
             .collect(),
-        node: s
-            .nodes
-            .iter()
-            .map(|n| RawNode { name: n.name.clone(), position_m: Some(n.position_m.to_vec()), position_geo: None })
-            .collect(),
+        node: s.nodes.iter().map(raw_node).collect(),
+        obstacle: s.obstacles.iter().map(raw_obstacle).collect(),
     };
     toml::to_string(&raw).unwrap_or_else(|e| format!("# could not write the scenario as TOML: {e}\n"))
 }
