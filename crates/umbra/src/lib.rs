@@ -60,6 +60,7 @@ pub mod rng;
 pub mod scenario;
 pub mod scenarios;
 pub mod series;
+pub mod team;
 
 pub use evaluate::{Evaluation, evaluate};
 pub use plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner};

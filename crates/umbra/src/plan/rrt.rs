@@ -43,6 +43,9 @@ use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 use rayon::prelude::*;
 
+mod robust;
+pub use robust::TeamMemory;
+
 /// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).
 const CERT_SLACK: f64 = 1e-6;
 
@@ -61,6 +64,11 @@ pub struct Rrt {
     formation: Option<(f64, Option<crate::formation::Formation>)>,
     /// The targets of the transit under way.
     transit: Option<ingress::Targets>,
+    /// Robust acceptance (`planner.robust`, [`robust`]).
+    robust: bool,
+    /// Robust acceptance: the turn each UAV loiters if it does not fly the plan (its last
+    /// certified circle), once known.
+    fallback_turns: Option<Vec<Choice>>,
 }
 
 /// A candidate path with its terminal loiter circle.
@@ -98,6 +106,8 @@ impl Rrt {
             certified_turns: None,
             formation: None,
             transit: None,
+            robust: scenario.planner.robust,
+            fallback_turns: None,
         })
     }
 
@@ -346,6 +356,9 @@ struct CombinationSearch<'a> {
     nodes_used: u64,
     budget: u64,
     best: Option<(f64, Vec<usize>)>,
+    /// Robust acceptance: each UAV's fallback candidate; (11) then holds for every pair in all
+    /// four cases of flying its candidate or its fallback ([`robust::four_cases`]).
+    fallback: Option<Vec<usize>>,
 }
 
 impl<'a> CombinationSearch<'a> {
@@ -405,6 +418,7 @@ impl<'a> CombinationSearch<'a> {
             nodes_used: 0,
             budget,
             best: None,
+            fallback: None,
         }
     }
 
@@ -434,6 +448,14 @@ impl<'a> CombinationSearch<'a> {
     /// plan's segments and, when certifying, on the circles' chords (within their sagittas of
     /// the circles), with 2ρ more for the circles of UAVs that start within ρ of their plans.
     fn pair_ok(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
+        match &self.fallback {
+            None => self.pair_ok_plain(i, a, h, b),
+            Some(f) => robust::four_cases(|x, y| self.pair_ok_plain(i, x, h, y), a, b, f[i], f[h]),
+        }
+    }
+
+    /// [`CombinationSearch::pair_ok`] for exactly these two candidates.
+    fn pair_ok_plain(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
         let (ca, cb) = (&self.sets[i][a], &self.sets[h][b]);
         let d_safe = self.model.d_safe_m;
         let mut ok = segment_separation_sq(&ca.path, &cb.path) >= d_safe * d_safe; // (5), (11)
@@ -588,6 +610,7 @@ impl Planner for Rrt {
         self.certified_turns = None;
         self.formation = None;
         self.transit = None;
+        self.fallback_turns = None;
     }
 }
 
@@ -614,9 +637,17 @@ impl Rrt {
         RrtCandidates { sets }
     }
 
-    /// The combination search over `sets`, then the fallback.
+    /// The combination search over `sets`, then the fallback; with `planner.robust`, the
+    /// robust acceptance first ([`robust`]).
     pub fn choose(&mut self, sets: &RrtCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        let sets = &sets.sets;
+        if self.robust {
+            return robust::choose(self, &sets.sets, problem, streams);
+        }
+        self.choose_plain(&sets.sets, problem, streams)
+    }
+
+    /// The combination search of plain `rrt`, then the fallback.
+    fn choose_plain(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
         let k = problem.interval;
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();

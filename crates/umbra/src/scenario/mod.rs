@@ -206,6 +206,10 @@ pub struct PlannerParams {
     /// planned ones, and certificates for every start within ρ of the planned end
     /// (docs/planners.md).
     pub deviation_m: f64,
+    /// `rrt`: robust acceptance (optional key `robust`, default false): accept a combination
+    /// only if (10)–(12) hold whichever UAVs fly it while the others loiter their last
+    /// certified circles, as agents that may miss a plan need (docs/team.md).
+    pub robust: bool,
 }
 
 impl PlannerParams {

@@ -102,6 +102,8 @@ struct RawPlanner {
     margin_m: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
     deviation_m: f64,
+    #[serde(default, skip_serializing_if = "is_false")]
+    robust: bool,
 }
 
 /// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
@@ -157,6 +159,10 @@ fn default_search_nodes() -> u64 {
 
 fn default_budget_nodes() -> u64 {
     PlannerParams::DEFAULT_BUDGET_NODES
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn yes() -> bool {
@@ -373,6 +379,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
+            robust: raw.planner.robust,
         },
         execution,
         origin,
@@ -422,6 +429,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
+            robust: s.planner.robust,
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.

@@ -1,0 +1,299 @@
+//! Robust acceptance (`planner.robust`): plans that stay safe whichever UAVs fly them.
+//!
+//! A team of agents that plan the same interval from the same snapshot fly one plan. An agent
+//! that misses the snapshot, or whose plan is late, does not fly a guess: it loiters its last
+//! certified circle. Every agent knows, without communication, each teammate's fallback: the
+//! loiter from its boundary state with the turn of its last certified circle. So a
+//! combination is accepted only if it holds with each UAV either flying it or loitering:
+//!
+//! - (11), on every slot's segment and on the terminal circles: every pair in all four cases
+//!   (plan–plan, plan–loiter, loiter–plan, loiter–loiter), [`four_cases`];
+//! - (10), at every slot and node (and on the terminal circles): Σ_i of the smaller of UAV i's
+//!   two contributions (its plan's and its loiter's), which bounds F_j from below whichever
+//!   subset flies the plan ([`harden`]);
+//! - (12): each UAV's own choice (its plan meets (12) and its circle's certificate covers
+//!   the loiter), so nothing couples the UAVs.
+//!
+//! The end states are then certified for every subset: each UAV ends on its plan's terminal
+//! circle or on its old circle, and the circles were checked in all combinations. So the
+//! all-loiter plan of the next interval is robustly accepted too, and the induction of plain
+//! `rrt` (docs/planners.md) carries over to any pattern of missed plans.
+//!
+//! Memory: only the turns ([`TeamMemory`]). A transit's targets are assigned again at every
+//! interval, so that an agent that missed intervals plans exactly as the others do.
+
+use super::{Cand, CombinationSearch, Rrt};
+use crate::model::dynamics::Choice;
+use crate::plan::candidates::{Candidate, plan_of, score};
+use crate::plan::{IntervalPlan, IntervalProblem, PlanStatus};
+use crate::rng::Streams;
+
+/// What a robust `rrt` remembers between intervals: each UAV's fallback turn, and whether the
+/// circles it ends on are certified. Agents carry it in their boundary messages.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TeamMemory {
+    /// The turn each UAV loiters when it does not fly the plan, in team order.
+    pub turns: Vec<Choice>,
+    /// Whether the last plan ended certified (for every UAV).
+    pub certified: bool,
+}
+
+/// Whether (11) holds for candidates `a` of UAV i and `b` of UAV h in all four cases of each
+/// flying its candidate or its fallback (`fa`, `fb`): `base(x, y)` checks one case.
+pub fn four_cases(base: impl Fn(usize, usize) -> bool, a: usize, b: usize, fa: usize, fb: usize) -> bool {
+    base(a, b) && (b == fb || base(a, fb)) && (a == fa || base(fa, b)) && (a == fa || b == fb || base(fa, fb))
+}
+
+/// The candidates with each SNR term (at slots, over segments, on the terminal circle)
+/// replaced by the smaller of the candidate's and its UAV's fallback's: sums of these bound
+/// F_j from below whichever UAVs fly their candidates ((10) for every subset).
+fn harden(sets: &[Vec<Cand>], fallback: &[usize]) -> Vec<Vec<Cand>> {
+    sets.iter()
+        .zip(fallback)
+        .map(|(set, &f)| {
+            let fb = &set[f];
+            set.iter()
+                .map(|c| {
+                    let mut h = c.clone();
+                    let min = |x: &mut Vec<f64>, y: &[f64]| x.iter_mut().zip(y).for_each(|(a, b)| *a = a.min(*b));
+                    min(&mut h.path.snr, &fb.path.snr);
+                    min(&mut h.path.snr_low, &fb.path.snr_low);
+                    min(&mut h.cert_snr, &fb.cert_snr);
+                    h
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The index of each UAV's loiter-from-the-start candidate turning `turns[i]`.
+fn loiter_indices(sets: &[Vec<Cand>], turns: &[Choice]) -> Option<Vec<usize>> {
+    sets.iter()
+        .zip(turns)
+        .map(|(set, t)| set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)))
+        .collect()
+}
+
+/// The terminal turn of each chosen candidate.
+fn terminal_turns(sets: &[Vec<Cand>], chosen: &[usize]) -> Vec<Choice> {
+    chosen.iter().zip(sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
+}
+
+impl Rrt {
+    /// What this planner remembers for robust acceptance, once it has planned (or been told).
+    pub fn team_memory(&self) -> Option<TeamMemory> {
+        self.fallback_turns.as_ref().map(|t| TeamMemory { turns: t.clone(), certified: self.certified_turns.is_some() })
+    }
+
+    /// Replaces the memory between intervals by `memory` (an agent's snapshot carries it), and
+    /// forgets the transit under way, so that the next plan depends only on the problem and
+    /// `memory`.
+    pub fn set_team_memory(&mut self, memory: TeamMemory) {
+        self.certified_turns = memory.certified.then(|| memory.turns.clone());
+        self.fallback_turns = Some(memory.turns);
+        self.transit = None;
+    }
+
+    /// The fallback of interval 0, known to every UAV from the scenario alone: the first of
+    /// all-clockwise and all-anticlockwise loitering from the start that is feasible and
+    /// certified (`certified` true), else all clockwise (`certified` false).
+    pub fn initial_memory(&self, problem: &IntervalProblem<'_>) -> TeamMemory {
+        let m = &self.model;
+        let sets: Vec<Vec<Cand>> = (0..m.uav_count())
+            .map(|i| {
+                let (kin, start) = (&m.kinematics[i], &problem.start[i]);
+                [Choice::Minus, Choice::Plus]
+                    .into_iter()
+                    .filter_map(|turn| {
+                        let l = crate::plan::loiter::Loiter::from_state(kin, start, turn)?;
+                        let (states, controls) = l.fly(kin, start, m.slots);
+                        (states.len() == m.slots).then(|| {
+                            let mut c = self.cand(i, start, Candidate::new(m, i, start, states, controls), turn);
+                            c.is_loiter = true;
+                            c
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        self.first_certified_loiter(&sets, problem)
+            .map_or(TeamMemory { turns: vec![Choice::Minus; m.uav_count()], certified: false }, |turns| TeamMemory {
+                turns,
+                certified: true,
+            })
+    }
+
+    /// The first of all-clockwise and all-anticlockwise loitering (from the start) that is
+    /// feasible and certified among `sets`.
+    fn first_certified_loiter(&self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>) -> Option<Vec<Choice>> {
+        let n = self.model.uav_count();
+        let (thresholds, cert_db) = (problem.thresholds_db(), problem.max_future_threshold_db());
+        [Choice::Minus, Choice::Plus].into_iter().map(|t| vec![t; n]).find(|turns| {
+            let Some(chosen) = loiter_indices(sets, turns) else { return false };
+            let mut search = CombinationSearch::new(&self.model, sets, &thresholds, cert_db, true, 1);
+            search.try_incumbent(&chosen)
+        })
+    }
+}
+
+/// Robust acceptance for one interval: the certified, then the uncertified combination search
+/// over the hardened candidates with the four-case pair checks, from the fallback turns as
+/// incumbent; when neither finds a combination (the current circles are not certified
+/// together), plain `rrt`.
+pub(super) fn choose(rrt: &mut Rrt, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    rrt.transit = None;
+    let turns = match &rrt.fallback_turns {
+        Some(t) => t.clone(),
+        None => rrt.initial_memory(problem).turns,
+    };
+    let thresholds = problem.thresholds_db();
+    let cert_db = problem.max_future_threshold_db();
+    if let Some(fallback) = loiter_indices(sets, &turns) {
+        let hard = harden(sets, &fallback);
+        for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
+            let mut search = CombinationSearch::new(&rrt.model, &hard, &thresholds, cert_db, certify, rrt.search_nodes);
+            search.fallback = Some(fallback.clone());
+            if certify {
+                let mut tries: Vec<Vec<Choice>> = rrt.certified_turns.iter().cloned().collect();
+                tries.push(turns.clone());
+                tries.push(vec![Choice::Minus; turns.len()]);
+                tries.push(vec![Choice::Plus; turns.len()]);
+                for t in tries {
+                    if let Some(chosen) = loiter_indices(sets, &t)
+                        && search.try_incumbent(&chosen)
+                    {
+                        break;
+                    }
+                }
+            }
+            search.run();
+            if let Some((_, chosen)) = search.best {
+                if certify {
+                    let ends = terminal_turns(sets, &chosen);
+                    rrt.certified_turns = Some(ends.clone());
+                    rrt.fallback_turns = Some(ends);
+                } else {
+                    rrt.certified_turns = None;
+                    rrt.fallback_turns = Some(turns);
+                }
+                let picks: Vec<&Candidate> = chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
+                return plan_of(&picks, &score(&rrt.model, &thresholds, &picks), status);
+            }
+        }
+    }
+    // Nothing holds for every subset: plain rrt (its guarantee needs every UAV to fly it).
+    let plan = rrt.choose_plain(sets, problem, streams);
+    rrt.transit = None;
+    rrt.fallback_turns = Some(rrt.certified_turns.clone().unwrap_or(turns));
+    plan
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::Planner;
+
+    #[test]
+    fn four_cases_checks_each_pairing_once() {
+        use std::cell::RefCell;
+        let seen = RefCell::new(Vec::new());
+        let base = |x: usize, y: usize| {
+            seen.borrow_mut().push((x, y));
+            true
+        };
+        assert!(four_cases(base, 3, 5, 0, 1));
+        assert_eq!(*seen.borrow(), vec![(3, 5), (3, 1), (0, 5), (0, 1)]);
+        seen.borrow_mut().clear();
+        // A UAV whose candidate is its fallback: the duplicate cases are skipped.
+        assert!(four_cases(base, 0, 5, 0, 1));
+        assert_eq!(*seen.borrow(), vec![(0, 5), (0, 1)]);
+        // Any failing case rejects the pair.
+        assert!(!four_cases(|x, y| !(x == 0 && y == 1), 3, 5, 0, 1));
+        assert!(!four_cases(|x, y| !(x == 3 && y == 1), 3, 5, 0, 1));
+    }
+
+    #[test]
+    fn the_initial_memory_is_the_first_certified_all_loiter() {
+        let s = crate::Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
+        let rrt = Rrt::new(&s).unwrap();
+        let start = s.start_states();
+        let problem = IntervalProblem::new(&s, &start, 0);
+        let m = rrt.initial_memory(&problem);
+        // Case 5 starts certified (umbra check), clockwise first.
+        assert_eq!(m, TeamMemory { turns: vec![Choice::Minus; 3], certified: true });
+        // The same plan as the all-clockwise loiter flown with the plain rule and a budget of one.
+        let mut plain = s.clone();
+        plain.planner.search_nodes = 1;
+        let p = Rrt::new(&plain).unwrap().plan(&problem, &Streams::new(1));
+        assert!(p.controls.iter().flatten().all(|c| c.turn == Choice::Minus && c.climb == Choice::Zero));
+    }
+
+    /// Flies `s` with each UAV adopting each interval's plan or loitering its fallback as
+    /// `adopt(k, i)` says, carrying the memory as agents do; returns the trajectory and how
+    /// many intervals were planned `feasible`.
+    fn fly_subsets(s: &crate::Scenario, adopt: impl Fn(usize, usize) -> bool) -> (crate::mission::Trajectory, usize) {
+        let n = s.uavs.len();
+        let mut rrt = Rrt::new(s).unwrap();
+        let streams = Streams::new(s.mission.seed);
+        let mut traj = crate::mission::Trajectory::starting_at(&s.start_states());
+        let start = s.start_states();
+        let mut memory = rrt.initial_memory(&IntervalProblem::new(s, &start, 0));
+        let mut feasible = 0;
+        for k in 0..s.mission.intervals {
+            let start = traj.last_states();
+            let problem = IntervalProblem::new(s, &start, k);
+            rrt.set_team_memory(memory.clone());
+            let plan = rrt.plan(&problem, &streams);
+            feasible += usize::from(plan.status == PlanStatus::Feasible);
+            let next = rrt.team_memory().unwrap();
+            let mut turns = memory.turns.clone();
+            for i in 0..n {
+                if adopt(k, i) {
+                    traj.states[i].extend(plan.states[i].iter().copied());
+                    turns[i] = next.turns[i];
+                } else {
+                    let kin = s.uavs[i].kinematics(s.mission.slot_s, s.airspace);
+                    let l = crate::plan::loiter::Loiter::from_state(&kin, &start[i], memory.turns[i]).unwrap();
+                    traj.states[i].extend(l.fly(&kin, &start[i], s.mission.slots).0);
+                }
+            }
+            memory = TeamMemory { turns, certified: memory.certified && next.certified };
+        }
+        (traj, feasible)
+    }
+
+    #[test]
+    fn any_subset_of_adopters_keeps_10_to_12_at_slots_and_between() {
+        use rand::{RngExt, SeedableRng};
+        for (text, seed) in [(crate::scenarios::CASE5, 3u64), (crate::scenarios::CASE6, 4)] {
+            let mut s = crate::Scenario::from_toml_str(text).unwrap();
+            s.planner.robust = true;
+            s.planner.samples = 800;
+            s.mission.intervals = 8;
+            s.mission.seed = seed;
+            let n = s.uavs.len();
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+            let draws: Vec<bool> = (0..s.mission.intervals * n).map(|_| rng.random_bool(0.6)).collect();
+            let (traj, feasible) = fly_subsets(&s, |k, i| draws[k * n + i]);
+            assert_eq!(feasible, s.mission.intervals, "{}: every interval robustly certified", s.name);
+            let e = crate::evaluate(&s, &traj).unwrap();
+            assert_eq!(e.violation_counts.total(), 0, "{}: {:?}", s.name, e.violation_counts);
+            let c = crate::continuous::evaluate_segments(&s, &traj, 20).unwrap();
+            assert_eq!(c.violations.total(), 0, "{}: between slots {:?}", s.name, c.violations);
+            assert!(c.min_separation_m.unwrap() >= s.safety.d_safe_m);
+        }
+    }
+
+    #[test]
+    fn robust_plans_that_everyone_flies_are_the_robust_mission() {
+        // Every UAV adopting every plan, with the memory carried as agents carry it, is
+        // `umbra run` with planner.robust: the same trajectory, bit for bit.
+        let mut s = crate::Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
+        s.planner.robust = true;
+        s.planner.samples = 800;
+        s.mission.intervals = 5;
+        let (traj, _) = fly_subsets(&s, |_, _| true);
+        let run = crate::mission::fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
+        assert_eq!(traj, run.trajectory);
+    }
+}
