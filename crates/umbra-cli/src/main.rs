@@ -95,6 +95,22 @@ enum Command {
         #[command(flatten)]
         export: commands::export::ExportArgs,
     },
+    /// One UAV's onboard loop: plan for the whole team from the team's boundary states over
+    /// MAVLink 2 (UDP), fly its own path (docs/team.md).
+    Agent {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        #[command(flatten)]
+        agent: commands::team::AgentArgs,
+    },
+    /// Fly a scenario as a team: one `umbra agent` process per UAV on loopback, with seeded
+    /// loss, delay and jitter; writes the run's outputs and team.csv.
+    Team {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        #[command(flatten)]
+        team: commands::team::TeamArgs,
+    },
     /// Recompute every metric of a recorded trajectory.csv against a scenario, and name every
     /// broken constraint.
     Evaluate {
@@ -123,6 +139,8 @@ fn main() -> ExitCode {
         }
         Command::Bench { bench } => commands::bench::bench(&bench),
         Command::Export { export } => commands::export::export(&export),
+        Command::Agent { scenario, agent } => commands::team::agent(&scenario, &agent),
+        Command::Team { scenario, team } => commands::team::team(&scenario, &team),
         Command::Check { scenario } => commands::check::check(&scenario),
         Command::Evaluate { scenario, trajectory, json } => commands::check::evaluate(&scenario, &trajectory, json),
     };

@@ -7,13 +7,28 @@
 //!   The next interval is planned from the state read back, as the paper's MATLAB–CoppeliaSim
 //!   loop does (Fig. 4).
 //! - [`link`]: the MAVLink connections (UDP) and the messages of that interface.
+//! - The team, one process per UAV (docs/team.md): [`agent`] (one UAV's onboard loop),
+//!   [`protocol`] (its MAVLink 2 messages and the strict datagram check), [`teamfile`] (where
+//!   everyone listens), [`faults`] (seeded loss, delay and jitter), [`launcher`] (starts the
+//!   agents, injects faults, merges their logs into a run's outputs).
 //!
 //! docs/field.md has the message table, the lockstep convention that lets a simulator run
 //! faster than real time, and the commands for PX4 and ArduPilot SITL.
 
 #![deny(missing_docs)]
 
+pub mod agent;
+pub mod faults;
+pub mod launcher;
 pub mod link;
+pub mod merge;
+pub mod protocol;
+pub mod teamfile;
 pub mod vehicle;
 
 pub use vehicle::{MavlinkConfig, MavlinkVehicles, Pace, VehicleError};
+
+/// A UAV name as a file name: characters other than letters, digits, `-`, `_` and `.` become `_`.
+pub fn file_name(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect()
+}

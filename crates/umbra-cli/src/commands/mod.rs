@@ -8,6 +8,7 @@ pub mod generate;
 pub mod reproduce;
 pub mod run;
 pub mod shard;
+pub mod team;
 
 use crate::input::{bad, read_scenario, set_keys};
 use anyhow::Result;

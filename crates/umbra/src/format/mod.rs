@@ -96,7 +96,7 @@ impl Cell {
 }
 
 /// Writes `header` then each row of cells as CSV.
-pub(crate) fn cells_csv<'a>(header: impl IntoIterator<Item = &'a str>, rows: &[Vec<Cell>]) -> Result<Vec<u8>> {
+pub fn cells_csv<'a>(header: impl IntoIterator<Item = &'a str>, rows: &[Vec<Cell>]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header)?;
     for row in rows {

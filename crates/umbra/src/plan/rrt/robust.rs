@@ -82,7 +82,8 @@ fn terminal_turns(sets: &[Vec<Cand>], chosen: &[usize]) -> Vec<Choice> {
 impl Rrt {
     /// What this planner remembers for robust acceptance, once it has planned (or been told).
     pub fn team_memory(&self) -> Option<TeamMemory> {
-        self.fallback_turns.as_ref().map(|t| TeamMemory { turns: t.clone(), certified: self.certified_turns.is_some() })
+        let turns = self.certified_turns.as_ref().or(self.fallback_turns.as_ref())?;
+        Some(TeamMemory { turns: turns.clone(), certified: self.certified_turns.is_some() })
     }
 
     /// Replaces the memory between intervals by `memory` (an agent's snapshot carries it), and

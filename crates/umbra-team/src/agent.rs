@@ -1,0 +1,515 @@
+//! One UAV's onboard loop: broadcast its state, gather the team's boundary states, plan the
+//! interval for the whole team with the scenario's planner, fly its own path (docs/team.md).
+//!
+//! Timing (mission time t runs at `time_scale` times the wall clock from the epoch):
+//! - The path of interval k is fixed at its boundary, t = k·L·τ: the plan computed for
+//!   interval k if there is one, else the fallback (loitering the last certified circle).
+//!   That is the plan's deadline.
+//! - The vehicle (ideal or flight, in-process) then flies the interval, so the UAV's state
+//!   at the next boundary is known at once: the agent announces it (`TUNNEL`) then and again
+//!   every slot until the next boundary.
+//! - When every teammate's state for boundary k + 1 is in, the agent plans interval k + 1 in
+//!   a worker thread; the plan is adopted at the next boundary if it is ready by then.
+//! - Every slot instant it sends `LOCAL_POSITION_NED` and `ATTITUDE` of its state there; a
+//!   `HEARTBEAT` every wall-clock second.
+//! - Interval 0 starts from the scenario's start, which every agent holds.
+
+use crate::faults::{FaultConfig, Outbox};
+use crate::protocol::{self, BoundaryMessage, Ignored, InboundKind};
+use crate::teamfile::TeamFile;
+use serde_json::json;
+use std::io::Write as _;
+use std::net::{SocketAddr, UdpSocket};
+use std::path::PathBuf;
+use std::sync::mpsc;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use umbra::execution::{Execution, Flight};
+use umbra::model::dynamics::{Choice, UavState};
+use umbra::plan::{IntervalPlan, IntervalProblem, Planner, Rrt, rrt::TeamMemory};
+use umbra::rng::Streams;
+use umbra::scenario::{ExecutionKind, PlannerKind, Scenario};
+use umbra::team::{BoundaryState, Snapshot, fallback_path, plan_hash};
+
+/// Everything an agent needs.
+#[derive(Clone, Debug)]
+pub struct AgentConfig {
+    /// The scenario (its seed is the pre-stored sample set).
+    pub scenario: Scenario,
+    /// This agent's UAV, by index.
+    pub uav: usize,
+    /// The team's addresses.
+    pub team: TeamFile,
+    /// Wall-clock time of mission time 0, ms since the Unix epoch.
+    pub start_unix_ms: u64,
+    /// Mission seconds per wall-clock second.
+    pub time_scale: f64,
+    /// Faults on the links to teammates.
+    pub faults: FaultConfig,
+    /// The log file (JSON lines).
+    pub log: PathBuf,
+    /// Planner worker threads.
+    pub threads: usize,
+}
+
+/// What an agent hands to its planner thread and gets back.
+struct Job {
+    interval: usize,
+    snapshot: Snapshot,
+}
+
+struct Done {
+    interval: usize,
+    snapshot_hash: u64,
+    plan: IntervalPlan,
+    memory: TeamMemory,
+    plan_ms: f64,
+}
+
+/// The planner of an agent: `rrt` carries its memory in the snapshot; the others have none.
+enum TeamPlanner {
+    Rrt(Box<Rrt>),
+    Other(Box<dyn Planner>),
+}
+
+impl TeamPlanner {
+    fn new(s: &Scenario) -> Result<Self, String> {
+        Ok(match s.planner.kind {
+            PlannerKind::Rrt => TeamPlanner::Rrt(Box::new(Rrt::new(s).map_err(|e| e.to_string())?)),
+            _ => TeamPlanner::Other(umbra::plan::build(s).map_err(|e| e.to_string())?),
+        })
+    }
+
+    fn initial_memory(&self, s: &Scenario) -> TeamMemory {
+        let start = s.start_states();
+        match self {
+            TeamPlanner::Rrt(r) => r.initial_memory(&IntervalProblem::new(s, &start, 0)),
+            TeamPlanner::Other(_) => TeamMemory { turns: vec![Choice::Minus; s.uavs.len()], certified: false },
+        }
+    }
+
+    fn plan(&mut self, s: &Scenario, snap: &Snapshot) -> (IntervalPlan, TeamMemory) {
+        let start = snap.starts();
+        let problem = IntervalProblem::new(s, &start, snap.interval);
+        let streams = Streams::new(s.mission.seed);
+        match self {
+            TeamPlanner::Rrt(r) => {
+                r.set_team_memory(snap.memory());
+                let plan = r.plan(&problem, &streams);
+                (plan, r.team_memory().unwrap_or_else(|| snap.memory()))
+            }
+            TeamPlanner::Other(p) => {
+                let plan = p.plan(&problem, &streams);
+                (plan, TeamMemory { certified: false, ..snap.memory() })
+            }
+        }
+    }
+}
+
+/// Counters of messages, per interval and in total.
+#[derive(Clone, Copy, Debug, Default)]
+struct Counts {
+    sent: u64,
+    bytes_team: u64,
+    bytes_gcs: u64,
+    received: u64,
+    late: u64,
+    duplicate: u64,
+    conflicting: u64,
+    stale: u64,
+    garbage: u64,
+    foreign: u64,
+    dropped: u64,
+}
+
+/// Per sender: received datagrams and the span of sequence numbers seen, for loss.
+#[derive(Clone, Copy, Debug, Default)]
+struct SeqTrack {
+    first: Option<i64>,
+    last: i64,
+    max: i64,
+    received: i64,
+}
+
+impl SeqTrack {
+    fn see(&mut self, seq: u8) {
+        let u = match self.first {
+            None => {
+                self.first = Some(i64::from(seq));
+                i64::from(seq)
+            }
+            Some(_) => self.last + i64::from((seq.wrapping_sub((self.last & 0xff) as u8)) as i8),
+        };
+        self.last = u;
+        self.max = self.max.max(u);
+        self.received += 1;
+    }
+
+    fn lost(&self) -> i64 {
+        self.first.map_or(0, |f| (self.max - f + 1 - self.received).max(0))
+    }
+}
+
+/// The boundary states gathered for one interval.
+struct Gathering {
+    interval: usize,
+    entries: Vec<Option<BoundaryMessage>>,
+    complete_at: Option<Instant>,
+}
+
+/// Runs the agent until the mission's last step; `stop` ends it early (its parent is gone).
+pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<(), String> {
+    let s = &cfg.scenario;
+    let (n, me) = (s.uavs.len(), cfg.uav);
+    let (k_total, l) = (s.mission.intervals, s.mission.slots);
+    let tau = s.mission.slot_s;
+    let socket = UdpSocket::bind(cfg.team.addresses[me])
+        .map_err(|e| format!("cannot listen on {} (team file, `{}`): {e}", cfg.team.addresses[me], s.uavs[me].name))?;
+    socket.set_read_timeout(Some(Duration::from_millis(1))).map_err(|e| e.to_string())?;
+    let file = std::fs::File::create(&cfg.log).map_err(|e| format!("{}: cannot write: {e}", cfg.log.display()))?;
+    let mut log = std::io::BufWriter::new(file);
+    let peers: Vec<(usize, SocketAddr)> =
+        cfg.team.addresses.iter().copied().enumerate().filter(|(i, _)| *i != me).collect();
+
+    // The clock.
+    let now_unix_ms = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_millis() as i64);
+    let t0 = Instant::now();
+    let offset_ms = cfg.start_unix_ms as i64 - now_unix_ms;
+    let epoch = if offset_ms >= 0 {
+        t0 + Duration::from_millis(offset_ms as u64)
+    } else {
+        t0.checked_sub(Duration::from_millis((-offset_ms) as u64)).unwrap_or(t0)
+    };
+    let wall = |t_s: f64| epoch + Duration::from_secs_f64((t_s / cfg.time_scale).max(0.0));
+    let slot_wall_ms = tau / cfg.time_scale * 1e3;
+
+    // The planner thread.
+    let mut planner = TeamPlanner::new(s)?;
+    let memory0 = planner.initial_memory(s);
+    let (job_tx, job_rx) = mpsc::channel::<Job>();
+    let (done_tx, done_rx) = mpsc::channel::<Done>();
+    let threads = cfg.threads.max(1);
+    let scenario = s.clone();
+    let worker = std::thread::spawn(move || {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok();
+        while let Ok(job) = job_rx.recv() {
+            let t = Instant::now();
+            let (plan, memory) = match &pool {
+                Some(p) => p.install(|| planner.plan(&scenario, &job.snapshot)),
+                None => planner.plan(&scenario, &job.snapshot),
+            };
+            let plan_ms = t.elapsed().as_secs_f64() * 1e3;
+            let d = Done { interval: job.interval, snapshot_hash: job.snapshot.hash(), plan, memory, plan_ms };
+            if done_tx.send(d).is_err() {
+                break;
+            }
+        }
+    });
+
+    let mut execution: Option<Flight> = (s.execution.kind == ExecutionKind::Flight).then(|| Flight::new(s));
+    let streams = Streams::new(s.mission.seed);
+    let mut outbox = Outbox::new(cfg.faults, me);
+    let mut seq: u8 = 0;
+    let mut counts = Counts::default();
+    let mut totals = Counts::default();
+    let mut seqs = vec![SeqTrack::default(); n];
+    let mut lost_before = 0i64;
+
+    writeln!(
+        log,
+        "{}",
+        json!({"kind": "agent", "uav": s.uavs[me].name, "index": me, "pid": std::process::id(),
+               "start_unix_ms": cfg.start_unix_ms, "time_scale": cfg.time_scale, "slot_wall_ms": slot_wall_ms,
+               "robust": s.planner.robust, "planner": s.planner.kind.name()})
+    )
+    .map_err(|e| e.to_string())?;
+
+    // Own state and fallback.
+    let mut own = BoundaryState { state: s.uavs[me].start, turn: memory0.turns[me], certified: memory0.certified };
+    let mut last_plan: u64 = 0;
+    // Interval 0: the scenario's start, complete by construction.
+    let snap0 = Snapshot::initial(s, &memory0);
+    let mut snapshot_info: (bool, Vec<usize>, Option<u64>, Option<Instant>) = (true, Vec::new(), Some(snap0.hash()), Some(t0));
+    let _ = job_tx.send(Job { interval: 0, snapshot: snap0 });
+    let mut submitted_at: Option<Instant> = Some(t0);
+    let mut gathering: Option<Gathering> = None;
+    let mut done: Option<Done> = None;
+    // States to report: (step, state, velocity of the slot that ended there).
+    let mut queue: std::collections::VecDeque<(usize, UavState, [f64; 3])> = std::collections::VecDeque::new();
+    queue.push_back((0, own.state, {
+        let (sn, cs) = own.state.heading_rad.sin_cos();
+        [s.uavs[me].speed_mps * cs, s.uavs[me].speed_mps * sn, 0.0]
+    }));
+    let mut next_heartbeat = t0;
+    let mut k = 0usize; // the next interval whose path is to be fixed
+    let mut boundary_msg: Option<BoundaryMessage> = None;
+
+    let send_all = |bytes: Vec<u8>,
+                    outbox: &mut Outbox,
+                    counts: &mut Counts,
+                    socket: &UdpSocket,
+                    now: Instant| {
+        for (_, p) in &peers {
+            counts.sent += 1;
+            counts.bytes_team += bytes.len() as u64;
+            if !outbox.push(now, *p, bytes.clone()) {
+                counts.dropped += 1;
+            }
+        }
+        if let Some(g) = cfg.team.ground_station {
+            counts.bytes_gcs += bytes.len() as u64;
+            let _ = socket.send_to(&bytes, g);
+        }
+    };
+
+    let mut buf = [0u8; 2048];
+    loop {
+        if stop.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err("stopped: the launcher is gone".into());
+        }
+        let now = Instant::now();
+        // Heartbeat.
+        if now >= next_heartbeat {
+            let b = protocol::encode(me, seq, &protocol::heartbeat());
+            seq = seq.wrapping_add(1);
+            send_all(b, &mut outbox, &mut counts, &socket, now);
+            next_heartbeat = now + Duration::from_millis(500);
+        }
+        // Results of the planner.
+        while let Ok(d) = done_rx.try_recv() {
+            if d.interval >= k {
+                done = Some(d);
+            }
+        }
+        // The next boundary: fix interval k's path.
+        if k < k_total && now >= wall((k * l) as f64 * tau) {
+            let planned = done.take().filter(|d| d.interval == k);
+            let (complete, missing, snap_hash, _) = snapshot_info.clone();
+            let deadline_ms = submitted_at.map(|t| (wall((k * l) as f64 * tau).saturating_duration_since(t)).as_secs_f64() * 1e3);
+            let (path, reason, record): (Vec<UavState>, &str, serde_json::Value) = match &planned {
+                Some(d) => {
+                    let h = plan_hash(&d.plan);
+                    last_plan = h;
+                    own.turn = d.memory.turns[me];
+                    own.certified = d.memory.certified;
+                    let cause = match d.plan.status {
+                        umbra::PlanStatus::Infeasible(c) => c.code(s),
+                        _ => String::new(),
+                    };
+                    let (eta, lb) = d.plan.ingress.as_ref().map_or((None, None), |g| (Some(g.eta_s), Some(g.lower_bound_s)));
+                    (
+                        d.plan.states[me].clone(),
+                        "adopted",
+                        json!({"plan_hash": format!("{h:016x}"), "status": d.plan.status.word(), "cause": cause,
+                               "eta_s": eta, "lower_bound_s": lb, "plan_ms": d.plan_ms,
+                               "snapshot_hash_planned": format!("{:016x}", d.snapshot_hash)}),
+                    )
+                }
+                None => {
+                    let why = if !complete { "incomplete-snapshot" } else { "late-plan" };
+                    (fallback_path(s, me, &own.state, own.turn).0, why, json!({"plan_hash": null, "status": null}))
+                }
+            };
+            let adopted_last = planned.is_some();
+            // Fly it.
+            let start = own.state;
+            let flown: Vec<UavState> = match &mut execution {
+                None => path.clone(),
+                Some(f) => {
+                    let starts = vec![start; n];
+                    let plan = IntervalPlan::new(vec![Vec::new(); n], vec![path.clone(); n], umbra::PlanStatus::Unchecked);
+                    let problem = IntervalProblem::new(s, &starts, k);
+                    f.fly(&problem, &plan, &streams).map_err(|e| e.to_string())?.swap_remove(me)
+                }
+            };
+            let mut prev = start.position_m;
+            for (j, st) in flown.iter().enumerate() {
+                let v = [0, 1, 2].map(|a| (st.position_m[a] - prev[a]) / tau);
+                prev = st.position_m;
+                queue.push_back((k * l + j + 1, *st, v));
+            }
+            own.state = *flown.last().unwrap_or(&start);
+            // The interval's record.
+            let lost_now: i64 = seqs.iter().map(SeqTrack::lost).sum();
+            counts.dropped = outbox.dropped - totals.dropped;
+            let mut rec = json!({
+                "kind": "interval", "interval": k, "complete": complete,
+                "missing": missing.iter().map(|&i| s.uavs[i].name.clone()).collect::<Vec<_>>(),
+                "snapshot_hash": snap_hash.map(|h| format!("{h:016x}")), "adopted": planned.is_some(), "reason": reason,
+                "deadline_ms": deadline_ms, "turn": if own.turn == Choice::Plus { "plus" } else { "minus" },
+                "certified": own.certified, "sent": counts.sent, "received": counts.received, "late": counts.late,
+                "lost": lost_now - lost_before, "duplicate": counts.duplicate, "conflicting": counts.conflicting,
+                "stale": counts.stale, "garbage": counts.garbage, "foreign": counts.foreign, "dropped": counts.dropped,
+                "bytes_team": counts.bytes_team, "bytes_gcs": counts.bytes_gcs,
+                "path": flown.iter().map(|x| [x.position_m[0], x.position_m[1], x.position_m[2], x.heading_rad]).collect::<Vec<_>>(),
+            });
+            if let (Some(o), Some(r)) = (rec.as_object_mut(), record.as_object()) {
+                for (key, v) in r {
+                    o.insert(key.clone(), v.clone());
+                }
+            }
+            writeln!(log, "{rec}").map_err(|e| e.to_string())?;
+            log.flush().map_err(|e| e.to_string())?;
+            println!("{} interval {k} {reason}", s.uavs[me].name);
+            lost_before = lost_now;
+            add(&mut totals, &counts);
+            counts = Counts::default();
+            k += 1;
+            // Announce the state at the next boundary, and start gathering it.
+            submitted_at = None;
+            snapshot_info = (false, Vec::new(), None, None);
+            if k < k_total {
+                let m = BoundaryMessage { interval: k as u32, entry: own, adopted: adopted_last, last_plan };
+                let mut entries = vec![None; n];
+                entries[me] = Some(m);
+                gathering = Some(Gathering { interval: k, entries, complete_at: None });
+                boundary_msg = Some(m);
+                let b = protocol::encode(me, seq, &m.message());
+                seq = seq.wrapping_add(1);
+                send_all(b, &mut outbox, &mut counts, &socket, now);
+            } else {
+                gathering = None;
+                boundary_msg = None;
+            }
+        }
+        // Slot instants: report the state, and repeat the boundary state.
+        while let Some(&(step, st, v)) = queue.front() {
+            if now < wall(step as f64 * tau) {
+                break;
+            }
+            queue.pop_front();
+            let t_ms = protocol::slot_time_ms(step, tau);
+            for m in protocol::state_messages(t_ms, &st, v) {
+                let b = protocol::encode(me, seq, &m);
+                seq = seq.wrapping_add(1);
+                send_all(b, &mut outbox, &mut counts, &socket, now);
+            }
+            if let Some(m) = &boundary_msg
+                && step % l != 0
+            {
+                let b = protocol::encode(me, seq, &m.message());
+                seq = seq.wrapping_add(1);
+                send_all(b, &mut outbox, &mut counts, &socket, now);
+            }
+            writeln!(log, "{}", json!({"kind": "step", "step": step, "x": st.position_m[0], "y": st.position_m[1],
+                                         "z": st.position_m[2], "heading": st.heading_rad}))
+            .map_err(|e| e.to_string())?;
+            if step == k_total * l {
+                writeln!(log, "{}", json!({"kind": "end", "dropped": outbox.dropped})).map_err(|e| e.to_string())?;
+                log.flush().map_err(|e| e.to_string())?;
+                drop(job_tx);
+                let _ = worker.join();
+                // Let the last datagrams leave.
+                let until = Instant::now() + Duration::from_millis(200);
+                while !outbox.is_empty() && Instant::now() < until {
+                    for (to, b) in outbox.due(Instant::now()) {
+                        let _ = socket.send_to(&b, to);
+                    }
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                return Ok(());
+            }
+        }
+        // Faulted datagrams due.
+        for (to, b) in outbox.due(now) {
+            let _ = socket.send_to(&b, to);
+        }
+        // Receive.
+        match socket.recv_from(&mut buf) {
+            Ok((len, from)) => {
+                receive(&buf[..len], from, cfg, &mut counts, &mut seqs, &mut gathering, k);
+            }
+            Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
+            Err(_) => {}
+        }
+        // A complete snapshot goes to the planner.
+        if let Some(g) = &mut gathering
+            && g.complete_at.is_none()
+            && g.entries.iter().all(Option::is_some)
+        {
+            let snap = Snapshot {
+                interval: g.interval,
+                uavs: g.entries.iter().map(|e| e.map_or(own, |m| m.entry)).collect(),
+            };
+            g.complete_at = Some(Instant::now());
+            snapshot_info = (true, Vec::new(), Some(snap.hash()), g.complete_at);
+            submitted_at = g.complete_at;
+            let _ = job_tx.send(Job { interval: g.interval, snapshot: snap });
+        } else if let Some(g) = &gathering
+            && g.complete_at.is_none()
+        {
+            let missing: Vec<usize> = (0..n).filter(|&i| g.entries[i].is_none()).collect();
+            snapshot_info = (false, missing, None, None);
+        }
+    }
+}
+
+fn add(t: &mut Counts, c: &Counts) {
+    t.sent += c.sent;
+    t.bytes_team += c.bytes_team;
+    t.bytes_gcs += c.bytes_gcs;
+    t.received += c.received;
+    t.late += c.late;
+    t.duplicate += c.duplicate;
+    t.conflicting += c.conflicting;
+    t.stale += c.stale;
+    t.garbage += c.garbage;
+    t.foreign += c.foreign;
+    t.dropped += c.dropped;
+}
+
+/// Takes in one datagram: checked, counted, and a boundary state kept if it is the first for
+/// the interval being gathered.
+fn receive(
+    bytes: &[u8],
+    from: SocketAddr,
+    cfg: &AgentConfig,
+    counts: &mut Counts,
+    seqs: &mut [SeqTrack],
+    gathering: &mut Option<Gathering>,
+    next_interval: usize,
+) {
+    let inbound = match protocol::classify(bytes, cfg.scenario.uavs.len()) {
+        Ok(m) if m.uav != cfg.uav && cfg.team.addresses[m.uav] == from => m,
+        Ok(_) => {
+            counts.foreign += 1;
+            return;
+        }
+        Err(Ignored::Garbage(_)) => {
+            counts.garbage += 1;
+            return;
+        }
+        Err(Ignored::Foreign(_)) => {
+            counts.foreign += 1;
+            return;
+        }
+    };
+    counts.received += 1;
+    seqs[inbound.uav].see(inbound.sequence);
+    let InboundKind::Boundary(m) = inbound.kind else { return };
+    let interval = m.interval as usize;
+    match gathering {
+        Some(g) if g.interval == interval => match &g.entries[inbound.uav] {
+            None => g.entries[inbound.uav] = Some(m),
+            Some(old) if *old == m => counts.duplicate += 1,
+            Some(_) => counts.conflicting += 1,
+        },
+        _ if interval + 1 == next_interval => counts.late += 1,
+        _ => counts.stale += 1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sequence_gaps_count_as_lost_across_wraparound_and_reordering() {
+        let mut t = SeqTrack::default();
+        for s in [250u8, 251, 253, 252, 255, 0, 3] {
+            t.see(s);
+        }
+        // 250..=259 (3 is 259): 10 numbers, 7 seen.
+        assert_eq!(t.lost(), 3);
+        assert_eq!(SeqTrack::default().lost(), 0);
+    }
+}

@@ -1,0 +1,399 @@
+//! Merging the agents' logs into a run's outputs: trajectory.csv, metrics.json (with a `team`
+//! section), intervals.csv, team.csv.
+//!
+//! The trajectory is what each UAV flew: the path it logged for every interval (the team's
+//! plan or its fallback). An agent that died (its log stops) is assumed to finish the interval
+//! it had fixed and then loiter its last certified circle, as an autopilot does when its
+//! onboard computer is lost; those steps, and its missing team.csv rows, are marked `dead`.
+
+use serde::Deserialize;
+use serde_json::json;
+use umbra::format::{Cell, cells_csv};
+use umbra::mission::{IntervalRecord, MissionRecord, Trajectory};
+use umbra::model::dynamics::{Choice, UavState};
+use umbra::plan::{Infeasibility, PlanClaim, PlanStatus};
+use umbra::scenario::Scenario;
+use umbra::team::fallback_path;
+
+/// One interval of an agent's log.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(default)]
+pub struct IntervalLog {
+    /// k.
+    pub interval: usize,
+    /// Whether every teammate's boundary state arrived in time.
+    pub complete: bool,
+    /// The teammates whose state was missing.
+    pub missing: Vec<String>,
+    /// The snapshot's hash (hex), when complete.
+    pub snapshot_hash: Option<String>,
+    /// Whether it flew the team's plan.
+    pub adopted: bool,
+    /// `adopted`, `incomplete-snapshot` or `late-plan`.
+    pub reason: String,
+    /// Time from the complete snapshot to the deadline, ms.
+    pub deadline_ms: Option<f64>,
+    /// The turn of its fallback after the interval.
+    pub turn: String,
+    /// Whether that circle is certified.
+    pub certified: bool,
+    /// Datagrams sent to teammates (before faults).
+    pub sent: u64,
+    /// Datagrams received from teammates that passed the checks.
+    pub received: u64,
+    /// Boundary states that came after their deadline.
+    pub late: u64,
+    /// Datagrams from teammates missing in their sequence numbers.
+    pub lost: u64,
+    /// Boundary states received again (repeats).
+    pub duplicate: u64,
+    /// Boundary states that differ from the first one received for the same interval.
+    pub conflicting: u64,
+    /// Boundary states for intervals long past (replays) or not yet gathered.
+    pub stale: u64,
+    /// Datagrams that were not one valid MAVLink 2 frame.
+    pub garbage: u64,
+    /// Valid frames from outside the team, or messages it does not use.
+    pub foreign: u64,
+    /// Datagrams the injected faults dropped.
+    pub dropped: u64,
+    /// Bytes sent to teammates.
+    pub bytes_team: u64,
+    /// Bytes sent to the ground station.
+    pub bytes_gcs: u64,
+    /// The states flown at slots 1..=L: x, y, z, θ.
+    pub path: Vec<[f64; 4]>,
+    /// The joint plan's hash (hex), when adopted.
+    pub plan_hash: Option<String>,
+    /// Its status word.
+    pub status: Option<String>,
+    /// Its cause (infeasible plans).
+    pub cause: Option<String>,
+    /// A transit's time to arrival.
+    pub eta_s: Option<f64>,
+    /// A transit's arrival lower bound.
+    pub lower_bound_s: Option<f64>,
+    /// Planning time, ms.
+    pub plan_ms: Option<f64>,
+}
+
+/// An agent's log, read.
+#[derive(Clone, Debug, Default)]
+pub struct AgentLog {
+    /// Its intervals, in order.
+    pub intervals: Vec<IntervalLog>,
+    /// The states it reported, by step.
+    pub steps: Vec<(usize, UavState)>,
+    /// Whether it reached the mission's end.
+    pub ended: bool,
+}
+
+impl AgentLog {
+    /// Reads a log; a last line cut short (a killed agent) is ignored.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let mut log = AgentLog::default();
+        let lines: Vec<&str> = text.lines().collect();
+        for (n, line) in lines.iter().enumerate() {
+            let v: serde_json::Value = match serde_json::from_str(line) {
+                Ok(v) => v,
+                Err(_) if n + 1 == lines.len() => break,
+                Err(e) => return Err(format!("line {}: {e}", n + 1)),
+            };
+            match v.get("kind").and_then(|k| k.as_str()) {
+                Some("interval") => {
+                    log.intervals.push(serde_json::from_value(v).map_err(|e| format!("line {}: {e}", n + 1))?)
+                }
+                Some("step") => {
+                    let f = |k: &str| v.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
+                    let step = v.get("step").and_then(serde_json::Value::as_u64).unwrap_or(0) as usize;
+                    log.steps.push((step, UavState { position_m: [f("x"), f("y"), f("z")], heading_rad: f("heading") }));
+                }
+                Some("end") => log.ended = true,
+                _ => {}
+            }
+        }
+        Ok(log)
+    }
+}
+
+/// A run merged from its agents.
+#[derive(Clone, Debug)]
+pub struct Merged {
+    /// The mission as flown, for the evaluator.
+    pub record: MissionRecord,
+    /// Per interval, per UAV: its log's entry (`None`: it was dead).
+    pub rows: Vec<Vec<Option<IntervalLog>>>,
+    /// Per UAV: the first step it did not fly itself (it died), if any.
+    pub dead_from_step: Vec<Option<usize>>,
+}
+
+fn status_of(word: &str, cause: &str, eta_s: Option<f64>, s: &Scenario) -> PlanStatus {
+    let uav = |code: &str| s.uav_index(code.split_once(':').map_or("", |c| c.1)).unwrap_or(0);
+    match word {
+        "feasible" => PlanStatus::Feasible,
+        "feasible-uncertified" => PlanStatus::FeasibleUncertified,
+        "optimal" => PlanStatus::Optimal,
+        "best-found" => PlanStatus::BestFound,
+        "unchecked" => PlanStatus::Unchecked,
+        "ingress" => PlanStatus::Ingress { eta_s: eta_s.unwrap_or(0.0) },
+        _ => PlanStatus::Infeasible(match cause {
+            c if c.starts_with("no-path:") => Infeasibility::NoPath { uav: uav(c) },
+            c if c.starts_with("mean-distance:") => Infeasibility::MeanDistance { uav: uav(c) },
+            "eavesdropping" => Infeasibility::Eavesdropping,
+            "safety" => Infeasibility::Safety,
+            _ => Infeasibility::EavesdroppingOrSafety,
+        }),
+    }
+}
+
+fn state(p: &[f64; 4]) -> UavState {
+    UavState { position_m: [p[0], p[1], p[2]], heading_rad: p[3] }
+}
+
+/// Merges the logs of UAVs 0..N (`initial_turns`: the fallback of interval 0, for an agent
+/// that died before flying anything).
+pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Result<Merged, String> {
+    let (n, k_total, l) = (s.uavs.len(), s.mission.intervals, s.mission.slots);
+    let mut trajectory = Trajectory::starting_at(&s.start_states());
+    let mut rows = vec![vec![None; n]; k_total];
+    let mut dead_from_step = vec![None; n];
+    for (i, log) in logs.iter().enumerate() {
+        let mut turn = initial_turns.get(i).copied().unwrap_or(Choice::Minus);
+        for k in 0..k_total {
+            let start = *trajectory.states[i].last().unwrap_or(&s.uavs[i].start);
+            match log.intervals.get(k).filter(|r| r.interval == k && r.path.len() == l) {
+                Some(r) => {
+                    if r.path.iter().flatten().any(|x| !x.is_finite()) {
+                        return Err(format!("`{}`: interval {k}: a non-finite state", s.uavs[i].name));
+                    }
+                    trajectory.states[i].extend(r.path.iter().map(state));
+                    turn = if r.turn == "plus" { Choice::Plus } else { Choice::Minus };
+                    rows[k][i] = Some(r.clone());
+                    if !log.ended && k + 1 == log.intervals.len() {
+                        let flown = log.steps.iter().map(|(st, _)| *st).max().unwrap_or(0);
+                        if flown < (k + 1) * l {
+                            dead_from_step[i] = Some(flown + 1);
+                        }
+                    }
+                }
+                None => {
+                    dead_from_step[i].get_or_insert(k * l + 1);
+                    trajectory.states[i].extend(fallback_path(s, i, &start, turn).0);
+                }
+            }
+        }
+    }
+    let intervals = (0..k_total)
+        .map(|k| {
+            let flown: Vec<&IntervalLog> = rows[k].iter().flatten().filter(|r| r.adopted).collect();
+            let status = match flown.first() {
+                Some(r) => status_of(
+                    r.status.as_deref().unwrap_or(""),
+                    r.cause.as_deref().unwrap_or(""),
+                    r.eta_s,
+                    s,
+                ),
+                None if rows[k].iter().all(|r| r.as_ref().is_some_and(|r| r.certified)) => PlanStatus::Feasible,
+                None => PlanStatus::FeasibleUncertified,
+            };
+            let ingress = flown.first().and_then(|r| {
+                r.lower_bound_s.map(|lb| umbra::plan::IngressReport {
+                    targets: Vec::new(),
+                    lower_bound_s: lb,
+                    eta_s: r.eta_s.unwrap_or(0.0),
+                })
+            });
+            let ms = flown.iter().filter_map(|r| r.plan_ms).fold(0.0, f64::max);
+            IntervalRecord {
+                status,
+                claim: PlanClaim::default(),
+                search: None,
+                ingress,
+                plan_time: std::time::Duration::from_secs_f64(ms / 1e3),
+            }
+        })
+        .collect();
+    let record = MissionRecord {
+        planner: s.planner.kind.name().to_string(),
+        seed: s.mission.seed,
+        trajectory,
+        intervals,
+        execution: s.execution.kind,
+        track: None,
+    };
+    Ok(Merged { record, rows, dead_from_step })
+}
+
+/// The header of team.csv, exactly.
+pub const TEAM_HEADER: [&str; 17] = [
+    "interval",
+    "uav",
+    "snapshot_complete",
+    "missing",
+    "snapshot_hash",
+    "plan_hash",
+    "adopted",
+    "reason",
+    "status",
+    "sent",
+    "received",
+    "late",
+    "lost",
+    "ignored",
+    "dropped",
+    "plan_ms",
+    "deadline_ms",
+];
+
+/// team.csv: one row per interval and agent.
+pub fn team_csv(s: &Scenario, m: &Merged) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    for (k, row) in m.rows.iter().enumerate() {
+        for (i, r) in row.iter().enumerate() {
+            let name = Cell::Text(s.uavs[i].name.clone());
+            out.push(match r {
+                Some(r) => vec![
+                    Cell::Int(k as u64),
+                    name,
+                    Cell::Bool(r.complete),
+                    Cell::Text(r.missing.join(" ")),
+                    r.snapshot_hash.clone().map_or(Cell::Empty, Cell::Text),
+                    r.plan_hash.clone().map_or(Cell::Empty, Cell::Text),
+                    Cell::Bool(r.adopted),
+                    Cell::Text(r.reason.clone()),
+                    r.status.clone().map_or(Cell::Empty, Cell::Text),
+                    Cell::Int(r.sent),
+                    Cell::Int(r.received),
+                    Cell::Int(r.late),
+                    Cell::Int(r.lost),
+                    Cell::Int(r.garbage + r.foreign + r.stale + r.conflicting),
+                    Cell::Int(r.dropped),
+                    Cell::opt(r.plan_ms),
+                    Cell::opt(r.deadline_ms),
+                ],
+                None => {
+                    let mut v = vec![Cell::Int(k as u64), name];
+                    v.extend((0..4).map(|_| Cell::Empty));
+                    v.push(Cell::Bool(false));
+                    v.push(Cell::Text("dead".into()));
+                    v.extend((0..9).map(|_| Cell::Empty));
+                    v
+                }
+            });
+        }
+    }
+    cells_csv(TEAM_HEADER, &out).map_err(|e| e.to_string())
+}
+
+/// intervals.csv as `umbra run` writes it, with every fallback named in `cause`
+/// (`fallback:NAME …`, `dead:NAME` for a UAV that was no longer running).
+pub fn intervals_csv(s: &Scenario, eval: &umbra::Evaluation, m: &Merged) -> Result<Vec<u8>, String> {
+    let mut cells = umbra::format::run::interval_cells(s, eval, &m.record);
+    for (k, row) in cells.iter_mut().enumerate() {
+        let mut notes: Vec<String> = Vec::new();
+        for (i, r) in m.rows[k].iter().enumerate() {
+            match r {
+                Some(r) if !r.adopted => notes.push(format!("fallback:{}", s.uavs[i].name)),
+                None => notes.push(format!("dead:{}", s.uavs[i].name)),
+                _ => {}
+            }
+        }
+        if !notes.is_empty() {
+            let old = match &row[4] {
+                Cell::Text(t) => format!("{t} "),
+                _ => String::new(),
+            };
+            row[4] = Cell::Text(format!("{old}{}", notes.join(" ")));
+        }
+    }
+    cells_csv(umbra::format::run::INTERVALS_HEADER, &cells).map_err(|e| e.to_string())
+}
+
+/// metrics.json's `team` section.
+pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde_json::Value {
+    let (n, k_total) = (s.uavs.len(), s.mission.intervals);
+    let all: Vec<&IntervalLog> = m.rows.iter().flatten().flatten().collect();
+    let agreed = m
+        .rows
+        .iter()
+        .filter(|row| {
+            row.iter().all(|r| r.as_ref().is_some_and(|r| r.adopted))
+                && row.iter().flatten().all(|r| r.plan_hash == row[0].as_ref().and_then(|r| r.plan_hash.clone()))
+        })
+        .count();
+    // Determinism: agents that planned from the same snapshot computed the same plan.
+    let (mut pairs, mut mismatches) = (0u64, 0u64);
+    for row in &m.rows {
+        let done: Vec<&IntervalLog> = row.iter().flatten().filter(|r| r.plan_hash.is_some()).collect();
+        for a in 0..done.len() {
+            for b in 0..a {
+                if done[a].snapshot_hash.is_some() && done[a].snapshot_hash == done[b].snapshot_hash {
+                    pairs += 1;
+                    mismatches += u64::from(done[a].plan_hash != done[b].plan_hash);
+                }
+            }
+        }
+    }
+    let fallbacks = all.iter().filter(|r| !r.adopted).count();
+    let fallback_intervals = m.rows.iter().filter(|row| row.iter().any(|r| r.as_ref().is_none_or(|r| !r.adopted))).count();
+    let misses = all.iter().filter(|r| r.reason == "late-plan").count();
+    let incomplete = all.iter().filter(|r| r.reason == "incomplete-snapshot").count();
+    let slots = (k_total * s.mission.slots).max(1) as f64;
+    let sum = |f: fn(&IntervalLog) -> u64| all.iter().map(|r| f(r)).sum::<u64>();
+    let mut plan_ms: Vec<f64> = all.iter().filter_map(|r| r.plan_ms).collect();
+    plan_ms.sort_by(f64::total_cmp);
+    let pct = |p: f64| plan_ms.get(((plan_ms.len() as f64 * p).ceil() as usize).saturating_sub(1)).copied();
+    let dead: Vec<serde_json::Value> = m
+        .dead_from_step
+        .iter()
+        .enumerate()
+        .filter_map(|(i, d)| d.map(|step| json!({"uav": s.uavs[i].name, "from_step": step, "assumed": "loiters its last certified circle"})))
+        .collect();
+    let mut v = json!({
+        "agents": n,
+        "agreement_ratio": agreed as f64 / k_total.max(1) as f64,
+        "agreed_intervals": agreed,
+        "fallback_intervals": fallback_intervals,
+        "fallbacks": fallbacks,
+        "incomplete_snapshots": incomplete,
+        "deadline_misses": misses,
+        "same_snapshot_pairs": pairs,
+        "same_snapshot_plan_mismatches": mismatches,
+        "bytes_per_uav_per_slot": sum(|r| r.bytes_team) as f64 / (n as f64 * slots),
+        "bytes_per_uav_per_slot_with_ground_station": sum(|r| r.bytes_team + r.bytes_gcs) as f64 / (n as f64 * slots),
+        "messages": {
+            "sent": sum(|r| r.sent), "received": sum(|r| r.received), "late": sum(|r| r.late),
+            "lost": sum(|r| r.lost), "dropped_by_faults": sum(|r| r.dropped), "duplicate": sum(|r| r.duplicate),
+            "conflicting": sum(|r| r.conflicting), "stale": sum(|r| r.stale), "garbage": sum(|r| r.garbage),
+            "foreign": sum(|r| r.foreign),
+        },
+        "plan_ms": {"median": pct(0.5), "p95": pct(0.95), "max": plan_ms.last()},
+        "dead": dead,
+    });
+    if let (Some(o), Some(e)) = (v.as_object_mut(), extra.as_object()) {
+        for (k, x) in e {
+            o.insert(k.clone(), x.clone());
+        }
+    }
+    v
+}
+
+/// Every output file of a team run, as (name, bytes): trajectory.csv, metrics.json (the
+/// evaluator's, with `team`), intervals.csv, team.csv and scenario.toml.
+pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(&'static str, Vec<u8>)>, String> {
+    let e = |x: umbra::format::FormatError| x.to_string();
+    let eval = umbra::evaluate(s, &m.record.trajectory).map_err(|x| x.to_string())?;
+    let between = umbra::continuous::evaluate_record(s, &m.record).map_err(|x| x.to_string())?;
+    let metrics = umbra::format::run::metrics_json(s, &eval, Some(&m.record), Some(&between)).map_err(e)?;
+    // The evaluator's object as `umbra run` writes it, key order kept, with `team` last.
+    let team = serde_json::to_string_pretty(&team_summary(s, m, extra)).map_err(|x| x.to_string())?;
+    let body = metrics.trim_end().strip_suffix('}').unwrap_or(&metrics).trim_end();
+    let metrics = format!("{body},\n  \"team\": {}\n}}\n", team.replace('\n', "\n  "));
+    Ok(vec![
+        ("trajectory.csv", umbra::format::run::trajectory_csv(s, &m.record.trajectory).map_err(e)?),
+        ("metrics.json", metrics.into_bytes()),
+        ("intervals.csv", intervals_csv(s, &eval, m)?),
+        ("team.csv", team_csv(s, m)?),
+        ("scenario.toml", s.to_toml_string().into_bytes()),
+    ])
+}
