@@ -49,6 +49,9 @@ pub struct AgentConfig {
     pub log: PathBuf,
     /// Planner worker threads.
     pub threads: usize,
+    /// How many times a boundary state is sent: when it is known, then once a slot (at most
+    /// until the next boundary).
+    pub repeats: usize,
 }
 
 /// What an agent hands to its planner thread and gets back.
@@ -154,6 +157,8 @@ struct Gathering {
     interval: usize,
     entries: Vec<Option<BoundaryMessage>>,
     complete_at: Option<Instant>,
+    /// States for the boundary after it, from teammates whose clocks are slightly ahead.
+    early: Vec<Option<BoundaryMessage>>,
 }
 
 /// Runs the agent until the mission's last step; `stop` ends it early (its parent is gone).
@@ -359,9 +364,9 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             snapshot_info = (false, Vec::new(), None, None);
             if k < k_total {
                 let m = BoundaryMessage { interval: k as u32, entry: own, adopted: adopted_last, last_plan };
-                let mut entries = vec![None; n];
+                let mut entries = gathering.take().map_or_else(|| vec![None; n], |g| g.early);
                 entries[me] = Some(m);
-                gathering = Some(Gathering { interval: k, entries, complete_at: None });
+                gathering = Some(Gathering { interval: k, entries, complete_at: None, early: vec![None; n] });
                 boundary_msg = Some(m);
                 let b = protocol::encode(me, seq, &m.message());
                 seq = seq.wrapping_add(1);
@@ -385,6 +390,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             }
             if let Some(m) = &boundary_msg
                 && step % l != 0
+                && step % l < cfg.repeats
             {
                 let b = protocol::encode(me, seq, &m.message());
                 seq = seq.wrapping_add(1);
@@ -392,6 +398,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             }
             writeln!(log, "{}", json!({"kind": "step", "step": step, "x": st.position_m[0], "y": st.position_m[1],
                                          "z": st.position_m[2], "heading": st.heading_rad}))
+            .and_then(|()| log.flush())
             .map_err(|e| e.to_string())?;
             if step == k_total * l {
                 writeln!(log, "{}", json!({"kind": "end", "dropped": outbox.dropped})).map_err(|e| e.to_string())?;
@@ -488,11 +495,14 @@ fn receive(
     let InboundKind::Boundary(m) = inbound.kind else { return };
     let interval = m.interval as usize;
     match gathering {
-        Some(g) if g.interval == interval => match &g.entries[inbound.uav] {
-            None => g.entries[inbound.uav] = Some(m),
-            Some(old) if *old == m => counts.duplicate += 1,
-            Some(_) => counts.conflicting += 1,
-        },
+        Some(g) if g.interval == interval || g.interval + 1 == interval => {
+            let slot = if g.interval == interval { &mut g.entries[inbound.uav] } else { &mut g.early[inbound.uav] };
+            match slot {
+                None => *slot = Some(m),
+                Some(old) if *old == m => counts.duplicate += 1,
+                Some(_) => counts.conflicting += 1,
+            }
+        }
         _ if interval + 1 == next_interval => counts.late += 1,
         _ => counts.stale += 1,
     }

@@ -36,8 +36,10 @@ pub struct LaunchConfig {
     pub ground_station: Option<SocketAddr>,
     /// Planner threads per agent.
     pub threads: usize,
-    /// Kill (SIGKILL) this UAV's agent when this interval starts: (UAV index, interval).
+    /// Kill (SIGKILL) this UAV's agent in the middle of this interval: (UAV index, interval).
     pub kill: Option<(usize, usize)>,
+    /// How many times agents send each boundary state (`None`: every slot).
+    pub repeats: Option<usize>,
     /// Print one progress line per interval on stderr.
     pub progress: bool,
 }
@@ -130,6 +132,8 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
             .args(["--jitter-ms", &f.jitter_ms.to_string(), "--fault-seed", &f.seed.to_string()])
             .args(["--threads", &cfg.threads.to_string(), "--watch-stdin", "--log"])
             .arg(log_path(i))
+            .args(cfg.repeats.map(|r| format!("--repeats={r}")))
+            .args(["--acceptance", if s.planner.robust { "robust" } else { "plain" }])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
@@ -163,7 +167,8 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     let mut adopted = vec![0usize; s.mission.intervals];
     let deadline = epoch + Duration::from_secs_f64(mission_wall_s * 1.5 + 20.0);
     let kill_at = cfg.kill.map(|(i, k)| {
-        (i, epoch + Duration::from_secs_f64((k * s.mission.slots) as f64 * s.mission.slot_s / cfg.time_scale))
+        let slots = k as f64 * s.mission.slots as f64 + 0.5 * s.mission.slots as f64;
+        (i, epoch + Duration::from_secs_f64(slots * s.mission.slot_s / cfg.time_scale))
     });
     let mut killed = false;
     loop {

@@ -18,16 +18,16 @@ pub struct NetArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Mission seconds per wall-clock second (1: real time) [default 1].
-    #[arg(long, value_name = "X")]
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
     pub time_scale: Option<f64>,
     /// Probability that a datagram between agents is lost [default 0].
-    #[arg(long, value_name = "P")]
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
     pub loss: Option<f64>,
     /// Delay of every datagram between agents, wall-clock ms [default 0].
-    #[arg(long, value_name = "MS")]
+    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
     pub delay_ms: Option<f64>,
     /// Uniform jitter around the delay, ± ms [default 0].
-    #[arg(long, value_name = "MS")]
+    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
     pub jitter_ms: Option<f64>,
     /// Seed of the injected faults [default: the mission seed].
     #[arg(long, value_name = "N")]
@@ -35,6 +35,10 @@ pub struct NetArgs {
     /// Planner worker threads per agent [agent: 1; team: cores / UAVs, at least 1].
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// How many times each boundary state is sent: when known, then once a slot [default:
+    /// every slot until the next boundary, L].
+    #[arg(long, value_name = "R")]
+    pub repeats: Option<usize>,
     /// `robust` (plans hold whichever agents fly them, the others loitering) or `plain`
     /// (`rrt` as `umbra run` flies it) [default robust].
     #[arg(long, value_name = "robust|plain")]
@@ -63,6 +67,9 @@ impl NetArgs {
             seed: self.fault_seed.unwrap_or(s.mission.seed),
         };
         faults.validate().map_err(bad)?;
+        if self.repeats == Some(0) {
+            return Err(bad("--repeats: must be at least 1"));
+        }
         Ok((s, scale, faults))
     }
 }
@@ -77,7 +84,7 @@ pub struct AgentArgs {
     #[arg(long, value_name = "FILE")]
     pub team: PathBuf,
     /// Wall-clock time of mission time 0, ms since the Unix epoch (the same for every agent).
-    #[arg(long, value_name = "MS")]
+    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
     pub start_unix_ms: u64,
     /// The log file (JSON lines) [default: agent-<uav>.jsonl].
     #[arg(long, value_name = "FILE")]
@@ -108,6 +115,7 @@ pub fn agent(path: &Path, args: &AgentArgs) -> Result<()> {
         faults,
         log,
         threads: args.net.threads.unwrap_or(1),
+        repeats: args.net.repeats.unwrap_or(usize::MAX),
     };
     static STOP: AtomicBool = AtomicBool::new(false);
     if args.watch_stdin {
@@ -129,7 +137,7 @@ pub struct TeamArgs {
     /// Where every agent also sends its stream, `IP:PORT`, or `none` [default 127.0.0.1:14550].
     #[arg(long, value_name = "ADDR")]
     pub ground_station: Option<String>,
-    /// Kill (SIGKILL) one agent when an interval starts, `UAV@INTERVAL` (fault injection).
+    /// Kill (SIGKILL) one agent in the middle of an interval, `UAV@INTERVAL` (fault injection).
     #[arg(long, value_name = "UAV@K")]
     pub kill: Option<String>,
     #[command(flatten)]
@@ -174,6 +182,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         ground_station,
         threads,
         kill,
+        repeats: args.net.repeats,
         progress: true,
     };
     eprintln!(
@@ -194,7 +203,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     let extra = serde_json::json!({
         "time_scale": time_scale, "loss": faults.loss, "delay_ms": faults.delay_ms, "jitter_ms": faults.jitter_ms,
         "fault_seed": faults.seed, "acceptance": if scenario.planner.robust { "robust" } else { "plain" },
-        "threads_per_agent": threads, "wall_s": launched.wall_s,
+        "threads_per_agent": threads, "repeats": args.net.repeats.unwrap_or(scenario.mission.slots), "wall_s": launched.wall_s,
         "exits": launched.exits.iter().zip(&scenario.uavs).map(|(e, u)| serde_json::json!({"uav": u.name, "code": e})).collect::<Vec<_>>(),
     });
     for (name, bytes) in umbra_team::merge::files(&scenario, &merged, extra).map_err(anyhow::Error::msg)? {

@@ -1,0 +1,273 @@
+//! `umbra team` and `umbra agent`: real agent processes on loopback UDP, compared with
+//! `umbra run`, under injected faults, with an agent killed, watched by pymavlink, and bad input.
+
+#[path = "../../../tools/python/python_env.rs"]
+mod python_env;
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Output, Stdio};
+use std::time::Duration;
+
+fn umbra(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
+}
+
+fn repo(rel: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel).to_string_lossy().into_owned()
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn metrics(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap()
+}
+
+/// A child process killed (and reaped) when dropped, also when the test fails.
+struct Guard(Child);
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Case 5 at 50× real time: three agent processes, every plan agreed, E = 1, and the trajectory
+/// byte for byte `umbra run`'s (plain acceptance: the scenario as it is; robust: the scenario
+/// as the team ran it, `planner.robust = true`).
+#[test]
+fn a_fault_free_team_flies_exactly_what_umbra_run_flies() {
+    let dir = tempfile::tempdir().unwrap();
+    let case5 = repo("scenarios/paper/case5.toml");
+    for acceptance in ["plain", "robust"] {
+        let team = dir.path().join(format!("team-{acceptance}"));
+        let o = umbra(&[
+            "team",
+            &case5,
+            "--time-scale",
+            "50",
+            "--acceptance",
+            acceptance,
+            "--ground-station",
+            "none",
+            "--out",
+            team.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let m = metrics(&team);
+        assert_eq!(m["team"]["agents"], 3);
+        assert_eq!(m["team"]["agreement_ratio"], 1.0, "{}", m["team"]);
+        assert_eq!(m["team"]["same_snapshot_plan_mismatches"], 0);
+        assert_eq!(m["team"]["deadline_misses"], 0);
+        assert!(m["team"]["exits"].as_array().unwrap().iter().all(|e| e["code"] == 0));
+        assert_eq!(m["eavesdropping_ratio"], 1.0);
+        // The independent evaluator agrees.
+        let scenario = team.join("scenario.toml");
+        let e = umbra(&["evaluate", scenario.to_str().unwrap(), team.join("trajectory.csv").to_str().unwrap(), "--json"]);
+        assert!(e.status.success(), "{}", text(&e));
+        let ev: serde_json::Value = serde_json::from_slice(&e.stdout).unwrap();
+        assert_eq!(ev["eavesdropping_ratio"], 1.0);
+        assert_eq!(ev["violations"]["total"], 0);
+        // The same scenario in one process.
+        let run = dir.path().join(format!("run-{acceptance}"));
+        let source = if acceptance == "plain" { case5.clone() } else { scenario.to_string_lossy().into_owned() };
+        let o = umbra(&["run", &source, "--out", run.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", text(&o));
+        let (a, b) = (std::fs::read(team.join("trajectory.csv")).unwrap(), std::fs::read(run.join("trajectory.csv")).unwrap());
+        assert!(a == b, "{acceptance}: trajectory.csv differs from umbra run's");
+        assert_eq!(std::fs::read(team.join("intervals.csv")).unwrap(), std::fs::read(run.join("intervals.csv")).unwrap());
+        // team.csv: one row per agent and interval, each with the same snapshot and plan hash.
+        let csv = std::fs::read_to_string(team.join("team.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+        assert_eq!(rows.len(), 30);
+        for k in 0..10 {
+            let r: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == k.to_string()).collect();
+            assert!(r.iter().all(|x| x[4] == r[0][4] && x[5] == r[0][5] && x[6] == "true"), "{r:?}");
+        }
+    }
+    // Robust acceptance costs disguise, not safety: plain rrt's D is larger on this seed.
+    let d = |p: &str| metrics(&dir.path().join(p))["mean_disguise"].as_f64().unwrap();
+    assert!(d("run-plain") > d("run-robust"), "{} vs {}", d("run-plain"), d("run-robust"));
+}
+
+/// Loss, delay and jitter with a single announcement of each boundary state, so that agents
+/// miss snapshots and fly their fallbacks: (10)–(12) hold at every slot and between slots
+/// whichever agents adopted, and every fallback is in team.csv and intervals.csv.
+#[test]
+fn lost_snapshots_leave_the_team_safe_and_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c6");
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/paper/case6.toml"),
+        "--set",
+        "mission.intervals=6",
+        "--time-scale",
+        "50",
+        "--loss",
+        "0.3",
+        "--delay-ms",
+        "5",
+        "--jitter-ms",
+        "5",
+        "--repeats",
+        "1",
+        "--fault-seed",
+        "3",
+        "--ground-station",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let m = metrics(&out);
+    assert_eq!(m["violations"]["total"], 0, "{}", m["violations"]);
+    assert_eq!(m["continuous"]["violations"]["total"], 0, "{}", m["continuous"]["violations"]);
+    let t = &m["team"];
+    let fallbacks = t["fallbacks"].as_u64().unwrap();
+    assert!(fallbacks > 0 && t["agreement_ratio"].as_f64().unwrap() < 1.0, "{t}");
+    assert!(t["messages"]["dropped_by_faults"].as_u64().unwrap() > 0);
+    let csv = std::fs::read_to_string(out.join("team.csv")).unwrap();
+    let not_adopted = csv.lines().skip(1).filter(|l| l.split(',').nth(6) == Some("false")).count();
+    assert_eq!(not_adopted as u64, fallbacks);
+    let intervals = std::fs::read_to_string(out.join("intervals.csv")).unwrap();
+    assert_eq!(intervals.matches("fallback:").count() as u64, fallbacks);
+    // Mixed intervals happen: some agents flew the plan while others loitered.
+    let mixed = (0..6).any(|k| {
+        let col: Vec<&str> =
+            csv.lines().skip(1).filter(|l| l.starts_with(&format!("{k},"))).filter_map(|l| l.split(',').nth(6)).collect();
+        col.contains(&"true") && col.contains(&"false")
+    });
+    assert!(mixed, "{csv}");
+}
+
+/// One agent of Case 6 killed (SIGKILL) during interval 3: the survivors loiter (their snapshots
+/// stay incomplete), the dead UAV is assumed to finish its interval and loiter its circle, the
+/// flown trajectory is feasible, and the outputs say who stopped when.
+#[test]
+fn killing_an_agent_leaves_the_survivors_safe() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("kill");
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/paper/case6.toml"),
+        "--set",
+        "mission.intervals=6",
+        "--time-scale",
+        "50",
+        "--kill",
+        "uav3@3",
+        "--ground-station",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("uav3") && text(&o).contains("stopped at step"), "{}", text(&o));
+    let m = metrics(&out);
+    assert_eq!(m["violations"]["total"], 0, "{}", m["violations"]);
+    assert_eq!(m["continuous"]["violations"]["total"], 0);
+    let dead = m["team"]["dead"].as_array().unwrap();
+    assert_eq!(dead.len(), 1);
+    assert_eq!(dead[0]["uav"], "uav3");
+    let from = dead[0]["from_step"].as_u64().unwrap();
+    // Killed in the middle of interval 3 (steps 46–60), after it had announced its state for
+    // boundary 4: the survivors still plan interval 4 (checked against uav3 loitering), then
+    // miss its state for boundary 5 and loiter from there on.
+    assert!((46..=60).contains(&from), "{from}");
+    let csv = std::fs::read_to_string(out.join("team.csv")).unwrap();
+    let row = |k: usize, uav: &str| csv.lines().find(|l| l.starts_with(&format!("{k},{uav},"))).unwrap().to_string();
+    assert!(row(4, "uav3").contains(",dead,"), "{csv}");
+    assert!(row(4, "uav1").contains(",adopted,"), "{csv}");
+    for uav in ["uav1", "uav2", "uav4", "uav5"] {
+        let r = row(5, uav);
+        assert!(r.contains(",false,uav3,") && r.contains("incomplete-snapshot"), "{r}");
+    }
+}
+
+/// pymavlink as an independent ground station: every UAV's heartbeat, and every position and
+/// yaw of every step equal to trajectory.csv's in NED, rounded to float32.
+#[test]
+fn pymavlink_sees_every_uav_and_the_merged_trajectory() {
+    let Some(python) = python_env::python() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("gcs");
+    let port = std::net::UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
+    let mut child = Command::new(&python)
+        .arg(repo("tools/team/ground_station.py"))
+        .args(["--port", &port.to_string(), "--run", out.to_str().unwrap(), "--uavs", "3", "--slot-s", "1"])
+        .args(["--idle-s", "2", "--timeout-s", "90"])
+        .env("MAVLINK20", "1")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let gcs = Guard(child);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    assert_eq!(rx.recv_timeout(Duration::from_secs(30)).as_deref(), Ok("listening"));
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/paper/case5.toml"),
+        "--set",
+        "mission.intervals=3",
+        "--time-scale",
+        "20",
+        "--ground-station",
+        &format!("127.0.0.1:{port}"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let verdict = rx.recv_timeout(Duration::from_secs(60)).expect("the ground station reports");
+    let mut gcs = gcs;
+    let status = gcs.0.wait().unwrap();
+    let v: serde_json::Value = serde_json::from_str(&verdict).unwrap();
+    assert!(status.success(), "{v}");
+    assert_eq!(v["every_uav_heartbeat"], true);
+    assert_eq!(v["positions_compared"], 3 * 46);
+    assert_eq!(v["max_difference"], 0.0);
+}
+
+/// Bad input: exit 2, the option or file and key named, nothing written.
+#[test]
+fn bad_team_input_is_refused_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let case5 = repo("scenarios/paper/case5.toml");
+    let out = dir.path().join("never");
+    for (args, needle) in [
+        (vec!["--loss", "1.5"], "--loss"),
+        (vec!["--delay-ms", "-3"], "--delay-ms"),
+        (vec!["--time-scale", "0"], "--time-scale"),
+        (vec!["--kill", "uav9@2"], "--kill"),
+        (vec!["--kill", "uav1@99"], "--kill"),
+        (vec!["--acceptance", "maybe"], "--acceptance"),
+        (vec!["--ground-station", "nowhere"], "--ground-station"),
+        (vec!["--execution", "mavlink"], "mavlink"),
+        (vec!["--repeats", "0"], "--repeats"),
+    ] {
+        let mut a = vec!["team", case5.as_str(), "--out", out.to_str().unwrap()];
+        a.extend(args.iter().copied());
+        let o = umbra(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+    let team = dir.path().join("team.toml");
+    std::fs::write(&team, "[[agent]]\nuav = \"uav1\"\naddress = \"127.0.0.1:1\"\n").unwrap();
+    let o = umbra(&["agent", &case5, "--uav", "uav1", "--team", team.to_str().unwrap(), "--start-unix-ms", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("team.toml") && text(&o).contains("uav2"), "{}", text(&o));
+    let o = umbra(&["agent", &case5, "--uav", "uav7", "--team", team.to_str().unwrap(), "--start-unix-ms", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--uav"), "{}", text(&o));
+}
+
