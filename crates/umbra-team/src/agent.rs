@@ -342,7 +342,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 "snapshot_hash": snap_hash.map(|h| format!("{h:016x}")), "adopted": planned.is_some(), "reason": reason,
                 "deadline_ms": deadline_ms, "turn": if own.turn == Choice::Plus { "plus" } else { "minus" },
                 "certified": own.certified, "sent": counts.sent, "received": counts.received, "late": counts.late,
-                "lost": lost_now - lost_before, "duplicate": counts.duplicate, "conflicting": counts.conflicting,
+                "lost": (lost_now - lost_before).max(0), "duplicate": counts.duplicate, "conflicting": counts.conflicting,
                 "stale": counts.stale, "garbage": counts.garbage, "foreign": counts.foreign, "dropped": counts.dropped,
                 "bytes_team": counts.bytes_team, "bytes_gcs": counts.bytes_gcs,
                 "path": flown.iter().map(|x| [x.position_m[0], x.position_m[1], x.position_m[2], x.heading_rad]).collect::<Vec<_>>(),
@@ -355,7 +355,8 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             writeln!(log, "{rec}").map_err(|e| e.to_string())?;
             log.flush().map_err(|e| e.to_string())?;
             println!("{} interval {k} {reason}", s.uavs[me].name);
-            lost_before = lost_now;
+            // Late arrivals of reordered datagrams can lower the estimate: count each loss once.
+            lost_before = lost_before.max(lost_now);
             add(&mut totals, &counts);
             counts = Counts::default();
             k += 1;

@@ -39,11 +39,14 @@ impl FaultConfig {
     }
 }
 
+/// A datagram waiting: departure time, order of queueing, destination, bytes.
+type Queued = Reverse<(Instant, u64, SocketAddr, Vec<u8>)>;
+
 /// Datagrams waiting for their (delayed) departure.
 pub struct Outbox {
     faults: FaultConfig,
     rng: rand::rngs::ChaCha8Rng,
-    queue: BinaryHeap<Reverse<(Instant, u64, SocketAddr, Vec<u8>)>>,
+    queue: BinaryHeap<Queued>,
     order: u64,
     /// Datagrams the faults dropped.
     pub dropped: u64,

@@ -159,7 +159,7 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
     let mut dead_from_step = vec![None; n];
     for (i, log) in logs.iter().enumerate() {
         let mut turn = initial_turns.get(i).copied().unwrap_or(Choice::Minus);
-        for k in 0..k_total {
+        for (k, row) in rows.iter_mut().enumerate() {
             let start = *trajectory.states[i].last().unwrap_or(&s.uavs[i].start);
             match log.intervals.get(k).filter(|r| r.interval == k && r.path.len() == l) {
                 Some(r) => {
@@ -168,7 +168,7 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
                     }
                     trajectory.states[i].extend(r.path.iter().map(state));
                     turn = if r.turn == "plus" { Choice::Plus } else { Choice::Minus };
-                    rows[k][i] = Some(r.clone());
+                    row[i] = Some(r.clone());
                     if !log.ended && k + 1 == log.intervals.len() {
                         let flown = log.steps.iter().map(|(st, _)| *st).max().unwrap_or(0);
                         if flown < (k + 1) * l {

@@ -72,9 +72,8 @@ impl BoundaryMessage {
         }
         let f = |k: usize| f64::from_bits(u64::from_le_bytes(p[9 + 8 * k..17 + 8 * k].try_into().unwrap_or_default()));
         let (x, y, z, h) = (f(0), f(1), f(2), f(3));
-        if ![x, y, z].iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_M)
-            || !(h.is_finite() && h.abs() <= std::f64::consts::PI)
-        {
+        let in_range = [x, y, z].iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_M);
+        if !(in_range && h.is_finite() && h.abs() <= std::f64::consts::PI) {
             return None;
         }
         Some(Self {
