@@ -271,3 +271,72 @@ fn bad_team_input_is_refused_with_exit_2() {
     assert!(text(&o).contains("--uav"), "{}", text(&o));
 }
 
+
+/// The agents' pids, from their logs in the launcher's staging directory beside `out`.
+fn agent_pids(out: &Path, n: usize) -> Vec<u32> {
+    let parent = out.parent().unwrap();
+    let t0 = std::time::Instant::now();
+    while t0.elapsed() < Duration::from_secs(20) {
+        let staging = std::fs::read_dir(parent)
+            .unwrap()
+            .flatten()
+            .map(|e| e.path())
+            .find(|p| p.file_name().is_some_and(|f| f.to_string_lossy().contains("umbra-tmp")));
+        if let Some(dir) = staging {
+            let pids: Vec<u32> = std::fs::read_dir(dir.join("agents"))
+                .into_iter()
+                .flatten()
+                .flatten()
+                .filter_map(|e| std::fs::read_to_string(e.path()).ok())
+                .filter_map(|t| serde_json::from_str::<serde_json::Value>(t.lines().next()?).ok())
+                .filter_map(|v| v["pid"].as_u64().map(|p| p as u32))
+                .collect();
+            if pids.len() == n {
+                return pids;
+            }
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    panic!("the agents did not start");
+}
+
+/// Whether process `pid` is gone (or a zombie nobody reaped yet).
+fn gone(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat")).map_or(true, |s| s.split(' ').nth(2) == Some("Z"))
+}
+
+fn wait_gone(pids: &[u32]) -> bool {
+    let t0 = std::time::Instant::now();
+    while t0.elapsed() < Duration::from_secs(10) {
+        if pids.iter().all(|&p| gone(p)) {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    false
+}
+
+/// Ctrl-C (SIGINT to the launcher) stops every agent and writes nothing; a launcher killed
+/// outright (SIGKILL) leaves no agent behind either (they watch their standard input).
+#[test]
+fn the_launcher_leaves_no_agent_behind() {
+    for signal in ["-INT", "-KILL"] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("never");
+        let launcher = Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["team", &repo("scenarios/paper/case5.toml"), "--time-scale", "1", "--ground-station", "none"])
+            .args(["--out", out.to_str().unwrap()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let mut launcher = Guard(launcher);
+        let pids = agent_pids(&out, 3);
+        let ok = Command::new("kill").args([signal, &launcher.0.id().to_string()]).status().unwrap();
+        assert!(ok.success());
+        let status = launcher.0.wait().unwrap();
+        assert!(!status.success(), "{signal}: {status:?}");
+        assert!(wait_gone(&pids), "{signal}: agents {pids:?} still running");
+        assert!(!out.exists(), "{signal}: wrote {}", out.display());
+    }
+}
