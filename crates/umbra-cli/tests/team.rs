@@ -87,6 +87,12 @@ fn a_fault_free_team_flies_exactly_what_umbra_run_flies() {
             let r: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == k.to_string()).collect();
             assert!(r.iter().all(|x| x[4] == r[0][4] && x[5] == r[0][5] && x[6] == "true"), "{r:?}");
         }
+        // The short form of the soak: sockets and threads do not change while the team flies.
+        let res = resources(&team, 0.5);
+        assert_eq!(res.len(), 3);
+        for (uav, fds, threads, _) in res {
+            assert!(fds.0 == fds.1 && threads.0 == threads.1, "{uav}: fds {fds:?}, threads {threads:?}");
+        }
     }
     // Robust acceptance costs disguise, not safety: plain rrt's D is larger on this seed.
     let d = |p: &str| metrics(&dir.path().join(p))["mean_disguise"].as_f64().unwrap();
@@ -338,5 +344,79 @@ fn the_launcher_leaves_no_agent_behind() {
         assert!(!status.success(), "{signal}: {status:?}");
         assert!(wait_gone(&pids), "{signal}: agents {pids:?} still running");
         assert!(!out.exists(), "{signal}: wrote {}", out.display());
+    }
+}
+
+/// Per agent, from resources.csv: (fds min, max), (threads min, max), RSS median of the first
+/// and of the last tenth of the samples at or after `from_s`, kB.
+fn resources(out: &Path, from_s: f64) -> Vec<(String, (u64, u64), (u64, u64), (u64, u64))> {
+    let csv = std::fs::read_to_string(out.join("resources.csv")).unwrap();
+    let mut by: std::collections::BTreeMap<String, Vec<[u64; 3]>> = Default::default();
+    for l in csv.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        if f[0].parse::<f64>().unwrap() >= from_s {
+            by.entry(f[1].to_string()).or_default().push([f[2], f[3], f[4]].map(|x| x.parse().unwrap()));
+        }
+    }
+    let median = |v: &[u64]| {
+        let mut v = v.to_vec();
+        v.sort_unstable();
+        v[v.len() / 2]
+    };
+    by.into_iter()
+        .map(|(uav, s)| {
+            let col = |c: usize| s.iter().map(|x| x[c]).collect::<Vec<_>>();
+            let (fds, threads, rss) = (col(0), col(1), col(2));
+            let tenth = (rss.len() / 10).max(1);
+            (
+                uav,
+                (*fds.iter().min().unwrap(), *fds.iter().max().unwrap()),
+                (*threads.iter().min().unwrap(), *threads.iter().max().unwrap()),
+                (median(&rss[..tenth]), median(&rss[rss.len() - tenth..])),
+            )
+        })
+        .collect()
+}
+
+/// A 2-hour mission (480 intervals of Case 5) at 100× real time: every agent keeps the same
+/// open sockets and files and the same threads throughout, and its memory flat (the last
+/// tenth's median within 10 % + 1 MB of the first tenth's), E = 1, every plan agreed.
+///
+///     cargo test --release -p umbra-cli --test team -- --ignored --nocapture
+#[test]
+#[ignore = "long: 2 hours of mission time at 100× (about 75 s); run with --ignored"]
+fn a_two_hour_team_mission_keeps_sockets_threads_and_memory_flat() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("soak");
+    let t = std::time::Instant::now();
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/paper/case5.toml"),
+        "--set",
+        "mission.intervals=480",
+        "--time-scale",
+        "100",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let m = metrics(&out);
+    println!(
+        "{} s of mission in {:.1} s: E {}, agreement {}, deadline misses {}, plan_ms {}",
+        480 * 15,
+        t.elapsed().as_secs_f64(),
+        m["eavesdropping_ratio"],
+        m["team"]["agreement_ratio"],
+        m["team"]["deadline_misses"],
+        m["team"]["plan_ms"]
+    );
+    assert_eq!(m["eavesdropping_ratio"], 1.0);
+    assert_eq!(m["violations"]["total"], 0);
+    assert_eq!(m["team"]["agreement_ratio"], 1.0);
+    for (uav, fds, threads, rss) in resources(&out, 2.0) {
+        println!("{uav}: open fds {fds:?}, threads {threads:?}, RSS first/last tenth {rss:?} kB");
+        assert_eq!(fds.0, fds.1, "{uav}: open file descriptors changed");
+        assert_eq!(threads.0, threads.1, "{uav}: threads changed");
+        assert!(rss.1 as f64 <= rss.0 as f64 * 1.1 + 1024.0, "{uav}: memory grew {rss:?}");
     }
 }

@@ -233,7 +233,8 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
     let mut last_plan: u64 = 0;
     // Interval 0: the scenario's start, complete by construction.
     let snap0 = Snapshot::initial(s, &memory0);
-    let mut snapshot_info: (bool, Vec<usize>, Option<u64>, Option<Instant>) = (true, Vec::new(), Some(snap0.hash()), Some(t0));
+    // The snapshot of the interval whose path is fixed next: complete, who is missing, itself.
+    let mut snapshot_info: (bool, Vec<usize>, Option<Snapshot>) = (true, Vec::new(), Some(snap0.clone()));
     let _ = job_tx.send(Job { interval: 0, snapshot: snap0 });
     let mut submitted_at: Option<Instant> = Some(t0);
     let mut gathering: Option<Gathering> = None;
@@ -288,7 +289,17 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
         // The next boundary: fix interval k's path.
         if k < k_total && now >= wall((k * l) as f64 * tau) {
             let planned = done.take().filter(|d| d.interval == k);
-            let (complete, missing, snap_hash, _) = snapshot_info.clone();
+            let (complete, missing, snapshot) = snapshot_info.clone();
+            let snap_hash = snapshot.as_ref().map(Snapshot::hash);
+            let snapshot_json = snapshot.as_ref().map(|sn| {
+                sn.uavs
+                    .iter()
+                    .map(|u| {
+                        let p = u.state.position_m;
+                        json!([p[0], p[1], p[2], u.state.heading_rad, if u.turn == Choice::Plus { "plus" } else { "minus" }, u.certified])
+                    })
+                    .collect::<Vec<_>>()
+            });
             let deadline_ms = submitted_at.map(|t| (wall((k * l) as f64 * tau).saturating_duration_since(t)).as_secs_f64() * 1e3);
             let (path, reason, record): (Vec<UavState>, &str, serde_json::Value) = match &planned {
                 Some(d) => {
@@ -339,7 +350,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             let mut rec = json!({
                 "kind": "interval", "interval": k, "complete": complete,
                 "missing": missing.iter().map(|&i| s.uavs[i].name.clone()).collect::<Vec<_>>(),
-                "snapshot_hash": snap_hash.map(|h| format!("{h:016x}")), "adopted": planned.is_some(), "reason": reason,
+                "snapshot_hash": snap_hash.map(|h| format!("{h:016x}")), "snapshot": snapshot_json, "adopted": planned.is_some(), "reason": reason,
                 "deadline_ms": deadline_ms, "turn": if own.turn == Choice::Plus { "plus" } else { "minus" },
                 "certified": own.certified, "sent": counts.sent, "received": counts.received, "late": counts.late,
                 "lost": (lost_now - lost_before).max(0), "duplicate": counts.duplicate, "conflicting": counts.conflicting,
@@ -362,7 +373,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             k += 1;
             // Announce the state at the next boundary, and start gathering it.
             submitted_at = None;
-            snapshot_info = (false, Vec::new(), None, None);
+            snapshot_info = (false, Vec::new(), None);
             if k < k_total {
                 let m = BoundaryMessage { interval: k as u32, entry: own, adopted: adopted_last, last_plan };
                 let mut entries = gathering.take().map_or_else(|| vec![None; n], |g| g.early);
@@ -439,14 +450,14 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 uavs: g.entries.iter().map(|e| e.map_or(own, |m| m.entry)).collect(),
             };
             g.complete_at = Some(Instant::now());
-            snapshot_info = (true, Vec::new(), Some(snap.hash()), g.complete_at);
+            snapshot_info = (true, Vec::new(), Some(snap.clone()));
             submitted_at = g.complete_at;
             let _ = job_tx.send(Job { interval: g.interval, snapshot: snap });
         } else if let Some(g) = &gathering
             && g.complete_at.is_none()
         {
             let missing: Vec<usize> = (0..n).filter(|&i| g.entries[i].is_none()).collect();
-            snapshot_info = (false, missing, None, None);
+            snapshot_info = (false, missing, None);
         }
     }
 }
