@@ -66,7 +66,8 @@ fn a_fault_free_team_flies_exactly_what_umbra_run_flies() {
         assert_eq!(m["eavesdropping_ratio"], 1.0);
         // The independent evaluator agrees.
         let scenario = team.join("scenario.toml");
-        let e = umbra(&["evaluate", scenario.to_str().unwrap(), team.join("trajectory.csv").to_str().unwrap(), "--json"]);
+        let e =
+            umbra(&["evaluate", scenario.to_str().unwrap(), team.join("trajectory.csv").to_str().unwrap(), "--json"]);
         assert!(e.status.success(), "{}", text(&e));
         let ev: serde_json::Value = serde_json::from_slice(&e.stdout).unwrap();
         assert_eq!(ev["eavesdropping_ratio"], 1.0);
@@ -76,9 +77,13 @@ fn a_fault_free_team_flies_exactly_what_umbra_run_flies() {
         let source = if acceptance == "plain" { case5.clone() } else { scenario.to_string_lossy().into_owned() };
         let o = umbra(&["run", &source, "--out", run.to_str().unwrap()]);
         assert!(o.status.success(), "{}", text(&o));
-        let (a, b) = (std::fs::read(team.join("trajectory.csv")).unwrap(), std::fs::read(run.join("trajectory.csv")).unwrap());
+        let (a, b) =
+            (std::fs::read(team.join("trajectory.csv")).unwrap(), std::fs::read(run.join("trajectory.csv")).unwrap());
         assert!(a == b, "{acceptance}: trajectory.csv differs from umbra run's");
-        assert_eq!(std::fs::read(team.join("intervals.csv")).unwrap(), std::fs::read(run.join("intervals.csv")).unwrap());
+        assert_eq!(
+            std::fs::read(team.join("intervals.csv")).unwrap(),
+            std::fs::read(run.join("intervals.csv")).unwrap()
+        );
         // team.csv: one row per agent and interval, each with the same snapshot and plan hash.
         let csv = std::fs::read_to_string(team.join("team.csv")).unwrap();
         let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
@@ -143,8 +148,12 @@ fn lost_snapshots_leave_the_team_safe_and_are_reported() {
     assert_eq!(intervals.matches("fallback:").count() as u64, fallbacks);
     // Mixed intervals happen: some agents flew the plan while others loitered.
     let mixed = (0..6).any(|k| {
-        let col: Vec<&str> =
-            csv.lines().skip(1).filter(|l| l.starts_with(&format!("{k},"))).filter_map(|l| l.split(',').nth(6)).collect();
+        let col: Vec<&str> = csv
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with(&format!("{k},")))
+            .filter_map(|l| l.split(',').nth(6))
+            .collect();
         col.contains(&"true") && col.contains(&"false")
     });
     assert!(mixed, "{csv}");
@@ -276,7 +285,6 @@ fn bad_team_input_is_refused_with_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("--uav"), "{}", text(&o));
 }
-
 
 /// The agents' pids, from their logs in the launcher's staging directory beside `out`.
 fn agent_pids(out: &Path, n: usize) -> Vec<u32> {
@@ -419,4 +427,36 @@ fn a_two_hour_team_mission_keeps_sockets_threads_and_memory_flat() {
         assert_eq!(threads.0, threads.1, "{uav}: threads changed");
         assert!(rss.1 as f64 <= rss.0 as f64 * 1.1 + 1024.0, "{uav}: memory grew {rss:?}");
     }
+}
+
+/// Under `flight` (model (1) with wind and gusts, flown in each agent's process from its own
+/// random streams) the team's trajectory is still `umbra run`'s, byte for byte.
+#[test]
+fn a_team_in_flight_flies_what_umbra_run_flies() {
+    let dir = tempfile::tempdir().unwrap();
+    let team = dir.path().join("team");
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/paper/case5.toml"),
+        "--set",
+        "mission.intervals=3",
+        "--execution",
+        "flight",
+        "--wind-mps",
+        "3",
+        "--gust-mps",
+        "1",
+        "--time-scale",
+        "50",
+        "--ground-station",
+        "none",
+        "--out",
+        team.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let run = dir.path().join("run");
+    let o = umbra(&["run", team.join("scenario.toml").to_str().unwrap(), "--out", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(metrics(&run)["execution"], "flight");
+    assert!(std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap());
 }

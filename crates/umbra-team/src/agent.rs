@@ -249,11 +249,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
     let mut k = 0usize; // the next interval whose path is to be fixed
     let mut boundary_msg: Option<BoundaryMessage> = None;
 
-    let send_all = |bytes: Vec<u8>,
-                    outbox: &mut Outbox,
-                    counts: &mut Counts,
-                    socket: &UdpSocket,
-                    now: Instant| {
+    let send_all = |bytes: Vec<u8>, outbox: &mut Outbox, counts: &mut Counts, socket: &UdpSocket, now: Instant| {
         for (_, p) in &peers {
             counts.sent += 1;
             counts.bytes_team += bytes.len() as u64;
@@ -296,11 +292,19 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                     .iter()
                     .map(|u| {
                         let p = u.state.position_m;
-                        json!([p[0], p[1], p[2], u.state.heading_rad, if u.turn == Choice::Plus { "plus" } else { "minus" }, u.certified])
+                        json!([
+                            p[0],
+                            p[1],
+                            p[2],
+                            u.state.heading_rad,
+                            if u.turn == Choice::Plus { "plus" } else { "minus" },
+                            u.certified
+                        ])
                     })
                     .collect::<Vec<_>>()
             });
-            let deadline_ms = submitted_at.map(|t| (wall((k * l) as f64 * tau).saturating_duration_since(t)).as_secs_f64() * 1e3);
+            let deadline_ms =
+                submitted_at.map(|t| (wall((k * l) as f64 * tau).saturating_duration_since(t)).as_secs_f64() * 1e3);
             let (path, reason, record): (Vec<UavState>, &str, serde_json::Value) = match &planned {
                 Some(d) => {
                     let h = plan_hash(&d.plan);
@@ -311,7 +315,8 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                         umbra::PlanStatus::Infeasible(c) => c.code(s),
                         _ => String::new(),
                     };
-                    let (eta, lb) = d.plan.ingress.as_ref().map_or((None, None), |g| (Some(g.eta_s), Some(g.lower_bound_s)));
+                    let (eta, lb) =
+                        d.plan.ingress.as_ref().map_or((None, None), |g| (Some(g.eta_s), Some(g.lower_bound_s)));
                     (
                         d.plan.states[me].clone(),
                         "adopted",
@@ -332,7 +337,8 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 None => path.clone(),
                 Some(f) => {
                     let starts = vec![start; n];
-                    let plan = IntervalPlan::new(vec![Vec::new(); n], vec![path.clone(); n], umbra::PlanStatus::Unchecked);
+                    let plan =
+                        IntervalPlan::new(vec![Vec::new(); n], vec![path.clone(); n], umbra::PlanStatus::Unchecked);
                     let problem = IntervalProblem::new(s, &starts, k);
                     f.fly(&problem, &plan, &streams).map_err(|e| e.to_string())?.swap_remove(me)
                 }
@@ -408,8 +414,12 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 seq = seq.wrapping_add(1);
                 send_all(b, &mut outbox, &mut counts, &socket, now);
             }
-            writeln!(log, "{}", json!({"kind": "step", "step": step, "x": st.position_m[0], "y": st.position_m[1],
-                                         "z": st.position_m[2], "heading": st.heading_rad}))
+            writeln!(
+                log,
+                "{}",
+                json!({"kind": "step", "step": step, "x": st.position_m[0], "y": st.position_m[1],
+                                         "z": st.position_m[2], "heading": st.heading_rad})
+            )
             .and_then(|()| log.flush())
             .map_err(|e| e.to_string())?;
             if step == k_total * l {
@@ -445,10 +455,8 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             && g.complete_at.is_none()
             && g.entries.iter().all(Option::is_some)
         {
-            let snap = Snapshot {
-                interval: g.interval,
-                uavs: g.entries.iter().map(|e| e.map_or(own, |m| m.entry)).collect(),
-            };
+            let snap =
+                Snapshot { interval: g.interval, uavs: g.entries.iter().map(|e| e.map_or(own, |m| m.entry)).collect() };
             g.complete_at = Some(Instant::now());
             snapshot_info = (true, Vec::new(), Some(snap.clone()));
             submitted_at = g.complete_at;

@@ -190,14 +190,20 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
         }
         while let Ok((i, line)) = rx.try_recv() {
             let mut w = line.split_whitespace().skip(1);
-            if let (Some("interval"), Some(k), Some(why)) = (w.next(), w.next().and_then(|k| k.parse::<usize>().ok()), w.next())
+            if let (Some("interval"), Some(k), Some(why)) =
+                (w.next(), w.next().and_then(|k| k.parse::<usize>().ok()), w.next())
                 && k < reported.len()
             {
                 reported[k] += 1;
                 adopted[k] += usize::from(why == "adopted");
                 let alive = exits.iter().filter(|e| e.is_none()).count().max(1);
                 if cfg.progress && reported[k] == alive {
-                    eprintln!("interval {}/{}: {} of {n} agents flew the team's plan", k + 1, reported.len(), adopted[k]);
+                    eprintln!(
+                        "interval {}/{}: {} of {n} agents flew the team's plan",
+                        k + 1,
+                        reported.len(),
+                        adopted[k]
+                    );
                 }
             }
             let _ = i;
@@ -225,7 +231,11 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
         }
         if now >= deadline {
             let late: Vec<&str> = (0..n).filter(|&i| exits[i].is_none()).map(|i| s.uavs[i].name.as_str()).collect();
-            return Err(format!("agents {} did not finish within {:.0} s; stopped them", late.join(", "), mission_wall_s * 1.5 + 20.0));
+            return Err(format!(
+                "agents {} did not finish within {:.0} s; stopped them",
+                late.join(", "),
+                mission_wall_s * 1.5 + 20.0
+            ));
         }
         std::thread::sleep(Duration::from_millis(10));
     }

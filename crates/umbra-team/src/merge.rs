@@ -106,7 +106,8 @@ impl AgentLog {
                 Some("step") => {
                     let f = |k: &str| v.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
                     let step = v.get("step").and_then(serde_json::Value::as_u64).unwrap_or(0) as usize;
-                    log.steps.push((step, UavState { position_m: [f("x"), f("y"), f("z")], heading_rad: f("heading") }));
+                    log.steps
+                        .push((step, UavState { position_m: [f("x"), f("y"), f("z")], heading_rad: f("heading") }));
                 }
                 Some("end") => log.ended = true,
                 _ => {}
@@ -187,12 +188,7 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
         .map(|k| {
             let flown: Vec<&IntervalLog> = rows[k].iter().flatten().filter(|r| r.adopted).collect();
             let status = match flown.first() {
-                Some(r) => status_of(
-                    r.status.as_deref().unwrap_or(""),
-                    r.cause.as_deref().unwrap_or(""),
-                    r.eta_s,
-                    s,
-                ),
+                Some(r) => status_of(r.status.as_deref().unwrap_or(""), r.cause.as_deref().unwrap_or(""), r.eta_s, s),
                 None if rows[k].iter().all(|r| r.as_ref().is_some_and(|r| r.certified)) => PlanStatus::Feasible,
                 None => PlanStatus::FeasibleUncertified,
             };
@@ -335,7 +331,8 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
         }
     }
     let fallbacks = all.iter().filter(|r| !r.adopted).count();
-    let fallback_intervals = m.rows.iter().filter(|row| row.iter().any(|r| r.as_ref().is_none_or(|r| !r.adopted))).count();
+    let fallback_intervals =
+        m.rows.iter().filter(|row| row.iter().any(|r| r.as_ref().is_none_or(|r| !r.adopted))).count();
     let misses = all.iter().filter(|r| r.reason == "late-plan").count();
     let incomplete = all.iter().filter(|r| r.reason == "incomplete-snapshot").count();
     let slots = (k_total * s.mission.slots).max(1) as f64;

@@ -15,8 +15,8 @@
 //! magic `UMB1`.
 
 use mavlink::dialects::common::{
-    ATTITUDE_DATA, HEARTBEAT_DATA, LOCAL_POSITION_NED_DATA, MavAutopilot, MavMessage, MavModeFlag, MavState, MavType,
-    MavTunnelPayloadType, TUNNEL_DATA,
+    ATTITUDE_DATA, HEARTBEAT_DATA, LOCAL_POSITION_NED_DATA, MavAutopilot, MavMessage, MavModeFlag, MavState,
+    MavTunnelPayloadType, MavType, TUNNEL_DATA,
 };
 use mavlink::{MavHeader, MavlinkVersion};
 use umbra::geo::yaw_from_heading;

@@ -72,7 +72,10 @@ impl Snapshot {
 
     /// The planner memory it carries: every UAV's turn, certified if every UAV's is.
     pub fn memory(&self) -> TeamMemory {
-        TeamMemory { turns: self.uavs.iter().map(|u| u.turn).collect(), certified: self.uavs.iter().all(|u| u.certified) }
+        TeamMemory {
+            turns: self.uavs.iter().map(|u| u.turn).collect(),
+            certified: self.uavs.iter().all(|u| u.certified),
+        }
     }
 
     /// A hash of the interval, every state's bits, turn and flag, in team order.
@@ -112,7 +115,8 @@ pub fn fallback_path(scenario: &Scenario, uav: usize, start: &UavState, turn: Ch
         Some(l) => l.fly(&kin, start, slots),
         None => {
             let c = Control::STRAIGHT;
-            let states: Vec<UavState> = std::iter::successors(Some(*start), |s| kin.step(s, c)).skip(1).take(slots).collect();
+            let states: Vec<UavState> =
+                std::iter::successors(Some(*start), |s| kin.step(s, c)).skip(1).take(slots).collect();
             let n = states.len();
             (states, vec![c; n])
         }

@@ -105,7 +105,8 @@ pub fn agent(path: &Path, args: &AgentArgs) -> Result<()> {
     let text = umbra_team::launcher::read(&args.team).map_err(bad)?;
     let team = umbra_team::teamfile::TeamFile::parse(&text, &scenario)
         .map_err(|e| bad(format!("{}: {e}", args.team.display())))?;
-    let log = args.log.clone().unwrap_or_else(|| PathBuf::from(format!("agent-{}.jsonl", umbra_team::file_name(&args.uav))));
+    let log =
+        args.log.clone().unwrap_or_else(|| PathBuf::from(format!("agent-{}.jsonl", umbra_team::file_name(&args.uav))));
     let cfg = umbra_team::agent::AgentConfig {
         scenario,
         uav,
@@ -156,11 +157,14 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     let kill = match &args.kill {
         None => None,
         Some(spec) => {
-            let (name, k) = spec.split_once('@').ok_or_else(|| bad(format!("--kill: `{spec}`: expected UAV@INTERVAL")))?;
+            let (name, k) =
+                spec.split_once('@').ok_or_else(|| bad(format!("--kill: `{spec}`: expected UAV@INTERVAL")))?;
             let i = scenario.uav_index(name).ok_or_else(|| bad(format!("--kill: `{name}` is not a UAV")))?;
-            let k: usize = k.parse().ok().filter(|k| *k < scenario.mission.intervals).ok_or_else(|| {
-                bad(format!("--kill: `{k}`: an interval in 0..{}", scenario.mission.intervals))
-            })?;
+            let k: usize = k
+                .parse()
+                .ok()
+                .filter(|k| *k < scenario.mission.intervals)
+                .ok_or_else(|| bad(format!("--kill: `{k}`: an interval in 0..{}", scenario.mission.intervals)))?;
             Some((i, k))
         }
     };

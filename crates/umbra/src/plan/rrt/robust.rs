@@ -117,11 +117,10 @@ impl Rrt {
                     .collect()
             })
             .collect();
-        self.first_certified_loiter(&sets, problem)
-            .map_or(TeamMemory { turns: vec![Choice::Minus; m.uav_count()], certified: false }, |turns| TeamMemory {
-                turns,
-                certified: true,
-            })
+        self.first_certified_loiter(&sets, problem).map_or(
+            TeamMemory { turns: vec![Choice::Minus; m.uav_count()], certified: false },
+            |turns| TeamMemory { turns, certified: true },
+        )
     }
 
     /// The first of all-clockwise and all-anticlockwise loitering (from the start) that is
@@ -141,7 +140,12 @@ impl Rrt {
 /// over the hardened candidates with the four-case pair checks, from the fallback turns as
 /// incumbent; when neither finds a combination (the current circles are not certified
 /// together), plain `rrt`.
-pub(super) fn choose(rrt: &mut Rrt, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+pub(super) fn choose(
+    rrt: &mut Rrt,
+    sets: &[Vec<Cand>],
+    problem: &IntervalProblem<'_>,
+    streams: &Streams,
+) -> IntervalPlan {
     rrt.transit = None;
     let turns = match &rrt.fallback_turns {
         Some(t) => t.clone(),
