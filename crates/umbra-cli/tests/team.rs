@@ -357,7 +357,10 @@ fn the_launcher_leaves_no_agent_behind() {
 
 /// Per agent, from resources.csv: (fds min, max), (threads min, max), RSS median of the first
 /// and of the last tenth of the samples at or after `from_s`, kB.
-fn resources(out: &Path, from_s: f64) -> Vec<(String, (u64, u64), (u64, u64), (u64, u64))> {
+/// (UAV, (fds min, max), (threads min, max), (RSS first tenth, last tenth)).
+type Usage = (String, (u64, u64), (u64, u64), (u64, u64));
+
+fn resources(out: &Path, from_s: f64) -> Vec<Usage> {
     let csv = std::fs::read_to_string(out.join("resources.csv")).unwrap();
     let mut by: std::collections::BTreeMap<String, Vec<[u64; 3]>> = Default::default();
     for l in csv.lines().skip(1) {
