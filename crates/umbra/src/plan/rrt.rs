@@ -43,7 +43,7 @@ use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 use rayon::prelude::*;
 
-mod robust;
+pub mod robust;
 pub use robust::TeamMemory;
 
 /// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).

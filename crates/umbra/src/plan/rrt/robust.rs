@@ -10,7 +10,7 @@
 //!   (plan–plan, plan–loiter, loiter–plan, loiter–loiter), [`four_cases`];
 //! - (10), at every slot and node (and on the terminal circles): Σ_i of the smaller of UAV i's
 //!   two contributions (its plan's and its loiter's), which bounds F_j from below whichever
-//!   subset flies the plan ([`harden`]);
+//!   subset flies the plan (the candidates are hardened so);
 //! - (12): each UAV's own choice (its plan meets (12) and its circle's certificate covers
 //!   the loiter), so nothing couples the UAVs.
 //!
