@@ -463,3 +463,99 @@ fn a_team_in_flight_flies_what_umbra_run_flies() {
     assert_eq!(metrics(&run)["execution"], "flight");
     assert!(std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap());
 }
+
+/// Three `umbra agent` processes started by hand from a team file, with a hostile ground
+/// station that sends them garbage, foreign frames and replays of their own datagrams from the
+/// wrong address: every datagram is ignored and counted, none enters a snapshot, every plan is
+/// agreed, and each agent flies exactly its row of `umbra run`'s trajectory.
+#[test]
+fn agents_ignore_garbage_foreign_and_replayed_datagrams() {
+    use std::net::UdpSocket;
+    let dir = tempfile::tempdir().unwrap();
+    let case5 = repo("scenarios/paper/case5.toml");
+    let sockets: Vec<UdpSocket> = (0..4).map(|_| UdpSocket::bind("127.0.0.1:0").unwrap()).collect();
+    let addrs: Vec<String> = sockets.iter().map(|s| s.local_addr().unwrap().to_string()).collect();
+    drop(sockets);
+    let hostile = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let team = dir.path().join("team.toml");
+    let mut file = format!("ground_station = \"{}\"\n", hostile.local_addr().unwrap());
+    for (i, a) in addrs.iter().take(3).enumerate() {
+        file += &format!("[[agent]]\nuav = \"uav{}\"\naddress = \"{a}\"\n", i + 1);
+    }
+    std::fs::write(&team, file).unwrap();
+    let start = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().as_millis() + 2000;
+    let agents: Vec<Guard> = (1..=3)
+        .map(|i| {
+            let log = dir.path().join(format!("uav{i}.jsonl"));
+            Guard(
+                Command::new(env!("CARGO_BIN_EXE_umbra"))
+                    .args(["agent", &case5, "--uav", &format!("uav{i}"), "--team", team.to_str().unwrap()])
+                    .args(["--start-unix-ms", &start.to_string(), "--time-scale", "20", "--set", "mission.intervals=3"])
+                    .args(["--log", log.to_str().unwrap()])
+                    .stdin(Stdio::null())
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::null())
+                    .spawn()
+                    .unwrap(),
+            )
+        })
+        .collect();
+    // The hostile station: replays what it hears, adds garbage and foreign frames.
+    hostile.set_read_timeout(Some(Duration::from_millis(5))).unwrap();
+    let t0 = std::time::Instant::now();
+    let mut buf = [0u8; 512];
+    let (mut replayed, mut k) = (0, 0usize);
+    let mut agents = agents;
+    while t0.elapsed() < Duration::from_secs(30) {
+        if let Ok((n, _)) = hostile.recv_from(&mut buf) {
+            let _ = hostile.send_to(&buf[..n], &addrs[k % 3]);
+            replayed += 1;
+            let mut forged = buf[..n].to_vec();
+            forged[5] = 9; // system id 9: not in the team
+            let _ = hostile.send_to(&forged, &addrs[(k + 1) % 3]);
+            let _ = hostile.send_to(&buf[..n / 2], &addrs[(k + 2) % 3]);
+            let _ = hostile.send_to(b"\xfd\x01\x00garbage", &addrs[k % 3]);
+            k += 1;
+        }
+        if agents.iter_mut().all(|a| a.0.try_wait().ok().flatten().is_some()) {
+            break;
+        }
+    }
+    for a in &mut agents {
+        assert!(a.0.wait().unwrap().success());
+    }
+    assert!(replayed > 100, "{replayed}");
+    let run = dir.path().join("run");
+    let o = umbra(
+        &["run", &case5, "--set", "mission.intervals=3", "--set", "planner.robust=true", "--out"]
+            .into_iter()
+            .chain([run.to_str().unwrap()])
+            .collect::<Vec<_>>(),
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let expected = std::fs::read_to_string(run.join("trajectory.csv")).unwrap();
+    for i in 1..=3 {
+        let log = std::fs::read_to_string(dir.path().join(format!("uav{i}.jsonl"))).unwrap();
+        let lines: Vec<serde_json::Value> = log.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        let intervals: Vec<&serde_json::Value> = lines.iter().filter(|v| v["kind"] == "interval").collect();
+        assert_eq!(intervals.len(), 3);
+        assert!(intervals.iter().all(|v| v["adopted"] == true), "uav{i}");
+        let sum = |key: &str| intervals.iter().map(|v| v[key].as_u64().unwrap()).sum::<u64>();
+        assert!(
+            sum("garbage") > 0 && sum("foreign") > 0,
+            "uav{i}: garbage {} foreign {}",
+            sum("garbage"),
+            sum("foreign")
+        );
+        assert_eq!(sum("conflicting"), 0);
+        for v in lines.iter().filter(|v| v["kind"] == "step") {
+            let row = expected
+                .lines()
+                .find(|l| l.starts_with(&format!("{},", v["step"])) && l.split(',').nth(2) == Some(&format!("uav{i}")))
+                .unwrap();
+            let f: Vec<f64> = row.split(',').skip(3).map(|x| x.parse().unwrap()).collect();
+            let got = [&v["x"], &v["y"], &v["z"], &v["heading"]].map(|x| x.as_f64().unwrap());
+            assert_eq!(got.to_vec(), f, "uav{i} step {}", v["step"]);
+        }
+    }
+}
