@@ -228,6 +228,10 @@ pub struct PlannerParams {
     /// `node_tracks`: whether planners know moving nodes' tracks in advance (`known`, the
     /// default) or predict them (`unknown`).
     pub node_tracks: NodeTracks,
+    /// `rrt`: robust acceptance (optional key `robust`, default false): accept a combination
+    /// only if (10)–(12) hold whichever UAVs fly it while the others loiter their last
+    /// certified circles, as agents that may miss a plan need (docs/team.md).
+    pub robust: bool,
 }
 
 impl PlannerParams {
@@ -549,6 +553,13 @@ impl Scenario {
                     ));
                 }
             }
+        }
+        if self.planner.robust && self.nodes.iter().any(|n| n.track.is_some()) {
+            out.push(ScenarioError::new(
+                "planner.robust",
+                "with moving nodes, a UAV that misses plans loiters while the nodes move on: (10)-(12) hold \
+                 for every pattern of misses only while the robust search finds a plan (docs/team.md)",
+            ));
         }
         out
     }

@@ -130,6 +130,8 @@ struct RawPlanner {
     deviation_m: f64,
     #[serde(default = "default_node_tracks", skip_serializing_if = "is_known")]
     node_tracks: String,
+    #[serde(default, skip_serializing_if = "is_false")]
+    robust: bool,
 }
 
 /// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
@@ -185,6 +187,10 @@ fn default_search_nodes() -> u64 {
 
 fn default_budget_nodes() -> u64 {
     PlannerParams::DEFAULT_BUDGET_NODES
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn yes() -> bool {
@@ -460,6 +466,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
             node_tracks,
+            robust: raw.planner.robust,
         },
         execution,
         origin,
@@ -515,6 +522,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
             node_tracks: s.planner.node_tracks.name().to_string(),
+            robust: s.planner.robust,
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.

@@ -281,3 +281,59 @@ fn interval_problems_see_the_nodes_where_their_tracks_put_them() {
     assert_eq!(m.cert_nodes(0).len(), 3);
     assert!((m.cert_nodes(0)[1][0]).abs() < 1e-9 && m.cert_nodes(0)[1][1].abs() < 1e-9);
 }
+
+/// Robust acceptance among obstacles and under the outage criterion: with each UAV adopting
+/// each plan or loitering its fallback at random (as agents that miss plans do), every
+/// interval holds (10)–(12) and keeps clear of every obstacle, at slots and between. (With
+/// moving nodes the guarantee lasts only while the robust search finds a plan: a scenario
+/// warning says so.)
+#[test]
+fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
+    use rand::{RngExt, SeedableRng};
+    use umbra::plan::Planner;
+    use umbra::plan::rrt::{Rrt, TeamMemory};
+    for (name, text) in EXTENSIONS.into_iter().filter(|(n, _)| ["nofly", "moving-obstacle", "case5-outage"].contains(n))
+    {
+        let mut s = case(text, 12, 1000);
+        s.planner.robust = true;
+        assert!(s.warnings().is_empty(), "{name}");
+        let n = s.uavs.len();
+        // On this pattern of misses plain `rrt` breaks (10) at 22 slots of moving-obstacle.
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(1);
+        let mut rrt = Rrt::new(&s).unwrap();
+        let streams = umbra::rng::Streams::new(s.mission.seed);
+        let mut traj = Trajectory::starting_at(&s.start_states());
+        let start = s.start_states();
+        let mut memory = rrt.initial_memory(&IntervalProblem::new(&s, &start, 0));
+        let mut missed = 0;
+        for k in 0..s.mission.intervals {
+            let start = traj.last_states();
+            rrt.set_team_memory(memory.clone());
+            let plan = rrt.plan(&IntervalProblem::new(&s, &start, k), &streams);
+            let next = rrt.team_memory().unwrap();
+            let mut turns = memory.turns.clone();
+            for i in 0..n {
+                if rng.random_bool(0.6) {
+                    traj.states[i].extend(plan.states[i].iter().copied());
+                    turns[i] = next.turns[i];
+                } else {
+                    missed += 1;
+                    traj.states[i].extend(umbra::team::fallback_path(&s, i, &start[i], memory.turns[i]).0);
+                }
+            }
+            memory = TeamMemory { turns, certified: memory.certified && next.certified };
+        }
+        assert!(missed > 0, "{name}");
+        let e = evaluate(&s, &traj).unwrap();
+        assert_eq!(e.violation_counts.total(), 0, "{name}: {:?}", e.violation_counts);
+        let c = umbra::continuous::evaluate_segments(&s, &traj, 20).unwrap();
+        assert_eq!(c.violations.total(), 0, "{name}: between slots {:?}", c.violations);
+        if let Some(o) = &e.outage {
+            assert!(o.max_outage_probability <= o.outage_max, "{name}: {}", o.max_outage_probability);
+        }
+    }
+    // The warning with moving nodes.
+    let mut convoy = Scenario::from_toml_str(EXTENSIONS[0].1).unwrap();
+    convoy.planner.robust = true;
+    assert!(convoy.warnings().iter().any(|w| w.to_string().contains("planner.robust")));
+}
