@@ -24,6 +24,38 @@ pub fn bearing(uav: &Point, node: &Point) -> (f64, f64) {
     (angle(uav, node), distance(uav, node))
 }
 
+/// Largest error of [`fast_angle`] against [`angle`], rad (tested on a dense grid).
+pub const FAST_ANGLE_MAX_ERROR: f64 = 3e-8;
+
+/// α_ij as [`angle`], by Abramowitz & Stegun's polynomial 4.4.49 for arctan on [0, 1] (error
+/// below 2·10⁻⁸) and its reflections: for screening many paths cheaply. Within
+/// [`FAST_ANGLE_MAX_ERROR`] of [`angle`]; a choice that matters is always checked with
+/// [`angle`].
+#[inline]
+pub fn fast_angle(uav: &Point, node: &Point) -> f64 {
+    let dx = uav[0] - node[0];
+    let dy = uav[1] - node[1];
+    let dz = uav[2] - node[2];
+    let r = (dy * dy + dz * dz).sqrt();
+    let (a, b) = (r.min(dx.abs()), r.max(dx.abs()));
+    if b == 0.0 {
+        return 0.0;
+    }
+    let x = a / b;
+    let x2 = x * x;
+    let p = 0.0028662257 * x2 - 0.0161657367;
+    let p = p * x2 + 0.0429096138;
+    let p = p * x2 - 0.0752896400;
+    let p = p * x2 + 0.1065626393;
+    let p = p * x2 - 0.1420889944;
+    let p = p * x2 + 0.1999355085;
+    let p = p * x2 - 0.3333314528;
+    let p = p * x2 + 1.0;
+    let t = x * p; // atan(a / b) ∈ [0, π/4]
+    let t = if r > dx.abs() { std::f64::consts::FRAC_PI_2 - t } else { t }; // atan(r / |dx|)
+    if dx < 0.0 { std::f64::consts::PI - t } else { t }
+}
+
 /// η·|α(l) − α(l−1)| + |d(l) − d(l−1)|: one pair's change over one slot, the summand of (9)
 /// before the 1/D_i weight.
 #[inline]
@@ -89,6 +121,26 @@ mod tests {
         assert!((angle(&[400.0, 300.0, 0.0], &q) - (0.8f64).acos()).abs() < 1e-15);
         // Symmetric in y and z: the angle ignores which side of the x-axis the UAV is on.
         assert!((angle(&[100.0, -100.0, 0.0], &q) - FRAC_PI_4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_fast_angle_is_within_its_bound_everywhere() {
+        // A dense grid over every direction, and the edges: dx = 0, r = 0, r = |dx|.
+        let q = [0.0, 0.0, 0.0];
+        let mut worst = 0.0f64;
+        for i in 0..=2000 {
+            let phi = PI * i as f64 / 2000.0;
+            for (ry, rz) in [(1.0, 0.0), (0.6, 0.8), (0.0, 1.0)] {
+                let p = [phi.cos() * 500.0, phi.sin() * 500.0 * ry, phi.sin() * 500.0 * rz];
+                worst = worst.max((fast_angle(&p, &q) - angle(&p, &q)).abs());
+            }
+        }
+        for p in [[0.0, 3.0, 4.0], [5.0, 0.0, 0.0], [-5.0, 0.0, 0.0], [3.0, 3.0, 0.0], [-3.0, 0.0, 3.0], [0.0; 3]] {
+            worst = worst.max((fast_angle(&p, &q) - angle(&p, &q)).abs());
+        }
+        assert!(worst <= FAST_ANGLE_MAX_ERROR, "{worst}");
+        // And it is not exact: the bound is needed.
+        assert!(worst > 1e-12, "{worst}");
     }
 
     #[test]

@@ -102,11 +102,7 @@ impl Candidate {
         points.extend(states.iter().map(|s| s.position_m));
         let d_min = model.mean_distance_min_m[uav];
         let moving = !model.frame.nodes.is_empty();
-        let objective = match (with_objective, moving) {
-            (false, _) => 0.0,
-            (true, false) => path_objective(model.eta, d_min, &points, &model.nodes),
-            (true, true) => path_objective_along(model.eta, d_min, &points, |l| model.nodes_at(l)),
-        };
+        let objective = if with_objective { objective_of(model, uav, &points) } else { 0.0 };
         let rho = model.deviation_m;
         let term = |p: &Point, q: &Point| {
             if rho > 0.0 {
@@ -162,6 +158,17 @@ impl Candidate {
             mean_distance_margin_m,
             obstacle_clear,
         }
+    }
+}
+
+/// UAV `uav`'s share of (9) along `points` (the start, then one point per slot), against the
+/// nodes where the model's interval puts them.
+pub fn objective_of(model: &Model, uav: usize, points: &[Point]) -> f64 {
+    let d_min = model.mean_distance_min_m[uav];
+    if model.frame.nodes.is_empty() {
+        path_objective(model.eta, d_min, points, &model.nodes)
+    } else {
+        path_objective_along(model.eta, d_min, points, |l| model.nodes_at(l))
     }
 }
 

@@ -29,13 +29,13 @@
 //!    smallest shortfall on (10), then (11), then (12), then the largest (9), among loitering,
 //!    the greedy pick and γ random draws, and reports the cause.
 
-use super::candidates::{Candidate, Checks, Score, meets_outage, plan_of, score, score_checked, segment_separation_sq};
+use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked};
 use super::ingress;
 use super::loiter::{Loiter, LoiterTurns};
 use super::ops::NoOps;
 use super::tree::{Cylinder, Env, Tree, Turns, steer_with};
 use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanStatus, Planner};
-use crate::model::channel::{db_to_linear, linear_to_db};
+use crate::model::channel::db_to_linear;
 use crate::model::dynamics::{Choice, Kinematics, UavState};
 use crate::model::{Model, Point};
 use crate::rng::{Purpose, Streams, UmbraRng};
@@ -44,6 +44,10 @@ use rand::RngExt;
 use rayon::prelude::*;
 
 pub mod robust;
+mod polish;
+mod search;
+
+use search::CombinationSearch;
 pub use robust::TeamMemory;
 
 /// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).
@@ -54,9 +58,14 @@ const CERT_SLACK: f64 = 1e-6;
 pub struct Rrt {
     model: Model,
     samples: usize,
+    /// Samples per tree when no certified plan is among the first trees' candidates
+    /// (`planner.samples`, when larger).
+    escalation_samples: usize,
     paths: usize,
     combinations: usize,
     search_nodes: u64,
+    /// Passes of local improvement ([`polish`]).
+    polish: u32,
     /// The turn of each UAV's certified circle at the end of the last plan, if it was certified.
     certified_turns: Option<Vec<Choice>>,
     /// The target formation for transits, once searched, keyed by the threshold it is
@@ -106,10 +115,12 @@ impl Rrt {
             .map(|max| crate::model::outage::OutageLimit { rician_k: scenario.channel.rician_k, max });
         Ok(Self {
             model,
-            samples: scenario.planner.samples,
+            samples: scenario.planner.rrt_samples,
+            escalation_samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
             search_nodes: scenario.planner.search_nodes,
+            polish: scenario.planner.polish,
             certified_turns: None,
             formation: None,
             transit: None,
@@ -179,12 +190,13 @@ impl Rrt {
         cert_db: f64,
         interval: usize,
         streams: &Streams,
+        samples: usize,
     ) -> Vec<Cand> {
         let m = &self.model;
         let kin = &m.kinematics[i];
         let d_min = m.mean_distance_min_m[i];
         let mut rng = streams.rng(Purpose::Tree, interval, i);
-        let tree = grow(kin, *start, Env::of(m), m.eta, self.samples, m.slots, &mut rng, m.deviation_m);
+        let tree = grow(kin, *start, Env::of(m), m.eta, samples, m.slots, &mut rng, m.deviation_m);
 
         // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere.
         let turns = LoiterTurns::of(kin);
@@ -356,264 +368,6 @@ fn grow(
     tree
 }
 
-/// The exact combination search over per-UAV candidates.
-struct CombinationSearch<'a> {
-    model: &'a Model,
-    sets: &'a [Vec<Cand>],
-    /// Linear thresholds per slot, with a relative slack so pruning never cuts a feasible
-    /// combination (the final check is exact).
-    plan_min: Vec<f64>,
-    cert_min: f64,
-    certify: bool,
-    /// suffix[i]: Σ over UAVs ≥ i of the largest SNR term per (slot, node), and of the (9) terms.
-    snr_suffix: Vec<Vec<f64>>,
-    cert_suffix: Vec<Vec<f64>>,
-    obj_suffix: Vec<f64>,
-    /// (11) cache, one row per candidate (candidate a of UAV i is number `offsets[i] + a`):
-    /// one cell per candidate of the UAVs before i, 0 unknown, 1 compatible, 2 not. A row is
-    /// allocated when the search first checks its candidate, so candidates never tried cost
-    /// nothing: the search touches few of them, while all rows together would hold
-    /// Σ_i |cands_i|·Σ_{h<i} |cands_h| cells.
-    compat: Vec<Vec<u8>>,
-    /// offsets[h]: the candidates of UAVs before h, for numbering all candidates.
-    offsets: Vec<usize>,
-    thresholds_db: &'a [f64],
-    cert_db: f64,
-    nodes_used: u64,
-    budget: u64,
-    best: Option<(f64, Vec<usize>)>,
-    /// Robust acceptance: each UAV's fallback candidate; (11) then holds for every pair in all
-    /// four cases of flying its candidate or its fallback ([`robust::four_cases`]).
-    fallback: Option<Vec<usize>>,
-}
-
-impl<'a> CombinationSearch<'a> {
-    fn new(
-        model: &'a Model,
-        sets: &'a [Vec<Cand>],
-        thresholds_db: &'a [f64],
-        cert_db: f64,
-        certify: bool,
-        budget: u64,
-    ) -> Self {
-        let n = sets.len();
-        let lm = thresholds_db.len() * model.nodes.len();
-        let m = model.nodes.len();
-        let mut snr_suffix = vec![vec![0.0; lm]; n + 1];
-        let mut cert_suffix = vec![vec![0.0; m]; n + 1];
-        let mut obj_suffix = vec![0.0; n + 1];
-        for i in (0..n).rev() {
-            let usable = sets[i].iter().filter(|c| Self::usable(c, certify));
-            let mut best_snr = vec![0.0f64; lm];
-            let mut best_cert = vec![0.0f64; m];
-            let mut best_obj = f64::NEG_INFINITY;
-            for c in usable {
-                for (b, s) in best_snr.iter_mut().zip(&c.path.snr_low) {
-                    *b = b.max(*s);
-                }
-                for (b, s) in best_cert.iter_mut().zip(&c.cert_snr) {
-                    *b = b.max(*s);
-                }
-                best_obj = best_obj.max(c.path.objective);
-            }
-            snr_suffix[i] = best_snr.iter().zip(&snr_suffix[i + 1]).map(|(a, b)| a + b).collect();
-            cert_suffix[i] = best_cert.iter().zip(&cert_suffix[i + 1]).map(|(a, b)| a + b).collect();
-            obj_suffix[i] = best_obj + obj_suffix[i + 1];
-        }
-        let slack = 1.0 - 1e-9;
-        let plan_min = thresholds_db.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, m)).collect();
-        let offsets: Vec<usize> = std::iter::once(0)
-            .chain(sets.iter().scan(0, |acc, s| {
-                *acc += s.len();
-                Some(*acc)
-            }))
-            .collect();
-        Self {
-            model,
-            sets,
-            plan_min,
-            cert_min: db_to_linear(cert_db) * slack,
-            certify,
-            snr_suffix,
-            cert_suffix,
-            obj_suffix,
-            compat: vec![Vec::new(); offsets[n]],
-            offsets,
-            thresholds_db,
-            cert_db,
-            nodes_used: 0,
-            budget,
-            best: None,
-            fallback: None,
-        }
-    }
-
-    /// Whether a candidate may take part: (12) on the path, and on its circle when certifying.
-    fn usable(c: &Cand, certify: bool) -> bool {
-        c.path.mean_distance_margin_m >= 0.0
-            && c.path.obstacle_clear
-            && (!certify || (c.loiter.is_some() && c.cert_distance_ok))
-    }
-
-    /// (11) between candidate a of UAV i and candidate b of UAV h < i, from the cache, which
-    /// computes it on first use.
-    fn compatible(&mut self, i: usize, a: usize, h: usize, b: usize) -> bool {
-        let (row, cell) = (self.offsets[i] + a, self.offsets[h] + b);
-        if self.compat[row].is_empty() {
-            self.compat[row] = vec![0; self.offsets[i]];
-        }
-        match self.compat[row][cell] {
-            1 => return true,
-            2 => return false,
-            _ => {}
-        }
-        let ok = self.pair_ok(i, a, h, b);
-        self.compat[row][cell] = if ok { 1 } else { 2 };
-        ok
-    }
-
-    /// (11) between candidate a of UAV i and candidate b of UAV h < i at every instant: on the
-    /// plan's segments and, when certifying, on the circles' chords (within their sagittas of
-    /// the circles), with 2ρ more for the circles of UAVs that start within ρ of their plans.
-    fn pair_ok(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
-        match &self.fallback {
-            None => self.pair_ok_plain(i, a, h, b),
-            Some(f) => robust::four_cases(|x, y| self.pair_ok_plain(i, x, h, y), a, b, f[i], f[h]),
-        }
-    }
-
-    /// [`CombinationSearch::pair_ok`] for exactly these two candidates.
-    fn pair_ok_plain(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
-        let (ca, cb) = (&self.sets[i][a], &self.sets[h][b]);
-        let d_safe = self.model.d_safe_m;
-        let mut ok = segment_separation_sq(&ca.path, &cb.path) >= d_safe * d_safe; // (5), (11)
-        if ok && self.certify {
-            ok = match (&ca.loiter, &cb.loiter) {
-                (Some(la), Some(lb)) => {
-                    la.min_separation_m(lb)
-                        >= d_safe + 2.0 * self.model.deviation_m + ca.sagitta_m + cb.sagitta_m + CERT_SLACK
-                }
-                _ => false,
-            };
-        }
-        ok
-    }
-
-    fn run(&mut self) {
-        let lm = self.plan_min.len();
-        let m = self.model.nodes.len();
-        let n = self.sets.len();
-        // One SNR partial-sum buffer per depth, reused for every node at that depth.
-        let mut snr = vec![0.0; (n + 1) * lm];
-        let mut cert = vec![0.0; (n + 1) * m];
-        let mut chosen = Vec::with_capacity(n);
-        self.dfs(0, 0.0, &mut snr, &mut cert, &mut chosen);
-    }
-
-    /// Level `i`: `snr[i·LM..]` and `cert[i·M..]` hold the partial sums of UAVs 0..i. Every
-    /// candidate tried counts against the budget.
-    fn dfs(&mut self, i: usize, obj: f64, snr: &mut [f64], cert: &mut [f64], chosen: &mut Vec<usize>) {
-        if i == self.sets.len() {
-            self.accept(obj, chosen);
-            return;
-        }
-        let (lm, m) = (self.plan_min.len(), self.model.nodes.len());
-        for k in 0..self.sets[i].len() {
-            if self.nodes_used >= self.budget {
-                return;
-            }
-            self.nodes_used += 1;
-            let c = &self.sets[i][k];
-            if !Self::usable(c, self.certify) {
-                continue;
-            }
-            // Candidates are in decreasing (9): once one cannot beat the best, none after can.
-            if let Some((best, _)) = &self.best
-                && obj + c.path.objective + self.obj_suffix[i + 1] <= *best
-            {
-                break;
-            }
-            if !(0..i).all(|h| self.compatible(i, k, h, chosen[h])) {
-                continue;
-            }
-            let c = &self.sets[i][k];
-            // Partial sums for level i + 1, stopping at the first (slot, node) where even the
-            // best the remaining UAVs can add leaves (10) unmet.
-            let (done, next) = snr.split_at_mut((i + 1) * lm);
-            let (here, next) = (&done[i * lm..], &mut next[..lm]);
-            let bound = &self.snr_suffix[i + 1];
-            let mut ok = true;
-            for e in 0..lm {
-                let s = here[e] + c.path.snr_low[e];
-                next[e] = s;
-                if s + bound[e] < self.plan_min[e] {
-                    ok = false; // (10)
-                    break;
-                }
-            }
-            if !ok {
-                continue;
-            }
-            let (done, next) = cert.split_at_mut((i + 1) * m);
-            let (here, next) = (&done[i * m..], &mut next[..m]);
-            let bound = &self.cert_suffix[i + 1];
-            for j in 0..m {
-                next[j] = here[j] + c.cert_snr[j];
-                if self.certify && next[j] + bound[j] < self.cert_min {
-                    ok = false; // (10) on the circles
-                    break;
-                }
-            }
-            if !ok {
-                continue;
-            }
-            chosen.push(k);
-            let next_obj = obj + c.path.objective;
-            self.dfs(i + 1, next_obj, snr, cert, chosen);
-            chosen.pop();
-        }
-    }
-
-    /// Checks a whole combination as the search would and, if it is feasible (and certified
-    /// when certifying), makes it the incumbent.
-    fn try_incumbent(&mut self, chosen: &[usize]) -> bool {
-        let n = chosen.len();
-        let usable = chosen.iter().enumerate().all(|(i, &k)| Self::usable(&self.sets[i][k], self.certify));
-        if !usable || !(0..n).all(|i| (0..i).all(|h| self.compatible(i, chosen[i], h, chosen[h]))) {
-            return false;
-        }
-        let obj = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].path.objective).sum();
-        self.accept(obj, chosen);
-        self.best.is_some()
-    }
-
-    /// A complete combination: the exact checks, then keep it if it improves (9).
-    fn accept(&mut self, obj: f64, chosen: &[usize]) {
-        if self.best.as_ref().is_some_and(|(b, _)| obj <= *b) {
-            return;
-        }
-        let picks: Vec<&Candidate> = chosen.iter().enumerate().map(|(i, &k)| &self.sets[i][k].path).collect();
-        if !score_checked(self.model, self.thresholds_db, &picks, Checks::CONTINUOUS).is_feasible()
-            || !meets_outage(self.model, self.thresholds_db, &picks)
-        {
-            return;
-        }
-        if self.certify {
-            let cert_ok = self.model.nodes.iter().enumerate().all(|(j, _)| {
-                let f: f64 = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).sum();
-                linear_to_db(f) - self.cert_db >= CERT_SLACK // (10) on every circle point
-                    && self.model.outage.is_none_or(|o| {
-                        let terms: Vec<f64> = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).collect();
-                        o.meets(&terms, self.cert_db + CERT_SLACK) // (O8) on every circle point
-                    })
-            });
-            if !cert_ok {
-                return;
-            }
-        }
-        self.best = Some((obj, chosen.to_vec()));
-    }
-}
 
 /// One interval's candidate paths per UAV: what tree growth and path selection produce and
 /// the combination search consumes.
@@ -655,10 +409,16 @@ impl Rrt {
     /// Tree growth and path selection for every UAV, in parallel (each UAV has its own
     /// streams, so the result does not depend on the thread count).
     pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> RrtCandidates {
+        self.candidate_sets_of(problem, streams, self.samples)
+    }
+
+    /// [`Rrt::candidate_sets`] with `samples` per tree. Each tree's samples come from its own
+    /// stream in order, so a larger tree extends the smaller one.
+    fn candidate_sets_of(&self, problem: &IntervalProblem<'_>, streams: &Streams, samples: usize) -> RrtCandidates {
         if self.model.needs_interval(problem.first_step) {
             let mut this = self.clone();
             this.model.set_interval(problem.first_step);
-            return this.candidate_sets(problem, streams);
+            return this.candidate_sets_of(problem, streams, samples);
         }
         let k = problem.interval;
         let n = self.model.uav_count();
@@ -673,7 +433,7 @@ impl Rrt {
                     others.0.iter_mut().zip(&b.0).for_each(|(o, x)| *o += x);
                     others.1.iter_mut().zip(&b.1).for_each(|(o, x)| *o += x);
                 }
-                self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams)
+                self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams, samples)
             })
             .collect();
         RrtCandidates { sets }
@@ -698,55 +458,75 @@ impl Rrt {
         plan
     }
 
-    /// The combination search of plain `rrt`, then the fallback.
+    /// The combination search of plain `rrt`: certified; if none, certified again over trees
+    /// grown to `planner.samples` (when that is more than `rrt_samples`); then uncertified;
+    /// then the transit or the fallback.
     fn choose_plain(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        let k = problem.interval;
-        let n = self.model.uav_count();
-        let thresholds = problem.thresholds_db();
-        let cert_db = problem.max_future_threshold_db();
-        let picks_of =
-            |chosen: &[usize]| -> Vec<&Candidate> { chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect() };
+        if let Some(plan) = self.search(sets, problem, true) {
+            return plan;
+        }
+        if self.samples < self.escalation_samples {
+            let grown = self.candidate_sets_of(problem, streams, self.escalation_samples);
+            if let Some(plan) = self.search(&grown.sets, problem, true) {
+                return plan;
+            }
+            return self.uncertified(&grown.sets, problem, streams);
+        }
+        self.uncertified(sets, problem, streams)
+    }
 
-        for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
-            let mut search =
-                CombinationSearch::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
-            if certify {
-                // The all-loiter plan is certified whenever the last plan was: start from it,
-                // so the guarantee does not depend on the search budget.
-                let mut tries: Vec<Vec<Choice>> = self.certified_turns.iter().cloned().collect();
-                tries.push(vec![Choice::Minus; n]);
-                tries.push(vec![Choice::Plus; n]);
-                for turns in tries {
-                    let chosen: Option<Vec<usize>> = sets
-                        .iter()
-                        .zip(&turns)
-                        .map(|(set, t)| set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)))
-                        .collect();
-                    if let Some(chosen) = chosen
-                        && search.try_incumbent(&chosen)
-                    {
-                        break;
-                    }
-                }
-            }
-            search.run();
-            if let Some((_, chosen)) = search.best {
-                self.certified_turns = certify.then(|| {
-                    chosen.iter().zip(sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
-                });
-                if certify {
-                    self.transit = None;
-                }
-                let picks = picks_of(&chosen);
-                return plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
-            }
+    /// The uncertified search, then the transit, then the fallback.
+    fn uncertified(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        if let Some(plan) = self.search(sets, problem, false) {
+            return plan;
         }
         self.certified_turns = None;
+        let thresholds = problem.thresholds_db();
         // Nothing feasible within reach: fly towards the target formation, if there is one.
         if let Some(plan) = self.ingress(problem, &thresholds) {
             return plan;
         }
-        self.fallback(sets, &thresholds, k, streams)
+        self.fallback(sets, &thresholds, problem.interval, streams)
+    }
+
+    /// The exact combination search over `sets` (certified or not), then the local
+    /// improvement of what it finds.
+    fn search(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, certify: bool) -> Option<IntervalPlan> {
+        let n = self.model.uav_count();
+        let thresholds = problem.thresholds_db();
+        let cert_db = problem.max_future_threshold_db();
+        let status = if certify { PlanStatus::Feasible } else { PlanStatus::FeasibleUncertified };
+        let mut search = CombinationSearch::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
+        if certify {
+            // The all-loiter plan is certified whenever the last plan was: start from it,
+            // so the guarantee does not depend on the search budget.
+            let mut tries: Vec<Vec<Choice>> = self.certified_turns.iter().cloned().collect();
+            tries.push(vec![Choice::Minus; n]);
+            tries.push(vec![Choice::Plus; n]);
+            for turns in tries {
+                let chosen: Option<Vec<usize>> = sets
+                    .iter()
+                    .zip(&turns)
+                    .map(|(set, t)| set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)))
+                    .collect();
+                if let Some(chosen) = chosen
+                    && search.try_incumbent(&chosen)
+                {
+                    break;
+                }
+            }
+        }
+        search.run();
+        let (_, chosen) = search.best?;
+        let mut chosen: Vec<Cand> = chosen.iter().zip(sets).map(|(&c, s)| s[c].clone()).collect();
+        self.polish(&mut chosen, problem.start, &thresholds, cert_db, certify, self.polish);
+        self.certified_turns =
+            certify.then(|| chosen.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect());
+        if certify {
+            self.transit = None;
+        }
+        let picks: Vec<&Candidate> = chosen.iter().map(|c| &c.path).collect();
+        Some(plan_of(&picks, &score(&self.model, &thresholds, &picks), status))
     }
 
     /// A transit towards the target formation ([`ingress`]), or `None` when no certified

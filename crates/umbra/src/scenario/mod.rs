@@ -196,8 +196,13 @@ impl fmt::Display for PlannerKind {
 pub struct PlannerParams {
     /// Which planner flies the mission.
     pub kind: PlannerKind,
-    /// R, random samples per tree. Paper: 5000.
+    /// R, random samples per tree of Algorithm 1 (`rrt-paper`, and `complete`'s warm start).
+    /// Paper: 5000.
     pub samples: usize,
+    /// `rrt`'s samples per tree (optional key `rrt_samples`, default
+    /// [`PlannerParams::DEFAULT_RRT_SAMPLES`]): its local improvement ([`PlannerParams::polish`])
+    /// makes small trees enough (docs/planners.md).
+    pub rrt_samples: usize,
     /// β, candidate paths kept per UAV. Paper: 20.
     pub paths: usize,
     /// γ, random combinations tested per interval. Paper: 100.
@@ -214,6 +219,9 @@ pub struct PlannerParams {
     /// `rrt`: candidates its exact combination search may try per interval (optional key
     /// `search_nodes`, default 20 000). Deterministic.
     pub search_nodes: u64,
+    /// `rrt`: passes of local improvement over the chosen combination (optional key `polish`,
+    /// default [`PlannerParams::DEFAULT_POLISH`]; 0 turns it off). Deterministic.
+    pub polish: u32,
     /// Planners require F_j ≥ C + `margin_db` at slots (optional key `margin_db`, dB,
     /// default 0). The evaluator still judges against C.
     pub margin_db: f64,
@@ -239,6 +247,10 @@ impl PlannerParams {
     pub const DEFAULT_BUDGET_NODES: u64 = 2_000_000;
     /// Default of `search_nodes`.
     pub const DEFAULT_SEARCH_NODES: u64 = 20_000;
+    /// Default of `rrt_samples`.
+    pub const DEFAULT_RRT_SAMPLES: usize = 250;
+    /// Default of `polish`.
+    pub const DEFAULT_POLISH: u32 = 0;
 }
 
 /// How a mission flies its plans ([`crate::execution`]).
@@ -389,6 +401,8 @@ pub mod limits {
     pub const MAX_STATES: usize = 50_000_000;
     /// Most samples R per tree.
     pub const MAX_SAMPLES: usize = 5_000_000;
+    /// `planner.polish`.
+    pub const MAX_POLISH: u32 = 1000;
     /// Most slots L per interval.
     pub const MAX_SLOTS: usize = 10_000;
     /// Most fine-track samples a `flight` mission records, N·(K·L·⌈τ/fine_step_s⌉ + 1).
@@ -631,6 +645,7 @@ impl Scenario {
 
         let p = &self.planner;
         count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
+        count_in("planner.rrt_samples", p.rrt_samples, limits::MAX_SAMPLES)?;
         count_in("planner.paths", p.paths, 1_000_000)?;
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
         non_negative("planner.margin_db", p.margin_db)?;
@@ -639,6 +654,12 @@ impl Scenario {
         at_most("planner.margin_m", p.margin_m, limits::MAX_EXTENT_M)?;
         non_negative("planner.deviation_m", p.deviation_m)?;
         at_most("planner.deviation_m", p.deviation_m, limits::MAX_EXTENT_M)?;
+        if p.polish > limits::MAX_POLISH {
+            return Err(ScenarioError::new(
+                "planner.polish",
+                format!("{} passes is more than {}: each pass already tries every single-control change", p.polish, limits::MAX_POLISH),
+            ));
+        }
         if p.search_nodes == 0 {
             return Err(ScenarioError::new("planner.search_nodes", "must be at least 1"));
         }

@@ -112,6 +112,8 @@ struct RawSafety {
 struct RawPlanner {
     kind: String,
     samples: usize,
+    #[serde(default = "default_rrt_samples", skip_serializing_if = "is_default_rrt_samples")]
+    rrt_samples: usize,
     paths: usize,
     combinations: usize,
     #[serde(default = "default_budget_nodes")]
@@ -122,6 +124,8 @@ struct RawPlanner {
     warm_start: bool,
     #[serde(default = "default_search_nodes")]
     search_nodes: u64,
+    #[serde(default = "default_polish", skip_serializing_if = "is_default_polish")]
+    polish: u32,
     #[serde(default, skip_serializing_if = "is_zero")]
     margin_db: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
@@ -183,6 +187,22 @@ fn is_zero(x: &f64) -> bool {
 
 fn default_search_nodes() -> u64 {
     PlannerParams::DEFAULT_SEARCH_NODES
+}
+
+fn default_rrt_samples() -> usize {
+    PlannerParams::DEFAULT_RRT_SAMPLES
+}
+
+fn is_default_rrt_samples(r: &usize) -> bool {
+    *r == PlannerParams::DEFAULT_RRT_SAMPLES
+}
+
+fn default_polish() -> u32 {
+    PlannerParams::DEFAULT_POLISH
+}
+
+fn is_default_polish(p: &u32) -> bool {
+    *p == PlannerParams::DEFAULT_POLISH
 }
 
 fn default_budget_nodes() -> u64 {
@@ -462,6 +482,8 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             budget_s: raw.planner.budget_s,
             warm_start: raw.planner.warm_start,
             search_nodes: raw.planner.search_nodes,
+            rrt_samples: raw.planner.rrt_samples,
+            polish: raw.planner.polish,
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
@@ -518,6 +540,8 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             budget_s: s.planner.budget_s,
             warm_start: s.planner.warm_start,
             search_nodes: s.planner.search_nodes,
+            rrt_samples: s.planner.rrt_samples,
+            polish: s.planner.polish,
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
