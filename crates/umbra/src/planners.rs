@@ -18,6 +18,8 @@ macro_rules! with_planners {
                 "the paper's first benchmark: every UAV draws one of the allowed controls of (13) uniformly each slot";
             Complete, "complete", crate::plan::Complete,
                 "the paper's second benchmark: exact branch-and-bound over every control sequence, within a node budget";
+            CompleteCertified, "complete-certified", crate::plan::CompleteCertified,
+                "complete's exact search constrained to end on rrt's certified loiter circles, loitering as its incumbent";
         }
     };
 }

@@ -10,6 +10,7 @@
 //! fly (eavesdropping and safety ranked above disguise) with an infeasible status.
 
 pub mod candidates;
+pub mod certificate;
 pub mod complete;
 pub mod given;
 pub mod index;
@@ -21,7 +22,7 @@ pub mod rrt;
 pub mod rrt_paper;
 pub mod tree;
 
-pub use complete::Complete;
+pub use complete::{Complete, CompleteCertified};
 pub use given::{IllegalControls, plan_from_controls};
 pub use index::NearestIndex;
 pub use random::RandomFlight;

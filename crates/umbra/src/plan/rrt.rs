@@ -30,12 +30,13 @@
 //!    the greedy pick and γ random draws, and reports the cause.
 
 use super::candidates::{Candidate, Checks, Score, meets_outage, plan_of, score, score_checked, segment_separation_sq};
+use super::certificate;
 use super::ingress;
 use super::loiter::{Loiter, LoiterTurns};
 use super::ops::NoOps;
 use super::tree::{Cylinder, Env, Tree, Turns, steer_with};
 use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanStatus, Planner};
-use crate::model::channel::{db_to_linear, linear_to_db};
+use crate::model::channel::db_to_linear;
 use crate::model::dynamics::{Choice, Kinematics, UavState};
 use crate::model::{Model, Point};
 use crate::rng::{Purpose, Streams, UmbraRng};
@@ -45,9 +46,6 @@ use rayon::prelude::*;
 
 pub mod robust;
 pub use robust::TeamMemory;
-
-/// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).
-const CERT_SLACK: f64 = 1e-6;
 
 /// Recursively feasible RRT planner. See the [module docs](self).
 #[derive(Clone, Debug)]
@@ -119,29 +117,21 @@ impl Rrt {
     }
 
     fn cand(&self, i: usize, start: &UavState, path: Candidate, turn: Choice) -> Cand {
-        let m = &self.model;
         let end = path.states.last().copied().unwrap_or(*start);
-        let loiter = Loiter::from_state(&m.kinematics[i], &end, turn);
-        let rho = self.cert_rho();
-        // Against each node's positions over the next interval (its one position when stationary),
-        // and clear of every obstacle over it (for ever, for stationary ones).
-        let window = (m.slot_time_s(m.slots), m.slot_time_s(2 * m.slots));
-        let (cert_snr, cert_distance_ok, sagitta_m) = match &loiter {
-            Some(l) => {
-                let sagitta_m = l.sagitta_m(&m.kinematics[i]);
-                (
-                    (0..m.nodes.len())
-                        .map(|j| m.budget.snr_at_sq((l.max_distance_to(m.cert_nodes(j)) + rho).powi(2)))
-                        .collect(),
-                    (0..m.nodes.len())
-                        .all(|j| l.min_distance_to(m.cert_nodes(j)) - rho >= m.mean_distance_min_m[i] + CERT_SLACK)
-                        && l.clear_of(&m.world, sagitta_m, window.0, window.1, rho + m.obstacle_margin_m),
-                    sagitta_m,
-                )
-            }
-            None => (vec![0.0; m.nodes.len()], false, 0.0),
-        };
-        Cand { path, loiter, cert_snr, cert_distance_ok, sagitta_m, is_loiter: false }
+        let c = certificate::circle(&self.model, i, &end, turn, self.cert_rho());
+        Cand {
+            path,
+            loiter: c.loiter,
+            cert_snr: c.snr,
+            cert_distance_ok: c.distance_ok,
+            sagitta_m: c.sagitta_m,
+            is_loiter: false,
+        }
+    }
+
+    /// The turns of the circles the last plan ended on, when it ended certified.
+    pub fn certified_turns(&self) -> Option<&[Choice]> {
+        self.certified_turns.as_deref()
     }
 
     /// The deviation the terminal certificate covers: 2ρ, since the next interval starts
@@ -196,8 +186,7 @@ impl Rrt {
             let end = tree.state(v);
             for turn in [Choice::Minus, Choice::Plus] {
                 if let Some(l) = Loiter::from_state_along(&turns, kin, end, tree.dir(v), turn)
-                    && (0..m.nodes.len())
-                        .all(|j| l.min_distance_to(m.cert_nodes(j)) - self.cert_rho() >= d_min + CERT_SLACK)
+                    && certificate::keeps_mean_distance(m, i, &l, self.cert_rho())
                 {
                     ranked.push(Ranked { disguise: tree.disguise_sum(v).unwrap_or(0.0), v, turn });
                 }
@@ -489,10 +478,7 @@ impl<'a> CombinationSearch<'a> {
         let mut ok = segment_separation_sq(&ca.path, &cb.path) >= d_safe * d_safe; // (5), (11)
         if ok && self.certify {
             ok = match (&ca.loiter, &cb.loiter) {
-                (Some(la), Some(lb)) => {
-                    la.min_separation_m(lb)
-                        >= d_safe + 2.0 * self.model.deviation_m + ca.sagitta_m + cb.sagitta_m + CERT_SLACK
-                }
+                (Some(la), Some(lb)) => certificate::circles_apart(self.model, la, ca.sagitta_m, lb, cb.sagitta_m),
                 _ => false,
             };
         }
@@ -599,13 +585,9 @@ impl<'a> CombinationSearch<'a> {
             return;
         }
         if self.certify {
-            let cert_ok = self.model.nodes.iter().enumerate().all(|(j, _)| {
-                let f: f64 = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).sum();
-                linear_to_db(f) - self.cert_db >= CERT_SLACK // (10) on every circle point
-                    && self.model.outage.is_none_or(|o| {
-                        let terms: Vec<f64> = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).collect();
-                        o.meets(&terms, self.cert_db + CERT_SLACK) // (O8) on every circle point
-                    })
+            let cert_ok = (0..self.model.nodes.len()).all(|j| {
+                let terms: Vec<f64> = chosen.iter().enumerate().map(|(i, &k)| self.sets[i][k].cert_snr[j]).collect();
+                certificate::node_hears(self.model, self.cert_db, &terms) // (10), (O8) on every circle point
             });
             if !cert_ok {
                 return;

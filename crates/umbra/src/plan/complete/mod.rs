@@ -31,6 +31,7 @@
 //! `docs/complete.md`.
 
 mod bounds;
+mod certified;
 mod diagnosis;
 mod search;
 #[cfg(test)]
@@ -42,6 +43,7 @@ use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::Streams;
 use crate::scenario::{Scenario, ScenarioError};
+pub use certified::CompleteCertified;
 use diagnosis::diagnose;
 use search::{ControlSearch, Rules};
 use std::cmp::Ordering;

@@ -8,6 +8,7 @@ use crate::model::constraints::segment_min_distance_sq;
 use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
 use crate::model::{Model, Point};
+use crate::plan::loiter::Loiter;
 use std::time::Instant;
 
 /// Expansions between two looks at the clock when `budget_s` is set.
@@ -39,6 +40,8 @@ pub(super) struct Outcome {
     pub(super) open_bound: f64,
     /// Nodes expanded.
     pub(super) nodes: u64,
+    /// With a terminal certificate: the loiter turn of each UAV's certified circle in `best`.
+    pub(super) turns: Option<Vec<Choice>>,
 }
 
 /// Per-node buffers reused by every expansion.
@@ -50,6 +53,8 @@ pub(super) struct Scratch {
     pub(super) e1: Vec<f64>,
     /// Distances to each node for one climb.
     pub(super) d: Vec<f64>,
+    /// Worst-case SNR of one terminal circle at each node (certified search).
+    pub(super) circle_snr: Vec<f64>,
 }
 
 /// One child of a node: a control of the UAV placed at this level.
@@ -63,20 +68,25 @@ struct Kid {
     climb: u8,
     control: Control,
     heading: f64,
+    /// The turn of the terminal loiter circle (certified search, last slot), else `Zero`.
+    loiter: Choice,
 }
 
-const NO_KID: Kid = Kid { ub: 0.0, b: 0.0, climb: 0, control: Control::STRAIGHT, heading: 0.0 };
+const NO_KID: Kid = Kid { ub: 0.0, b: 0.0, climb: 0, control: Control::STRAIGHT, heading: 0.0, loiter: Choice::Zero };
+
+/// Children per node: 9 controls, times 2 loiter turns at the last slot of a certified search.
+const MAX_KIDS: usize = 18;
 
 /// A node's children, best bound first, and the next one to try.
 #[derive(Clone, Copy, Debug)]
 struct Frame {
-    kids: [Kid; 9],
+    kids: [Kid; MAX_KIDS],
     len: u8,
     next: u8,
 }
 
 impl Frame {
-    const EMPTY: Frame = Frame { kids: [NO_KID; 9], len: 0, next: 0 };
+    const EMPTY: Frame = Frame { kids: [NO_KID; MAX_KIDS], len: 0, next: 0 };
 
     /// The largest bound of the children not tried yet.
     fn open(&self) -> f64 {
@@ -108,7 +118,7 @@ pub(super) struct ControlSearch<'m> {
     root_b: Vec<f64>,
 
     // Per level: the state reached, the control, (9) so far, the placed UAV's bound.
-    lv_state: Vec<UavState>,
+    pub(super) lv_state: Vec<UavState>,
     lv_control: Vec<Control>,
     lv_obj: Vec<f64>,
     lv_b: Vec<f64>,
@@ -117,19 +127,26 @@ pub(super) struct ControlSearch<'m> {
     lv_bear: Vec<(f64, f64)>,
     lv_dsum: Vec<f64>,
     lv_f: Vec<f64>,
-    lv_rest: Vec<f64>,
+    pub(super) lv_rest: Vec<f64>,
     // Per level and climb (3): the position, and per node its bearing and SNR.
     cd_pos: Vec<Point>,
     cd_bear: Vec<(f64, f64)>,
     cd_snr: Vec<f64>,
     cd_gain: Vec<f64>,
     frames: Vec<Frame>,
+    /// The terminal certificate, when the search must end on certified circles (`certified.rs`).
+    pub(super) cert: Option<super::certified::Terminal>,
+    // Per level at the last slot (certified search): the placed UAV's circle and sagitta, and
+    // per node the circles' worst-case SNR summed over the UAVs placed so far.
+    pub(super) lv_circle: Vec<Option<(Loiter, f64)>>,
+    pub(super) lv_cf: Vec<f64>,
 
     pub(super) scratch: Scratch,
     max_snr: Vec<f64>,
 
     best_value: f64,
     best: Option<Vec<Control>>,
+    best_turns: Option<Vec<Choice>>,
     nodes: u64,
     found: bool,
 }
@@ -199,10 +216,14 @@ impl<'m> ControlSearch<'m> {
             cd_snr: Vec::new(),
             cd_gain: Vec::new(),
             frames: Vec::new(),
-            scratch: Scratch { dsum: vec![0.0; mm], e1: vec![0.0; mm], d: vec![0.0; mm] },
+            cert: None,
+            lv_circle: Vec::new(),
+            lv_cf: Vec::new(),
+            scratch: Scratch { dsum: vec![0.0; mm], e1: vec![0.0; mm], d: vec![0.0; mm], circle_snr: vec![0.0; mm] },
             max_snr: vec![0.0; n * mm],
             best_value: f64::NEG_INFINITY,
             best: None,
+            best_turns: None,
             nodes: 0,
             found: false,
         };
@@ -235,6 +256,8 @@ impl<'m> ControlSearch<'m> {
         self.cd_snr.resize(count * 3 * mm, 0.0);
         self.cd_gain.resize(count * 3, 0.0);
         self.frames.resize(count, Frame::EMPTY);
+        self.lv_circle.resize(count, None);
+        self.lv_cf.resize(count * mm, 0.0);
     }
 
     /// Runs the search from an incumbent value; stops after `budget` expansions or at `deadline`.
@@ -313,7 +336,7 @@ impl<'m> ControlSearch<'m> {
     }
 
     fn outcome(&mut self, complete: bool, open_bound: f64) -> Outcome {
-        Outcome { best: self.best.take(), complete, open_bound, nodes: self.nodes }
+        Outcome { best: self.best.take(), complete, open_bound, nodes: self.nodes, turns: self.best_turns.take() }
     }
 
     /// UAV k's state before level λ, and the level that holds its data (None: the start).
@@ -341,6 +364,9 @@ impl<'m> ControlSearch<'m> {
             self.lv_dsum[lambda * mm + j] = prev_sum + bear.1;
             let f = if i > 0 { self.lv_f[(lambda - 1) * mm + j] } else { 0.0 };
             self.lv_f[lambda * mm + j] = f + snr; // (3)
+        }
+        if kid.loiter != Choice::Zero {
+            self.assign_circle(lambda, kid.loiter);
         }
     }
 
@@ -415,8 +441,11 @@ impl<'m> ControlSearch<'m> {
                     continue; // (12)
                 }
             }
-            // The turn of the last slot acts only after the interval: one stands for all three.
-            let turns: &[Choice] = if last_slot { &[Choice::Zero] } else { &Choice::ALL };
+            // The turn of the last slot acts only after the interval: one stands for all three,
+            // unless the end state must be certified (the turn moves the terminal circle).
+            let certify = last_slot && self.cert.is_some();
+            let turns: &[Choice] = if last_slot && !certify { &[Choice::Zero] } else { &Choice::ALL };
+            let loiters: &[Choice] = if certify { &[Choice::Minus, Choice::Plus] } else { &[Choice::Zero] };
             for &t in turns {
                 let heading = u.kin.turned(st.heading_rad, t);
                 let child = UavState { position_m: p, heading_rad: heading };
@@ -432,30 +461,39 @@ impl<'m> ControlSearch<'m> {
                     }
                 };
                 let control = Control { turn: t, climb: w };
-                if leaf {
-                    let value = prev_obj + gain;
-                    if value > self.best_value || !self.rules.maximise {
-                        self.best_value = value;
-                        let mut controls = self.lv_control[..lambda].to_vec();
-                        controls.push(control);
-                        self.best = Some(controls);
-                        if !self.rules.maximise {
-                            self.found = true;
-                            return;
-                        }
+                for &loiter in loiters {
+                    // The terminal circle: (12) and clearance, (11) against the circles placed, (10).
+                    if loiter != Choice::Zero && !self.circle_ok(lambda, &child, loiter, sc) {
+                        continue;
                     }
-                    continue;
+                    if leaf {
+                        let value = prev_obj + gain;
+                        if value > self.best_value || !self.rules.maximise {
+                            self.best_value = value;
+                            let mut controls = self.lv_control[..lambda].to_vec();
+                            controls.push(control);
+                            self.best = Some(controls);
+                            if certify {
+                                self.best_turns = Some(self.leaf_turns(lambda, loiter));
+                            }
+                            if !self.rules.maximise {
+                                self.found = true;
+                                return;
+                            }
+                        }
+                        continue;
+                    }
+                    let ub = prev_obj + gain + others + b;
+                    if self.rules.maximise && ub <= self.best_value {
+                        continue;
+                    }
+                    frame.kids[frame.len as usize] = Kid { ub, b, climb: ci as u8, control, heading, loiter };
+                    frame.len += 1;
                 }
-                let ub = prev_obj + gain + others + b;
-                if self.rules.maximise && ub <= self.best_value {
-                    continue;
-                }
-                frame.kids[frame.len as usize] = Kid { ub, b, climb: ci as u8, control, heading };
-                frame.len += 1;
             }
         }
         // Best bound first; ties in Control::ALL order, so the search is deterministic.
-        let order = |k: &Kid| Control::ALL.iter().position(|c| *c == k.control).unwrap_or(0);
+        let order = |k: &Kid| (Control::ALL.iter().position(|c| *c == k.control).unwrap_or(0), k.loiter);
         frame.kids[..frame.len as usize].sort_by(|a, b| b.ub.total_cmp(&a.ub).then(order(a).cmp(&order(b))));
         self.frames[lambda] = frame;
     }
