@@ -20,6 +20,8 @@ macro_rules! with_planners {
                 "the paper's second benchmark: exact branch-and-bound over every control sequence, within a node budget";
             CompleteCertified, "complete-certified", crate::plan::CompleteCertified,
                 "complete's exact search constrained to end on rrt's certified loiter circles, loitering as its incumbent";
+            RandomWalk, "random-walk", crate::plan::RandomWalk,
+                "random flight after the paper's reference 17: every UAV draws its heading uniformly in [0, 2π) each slot, unbound by U";
         }
     };
 }

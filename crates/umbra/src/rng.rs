@@ -31,6 +31,8 @@ pub enum Purpose {
     Other = 6,
     /// Rician fading draws of the evaluator's decoded fraction.
     Fading = 7,
+    /// Headings and climbs of the random-walk planner.
+    RandomWalk = 8,
 }
 
 /// The streams of one run: a seed, from which [`Streams::rng`] derives each stream.

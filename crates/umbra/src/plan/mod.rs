@@ -18,6 +18,7 @@ pub mod ingress;
 pub mod loiter;
 pub mod ops;
 pub mod random;
+pub mod random_walk;
 pub mod rrt;
 pub mod rrt_paper;
 pub mod tree;
@@ -26,6 +27,7 @@ pub use complete::{Complete, CompleteCertified};
 pub use given::{IllegalControls, plan_from_controls};
 pub use index::NearestIndex;
 pub use random::RandomFlight;
+pub use random_walk::RandomWalk;
 pub use rrt::Rrt;
 pub use rrt_paper::RrtPaper;
 
