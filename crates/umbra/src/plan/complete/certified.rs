@@ -257,3 +257,7 @@ impl Planner for CompleteCertified {
         plan
     }
 }
+
+#[cfg(test)]
+#[path = "certified_tests.rs"]
+mod tests;
