@@ -51,6 +51,8 @@ fn reproduce_table2_fills_every_column_and_takes_the_papers_cells_from_data() {
         "1",
         "--budget-nodes",
         "2000",
+        "--certified-budget-nodes",
+        "2000",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -58,14 +60,18 @@ fn reproduce_table2_fills_every_column_and_takes_the_papers_cells_from_data() {
     let md = std::fs::read_to_string(out.join("reproduce.md")).unwrap();
     let rows = table_rows(&md, "## Table II");
     let header = &rows[0];
-    assert_eq!(header.len(), 9, "{header:?}");
+    assert_eq!(header.len(), 11, "{header:?}");
     assert_eq!(header[8], "Umbra rrt");
+    assert_eq!(&header[9..], &["Umbra random-walk", "Umbra complete-certified"]);
     for row in &rows[2..] {
-        assert_eq!(row.len(), 9, "every row has a cell under every column: {row:?}");
+        assert_eq!(row.len(), 11, "every row has a cell under every column: {row:?}");
         assert!(row.iter().skip(2).all(|c| !c.is_empty()), "no empty cell: {row:?}");
     }
-    // Four rows per case: E, D, D ratio, infeasible intervals.
-    assert_eq!(rows.len(), 2 + 6 * 4);
+    // Five rows per case: E, D, D ratio, D(rrt) ratio, infeasible intervals.
+    assert_eq!(rows.len(), 2 + 6 * 5);
+    let of_rrt: Vec<&Vec<String>> = rows.iter().filter(|r| r[1] == "D(rrt) ÷ D").collect();
+    assert_eq!(of_rrt.len(), 6);
+    assert!(of_rrt.iter().all(|r| r[8] == "1" && r[10].parse::<f64>().is_ok()), "{of_rrt:?}");
     let infeasible: Vec<&Vec<String>> = rows.iter().filter(|r| r[1] == "infeasible intervals").collect();
     assert_eq!(infeasible.len(), 6);
     // The paper's cells follow its E: Case 1 proposed E = 1 → 0; random E = 0.55 → ≥ 1;
@@ -78,7 +84,8 @@ fn reproduce_table2_fills_every_column_and_takes_the_papers_cells_from_data() {
     assert_eq!(e6[7], "–", "Case 6's complete is blank in the paper, not nan");
     assert!(!md.contains("nan"), "{md}");
     let csv = std::fs::read_to_string(out.join("table2.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 6 * 4);
+    assert_eq!(csv.lines().count(), 1 + 6 * 6);
+    assert!(csv.lines().next().unwrap().ends_with(",paper_e,paper_d,rrt_d_ratio"));
     assert!(out.join("figures/table2.svg").is_file());
 }
 

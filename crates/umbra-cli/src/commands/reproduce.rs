@@ -50,6 +50,10 @@ pub struct ReproduceArgs {
     /// Search nodes per interval for `complete`.
     #[arg(long, default_value_t = 1_000_000)]
     pub budget_nodes: u64,
+    /// Search nodes per interval for `complete-certified` in Table II (every case; it flies
+    /// `--runs` runs, warm-started from `rrt`).
+    #[arg(long, default_value_t = 200_000)]
+    pub certified_budget_nodes: u64,
     /// Runs per point of Table III (timing; run one after another, so they do not compete).
     #[arg(long, default_value_t = 3)]
     pub timing_runs: usize,
@@ -114,7 +118,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     }
     let mut md = format!(
         "# Umbra beside Huang, Savkin & Ni (2021)\n\nPaper figures: {}, transcribed in `data/paper/huang-savkin-ni-2021.toml`. \
-         Umbra's: this run, on {}.\n\nRegenerate with `umbra reproduce {} --runs {} --complete-runs {} --timing-runs {} --budget-nodes {}`. \
+         Umbra's: this run, on {}.\n\nRegenerate with `umbra reproduce {} --runs {} --complete-runs {} --timing-runs {} --budget-nodes {} --certified-budget-nodes {}`. \
          Run r of a planner uses seed (scenario seed + r). Numbers are also in the CSV files beside this report.\n\n",
         paper.source,
         super::machine(),
@@ -122,7 +126,8 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         args.runs,
         args.complete_runs,
         args.timing_runs,
-        args.budget_nodes
+        args.budget_nodes,
+        args.certified_budget_nodes
     );
     for s in &sections {
         md += &s.markdown;
@@ -185,9 +190,12 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
     let mut md = String::from(
         "## Table II — eavesdropping E and disguise D\n\nE and D are means ± 95% CI across runs (– where fewer than 2 runs leave the interval undefined). \
          `complete` is exact branch-and-bound within its node budget: *proven* counts the intervals whose optimum it proved, *gap* is the largest bound − objective.\n\n\
-         The last Umbra column is `rrt`, Umbra's recursively feasible planner (not in the paper). The paper reports no interval counts: its infeasible-interval cells \
+         The last Umbra columns are not in the paper: `rrt`, Umbra's recursively feasible planner; `random-walk`, random flight as the paper's reference [17] states it \
+         (a uniformly random heading each slot, not bound by the turn rate, so the evaluator counts its turns as dynamics violations); and `complete-certified`, \
+         `complete`'s exact search constrained to end on `rrt`'s certified loiter circles, warm-started from `rrt`, within its own node budget (same on every case), \
+         flown as many runs as the fast planners. *D(rrt) ÷ D* divides `rrt`'s D by each Umbra planner's. The paper reports no interval counts: its infeasible-interval cells \
          are what its E implies (E = 1: no interval broke (10); E < 1: at least one did; – where it gives no E).\n\n\
-         | case | metric | rrt-paper | random | complete | paper: proposed | paper: random | paper: complete | Umbra rrt |\n|---|---|---|---|---|---|---|---|---|\n",
+         | case | metric | rrt-paper | random | complete | paper: proposed | paper: random | paper: complete | Umbra rrt | Umbra random-walk | Umbra complete-certified |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
@@ -204,6 +212,7 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         "max_gap",
         "paper_e",
         "paper_d",
+        "rrt_d_ratio",
     ])?;
     let mut t2_points = Vec::new();
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
@@ -212,7 +221,7 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
         let case = with_budget(case, args);
         let fast = runs(
             &case,
-            &[PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Rrt],
+            &[PlannerKind::RrtPaper, PlannerKind::Random, PlannerKind::Rrt, PlannerKind::RandomWalk],
             args.runs,
             args.jobs,
             &format!("table2 {}", case.name),
@@ -224,13 +233,31 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             args.jobs,
             &format!("table2 {} complete", case.name),
         )?;
-        // Columns: the paper's three methods in its order, then rrt.
+        let mut certified_case = case.clone();
+        certified_case.planner.budget_nodes = args.certified_budget_nodes;
+        let certified = runs(
+            &certified_case,
+            &[PlannerKind::CompleteCertified],
+            args.runs,
+            args.jobs,
+            &format!("table2 {} complete-certified", case.name),
+        )?;
+        // Columns: the paper's three methods in its order, then rrt, random-walk and
+        // complete-certified.
         let sums: Vec<PlannerSummary> = PaperMethod::ALL
             .iter()
             .map(|m| m.planner())
-            .chain([PlannerKind::Rrt])
-            .map(|kind| PlannerSummary::of(kind.name(), if kind == PlannerKind::Complete { &slow } else { &fast }))
+            .chain([PlannerKind::Rrt, PlannerKind::RandomWalk, PlannerKind::CompleteCertified])
+            .map(|kind| {
+                let results = match kind {
+                    PlannerKind::Complete => &slow,
+                    PlannerKind::CompleteCertified => &certified,
+                    _ => &fast,
+                };
+                PlannerSummary::of(kind.name(), results)
+            })
             .collect();
+        let rrt_d = sums[3].mean_disguise.mean;
         let published: Vec<(f64, f64)> = PaperMethod::ALL.iter().map(|m| p.of(*m, number)).collect();
         for (s, paper) in sums.iter().zip(published.iter().copied().chain(std::iter::repeat((f64::NAN, f64::NAN)))) {
             t2_points.push(stats::Table2Point {
@@ -254,6 +281,7 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
                 opt(s.max_gap),
                 paper.0.to_string(),
                 paper.1.to_string(),
+                (rrt_d / s.mean_disguise.mean).to_string(),
             ])?;
         }
         let cell = |s: &Summary| pm(s, 3);
@@ -264,10 +292,18 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             sums[2].intervals,
             sums[2].max_gap.map_or("–".into(), |g| format!("{g:.3}"))
         );
+        let certified_note = format!(
+            " ({} runs, {} nodes; proven {}/{}; gap ≤ {})",
+            sums[5].runs,
+            args.certified_budget_nodes,
+            sums[5].optimal_intervals,
+            sums[5].intervals,
+            sums[5].max_gap.map_or("–".into(), |g| format!("{g:.3}"))
+        );
         let [pp, pr, pc] = [published[0], published[1], published[2]];
         let _ = writeln!(
             md,
-            "| {number} | E | {} | {} | {}{} | {} | {} | {} | {} |",
+            "| {number} | E | {} | {} | {}{} | {} | {} | {} | {} | {} | {}{} |",
             cell(&sums[0].eavesdropping_ratio),
             cell(&sums[1].eavesdropping_ratio),
             cell(&sums[2].eavesdropping_ratio),
@@ -275,43 +311,62 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
             paper_num(pp.0, 2),
             paper_num(pr.0, 2),
             paper_num(pc.0, 2),
-            cell(&sums[3].eavesdropping_ratio)
+            cell(&sums[3].eavesdropping_ratio),
+            cell(&sums[4].eavesdropping_ratio),
+            cell(&sums[5].eavesdropping_ratio),
+            certified_note
         );
         let _ = writeln!(
             md,
-            "| | D | {} | {} | {} | {} | {} | {} | {} |",
+            "| | D | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             cell(&sums[0].mean_disguise),
             cell(&sums[1].mean_disguise),
             cell(&sums[2].mean_disguise),
             paper_num(pp.1, 2),
             paper_num(pr.1, 2),
             paper_num(pc.1, 2),
-            cell(&sums[3].mean_disguise)
+            cell(&sums[3].mean_disguise),
+            cell(&sums[4].mean_disguise),
+            cell(&sums[5].mean_disguise)
         );
         let ratio = |a: f64, b: f64| if a.is_nan() || b.is_nan() { "–".to_string() } else { format!("{:.3}", a / b) };
         let base = sums[0].mean_disguise.mean;
         let _ = writeln!(
             md,
-            "| | D ÷ D(proposed) | 1 | {} | {} | {} | {} | {} | {} |",
+            "| | D ÷ D(proposed) | 1 | {} | {} | {} | {} | {} | {} | {} | {} |",
             ratio(sums[1].mean_disguise.mean, base),
             ratio(sums[2].mean_disguise.mean, base),
             ratio(pp.1, pp.1),
             ratio(pr.1, pp.1),
             ratio(pc.1, pp.1),
-            ratio(sums[3].mean_disguise.mean, base)
+            ratio(sums[3].mean_disguise.mean, base),
+            ratio(sums[4].mean_disguise.mean, base),
+            ratio(sums[5].mean_disguise.mean, base)
+        );
+        let of_rrt = |s: &PlannerSummary| ratio(rrt_d, s.mean_disguise.mean);
+        let _ = writeln!(
+            md,
+            "| | D(rrt) ÷ D | {} | {} | {} | – | – | – | 1 | {} | {} |",
+            of_rrt(&sums[0]),
+            of_rrt(&sums[1]),
+            of_rrt(&sums[2]),
+            of_rrt(&sums[4]),
+            of_rrt(&sums[5])
         );
         let count = |s: &PlannerSummary| format!("{} of {}", s.infeasible_intervals, s.intervals);
         let implied = |m: PaperMethod| p.infeasible_intervals(m, number).unwrap_or("–");
         let _ = writeln!(
             md,
-            "| | infeasible intervals | {} | {} | {} | {} | {} | {} | {} |",
+            "| | infeasible intervals | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             count(&sums[0]),
             count(&sums[1]),
             count(&sums[2]),
             implied(PaperMethod::Proposed),
             implied(PaperMethod::Random),
             implied(PaperMethod::Complete),
-            count(&sums[3])
+            count(&sums[3]),
+            count(&sums[4]),
+            count(&sums[5])
         );
     }
     Ok(Section {

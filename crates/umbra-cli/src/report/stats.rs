@@ -564,7 +564,7 @@ pub struct Table2Point {
 /// Table II as a figure: E per case, and D relative to the proposed method (Umbra's
 /// rrt-paper, the paper's proposed), each beside the paper's numbers.
 pub fn table2_figure(points: &[Table2Point]) -> Result<Rendered> {
-    let planners = ["rrt-paper", "random", "complete", "rrt"];
+    let planners = ["rrt-paper", "random", "complete", "rrt", "random-walk", "complete-certified"];
     let paper_name = |p: &str| match p {
         "rrt-paper" => Some("proposed"),
         "random" => Some("random"),
