@@ -130,7 +130,11 @@ pub struct CompleteCertified {
 impl CompleteCertified {
     /// The planner for `scenario`, with `complete`'s budget keys; refuses what `complete` refuses.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
-        Ok(Self { plain: Complete::new(scenario)?, warm: Rrt::new(scenario)?, certified_turns: None })
+        Ok(Self {
+            plain: Complete::named(scenario, "complete-certified")?,
+            warm: Rrt::new(scenario)?,
+            certified_turns: None,
+        })
     }
 
     /// The deviation the certificate covers: `complete` plans for ideal execution, so 0.

@@ -62,6 +62,11 @@ pub struct Complete {
 impl Complete {
     /// The planner for `scenario`, with its budget from `[planner]`; validates the scenario.
     pub fn new(scenario: &Scenario) -> Result<Self, ScenarioError> {
+        Self::named(scenario, "complete")
+    }
+
+    /// [`Complete::new`], naming `planner` when it refuses the scenario.
+    fn named(scenario: &Scenario, planner: &str) -> Result<Self, ScenarioError> {
         let warm = RrtPaper::new(scenario)?;
         // Its bounds on (9) and (12) assume the nodes stand still.
         if let Some((j, n)) = scenario.nodes.iter().enumerate().find(|(_, n)| n.track.is_some()) {
@@ -71,7 +76,7 @@ impl Complete {
             };
             return Err(ScenarioError::new(
                 key,
-                format!("planner `complete` bounds (9) and (12) for stationary nodes only, and `{}` moves", n.name),
+                format!("planner `{planner}` bounds (9) and (12) for stationary nodes only, and `{}` moves", n.name),
             ));
         }
         let mut model = Model::planning(scenario);
