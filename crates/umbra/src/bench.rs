@@ -5,6 +5,7 @@
 //! nearest-neighbour work alone with a good general index: kiddo's k-d tree answering the
 //! same R queries, and taking the same inserts, as Algorithm 1's tree growth does.
 
+use crate::model::dynamics::{Kinematics, UavState};
 use crate::model::{Model, Point};
 use crate::plan::tree::{Cylinder, Tree, grow_paper};
 use crate::plan::{IntervalPlan, IntervalProblem, NearestIndex};
@@ -24,6 +25,56 @@ pub fn paper_tree(s: &Scenario, samples: usize) -> Tree {
     let m = Model::new(s);
     let mut rng = Streams::new(1).rng(Purpose::Tree, 0, 0);
     grow_paper(&m.kinematics[0], s.uavs[0].start, &m.nodes, samples, m.slots, &mut rng)
+}
+
+/// The UAV of Case 5 whose tree the OMPL peer benchmark (`benches/peers/`) grows: uav3,
+/// V = 20 m/s, U = 1 rad/s, W = 10 m/s, from (0, 250, 400) heading π/2, τ = 1 s, L = 15.
+pub const PEER_UAV: usize = 2;
+
+/// The tree problem of [`peer_tree`]: the root, the per-slot increments, the depth limit L
+/// and the sampling region.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TreeProblem {
+    /// The root state.
+    pub root: UavState,
+    /// V·τ, W·τ, U·τ and the altitude band.
+    pub kinematics: Kinematics,
+    /// τ, s.
+    pub slot_s: f64,
+    /// L: vertices this many slots deep are leaves.
+    pub slots: usize,
+    /// Where samples are drawn.
+    pub region: Cylinder,
+}
+
+impl TreeProblem {
+    /// The problem of UAV `uav` of `s` at its start; `None` when `s` has no such UAV.
+    pub fn of(s: &Scenario, uav: usize) -> Option<Self> {
+        let m = Model::new(s);
+        let kinematics = *m.kinematics.get(uav)?;
+        let root = s.uavs[uav].start;
+        Some(Self {
+            root,
+            kinematics,
+            slot_s: s.mission.slot_s,
+            slots: m.slots,
+            region: Cylinder::around(&root, &kinematics, m.slots),
+        })
+    }
+}
+
+/// Grows Algorithm 1's tree for UAV `uav` of `s` from its start (seed 1, interval 0) until it
+/// has `vertices` vertices, root included; `None` when `s` has no such UAV.
+///
+/// Without obstacles every sample of [`grow_paper`] grows exactly one vertex (the root stays
+/// in the index, so a nearest vertex always exists, and leaves are never in it), so this is
+/// `grow_paper` with R = `vertices` − 1 samples: R samples make R + 1 vertices. With
+/// obstacles a sample may grow nothing, and the tree may be smaller.
+pub fn tree_of_size(s: &Scenario, uav: usize, vertices: usize) -> Option<Tree> {
+    let m = Model::new(s);
+    let kin = m.kinematics.get(uav)?;
+    let mut rng = Streams::new(1).rng(Purpose::Tree, 0, uav);
+    Some(grow_paper(kin, s.uavs[uav].start, &m.nodes, vertices.saturating_sub(1), m.slots, &mut rng))
 }
 
 /// The nearest-neighbour work of [`paper_tree`]: per sample, the query point and the point
@@ -130,5 +181,19 @@ mod tests {
         assert_eq!(r.run_index(), parents);
         let (_, refused) = r.run_kiddo();
         assert!(refused < r.inserts(), "kiddo took most inserts");
+    }
+
+    #[test]
+    fn trees_of_a_size_have_that_many_vertices() {
+        let s = case(5);
+        for n in [1, 2, 500, 5000] {
+            assert_eq!(tree_of_size(&s, PEER_UAV, n).map(|t| t.len()), Some(n.max(1)));
+        }
+        // R samples grow R + 1 vertices.
+        assert_eq!(paper_tree(&s, 5000).len(), 5001);
+        assert!(tree_of_size(&s, 3, 10).is_none());
+        let p = TreeProblem::of(&s, PEER_UAV).unwrap();
+        assert_eq!((p.kinematics.step_m, p.kinematics.climb_m, p.kinematics.turn_rad), (20.0, 10.0, 1.0));
+        assert_eq!((p.region.radius_m, p.region.z_lo_m, p.region.z_hi_m, p.slots), (300.0, 250.0, 550.0, 15));
     }
 }

@@ -6,11 +6,13 @@
 //! depend on the thread count.
 
 pub mod fig3;
+pub mod frontier;
 pub mod generate;
 pub mod paper;
 pub mod shard;
 mod summary;
 
+pub use frontier::{FrontierPoint, frontier};
 pub use shard::Shard;
 pub use summary::{
     ContinuousSummary, PairedDifference, PlanMs, PlannerSummary, Summary, paired_difference, percentile, summarize,

@@ -1,0 +1,90 @@
+//! The quality–time frontier: one planner flown at several numbers of samples R, each point
+//! summarised as [`compare`](super::compare) summarises a planner (mean D and E with 95% CIs,
+//! plan time per interval).
+//!
+//! Every point flies the same runs (seeds `scenario seed + r`), so a point is exactly the row
+//! `umbra compare SCENARIO --planners NAME --runs RUNS --set planner.samples=R` prints.
+
+use super::{ExperimentError, ExperimentObserver, PlannerSummary, compare};
+use crate::scenario::{PlannerKind, Scenario};
+
+/// R of the paper's experiments (Section V).
+pub const PAPER_SAMPLES: usize = 5000;
+
+/// The R values `umbra bench` sweeps `rrt` over.
+pub const FRONTIER_SAMPLES: [usize; 5] = [250, 500, 1000, 2000, 5000];
+
+/// One point of a frontier: a planner at R samples per tree, over the experiment's runs.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct FrontierPoint {
+    /// The planner.
+    pub planner: String,
+    /// R (`planner.samples`).
+    pub samples: usize,
+    /// Whether R is the scenario's own `planner.samples`.
+    pub scenario_default: bool,
+    /// The runs' figures, as `umbra compare` reports them.
+    pub summary: PlannerSummary,
+}
+
+/// Flies `runs` runs of planner `kind` on `scenario` at each R of `samples`, in that order.
+///
+/// Each point is [`compare`] of `kind` alone on `scenario` with `planner.samples = R`, so its
+/// figures do not depend on the other points or on the thread count (plan times aside).
+pub fn frontier(
+    scenario: &Scenario,
+    kind: PlannerKind,
+    samples: &[usize],
+    runs: usize,
+    observer: &dyn ExperimentObserver,
+) -> Result<Vec<FrontierPoint>, ExperimentError> {
+    samples
+        .iter()
+        .map(|&r| {
+            let mut s = scenario.clone();
+            s.planner.samples = r;
+            let results = compare(&s, &[kind.into()], runs, observer)?;
+            Ok(FrontierPoint {
+                planner: kind.name().to_string(),
+                samples: r,
+                scenario_default: r == scenario.planner.samples,
+                summary: PlannerSummary::of(kind.name(), &results),
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::summarize;
+
+    fn small() -> Scenario {
+        let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).expect("shipped case 1");
+        s.mission.intervals = 2;
+        s
+    }
+
+    #[test]
+    fn a_point_is_compare_at_that_r() {
+        let s = small();
+        let points = frontier(&s, PlannerKind::RrtPaper, &[100, s.planner.samples], 2, &()).unwrap();
+        assert_eq!(points.len(), 2);
+        assert_eq!((points[0].samples, points[0].scenario_default), (100, false));
+        assert!(points[1].scenario_default);
+        let mut at = s.clone();
+        at.planner.samples = 100;
+        let runs = compare(&at, &[PlannerKind::RrtPaper.into()], 2, &()).unwrap();
+        let d: Vec<f64> = runs.iter().map(|r| r.evaluation.mean_disguise).collect();
+        assert_eq!(points[0].summary.mean_disguise, summarize(&d));
+        assert_eq!(points[0].summary.runs, 2);
+    }
+
+    #[test]
+    fn bad_r_and_runs_are_errors() {
+        let s = small();
+        assert!(matches!(frontier(&s, PlannerKind::Rrt, &[0], 1, &()), Err(ExperimentError::Scenario(_))));
+        assert!(matches!(frontier(&s, PlannerKind::Rrt, &[100], 0, &()), Err(ExperimentError::Runs { runs: 0 })));
+    }
+}
