@@ -4,7 +4,8 @@
 //!   and creates nothing.
 //! - `runs`: outputs of real runs, recomputed by the independent `tools/verify_run.py`,
 //!   byte-identical across repeats and thread counts.
-//! - `experiments`: compare, sweep and reproduce, and `--set` overrides.
+//! - `experiments`: compare, sweep and reproduce, `--set` overrides, and `bench`'s frontier
+//!   (equal to compare's rows).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -426,6 +427,65 @@ mod experiments {
         let json: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("compare.json")).unwrap()).unwrap();
         assert_eq!(json["planners"][0]["runs"], 4);
         assert!(json["planners"][0]["eavesdropping_ratio"]["ci95"].as_f64().unwrap() >= 0.0);
+    }
+
+    /// The cells of the Markdown table row of `text` that starts with `| first | second |`.
+    fn row(text: &str, first: &str, second: &str) -> Vec<String> {
+        let head = format!("| {first} | {second} |");
+        let line = text.lines().find(|l| l.starts_with(&head)).unwrap_or_else(|| panic!("no row {head} in\n{text}"));
+        line.trim_matches('|').split('|').map(|c| c.trim().to_string()).collect()
+    }
+
+    /// `umbra bench`'s frontier rows are `umbra compare`'s rows at the same R and runs.
+    #[test]
+    fn bench_frontier_rows_are_compare_rows() {
+        let dir = tempfile::tempdir().unwrap();
+        let json = dir.path().join("bench.json");
+        let o = umbra(&[
+            "bench",
+            "--quick",
+            "--frontier-samples",
+            "250,500",
+            "--runs",
+            "2",
+            "--json",
+            json.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = String::from_utf8(o.stdout).unwrap();
+        assert!(text.contains("frontier: 2 run(s) per row, seeds 1..=2"), "{text}");
+        let table: Vec<&str> =
+            text.lines().skip_while(|l| !l.starts_with("Frontier,")).filter(|l| l.starts_with('|')).collect();
+        assert_eq!(table.len(), 5, "{table:?}");
+        assert!(table[0].starts_with("| planner | R | D (mean ± 95% CI) | E (mean ± 95% CI) |"), "{}", table[0]);
+        for (line, head) in table[2..].iter().zip(["| rrt | 250 |", "| rrt | 500 |", "| rrt-paper | 5000 |"]) {
+            assert!(line.starts_with(head), "{line}");
+            assert_eq!(line.matches('|').count(), 8, "{line}");
+        }
+        assert!(table[4].ends_with("| the paper's R |"), "{}", table[4]);
+        let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        for key in ["machine", "threads", "quick", "rows", "floor_ms", "tree_growth_ms", "tree_to_floor"] {
+            assert!(report.get(key).is_some(), "{key}");
+        }
+        let frontier = report["frontier"].as_array().unwrap();
+        assert_eq!(frontier.len(), 3);
+        assert_eq!((report["frontier_runs"].as_u64(), report["frontier_first_seed"].as_u64()), (Some(2), Some(1)));
+        let c5 = repo("scenarios/paper/case5.toml");
+        for (k, r) in [250, 500].into_iter().enumerate() {
+            let out = dir.path().join(format!("compare-{r}"));
+            let set = format!("planner.samples={r}");
+            let args =
+                ["compare", c5.to_str().unwrap(), "--planners", "rrt", "--runs", "2", "--set", &set, "--jobs", "1"];
+            let o = umbra(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+            assert!(o.status.success(), "{}", stderr(&o));
+            let compared = row(&String::from_utf8(o.stdout).unwrap(), "rrt", "2");
+            let benched = row(&text, "rrt", &r.to_string());
+            // compare: planner, runs, E, D; bench: planner, R, D, E.
+            assert_eq!((&benched[2], &benched[3]), (&compared[3], &compared[2]), "R = {r}");
+            let d = frontier[k]["mean_disguise"]["mean"].as_f64().unwrap();
+            assert_eq!(format!("{d:.3}"), compared[3].split(' ').next().unwrap());
+            assert_eq!(frontier[k]["samples"], r);
+        }
     }
 
     #[test]
