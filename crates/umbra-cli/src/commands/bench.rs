@@ -19,7 +19,8 @@ use umbra::scenario::PlannerKind;
 /// Options of `bench`.
 #[derive(Args, Clone, Debug)]
 pub struct BenchArgs {
-    /// A short run (about half a minute): fewer repetitions, complete with a small budget.
+    /// A short run (6–10 s on a 2-core VM): fewer repetitions and frontier runs, complete with
+    /// a small budget.
     #[arg(long)]
     pub quick: bool,
     /// Also write every figure as JSON to this file.
