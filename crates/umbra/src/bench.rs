@@ -31,8 +31,8 @@ pub fn paper_tree(s: &Scenario, samples: usize) -> Tree {
 /// V = 20 m/s, U = 1 rad/s, W = 10 m/s, from (0, 250, 400) heading π/2, τ = 1 s, L = 15.
 pub const PEER_UAV: usize = 2;
 
-/// The tree problem of [`peer_tree`]: the root, the per-slot increments, the depth limit L
-/// and the sampling region.
+/// The problem [`tree_of_size`] grows a tree for: the root, the per-slot increments, the
+/// depth limit L and the sampling region.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TreeProblem {
     /// The root state.

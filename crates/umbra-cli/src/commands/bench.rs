@@ -38,7 +38,7 @@ pub struct BenchArgs {
     pub frontier_samples: Option<String>,
     /// Only time tree growth to this many vertices (root included) for the OMPL peer
     /// benchmark's problem (benches/peers/), and print it in a line-oriented form.
-    #[arg(long, value_name = "VERTICES")]
+    #[arg(long, value_name = "VERTICES", conflicts_with_all = ["quick", "json", "runs", "frontier_samples"])]
     pub tree: Option<usize>,
     /// Repetitions of `--tree` (median reported).
     #[arg(long, default_value_t = 31)]

@@ -1,5 +1,5 @@
 //! The quality–time frontier: one planner flown at several numbers of samples R, each point
-//! summarised as [`compare`](super::compare) summarises a planner (mean D and E with 95% CIs,
+//! summarised as [`compare`] summarises a planner (mean D and E with 95% CIs,
 //! plan time per interval).
 //!
 //! Every point flies the same runs (seeds `scenario seed + r`), so a point is exactly the row
