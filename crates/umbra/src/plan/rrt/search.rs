@@ -1,8 +1,9 @@
 //! The exact combination search over per-UAV candidates (item 4 of the [module docs](super)).
 
-use super::{CERT_SLACK, Cand, robust};
+use super::{Cand, robust};
+use crate::plan::certificate;
 use crate::model::Model;
-use crate::model::channel::{db_to_linear, linear_to_db};
+use crate::model::channel::db_to_linear;
 use crate::plan::candidates::{Candidate, Checks, meets_outage, score_checked, segment_separation_sq};
 
 /// The exact combination search over per-UAV candidates.
@@ -244,9 +245,7 @@ pub(super) fn pair_ok(model: &Model, ca: &Cand, cb: &Cand, certify: bool) -> boo
     let mut ok = segment_separation_sq(&ca.path, &cb.path) >= d_safe * d_safe; // (5), (11)
     if ok && certify {
         ok = match (&ca.loiter, &cb.loiter) {
-            (Some(la), Some(lb)) => {
-                la.min_separation_m(lb) >= d_safe + 2.0 * model.deviation_m + ca.sagitta_m + cb.sagitta_m + CERT_SLACK
-            }
+            (Some(la), Some(lb)) => certificate::circles_apart(model, la, ca.sagitta_m, lb, cb.sagitta_m),
             _ => false,
         };
     }
@@ -266,11 +265,7 @@ pub(super) fn combination_ok(model: &Model, picks: &[&Cand], thresholds_db: &[f6
     }
     !certify
         || (0..model.nodes.len()).all(|j| {
-            let f: f64 = picks.iter().map(|c| c.cert_snr[j]).sum();
-            linear_to_db(f) - cert_db >= CERT_SLACK // (10) on every circle point
-                && model.outage.is_none_or(|o| {
-                    let terms: Vec<f64> = picks.iter().map(|c| c.cert_snr[j]).collect();
-                    o.meets(&terms, cert_db + CERT_SLACK) // (O8) on every circle point
-                })
+            let terms: Vec<f64> = picks.iter().map(|c| c.cert_snr[j]).collect();
+            certificate::node_hears(model, cert_db, &terms) // (10), (O8) on every circle point
         })
 }
