@@ -37,10 +37,9 @@ pub fn fast_angle(uav: &Point, node: &Point) -> f64 {
     let dy = uav[1] - node[1];
     let dz = uav[2] - node[2];
     let r = (dy * dy + dz * dz).sqrt();
-    let (a, b) = (r.min(dx.abs()), r.max(dx.abs()));
-    if b == 0.0 {
-        return 0.0;
-    }
+    let ax = dx.abs();
+    // Branch-free, so that loops over nodes vectorise; both zero gives 0 as angle() does.
+    let (a, b) = (r.min(ax), r.max(ax).max(f64::MIN_POSITIVE));
     let x = a / b;
     let x2 = x * x;
     let p = 0.0028662257 * x2 - 0.0161657367;
@@ -52,7 +51,7 @@ pub fn fast_angle(uav: &Point, node: &Point) -> f64 {
     let p = p * x2 - 0.3333314528;
     let p = p * x2 + 1.0;
     let t = x * p; // atan(a / b) ∈ [0, π/4]
-    let t = if r > dx.abs() { std::f64::consts::FRAC_PI_2 - t } else { t }; // atan(r / |dx|)
+    let t = if r > ax { std::f64::consts::FRAC_PI_2 - t } else { t }; // atan(r / |dx|)
     if dx < 0.0 { std::f64::consts::PI - t } else { t }
 }
 

@@ -250,7 +250,7 @@ impl PlannerParams {
     /// Default of `rrt_samples`.
     pub const DEFAULT_RRT_SAMPLES: usize = 250;
     /// Default of `polish`.
-    pub const DEFAULT_POLISH: u32 = 0;
+    pub const DEFAULT_POLISH: u32 = 2;
 }
 
 /// How a mission flies its plans ([`crate::execution`]).

@@ -3,7 +3,8 @@
 //! The combination search picks the best combination among the trees' candidates; the best
 //! path near a candidate is often better still. A pass tries, for each UAV in team order and
 //! each slot in order, every other control of (13) at that slot (the rest of the sequence
-//! kept, so the path from that slot on turns with it), and keeps the first change that raises
+//! kept, so the path from that slot on turns with it) and the swap of that slot's control with
+//! the next one's, and keeps the first change that raises
 //! the UAV's (9) term while the whole combination still meets every check the search applies
 //! ((10)–(12) at every instant, obstacles, the outage criterion, and, for a certified plan,
 //! the terminal certificate). Passes repeat until one improves nothing or `polish` passes are
@@ -23,9 +24,25 @@ use crate::plan::candidates::{Candidate, objective_of};
 /// A change must raise (9) by this much (relative) to count: far above rounding.
 const MIN_GAIN: f64 = 1e-9;
 
+/// What every change of one UAV in one pass is judged against.
+struct Context<'a> {
+    i: usize,
+    start: &'a UavState,
+    thresholds: &'a [f64],
+    cert_db: f64,
+    certify: bool,
+    /// Linear (10) thresholds per (slot, node) and on the circles, with a relative slack:
+    /// screens only, the final checks are exact.
+    plan_min: &'a [f64],
+    cert_min: f64,
+    /// The other UAVs' SNR terms summed, per (slot, node) and per node on their circles.
+    others_snr: Vec<f64>,
+    others_cert: Vec<f64>,
+}
+
 impl Rrt {
     /// Improves `picks` (a feasible combination, certified when `certify`) by up to `passes`
-    /// passes of single-control changes.
+    /// passes of changes ([`changes`]).
     pub(super) fn polish(
         &self,
         picks: &mut [Cand],
@@ -41,11 +58,12 @@ impl Rrt {
         let plan_min: Vec<f64> =
             thresholds.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, nodes)).collect();
         let cert_min = db_to_linear(cert_db) * slack;
-        let d_min_of = |i: usize| m.mean_distance_min_m[i];
+        // Per UAV, after a scan that changed nothing: the changes that passed the screen, with
+        // their paths.
+        let mut pending: Vec<Option<Vec<(usize, usize, Candidate)>>> = vec![None; n];
         for _ in 0..passes {
             let mut improved = false;
             for i in 0..n {
-                // The other UAVs' SNR sums: the new path must make up the rest of (10).
                 let others = |f: fn(&Cand) -> &[f64], len: usize| -> Vec<f64> {
                     let mut sum = vec![0.0; len];
                     for c in picks.iter().enumerate().filter(|(h, _)| *h != i).map(|(_, c)| c) {
@@ -53,86 +71,155 @@ impl Rrt {
                     }
                     sum
                 };
-                let others_snr = others(|c| &c.path.snr_low, plan_min.len());
-                let others_cert = others(|c| &c.cert_snr, nodes);
-                let kin = &m.kinematics[i];
-                let start = &starts[i];
+                let ctx = Context {
+                    i,
+                    start: &starts[i],
+                    thresholds,
+                    cert_db,
+                    certify,
+                    plan_min: &plan_min,
+                    cert_min,
+                    others_snr: others(|c| &c.path.snr_low, plan_min.len()),
+                    others_cert: others(|c| &c.cert_snr, nodes),
+                };
                 let slots = picks[i].path.controls.len();
-                let mut terms = Terms::of(m, start, &picks[i].path.states);
-                for l in 0..slots {
-                    for control in Control::ALL {
-                        if control == picks[i].path.controls[l] {
-                            continue;
+                // Screening depends on this UAV's path alone: when it has not changed since its
+                // last scan, only the changes that passed the screen then can pass now.
+                let mut resume = (0, 0);
+                let mut pending_tries: Option<Vec<Vec<Control>>> = None;
+                if let Some(list) = pending[i].take() {
+                    let mut kept = Vec::with_capacity(list.len());
+                    let mut taken = None;
+                    for (l, k, path) in list {
+                        if taken.is_some() {
+                            break;
                         }
-                        // (13) from slot l on; a step out of the altitude band ends the try.
-                        let from = if l == 0 { *start } else { picks[i].path.states[l - 1] };
-                        let mut tail = Vec::with_capacity(slots - l);
-                        let mut s = from;
-                        for c in std::iter::once(&control).chain(&picks[i].path.controls[l + 1..]) {
-                            match kin.step(&s, *c) {
-                                Some(next) => s = next,
-                                None => break,
+                        match self.couple(picks, &ctx, path.clone()) {
+                            Some(c) => {
+                                pending_tries = Some(changes(&picks[i].path.controls, l).collect());
+                                picks[i] = self.exact(c, i, &starts[i]);
+                                taken = Some((l, k + 1));
                             }
-                            tail.push(s);
+                            None => kept.push((l, k, path)),
                         }
-                        if tail.len() < slots - l {
+                    }
+                    match taken {
+                        None => {
+                            pending[i] = Some(kept);
                             continue;
                         }
-                        // (9) and (12) from the prefix sums: only the changed slots cost anything.
-                        let (estimate, margin_m) = terms.with_tail(m, l, &tail, d_min_of(i));
-                        let current = picks[i].path.objective;
-                        let gain = MIN_GAIN * current.abs().max(1.0);
-                        // The estimate's angles are fast_angle's: each |Δα| within 2ε.
-                        let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (slots * nodes) as f64 / d_min_of(i);
-                        if estimate + tolerance <= current + gain || margin_m < -1e-9 {
-                            continue;
-                        }
-                        let mut controls = picks[i].path.controls.clone();
-                        controls[l] = control;
-                        let states: Vec<UavState> = picks[i].path.states[..l].iter().copied().chain(tail).collect();
-                        let points: Vec<Point> =
-                            std::iter::once(start.position_m).chain(states.iter().map(|s| s.position_m)).collect();
-                        let objective = objective_of(m, i, &points); // (9)
-                        if objective <= current + gain {
-                            continue;
-                        }
-                        let path = Candidate::with_objective(m, i, start, states, controls, objective);
-                        if path.mean_distance_margin_m < 0.0 // (12)
-                            || !path.obstacle_clear
-                            || path.snr_low.iter().zip(&others_snr).zip(&plan_min).any(|((s, o), min)| s + o < *min)
-                        {
-                            continue;
-                        }
-                        let keep = picks[i].loiter.map_or(Choice::Minus, |l| l.turn);
-                        let other = if keep == Choice::Minus { Choice::Plus } else { Choice::Minus };
-                        for turn in [keep, other] {
-                            let cand = self.cand(i, start, path.clone(), turn);
-                            if certify
-                                && !(cand.loiter.is_some()
-                                    && cand.cert_distance_ok
-                                    && cand.cert_snr.iter().zip(&others_cert).all(|(s, o)| s + o >= cert_min))
-                            {
-                                continue;
-                            }
-                            if !(0..n).filter(|h| *h != i).all(|h| pair_ok(m, &cand, &picks[h], certify)) {
-                                continue;
-                            }
-                            let trial: Vec<&Cand> =
-                                (0..n).map(|h| if h == i { &cand } else { &picks[h] }).collect();
-                            if combination_ok(m, &trial, thresholds, cert_db, certify) {
-                                picks[i] = cand;
-                                terms = Terms::of(m, start, &picks[i].path.states);
-                                improved = true;
-                                break;
-                            }
+                        Some(at) => {
+                            improved = true;
+                            resume = at;
                         }
                     }
                 }
+                let mut terms = Terms::of(m, &starts[i], &picks[i].path.states);
+                let mut passed = Vec::new();
+                let mut accepted = false;
+                for l in resume.0..slots {
+                    // Tried in order; after one is taken, the rest are tried on the new path.
+                    let tries: Vec<Vec<Control>> = match (l == resume.0, resume.1) {
+                        (true, k) if k > 0 => pending_tries.take().unwrap_or_default(),
+                        _ => changes(&picks[i].path.controls, l).collect(),
+                    };
+                    let first = if l == resume.0 { resume.1 } else { 0 };
+                    for (k, change) in tries.iter().enumerate().skip(first) {
+                        let Some(path) = self.screen(&picks[i], &mut terms, &ctx, l, change) else { continue };
+                        match self.couple(picks, &ctx, path.clone()) {
+                            Some(c) => {
+                                picks[i] = self.exact(c, i, &starts[i]);
+                                terms = Terms::of(m, &starts[i], &picks[i].path.states);
+                                improved = true;
+                                accepted = true;
+                            }
+                            None => passed.push((l, k, path)),
+                        }
+                    }
+                }
+                pending[i] = (!accepted).then_some(passed);
             }
             if !improved {
                 break;
             }
         }
+    }
+
+    /// The screen, which depends on UAV `ctx.i`'s path alone: its path with `change` flown
+    /// from slot l, if that raises its (9) term and keeps (12) and clear of obstacles.
+    fn screen(&self, cur: &Cand, terms: &mut Terms, ctx: &Context<'_>, l: usize, change: &[Control]) -> Option<Candidate> {
+        let m = &self.model;
+        let (i, start) = (ctx.i, ctx.start);
+        let slots = cur.path.controls.len();
+        if cur.path.controls[l..].starts_with(change) {
+            return None; // what an accepted change at this slot already flies
+        }
+        // (13) from slot l on; a step out of the altitude band ends the try.
+        let kin = &m.kinematics[i];
+        let mut tail = Vec::with_capacity(slots - l);
+        let mut s = if l == 0 { *start } else { cur.path.states[l - 1] };
+        for c in change.iter().chain(&cur.path.controls[l + change.len()..]) {
+            s = kin.step(&s, *c)?;
+            tail.push(s);
+        }
+        // (9) and (12) from the prefix sums: only the changed slots cost anything.
+        let d_min = m.mean_distance_min_m[i];
+        let (estimate, margin_m) = terms.with_tail(m, l, &tail, d_min);
+        let current = cur.path.objective;
+        let gain = MIN_GAIN * current.abs().max(1.0);
+        // The estimate's angles are fast_angle's: each |Δα| within 2ε.
+        let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (slots * m.nodes.len()) as f64 / d_min;
+        if estimate + tolerance <= current + gain || margin_m < -1e-9 {
+            return None;
+        }
+        let mut controls = cur.path.controls.clone();
+        controls[l..l + change.len()].copy_from_slice(change);
+        let states: Vec<UavState> = cur.path.states[..l].iter().copied().chain(tail).collect();
+        // Only an estimate within the tolerance of the bar needs the exact (9) to decide; a
+        // path that is taken gets its exact (9) then ([`exact`]).
+        let objective = if estimate - tolerance > current + gain {
+            estimate
+        } else {
+            let objective = objective_of(m, i, &points_of(start, &states)); // (9)
+            if objective <= current + gain {
+                return None;
+            }
+            objective
+        };
+        let path = Candidate::with_objective(m, i, start, states, controls, objective);
+        (path.mean_distance_margin_m >= 0.0 && path.obstacle_clear).then_some(path) // (12)
+    }
+
+    /// `c` with its exact (9) term.
+    fn exact(&self, mut c: Cand, i: usize, start: &UavState) -> Cand {
+        c.path.objective = objective_of(&self.model, i, &points_of(start, &c.path.states)); // (9)
+        c
+    }
+
+    /// The checks that couple UAV `ctx.i` to the team: `path` with one of its two terminal
+    /// circles, if the combination with it passes every check the search applies.
+    fn couple(&self, picks: &[Cand], ctx: &Context<'_>, path: Candidate) -> Option<Cand> {
+        let m = &self.model;
+        let i = ctx.i;
+        if path.snr_low.iter().zip(&ctx.others_snr).zip(ctx.plan_min).any(|((s, o), min)| s + o < *min) {
+            return None; // (10), screened
+        }
+        let keep = picks[i].loiter.map_or(Choice::Minus, |l| l.turn);
+        let other = if keep == Choice::Minus { Choice::Plus } else { Choice::Minus };
+        [keep, other].into_iter().find_map(|turn| {
+            let cand = self.cand(i, ctx.start, path.clone(), turn);
+            let circle_ok = !ctx.certify
+                || (cand.loiter.is_some()
+                    && cand.cert_distance_ok
+                    && cand.cert_snr.iter().zip(&ctx.others_cert).all(|(s, o)| s + o >= ctx.cert_min));
+            let ok = circle_ok
+                && (0..picks.len()).filter(|h| *h != i).all(|h| pair_ok(m, &cand, &picks[h], ctx.certify))
+                && {
+                    let trial: Vec<&Cand> = (0..picks.len()).map(|h| if h == i { &cand } else { &picks[h] }).collect();
+                    combination_ok(m, &trial, ctx.thresholds, ctx.cert_db, ctx.certify)
+                };
+            ok.then_some(cand)
+        })
     }
 }
 
@@ -147,6 +234,8 @@ struct Terms {
     /// Σ over points 1..=k of d_kj, index k·M + j.
     distances: Vec<f64>,
     rho: f64,
+    /// Room for [`Terms::with_tail`]'s per-node sums.
+    scratch: Vec<f64>,
 }
 
 impl Terms {
@@ -157,6 +246,7 @@ impl Terms {
             changes: vec![0.0; states.len() + 1],
             distances: vec![0.0; (states.len() + 1) * nodes],
             rho: m.deviation_m,
+            scratch: Vec::with_capacity(4 * nodes),
         };
         t.bearings.extend(m.nodes_at(0).iter().map(|q| quick_bearing(&start.position_m, q)));
         for (k, s) in states.iter().enumerate().map(|(k, s)| (k + 1, s)) {
@@ -174,27 +264,57 @@ impl Terms {
 
     /// The (9) term (within the tolerance of [`fast_angle`]) and the (12) margin of the path
     /// that keeps points 0..=l and then flies `tail` (points l + 1 onwards).
-    fn with_tail(&self, m: &crate::model::Model, l: usize, tail: &[UavState], d_min: f64) -> (f64, f64) {
+    fn with_tail(&mut self, m: &crate::model::Model, l: usize, tail: &[UavState], d_min: f64) -> (f64, f64) {
         let nodes = m.nodes.len();
-        let mut change = self.changes[l];
-        let mut prev: Vec<(f64, f64)> = self.bearings[l * nodes..(l + 1) * nodes].to_vec();
-        let mut dist: Vec<f64> = self.distances[l * nodes..(l + 1) * nodes].to_vec();
+        // Per node: the last angle and distance, the running (9) change and distance sum, kept
+        // apart so that the loop over nodes has no dependence from one node to the next.
+        self.scratch.clear();
+        self.scratch.resize(4 * nodes, 0.0);
+        let (alpha, rest) = self.scratch.split_at_mut(nodes);
+        let (dist, rest) = rest.split_at_mut(nodes);
+        let (change, sum) = rest.split_at_mut(nodes);
+        for (j, b) in self.bearings[l * nodes..(l + 1) * nodes].iter().enumerate() {
+            (alpha[j], dist[j]) = *b;
+        }
+        sum.copy_from_slice(&self.distances[l * nodes..(l + 1) * nodes]);
         for (k, s) in tail.iter().enumerate().map(|(k, s)| (l + 1 + k, s)) {
-            for (j, q) in m.nodes_at(k).iter().enumerate() {
-                let b = quick_bearing(&s.position_m, q);
-                change += slot_change(m.eta, prev[j], b);
-                dist[j] += b.1;
-                prev[j] = b;
+            let p = s.position_m;
+            let at = m.nodes_at(k);
+            for j in 0..nodes {
+                let a = fast_angle(&p, &at[j]);
+                let d = distance(&p, &at[j]);
+                change[j] += m.eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
+                sum[j] += d;
+                alpha[j] = a;
+                dist[j] = d;
             }
         }
         let slots = (l + tail.len()) as f64;
-        let margin = dist.iter().map(|d| d / slots - self.rho - d_min).fold(f64::INFINITY, f64::min); // (12)
-        (change / d_min, margin) // (9)
+        let margin = sum.iter().map(|d| d / slots - self.rho - d_min).fold(f64::INFINITY, f64::min); // (12)
+        ((self.changes[l] + change.iter().sum::<f64>()) / d_min, margin) // (9)
     }
+}
+
+/// The start, then one point per slot.
+fn points_of(start: &UavState, states: &[UavState]) -> Vec<Point> {
+    std::iter::once(start.position_m).chain(states.iter().map(|s| s.position_m)).collect()
 }
 
 /// (α, d) with α by [`fast_angle`].
 #[inline]
 fn quick_bearing(p: &Point, q: &Point) -> (f64, f64) {
     (fast_angle(p, q), distance(p, q))
+}
+
+/// The changes tried at slot l of `controls`: every other control of (13) at slot l alone, then
+/// the control of slot l swapped with that of slot l + d for d = 1, 2, 3 (which keeps the
+/// heading and altitude after both).
+fn changes(controls: &[Control], l: usize) -> impl Iterator<Item = Vec<Control>> + '_ {
+    let single = Control::ALL.into_iter().filter(move |c| *c != controls[l]).map(|c| vec![c]);
+    let swaps = (1..=3).filter(move |d| l + d < controls.len() && controls[l] != controls[l + d]).map(move |d| {
+        let mut w = controls[l..=l + d].to_vec();
+        w.swap(0, d);
+        w
+    });
+    single.chain(swaps)
 }

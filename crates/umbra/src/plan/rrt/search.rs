@@ -3,8 +3,10 @@
 use super::{Cand, robust};
 use crate::plan::certificate;
 use crate::model::Model;
-use crate::model::channel::db_to_linear;
-use crate::plan::candidates::{Candidate, Checks, meets_outage, score_checked, segment_separation_sq};
+use crate::model::channel::{db_to_linear, linear_to_db};
+use crate::plan::candidates::{Candidate, meets_outage, segment_separation_sq};
+#[cfg(doc)]
+use crate::plan::candidates::score_checked;
 
 /// The exact combination search over per-UAV candidates.
 pub(super) struct CombinationSearch<'a> {
@@ -252,15 +254,14 @@ pub(super) fn pair_ok(model: &Model, ca: &Cand, cb: &Cand, certify: bool) -> boo
     ok
 }
 
-/// The exact checks of a whole combination (one candidate per UAV, in team order): (10) and
-/// (11) at every instant, the outage criterion, and, when certifying, (10) on every point of
-/// the terminal circles. (12), obstacles and the pair checks of the circles are per candidate
-/// or per pair ([`CombinationSearch`] checks them as it goes).
+/// The exact checks of a whole combination (one candidate per UAV, in team order) that are not
+/// per candidate or per pair: (10) at every instant, the outage criterion, and, when
+/// certifying, (10) on every point of the terminal circles. Callers check (11) for every pair
+/// ([`pair_ok`], the closest approach over each segment, slot instants included) and (12) and
+/// obstacles for every candidate.
 pub(super) fn combination_ok(model: &Model, picks: &[&Cand], thresholds_db: &[f64], cert_db: f64, certify: bool) -> bool {
     let paths: Vec<&Candidate> = picks.iter().map(|c| &c.path).collect();
-    if !score_checked(model, thresholds_db, &paths, Checks::CONTINUOUS).is_feasible()
-        || !meets_outage(model, thresholds_db, &paths)
-    {
+    if !eavesdrops(model, thresholds_db, &paths) || !meets_outage(model, thresholds_db, &paths) {
         return false;
     }
     !certify
@@ -268,4 +269,22 @@ pub(super) fn combination_ok(model: &Model, picks: &[&Cand], thresholds_db: &[f6
             let terms: Vec<f64> = picks.iter().map(|c| c.cert_snr[j]).collect();
             certificate::node_hears(model, cert_db, &terms) // (10), (O8) on every circle point
         })
+}
+
+/// (10) at every instant: the sum of the terms bounding each UAV's SNR over each slot
+/// (`snr_low`, which is at most its terms at the slot's ends) reaches C, judged in dB as
+/// [`score_checked`] judges it. Far from the threshold the linear sum decides alone.
+pub(super) fn eavesdrops(model: &Model, thresholds_db: &[f64], paths: &[&Candidate]) -> bool {
+    let m = model.nodes.len();
+    // Summed in team order, one UAV after another: the same sums as UAV by UAV per entry.
+    let mut f = vec![0.0; thresholds_db.len() * m];
+    for p in paths {
+        f.iter_mut().zip(&p.snr_low).for_each(|(f, s)| *f += s); // (3) bounded over the slot
+    }
+    thresholds_db.iter().enumerate().all(|(l, c_db)| {
+        let c = db_to_linear(*c_db);
+        f[l * m..(l + 1) * m]
+            .iter()
+            .all(|&f| f > c * (1.0 + 1e-9) || (f >= c * (1.0 - 1e-9) && linear_to_db(f) - c_db >= 0.0)) // (4), (10)
+    })
 }
