@@ -473,7 +473,7 @@ mod experiments {
         let c5 = repo("scenarios/paper/case5.toml");
         for (k, r) in [250, 500].into_iter().enumerate() {
             let out = dir.path().join(format!("compare-{r}"));
-            let set = format!("planner.samples={r}");
+            let set = format!("planner.rrt_samples={r}");
             let args =
                 ["compare", c5.to_str().unwrap(), "--planners", "rrt", "--runs", "2", "--set", &set, "--jobs", "1"];
             let o = umbra(&[&args[..], &["--out", out.to_str().unwrap()]].concat());

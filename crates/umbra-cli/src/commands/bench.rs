@@ -76,7 +76,7 @@ struct Report {
 struct FrontierRow {
     planner: String,
     samples: usize,
-    /// R is rrt's default (the shipped Case 5's `planner.samples`).
+    /// R is the planner's default in the shipped Case 5 (`planner.rrt_samples` for rrt).
     default_samples: bool,
     runs: usize,
     mean_disguise: Summary,
@@ -275,7 +275,8 @@ fn print_frontier(report: &Report) {
     let last = umbra::experiment::run_seed(first, runs - 1);
     outln!(
         "\nFrontier, {FRONTIER_SCENARIO}: {runs} run(s) per row, seeds {first}..={last} (scenario seed + r); a row is \
-         `umbra compare {FRONTIER_SCENARIO} --planners PLANNER --runs {runs} --set planner.samples=R`\n"
+         `umbra compare {FRONTIER_SCENARIO} --planners PLANNER --runs {runs} --set KEY=R`, KEY \
+         planner.rrt_samples for rrt and planner.samples for rrt-paper\n"
     );
     outln!(
         "| planner | R | D (mean ± 95% CI) | E (mean ± 95% CI) | median plan ms per interval | infeasible intervals | |"

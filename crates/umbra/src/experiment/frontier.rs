@@ -3,7 +3,8 @@
 //! plan time per interval).
 //!
 //! Every point flies the same runs (seeds `scenario seed + r`), so a point is exactly the row
-//! `umbra compare SCENARIO --planners NAME --runs RUNS --set planner.samples=R` prints.
+//! `umbra compare SCENARIO --planners NAME --runs RUNS --set KEY=R` prints, with KEY the
+//! planner's own R ([`samples_key`]).
 
 use super::{ExperimentError, ExperimentObserver, PlannerSummary, compare};
 use crate::scenario::{PlannerKind, Scenario};
@@ -20,17 +21,34 @@ pub const FRONTIER_SAMPLES: [usize; 5] = [250, 500, 1000, 2000, 5000];
 pub struct FrontierPoint {
     /// The planner.
     pub planner: String,
-    /// R (`planner.samples`).
+    /// R (the planner's [`samples_key`]).
     pub samples: usize,
-    /// Whether R is the scenario's own `planner.samples`.
+    /// Whether R is the scenario's own R for the planner.
     pub scenario_default: bool,
     /// The runs' figures, as `umbra compare` reports them.
     pub summary: PlannerSummary,
 }
 
+/// The key of a planner's samples per tree: `planner.rrt_samples` for `rrt`, `planner.samples`
+/// (Algorithm 1's R) for every other.
+pub fn samples_key(kind: PlannerKind) -> &'static str {
+    match kind {
+        PlannerKind::Rrt => "planner.rrt_samples",
+        _ => "planner.samples",
+    }
+}
+
+/// The planner's samples per tree in `s`.
+fn samples_of(s: &Scenario, kind: PlannerKind) -> usize {
+    match kind {
+        PlannerKind::Rrt => s.planner.rrt_samples,
+        _ => s.planner.samples,
+    }
+}
+
 /// Flies `runs` runs of planner `kind` on `scenario` at each R of `samples`, in that order.
 ///
-/// Each point is [`compare`] of `kind` alone on `scenario` with `planner.samples = R`, so its
+/// Each point is [`compare`] of `kind` alone on `scenario` with its R set ([`samples_key`]), so its
 /// figures do not depend on the other points or on the thread count (plan times aside).
 pub fn frontier(
     scenario: &Scenario,
@@ -43,12 +61,15 @@ pub fn frontier(
         .iter()
         .map(|&r| {
             let mut s = scenario.clone();
-            s.planner.samples = r;
+            match kind {
+                PlannerKind::Rrt => s.planner.rrt_samples = r,
+                _ => s.planner.samples = r,
+            }
             let results = compare(&s, &[kind.into()], runs, observer)?;
             Ok(FrontierPoint {
                 planner: kind.name().to_string(),
                 samples: r,
-                scenario_default: r == scenario.planner.samples,
+                scenario_default: r == samples_of(scenario, kind),
                 summary: PlannerSummary::of(kind.name(), &results),
             })
         })

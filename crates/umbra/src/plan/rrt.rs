@@ -44,12 +44,12 @@ use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 use rayon::prelude::*;
 
-pub mod robust;
 mod polish;
+pub mod robust;
 mod search;
 
-use search::CombinationSearch;
 pub use robust::TeamMemory;
+use search::CombinationSearch;
 
 /// Recursively feasible RRT planner. See the [module docs](self).
 #[derive(Clone, Debug)]
@@ -357,7 +357,6 @@ fn grow(
     tree
 }
 
-
 /// One interval's candidate paths per UAV: what tree growth and path selection produce and
 /// the combination search consumes.
 #[derive(Clone, Debug)]
@@ -604,7 +603,7 @@ mod tests {
         let mut s = case(crate::scenarios::CASE5);
         s.mission.intervals = 5;
         s.planner.search_nodes = 1;
-        s.planner.samples = 300;
+        s.planner.rrt_samples = 300;
         s.mission.seed = 4;
         let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
         assert!(
@@ -646,7 +645,7 @@ mod tests {
     fn large_team(n: usize) -> (Rrt, RrtCandidates, Vec<f64>, f64) {
         let case6 = case(crate::scenarios::CASE6);
         let mut s = crate::experiment::generate::variant(&case6, Some(n), None).unwrap();
-        s.planner.samples = 200;
+        s.planner.rrt_samples = 200;
         let rrt = Rrt::new(&s).unwrap();
         let start = s.start_states();
         let problem = IntervalProblem::new(&s, &start, 0);
@@ -703,10 +702,12 @@ mod tests {
 
     #[test]
     fn rrt_reset_forgets_the_last_missions_certified_turns() {
-        // Case 2 with a one-candidate search budget: every plan is the all-loiter incumbent.
+        // Case 2 with a one-candidate search budget and no local improvement: every plan is the
+        // all-loiter incumbent.
         let mut b = case(crate::scenarios::CASE2);
         b.planner.search_nodes = 1;
-        b.planner.samples = 300;
+        b.planner.polish = 0;
+        b.planner.rrt_samples = 300;
         // Another mission of the same team: uav2 80 m to uav1's right on the same heading. Both
         // turning clockwise (circles of radius 31.3 and 26.1 m), the circles come within
         // 80 − 2·31.3 = 17.4 m, below d_safe = 20 m; anticlockwise they keep 80 − 2·26.1 = 27.9 m.
@@ -740,7 +741,7 @@ mod tests {
     fn every_planner_after_reset_plans_as_a_fresh_one() {
         use crate::scenario::PlannerKind;
         let mut b = case(crate::scenarios::CASE2);
-        b.planner.samples = 300;
+        b.planner.rrt_samples = 300;
         b.planner.search_nodes = 1; // rrt: the incumbent is the plan, as above
         b.planner.budget_nodes = 2000;
         let mut a = b.clone();

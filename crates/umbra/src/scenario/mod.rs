@@ -657,7 +657,11 @@ impl Scenario {
         if p.polish > limits::MAX_POLISH {
             return Err(ScenarioError::new(
                 "planner.polish",
-                format!("{} passes is more than {}: each pass already tries every single-control change", p.polish, limits::MAX_POLISH),
+                format!(
+                    "{} passes is more than {}: each pass already tries every single-control change",
+                    p.polish,
+                    limits::MAX_POLISH
+                ),
             ));
         }
         if p.search_nodes == 0 {

@@ -138,7 +138,7 @@ proptest! {
             let mut p = match plan::build_as(kind, &s) {
                 Ok(p) => p,
                 // `complete` refuses moving nodes (its bounds assume them stationary).
-                Err(_) if world && kind == PlannerKind::Complete => continue,
+                Err(_) if world && matches!(kind, PlannerKind::Complete | PlannerKind::CompleteCertified) => continue,
                 Err(e) => panic!("{kind:?}: {e}"),
             };
             let r = mission::fly(&s, p.as_mut()).unwrap();

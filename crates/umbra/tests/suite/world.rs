@@ -125,16 +125,21 @@ fn the_evaluator_judges_the_outage_criterion_by_the_exact_probability() {
     assert_eq!(evaluate(&s, &t).unwrap().outage, e.outage);
 }
 
-/// rrt on every extension scenario (shortened): every interval certified, no violation of
-/// (10)–(12) or of the obstacles at slots, between them, or on any segment.
+/// rrt on every extension scenario (shortened): no violation of (10)–(12) or of the obstacles
+/// at slots, between them, or on any segment; every interval certified where the nodes stand
+/// still (a moving node limits a certificate to the next interval, so a later interval may be
+/// only feasible).
 #[test]
 fn rrt_flies_every_extension_scenario_certified_and_clear() {
     for (name, text) in EXTENSIONS {
         let s = case(text, 4, 1500);
+        let moving = s.nodes.iter().any(|n| n.track.is_some());
         for seed in 1..=2 {
             let r = fly_kind(&s, PlannerKind::Rrt, seed);
             let statuses: Vec<PlanStatus> = r.intervals.iter().map(|i| i.status).collect();
-            assert!(statuses.iter().all(|s| *s == PlanStatus::Feasible), "{name} seed {seed}: {statuses:?}");
+            let ok =
+                |st: &PlanStatus| *st == PlanStatus::Feasible || (moving && *st == PlanStatus::FeasibleUncertified);
+            assert!(statuses.iter().all(ok), "{name} seed {seed}: {statuses:?}");
             let e = evaluate(&s, &r.trajectory).unwrap();
             assert_eq!(e.violation_counts.total(), 0, "{name} seed {seed}: {:?}", e.violation_counts);
             let c = evaluate_record(&s, &r).unwrap();

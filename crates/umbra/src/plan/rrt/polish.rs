@@ -16,9 +16,9 @@ use super::search::{combination_ok, pair_ok};
 use super::{Cand, Rrt};
 use crate::model::Point;
 use crate::model::channel::db_to_linear;
-use crate::model::dynamics::{Choice, Control, UavState};
 use crate::model::disguise::{FAST_ANGLE_MAX_ERROR, fast_angle, slot_change};
 use crate::model::distance;
+use crate::model::dynamics::{Choice, Control, UavState};
 use crate::plan::candidates::{Candidate, objective_of};
 
 /// A change must raise (9) by this much (relative) to count: far above rounding.
@@ -147,7 +147,14 @@ impl Rrt {
 
     /// The screen, which depends on UAV `ctx.i`'s path alone: its path with `change` flown
     /// from slot l, if that raises its (9) term and keeps (12) and clear of obstacles.
-    fn screen(&self, cur: &Cand, terms: &mut Terms, ctx: &Context<'_>, l: usize, change: &[Control]) -> Option<Candidate> {
+    fn screen(
+        &self,
+        cur: &Cand,
+        terms: &mut Terms,
+        ctx: &Context<'_>,
+        l: usize,
+        change: &[Control],
+    ) -> Option<Candidate> {
         let m = &self.model;
         let (i, start) = (ctx.i, ctx.start);
         let slots = cur.path.controls.len();

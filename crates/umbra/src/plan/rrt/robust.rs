@@ -234,9 +234,11 @@ mod tests {
         let m = rrt.initial_memory(&problem);
         // Case 5 starts certified (umbra check), clockwise first.
         assert_eq!(m, TeamMemory { turns: vec![Choice::Minus; 3], certified: true });
-        // The same plan as the all-clockwise loiter flown with the plain rule and a budget of one.
+        // The same plan as the all-clockwise loiter flown with the plain rule, a budget of one
+        // and no local improvement.
         let mut plain = s.clone();
         plain.planner.search_nodes = 1;
+        plain.planner.polish = 0;
         let p = Rrt::new(&plain).unwrap().plan(&problem, &Streams::new(1));
         assert!(p.controls.iter().flatten().all(|c| c.turn == Choice::Minus && c.climb == Choice::Zero));
     }
@@ -281,7 +283,7 @@ mod tests {
         for (text, seed) in [(crate::scenarios::CASE5, 3u64), (crate::scenarios::CASE6, 4)] {
             let mut s = crate::Scenario::from_toml_str(text).unwrap();
             s.planner.robust = true;
-            s.planner.samples = 800;
+            s.planner.rrt_samples = 800;
             s.mission.intervals = 8;
             s.mission.seed = seed;
             let n = s.uavs.len();
@@ -303,7 +305,7 @@ mod tests {
         // `umbra run` with planner.robust: the same trajectory, bit for bit.
         let mut s = crate::Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
         s.planner.robust = true;
-        s.planner.samples = 800;
+        s.planner.rrt_samples = 800;
         s.mission.intervals = 5;
         let (traj, _) = fly_subsets(&s, |_, _| true);
         let run = crate::mission::fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();

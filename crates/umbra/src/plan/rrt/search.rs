@@ -1,12 +1,12 @@
 //! The exact combination search over per-UAV candidates (item 4 of the [module docs](super)).
 
 use super::{Cand, robust};
-use crate::plan::certificate;
 use crate::model::Model;
 use crate::model::channel::{db_to_linear, linear_to_db};
-use crate::plan::candidates::{Candidate, meets_outage, segment_separation_sq};
 #[cfg(doc)]
 use crate::plan::candidates::score_checked;
+use crate::plan::candidates::{Candidate, meets_outage, segment_separation_sq};
+use crate::plan::certificate;
 
 /// The exact combination search over per-UAV candidates.
 pub(super) struct CombinationSearch<'a> {
@@ -259,7 +259,13 @@ pub(super) fn pair_ok(model: &Model, ca: &Cand, cb: &Cand, certify: bool) -> boo
 /// certifying, (10) on every point of the terminal circles. Callers check (11) for every pair
 /// ([`pair_ok`], the closest approach over each segment, slot instants included) and (12) and
 /// obstacles for every candidate.
-pub(super) fn combination_ok(model: &Model, picks: &[&Cand], thresholds_db: &[f64], cert_db: f64, certify: bool) -> bool {
+pub(super) fn combination_ok(
+    model: &Model,
+    picks: &[&Cand],
+    thresholds_db: &[f64],
+    cert_db: f64,
+    certify: bool,
+) -> bool {
     let paths: Vec<&Candidate> = picks.iter().map(|c| &c.path).collect();
     if !eavesdrops(model, thresholds_db, &paths) || !meets_outage(model, thresholds_db, &paths) {
         return false;
