@@ -325,3 +325,104 @@ fn changes(controls: &[Control], l: usize) -> impl Iterator<Item = Vec<Control>>
     });
     single.chain(swaps)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
+    use crate::rng::Streams;
+    use crate::{Scenario, scenarios};
+
+    fn first_plan(s: &Scenario, polish: u32) -> IntervalPlan {
+        let mut s = s.clone();
+        s.planner.polish = polish;
+        let start = s.start_states();
+        Rrt::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(1))
+    }
+
+    #[test]
+    fn polish_raises_9_and_keeps_every_constraint_and_the_certificate() {
+        for text in [scenarios::CASE1, scenarios::CASE5, scenarios::CASE6] {
+            let mut s = Scenario::from_toml_str(text).unwrap();
+            let (plain, polished) = (first_plan(&s, 0), first_plan(&s, 2));
+            assert_eq!((plain.status, polished.status), (PlanStatus::Feasible, PlanStatus::Feasible), "{}", s.name);
+            assert!(
+                polished.claim.objective > plain.claim.objective * 1.01,
+                "{}: {:?} {:?}",
+                s.name,
+                plain.claim,
+                polished.claim
+            );
+            // Flown for a few intervals: every interval certified, and the evaluator finds no
+            // violation at slots or between them.
+            s.mission.intervals = 4;
+            let r = crate::mission::fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
+            assert!(r.intervals.iter().all(|i| i.status == PlanStatus::Feasible), "{}", s.name);
+            let e = crate::evaluate(&s, &r.trajectory).unwrap();
+            assert_eq!(e.violation_counts.total(), 0, "{}: {:?}", s.name, e.violation_counts);
+            let c = crate::continuous::evaluate_record(&s, &r).unwrap();
+            assert_eq!(c.violations.total(), 0, "{}: {:?}", s.name, c.violations);
+        }
+    }
+
+    #[test]
+    fn the_screen_is_within_its_tolerance_of_the_exact_9_and_12() {
+        // Every change the local improvement would try on Case 5's first plan, screened by the
+        // prefix sums and the fast angle, against (9) and (12) computed afresh from the states.
+        let s = Scenario::from_toml_str(scenarios::CASE5).unwrap();
+        let plan = first_plan(&s, 0);
+        let rrt = Rrt::new(&s).unwrap();
+        let m = &rrt.model;
+        let start = s.start_states();
+        let mut tried = 0;
+        for i in 0..s.uavs.len() {
+            let (kin, d_min) = (&m.kinematics[i], m.mean_distance_min_m[i]);
+            let mut terms = Terms::of(m, &start[i], &plan.states[i]);
+            let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (s.mission.slots * m.nodes.len()) as f64 / d_min;
+            for l in 0..s.mission.slots {
+                for change in changes(&plan.controls[i], l) {
+                    let mut controls = plan.controls[i].clone();
+                    controls[l..l + change.len()].copy_from_slice(&change);
+                    let states: Vec<UavState> = controls
+                        .iter()
+                        .scan(start[i], |st, c| {
+                            *st = kin.step(st, *c)?;
+                            Some(*st)
+                        })
+                        .collect();
+                    if states.len() < s.mission.slots {
+                        continue; // out of the altitude band
+                    }
+                    let (estimate, margin) = terms.with_tail(m, l, &states[l..], d_min);
+                    let exact = objective_of(m, i, &points_of(&start[i], &states));
+                    assert!((estimate - exact).abs() <= tolerance, "uav {i} slot {l}: {estimate} vs {exact}");
+                    let c = Candidate::new(m, i, &start[i], states, controls);
+                    assert!(
+                        (margin - c.mean_distance_margin_m).abs() < 1e-9,
+                        "{margin} vs {}",
+                        c.mean_distance_margin_m
+                    );
+                    tried += 1;
+                }
+            }
+        }
+        assert!(tried > 300, "{tried}");
+    }
+
+    #[test]
+    fn changes_are_the_other_controls_then_the_swaps() {
+        let (a, b) = (Control::STRAIGHT, Control { turn: Choice::Plus, climb: Choice::Zero });
+        let controls = [a, b, a, a, b];
+        let at0: Vec<Vec<Control>> = changes(&controls, 0).collect();
+        // 8 other controls; swaps with slots 1 and 4 are beyond d = 3 or equal, so only d = 1.
+        assert_eq!(at0.len(), 9);
+        assert!(at0[..8].iter().all(|c| c.len() == 1 && c[0] != a));
+        assert_eq!(at0[8], vec![b, a]);
+        // Slot 2: slot 3 holds the same control (no swap), slot 4 differs (d = 2).
+        let at2: Vec<Vec<Control>> = changes(&controls, 2).collect();
+        assert_eq!(at2.len(), 9);
+        assert_eq!(at2[8], vec![b, a, a]);
+        // The last slot has nothing to swap with.
+        assert_eq!(changes(&controls, 4).count(), 8);
+    }
+}
