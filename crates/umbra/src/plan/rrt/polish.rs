@@ -375,9 +375,9 @@ mod tests {
         let m = &rrt.model;
         let start = s.start_states();
         let mut tried = 0;
-        for i in 0..s.uavs.len() {
+        for (i, start_i) in start.iter().enumerate() {
             let (kin, d_min) = (&m.kinematics[i], m.mean_distance_min_m[i]);
-            let mut terms = Terms::of(m, &start[i], &plan.states[i]);
+            let mut terms = Terms::of(m, start_i, &plan.states[i]);
             let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (s.mission.slots * m.nodes.len()) as f64 / d_min;
             for l in 0..s.mission.slots {
                 for change in changes(&plan.controls[i], l) {
@@ -385,7 +385,7 @@ mod tests {
                     controls[l..l + change.len()].copy_from_slice(&change);
                     let states: Vec<UavState> = controls
                         .iter()
-                        .scan(start[i], |st, c| {
+                        .scan(*start_i, |st, c| {
                             *st = kin.step(st, *c)?;
                             Some(*st)
                         })
@@ -394,9 +394,9 @@ mod tests {
                         continue; // out of the altitude band
                     }
                     let (estimate, margin) = terms.with_tail(m, l, &states[l..], d_min);
-                    let exact = objective_of(m, i, &points_of(&start[i], &states));
+                    let exact = objective_of(m, i, &points_of(start_i, &states));
                     assert!((estimate - exact).abs() <= tolerance, "uav {i} slot {l}: {estimate} vs {exact}");
-                    let c = Candidate::new(m, i, &start[i], states, controls);
+                    let c = Candidate::new(m, i, start_i, states, controls);
                     assert!(
                         (margin - c.mean_distance_margin_m).abs() < 1e-9,
                         "{margin} vs {}",
