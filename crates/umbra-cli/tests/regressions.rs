@@ -86,6 +86,10 @@ fn reproduce_table2_fills_every_column_and_takes_the_papers_cells_from_data() {
     let csv = std::fs::read_to_string(out.join("table2.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 6 * 6);
     assert!(csv.lines().next().unwrap().ends_with(",paper_e,paper_d,rrt_d_ratio"));
+    // Where the paper gives no figure (Umbra's own planners, Case 6's complete) the cell is empty.
+    assert!(!csv.to_lowercase().contains("nan"), "{csv}");
+    let cert = csv.lines().find(|l| l.starts_with("1,complete-certified,")).unwrap();
+    assert!(cert.contains(",,,"), "{cert}");
     assert!(out.join("figures/table2.svg").is_file());
 }
 

@@ -279,8 +279,9 @@ fn table2(args: &ReproduceArgs, paper: &PaperData) -> Result<Section> {
                 s.intervals.to_string(),
                 s.optimal_intervals.to_string(),
                 opt(s.max_gap),
-                paper.0.to_string(),
-                paper.1.to_string(),
+                // Empty where the paper gives no figure (and for Umbra's own planners).
+                opt(Some(paper.0).filter(|v| v.is_finite())),
+                opt(Some(paper.1).filter(|v| v.is_finite())),
                 (rrt_d / s.mean_disguise.mean).to_string(),
             ])?;
         }

@@ -113,7 +113,12 @@ impl Rrt {
             .map(|max| crate::model::outage::OutageLimit { rician_k: scenario.channel.rician_k, max });
         Ok(Self {
             model,
-            samples: scenario.planner.rrt_samples,
+            // Moving nodes: no local improvement (`polish`), so Algorithm 1's R.
+            samples: if scenario.nodes.iter().any(|n| n.track.is_some()) {
+                scenario.planner.samples.max(scenario.planner.rrt_samples)
+            } else {
+                scenario.planner.rrt_samples
+            },
             escalation_samples: scenario.planner.samples,
             paths: scenario.planner.paths,
             combinations: scenario.planner.combinations,
@@ -507,7 +512,7 @@ impl Rrt {
         search.run();
         let (_, chosen) = search.best?;
         let mut chosen: Vec<Cand> = chosen.iter().zip(sets).map(|(&c, s)| s[c].clone()).collect();
-        self.polish(&mut chosen, problem.start, &thresholds, cert_db, certify, self.polish);
+        self.polish(&mut chosen, problem.start, &thresholds, cert_db, certify, self.polish, None);
         self.certified_turns =
             certify.then(|| chosen.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect());
         if certify {

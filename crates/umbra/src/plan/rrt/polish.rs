@@ -38,11 +38,14 @@ struct Context<'a> {
     /// The other UAVs' SNR terms summed, per (slot, node) and per node on their circles.
     others_snr: Vec<f64>,
     others_cert: Vec<f64>,
+    /// Robust acceptance: every UAV's fallback; `picks` are then hardened ([`super::robust`]).
+    fallback: Option<&'a [Cand]>,
 }
 
 impl Rrt {
     /// Improves `picks` (a feasible combination, certified when `certify`) by up to `passes`
     /// passes of changes ([`changes`]).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn polish(
         &self,
         picks: &mut [Cand],
@@ -51,8 +54,12 @@ impl Rrt {
         cert_db: f64,
         certify: bool,
         passes: u32,
+        fallback: Option<&[Cand]>,
     ) {
         let m = &self.model;
+        // Moving nodes: a certificate covers the next interval only, and a plan improved to the
+        // edge of it can leave the interval after without a certified plan in reach.
+        let passes = if m.world.has_moving_nodes() { 0 } else { passes };
         let (n, nodes) = (picks.len(), m.nodes.len());
         let slack = 1.0 - 1e-9;
         let plan_min: Vec<f64> =
@@ -81,6 +88,7 @@ impl Rrt {
                     cert_min,
                     others_snr: others(|c| &c.path.snr_low, plan_min.len()),
                     others_cert: others(|c| &c.cert_snr, nodes),
+                    fallback,
                 };
                 let slots = picks[i].path.controls.len();
                 // Screening depends on this UAV's path alone: when it has not changed since its
@@ -215,12 +223,21 @@ impl Rrt {
         let other = if keep == Choice::Minus { Choice::Plus } else { Choice::Minus };
         [keep, other].into_iter().find_map(|turn| {
             let cand = self.cand(i, ctx.start, path.clone(), turn);
+            let cand = match ctx.fallback {
+                Some(fb) => super::robust::harden_one(&cand, &fb[i]),
+                None => cand,
+            };
             let circle_ok = !ctx.certify
                 || (cand.loiter.is_some()
                     && cand.cert_distance_ok
                     && cand.cert_snr.iter().zip(&ctx.others_cert).all(|(s, o)| s + o >= ctx.cert_min));
             let ok = circle_ok
-                && (0..picks.len()).filter(|h| *h != i).all(|h| pair_ok(m, &cand, &picks[h], ctx.certify))
+                && (0..picks.len()).filter(|h| *h != i).all(|h| {
+                    // Robust: against each teammate's plan and its fallback (the cases with
+                    // this UAV's fallback do not change).
+                    pair_ok(m, &cand, &picks[h], ctx.certify)
+                        && ctx.fallback.is_none_or(|fb| pair_ok(m, &cand, &fb[h], ctx.certify))
+                })
                 && {
                     let trial: Vec<&Cand> = (0..picks.len()).map(|h| if h == i { &cand } else { &picks[h] }).collect();
                     combination_ok(m, &trial, ctx.thresholds, ctx.cert_db, ctx.certify)

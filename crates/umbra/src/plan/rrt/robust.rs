@@ -50,28 +50,23 @@ pub fn four_cases(base: impl Fn(usize, usize) -> bool, a: usize, b: usize, fa: u
 /// outage criterion the bound holds too: P(F_j < C) only grows as any term shrinks. Each
 /// UAV's own checks, (12) and obstacles, are those of both its candidate and its fallback.
 fn harden(sets: &[Vec<Cand>], fallback: &[usize]) -> Vec<Vec<Cand>> {
-    sets.iter()
-        .zip(fallback)
-        .map(|(set, &f)| {
-            let fb = &set[f];
-            set.iter()
-                .map(|c| {
-                    let mut h = c.clone();
-                    let min = |x: &mut Vec<f64>, y: &[f64]| x.iter_mut().zip(y).for_each(|(a, b)| *a = a.min(*b));
-                    min(&mut h.path.snr, &fb.path.snr);
-                    min(&mut h.path.snr_low, &fb.path.snr_low);
-                    min(&mut h.cert_snr, &fb.cert_snr);
-                    // (12), obstacles and the circle's certificate must hold for the loiter
-                    // too: with moving nodes or obstacles, a circle certified for one interval
-                    // may not hold for the next, when a UAV misses two plans in a row.
-                    h.path.mean_distance_margin_m = h.path.mean_distance_margin_m.min(fb.path.mean_distance_margin_m);
-                    h.path.obstacle_clear &= fb.path.obstacle_clear;
-                    h.cert_distance_ok &= fb.cert_distance_ok;
-                    h
-                })
-                .collect()
-        })
-        .collect()
+    sets.iter().zip(fallback).map(|(set, &f)| set.iter().map(|c| harden_one(c, &set[f])).collect()).collect()
+}
+
+/// One candidate hardened against its UAV's fallback `fb` ([`harden`]).
+pub(super) fn harden_one(c: &Cand, fb: &Cand) -> Cand {
+    let mut h = c.clone();
+    let min = |x: &mut Vec<f64>, y: &[f64]| x.iter_mut().zip(y).for_each(|(a, b)| *a = a.min(*b));
+    min(&mut h.path.snr, &fb.path.snr);
+    min(&mut h.path.snr_low, &fb.path.snr_low);
+    min(&mut h.cert_snr, &fb.cert_snr);
+    // (12), obstacles and the circle's certificate must hold for the loiter too: with moving
+    // nodes or obstacles, a circle certified for one interval may not hold for the next, when a
+    // UAV misses two plans in a row.
+    h.path.mean_distance_margin_m = h.path.mean_distance_margin_m.min(fb.path.mean_distance_margin_m);
+    h.path.obstacle_clear &= fb.path.obstacle_clear;
+    h.cert_distance_ok &= fb.cert_distance_ok;
+    h
 }
 
 /// The index of each UAV's loiter-from-the-start candidate turning `turns[i]`.
@@ -80,11 +75,6 @@ fn loiter_indices(sets: &[Vec<Cand>], turns: &[Choice]) -> Option<Vec<usize>> {
         .zip(turns)
         .map(|(set, t)| set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)))
         .collect()
-}
-
-/// The terminal turn of each chosen candidate.
-fn terminal_turns(sets: &[Vec<Cand>], chosen: &[usize]) -> Vec<Choice> {
-    chosen.iter().zip(sets).map(|(&c, s)| s[c].loiter.map_or(Choice::Plus, |l| l.turn)).collect()
 }
 
 impl Rrt {
@@ -181,15 +171,28 @@ pub(super) fn choose(
             }
             search.run();
             if let Some((_, chosen)) = search.best {
+                // The local improvement over the hardened candidates, each change checked
+                // against every teammate's plan and fallback.
+                let mut polished: Vec<Cand> = chosen.iter().zip(&hard).map(|(&c, s)| s[c].clone()).collect();
+                let fallbacks: Vec<Cand> = fallback.iter().zip(sets).map(|(&f, s)| s[f].clone()).collect();
+                rrt.polish(&mut polished, problem.start, &thresholds, cert_db, certify, rrt.polish, Some(&fallbacks));
+                let ends: Vec<Choice> = polished.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect();
                 if certify {
-                    let ends = terminal_turns(sets, &chosen);
                     rrt.certified_turns = Some(ends.clone());
                     rrt.fallback_turns = Some(ends);
                 } else {
                     rrt.certified_turns = None;
                     rrt.fallback_turns = Some(turns);
                 }
-                let picks: Vec<&Candidate> = chosen.iter().zip(sets).map(|(&c, s)| &s[c].path).collect();
+                // Scored as flown, not hardened.
+                let picks: Vec<Candidate> = polished
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| {
+                        Candidate::new(&rrt.model, i, &problem.start[i], c.path.states.clone(), c.path.controls.clone())
+                    })
+                    .collect();
+                let picks: Vec<&Candidate> = picks.iter().collect();
                 return plan_of(&picks, &score(&rrt.model, &thresholds, &picks), status);
             }
         }
