@@ -122,7 +122,7 @@ impl Rrt {
                         }
                     }
                 }
-                let mut terms = Terms::of(m, &starts[i], &picks[i].path.states);
+                let mut terms = Terms::of(m, i, &starts[i], &picks[i].path.states);
                 let mut passed = Vec::new();
                 let mut accepted = false;
                 for l in resume.0..slots {
@@ -137,7 +137,7 @@ impl Rrt {
                         match self.couple(picks, &ctx, path.clone()) {
                             Some(c) => {
                                 picks[i] = self.exact(c, i, &starts[i]);
-                                terms = Terms::of(m, &starts[i], &picks[i].path.states);
+                                terms = Terms::of(m, i, &starts[i], &picks[i].path.states);
                                 improved = true;
                                 accepted = true;
                             }
@@ -169,27 +169,55 @@ impl Rrt {
         if cur.path.controls[l..].starts_with(change) {
             return None; // what an accepted change at this slot already flies
         }
-        // (13) from slot l on; a step out of the altitude band ends the try.
+        // (13) from slot l on, each heading the old one turned by whole steps of U_i·τ (no
+        // sine or cosine); a step out of the altitude band ends the try.
         let kin = &m.kinematics[i];
-        let mut tail = Vec::with_capacity(slots - l);
-        let mut s = if l == 0 { *start } else { cur.path.states[l - 1] };
-        for c in change.iter().chain(&cur.path.controls[l + change.len()..]) {
-            s = kin.step(&s, *c)?;
-            tail.push(s);
+        let old = &cur.path.controls;
+        let new = |t: usize| if t - l < change.len() { change[t - l] } else { old[t] };
+        let mut tail = std::mem::take(&mut terms.tail);
+        tail.clear();
+        let from = if l == 0 { *start } else { cur.path.states[l - 1] };
+        let [mut x, mut y, mut z] = from.position_m;
+        let mut turned = 0i64; // the new heading less the old, in steps of U_i·τ
+        #[allow(clippy::needless_range_loop)] // t indexes the old path and the change alike
+        for t in l..slots {
+            let [c, s] = terms.dirs[t];
+            let [c, s] = match terms.turns.get((turned + 4) as usize) {
+                Some(&[cr, sr]) if turned != 0 => [c * cr - s * sr, s * cr + c * sr],
+                _ if turned == 0 => [c, s],
+                _ => return None, // more than 4 steps apart: cannot happen with these changes
+            };
+            let Some(zn) = kin.climb_to(z, new(t).climb) else {
+                terms.tail = tail;
+                return None;
+            };
+            (x, y, z) = (x + kin.step_m * c, y + kin.step_m * s, zn);
+            tail.push(UavState { position_m: [x, y, z], heading_rad: 0.0 });
+            turned += (new(t).turn.sign() - old[t].turn.sign()) as i64;
         }
         // (9) and (12) from the prefix sums: only the changed slots cost anything.
         let d_min = m.mean_distance_min_m[i];
         let (estimate, margin_m) = terms.with_tail(m, l, &tail, d_min);
+        terms.tail = tail;
         let current = cur.path.objective;
         let gain = MIN_GAIN * current.abs().max(1.0);
-        // The estimate's angles are fast_angle's: each |Δα| within 2ε.
-        let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (slots * m.nodes.len()) as f64 / d_min;
+        // The estimate's angles are fast_angle's (each |Δα| within 2ε), and its positions are
+        // within rounding (far below 10⁻⁹ m) of (13)'s.
+        let pairs = (slots * m.nodes.len()) as f64;
+        let tolerance = (2.0 * FAST_ANGLE_MAX_ERROR * m.eta + 1e-9) * pairs / d_min;
         if estimate + tolerance <= current + gain || margin_m < -1e-9 {
             return None;
         }
         let mut controls = cur.path.controls.clone();
         controls[l..l + change.len()].copy_from_slice(change);
-        let states: Vec<UavState> = cur.path.states[..l].iter().copied().chain(tail).collect();
+        // The path itself, by (13) exactly.
+        let mut states: Vec<UavState> = Vec::with_capacity(slots);
+        states.extend_from_slice(&cur.path.states[..l]);
+        let mut s = from;
+        for c in &controls[l..] {
+            s = kin.step(&s, *c)?;
+            states.push(s);
+        }
         // Only an estimate within the tolerance of the bar needs the exact (9) to decide; a
         // path that is taken gets its exact (9) then ([`exact`]).
         let objective = if estimate - tolerance > current + gain {
@@ -260,17 +288,39 @@ struct Terms {
     rho: f64,
     /// Room for [`Terms::with_tail`]'s per-node sums.
     scratch: Vec<f64>,
+    /// Stationary nodes' x, y and z, each in its own slice.
+    columns: Option<[Vec<f64>; 3]>,
+    /// (cos θ, sin θ) of the path's heading at each point (the start is point 0).
+    dirs: Vec<[f64; 2]>,
+    /// (cos, sin) of k·U_i·τ for k = −4..=4, at index k + 4.
+    turns: [[f64; 2]; 9],
+    /// Room for a screened path's positions.
+    tail: Vec<UavState>,
 }
 
 impl Terms {
-    fn of(m: &crate::model::Model, start: &UavState, states: &[UavState]) -> Self {
+    fn of(m: &crate::model::Model, i: usize, start: &UavState, states: &[UavState]) -> Self {
         let nodes = m.nodes.len();
+        let turn_rad = m.kinematics[i].turn_rad;
         let mut t = Self {
             bearings: Vec::with_capacity((states.len() + 1) * nodes),
             changes: vec![0.0; states.len() + 1],
             distances: vec![0.0; (states.len() + 1) * nodes],
             rho: m.deviation_m,
             scratch: Vec::with_capacity(4 * nodes),
+            columns: m.frame.nodes.is_empty().then(|| [0, 1, 2].map(|c| m.nodes.iter().map(|q| q[c]).collect())),
+            dirs: std::iter::once(start)
+                .chain(states)
+                .map(|s| {
+                    let (sn, c) = s.heading_rad.sin_cos();
+                    [c, sn]
+                })
+                .collect(),
+            turns: std::array::from_fn(|k| {
+                let (sn, c) = ((k as f64 - 4.0) * turn_rad).sin_cos();
+                [c, sn]
+            }),
+            tail: Vec::with_capacity(states.len()),
         };
         t.bearings.extend(m.nodes_at(0).iter().map(|q| quick_bearing(&start.position_m, q)));
         for (k, s) in states.iter().enumerate().map(|(k, s)| (k + 1, s)) {
@@ -303,14 +353,30 @@ impl Terms {
         sum.copy_from_slice(&self.distances[l * nodes..(l + 1) * nodes]);
         for (k, s) in tail.iter().enumerate().map(|(k, s)| (l + 1 + k, s)) {
             let p = s.position_m;
-            let at = m.nodes_at(k);
-            for j in 0..nodes {
-                let a = fast_angle(&p, &at[j]);
-                let d = distance(&p, &at[j]);
-                change[j] += m.eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
-                sum[j] += d;
-                alpha[j] = a;
-                dist[j] = d;
+            match &self.columns {
+                // Stationary nodes, one coordinate per slice: the loop over nodes vectorises.
+                Some([xs, ys, zs]) => {
+                    for j in 0..nodes {
+                        let q = [xs[j], ys[j], zs[j]];
+                        let a = fast_angle(&p, &q);
+                        let d = distance(&p, &q);
+                        change[j] += m.eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
+                        sum[j] += d;
+                        alpha[j] = a;
+                        dist[j] = d;
+                    }
+                }
+                None => {
+                    let at = m.nodes_at(k);
+                    for j in 0..nodes {
+                        let a = fast_angle(&p, &at[j]);
+                        let d = distance(&p, &at[j]);
+                        change[j] += m.eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
+                        sum[j] += d;
+                        alpha[j] = a;
+                        dist[j] = d;
+                    }
+                }
             }
         }
         let slots = (l + tail.len()) as f64;
@@ -394,7 +460,7 @@ mod tests {
         let mut tried = 0;
         for (i, start_i) in start.iter().enumerate() {
             let (kin, d_min) = (&m.kinematics[i], m.mean_distance_min_m[i]);
-            let mut terms = Terms::of(m, start_i, &plan.states[i]);
+            let mut terms = Terms::of(m, i, start_i, &plan.states[i]);
             let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (s.mission.slots * m.nodes.len()) as f64 / d_min;
             for l in 0..s.mission.slots {
                 for change in changes(&plan.controls[i], l) {
