@@ -117,8 +117,9 @@ impl ControlSearch<'_> {
     }
 }
 
-/// `complete`'s exact search over every control sequence, constrained to end certified. See
-/// the [module docs](self).
+/// `complete`'s exact search over every control sequence, constrained to end on `rrt`'s
+/// certified loiter circles, with loitering on the last certified circles as its incumbent
+/// (docs/planners.md, `complete-certified`).
 #[derive(Clone, Debug)]
 pub struct CompleteCertified {
     plain: Complete,
