@@ -8,8 +8,8 @@
 use super::candidates::{Candidate, plan_of, score};
 use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
 use crate::model::Model;
-use crate::model::dynamics::Control;
-use crate::rng::{Purpose, Streams};
+use crate::model::dynamics::{Control, Kinematics, UavState};
+use crate::rng::{Purpose, Streams, UmbraRng};
 use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 
@@ -33,31 +33,46 @@ impl Planner for RandomFlight {
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        if self.model.needs_interval(problem.first_step) {
-            self.model.set_interval(problem.first_step);
-        }
-        let m = &self.model;
-        let candidates: Vec<Candidate> = (0..m.uav_count())
-            .map(|i| {
-                let kin = &m.kinematics[i];
-                let mut rng = streams.rng(Purpose::RandomFlight, problem.interval, i);
-                let mut state = problem.start[i];
-                let (mut states, mut controls) = (Vec::with_capacity(m.slots), Vec::with_capacity(m.slots));
-                for _ in 0..m.slots {
-                    let allowed: Vec<Control> = kin.allowed(&state).collect();
-                    let c = allowed[rng.random_range(0..allowed.len())];
-                    // Every control in `allowed` keeps the UAV in the band.
-                    state = kin.step(&state, c).unwrap_or(state);
-                    states.push(state);
-                    controls.push(c);
-                }
-                Candidate::new(m, i, &problem.start[i], states, controls)
-            })
-            .collect();
-        let picks: Vec<&Candidate> = candidates.iter().collect();
-        let sc = score(m, &problem.thresholds_db(), &picks);
-        plan_of(&picks, &sc, PlanStatus::Unchecked)
+        unchecked_flight(&mut self.model, problem, streams, Purpose::RandomFlight, |kin, state, rng| {
+            let allowed: Vec<Control> = kin.allowed(state).collect();
+            let c = allowed[rng.random_range(0..allowed.len())];
+            // Every control in `allowed` keeps the UAV in the band.
+            (kin.step(state, c).unwrap_or(*state), c)
+        })
     }
+}
+
+/// The plan of a planner that checks nothing (status `unchecked`): each UAV flies L slots of
+/// `step`, drawing from its own stream (`purpose`, interval, UAV), so the plan does not depend
+/// on the thread count.
+pub(super) fn unchecked_flight(
+    model: &mut Model,
+    problem: &IntervalProblem<'_>,
+    streams: &Streams,
+    purpose: Purpose,
+    step: impl Fn(&Kinematics, &UavState, &mut UmbraRng) -> (UavState, Control),
+) -> IntervalPlan {
+    if model.needs_interval(problem.first_step) {
+        model.set_interval(problem.first_step);
+    }
+    let m = &*model;
+    let candidates: Vec<Candidate> = (0..m.uav_count())
+        .map(|i| {
+            let kin = &m.kinematics[i];
+            let mut rng = streams.rng(purpose, problem.interval, i);
+            let mut state = problem.start[i];
+            let (mut states, mut controls) = (Vec::with_capacity(m.slots), Vec::with_capacity(m.slots));
+            for _ in 0..m.slots {
+                let (next, c) = step(kin, &state, &mut rng);
+                state = next;
+                states.push(state);
+                controls.push(c);
+            }
+            Candidate::new(m, i, &problem.start[i], states, controls)
+        })
+        .collect();
+    let picks: Vec<&Candidate> = candidates.iter().collect();
+    plan_of(&picks, &score(m, &problem.thresholds_db(), &picks), PlanStatus::Unchecked)
 }
 
 #[cfg(test)]

@@ -15,8 +15,7 @@
 //! (10)–(12). The controls reported carry the drawn climb and, for the turn, only the sign of
 //! the heading change (its size is in the states).
 
-use super::candidates::{Candidate, plan_of, score};
-use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
+use super::{IntervalPlan, IntervalProblem, Planner};
 use crate::model::Model;
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
 use crate::rng::{Purpose, Streams, UmbraRng};
@@ -67,28 +66,7 @@ impl Planner for RandomWalk {
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        if self.model.needs_interval(problem.first_step) {
-            self.model.set_interval(problem.first_step);
-        }
-        let m = &self.model;
-        let candidates: Vec<Candidate> = (0..m.uav_count())
-            .map(|i| {
-                let kin = &m.kinematics[i];
-                let mut rng = streams.rng(Purpose::RandomWalk, problem.interval, i);
-                let mut state = problem.start[i];
-                let (mut states, mut controls) = (Vec::with_capacity(m.slots), Vec::with_capacity(m.slots));
-                for _ in 0..m.slots {
-                    let (next, c) = walk_step(kin, &state, &mut rng);
-                    state = next;
-                    states.push(state);
-                    controls.push(c);
-                }
-                Candidate::new(m, i, &problem.start[i], states, controls)
-            })
-            .collect();
-        let picks: Vec<&Candidate> = candidates.iter().collect();
-        let sc = score(m, &problem.thresholds_db(), &picks);
-        plan_of(&picks, &sc, PlanStatus::Unchecked)
+        super::random::unchecked_flight(&mut self.model, problem, streams, Purpose::RandomWalk, walk_step)
     }
 }
 

@@ -3,6 +3,7 @@
 use super::*;
 use crate::evaluate::evaluate;
 use crate::mission::fly;
+use crate::plan::PlanStatus;
 
 fn case1() -> Scenario {
     Scenario::from_toml_str(crate::scenarios::CASE1).unwrap()
