@@ -21,14 +21,14 @@
 //! meets (10)–(12).
 
 use super::search::{ControlSearch, Rules};
-use super::{CHECKS, Complete, build, rescore};
+use super::{CHECKS, Complete, build, rescore, searched_plan};
 use crate::model::Model;
 use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::dynamics::{Choice, UavState};
-use crate::plan::candidates::{Candidate, Score, plan_of, score, score_checked};
+use crate::plan::candidates::{Candidate, Score, score_checked};
 use crate::plan::certificate::{self, CERT_SLACK, circles_apart};
 use crate::plan::loiter::Loiter;
-use crate::plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner, Rrt, SearchReport};
+use crate::plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner, Rrt};
 use crate::rng::Streams;
 use crate::scenario::{Scenario, ScenarioError};
 use std::time::{Duration, Instant};
@@ -239,15 +239,7 @@ impl Planner for CompleteCertified {
         }
         if let Some((candidates, sc, turns)) = incumbent {
             self.certified_turns = Some(turns);
-            let picks: Vec<&Candidate> = candidates.iter().collect();
-            let (status, bound) = if out.complete {
-                (PlanStatus::Optimal, sc.objective)
-            } else {
-                (PlanStatus::BestFound, out.open_bound.max(sc.objective))
-            };
-            let mut plan = plan_of(&picks, &score(model, &thresholds, &picks), status);
-            plan.search = Some(SearchReport { bound, gap: bound - sc.objective, nodes: out.nodes });
-            return plan;
+            return searched_plan(model, &thresholds, &candidates, &sc, &out);
         }
 
         // Nothing certified: what `complete` flies, and its status, not claiming a certificate.

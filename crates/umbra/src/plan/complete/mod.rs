@@ -125,15 +125,7 @@ impl Planner for Complete {
             _ => warm.clone().filter(|w| w.1.is_feasible()),
         };
         if let Some((candidates, sc)) = incumbent {
-            let picks: Vec<&Candidate> = candidates.iter().collect();
-            let (status, bound) = if out.complete {
-                (PlanStatus::Optimal, sc.objective)
-            } else {
-                (PlanStatus::BestFound, out.open_bound.max(sc.objective))
-            };
-            let mut plan = plan_of(&picks, &score(model, &thresholds, &picks), status);
-            plan.search = Some(SearchReport { bound, gap: bound - sc.objective, nodes: out.nodes });
-            return plan;
+            return searched_plan(model, &thresholds, &candidates, &sc, &out);
         }
 
         // No feasible plan: find out why, and what to fly instead, within what the search left
@@ -160,6 +152,26 @@ impl Planner for Complete {
         plan.search = Some(SearchReport { bound, gap, nodes: out.nodes + diag.nodes });
         plan
     }
+}
+
+/// The plan of a search that found `candidates` (scored `sc`): `optimal` when the search
+/// finished, else `best-found` with the bound and gap it left.
+fn searched_plan(
+    model: &Model,
+    thresholds: &[f64],
+    candidates: &[Candidate],
+    sc: &Score,
+    out: &search::Outcome,
+) -> IntervalPlan {
+    let picks: Vec<&Candidate> = candidates.iter().collect();
+    let (status, bound) = if out.complete {
+        (PlanStatus::Optimal, sc.objective)
+    } else {
+        (PlanStatus::BestFound, out.open_bound.max(sc.objective))
+    };
+    let mut plan = plan_of(&picks, &score(model, thresholds, &picks), status);
+    plan.search = Some(SearchReport { bound, gap: bound - sc.objective, nodes: out.nodes });
+    plan
 }
 
 /// Flies `controls` (level-major: slot 1 of every UAV, then slot 2, …) and scores the result.
