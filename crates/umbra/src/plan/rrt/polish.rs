@@ -353,35 +353,39 @@ impl Terms {
         sum.copy_from_slice(&self.distances[l * nodes..(l + 1) * nodes]);
         for (k, s) in tail.iter().enumerate().map(|(k, s)| (l + 1 + k, s)) {
             let p = s.position_m;
+            let sums = (&mut *alpha, &mut *dist, &mut *change, &mut *sum);
             match &self.columns {
                 // Stationary nodes, one coordinate per slice: the loop over nodes vectorises.
-                Some([xs, ys, zs]) => {
-                    for j in 0..nodes {
-                        let q = [xs[j], ys[j], zs[j]];
-                        let a = fast_angle(&p, &q);
-                        let d = distance(&p, &q);
-                        change[j] += m.eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
-                        sum[j] += d;
-                        alpha[j] = a;
-                        dist[j] = d;
-                    }
-                }
+                Some([xs, ys, zs]) => accumulate(m.eta, &p, |j| [xs[j], ys[j], zs[j]], sums),
                 None => {
                     let at = m.nodes_at(k);
-                    for j in 0..nodes {
-                        let a = fast_angle(&p, &at[j]);
-                        let d = distance(&p, &at[j]);
-                        change[j] += m.eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
-                        sum[j] += d;
-                        alpha[j] = a;
-                        dist[j] = d;
-                    }
+                    accumulate(m.eta, &p, |j| at[j], sums);
                 }
             }
         }
         let slots = (l + tail.len()) as f64;
         let margin = sum.iter().map(|d| d / slots - self.rho - d_min).fold(f64::INFINITY, f64::min); // (12)
         ((self.changes[l] + change.iter().sum::<f64>()) / d_min, margin) // (9)
+    }
+}
+
+/// Adds point `p`'s (9) change and distance to each node `node(j)` to the per-node sums, and
+/// makes its angle and distance the last ones.
+#[inline]
+fn accumulate(
+    eta: f64,
+    p: &Point,
+    node: impl Fn(usize) -> Point,
+    (alpha, dist, change, sum): (&mut [f64], &mut [f64], &mut [f64], &mut [f64]),
+) {
+    for j in 0..alpha.len() {
+        let q = node(j);
+        let a = fast_angle(p, &q);
+        let d = distance(p, &q);
+        change[j] += eta * (a - alpha[j]).abs() + (d - dist[j]).abs(); // (9)'s summand
+        sum[j] += d;
+        alpha[j] = a;
+        dist[j] = d;
     }
 }
 
