@@ -10,23 +10,39 @@
 //! - over a straight segment of (13), [`Obstacle::segment_hits`] decides exactly, not by sampling,
 //!   whether the UAV enters it. The segment is split where the obstacle's track turns; on each
 //!   piece both move linearly, so in the obstacle's frame the UAV flies a straight segment. Its
-//!   part inside the altitude slab is a closed-form interval of the segment's parameter, and that
-//!   part's horizontal projection is tested against the polygon (crossings with every edge, then
-//!   the interior between consecutive crossings) or the disc (closest approach to the centre);
+//!   part inside the altitude slab has exact ends (an end of the segment, or where it crosses
+//!   the top or bottom), and that part's horizontal projection is tested against the polygon's
+//!   open interior or the disc (closest approach to the centre);
+//!   [`Obstacle::segment_min_signed_distance_m`] gives the least signed distance along it, in
+//!   closed form;
 //! - over a loiter circle flown for a while, [`Obstacle::ring_hits`] decides whether the annulus
 //!   the chords sweep meets the obstacle at any time of the window.
+//!
+//! Whether a point is inside, on or outside a footprint, and whether a segment meets its
+//! boundary or enters its interior, are decided by exact predicates (`exact`): signs of
+//! orientation determinants computed exactly, so a point on an edge or a vertex is on the
+//! surface whatever the footprint's orientation or first vertex. Distances are floating
+//! point, their signs those of the exact decisions; a footprint and its reverse give the same
+//! answers bit for bit. A cylinder's surface is decided in floating point.
 //!
 //! With a margin c > 0 the checks use the obstacle inflated by c horizontally (the planar
 //! c-neighbourhood of its shape) and vertically (the slab widened by c): a set that contains the
 //! Euclidean c-neighbourhood, so a margin check is conservative; with c = 0 it is exact.
 
+mod clearance;
+mod exact;
+
+pub use exact::{Location, segments_meet};
+
 use super::Point;
 use super::track::{Track, pieces};
+use exact::{Chord, Pt};
 
 /// An obstacle's horizontal shape, at offset 0.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    /// A simple polygon (no self-intersections), vertices in order, closed implicitly.
+    /// A simple polygon (no self-intersections), vertices in order (either orientation),
+    /// closed implicitly.
     Prism {
         /// The vertices (x, y), m.
         footprint_m: Vec<[f64; 2]>,
@@ -61,60 +77,36 @@ fn sub2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 }
 
 #[inline]
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-#[inline]
 fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
 
-#[inline]
-fn lerp2(a: [f64; 2], b: [f64; 2], s: f64) -> [f64; 2] {
-    [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]
-}
-
-/// Distance from `p` to the segment [a, b] in the plane.
+/// Distance from `p` to the segment [a, b] in the plane: the same value (to the bit) whichever
+/// way the segment is given, and 0 only on it.
 pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (a, b) = if (a[0], a[1]) <= (b[0], b[1]) { (a, b) } else { (b, a) };
     let (ab, ap) = (sub2(b, a), sub2(p, a));
-    let len = dot(ab, ab);
-    let s = if len > 0.0 { (dot(ap, ab) / len).clamp(0.0, 1.0) } else { 0.0 };
-    let d = sub2(p, lerp2(a, b, s));
-    d[0].hypot(d[1])
-}
-
-/// The parameters s ∈ [0, 1] at which segment [p0, p1] meets segment [a, b] (one for a crossing
-/// or a touch, two for a collinear overlap, none otherwise).
-fn meets(p0: [f64; 2], p1: [f64; 2], a: [f64; 2], b: [f64; 2], out: &mut Vec<f64>) {
-    let (r, e) = (sub2(p1, p0), sub2(b, a));
-    let denom = cross(r, e);
-    let w = sub2(a, p0);
-    if denom != 0.0 {
-        let s = cross(w, e) / denom;
-        let u = cross(w, r) / denom;
-        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&u) {
-            out.push(s);
-        }
-    } else if cross(w, r) == 0.0 {
-        // Collinear: the overlap's ends, in p's parameter.
-        let rr = dot(r, r);
-        if rr > 0.0 {
-            let (sa, sb) = (dot(w, r) / rr, dot(sub2(b, p0), r) / rr);
-            let (lo, hi) = (sa.min(sb).max(0.0), sa.max(sb).min(1.0));
-            if lo <= hi {
-                out.push(lo);
-                out.push(hi);
-            }
-        }
+    let len2 = dot(ab, ab);
+    let t = dot(ap, ab);
+    if len2 == 0.0 || t <= 0.0 {
+        ap[0].hypot(ap[1])
+    } else if t >= len2 {
+        let bp = sub2(p, b);
+        bp[0].hypot(bp[1])
+    } else {
+        // The perpendicular distance from the exactly signed (adaptive) cross product.
+        let cross = robust::orient2d(
+            robust::Coord { x: a[0], y: a[1] },
+            robust::Coord { x: b[0], y: b[1] },
+            robust::Coord { x: p[0], y: p[1] },
+        );
+        cross.abs() / len2.sqrt()
     }
 }
 
-/// Distance between segments [p0, p1] and [a, b] in the plane (0 when they meet).
+/// Distance between segments [p0, p1] and [a, b] in the plane: 0 exactly when they meet.
 pub fn segment_segment_distance(p0: [f64; 2], p1: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let mut hit = Vec::new();
-    meets(p0, p1, a, b, &mut hit);
-    if !hit.is_empty() {
+    if segments_meet(p0, p1, a, b) {
         return 0.0;
     }
     point_segment_distance(p0, a, b)
@@ -123,21 +115,9 @@ pub fn segment_segment_distance(p0: [f64; 2], p1: [f64; 2], a: [f64; 2], b: [f64
         .min(point_segment_distance(b, p0, p1))
 }
 
-/// Even-odd crossing test: whether `p` lies inside `poly` (points on the boundary may go either
-/// way; callers that care use the distance to the boundary too).
-fn crossing_inside(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    let mut inside = false;
-    let n = poly.len();
-    for k in 0..n {
-        let (a, b) = (poly[k], poly[(k + 1) % n]);
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
+/// Where `p` lies with respect to `poly`, exactly: inside, on an edge or vertex, or outside.
+pub fn point_location(p: [f64; 2], poly: &[[f64; 2]]) -> Location {
+    exact::locate(&Pt::At(p), poly)
 }
 
 /// Distance from `p` to the polygon's boundary.
@@ -146,33 +126,35 @@ fn boundary_distance(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
     (0..n).map(|k| point_segment_distance(p, poly[k], poly[(k + 1) % n])).fold(f64::INFINITY, f64::min)
 }
 
-/// Signed distance from `p` to the polygon: negative inside (minus the distance to the boundary).
-pub fn polygon_signed_distance(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
-    let d = boundary_distance(p, poly);
-    if d > 0.0 && crossing_inside(p, poly) { -d } else { d }
+/// The magnitude `d` made negative, kept below 0 where it rounds to 0.
+#[inline]
+fn minus_depth(d: f64) -> f64 {
+    -d.max(f64::MIN_POSITIVE)
 }
 
-/// Whether the closed segment [p0, p1] meets the open interior of `poly`: the segment is cut
-/// where it meets the boundary, and each piece lies wholly inside or wholly outside, which its
-/// midpoint tells.
+/// Signed distance from `p` to the polygon: negative inside (minus the distance to the
+/// boundary), exactly 0 on it, positive outside. The sign is [`point_location`]'s.
+pub fn polygon_signed_distance(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
+    match point_location(p, poly) {
+        Location::Boundary => 0.0,
+        Location::Inside => minus_depth(boundary_distance(p, poly)),
+        Location::Outside => boundary_distance(p, poly),
+    }
+}
+
+/// Whether the closed segment [p0, p1] meets the open interior of `poly` (a simple polygon,
+/// either orientation), exactly: running along an edge or touching a vertex does not; a
+/// crossing, a turn into the interior at a vertex or an end inside does.
 pub fn segment_enters_polygon(p0: [f64; 2], p1: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    let n = poly.len();
-    let mut s = vec![0.0, 1.0];
-    for k in 0..n {
-        meets(p0, p1, poly[k], poly[(k + 1) % n], &mut s);
-    }
-    s.sort_by(f64::total_cmp);
-    s.dedup();
     if p0 == p1 {
-        return polygon_signed_distance(p0, poly) < 0.0;
+        return point_location(p0, poly) == Location::Inside;
     }
-    s.windows(2).any(|w| w[1] > w[0] && polygon_signed_distance(lerp2(p0, p1, 0.5 * (w[0] + w[1])), poly) < 0.0)
-        || polygon_signed_distance(p0, poly) < 0.0
-        || polygon_signed_distance(p1, poly) < 0.0
+    exact::chord_enters(&Chord::between(p0, p1), poly)
 }
 
 /// Whether a polygon is simple: at least three vertices, no zero-length edge, and no two edges
-/// meeting except adjacent ones at their shared vertex; `Err` says what is wrong.
+/// meeting except adjacent ones at their shared vertex, decided exactly; `Err` says what is
+/// wrong.
 pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), String> {
     let n = poly.len();
     if n < 3 {
@@ -187,28 +169,74 @@ pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), String> {
         for j in i + 1..n {
             let (a0, a1) = (poly[i], poly[(i + 1) % n]);
             let (b0, b1) = (poly[j], poly[(j + 1) % n]);
-            let mut hit = Vec::new();
-            meets(a0, a1, b0, b1, &mut hit);
-            hit.sort_by(f64::total_cmp);
-            hit.dedup();
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            let bad = if adjacent {
+            let bad = if j == i + 1 {
                 // Adjacent edges share one vertex and must meet there only.
-                let shared = if j == i + 1 { 1.0 } else { 0.0 };
-                hit.iter().any(|&s| s != shared)
+                exact::folds_back(a0, a1, b1)
+            } else if i == 0 && j == n - 1 {
+                exact::folds_back(b0, a0, a1)
             } else {
-                !hit.is_empty()
+                segments_meet(a0, a1, b0, b1)
             };
             if bad {
                 return Err(format!("edges {i} and {j} cross or touch: the polygon is not simple"));
             }
         }
     }
-    let area: f64 = (0..n).map(|k| cross(poly[k], poly[(k + 1) % n])).sum::<f64>() / 2.0;
-    if area == 0.0 {
+    if (2..n).all(|k| exact::orient(poly[0], poly[1], poly[k]) == 0) {
         return Err("the polygon has zero area".into());
     }
     Ok(())
+}
+
+/// The horizontal part of a segment that lies in an altitude slab.
+#[derive(Clone, Copy, Debug)]
+enum Part {
+    /// The segment is vertical (or the part is one point): its horizontal position.
+    Point([f64; 2]),
+    /// From where the segment is first in the slab to where it last is.
+    Chord(Chord),
+}
+
+impl Part {
+    fn approx(&self) -> ([f64; 2], [f64; 2]) {
+        match self {
+            Part::Point(p) => (*p, *p),
+            Part::Chord(c) => (c.p.approx(), c.q.approx()),
+        }
+    }
+
+    fn enters(&self, poly: &[[f64; 2]]) -> bool {
+        match self {
+            Part::Point(p) => point_location(*p, poly) == Location::Inside,
+            Part::Chord(c) => exact::chord_enters(c, poly),
+        }
+    }
+}
+
+/// The part of the segment `a` → `b` strictly inside the slab lo < z < hi (`open`) or in
+/// lo ≤ z ≤ hi, with exact ends; `None` when there is none.
+fn slab_part(a: &Point, b: &Point, lo: f64, hi: f64, open: bool) -> Option<Part> {
+    let (ah, bh) = ([a[0], a[1]], [b[0], b[1]]);
+    let (az, bz) = (a[2], b[2]);
+    let within = |z: f64| if open { z > lo && z < hi } else { z >= lo && z <= hi };
+    let chord =
+        |p: Pt, q: Pt| Some(if ah == bh { Part::Point(ah) } else { Part::Chord(Chord { from: ah, to: bh, p, q }) });
+    let level = |z: f64| Pt::Level { a: *a, b: *b, z };
+    if az == bz {
+        return if within(az) { chord(Pt::At(ah), Pt::At(bh)) } else { None };
+    }
+    // Ends as the segment is flown from the lower altitude to the higher.
+    let (low, high) = if az < bz { (az, bz) } else { (bz, az) };
+    if if open { high <= lo || low >= hi } else { high < lo || low > hi } {
+        return None;
+    }
+    let (low_h, high_h) = if az < bz { (ah, bh) } else { (bh, ah) };
+    if !open && (high == lo || low == hi) {
+        return Some(Part::Point(if high == lo { high_h } else { low_h }));
+    }
+    let enter = if low >= lo { Pt::At(low_h) } else { level(lo) };
+    let leave = if high <= hi { Pt::At(high_h) } else { level(hi) };
+    if az < bz { chord(enter, leave) } else { chord(leave, enter) }
 }
 
 impl Obstacle {
@@ -231,16 +259,20 @@ impl Obstacle {
         }
     }
 
+    /// (O1) for `p` in the obstacle's frame.
+    fn signed_in_frame(&self, p: &Point) -> f64 {
+        let h = self.horizontal_signed([p[0], p[1]]);
+        let v = (self.z_min_m - p[2]).max(p[2] - self.z_max_m);
+        if h <= 0.0 && v <= 0.0 { h.max(v) } else { h.max(0.0).hypot(v.max(0.0)) }
+    }
+
     /// The signed Euclidean distance from `p` to the solid at time `t_s`, m: the distance to it
-    /// outside, minus the depth inside. For an extrusion, with h the horizontal and v the
-    /// vertical signed distance (negative inside), it is max(h, v) when both are negative and
-    /// √(max(h, 0)² + max(v, 0)²) otherwise. (O1)
+    /// outside, minus the depth inside, exactly 0 on a prism's surface. For an extrusion, with
+    /// h the horizontal and v the vertical signed distance (negative inside), it is max(h, v)
+    /// when both are negative and √(max(h, 0)² + max(v, 0)²) otherwise. (O1)
     pub fn signed_distance_m(&self, p: &Point, t_s: f64) -> f64 {
         let o = self.offset_at(t_s);
-        let h = self.horizontal_signed([p[0] - o[0], p[1] - o[1]]);
-        let z = p[2] - o[2];
-        let v = (self.z_min_m - z).max(z - self.z_max_m);
-        if h <= 0.0 && v <= 0.0 { h.max(v) } else { h.max(0.0).hypot(v.max(0.0)) }
+        self.signed_in_frame(&[p[0] - o[0], p[1] - o[1], p[2] - o[2]])
     }
 
     /// Whether `p` is strictly inside the solid at time `t_s`.
@@ -248,15 +280,14 @@ impl Obstacle {
         self.signed_distance_m(p, t_s) < 0.0
     }
 
-    /// Whether a UAV flying straight and at constant velocity from `a` (at `t0_s`) to `b` (at
-    /// `t1_s`) is ever strictly inside the obstacle inflated by `margin_m`. Exact for margin 0.
-    /// (O2)
-    pub fn segment_hits(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
-        let Some(track) = &self.track else { return self.static_segment_hits(a, b, margin_m) };
+    /// The straight segments, in the obstacle's frame, that a UAV flying from `a` (at `t0_s`)
+    /// to `b` (at `t1_s`) follows: one per linear piece of the obstacle's track.
+    fn in_frame(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64) -> Vec<(Point, Point)> {
+        let Some(track) = &self.track else { return vec![(*a, *b)] };
         if t1_s <= t0_s {
             let o = track.at(t0_s);
             let p = [a[0] - o[0], a[1] - o[1], a[2] - o[2]];
-            return self.static_segment_hits(&p, &p, margin_m);
+            return vec![(p, p)];
         }
         let times = pieces([track], t0_s, t1_s);
         let at = |t: f64| {
@@ -264,34 +295,31 @@ impl Obstacle {
             let o = track.at(t);
             [a[0] + s * (b[0] - a[0]) - o[0], a[1] + s * (b[1] - a[1]) - o[1], a[2] + s * (b[2] - a[2]) - o[2]]
         };
-        times.windows(2).any(|w| self.static_segment_hits(&at(w[0]), &at(w[1]), margin_m))
+        times.windows(2).map(|w| (at(w[0]), at(w[1]))).collect()
+    }
+
+    /// Whether a UAV flying straight and at constant velocity from `a` (at `t0_s`) to `b` (at
+    /// `t1_s`) is ever strictly inside the obstacle inflated by `margin_m`. Exact for margin 0
+    /// (for a prism, in exact arithmetic). (O2)
+    pub fn segment_hits(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
+        self.in_frame(a, b, t0_s, t1_s).iter().any(|(p, q)| self.static_segment_hits(p, q, margin_m))
     }
 
     /// [`Obstacle::segment_hits`] in the obstacle's frame, for a segment `a` → `b`.
     fn static_segment_hits(&self, a: &Point, b: &Point, c: f64) -> bool {
-        let (lo, hi) = (self.z_min_m - c, self.z_max_m + c);
-        let dz = b[2] - a[2];
-        // The part of the segment strictly inside the slab: lo < z(s) < hi.
-        let (s0, s1) = if dz == 0.0 {
-            if a[2] > lo && a[2] < hi { (0.0, 1.0) } else { return false }
-        } else {
-            let (u, v) = ((lo - a[2]) / dz, (hi - a[2]) / dz);
-            let (u, v) = (u.min(v), u.max(v));
-            if v <= 0.0 || u >= 1.0 {
-                return false;
-            }
-            (u.max(0.0), v.min(1.0))
-        };
-        let p0 = lerp2([a[0], a[1]], [b[0], b[1]], s0);
-        let p1 = lerp2([a[0], a[1]], [b[0], b[1]], s1);
+        let Some(part) = slab_part(a, b, self.z_min_m - c, self.z_max_m + c, true) else { return false };
         match &self.shape {
-            Shape::Cylinder { centre_m, radius_m } => point_segment_distance(*centre_m, p0, p1) < radius_m + c,
+            Shape::Cylinder { centre_m, radius_m } => {
+                let (p0, p1) = part.approx();
+                point_segment_distance(*centre_m, p0, p1) < radius_m + c
+            }
             Shape::Prism { footprint_m } => {
                 let n = footprint_m.len();
-                segment_enters_polygon(p0, p1, footprint_m)
-                    || (c > 0.0
-                        && (0..n)
-                            .any(|k| segment_segment_distance(p0, p1, footprint_m[k], footprint_m[(k + 1) % n]) < c))
+                part.enters(footprint_m)
+                    || (c > 0.0 && {
+                        let (p0, p1) = part.approx();
+                        (0..n).any(|k| segment_segment_distance(p0, p1, footprint_m[k], footprint_m[(k + 1) % n]) < c)
+                    })
             }
         }
     }
@@ -554,6 +582,163 @@ mod tests {
         assert!(m.ring_hits([300.0, 50.0], 200.0, 26.0, 30.0, 0.0, 40.0, 0.0));
     }
 
+    /// nofly's footprint (non-convex: a notch from the north), the L's, and a triangle, each
+    /// as listed, reversed and started at every vertex.
+    fn listings() -> Vec<Vec<[f64; 2]>> {
+        let nofly = vec![[-220.0, -300.0], [220.0, -300.0], [220.0, 120.0], [0.0, 20.0], [-220.0, 120.0]];
+        let ell = match ell().shape {
+            Shape::Prism { footprint_m } => footprint_m,
+            Shape::Cylinder { .. } => unreachable!(),
+        };
+        let triangle = vec![[0.0, 0.0], [30.0, 10.0], [0.0, 20.0]];
+        let mut out = Vec::new();
+        for poly in [nofly, ell, triangle] {
+            for reversed in [false, true] {
+                let mut p = poly.clone();
+                if reversed {
+                    p.reverse();
+                }
+                for k in 0..p.len() {
+                    p.rotate_left(1);
+                    out.push(p.clone());
+                    let _ = k;
+                }
+            }
+        }
+        out
+    }
+
+    fn is_nofly(p: &[[f64; 2]]) -> bool {
+        p.contains(&[220.0, -300.0])
+    }
+
+    fn is_ell(p: &[[f64; 2]]) -> bool {
+        p.contains(&[100.0, 100.0])
+    }
+
+    #[test]
+    fn points_on_edges_and_vertices_are_on_the_surface_in_every_listing() {
+        for poly in listings().iter().filter(|p| is_nofly(p)) {
+            // Along the south edge, at the positions a UAV at 30 m/s from x = −500 reaches, and
+            // at values that are not multiples of anything.
+            for x in (10..=24).map(|k| -500.0 + 30.0 * k as f64).chain([-219.9, 0.1, 1.0 / 3.0, 219.999_999_999_999_97])
+            {
+                assert_eq!(point_location([x, -300.0], poly), Location::Boundary, "{x} on {poly:?}");
+                let d = polygon_signed_distance([x, -300.0], poly);
+                assert!(d == 0.0 && d.is_sign_positive(), "{x}: {d:e} on {poly:?}");
+            }
+            // On the diagonal edge (220, 120)–(0, 20) and at every vertex.
+            for p in [[110.0, 70.0], [55.0, 45.0], [11.0, 25.0]].iter().chain(poly.iter()) {
+                assert_eq!(point_location(*p, poly), Location::Boundary, "{p:?}");
+                assert_eq!(polygon_signed_distance(*p, poly), 0.0);
+            }
+            // Inside, 120 m below the notch's vertex; in the notch, 6600/√58400 m from its sides.
+            assert_eq!(point_location([0.0, -100.0], poly), Location::Inside);
+            assert_eq!(polygon_signed_distance([0.0, -100.0], poly), -120.0);
+            assert_eq!(point_location([0.0, 50.0], poly), Location::Outside);
+            assert!((polygon_signed_distance([0.0, 50.0], poly) - 6600.0 / 58_400f64.sqrt()).abs() < 1e-12);
+            // Just off the south edge, either side.
+            assert_eq!(point_location([0.0, -300.000_000_000_000_06], poly), Location::Outside);
+            assert_eq!(point_location([0.0, -299.999_999_999_999_94], poly), Location::Inside);
+            // The solid: on its wall, exactly 0 and not inside.
+            let o = Obstacle {
+                name: "nfz".into(),
+                shape: Shape::Prism { footprint_m: poly.clone() },
+                z_min_m: 0.0,
+                z_max_m: 1000.0,
+                track: None,
+            };
+            assert_eq!(o.signed_distance_m(&[-20.0, -300.0, 400.0], 0.0), 0.0);
+            assert!(!o.contains(&[-20.0, -300.0, 400.0], 0.0));
+        }
+    }
+
+    #[test]
+    fn segments_along_edges_and_through_vertices_by_hand_in_every_listing() {
+        // (from, to, enters the L's open interior)
+        let ell_cases = [
+            // Along an edge, within it and past its ends.
+            ([0.0, 0.0], [200.0, 0.0], false),
+            ([-50.0, 0.0], [100.0, 0.0], false),
+            ([-50.0, 0.0], [250.0, 0.0], false),
+            ([0.0, -10.0], [200.0, -10.0], false),
+            // Touching the convex vertex (200, 0) from outside; through it into the interior;
+            // starting there, inwards and outwards.
+            ([250.0, 50.0], [150.0, -50.0], false),
+            ([250.0, -50.0], [150.0, 50.0], true),
+            ([200.0, 0.0], [150.0, 50.0], true),
+            ([200.0, 0.0], [250.0, -50.0], false),
+            // The reflex vertex (100, 100): reached from the notch, passed through into the
+            // interior, along an edge up to it, and along an edge past it into the interior.
+            ([150.0, 150.0], [100.0, 100.0], false),
+            ([150.0, 150.0], [50.0, 50.0], true),
+            ([100.0, 150.0], [100.0, 100.0], false),
+            ([100.0, 150.0], [100.0, 50.0], true),
+            ([200.0, 100.0], [100.0, 100.0], false),
+            ([200.0, 100.0], [50.0, 100.0], true),
+            // Through the notch, clear; across an arm; wholly inside; a point inside and on it.
+            ([150.0, 250.0], [250.0, 150.0], false),
+            ([50.0, 250.0], [50.0, -50.0], true),
+            ([10.0, 10.0], [20.0, 20.0], true),
+            ([10.0, 10.0], [10.0, 10.0], true),
+            ([0.0, 0.0], [0.0, 0.0], false),
+        ];
+        let nofly_cases = [
+            // The south edge ridden end to end and beyond; the notch's side, ridden; across the
+            // notch's mouth, and across the notch 20 m lower: it is wider than 200 m at y = 100
+            // (its sides are at x = ±176); the notch's vertex touched from the north; a dive
+            // through it; along y = 20 through it.
+            ([-500.0, -300.0], [4000.0, -300.0], false),
+            ([220.0, 120.0], [0.0, 20.0], false),
+            ([-220.0, 120.0], [220.0, 120.0], false),
+            ([-100.0, 100.0], [100.0, 100.0], false),
+            ([-200.0, 100.0], [200.0, 100.0], true),
+            ([0.0, 100.0], [0.0, 20.0], false),
+            ([0.0, 100.0], [0.0, 19.0], true),
+            ([-30.0, 20.0], [30.0, 20.0], true),
+        ];
+        for poly in listings() {
+            let cases: &[([f64; 2], [f64; 2], bool)] = if is_ell(&poly) {
+                &ell_cases
+            } else if is_nofly(&poly) {
+                &nofly_cases
+            } else {
+                &[]
+            };
+            for &(p, q, want) in cases {
+                assert_eq!(segment_enters_polygon(p, q, &poly), want, "{p:?} → {q:?} on {poly:?}");
+                assert_eq!(segment_enters_polygon(q, p, &poly), want, "{q:?} → {p:?} on {poly:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_segment_through_a_slab_face_along_a_wall_plane_does_not_enter() {
+        // The triangle's wall over the edge (0, 0)–(30, 10); a segment in that wall's plane
+        // enters the slab through the top at s = 1/3, over (10, 10/3), a point no double is.
+        for poly in listings().into_iter().filter(|p| p.contains(&[30.0, 10.0])) {
+            let o = Obstacle {
+                name: "tri".into(),
+                shape: Shape::Prism { footprint_m: poly.clone() },
+                z_min_m: 0.0,
+                z_max_m: 100.0,
+                track: None,
+            };
+            let (a, b) = ([0.0, 0.0, 150.0], [30.0, 10.0, 0.0]);
+            assert!(!o.segment_hits(&a, &b, 0.0, 1.0, 0.0), "{poly:?}");
+            assert!(!o.segment_hits(&b, &a, 0.0, 1.0, 0.0), "{poly:?}");
+            assert_eq!(o.segment_min_signed_distance_m(&a, &b, 0.0, 1.0), 0.0);
+            // Tilted a hair into the triangle it enters; a hair out it does not.
+            let inward = [30.0, 10.000_000_000_001, 0.0];
+            let outward = [30.0, 9.999_999_999_999, 0.0];
+            assert!(o.segment_hits(&a, &inward, 0.0, 1.0, 0.0));
+            assert!(!o.segment_hits(&a, &outward, 0.0, 1.0, 0.0));
+            // Leaving the slab through the bottom, the same.
+            let low = Obstacle { z_min_m: 50.0, ..o.clone() };
+            assert!(!low.segment_hits(&[0.0, 0.0, 75.0], &[30.0, 10.0, 0.0], 0.0, 1.0, 0.0));
+        }
+    }
+
     #[test]
     fn simple_polygons_only() {
         assert!(check_simple(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).is_ok());
@@ -574,5 +759,19 @@ mod tests {
         assert!(check_simple(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).is_err());
         // Three collinear vertices in a row are still simple.
         assert!(check_simple(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]).is_ok());
+        // Every listing of a simple polygon is simple; a listing of a bow tie never is.
+        for poly in listings() {
+            assert!(check_simple(&poly).is_ok(), "{poly:?}");
+        }
+        let mut bow = vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
+        for _ in 0..4 {
+            bow.rotate_left(1);
+            assert!(check_simple(&bow).is_err());
+            bow.reverse();
+            assert!(check_simple(&bow).is_err());
+        }
+        // A vertex touching another edge's interior (exactly, off the grid of its coordinates).
+        assert!(check_simple(&[[0.0, 0.0], [3.0, 0.0], [3.0, 3.0], [1.5, 0.0], [0.0, 3.0]]).is_err());
+        assert!(check_simple(&[[0.0, 0.0], [3.0, 0.0], [3.0, 3.0], [1.5, 1e-300], [0.0, 3.0]]).is_ok());
     }
 }
