@@ -2,7 +2,9 @@
 //! slot instants.
 //!
 //! The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t, and so
-//! must the obstacles (checked here at every fine instant, and exactly on every segment).
+//! must the obstacles: checked here at every fine instant, and on every straight segment in
+//! closed form (whether it enters, and the least signed distance (O1) along it, which is what
+//! `min_obstacle_clearance_m` reports).
 //! [`evaluate_track`] recomputes the figures over a [`FineTrack`] (what `flight` flew, every
 //! fine step h), and [`evaluate_segments`] does the same for an ideal run by sampling (13)'s
 //! straight segments between slot instants at h: what a slot-only check misses.
@@ -69,12 +71,13 @@ pub struct ContinuousEvaluation {
     /// Fine instants at which (4) or (5) breaks, and (interval, UAV, node) triples breaking
     /// (6): a run's between-slot health in one place (`dynamics` and `start` are 0 here).
     pub violations: ViolationCounts,
-    /// min over fine instants, UAVs and obstacles of the signed distance (O1), m; `None` without
-    /// obstacles.
+    /// min over UAVs, obstacles and straight segments — (13)'s segments between slots for an
+    /// ideal run, the fine steps of a flown track — of the least signed distance (O1) along the
+    /// segment, in closed form ([`crate::model::obstacle::Obstacle::segment_min_signed_distance_m`]),
+    /// m: no point flown is closer to (or deeper inside) an obstacle. `None` without obstacles.
     pub min_obstacle_clearance_m: Option<f64>,
-    /// (UAV, segment) pairs whose straight segment enters an obstacle, decided exactly (O2): (13)'s
-    /// segments between slots for an ideal run, the fine steps of a flown track; `None` without
-    /// obstacles.
+    /// (UAV, segment) pairs, over the same segments, whose least signed distance is negative:
+    /// the segment enters an obstacle, decided exactly (O2); `None` without obstacles.
     pub obstacle_segments: Option<usize>,
 }
 
@@ -133,33 +136,43 @@ pub fn evaluate_track(scenario: &Scenario, track: &FineTrack) -> Result<Continuo
     );
     e.source = TrackSource::Flight;
     e.bounds = Some(bounds(scenario, track));
-    e.obstacle_segments = obstacle_segments(scenario, n, track.step_s, |i, k| track.samples[i][k].position_m);
+    let (segments, least) = obstacle_segments(scenario, n, track.step_s, |i, k| track.samples[i][k].position_m);
+    e.obstacle_segments = segments;
+    e.min_obstacle_clearance_m = least.or(e.min_obstacle_clearance_m);
     Ok(e)
 }
 
-/// (UAV, segment) pairs that enter an obstacle, over the `n`-per-slot fine steps of `position`,
-/// whole slot segments at a time when the points between them lie on (13)'s straight segments.
+/// Over the straight segments between consecutive points of `position` (`n` per slot): the
+/// (UAV, segment) pairs that enter an obstacle, and the least signed distance (O1) along any of
+/// them, both from the closed-form least signed distance along each segment (whole slot
+/// segments at a time when the points between them lie on (13)'s straight segments); `None`
+/// without obstacles.
 fn obstacle_segments(
     scenario: &Scenario,
     n: usize,
     step_s: f64,
     position: impl Fn(usize, usize) -> Point,
-) -> Option<usize> {
+) -> (Option<usize>, Option<f64>) {
     if scenario.obstacles.is_empty() {
-        return None;
+        return (None, None);
     }
-    let world = crate::model::Model::new(scenario).world;
     let total = scenario.mission.total_steps() * n;
-    let mut count = 0;
+    let (mut count, mut least) = (0, f64::INFINITY);
     for i in 0..scenario.uavs.len() {
         for k in 1..=total {
             let (a, b) = (position(i, k - 1), position(i, k));
-            if world.segment_hit(&a, &b, (k - 1) as f64 * step_s, k as f64 * step_s).is_some() {
-                count += 1;
-            }
+            let (t0, t1) = ((k - 1) as f64 * step_s, k as f64 * step_s);
+            let d = scenario
+                .obstacles
+                .iter()
+                .map(|o| o.segment_min_signed_distance_m(&a, &b, t0, t1))
+                .fold(f64::INFINITY, f64::min);
+            count += usize::from(d < 0.0);
+            least = least.min(d);
         }
     }
-    Some(count)
+    // With no segment (a mission of no steps), the instants' figure.
+    (Some(count), least.is_finite().then_some(least))
 }
 
 /// Evaluates an ideal run between slots: (13)'s straight segments between consecutive slot
@@ -173,9 +186,11 @@ pub fn evaluate_segments(
     crate::evaluate::check_shape(scenario, trajectory)?;
     let mut e =
         core(scenario, n, scenario.mission.slot_s / n as f64, |i, k| segment_point(trajectory, i, k, n), |_, _| 0.0);
-    // (13)'s segments whole: one check per UAV and slot.
-    e.obstacle_segments =
+    // (13)'s segments whole: one per UAV and slot.
+    let (segments, least) =
         obstacle_segments(scenario, 1, scenario.mission.slot_s, |i, k| trajectory.states[i][k].position_m);
+    e.obstacle_segments = segments;
+    e.min_obstacle_clearance_m = least.or(e.min_obstacle_clearance_m);
     Ok(e)
 }
 

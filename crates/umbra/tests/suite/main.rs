@@ -4,6 +4,8 @@
 //! - `fuzz`: arbitrary and mutated scenario files and trajectory.csv files never panic.
 //! - `flight`: the continuous model (1), its bounds, determinism, tracking, and the
 //!   between-slot checks.
+//! - `geometry`: the obstacle geometry against an exact integer reference, in every listing of a
+//!   footprint; a UAV riding a no-fly zone's edge.
 //! - `missions`: whole missions on the shipped cases, checked through the evaluator.
 //! - `outputs`: every number written is finite or a documented null, at the edges of validity.
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
@@ -15,6 +17,7 @@ mod evaluator;
 mod fixtures;
 mod flight;
 mod fuzz;
+mod geometry;
 mod missions;
 mod outputs;
 mod planners;

@@ -159,6 +159,8 @@ struct EdgeTerm {
 
 impl EdgeTerm {
     fn new(line: &Line, e0: P2, e1: P2) -> EdgeTerm {
+        // The same terms (to the bit) whichever way the footprint lists the edge.
+        let (e0, e1) = if (e0[0], e0[1]) <= (e1[0], e1[1]) { (e0, e1) } else { (e1, e0) };
         let (ah, dh) = ([line.a[0], line.a[1]], [line.d[0], line.d[1]]);
         let e = [e1[0] - e0[0], e1[1] - e0[1]];
         let len2 = e[0] * e[0] + e[1] * e[1];
