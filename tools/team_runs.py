@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs `umbra team` over cases, seeds and fault settings and tabulates what docs/team.md
-reports: (10)/(11) violations at slots and between slots, intervals breaking (12), fallbacks
+reports: (10)/(11) violations at slots and between slots, obstacle violations at slots and
+segments entering one (exact), intervals breaking (12), fallbacks
 (checked against team.csv), agreement, deadline misses, E and D.
 
     python3 tools/team_runs.py --cases 5,6 --seeds 1-20 --loss 0.3 --delay-ms 5 --jitter-ms 5 \
@@ -34,8 +35,8 @@ def main():
     a = p.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="team-runs-")
     scenarios = [a.scenario] if a.scenario else [f"scenarios/paper/case{c}.toml" for c in a.cases.split(",")]
-    print(f"| scenario | loss | runs | (10) slot/between | (11) slot/between | intervals breaking (12) | fallbacks (team.csv) | agreement | deadline misses | E | D |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print(f"| scenario | loss | runs | (10) slot/between | (11) slot/between | obstacle slot/segments | intervals breaking (12) | fallbacks (team.csv) | agreement | deadline misses | E | D |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for sc in scenarios:
         for loss in a.loss.split(","):
             rows = []
@@ -62,12 +63,14 @@ def main():
             e10 = (sum(m["violations"]["eavesdropping"] for m, _ in rows), sum(m["continuous"]["violations"]["eavesdropping"] for m, _ in rows))
             e11 = (sum(m["violations"]["safety"] for m, _ in rows), sum(m["continuous"]["violations"]["safety"] for m, _ in rows))
             e12 = sum(m["infeasible_intervals"] - 0 for m, _ in rows if False) + sum(m["violations"]["mean_distance"] for m, _ in rows)
+            obst = (sum(m["violations"].get("obstacle", 0) for m, _ in rows),
+                    sum(m["continuous"].get("obstacle_segments") or 0 for m, _ in rows))
             fb = sum(n for _, n in rows)
             agr = statistics.mean(m["team"]["agreement_ratio"] for m, _ in rows)
             miss = sum(m["team"]["deadline_misses"] for m, _ in rows)
             E = statistics.mean(m["eavesdropping_ratio"] for m, _ in rows)
             D = statistics.mean(m["mean_disguise"] for m, _ in rows)
-            print(f"| {os.path.basename(sc)} | {loss} | {len(rows)} | {e10[0]} / {e10[1]} | {e11[0]} / {e11[1]} | {e12} | {fb} | {agr:.3f} | {miss} | {E:.4f} | {D:.4f} |", flush=True)
+            print(f"| {os.path.basename(sc)} | {loss} | {len(rows)} | {e10[0]} / {e10[1]} | {e11[0]} / {e11[1]} | {obst[0]} / {obst[1]} | {e12} | {fb} | {agr:.3f} | {miss} | {E:.4f} | {D:.4f} |", flush=True)
     print(f"(runs in {out})", file=sys.stderr)
 
 if __name__ == "__main__":

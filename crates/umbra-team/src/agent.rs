@@ -321,6 +321,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                         d.plan.states[me].clone(),
                         "adopted",
                         json!({"plan_hash": format!("{h:016x}"), "status": d.plan.status.word(), "cause": cause,
+                               "certification": crate::merge::certification_json(&d.plan.certification),
                                "eta_s": eta, "lower_bound_s": lb, "plan_ms": d.plan_ms,
                                "snapshot_hash_planned": format!("{:016x}", d.snapshot_hash)}),
                     )

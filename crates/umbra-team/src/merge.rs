@@ -11,7 +11,7 @@ use serde_json::json;
 use umbra::format::{Cell, cells_csv};
 use umbra::mission::{IntervalRecord, MissionRecord, Trajectory};
 use umbra::model::dynamics::{Choice, UavState};
-use umbra::plan::{Infeasibility, PlanClaim, PlanStatus};
+use umbra::plan::{Certification, Infeasibility, PlanClaim, PlanStatus};
 use umbra::scenario::Scenario;
 use umbra::team::fallback_path;
 
@@ -75,6 +75,23 @@ pub struct IntervalLog {
     pub lower_bound_s: Option<f64>,
     /// Planning time, ms.
     pub plan_ms: Option<f64>,
+    /// The adopted plan's certification ([`certification_json`]): `null` when it is not certified.
+    pub certification: Option<CertificationLog>,
+}
+
+/// A certified plan's certification as logged: `{"until_step": null}` for ever.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub struct CertificationLog {
+    /// The last mission step the certificate covers; `None`: every step.
+    pub until_step: Option<usize>,
+}
+
+/// The JSON an agent logs for a plan's certification: `null`, or `{"until_step": …}`.
+pub fn certification_json(c: &Certification) -> serde_json::Value {
+    match c {
+        Certification::Loiter { until_step } => serde_json::json!({ "until_step": until_step }),
+        _ => serde_json::Value::Null,
+    }
 }
 
 /// An agent's log, read.
@@ -129,7 +146,6 @@ pub struct Merged {
 }
 
 fn status_of(word: &str, cause: &str, eta_s: Option<f64>, s: &Scenario) -> PlanStatus {
-    let uav = |code: &str| s.uav_index(code.split_once(':').map_or("", |c| c.1)).unwrap_or(0);
     match word {
         "feasible" => PlanStatus::Feasible,
         "feasible-uncertified" => PlanStatus::FeasibleUncertified,
@@ -137,13 +153,7 @@ fn status_of(word: &str, cause: &str, eta_s: Option<f64>, s: &Scenario) -> PlanS
         "best-found" => PlanStatus::BestFound,
         "unchecked" => PlanStatus::Unchecked,
         "ingress" => PlanStatus::Ingress { eta_s: eta_s.unwrap_or(0.0) },
-        _ => PlanStatus::Infeasible(match cause {
-            c if c.starts_with("no-path:") => Infeasibility::NoPath { uav: uav(c) },
-            c if c.starts_with("mean-distance:") => Infeasibility::MeanDistance { uav: uav(c) },
-            "eavesdropping" => Infeasibility::Eavesdropping,
-            "safety" => Infeasibility::Safety,
-            _ => Infeasibility::EavesdroppingOrSafety,
-        }),
+        _ => PlanStatus::Infeasible(Infeasibility::from_code(cause, s).unwrap_or(Infeasibility::EavesdroppingOrSafety)),
     }
 }
 
@@ -184,13 +194,29 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
             }
         }
     }
+    // An interval that no agent planned is flown loitering: the last certificate then still holds
+    // as far as it reaches, if every circle is certified.
+    let mut last_until: Option<Option<usize>> = None;
     let intervals = (0..k_total)
         .map(|k| {
             let flown: Vec<&IntervalLog> = rows[k].iter().flatten().filter(|r| r.adopted).collect();
+            let all_certified = rows[k].iter().all(|r| r.as_ref().is_some_and(|r| r.certified));
             let status = match flown.first() {
                 Some(r) => status_of(r.status.as_deref().unwrap_or(""), r.cause.as_deref().unwrap_or(""), r.eta_s, s),
-                None if rows[k].iter().all(|r| r.as_ref().is_some_and(|r| r.certified)) => PlanStatus::Feasible,
+                None if all_certified => PlanStatus::Feasible,
                 None => PlanStatus::FeasibleUncertified,
+            };
+            let certification = match flown.first() {
+                Some(r) => {
+                    last_until = r.certification.map(|c| c.until_step);
+                    r.certification.map_or(Certification::None, |c| Certification::Loiter { until_step: c.until_step })
+                }
+                None => match last_until {
+                    Some(until_step) if all_certified && until_step.is_none_or(|u| u >= (k + 1) * l) => {
+                        Certification::Loiter { until_step }
+                    }
+                    _ => Certification::None,
+                },
             };
             let ingress = flown.first().and_then(|r| {
                 r.lower_bound_s.map(|lb| umbra::plan::IngressReport {
@@ -205,6 +231,7 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
                 claim: PlanClaim::default(),
                 search: None,
                 ingress,
+                certification,
                 plan_time: std::time::Duration::from_secs_f64(ms / 1e3),
             }
         })

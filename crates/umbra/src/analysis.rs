@@ -120,7 +120,8 @@ pub struct Diagnosis {
     /// The best target formation the search found, certified or not (`None` only when a UAV
     /// has no loiter circle).
     pub formation: Option<Formation>,
-    /// Per UAV, the least time to reach its circle of `formation`, s.
+    /// Per UAV, a lower bound on the time to reach its circle of `formation` around the
+    /// stationary obstacles that span its altitude band, s (∞: no route leads there).
     pub arrival_lower_bound_s: Option<Vec<f64>>,
 }
 
@@ -231,7 +232,9 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
             .iter()
             .zip(&model.kinematics)
             .zip(&f.circles)
-            .map(|((u, k), c)| formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c))
+            .map(|((u, k), c)| {
+                formation::arrival_lower_bound_around_s(&model.world.obstacles, k, s.mission.slot_s, &u.start, c)
+            })
             .collect()
     });
     Diagnosis { obstacles, max_threshold_db, start_certified, formation, arrival_lower_bound_s }
@@ -285,6 +288,29 @@ mod tests {
             assert_eq!(lb.len(), s.uavs.len());
             assert!(lb.iter().all(|t| t.is_finite() && *t >= 0.0));
         }
+    }
+
+    #[test]
+    fn a_uav_walled_in_has_no_finite_arrival_bound() {
+        // Four walls spanning the band (200–600 m) box Case 1's UAV in, launched 3 km south of
+        // its node: no route leads out, so its bound is infinite.
+        let wall = |name: &str, x0: f64, y0: f64, x1: f64, y1: f64| {
+            format!(
+                "\n[[obstacle]]\nname = \"{name}\"\nkind = \"prism\"\nfootprint_m = [[{x0}, {y0}], [{x1}, {y0}], [{x1}, {y1}], [{x0}, {y1}]]\nz_min_m = 0.0\nz_max_m = 1000.0\n"
+            )
+        };
+        let mut text = crate::scenarios::CASE1.replace("[0.0, -300.0, 400.0]", "[0.0, -3000.0, 400.0]");
+        text += &wall("south", -520.0, -3520.0, 520.0, -3500.0);
+        text += &wall("north", -520.0, -2500.0, 520.0, -2480.0);
+        text += &wall("west", -520.0, -3520.0, -500.0, -2480.0);
+        text += &wall("east", 500.0, -3520.0, 520.0, -2480.0);
+        let s = Scenario::from_toml_str(&text).unwrap();
+        let d = diagnose(&s);
+        let lb = d.arrival_lower_bound_s.expect("a formation");
+        let c = &d.formation.as_ref().unwrap().circles[0];
+        let inside = c.centre[0].abs() < 500.0 && c.centre[1] > -3500.0 && c.centre[1] < -2500.0;
+        assert_eq!(lb[0].is_infinite(), !inside, "circle at {:?}: bound {}", c.centre, lb[0]);
+        assert!(lb[0].is_infinite(), "the formation hears the node from outside the box: {:?}", c.centre);
     }
 
     #[test]

@@ -53,6 +53,11 @@ pub struct ContinuousEvaluation {
     pub samples: usize,
     /// Share of those instants at which every node has F_j ≥ C: (4) over time.
     pub eavesdropping_time_ratio: f64,
+    /// The time of the first fine instant from which every later one has F_j ≥ C at every
+    /// node, s (h, the first instant, when every instant does; `None` when the last does not):
+    /// the between-slot counterpart of the slot evaluator's acquisition step (with one sample
+    /// per slot, that step times τ).
+    pub acquisition_s: Option<f64>,
     /// min over instants and nodes of 10·log10 F_j − C, dB.
     pub min_snr_margin_db: f64,
     /// min over instants and pairs of δ_ih, m: (5) over time; `None` for a lone UAV.
@@ -296,6 +301,11 @@ fn core(
         step_s,
         samples: total,
         eavesdropping_time_ratio: t.eavesdropping_instants as f64 / tf, // (4)
+        acquisition_s: match t.last_lapse_instant {
+            None => Some(step_s),
+            Some(k) if k >= total => None,
+            Some(k) => Some((k + 1) as f64 * step_s),
+        },
         min_snr_margin_db: t.min_snr_margin_db(),
         min_separation_m: t.min_separation_m(), // (5)
         max_tracking_error_m: max_err,

@@ -16,9 +16,11 @@
 
 use crate::model::channel::linear_to_db;
 use crate::model::dynamics::{Choice, Kinematics, UavState};
+use crate::model::obstacle::Obstacle;
 use crate::model::{Model, Point};
 use crate::plan::loiter::Loiter;
 use crate::rng::{Purpose, Streams};
+use crate::scenario::Airspace;
 use crate::scenario::Scenario;
 use rand::RngExt;
 
@@ -126,16 +128,11 @@ fn circle_snr(model: &Model, c: &Loiter, j: usize, slack_m: f64) -> f64 {
     model.budget.snr_at_sq((c.max_distance_to(model.cert_nodes(j)) + slack_m).powi(2))
 }
 
-/// Whether circle `c` of a UAV with kinematics `kin` keeps ε from every obstacle over the next
-/// interval (for ever, for stationary obstacles).
+/// Whether circle `c` of a UAV with kinematics `kin` keeps ε from every obstacle over the
+/// certificate's window ([`Model::cert_obstacle_window_s`]).
 fn circle_clear(model: &Model, c: &Loiter, kin: &Kinematics, slack_m: f64) -> bool {
-    c.clear_of(
-        &model.world,
-        c.sagitta_m(kin),
-        model.slot_time_s(model.slots),
-        model.slot_time_s(2 * model.slots),
-        slack_m + model.obstacle_margin_m,
-    )
+    let (t0, t1) = model.cert_obstacle_window_s();
+    c.clear_of(&model.world, c.sagitta_m(kin), t0, t1, slack_m + model.obstacle_margin_m)
 }
 
 /// The worst-case margins of `circles` for a team with kinematics `kin` (for the chords'
@@ -440,6 +437,44 @@ pub fn arrival_lower_bound_s(kin: &Kinematics, slot_s: f64, start: &UavState, c:
     (horizontal / v).max((z - c.z_m).abs() / w)
 }
 
+/// The stationary obstacles no UAV of the band `band` can fly over or under (their solid spans
+/// every altitude of the band strictly, so that not even its top or bottom surface is free) and
+/// that keep out of the disc of `circle`: the ones a lower bound on the way to the circle must
+/// go around. (A kept obstacle misses the disc, so the last leg from the circle to its centre
+/// meets none of them, and a path to the circle is at least the route to the centre less the
+/// radius.)
+fn walls_around(obstacles: &[Obstacle], band: Airspace, circle: &Loiter) -> Vec<Vec<[f64; 2]>> {
+    obstacles
+        .iter()
+        .filter(|o| !o.is_moving() && o.z_min_m < band.z_min_m && o.z_max_m > band.z_max_m)
+        .filter(|o| o.horizontal_distance_m(circle.centre) > circle.radius_m)
+        .map(crate::model::routes::inner_footprint)
+        .collect()
+}
+
+/// A lower bound on the time UAV `kin` needs from `start` to reach circle `c` when stationary
+/// obstacles that span the altitude band stand in the way: the shortest route around their
+/// footprints ([`crate::model::routes`]) to the circle's centre, less the radius, at V_i, or the
+/// climb at W_i, whichever is longer, s; [`arrival_lower_bound_s`] without such obstacles, and ∞
+/// when every way is closed.
+pub fn arrival_lower_bound_around_s(
+    obstacles: &[Obstacle],
+    kin: &Kinematics,
+    slot_s: f64,
+    start: &UavState,
+    c: &Loiter,
+) -> f64 {
+    let straight = arrival_lower_bound_s(kin, slot_s, start, c);
+    let walls = walls_around(obstacles, kin.airspace, c);
+    if walls.is_empty() {
+        return straight;
+    }
+    let (route_m, _) =
+        crate::model::routes::Routes::exact(walls, c.centre).distance([start.position_m[0], start.position_m[1]]);
+    let v = kin.step_m / slot_s;
+    straight.max((route_m - c.radius_m).max(0.0) / v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -494,5 +529,34 @@ mod tests {
         assert!((lb - 1285.0 / 30.0).abs() < 1e-9, "{lb}");
         let low = UavState { position_m: [0.0, 985.0, 201.0], heading_rad: 0.0 };
         assert!((arrival_lower_bound_s(&m.kinematics[0], 1.0, &low, &c) - 9.9).abs() < 1e-9);
+    }
+
+    #[test]
+    fn arrival_bound_around_a_wall_by_hand() {
+        use crate::model::obstacle::Shape;
+        let s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        let m = Model::new(&s);
+        let kin = &m.kinematics[0];
+        let c = Loiter { centre: [0.0, 1000.0], radius_m: 15.0, z_m: 400.0, turn: Choice::Plus };
+        let start = UavState { position_m: [0.0, -300.0, 400.0], heading_rad: 0.0 };
+        let wall = |z_max_m: f64| Obstacle {
+            name: "wall".into(),
+            shape: Shape::Prism { footprint_m: vec![[-400.0, 0.0], [400.0, 0.0], [400.0, 20.0], [-400.0, 20.0]] },
+            z_min_m: 0.0,
+            z_max_m,
+            track: None,
+        };
+        // Above the ceiling (600 m): round a corner, (±400, 0) then (±400, 20).
+        let route = 400.0f64.hypot(300.0) + 20.0 + 400.0f64.hypot(980.0) - 15.0;
+        let lb = arrival_lower_bound_around_s(&[wall(1000.0)], kin, 1.0, &start, &c);
+        assert!((lb - route / 30.0).abs() < 1e-9, "{lb} vs {}", route / 30.0);
+        // Up to the ceiling exactly: its top surface is free to fly on, so the straight bound.
+        let straight = arrival_lower_bound_s(kin, 1.0, &start, &c);
+        assert_eq!(arrival_lower_bound_around_s(&[wall(600.0)], kin, 1.0, &start, &c), straight);
+        // A wall that reaches into the circle's disc is left out (the bound stays valid).
+        let mut near = wall(1000.0);
+        near.shape =
+            Shape::Prism { footprint_m: vec![[-400.0, 990.0], [400.0, 990.0], [400.0, 995.0], [-400.0, 995.0]] };
+        assert_eq!(arrival_lower_bound_around_s(&[near], kin, 1.0, &start, &c), straight);
     }
 }

@@ -12,7 +12,9 @@
 
 use crate::execution::{self, Execution, FineTrack};
 use crate::model::dynamics::UavState;
-use crate::plan::{IngressReport, IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport};
+use crate::plan::{
+    Certification, IngressReport, IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport,
+};
 use crate::rng::Streams;
 use crate::scenario::{ExecutionKind, Scenario, ScenarioError};
 use std::time::{Duration, Instant};
@@ -52,6 +54,8 @@ pub struct IntervalRecord {
     pub search: Option<SearchReport>,
     /// The transit's targets, when the planner flew one (`rrt`'s ingress).
     pub ingress: Option<IngressReport>,
+    /// Whether the interval's end states are certified, and until when.
+    pub certification: Certification,
     /// Wall-clock planning time. The only non-deterministic field of a record.
     pub plan_time: Duration,
 }
@@ -73,8 +77,9 @@ pub struct MissionRecord {
     pub track: Option<FineTrack>,
 }
 
-/// A lapse of a planner that certifies its plans (`rrt`): after its first certified interval,
-/// a run of intervals that did not end certified (uncertified, a transit, a fallback).
+/// A lapse of a planner that certifies its plans (`rrt`, `complete-certified`): after its
+/// first certified interval, a run of intervals that did not end certified (uncertified, a
+/// transit, a fallback), as the intervals' [`Certification`] says.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Lapse {
     /// The first interval of the run (0-based).
@@ -98,7 +103,7 @@ impl MissionRecord {
 
     /// The lapses after the first certified interval; empty for planners that never certify.
     pub fn lapses(&self) -> Vec<Lapse> {
-        let certified = |i: &IntervalRecord| i.status == PlanStatus::Feasible;
+        let certified = |i: &IntervalRecord| i.certification.is_certified();
         let Some(first) = self.intervals.iter().position(certified) else { return Vec::new() };
         let mut out = Vec::new();
         let mut k = first;
@@ -229,6 +234,7 @@ pub fn fly_with(
             claim: plan.claim,
             search: plan.search,
             ingress: plan.ingress,
+            certification: plan.certification,
             plan_time,
         };
         observer.interval_done(k + 1, k_total, &record);
@@ -269,5 +275,64 @@ fn check_rows<T>(scenario: &Scenario, rows: &[Vec<T>], what: &str) -> Result<(),
             Err(format!("{what}: `{}` has {} slots, an interval has L = {l}", scenario.uavs[i].name, rows[i].len()))
         }
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::Infeasibility;
+
+    fn record(status: PlanStatus, certification: Certification) -> IntervalRecord {
+        IntervalRecord {
+            status,
+            claim: PlanClaim::default(),
+            search: None,
+            ingress: None,
+            certification,
+            plan_time: Duration::ZERO,
+        }
+    }
+
+    fn mission(intervals: Vec<IntervalRecord>) -> MissionRecord {
+        MissionRecord {
+            planner: "test".into(),
+            seed: 0,
+            trajectory: Trajectory::starting_at(&[]),
+            intervals,
+            execution: ExecutionKind::Ideal,
+            track: None,
+        }
+    }
+
+    #[test]
+    fn lapses_are_runs_of_uncertified_intervals_after_the_first_certified_one() {
+        let yes = Certification::Loiter { until_step: None };
+        let fallback = PlanStatus::Infeasible(Infeasibility::Eavesdropping);
+        let m = mission(vec![
+            record(PlanStatus::Ingress { eta_s: 30.0 }, Certification::None), // before: no lapse
+            record(PlanStatus::Feasible, yes),
+            record(fallback, Certification::None), // lapse at 2, 1 interval
+            record(PlanStatus::Feasible, yes),
+            record(PlanStatus::FeasibleUncertified, Certification::None), // lapse at 4, 2 intervals
+            record(fallback, Certification::None),
+            record(PlanStatus::Feasible, yes),
+            record(fallback, Certification::None), // lapse at 7, not recovered
+        ]);
+        assert_eq!(
+            m.lapses(),
+            vec![
+                Lapse { interval: 2, intervals: 1, recovered: true },
+                Lapse { interval: 4, intervals: 2, recovered: true },
+                Lapse { interval: 7, intervals: 1, recovered: false },
+            ]
+        );
+        // A planner that says `feasible` without certifying never lapses.
+        let uncertifying = mission(vec![
+            record(PlanStatus::Feasible, Certification::None),
+            record(fallback, Certification::None),
+            record(PlanStatus::Feasible, Certification::None),
+        ]);
+        assert!(uncertifying.lapses().is_empty());
     }
 }

@@ -33,6 +33,9 @@ pub enum Purpose {
     Fading = 7,
     /// Headings and climbs of the random-walk planner.
     RandomWalk = 8,
+    /// Which UAVs fly each plan when adoption is partial
+    /// ([`crate::experiment::adoption::fly_adopting`]).
+    Adoption = 9,
 }
 
 /// The streams of one run: a seed, from which [`Streams::rng`] derives each stream.

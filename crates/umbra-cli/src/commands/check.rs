@@ -225,19 +225,31 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
             let bounds = d.arrival_lower_bound_s.clone().unwrap_or_default();
             for ((u, c), lb) in s.uavs.iter().zip(&f.circles).zip(bounds.iter().chain(std::iter::repeat(&f64::NAN))) {
                 outln!(
-                    "    {:<8} circle centre ({:.0}, {:.0}) m, radius {:.1} m, altitude {:.0} m; reachable in {:.1} s at the earliest",
+                    "    {:<8} circle centre ({:.0}, {:.0}) m, radius {:.1} m, altitude {:.0} m; {}",
                     u.name,
                     c.centre[0],
                     c.centre[1],
                     c.radius_m,
                     c.z_m,
-                    lb
+                    if lb.is_infinite() {
+                        "unreachable".to_string()
+                    } else {
+                        format!("reachable in {lb:.1} s at the earliest")
+                    }
                 );
             }
             let team = bounds.iter().copied().fold(0.0, f64::max);
-            if f.is_certified() {
+            for (u, lb) in s.uavs.iter().zip(&bounds) {
+                if lb.is_infinite() {
+                    outln!(
+                        "  warning: no route around the obstacles leads {} to its circle at any altitude of its band: a transit there cannot be flown (not a proof: another formation may be reachable)",
+                        u.name
+                    );
+                }
+            }
+            if f.is_certified() && team.is_finite() {
                 outln!(
-                    "  arrival lower bound {team:.1} s (straight-line distance to each circle less its radius, at V_i); planner rrt flies there when it starts out of reach, and keeps E = 1 from then on"
+                    "  arrival lower bound {team:.1} s (the shortest route around the obstacles that span the altitude band to each circle, less its radius, at V_i); planner rrt flies there when it starts out of reach, and keeps E = 1 from then on"
                 );
             } else {
                 outln!("  consider a lower C or smaller D_i");

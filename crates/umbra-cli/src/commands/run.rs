@@ -170,8 +170,26 @@ fn print_summary(s: &Scenario, e: &umbra::Evaluation, r: &mission::MissionRecord
         s.mission.slots
     );
     print_figures(s, e, Some(planner_infeasible));
+    print_certification(r);
     outln!("     plan time per interval     median {median:.2} ms, p95 {p95:.2} ms");
     print_violations(s, e, r.execution.flies_continuously());
+}
+
+/// How many intervals ended certified, and the lapses after the first, for planners that
+/// certify; nothing for those that never do.
+fn print_certification(r: &mission::MissionRecord) {
+    let certified = r.intervals.iter().filter(|i| i.certification.is_certified()).count();
+    if certified == 0 {
+        return;
+    }
+    let lapses = r.lapses();
+    let lapses = if lapses.is_empty() {
+        "no lapse after the first".to_string()
+    } else {
+        let list: Vec<String> = lapses.iter().map(|l| format!("{}+{}", l.interval, l.intervals)).collect();
+        format!("lapses after the first at intervals {}", list.join(", "))
+    };
+    outln!("     certified intervals        {certified} of {} ({lapses})", r.intervals.len());
 }
 
 /// The evaluator's figures, as `run` and `evaluate` print them.

@@ -5,6 +5,7 @@
 //! rayon's current pool; results are collected in (planner, run) order, so they do not
 //! depend on the thread count.
 
+pub mod adoption;
 pub mod fig3;
 pub mod frontier;
 pub mod generate;

@@ -261,6 +261,7 @@ pub struct Continuous<'a> {
     step_s: f64,
     samples: usize,
     eavesdropping_time_ratio: f64,
+    acquisition_s: Option<f64>,
     min_snr_margin_db: f64,
     min_separation_m: Option<f64>,
     max_tracking_error_m: f64,
@@ -292,6 +293,7 @@ impl<'a> Continuous<'a> {
             step_s: c.step_s,
             samples: c.samples,
             eavesdropping_time_ratio: c.eavesdropping_time_ratio,
+            acquisition_s: c.acquisition_s,
             min_snr_margin_db: c.min_snr_margin_db,
             min_separation_m: c.min_separation_m,
             max_tracking_error_m: c.max_tracking_error_m,
@@ -444,7 +446,7 @@ pub fn outage_csv(scenario: &Scenario, eval: &Evaluation) -> Result<Option<Vec<u
 }
 
 /// The header of intervals.csv, exactly.
-pub const INTERVALS_HEADER: [&str; 14] = [
+pub const INTERVALS_HEADER: [&str; 16] = [
     "interval",
     "first_step",
     "last_step",
@@ -459,6 +461,8 @@ pub const INTERVALS_HEADER: [&str; 14] = [
     "gap",
     "nodes",
     "eta_s",
+    "certified",
+    "certified_until_step",
 ];
 
 /// intervals.csv: the planner's status and cause beside the evaluator's figures.
@@ -496,6 +500,11 @@ pub fn interval_cells(scenario: &Scenario, eval: &Evaluation, record: &MissionRe
                 Cell::opt(rec.search.map(|s| s.gap).filter(|g| g.is_finite())),
                 rec.search.map_or(Cell::Empty, |s| Cell::Int(s.nodes)),
                 Cell::opt(rec.ingress.as_ref().map(|g| g.eta_s)),
+                Cell::Bool(rec.certification.is_certified()),
+                match rec.certification {
+                    crate::plan::Certification::Loiter { until_step: Some(u) } => int(u),
+                    _ => Cell::Empty,
+                },
             ]
         })
         .collect()

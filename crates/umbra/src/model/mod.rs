@@ -13,6 +13,7 @@ pub mod dynamics;
 pub mod obstacle;
 pub mod outage;
 pub mod rician;
+pub mod routes;
 pub mod track;
 pub mod world;
 
@@ -75,6 +76,14 @@ pub struct Model {
     /// How far planners that check obstacles keep from them beyond ρ, m (`[planner] margin_m`;
     /// 0 for the evaluator).
     pub obstacle_margin_m: f64,
+    /// The end of the mission, K·L·τ, s: a terminal certificate keeps moving obstacles clear up
+    /// to it ([`Model::cert_obstacle_window_s`]).
+    pub mission_end_s: f64,
+    /// H: the most intervals after the one being planned over which a terminal certificate holds
+    /// moving nodes (`[planner] certify_intervals`).
+    pub cert_intervals: usize,
+    /// The horizon h ∈ 1..=H that [`Model::cert_nodes`] gives windows for.
+    pub cert_horizon: usize,
 }
 
 impl Model {
@@ -90,14 +99,24 @@ impl Model {
         if self.frame.nodes.is_empty() { &self.nodes } else { &self.frame.nodes[l * m..(l + 1) * m] }
     }
 
-    /// The polyline node j follows over the next interval (a single point when stationary): what a
-    /// terminal certificate must hold against.
+    /// The polyline node j follows over the next [`Model::cert_horizon`] intervals (a single point
+    /// when stationary): what a terminal certificate must hold against.
     #[inline]
     pub fn cert_nodes(&self, j: usize) -> &[Point] {
-        match self.frame.windows.get(j) {
+        match self.frame.windows.get(self.cert_horizon.max(1) - 1).and_then(|w| w.get(j)) {
             Some(w) => w,
             None => std::slice::from_ref(&self.nodes[j]),
         }
+    }
+
+    /// The times over which a terminal certificate keeps every obstacle clear: from the end of the
+    /// interval being planned to the end of the mission (at least one interval), s. A UAV may
+    /// loiter its circle for as long as the mission lasts, so a moving obstacle must not meet the
+    /// circle at any time of it; stationary obstacles do not depend on time.
+    #[inline]
+    pub fn cert_obstacle_window_s(&self) -> (f64, f64) {
+        let t0 = self.slot_time_s(self.slots);
+        (t0, self.mission_end_s.max(self.slot_time_s(2 * self.slots)))
     }
 
     /// The time of slot l (0..=L) of the interval being planned, s.
@@ -110,7 +129,7 @@ impl Model {
     /// frame of node positions (known or predicted) and the clock of moving obstacles.
     pub fn set_interval(&mut self, first_step: usize) {
         let start_s = first_step.saturating_sub(1) as f64 * self.slot_s;
-        self.frame = self.world.frame(&self.nodes, start_s, self.slots, self.slot_s);
+        self.frame = self.world.frame(&self.nodes, start_s, self.slots, self.slot_s, self.cert_intervals);
         self.frame.first_step = first_step;
     }
 

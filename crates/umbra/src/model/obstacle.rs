@@ -399,6 +399,11 @@ impl Obstacle {
         }
     }
 
+    /// The horizontal signed distance from (x, y) to the shape at offset 0: negative inside.
+    pub fn horizontal_distance_m(&self, p: [f64; 2]) -> f64 {
+        self.horizontal_signed(p)
+    }
+
     /// The horizontal distance from (x, y) to the outside of the shape at offset 0: 0 outside,
     /// the distance to the boundary inside.
     pub fn depth_below_m(&self, p: [f64; 2]) -> f64 {

@@ -35,9 +35,9 @@ pub struct Frame {
     /// Node positions at slots 0..=L of the interval, index l·M + j; empty when every node is
     /// stationary.
     pub nodes: Vec<Point>,
-    /// Per node, the polyline it follows over the next interval (after this one), for terminal
-    /// certificates; empty when every node is stationary.
-    pub windows: Vec<Vec<Point>>,
+    /// Per horizon h = 1..=H (index h − 1), per node, the polyline it follows over the h
+    /// intervals after this one, for terminal certificates; empty when every node is stationary.
+    pub windows: Vec<Vec<Vec<Point>>>,
     /// Instants inside a slot at which a node track turns: (slot l ≥ 1, fraction of the slot in
     /// (0, 1), every node's position then).
     pub breaks: Vec<(usize, f64, Vec<Point>)>,
@@ -124,8 +124,9 @@ impl World {
     }
 
     /// The frame of the interval whose slot 0 is at `start_s`, of `slots` slots of `slot_s`, for
-    /// nodes stationary at `fixed` unless they have tracks.
-    pub fn frame(&self, fixed: &[Point], start_s: f64, slots: usize, slot_s: f64) -> Frame {
+    /// nodes stationary at `fixed` unless they have tracks, with certificate windows over the
+    /// next 1..=`horizons` intervals.
+    pub fn frame(&self, fixed: &[Point], start_s: f64, slots: usize, slot_s: f64, horizons: usize) -> Frame {
         if !self.has_moving_nodes() {
             return Frame { start_s, ..Frame::default() };
         }
@@ -137,9 +138,13 @@ impl World {
             let t = start_s + l as f64 * slot_s;
             nodes.extend((0..m).map(|j| at(j, t)));
         }
-        let (w0, w1) = (start_s + slots as f64 * slot_s, start_s + 2.0 * slots as f64 * slot_s);
-        let windows =
-            (0..m).map(|j| tracks[j].as_ref().map_or_else(|| vec![fixed[j]], |tr| tr.polyline(w0, w1))).collect();
+        let w0 = start_s + slots as f64 * slot_s;
+        let windows = (1..=horizons.max(1))
+            .map(|h| {
+                let w1 = start_s + (1 + h) as f64 * slots as f64 * slot_s;
+                (0..m).map(|j| tracks[j].as_ref().map_or_else(|| vec![fixed[j]], |tr| tr.polyline(w0, w1))).collect()
+            })
+            .collect();
         let mut breaks = Vec::new();
         for l in 1..=slots {
             let (t0, t1) = (start_s + (l - 1) as f64 * slot_s, start_s + l as f64 * slot_s);
@@ -169,24 +174,26 @@ mod tests {
         let mut w = World { obstacles: vec![], node_tracks: vec![Some(track), None], tracks_known: true };
         let fixed = [[0.0; 3], [500.0, 0.0, 0.0]];
         // Interval from t = 5 s of 3 slots of 2 s: slots at 5, 7, 9, 11.
-        let f = w.frame(&fixed, 5.0, 3, 2.0);
+        let f = w.frame(&fixed, 5.0, 3, 2.0, 2);
         let xs: Vec<[f64; 3]> = (0..4).map(|l| f.nodes[l * 2]).collect();
         assert_eq!(xs, vec![[50.0, 0.0, 0.0], [70.0, 0.0, 0.0], [90.0, 0.0, 0.0], [100.0, 10.0, 0.0]]);
         assert_eq!(f.nodes[7], [500.0, 0.0, 0.0]);
         // The turn at t = 10 s falls in slot 3 (9 → 11 s), half way.
         assert_eq!(f.breaks, vec![(3, 0.5, vec![[100.0, 0.0, 0.0], [500.0, 0.0, 0.0]])]);
         // The next interval, 11 → 17 s, is straight along y.
-        assert_eq!(f.windows[0], vec![[100.0, 10.0, 0.0], [100.0, 70.0, 0.0]]);
-        assert_eq!(f.windows[1], vec![[500.0, 0.0, 0.0]]);
+        assert_eq!(f.windows[0][0], vec![[100.0, 10.0, 0.0], [100.0, 70.0, 0.0]]);
+        assert_eq!(f.windows[0][1], vec![[500.0, 0.0, 0.0]]);
+        // Over two intervals, 11 → 23 s: the track ends at t = 20 s and is held there.
+        assert_eq!(f.windows[1][0], vec![[100.0, 10.0, 0.0], [100.0, 100.0, 0.0], [100.0, 100.0, 0.0]]);
         // Unknown beyond the present: at t = 9 s the node was seen moving +x at 10 m/s, so it is
         // predicted at (100 + 10·2, 0) at t = 11 s, where in truth it has turned.
         w.tracks_known = false;
-        let p = w.frame(&fixed, 9.0, 3, 2.0);
+        let p = w.frame(&fixed, 9.0, 3, 2.0, 1);
         assert_eq!(p.nodes[2], [110.0, 0.0, 0.0]);
         assert!(p.breaks.is_empty());
         assert_eq!(w.node_at(0, 11.0, &fixed[0]), [100.0, 10.0, 0.0]);
         // Stationary nodes: an empty frame.
-        let s = World::default().frame(&fixed, 0.0, 3, 1.0);
+        let s = World::default().frame(&fixed, 0.0, 3, 1.0, 1);
         assert!(s.nodes.is_empty() && s.windows.is_empty());
     }
 }

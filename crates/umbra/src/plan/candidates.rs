@@ -360,5 +360,6 @@ pub fn plan_of(picks: &[&Candidate], score: &Score, status: PlanStatus) -> Inter
         claim: score.claim(),
         search: None,
         ingress: None,
+        certification: super::Certification::None,
     }
 }

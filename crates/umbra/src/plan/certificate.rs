@@ -16,7 +16,13 @@
 //!
 //! Loitering keeps the same circles, so the all-loiter plan of the next interval meets
 //! (10)–(12) and ends certified again: once one interval ends certified, every later one can.
+//!
+//! What moves makes the certificate hold for a while, not for ever ([`certification`]):
+//! moving obstacles are kept clear up to the end of the mission; moving nodes are held over
+//! the next h ≤ H intervals ([`Model::cert_horizon`], `[planner] certify_intervals`), after
+//! which the loiter may no longer hear them.
 
+use super::Certification;
 use super::loiter::Loiter;
 use crate::model::Model;
 use crate::model::channel::linear_to_db;
@@ -50,9 +56,9 @@ pub fn keeps_mean_distance(m: &Model, i: usize, l: &Loiter, rho: f64) -> bool {
 /// deviation of `rho` (m).
 pub fn circle(m: &Model, i: usize, end: &UavState, turn: Choice, rho: f64) -> Circle {
     let loiter = Loiter::from_state(&m.kinematics[i], end, turn);
-    // Against each node's positions over the next interval (its one position when stationary),
-    // and clear of every obstacle over it (for ever, for stationary ones).
-    let window = (m.slot_time_s(m.slots), m.slot_time_s(2 * m.slots));
+    // Against each node's positions over the certificate's horizon (its one position when
+    // stationary), and clear of every obstacle to the end of the mission.
+    let window = m.cert_obstacle_window_s();
     match &loiter {
         Some(l) => {
             let sagitta_m = l.sagitta_m(&m.kinematics[i]);
@@ -132,4 +138,19 @@ pub fn certifying_turns(
             (0..n).map(|i| if mask >> (n - 1 - i) & 1 == 0 { Choice::Minus } else { Choice::Plus }).collect();
         certified(m, ends, &turns, cert_db, rho).then_some(turns)
     })
+}
+
+/// What a plan whose end states pass this certificate (at the model's current horizon) proves:
+/// loitering keeps (10)–(12) for ever when nothing moves; up to the end of the mission with
+/// moving obstacles; up to h intervals after this one with moving nodes.
+pub fn certification(m: &Model) -> Certification {
+    let w = &m.world;
+    let step = |t_s: f64| (t_s / m.slot_s).round() as usize;
+    let nodes = w.has_moving_nodes().then(|| step(m.slot_time_s(m.slots * (1 + m.cert_horizon.max(1)))));
+    let obstacles = w.obstacles.iter().any(|o| o.is_moving()).then(|| step(m.cert_obstacle_window_s().1));
+    let until_step = match (nodes, obstacles) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    Certification::Loiter { until_step }
 }

@@ -9,6 +9,9 @@
 //!   early as possible: every assignment is tried for up to 8 UAVs (each one certified again,
 //!   since a circle's radius and (12) depend on the UAV), the formation's own order beyond.
 //!   Each UAV loiters its circle the way that reaches it sooner.
+//! - **Lower bound.** [`arrival_lower_bound_s`] is the least time any path needs to each circle,
+//!   around the stationary obstacles that span the whole altitude band
+//!   ([`formation::arrival_lower_bound_around_s`]).
 //! - **Time to arrival.** Turning the way a UAV will loiter leaves the centre of its current
 //!   loiter circle in place while the heading turns at U_i; flying straight moves that centre
 //!   along the heading at V_i. So the time of a turn-then-straight path that brings the centre
@@ -20,16 +23,29 @@
 //!   arrival, latest first; each keeps (11) over every segment ((5) between slots) against the
 //!   UAVs already planned, taking the best control that does, or the one that keeps them
 //!   farthest apart if none does. A control that would bring a UAV within D_i of a node costs
-//!   extra, so (12) is kept where it binds. A control whose segment enters an obstacle is taken
-//!   only when every control's does (the transit is greedy: it does not plan around a no-fly
-//!   zone in its way).
+//!   extra, so (12) is kept where it binds.
+//! - **Obstacles.** A transit never flies a segment into an obstacle (O2, exact, with the
+//!   planner's margin), and never ends a slot where the UAV could not loiter clear of every
+//!   obstacle until the end of the mission (O3): from every state of a transit some way of flying
+//!   on stays safe, so a UAV cannot be cornered, by a wall or by an obstacle moving towards it.
+//!   Where stationary obstacles block the straight way, the time to arrival is taken along the
+//!   shortest route around them ([`Guidance`], a visibility graph over their footprints kept a
+//!   turning circle away), at each altitude layer of the band that the obstacles' tops and
+//!   bottoms cut it into: climbing over a wall, diving under an overhang or going round are all
+//!   priced, and the UAV is nudged towards the layer of the cheapest. Moving obstacles are
+//!   avoided slot by slot.
+//! - **Closed ways.** When no route leads a UAV to its circle at any layer, the transit still
+//!   flies as safely as it can and reports [`Infeasibility::Unreachable`]; when every move of a
+//!   UAV enters an obstacle, [`Infeasibility::Obstacle`].
 //! - **Disguise.** Far from the nodes a UAV is not yet observed, so (9) means little during a
 //!   transit: the transit ignores it, and the evaluator still reports it.
 
+use super::Infeasibility;
 use super::candidates::Candidate;
 use crate::formation::{self, Formation};
 use crate::model::constraints::segment_min_distance_sq;
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
+use crate::model::routes::{Routes, blocking_footprints};
 use crate::model::{Model, distance};
 use crate::plan::loiter::Loiter;
 use std::f64::consts::TAU;
@@ -42,31 +58,166 @@ pub struct Targets {
     pub circles: Vec<Loiter>,
     /// The formation they come from (its certificate).
     pub formation: Formation,
+    /// Per UAV, the routes around stationary obstacles to its circle; `None` without any.
+    pub guidance: Vec<Option<Guidance>>,
+}
+
+/// One altitude layer of the band: the stationary obstacles that span it are the ones to go
+/// around there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// Bottom and top of the layer, m (the obstacles' tops and bottoms, grown by the planner's
+    /// margin, cut the band into layers).
+    pub z_range_m: [f64; 2],
+    /// The altitude a UAV aims for to fly in this layer: the nearest to its target's, 1 m
+    /// inside.
+    pub z_aim_m: f64,
+    /// Routes to the target circle's centre around the layer's obstacles.
+    pub routes: Routes,
+}
+
+/// How UAV i gets to its circle round stationary obstacles ([module docs](self)).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Guidance {
+    /// The layers, bottom to top.
+    pub layers: Vec<Layer>,
+}
+
+impl Guidance {
+    /// The guidance of a UAV with kinematics `kin` to `target`, around the stationary obstacles
+    /// of `model` (kept the model's obstacle margin plus a turning circle away); `None` when
+    /// there are none.
+    pub fn new(model: &Model, kin: &Kinematics, target: &Loiter) -> Option<Self> {
+        let obstacles = &model.world.obstacles;
+        if obstacles.iter().all(|o| o.is_moving()) {
+            return None;
+        }
+        let margin = model.deviation_m + model.obstacle_margin_m;
+        let band = kin.airspace;
+        let mut cuts = vec![band.z_min_m, band.z_max_m];
+        for o in obstacles.iter().filter(|o| !o.is_moving()) {
+            for z in [o.z_min_m - margin, o.z_max_m + margin] {
+                if z > band.z_min_m && z < band.z_max_m {
+                    cuts.push(z);
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let turning = Loiter::from_state(kin, &UavState { position_m: [0.0; 3], heading_rad: 0.0 }, Choice::Plus)
+            .map_or(0.0, |l| l.radius_m);
+        let layers = cuts
+            .windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| {
+                let inside = (0.5 * (w[1] - w[0])).min(1.0);
+                Layer {
+                    z_range_m: [w[0], w[1]],
+                    z_aim_m: target.z_m.clamp(w[0] + inside, w[1] - inside),
+                    routes: Routes::guiding(
+                        blocking_footprints(obstacles, w[0], w[1], margin, true),
+                        target.centre,
+                        margin + turning,
+                    ),
+                }
+            })
+            .collect();
+        Some(Self { layers })
+    }
+
+    /// The layer that altitude `z_m` lies in (the top one at the ceiling).
+    fn layer_of(&self, z_m: f64) -> usize {
+        self.layers.iter().position(|l| z_m < l.z_range_m[1]).unwrap_or(self.layers.len().saturating_sub(1))
+    }
+}
+
+/// The two parts of [`eta_s`]: the turn-then-straight time and the climb time, s.
+fn eta_parts(kin: &Kinematics, slot_s: f64, state: &UavState, target: &Loiter) -> (f64, f64) {
+    let (u, v, w) = (kin.turn_rad / slot_s, kin.step_m / slot_s, kin.climb_m / slot_s);
+    let climb = (state.position_m[2] - target.z_m).abs() / w;
+    let Some(own) = Loiter::from_state(kin, state, target.turn) else { return (f64::INFINITY, climb) };
+    let (dx, dy) = (target.centre[0] - own.centre[0], target.centre[1] - own.centre[1]);
+    let delta = dx.hypot(dy);
+    if delta < 1e-9 {
+        return (0.0, climb);
+    }
+    // The heading must point from the own centre to the target's; turning the loiter way.
+    let s = target.turn.sign();
+    let turn = (s * wrap_angle(dy.atan2(dx) - state.heading_rad)).rem_euclid(TAU);
+    (turn / u + delta / v, climb)
 }
 
 /// The time UAV `kin` needs from `state` to loiter on `target`, by a turn-then-straight path
 /// (see the [module docs](self)), s. 0 when its loiter circle (turning `target.turn`) is
 /// already the target's.
 pub fn eta_s(kin: &Kinematics, slot_s: f64, state: &UavState, target: &Loiter) -> f64 {
+    let (horizontal, climb) = eta_parts(kin, slot_s, state, target);
+    horizontal.max(climb)
+}
+
+/// The time to arrival from `state` with `guidance` ([`eta_s`] without it), and the altitude
+/// the UAV should head for: over each layer, the turn-then-straight time where the circle is in
+/// sight, else the route around the layer's obstacles (plus the turn towards its first leg), or
+/// the climb into the layer and on to the circle's altitude, whichever is longer; the least over
+/// the layers.
+fn time_to_go(
+    kin: &Kinematics,
+    slot_s: f64,
+    state: &UavState,
+    target: &Loiter,
+    guidance: Option<&Guidance>,
+) -> (f64, f64) {
+    let Some(g) = guidance else { return (eta_s(kin, slot_s, state, target), target.z_m) };
     let (u, v, w) = (kin.turn_rad / slot_s, kin.step_m / slot_s, kin.climb_m / slot_s);
-    let climb = (state.position_m[2] - target.z_m).abs() / w;
-    let Some(own) = Loiter::from_state(kin, state, target.turn) else { return f64::INFINITY };
-    let (dx, dy) = (target.centre[0] - own.centre[0], target.centre[1] - own.centre[1]);
-    let delta = dx.hypot(dy);
-    if delta < 1e-9 {
-        return climb;
+    let [x, y, z] = state.position_m;
+    let here = g.layer_of(z);
+    let mut best = (f64::INFINITY, target.z_m);
+    for (a, layer) in g.layers.iter().enumerate() {
+        let climb = if a == here {
+            (z - target.z_m).abs() / w
+        } else {
+            ((z - layer.z_aim_m).abs() + (layer.z_aim_m - target.z_m).abs()) / w
+        };
+        let horizontal = if layer.routes.sees_goal([x, y]) {
+            eta_parts(kin, slot_s, state, target).0
+        } else {
+            match layer.routes.distance([x, y]) {
+                (d, Some(via)) => {
+                    let turn = wrap_angle((via[1] - y).atan2(via[0] - x) - state.heading_rad).abs();
+                    turn / u + (d - target.radius_m).max(0.0) / v
+                }
+                _ => f64::INFINITY,
+            }
+        };
+        let t = horizontal.max(climb);
+        if t < best.0 {
+            best = (t, if a == here { target.z_m } else { layer.z_aim_m });
+        }
     }
-    // The heading must point from the own centre to the target's; turning the loiter way.
-    let s = target.turn.sign();
-    let turn = (s * wrap_angle(dy.atan2(dx) - state.heading_rad)).rem_euclid(TAU);
-    (turn / u + delta / v).max(climb)
+    best
 }
 
 /// Assigns the formation's circles to the UAVs at `start` so that the latest arrival (by
-/// [`eta_s`]) is as early as possible, among the assignments that stay certified; each UAV
+/// [`eta_s`], or by the arrival bound around stationary obstacles that span the band where that
+/// is later) is as early as possible, among the assignments that stay certified; each UAV
 /// loiters the way it reaches sooner.
 pub fn assign(model: &Model, start: &[UavState], formation: &Formation) -> Targets {
     let n = start.len();
+    let obstacles = &model.world.obstacles;
+    let time = |i: usize, c: &Loiter| {
+        let eta = eta_s(&model.kinematics[i], model.slot_s, &start[i], c);
+        if obstacles.is_empty() {
+            eta
+        } else {
+            eta.max(formation::arrival_lower_bound_around_s(
+                obstacles,
+                &model.kinematics[i],
+                model.slot_s,
+                &start[i],
+                c,
+            ))
+        }
+    };
     let circle_for = |i: usize, k: usize| -> Loiter {
         let f = &formation.circles[k];
         // UAV i's own radius at the formation's centre and altitude.
@@ -74,23 +225,18 @@ pub fn assign(model: &Model, start: &[UavState], formation: &Formation) -> Targe
         let best_turn = [Choice::Minus, Choice::Plus]
             .into_iter()
             .map(|t| Loiter { centre: f.centre, z_m: f.z_m, radius_m: shape.radius_m, turn: t })
-            .min_by(|a, b| {
-                eta_s(&model.kinematics[i], model.slot_s, &start[i], a).total_cmp(&eta_s(
-                    &model.kinematics[i],
-                    model.slot_s,
-                    &start[i],
-                    b,
-                ))
-            });
+            .min_by(|a, b| time(i, a).total_cmp(&time(i, b)));
         best_turn.unwrap_or(*f)
+    };
+    let targets = |circles: Vec<Loiter>| {
+        let guidance = circles.iter().zip(&model.kinematics).map(|(c, k)| Guidance::new(model, k, c)).collect();
+        Targets { circles, formation: formation.clone(), guidance }
     };
     let identity: Vec<Loiter> = (0..n).map(|i| circle_for(i, i)).collect();
     if n > 8 {
-        return Targets { circles: identity, formation: formation.clone() };
+        return targets(identity);
     }
-    let latest = |cs: &[Loiter]| {
-        cs.iter().enumerate().map(|(i, c)| eta_s(&model.kinematics[i], model.slot_s, &start[i], c)).fold(0.0, f64::max)
-    };
+    let latest = |cs: &[Loiter]| cs.iter().enumerate().map(|(i, c)| time(i, c)).fold(0.0, f64::max);
     let mut best = (latest(&identity), identity);
     let mut perm: Vec<usize> = (0..n).collect();
     // Heap's algorithm over every permutation (8! = 40 320 at most).
@@ -117,32 +263,57 @@ pub fn assign(model: &Model, start: &[UavState], formation: &Formation) -> Targe
             i += 1;
         }
     }
-    Targets { circles: best.1, formation: formation.clone() }
+    targets(best.1)
+}
+
+/// One interval of a transit ([`transit`]).
+#[derive(Clone, Debug)]
+pub struct Transit {
+    /// Per UAV, a candidate path of L slots.
+    pub paths: Vec<Candidate>,
+    /// The latest time to arrival after it, s.
+    pub eta_s: f64,
+    /// Why the transit cannot keep its promises, if it cannot: a UAV with no route to its
+    /// circle, or one whose every move enters an obstacle.
+    pub trouble: Option<Infeasibility>,
 }
 
 /// One interval of transit for the team from `start` towards `targets`: per UAV a candidate
 /// path of L slots, and the latest time to arrival after it, s.
-pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> (Vec<Candidate>, f64) {
+pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> Transit {
     let n = start.len();
     let slots = model.slots;
-    let eta = |i: usize, s: &UavState| eta_s(&model.kinematics[i], model.slot_s, s, &targets.circles[i]);
+    let guidance = |i: usize| targets.guidance.get(i).and_then(Option::as_ref);
+    let time =
+        |i: usize, s: &UavState| time_to_go(&model.kinematics[i], model.slot_s, s, &targets.circles[i], guidance(i));
+    let eta = |i: usize, s: &UavState| time(i, s).0;
+    let mut trouble = (0..n).find(|&i| eta(i, &start[i]).is_infinite()).map(|uav| Infeasibility::Unreachable { uav });
     // Latest arrival first: it has the least time to spare.
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| eta(b, &start[b]).total_cmp(&eta(a, &start[a])).then(a.cmp(&b)));
     let mut paths: Vec<Option<Vec<UavState>>> = vec![None; n];
     let mut controls: Vec<Vec<Control>> = vec![Vec::new(); n];
     let d2 = model.d_safe_m * model.d_safe_m;
+    let obstacles = model.check_obstacles && model.world.has_obstacles();
+    let margin = model.deviation_m + model.obstacle_margin_m;
     for &i in &order {
         let kin = &model.kinematics[i];
         let mut state = start[i];
         let mut states = Vec::with_capacity(slots);
         for l in 0..slots {
+            // Never into an obstacle (O2).
+            let clear = |a: &UavState, b: &UavState, slot: usize| {
+                model.slot_clear(slot, &a.position_m, &b.position_m, model.deviation_m)
+            };
+            // The altitude this UAV heads for: the cheapest layer's, seen from where it is.
+            let z_aim = time(i, &state).1;
             // Cost of a control: the best two-slot continuation's time to arrival, plus the
-            // (12) penalty and a nudge towards the target altitude.
+            // (12) penalty and a nudge towards the altitude aimed for.
             let cost = |s1: &UavState| {
                 let next = kin
                     .allowed(s1)
                     .filter_map(|c2| kin.step(s1, c2))
+                    .filter(|s2| !obstacles || l + 2 > slots || clear(s1, s2, l + 2))
                     .map(|s2| eta(i, &s2))
                     .fold(f64::INFINITY, f64::min);
                 let near = model
@@ -152,7 +323,7 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> (Vec<Can
                     .fold(0.0, f64::max);
                 next.min(eta(i, s1))
                     + 10.0 * near / (kin.step_m / model.slot_s)
-                    + 1e-3 * (s1.position_m[2] - targets.circles[i].z_m).abs()
+                    + 1e-3 * (s1.position_m[2] - z_aim).abs()
             };
             let mut options: Vec<(f64, Control, UavState)> =
                 kin.allowed(&state).filter_map(|c| kin.step(&state, c).map(|s1| (cost(&s1), c, s1))).collect();
@@ -169,10 +340,25 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> (Vec<Can
                     })
                     .fold(f64::INFINITY, f64::min)
             };
-            // Never into an obstacle (O2) while another control keeps out of them all.
-            let clear = |s1: &UavState| model.slot_clear(l + 1, &state.position_m, &s1.position_m, model.deviation_m);
-            let any_clear = options.iter().any(|o| clear(&o.2));
-            let options: Vec<_> = options.into_iter().filter(|o| !any_clear || clear(&o.2)).collect();
+            if obstacles {
+                // Keep out of every obstacle, and end the slot where a loiter circle stays clear of
+                // them all to the end of the mission (O3): a way on that is always safe.
+                let t0 = model.slot_time_s(l + 1);
+                let t1 = model.mission_end_s.max(t0);
+                let safe = |s1: &UavState| {
+                    [Choice::Minus, Choice::Plus].into_iter().any(|turn| {
+                        Loiter::from_state(kin, s1, turn)
+                            .is_some_and(|c| c.clear_of(&model.world, c.sagitta_m(kin), t0, t1, margin))
+                    })
+                };
+                let clear_now: Vec<_> = options.iter().copied().filter(|o| clear(&state, &o.2, l + 1)).collect();
+                if clear_now.is_empty() {
+                    trouble.get_or_insert(Infeasibility::Obstacle { uav: i });
+                } else {
+                    let safe_now: Vec<_> = clear_now.iter().copied().filter(|o| safe(&o.2)).collect();
+                    options = if safe_now.is_empty() { clear_now } else { safe_now };
+                }
+            }
             let chosen = options
                 .iter()
                 .find(|(_, _, s1)| clearance(s1) >= d2)
@@ -194,17 +380,18 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> (Vec<Can
             Candidate::new(model, i, &start[i], states, std::mem::take(&mut controls[i]))
         })
         .collect();
-    (candidates, latest)
+    Transit { paths: candidates, eta_s: latest, trouble }
 }
 
-/// The least time any UAV needs from `start` to reach its target circle (straight-line
-/// distance to the circle over V_i, or the climb over W_i): the latest over the team, s.
+/// The least time any UAV needs from `start` to reach its target circle, around the stationary
+/// obstacles that span the altitude band ([`formation::arrival_lower_bound_around_s`]): the
+/// latest over the team, s (∞ when every way is closed for some UAV).
 pub fn arrival_lower_bound_s(model: &Model, start: &[UavState], targets: &Targets) -> f64 {
     start
         .iter()
         .zip(&targets.circles)
         .zip(&model.kinematics)
-        .map(|((s, c), k)| formation::arrival_lower_bound_s(k, model.slot_s, s, c))
+        .map(|((s, c), k)| formation::arrival_lower_bound_around_s(&model.world.obstacles, k, model.slot_s, s, c))
         .fold(0.0, f64::max)
 }
 
@@ -251,7 +438,7 @@ mod tests {
         assert!(lb <= before + 1e-9, "the bound is a lower bound: {lb} vs {before}");
         let mut latest = before;
         for _ in 0..6 {
-            let (paths, after) = transit(&m, &start, &targets);
+            let Transit { paths, eta_s: after, .. } = transit(&m, &start, &targets);
             assert!(after < latest, "{after} ≥ {latest}");
             latest = after;
             for i in 0..3 {

@@ -92,6 +92,17 @@ pub enum Infeasibility {
     Safety,
     /// Every combination tried broke (10) or (11); some broke only one of them.
     EavesdroppingOrSafety,
+    /// No route around the stationary obstacles leads this UAV to its target circle, at any
+    /// altitude of the band (a transit, [`ingress`]).
+    Unreachable {
+        /// UAV index.
+        uav: usize,
+    },
+    /// Every move of (13) this UAV had in some slot entered an obstacle (a transit, [`ingress`]).
+    Obstacle {
+        /// UAV index.
+        uav: usize,
+    },
 }
 
 impl Infeasibility {
@@ -104,7 +115,26 @@ impl Infeasibility {
             Infeasibility::Eavesdropping => "eavesdropping".into(),
             Infeasibility::Safety => "safety".into(),
             Infeasibility::EavesdroppingOrSafety => "eavesdropping-or-safety".into(),
+            Infeasibility::Unreachable { uav } => format!("unreachable:{}", name(uav)),
+            Infeasibility::Obstacle { uav } => format!("obstacle:{}", name(uav)),
         }
+    }
+
+    /// The cause that [`Infeasibility::code`] wrote as `code`, or `None` when `code` is not
+    /// one (or names no UAV of `scenario`).
+    pub fn from_code(code: &str, scenario: &Scenario) -> Option<Self> {
+        let (head, name) = code.split_once(':').unwrap_or((code, ""));
+        let uav = || scenario.uav_index(name);
+        Some(match head {
+            "no-path" => Infeasibility::NoPath { uav: uav()? },
+            "mean-distance" => Infeasibility::MeanDistance { uav: uav()? },
+            "unreachable" => Infeasibility::Unreachable { uav: uav()? },
+            "obstacle" => Infeasibility::Obstacle { uav: uav()? },
+            "eavesdropping" if name.is_empty() => Infeasibility::Eavesdropping,
+            "safety" if name.is_empty() => Infeasibility::Safety,
+            "eavesdropping-or-safety" if name.is_empty() => Infeasibility::EavesdroppingOrSafety,
+            _ => return None,
+        })
     }
 }
 
@@ -159,6 +189,35 @@ impl fmt::Display for PlanStatus {
     }
 }
 
+/// Whether a plan's end states are certified: whether, and until when, the team is proven able
+/// to go on meeting (10)–(12) after the interval without planning again.
+///
+/// Statuses say what a planner believes of the interval it planned; the certification says what
+/// it proved of the intervals after it. Planners that never certify (`rrt-paper`, `random`,
+/// `complete`) always report [`Certification::None`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Certification {
+    /// Nothing is proven beyond the interval.
+    #[default]
+    None,
+    /// The end states lie on certified loiter circles ([`certificate`]): every UAV loitering its
+    /// circle keeps (10)–(12), (11) between the circles and clear of every obstacle, up to and
+    /// including mission step `until_step` (`None`: for ever, when nothing in the world moves).
+    /// `rrt` and `complete-certified` certify this way.
+    Loiter {
+        /// The last mission step the certificate covers; `None`: every step.
+        until_step: Option<usize>,
+    },
+}
+
+impl Certification {
+    /// Whether the end states are certified at all.
+    pub fn is_certified(&self) -> bool {
+        !matches!(self, Certification::None)
+    }
+}
+
 /// The planner's own figures for its plan; the evaluator recomputes them from the flight.
 /// Margins are relative to what the planner planned for (C + `margin_db`, d_safe + `margin_m`).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -199,13 +258,23 @@ pub struct IntervalPlan {
     pub search: Option<SearchReport>,
     /// The transit's targets, when the plan is one ([`PlanStatus::Ingress`]).
     pub ingress: Option<IngressReport>,
+    /// Whether the plan's end states are certified, and until when.
+    pub certification: Certification,
 }
 
 impl IntervalPlan {
-    /// A plan of `controls` and the `states` they lead to, with `status`, no claims and no
-    /// search report: what an out-of-tree planner needs to build.
+    /// A plan of `controls` and the `states` they lead to, with `status`, no claims, no
+    /// search report and no certificate: what an out-of-tree planner needs to build.
     pub fn new(controls: Vec<Vec<Control>>, states: Vec<Vec<UavState>>, status: PlanStatus) -> Self {
-        Self { controls, states, status, claim: PlanClaim::default(), search: None, ingress: None }
+        Self {
+            controls,
+            states,
+            status,
+            claim: PlanClaim::default(),
+            search: None,
+            ingress: None,
+            certification: Certification::None,
+        }
     }
 }
 
@@ -262,4 +331,29 @@ pub fn build(scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
 /// other `[planner]` settings, after validating the scenario.
 pub fn build_as(kind: PlannerKind, scenario: &Scenario) -> Result<Box<dyn Planner>, ScenarioError> {
     build_kind(kind, scenario)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_cause_reads_back_from_its_code() {
+        let s = Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
+        let causes = [
+            Infeasibility::NoPath { uav: 1 },
+            Infeasibility::MeanDistance { uav: 2 },
+            Infeasibility::Eavesdropping,
+            Infeasibility::Safety,
+            Infeasibility::EavesdroppingOrSafety,
+            Infeasibility::Unreachable { uav: 0 },
+            Infeasibility::Obstacle { uav: 2 },
+        ];
+        for c in causes {
+            assert_eq!(Infeasibility::from_code(&c.code(&s), &s), Some(c), "{}", c.code(&s));
+        }
+        assert_eq!(Infeasibility::from_code("obstacle:nobody", &s), None);
+        assert_eq!(Infeasibility::from_code("safety:uav1", &s), None);
+        assert_eq!(Infeasibility::from_code("", &s), None);
+    }
 }

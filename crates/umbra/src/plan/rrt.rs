@@ -66,8 +66,10 @@ pub struct Rrt {
     polish: u32,
     /// The turn of each UAV's certified circle at the end of the last plan, if it was certified.
     certified_turns: Option<Vec<Choice>>,
-    /// The target formation for transits, once searched, keyed by the threshold it is
-    /// certified at (`None` inside: none found).
+    /// The target formation for transits, once searched, keyed by the exact threshold it is
+    /// certified at (`None` inside: none found). The search is a function of the scenario and
+    /// that threshold alone, so the cache never makes two planners that saw different intervals
+    /// (agents that missed some) hold different formations.
     formation: Option<(f64, Option<crate::formation::Formation>)>,
     /// The targets of the transit under way.
     transit: Option<ingress::Targets>,
@@ -143,6 +145,44 @@ impl Rrt {
             sagitta_m: c.sagitta_m,
             is_loiter: false,
         }
+    }
+
+    /// Whether UAV i, ending candidate `c`, can loiter from its end, turning `turn` (either way
+    /// when `None`), clear of every obstacle to the end of the mission (O3), with the
+    /// certificate's margin: from such an end some way of flying on always stays clear, so an
+    /// uncertified plan never corners a UAV where an obstacle, moving or not, will reach it.
+    fn ends_clear(&self, i: usize, c: &Cand, turn: Option<Choice>) -> bool {
+        let m = &self.model;
+        let kin = &m.kinematics[i];
+        let Some(end) = c.path.states.last() else { return true };
+        let (t0, t1) = m.cert_obstacle_window_s();
+        let margin = self.cert_rho() + m.obstacle_margin_m;
+        let loiters_clear = |t: Choice| {
+            Loiter::from_state(kin, end, t).is_some_and(|l| l.clear_of(&m.world, l.sagitta_m(kin), t0, t1, margin))
+        };
+        match turn {
+            Some(t) => loiters_clear(t),
+            None => loiters_clear(Choice::Minus) || loiters_clear(Choice::Plus),
+        }
+    }
+
+    /// `sets` with only the candidates that end clear ([`Rrt::ends_clear`], turning `turns[i]`
+    /// when given); `None` without obstacles, where every end is clear.
+    fn clear_ending(&self, sets: &[Vec<Cand>], turns: Option<&[Choice]>) -> Option<Vec<Vec<Cand>>> {
+        if !self.model.world.has_obstacles() {
+            return None;
+        }
+        Some(
+            sets.iter()
+                .enumerate()
+                .map(|(i, set)| {
+                    set.iter()
+                        .filter(|c| self.ends_clear(i, c, turns.and_then(|t| t.get(i).copied())))
+                        .cloned()
+                        .collect()
+                })
+                .collect(),
+        )
     }
 
     /// The turns of the circles the last plan ended on, when it ended certified.
@@ -447,6 +487,7 @@ impl Rrt {
         let uncertain = !self.model.world.tracks_known && self.model.world.has_moving_nodes();
         if uncertain && plan.status == PlanStatus::Feasible {
             plan.status = PlanStatus::FeasibleUncertified;
+            plan.certification = super::Certification::None;
         }
         plan
     }
@@ -482,9 +523,58 @@ impl Rrt {
         self.fallback(sets, &thresholds, problem.interval, streams)
     }
 
-    /// The exact combination search over `sets` (certified or not), then the local
-    /// improvement of what it finds.
+    /// The horizons a certificate is tried at, longest first: H..=1 with moving nodes (whose
+    /// windows grow with h), else 1 alone (loiter circles then hear the nodes for ever).
+    fn horizons(&self) -> Vec<usize> {
+        if self.model.world.has_moving_nodes() {
+            (1..=self.model.cert_intervals.max(1)).rev().collect()
+        } else {
+            vec![1]
+        }
+    }
+
+    /// `sets` with each candidate's circle certified again at the model's current horizon.
+    fn recertified(&self, sets: &[Vec<Cand>], start: &[UavState]) -> Vec<Vec<Cand>> {
+        sets.iter()
+            .enumerate()
+            .map(|(i, set)| {
+                set.iter()
+                    .map(|c| {
+                        let turn = c.loiter.map_or(Choice::Plus, |l| l.turn);
+                        Cand { is_loiter: c.is_loiter, ..self.cand(i, &start[i], c.path.clone(), turn) }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The exact combination search over `sets`, certified at the longest horizon it can be
+    /// ([`Rrt::horizons`]) or not certified, then the local improvement of what it finds.
     fn search(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, certify: bool) -> Option<IntervalPlan> {
+        if !certify {
+            return self.search_at(sets, problem, false);
+        }
+        for h in self.horizons() {
+            self.model.cert_horizon = h;
+            let plan = if h == 1 {
+                self.search_at(sets, problem, true)
+            } else {
+                let sets = self.recertified(sets, problem.start);
+                self.search_at(&sets, problem, true)
+            };
+            self.model.cert_horizon = 1;
+            if plan.is_some() {
+                return plan;
+            }
+        }
+        None
+    }
+
+    /// [`Rrt::search`] at the model's current horizon.
+    fn search_at(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, certify: bool) -> Option<IntervalPlan> {
+        // An uncertified plan among obstacles still ends where each UAV can loiter clear of them.
+        let clear = if certify { None } else { self.clear_ending(sets, None) };
+        let sets = clear.as_deref().unwrap_or(sets);
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
         let cert_db = problem.max_future_threshold_db();
@@ -512,14 +602,24 @@ impl Rrt {
         search.run();
         let (_, chosen) = search.best?;
         let mut chosen: Vec<Cand> = chosen.iter().zip(sets).map(|(&c, s)| s[c].clone()).collect();
+        let unpolished = clear.is_some().then(|| chosen.clone());
         self.polish(&mut chosen, problem.start, &thresholds, cert_db, certify, self.polish, None);
+        if let Some(before) = unpolished
+            && !chosen.iter().enumerate().all(|(i, c)| self.ends_clear(i, c, None))
+        {
+            chosen = before;
+        }
         self.certified_turns =
             certify.then(|| chosen.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect());
         if certify {
             self.transit = None;
         }
         let picks: Vec<&Candidate> = chosen.iter().map(|c| &c.path).collect();
-        Some(plan_of(&picks, &score(&self.model, &thresholds, &picks), status))
+        let mut plan = plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
+        if certify {
+            plan.certification = certificate::certification(&self.model);
+        }
+        Some(plan)
     }
 
     /// A transit towards the target formation ([`ingress`]), or `None` when no certified
@@ -530,7 +630,9 @@ impl Rrt {
         // Under the outage criterion the formation meets its sufficient mean condition (O7).
         let cert_db = problem.max_future_threshold_db() + crate::formation::outage_margin_db(&self.model);
         // Moving nodes: the formation of this interval's next one.
-        if self.formation.as_ref().is_none_or(|(c, _)| *c < cert_db) || self.model.world.has_moving_nodes() {
+        if self.formation.as_ref().is_none_or(|(c, _)| c.to_bits() != cert_db.to_bits())
+            || self.model.world.has_moving_nodes()
+        {
             let half_step = self.model.kinematics.iter().map(|k| 0.5 * k.step_m).fold(0.0, f64::max);
             let opts = crate::formation::FormationSearch {
                 slack_m: 2.0 * self.model.deviation_m + half_step,
@@ -544,9 +646,10 @@ impl Rrt {
         let formation = self.formation.as_ref()?.1.as_ref()?;
         let targets = self.transit.get_or_insert_with(|| ingress::assign(&self.model, problem.start, formation));
         let lower_bound_s = ingress::arrival_lower_bound_s(&self.model, problem.start, targets);
-        let (paths, eta_s) = ingress::transit(&self.model, problem.start, targets);
+        let ingress::Transit { paths, eta_s, trouble } = ingress::transit(&self.model, problem.start, targets);
         let picks: Vec<&Candidate> = paths.iter().collect();
-        let mut plan = plan_of(&picks, &score(&self.model, thresholds, &picks), PlanStatus::Ingress { eta_s });
+        let status = trouble.map_or(PlanStatus::Ingress { eta_s }, PlanStatus::Infeasible);
+        let mut plan = plan_of(&picks, &score(&self.model, thresholds, &picks), status);
         plan.ingress = Some(super::IngressReport { targets: targets.circles.clone(), lower_bound_s, eta_s });
         Some(plan)
     }

@@ -236,6 +236,13 @@ pub struct PlannerParams {
     /// `node_tracks`: whether planners know moving nodes' tracks in advance (`known`, the
     /// default) or predict them (`unknown`).
     pub node_tracks: NodeTracks,
+    /// `rrt`, `complete-certified`: H, the most intervals over which a terminal certificate
+    /// holds moving nodes (optional key `certify_intervals`, default
+    /// [`PlannerParams::DEFAULT_CERTIFY_INTERVALS`]). A plan is certified for the longest horizon
+    /// h ≤ H it can be, so a team that certified h intervals ahead can loiter safely for h
+    /// intervals whatever it finds later (docs/planners.md). Without moving nodes loiter
+    /// circles hear the nodes for ever, and H does not matter.
+    pub certify_intervals: usize,
     /// `rrt`: robust acceptance (optional key `robust`, default false): accept a combination
     /// only if (10)–(12) hold whichever UAVs fly it while the others loiter their last
     /// certified circles, as agents that may miss a plan need (docs/team.md).
@@ -251,6 +258,8 @@ impl PlannerParams {
     pub const DEFAULT_RRT_SAMPLES: usize = 250;
     /// Default of `polish`.
     pub const DEFAULT_POLISH: u32 = 2;
+    /// Default of `certify_intervals`.
+    pub const DEFAULT_CERTIFY_INTERVALS: usize = 4;
 }
 
 /// How a mission flies its plans ([`crate::execution`]).
@@ -403,6 +412,8 @@ pub mod limits {
     pub const MAX_SAMPLES: usize = 5_000_000;
     /// `planner.polish`.
     pub const MAX_POLISH: u32 = 1000;
+    /// `planner.certify_intervals`.
+    pub const MAX_CERTIFY_INTERVALS: usize = 100;
     /// Most slots L per interval.
     pub const MAX_SLOTS: usize = 10_000;
     /// Most fine-track samples a `flight` mission records, N·(K·L·⌈τ/fine_step_s⌉ + 1).
@@ -572,7 +583,8 @@ impl Scenario {
             out.push(ScenarioError::new(
                 "planner.robust",
                 "with moving nodes, a UAV that misses plans loiters while the nodes move on: (10)-(12) hold \
-                 for every pattern of misses only while the robust search finds a plan (docs/team.md)",
+                 for every pattern of misses only while a plan certified for up to \
+                 `planner.certify_intervals` intervals is found in time (docs/team.md)",
             ));
         }
         out
@@ -646,6 +658,7 @@ impl Scenario {
         let p = &self.planner;
         count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
         count_in("planner.rrt_samples", p.rrt_samples, limits::MAX_SAMPLES)?;
+        count_in("planner.certify_intervals", p.certify_intervals, limits::MAX_CERTIFY_INTERVALS)?;
         count_in("planner.paths", p.paths, 1_000_000)?;
         count_in("planner.combinations", p.combinations, 1_000_000_000)?;
         non_negative("planner.margin_db", p.margin_db)?;
@@ -894,6 +907,9 @@ impl Model {
             check_obstacles: false,
             outage: None,
             obstacle_margin_m: 0.0,
+            mission_end_s: s.mission.total_steps() as f64 * s.mission.slot_s,
+            cert_intervals: s.planner.certify_intervals,
+            cert_horizon: 1,
         }
     }
 

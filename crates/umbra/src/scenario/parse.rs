@@ -126,6 +126,8 @@ struct RawPlanner {
     search_nodes: u64,
     #[serde(default = "default_polish", skip_serializing_if = "is_default_polish")]
     polish: u32,
+    #[serde(default = "default_certify_intervals", skip_serializing_if = "is_default_certify_intervals")]
+    certify_intervals: usize,
     #[serde(default, skip_serializing_if = "is_zero")]
     margin_db: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
@@ -203,6 +205,14 @@ fn default_polish() -> u32 {
 
 fn is_default_polish(p: &u32) -> bool {
     *p == PlannerParams::DEFAULT_POLISH
+}
+
+fn default_certify_intervals() -> usize {
+    PlannerParams::DEFAULT_CERTIFY_INTERVALS
+}
+
+fn is_default_certify_intervals(h: &usize) -> bool {
+    *h == PlannerParams::DEFAULT_CERTIFY_INTERVALS
 }
 
 fn default_budget_nodes() -> u64 {
@@ -484,6 +494,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             search_nodes: raw.planner.search_nodes,
             rrt_samples: raw.planner.rrt_samples,
             polish: raw.planner.polish,
+            certify_intervals: raw.planner.certify_intervals,
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
@@ -542,6 +553,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             search_nodes: s.planner.search_nodes,
             rrt_samples: s.planner.rrt_samples,
             polish: s.planner.polish,
+            certify_intervals: s.planner.certify_intervals,
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,

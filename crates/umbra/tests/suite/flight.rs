@@ -193,6 +193,8 @@ fn segment_sampling_agrees_with_the_slot_evaluator_at_slot_instants() {
     assert!((one.min_mean_distance_margin_m - e.min_mean_distance_margin_m).abs() < 1e-9);
     assert!((one.mean_disguise - e.mean_disguise).abs() < 1e-12 * e.mean_disguise);
     assert_eq!(one.max_tracking_error_m, 0.0);
+    let acquired = e.acquisition.acquisition_step.map(|k| k as f64 * s.mission.slot_s);
+    assert_eq!(one.acquisition_s, acquired);
     let fine = evaluate_record(&s, &r).unwrap(); // the scenario's default step, 0.05 s
     assert_eq!(fine.samples, 20 * e.steps);
     assert!(fine.min_snr_margin_db <= e.min_snr_margin_db);

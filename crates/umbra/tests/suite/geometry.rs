@@ -173,7 +173,8 @@ fn ref_enters(p: G, qq: G, s0: Q, s1: Q, poly: &[G]) -> bool {
     s.sort();
     s.dedup();
     let inside = |t: Q| ref_location(at(p, r, t), poly) == Location::Inside;
-    s.iter().any(|&t| inside(t)) || s.windows(2).any(|w| inside(q(w[0].n * w[1].d + w[1].n * w[0].d, 2 * w[0].d * w[1].d)))
+    s.iter().any(|&t| inside(t))
+        || s.windows(2).any(|w| inside(q(w[0].n * w[1].d + w[1].n * w[0].d, 2 * w[0].d * w[1].d)))
 }
 
 /// Whether the part s ∈ [s0, s1] of p → q meets the closed polygon.
@@ -189,7 +190,8 @@ fn ref_meets(p: G, qq: G, a: G, b: G) -> bool {
             && between(x[0] as i128, u[0] as i128, v[0] as i128)
             && between(x[1] as i128, u[1] as i128, v[1] as i128)
     };
-    let (d1, d2, d3, d4) = (cross(a, b, p).signum(), cross(a, b, qq).signum(), cross(p, qq, a).signum(), cross(p, qq, b).signum());
+    let (d1, d2, d3, d4) =
+        (cross(a, b, p).signum(), cross(a, b, qq).signum(), cross(p, qq, a).signum(), cross(p, qq, b).signum());
     (d1 * d2 < 0 && d3 * d4 < 0) || on(p, a, b) || on(qq, a, b) || on(a, p, qq) || on(b, p, qq)
 }
 
@@ -204,7 +206,8 @@ fn ref_simple(poly: &[G]) -> bool {
             let ok = if j == i + 1 || (i == 0 && j == n - 1) {
                 // Adjacent at v, with u and w the far ends: they may not overlap.
                 let (u, v, w) = if j == i + 1 { (a0, a1, b1) } else { (b0, a0, a1) };
-                let same_way = (u[0] - v[0]) as i128 * (w[0] - v[0]) as i128 + (u[1] - v[1]) as i128 * (w[1] - v[1]) as i128 > 0;
+                let same_way =
+                    (u[0] - v[0]) as i128 * (w[0] - v[0]) as i128 + (u[1] - v[1]) as i128 * (w[1] - v[1]) as i128 > 0;
                 !(cross(u, v, w) == 0 && same_way)
             } else {
                 !ref_meets(a0, a1, b0, b1)
@@ -224,7 +227,8 @@ fn ref_boundary_distance2(p: G, poly: &[G]) -> f64 {
         .map(|k| {
             let (a, b) = (poly[k], poly[(k + 1) % n]);
             let e = [(b[0] - a[0]) as i128, (b[1] - a[1]) as i128];
-            let (w, v) = ([(p[0] - a[0]) as i128, (p[1] - a[1]) as i128], [(p[0] - b[0]) as i128, (p[1] - b[1]) as i128]);
+            let (w, v) =
+                ([(p[0] - a[0]) as i128, (p[1] - a[1]) as i128], [(p[0] - b[0]) as i128, (p[1] - b[1]) as i128]);
             let (t, len) = (w[0] * e[0] + w[1] * e[1], e[0] * e[0] + e[1] * e[1]);
             let units2 = if t <= 0 {
                 (w[0] * w[0] + w[1] * w[1]) as f64

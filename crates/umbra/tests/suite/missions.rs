@@ -88,3 +88,91 @@ fn a_team_launched_far_away_flies_in_and_then_eavesdrops() {
     assert_eq!(c.violations.safety, 0, "{c:?}");
     assert!(r.lapses().is_empty());
 }
+
+/// Launched behind a wall to climb over, a no-fly zone to go round, and an obstacle moving
+/// across the approach: the transit never enters an obstacle (at slots, or along any segment by
+/// the exact test), keeps (11) at and between slots, and acquires the nodes within 1.3 × the
+/// obstacle-aware arrival bound + one interval; from then on (10) holds at every step.
+#[test]
+fn transits_keep_clear_of_walls_no_fly_zones_and_moving_obstacles() {
+    let cases = [
+        ("wall", include_str!("../../../../scenarios/ingress/case5-wall.toml")),
+        ("nfz", include_str!("../../../../scenarios/ingress/case5-nfz.toml")),
+        ("crossing", include_str!("../../../../scenarios/ingress/case5-crossing.toml")),
+    ];
+    for (name, text) in cases {
+        let s = case(text, 9, 2000);
+        let r = fly_seeded(&s, 1);
+        assert_eq!(r.intervals[0].status.word(), "ingress", "{name}");
+        let e = evaluate(&s, &r.trajectory).unwrap();
+        assert_eq!(e.violation_counts.obstacle, 0, "{name}");
+        assert_eq!(e.violation_counts.safety, 0, "{name}");
+        assert_eq!(e.violation_counts.mean_distance, 0, "{name}");
+        let c = umbra::continuous::evaluate_record(&s, &r).unwrap();
+        assert_eq!(c.obstacle_segments, Some(0), "{name}");
+        assert!(c.min_obstacle_clearance_m.unwrap() >= 0.0, "{name}: {:?}", c.min_obstacle_clearance_m);
+        assert_eq!(c.violations.safety, 0, "{name}");
+        let lb = r.arrival_lower_bound_s().unwrap();
+        let acq = e.acquisition.acquisition_step.unwrap_or_else(|| panic!("{name}: never acquired"));
+        let t = s.mission.slots as f64 * s.mission.slot_s;
+        assert!(acq as f64 * s.mission.slot_s <= 1.3 * lb + t, "{name}: acquired at step {acq}, bound {lb} s");
+        assert_eq!(e.acquisition.eavesdropping_ratio_after_first, Some(1.0), "{name}");
+        // Between slots too, (10) holds from the acquisition step on.
+        let between = c.acquisition_s.unwrap_or_else(|| panic!("{name}: never acquired between slots"));
+        assert!(between <= acq as f64 * s.mission.slot_s + 1e-9, "{name}: {between} s vs step {acq}");
+        // No interval is reported infeasible: every way is open.
+        assert!(r.intervals.iter().all(|i| !i.status.is_infeasible()), "{name}");
+    }
+}
+
+/// The no-fly zone spans the whole altitude band, so the arrival bound goes round it: longer
+/// than the straight line, which it never undercuts.
+#[test]
+fn the_arrival_bound_goes_round_a_no_fly_zone() {
+    let text = include_str!("../../../../scenarios/ingress/case5-nfz.toml");
+    let s = case(text, 1, 2000);
+    let m = umbra::model::Model::new(&s);
+    let d = umbra::analysis::diagnose(&s);
+    let f = d.formation.expect("a formation");
+    let around = d.arrival_lower_bound_s.expect("bounds");
+    for ((u, k), (c, lb)) in s.uavs.iter().zip(&m.kinematics).zip(f.circles.iter().zip(&around)) {
+        let straight = umbra::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c);
+        assert!(*lb >= straight - 1e-9, "{}: {lb} < {straight}", u.name);
+    }
+    let straight_team = s
+        .uavs
+        .iter()
+        .zip(&m.kinematics)
+        .zip(&f.circles)
+        .map(|((u, k), c)| umbra::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c))
+        .fold(0.0, f64::max);
+    let team = around.iter().copied().fold(0.0, f64::max);
+    assert!(team > straight_team + 1.0, "{team} vs straight {straight_team}");
+}
+
+/// Lapses come from the plans' certification: planners that never certify report none (even
+/// where they plan `feasible` intervals), and `rrt`'s lapses are exactly its runs of
+/// uncertified intervals after the first certified one.
+#[test]
+fn lapses_come_from_certification() {
+    use umbra::scenario::PlannerKind;
+    let mut s = case(umbra::scenarios::CASE1, 10, 40);
+    s.planner.rrt_samples = 40;
+    for kind in ["rrt-paper", "random"] {
+        let r = crate::fixtures::fly_kind(&s, PlannerKind::from_name(kind).unwrap(), 0);
+        assert!(r.intervals.iter().all(|i| !i.certification.is_certified()), "{kind}");
+        assert!(r.lapses().is_empty(), "{kind}: {:?}", r.lapses());
+    }
+    let text = include_str!("../../../../scenarios/ingress/case5-south.toml");
+    let r = fly_seeded(&case(text, 8, 2000), 1);
+    let certified: Vec<bool> = r.intervals.iter().map(|i| i.certification.is_certified()).collect();
+    // Certified exactly when rrt reports a certified plan; the transit before is not a lapse.
+    for (i, c) in r.intervals.iter().zip(&certified) {
+        assert_eq!(*c, i.status == umbra::plan::PlanStatus::Feasible, "{:?}", i.status);
+    }
+    let first = certified.iter().position(|c| *c).expect("certified after the transit");
+    assert!(first >= 1);
+    let expected: Vec<usize> =
+        (first..certified.len()).filter(|&k| !certified[k] && (k == first || certified[k - 1])).collect();
+    assert_eq!(r.lapses().iter().map(|l| l.interval).collect::<Vec<_>>(), expected);
+}

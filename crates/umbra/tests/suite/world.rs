@@ -295,39 +295,15 @@ fn interval_problems_see_the_nodes_where_their_tracks_put_them() {
 #[test]
 fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
     use rand::{RngExt, SeedableRng};
-    use umbra::plan::Planner;
-    use umbra::plan::rrt::{Rrt, TeamMemory};
     for (name, text) in EXTENSIONS.into_iter().filter(|(n, _)| ["nofly", "moving-obstacle", "case5-outage"].contains(n))
     {
         let mut s = case(text, 12, 1000);
         s.planner.robust = true;
         assert!(s.warnings().is_empty(), "{name}");
-        let n = s.uavs.len();
         // On this pattern of misses plain `rrt` breaks (10) at 22 slots of moving-obstacle.
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(1);
-        let mut rrt = Rrt::new(&s).unwrap();
-        let streams = umbra::rng::Streams::new(s.mission.seed);
-        let mut traj = Trajectory::starting_at(&s.start_states());
-        let start = s.start_states();
-        let mut memory = rrt.initial_memory(&IntervalProblem::new(&s, &start, 0));
-        let mut missed = 0;
-        for k in 0..s.mission.intervals {
-            let start = traj.last_states();
-            rrt.set_team_memory(memory.clone());
-            let plan = rrt.plan(&IntervalProblem::new(&s, &start, k), &streams);
-            let next = rrt.team_memory().unwrap();
-            let mut turns = memory.turns.clone();
-            for i in 0..n {
-                if rng.random_bool(0.6) {
-                    traj.states[i].extend(plan.states[i].iter().copied());
-                    turns[i] = next.turns[i];
-                } else {
-                    missed += 1;
-                    traj.states[i].extend(umbra::team::fallback_path(&s, i, &start[i], memory.turns[i]).0);
-                }
-            }
-            memory = TeamMemory { turns, certified: memory.certified && next.certified };
-        }
+        let run = umbra::experiment::adoption::fly_adopting_with(&s, |_, _| rng.random_bool(0.6)).unwrap();
+        let (traj, missed) = (run.trajectory, run.missed);
         assert!(missed > 0, "{name}");
         let e = evaluate(&s, &traj).unwrap();
         assert_eq!(e.violation_counts.total(), 0, "{name}: {:?}", e.violation_counts);
@@ -341,4 +317,53 @@ fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
     let mut convoy = Scenario::from_toml_str(EXTENSIONS[0].1).unwrap();
     convoy.planner.robust = true;
     assert!(convoy.warnings().iter().any(|w| w.to_string().contains("planner.robust")));
+}
+
+/// Violations of a trajectory at slots and between them (obstacle segments by the exact test).
+fn violations_of(s: &Scenario, traj: &Trajectory) -> (usize, usize) {
+    let e = evaluate(s, traj).unwrap();
+    let c = umbra::continuous::evaluate_segments(s, traj, 20).unwrap();
+    (e.violation_counts.total(), c.violations.total() + c.obstacle_segments.unwrap_or(0))
+}
+
+/// Robust acceptance with moving obstacles and moving nodes, over seeds 1–20 of
+/// `moving-obstacle`, `convoy` and `mix`: flown by everyone (`umbra run --set
+/// planner.robust=true`) and with each UAV adopting each plan with p = 0.6. Prints one row per
+/// scenario and mode; every row must show 0 violations. Long: run with `--ignored`.
+#[test]
+#[ignore = "sweep of 120 missions; cargo test --release -p umbra --test suite robust_acceptance_sweep -- --ignored --nocapture"]
+fn robust_acceptance_sweep_with_moving_obstacles_and_nodes() {
+    let mut bad = Vec::new();
+    for (name, text) in EXTENSIONS.into_iter().filter(|(n, _)| ["moving-obstacle", "convoy", "mix"].contains(n)) {
+        for mode in ["robust run", "adoption p = 0.6"] {
+            let (mut slots, mut between, mut certified, mut intervals, mut d_sum) = (0, 0, 0, 0, 0.0);
+            for seed in 1..=20u64 {
+                let mut s = Scenario::from_toml_str(text).unwrap();
+                s.planner.robust = true;
+                s.mission.seed = seed;
+                let traj = if mode == "robust run" {
+                    let r = fly_kind(&s, PlannerKind::Rrt, seed);
+                    certified += r.intervals.iter().filter(|i| i.certification.is_certified()).count();
+                    r.trajectory
+                } else {
+                    let run = umbra::experiment::adoption::fly_adopting(&s, 0.6).unwrap();
+                    certified += run.certified_intervals;
+                    run.trajectory
+                };
+                intervals += s.mission.intervals;
+                let (a, b) = violations_of(&s, &traj);
+                d_sum += evaluate(&s, &traj).unwrap().mean_disguise;
+                if a + b > 0 {
+                    bad.push(format!("{name} {mode} seed {seed}: {a} at slots, {b} between"));
+                }
+                slots += a;
+                between += b;
+            }
+            println!(
+                "| {name} | {mode} | 20 | {slots} | {between} | {certified} of {intervals} | {:.4} |",
+                d_sum / 20.0
+            );
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
 }

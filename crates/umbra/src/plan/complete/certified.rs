@@ -239,7 +239,9 @@ impl Planner for CompleteCertified {
         }
         if let Some((candidates, sc, turns)) = incumbent {
             self.certified_turns = Some(turns);
-            return searched_plan(model, &thresholds, &candidates, &sc, &out);
+            let mut plan = searched_plan(model, &thresholds, &candidates, &sc, &out);
+            plan.certification = certificate::certification(model);
+            return plan;
         }
 
         // Nothing certified: what `complete` flies, and its status, not claiming a certificate.

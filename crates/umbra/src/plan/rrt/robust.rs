@@ -134,10 +134,10 @@ impl Rrt {
     }
 }
 
-/// Robust acceptance for one interval: the certified, then the uncertified combination search
-/// over the hardened candidates with the four-case pair checks, from the fallback turns as
-/// incumbent; when neither finds a combination (the current circles are not certified
-/// together), plain `rrt`.
+/// Robust acceptance for one interval: the certified (at each horizon, longest first), then the
+/// uncertified combination search over the hardened candidates with the four-case pair checks,
+/// from the fallback turns as incumbent; when none finds a combination (the current circles are
+/// not certified together), plain `rrt`.
 pub(super) fn choose(
     rrt: &mut Rrt,
     sets: &[Vec<Cand>],
@@ -149,51 +149,25 @@ pub(super) fn choose(
         Some(t) => t.clone(),
         None => rrt.initial_memory(problem).turns,
     };
-    let thresholds = problem.thresholds_db();
-    let cert_db = problem.max_future_threshold_db();
     if let Some(fallback) = loiter_indices(sets, &turns) {
-        let hard = harden(sets, &fallback);
-        for (certify, status) in [(true, PlanStatus::Feasible), (false, PlanStatus::FeasibleUncertified)] {
-            let mut search = CombinationSearch::new(&rrt.model, &hard, &thresholds, cert_db, certify, rrt.search_nodes);
-            search.fallback = Some(fallback.clone());
-            if certify {
-                let mut tries: Vec<Vec<Choice>> = rrt.certified_turns.iter().cloned().collect();
-                tries.push(turns.clone());
-                tries.push(vec![Choice::Minus; turns.len()]);
-                tries.push(vec![Choice::Plus; turns.len()]);
-                for t in tries {
-                    if let Some(chosen) = loiter_indices(sets, &t)
-                        && search.try_incumbent(&chosen)
-                    {
-                        break;
-                    }
-                }
-            }
-            search.run();
-            if let Some((_, chosen)) = search.best {
-                // The local improvement over the hardened candidates, each change checked
-                // against every teammate's plan and fallback.
-                let mut polished: Vec<Cand> = chosen.iter().zip(&hard).map(|(&c, s)| s[c].clone()).collect();
-                let fallbacks: Vec<Cand> = fallback.iter().zip(sets).map(|(&f, s)| s[f].clone()).collect();
-                rrt.polish(&mut polished, problem.start, &thresholds, cert_db, certify, rrt.polish, Some(&fallbacks));
-                let ends: Vec<Choice> = polished.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect();
-                if certify {
-                    rrt.certified_turns = Some(ends.clone());
-                    rrt.fallback_turns = Some(ends);
-                } else {
-                    rrt.certified_turns = None;
-                    rrt.fallback_turns = Some(turns);
-                }
-                // Scored as flown, not hardened.
-                let picks: Vec<Candidate> = polished
-                    .iter()
-                    .enumerate()
-                    .map(|(i, c)| {
-                        Candidate::new(&rrt.model, i, &problem.start[i], c.path.states.clone(), c.path.controls.clone())
-                    })
-                    .collect();
-                let picks: Vec<&Candidate> = picks.iter().collect();
-                return plan_of(&picks, &score(&rrt.model, &thresholds, &picks), status);
+        // Certified at each horizon, longest first, then uncertified.
+        let mut tries: Vec<(bool, usize)> = rrt.horizons().into_iter().map(|h| (true, h)).collect();
+        tries.push((false, 1));
+        for (certify, horizon) in tries {
+            rrt.model.cert_horizon = horizon;
+            let found = if !certify && let Some(clear) = rrt.clear_ending(sets, Some(&turns)) {
+                // Uncertified among obstacles: every end (flown or loitered) must let its UAV loiter
+                // clear, turning the way it will be remembered.
+                loiter_indices(&clear, &turns).and_then(|f| robust_search(rrt, &clear, &f, &turns, problem, false))
+            } else if horizon == 1 {
+                robust_search(rrt, sets, &fallback, &turns, problem, certify)
+            } else {
+                let at_horizon = rrt.recertified(sets, problem.start);
+                robust_search(rrt, &at_horizon, &fallback, &turns, problem, certify)
+            };
+            rrt.model.cert_horizon = 1;
+            if let Some(plan) = found {
+                return plan;
             }
         }
     }
@@ -202,6 +176,71 @@ pub(super) fn choose(
     rrt.transit = None;
     rrt.fallback_turns = Some(rrt.certified_turns.clone().unwrap_or(turns));
     plan
+}
+
+/// One robust combination search over `sets` hardened against the fallbacks, at the model's
+/// current horizon, from the fallback turns as incumbent, then the local improvement; `None`
+/// when it finds no combination.
+fn robust_search(
+    rrt: &mut Rrt,
+    sets: &[Vec<Cand>],
+    fallback: &[usize],
+    turns: &[Choice],
+    problem: &IntervalProblem<'_>,
+    certify: bool,
+) -> Option<IntervalPlan> {
+    let thresholds = problem.thresholds_db();
+    let cert_db = problem.max_future_threshold_db();
+    let hard = harden(sets, fallback);
+    let mut search = CombinationSearch::new(&rrt.model, &hard, &thresholds, cert_db, certify, rrt.search_nodes);
+    search.fallback = Some(fallback.to_vec());
+    if certify {
+        let mut tries: Vec<Vec<Choice>> = rrt.certified_turns.iter().cloned().collect();
+        tries.push(turns.to_vec());
+        tries.push(vec![Choice::Minus; turns.len()]);
+        tries.push(vec![Choice::Plus; turns.len()]);
+        for t in tries {
+            if let Some(chosen) = loiter_indices(sets, &t)
+                && search.try_incumbent(&chosen)
+            {
+                break;
+            }
+        }
+    }
+    search.run();
+    let (_, chosen) = search.best?;
+    // The local improvement over the hardened candidates, each change checked against every
+    // teammate's plan and fallback.
+    let mut polished: Vec<Cand> = chosen.iter().zip(&hard).map(|(&c, s)| s[c].clone()).collect();
+    let fallbacks: Vec<Cand> = fallback.iter().zip(sets).map(|(&f, s)| s[f].clone()).collect();
+    let unpolished = (!certify && rrt.model.world.has_obstacles()).then(|| polished.clone());
+    rrt.polish(&mut polished, problem.start, &thresholds, cert_db, certify, rrt.polish, Some(&fallbacks));
+    if let Some(before) = unpolished
+        && !polished.iter().enumerate().all(|(i, c)| rrt.ends_clear(i, c, Some(turns[i])))
+    {
+        polished = before;
+    }
+    let ends: Vec<Choice> = polished.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect();
+    if certify {
+        rrt.certified_turns = Some(ends.clone());
+        rrt.fallback_turns = Some(ends);
+    } else {
+        rrt.certified_turns = None;
+        rrt.fallback_turns = Some(turns.to_vec());
+    }
+    // Scored as flown, not hardened.
+    let picks: Vec<Candidate> = polished
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Candidate::new(&rrt.model, i, &problem.start[i], c.path.states.clone(), c.path.controls.clone()))
+        .collect();
+    let picks: Vec<&Candidate> = picks.iter().collect();
+    let status = if certify { PlanStatus::Feasible } else { PlanStatus::FeasibleUncertified };
+    let mut plan = plan_of(&picks, &score(&rrt.model, &thresholds, &picks), status);
+    if certify {
+        plan.certification = crate::plan::certificate::certification(&rrt.model);
+    }
+    Some(plan)
 }
 
 #[cfg(test)]
@@ -247,37 +286,14 @@ mod tests {
     }
 
     /// Flies `s` with each UAV adopting each interval's plan or loitering its fallback as
-    /// `adopt(k, i)` says, carrying the memory as agents do; returns the trajectory and how
-    /// many intervals were planned `feasible`.
-    fn fly_subsets(s: &crate::Scenario, adopt: impl Fn(usize, usize) -> bool) -> (crate::mission::Trajectory, usize) {
-        let n = s.uavs.len();
-        let mut rrt = Rrt::new(s).unwrap();
-        let streams = Streams::new(s.mission.seed);
-        let mut traj = crate::mission::Trajectory::starting_at(&s.start_states());
-        let start = s.start_states();
-        let mut memory = rrt.initial_memory(&IntervalProblem::new(s, &start, 0));
-        let mut feasible = 0;
-        for k in 0..s.mission.intervals {
-            let start = traj.last_states();
-            let problem = IntervalProblem::new(s, &start, k);
-            rrt.set_team_memory(memory.clone());
-            let plan = rrt.plan(&problem, &streams);
-            feasible += usize::from(plan.status == PlanStatus::Feasible);
-            let next = rrt.team_memory().unwrap();
-            let mut turns = memory.turns.clone();
-            for i in 0..n {
-                if adopt(k, i) {
-                    traj.states[i].extend(plan.states[i].iter().copied());
-                    turns[i] = next.turns[i];
-                } else {
-                    let kin = s.uavs[i].kinematics(s.mission.slot_s, s.airspace);
-                    let l = crate::plan::loiter::Loiter::from_state(&kin, &start[i], memory.turns[i]).unwrap();
-                    traj.states[i].extend(l.fly(&kin, &start[i], s.mission.slots).0);
-                }
-            }
-            memory = TeamMemory { turns, certified: memory.certified && next.certified };
-        }
-        (traj, feasible)
+    /// `adopt(k, i)` says; returns the trajectory and how many intervals were planned
+    /// `feasible`.
+    fn fly_subsets(
+        s: &crate::Scenario,
+        adopt: impl FnMut(usize, usize) -> bool,
+    ) -> (crate::mission::Trajectory, usize) {
+        let run = crate::experiment::adoption::fly_adopting_with(s, adopt).unwrap();
+        (run.trajectory, run.certified_intervals)
     }
 
     #[test]
