@@ -99,7 +99,8 @@ enum Command {
     /// MAVLink 2 (UDP), fly its own path (docs/team.md).
     Agent {
         /// The scenario file (TOML).
-        scenario: PathBuf,
+        #[arg(required_unless_present = "launched")]
+        scenario: Option<PathBuf>,
         #[command(flatten)]
         agent: commands::team::AgentArgs,
     },
@@ -139,7 +140,7 @@ fn main() -> ExitCode {
         }
         Command::Bench { bench } => commands::bench::bench(&bench),
         Command::Export { export } => commands::export::export(&export),
-        Command::Agent { scenario, agent } => commands::team::agent(&scenario, &agent),
+        Command::Agent { scenario, agent } => commands::team::agent(scenario.as_deref(), &agent),
         Command::Team { scenario, team } => commands::team::team(&scenario, &team),
         Command::Check { scenario } => commands::check::check(&scenario),
         Command::Evaluate { scenario, trajectory, json } => commands::check::evaluate(&scenario, &trajectory, json),

@@ -12,10 +12,16 @@
 //!   a worker thread; the plan is adopted at the next boundary if it is ready by then.
 //! - Every slot instant it sends `LOCAL_POSITION_NED` and `ATTITUDE` of its state there; a
 //!   `HEARTBEAT` every wall-clock second.
-//! - Interval 0 starts from the scenario's start, which every agent holds.
+//! - Interval 0 starts from the scenario's start, which every agent holds; states for
+//!   boundary 1 that arrive before this agent has fixed interval 0 are kept for it.
+//! - Every datagram is signed with the mission's key and checked on arrival
+//!   ([`protocol::Receiver`]): unsigned frames, frames with another key and replays are
+//!   ignored and counted by kind.
 
+use crate::error::TeamError;
 use crate::faults::{FaultConfig, Outbox};
-use crate::protocol::{self, BoundaryMessage, Ignored, InboundKind};
+use crate::protocol::{self, BoundaryMessage, Ignored, Inbound, InboundKind, Receiver};
+use crate::signing::{Key, Signer};
 use crate::teamfile::TeamFile;
 use serde_json::json;
 use std::io::Write as _;
@@ -52,6 +58,11 @@ pub struct AgentConfig {
     /// How many times a boundary state is sent: when it is known, then once a slot (at most
     /// until the next boundary).
     pub repeats: usize,
+    /// The mission's signing key.
+    pub key: Key,
+    /// The oldest signing timestamp a teammate's first frame may carry (the mission's
+    /// beginning: a recording from before it cannot open a stream).
+    pub not_before: u64,
 }
 
 /// What an agent hands to its planner thread and gets back.
@@ -75,10 +86,10 @@ enum TeamPlanner {
 }
 
 impl TeamPlanner {
-    fn new(s: &Scenario) -> Result<Self, String> {
+    fn new(s: &Scenario) -> Result<Self, TeamError> {
         Ok(match s.planner.kind {
-            PlannerKind::Rrt => TeamPlanner::Rrt(Box::new(Rrt::new(s).map_err(|e| e.to_string())?)),
-            _ => TeamPlanner::Other(umbra::plan::build(s).map_err(|e| e.to_string())?),
+            PlannerKind::Rrt => TeamPlanner::Rrt(Box::new(Rrt::new(s)?)),
+            _ => TeamPlanner::Other(umbra::plan::build(s)?),
         })
     }
 
@@ -116,39 +127,67 @@ struct Counts {
     bytes_gcs: u64,
     received: u64,
     late: u64,
+    lost: u64,
     duplicate: u64,
     conflicting: u64,
     stale: u64,
     garbage: u64,
+    unsigned: u64,
+    bad_signature: u64,
+    replay: u64,
     foreign: u64,
     dropped: u64,
 }
 
-/// Per sender: received datagrams and the span of sequence numbers seen, for loss.
+/// Per sender: the sequence number of its last fresh frame, for loss.
 #[derive(Clone, Copy, Debug, Default)]
 struct SeqTrack {
-    first: Option<i64>,
-    last: i64,
-    max: i64,
-    received: i64,
+    last: Option<u8>,
 }
 
 impl SeqTrack {
-    fn see(&mut self, seq: u8) {
-        let u = match self.first {
-            None => {
-                self.first = Some(i64::from(seq));
-                i64::from(seq)
-            }
-            Some(_) => self.last + i64::from((seq.wrapping_sub((self.last & 0xff) as u8)) as i8),
-        };
-        self.last = u;
-        self.max = self.max.max(u);
-        self.received += 1;
+    /// Takes the sequence number of a fresh frame (authenticated, and newer than every frame
+    /// taken from its sender before, so its number follows theirs) and returns how many
+    /// numbers it skipped: frames lost, dropped or overtaken on the way (modulo 256).
+    fn see(&mut self, seq: u8) -> u64 {
+        let gap = self.last.map_or(0, |last| seq.wrapping_sub(last).wrapping_sub(1));
+        self.last = Some(seq);
+        u64::from(gap)
+    }
+}
+
+/// An agent's incoming side: the checks of every datagram and the loss count per sender.
+struct Inbox {
+    receiver: Receiver,
+    seqs: Vec<SeqTrack>,
+}
+
+impl Inbox {
+    fn new(receiver: Receiver, team: usize) -> Self {
+        Self { receiver, seqs: vec![SeqTrack::default(); team] }
     }
 
-    fn lost(&self) -> i64 {
-        self.first.map_or(0, |f| (self.max - f + 1 - self.received).max(0))
+    /// Checks one datagram and counts it: a fresh frame from a teammate comes back, anything
+    /// else is counted by its kind. Only fresh frames move the loss count, so replays and
+    /// duplicates can neither add to it nor hide a loss.
+    fn take(&mut self, bytes: &[u8], from: SocketAddr, counts: &mut Counts) -> Option<Inbound> {
+        match self.receiver.classify(bytes, from) {
+            Ok(m) => {
+                counts.received += 1;
+                counts.lost += self.seqs[m.uav].see(m.sequence);
+                Some(m)
+            }
+            Err(why) => {
+                *match why {
+                    Ignored::Garbage(_) => &mut counts.garbage,
+                    Ignored::Unsigned => &mut counts.unsigned,
+                    Ignored::BadSignature => &mut counts.bad_signature,
+                    Ignored::Replay(_) => &mut counts.replay,
+                    Ignored::Foreign(_) => &mut counts.foreign,
+                } += 1;
+                None
+            }
+        }
     }
 }
 
@@ -161,17 +200,29 @@ struct Gathering {
     early: Vec<Option<BoundaryMessage>>,
 }
 
-/// Runs the agent until the mission's last step; `stop` ends it early (its parent is gone).
-pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<(), String> {
+/// Binds UAV `uav`'s address of a team file (an agent started by hand; the launcher's agents
+/// bind a free port themselves and report it).
+pub fn bind(team: &TeamFile, uav: usize, name: &str) -> Result<UdpSocket, TeamError> {
+    let a = team.addresses[uav];
+    UdpSocket::bind(a)
+        .map_err(|e| TeamError::io(format!("cannot listen on {a} (the team file's address of `{name}`)"), e))
+}
+
+/// Runs the agent on `socket` (bound to its address in the team file) until the mission's
+/// last step; `stop` ends it early (its launcher is gone).
+pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::AtomicBool) -> Result<(), TeamError> {
     let s = &cfg.scenario;
     let (n, me) = (s.uavs.len(), cfg.uav);
     let (k_total, l) = (s.mission.intervals, s.mission.slots);
     let tau = s.mission.slot_s;
-    let socket = UdpSocket::bind(cfg.team.addresses[me])
-        .map_err(|e| format!("cannot listen on {} (team file, `{}`): {e}", cfg.team.addresses[me], s.uavs[me].name))?;
-    socket.set_read_timeout(Some(Duration::from_millis(1))).map_err(|e| e.to_string())?;
-    let file = std::fs::File::create(&cfg.log).map_err(|e| format!("{}: cannot write: {e}", cfg.log.display()))?;
+    let io = |what: &str| {
+        let what = what.to_string();
+        move |e| TeamError::io(what, e)
+    };
+    socket.set_read_timeout(Some(Duration::from_millis(1))).map_err(io("the agent's socket"))?;
+    let file = std::fs::File::create(&cfg.log).map_err(|e| TeamError::file(&cfg.log, "write", e))?;
     let mut log = std::io::BufWriter::new(file);
+    let log_error = |e| TeamError::file(&cfg.log, "write", e);
     let peers: Vec<(usize, SocketAddr)> =
         cfg.team.addresses.iter().copied().enumerate().filter(|(i, _)| *i != me).collect();
 
@@ -213,20 +264,20 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
     let mut execution: Option<Flight> = (s.execution.kind == ExecutionKind::Flight).then(|| Flight::new(s));
     let streams = Streams::new(s.mission.seed);
     let mut outbox = Outbox::new(cfg.faults, me);
+    let signer = Signer::new(&cfg.key, 0);
+    let mut inbox = Inbox::new(Receiver::for_agent(cfg.key.clone(), cfg.team.addresses.clone(), me, cfg.not_before), n);
     let mut seq: u8 = 0;
     let mut counts = Counts::default();
     let mut totals = Counts::default();
-    let mut seqs = vec![SeqTrack::default(); n];
-    let mut lost_before = 0i64;
 
     writeln!(
         log,
         "{}",
         json!({"kind": "agent", "uav": s.uavs[me].name, "index": me, "pid": std::process::id(),
                "start_unix_ms": cfg.start_unix_ms, "time_scale": cfg.time_scale, "slot_wall_ms": slot_wall_ms,
-               "robust": s.planner.robust, "planner": s.planner.kind.name()})
+               "robust": s.planner.robust, "planner": s.planner.kind.name(), "signed": true})
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(log_error)?;
 
     // Own state and fallback.
     let mut own = BoundaryState { state: s.uavs[me].start, turn: memory0.turns[me], certified: memory0.certified };
@@ -237,7 +288,10 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
     let mut snapshot_info: (bool, Vec<usize>, Option<Snapshot>) = (true, Vec::new(), Some(snap0.clone()));
     let _ = job_tx.send(Job { interval: 0, snapshot: snap0 });
     let mut submitted_at: Option<Instant> = Some(t0);
-    let mut gathering: Option<Gathering> = None;
+    // Interval 0 needs no gathering, but a teammate that fixes it first sends its state for
+    // boundary 1 at once: keep it for when this agent gathers that boundary.
+    let mut gathering =
+        Some(Gathering { interval: 0, entries: vec![None; n], complete_at: Some(t0), early: vec![None; n] });
     let mut done: Option<Done> = None;
     // States to report: (step, state, velocity of the slot that ended there).
     let mut queue: std::collections::VecDeque<(usize, UavState, [f64; 3])> = std::collections::VecDeque::new();
@@ -266,12 +320,12 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
     let mut buf = [0u8; 2048];
     loop {
         if stop.load(std::sync::atomic::Ordering::Relaxed) {
-            return Err("stopped: the launcher is gone".into());
+            return Err(TeamError::Orphaned);
         }
         let now = Instant::now();
         // Heartbeat.
         if now >= next_heartbeat {
-            let b = protocol::encode(me, seq, &protocol::heartbeat());
+            let b = protocol::encode(&signer, me, seq, &protocol::heartbeat());
             seq = seq.wrapping_add(1);
             send_all(b, &mut outbox, &mut counts, &socket, now);
             next_heartbeat = now + Duration::from_millis(500);
@@ -340,7 +394,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                     let plan =
                         IntervalPlan::new(vec![Vec::new(); n], vec![path.clone(); n], umbra::PlanStatus::Unchecked);
                     let problem = IntervalProblem::new(s, &starts, k);
-                    f.fly(&problem, &plan, &streams).map_err(|e| e.to_string())?.swap_remove(me)
+                    f.fly(&problem, &plan, &streams)?.swap_remove(me)
                 }
             };
             let mut prev = start.position_m;
@@ -351,7 +405,6 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             }
             own.state = *flown.last().unwrap_or(&start);
             // The interval's record.
-            let lost_now: i64 = seqs.iter().map(SeqTrack::lost).sum();
             counts.dropped = outbox.dropped - totals.dropped;
             let mut rec = json!({
                 "kind": "interval", "interval": k, "complete": complete,
@@ -359,8 +412,10 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 "snapshot_hash": snap_hash.map(|h| format!("{h:016x}")), "snapshot": snapshot_json, "adopted": planned.is_some(), "reason": reason,
                 "deadline_ms": deadline_ms, "turn": if own.turn == Choice::Plus { "plus" } else { "minus" },
                 "certified": own.certified, "sent": counts.sent, "received": counts.received, "late": counts.late,
-                "lost": (lost_now - lost_before).max(0), "duplicate": counts.duplicate, "conflicting": counts.conflicting,
-                "stale": counts.stale, "garbage": counts.garbage, "foreign": counts.foreign, "dropped": counts.dropped,
+                "lost": counts.lost, "duplicate": counts.duplicate, "conflicting": counts.conflicting,
+                "stale": counts.stale, "garbage": counts.garbage, "unsigned": counts.unsigned,
+                "bad_signature": counts.bad_signature, "replay": counts.replay, "foreign": counts.foreign,
+                "dropped": counts.dropped,
                 "bytes_team": counts.bytes_team, "bytes_gcs": counts.bytes_gcs,
                 "path": flown.iter().map(|x| [x.position_m[0], x.position_m[1], x.position_m[2], x.heading_rad]).collect::<Vec<_>>(),
             });
@@ -369,11 +424,8 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                     o.insert(key.clone(), v.clone());
                 }
             }
-            writeln!(log, "{rec}").map_err(|e| e.to_string())?;
-            log.flush().map_err(|e| e.to_string())?;
+            writeln!(log, "{rec}").and_then(|()| log.flush()).map_err(log_error)?;
             println!("{} interval {k} {reason}", s.uavs[me].name);
-            // Late arrivals of reordered datagrams can lower the estimate: count each loss once.
-            lost_before = lost_before.max(lost_now);
             add(&mut totals, &counts);
             counts = Counts::default();
             k += 1;
@@ -386,7 +438,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 entries[me] = Some(m);
                 gathering = Some(Gathering { interval: k, entries, complete_at: None, early: vec![None; n] });
                 boundary_msg = Some(m);
-                let b = protocol::encode(me, seq, &m.message());
+                let b = protocol::encode(&signer, me, seq, &m.message());
                 seq = seq.wrapping_add(1);
                 send_all(b, &mut outbox, &mut counts, &socket, now);
             } else {
@@ -402,7 +454,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
             queue.pop_front();
             let t_ms = protocol::slot_time_ms(step, tau);
             for m in protocol::state_messages(t_ms, &st, v) {
-                let b = protocol::encode(me, seq, &m);
+                let b = protocol::encode(&signer, me, seq, &m);
                 seq = seq.wrapping_add(1);
                 send_all(b, &mut outbox, &mut counts, &socket, now);
             }
@@ -410,7 +462,7 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                 && step % l != 0
                 && step % l < cfg.repeats
             {
-                let b = protocol::encode(me, seq, &m.message());
+                let b = protocol::encode(&signer, me, seq, &m.message());
                 seq = seq.wrapping_add(1);
                 send_all(b, &mut outbox, &mut counts, &socket, now);
             }
@@ -421,10 +473,11 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
                                          "z": st.position_m[2], "heading": st.heading_rad})
             )
             .and_then(|()| log.flush())
-            .map_err(|e| e.to_string())?;
+            .map_err(log_error)?;
             if step == k_total * l {
-                writeln!(log, "{}", json!({"kind": "end", "dropped": outbox.dropped})).map_err(|e| e.to_string())?;
-                log.flush().map_err(|e| e.to_string())?;
+                writeln!(log, "{}", json!({"kind": "end", "dropped": outbox.dropped}))
+                    .and_then(|()| log.flush())
+                    .map_err(log_error)?;
                 drop(job_tx);
                 let _ = worker.join();
                 // Let the last datagrams leave.
@@ -445,7 +498,9 @@ pub fn run(cfg: &AgentConfig, stop: &std::sync::atomic::AtomicBool) -> Result<()
         // Receive.
         match socket.recv_from(&mut buf) {
             Ok((len, from)) => {
-                receive(&buf[..len], from, cfg, &mut counts, &mut seqs, &mut gathering, k);
+                if let Some(m) = inbox.take(&buf[..len], from, &mut counts) {
+                    gather(m, &mut counts, &mut gathering, k);
+                }
             }
             Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
             Err(_) => {}
@@ -476,42 +531,21 @@ fn add(t: &mut Counts, c: &Counts) {
     t.bytes_gcs += c.bytes_gcs;
     t.received += c.received;
     t.late += c.late;
+    t.lost += c.lost;
     t.duplicate += c.duplicate;
     t.conflicting += c.conflicting;
     t.stale += c.stale;
     t.garbage += c.garbage;
+    t.unsigned += c.unsigned;
+    t.bad_signature += c.bad_signature;
+    t.replay += c.replay;
     t.foreign += c.foreign;
     t.dropped += c.dropped;
 }
 
-/// Takes in one datagram: checked, counted, and a boundary state kept if it is the first for
-/// the interval being gathered.
-fn receive(
-    bytes: &[u8],
-    from: SocketAddr,
-    cfg: &AgentConfig,
-    counts: &mut Counts,
-    seqs: &mut [SeqTrack],
-    gathering: &mut Option<Gathering>,
-    next_interval: usize,
-) {
-    let inbound = match protocol::classify(bytes, cfg.scenario.uavs.len()) {
-        Ok(m) if m.uav != cfg.uav && cfg.team.addresses[m.uav] == from => m,
-        Ok(_) => {
-            counts.foreign += 1;
-            return;
-        }
-        Err(Ignored::Garbage(_)) => {
-            counts.garbage += 1;
-            return;
-        }
-        Err(Ignored::Foreign(_)) => {
-            counts.foreign += 1;
-            return;
-        }
-    };
-    counts.received += 1;
-    seqs[inbound.uav].see(inbound.sequence);
+/// Takes in a teammate's fresh frame: a boundary state is kept if it is the first for the
+/// interval being gathered or the one after it.
+fn gather(inbound: Inbound, counts: &mut Counts, gathering: &mut Option<Gathering>, next_interval: usize) {
     let InboundKind::Boundary(m) = inbound.kind else { return };
     let interval = m.interval as usize;
     match gathering {
@@ -533,13 +567,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn sequence_gaps_count_as_lost_across_wraparound_and_reordering() {
+    fn sequence_gaps_count_across_wraparound() {
         let mut t = SeqTrack::default();
-        for s in [250u8, 251, 253, 252, 255, 0, 3] {
-            t.see(s);
+        let gaps: Vec<u64> = [250u8, 251, 253, 255, 0, 3].iter().map(|&s| t.see(s)).collect();
+        assert_eq!(gaps, [0, 0, 1, 1, 0, 2]);
+    }
+
+    /// 300 frames from teammate uav2 (index 1) to uav1's agent: 0–99 arrive, then all of
+    /// 0–99 again (a replay from the right address) and copies of them from another address,
+    /// then 100–299 with 150 and 151 lost and every tenth frame that arrives twice. Loss counts only the two
+    /// gaps; every replay and duplicate is counted as a replay, none as received.
+    #[test]
+    fn loss_counts_only_gaps_of_fresh_frames_not_replays_or_duplicates() {
+        let key = Key::from_bytes([3; 32]);
+        let addresses: Vec<SocketAddr> = (0..3).map(|i| format!("127.0.0.1:{}", 25000 + i).parse().unwrap()).collect();
+        let mut inbox = Inbox::new(Receiver::for_agent(key.clone(), addresses.clone(), 0, 0), 3);
+        let signer = Signer::new(&key, 0);
+        let frames: Vec<Vec<u8>> =
+            (0..300).map(|i| protocol::encode(&signer, 1, (i % 256) as u8, &protocol::heartbeat())).collect();
+        let mut counts = Counts::default();
+        let mut fresh = 0;
+        for f in &frames[..100] {
+            fresh += usize::from(inbox.take(f, addresses[1], &mut counts).is_some());
         }
-        // 250..=259 (3 is 259): 10 numbers, 7 seen.
-        assert_eq!(t.lost(), 3);
-        assert_eq!(SeqTrack::default().lost(), 0);
+        for f in &frames[..100] {
+            assert!(inbox.take(f, addresses[1], &mut counts).is_none());
+            assert!(inbox.take(f, addresses[2], &mut counts).is_none());
+        }
+        for (i, f) in frames.iter().enumerate().skip(100) {
+            if i == 150 || i == 151 {
+                continue;
+            }
+            fresh += usize::from(inbox.take(f, addresses[1], &mut counts).is_some());
+            if i % 10 == 0 {
+                assert!(inbox.take(f, addresses[1], &mut counts).is_none());
+            }
+        }
+        assert_eq!(fresh, 298);
+        assert_eq!(counts.received, 298);
+        assert_eq!(counts.lost, 2);
+        // 100 replays, 100 copies, 19 duplicates (150 is lost).
+        assert_eq!(counts.replay, 200 + 19);
+        assert_eq!(counts.garbage + counts.unsigned + counts.bad_signature + counts.foreign, 0);
     }
 }

@@ -5,6 +5,7 @@
 //! overtake each other. Draws come from a ChaCha8 stream of the fault seed and the sender's
 //! index. The ground-station link is not faulted: it only observes.
 
+use crate::error::TeamError;
 use rand::{RngExt, SeedableRng};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -12,7 +13,8 @@ use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 
 /// The faults of every link.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FaultConfig {
     /// Probability that a datagram is lost.
     pub loss: f64,
@@ -26,13 +28,13 @@ pub struct FaultConfig {
 
 impl FaultConfig {
     /// Checks the figures; the error names the option.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), TeamError> {
         if !(0.0..=1.0).contains(&self.loss) {
-            return Err(format!("--loss: a probability in [0, 1], got {}", self.loss));
+            return Err(TeamError::Input(format!("--loss: a probability in [0, 1], got {}", self.loss)));
         }
         for (flag, v) in [("--delay-ms", self.delay_ms), ("--jitter-ms", self.jitter_ms)] {
             if !(v.is_finite() && (0.0..=3_600_000.0).contains(&v)) {
-                return Err(format!("{flag}: milliseconds in [0, 3600000], got {v}"));
+                return Err(TeamError::Input(format!("{flag}: milliseconds in [0, 3600000], got {v}")));
             }
         }
         Ok(())

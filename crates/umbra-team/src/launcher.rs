@@ -1,23 +1,32 @@
 //! `umbra team`: one agent process per UAV on loopback, faults on every link, the logs merged.
 //!
-//! The launcher picks a free loopback port per agent, writes the team file and the scenario
-//! as run into the run's directory, starts `umbra agent` once per UAV with a common start
-//! time, shows progress, samples each agent's open file descriptors, threads and resident
-//! memory (Linux `/proc`), and kills every agent it started when it stops, whether the
-//! mission ended, an agent hung, or the user pressed Ctrl-C. Agents watch their standard input,
-//! so they also end when the launcher dies.
+//! The launcher writes the scenario as run into the run's directory and starts
+//! `umbra agent --launched` once per UAV, configuring each over its standard input
+//! ([`crate::setup`]): each agent binds a free loopback port itself and reports it, so no
+//! address is ever free between being chosen and being held. Once all have reported, the
+//! launcher writes the team file and gives every agent the team and a common start time. It
+//! shows progress, samples each agent's open file descriptors, threads and resident memory
+//! (Linux `/proc`), and kills every agent it started when it stops, whether the mission
+//! ended, an agent failed or hung, or the user pressed Ctrl-C. Agents watch their standard
+//! input, so they also end (and remove the staging directory) when the launcher dies.
 
+use crate::error::TeamError;
 use crate::faults::FaultConfig;
 use crate::merge::AgentLog;
+use crate::setup::{AgentSetup, Assignment, Bound};
+use crate::signing::Key;
 use crate::teamfile::TeamFile;
 use std::io::{BufRead, BufReader, Write as _};
-use std::net::{SocketAddr, UdpSocket};
+use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use umbra::Scenario;
+
+/// How long an agent may take to start and report its address.
+const START_TIMEOUT: Duration = Duration::from_secs(30);
 
 /// How to run a team.
 #[derive(Clone, Debug)]
@@ -42,6 +51,10 @@ pub struct LaunchConfig {
     pub repeats: Option<usize>,
     /// Print one progress line per interval on stderr.
     pub progress: bool,
+    /// The mission's signing key.
+    pub key: Key,
+    /// Whether `dir` is a staging directory that the agents remove if the launcher dies.
+    pub remove_if_orphaned: bool,
 }
 
 /// One sample of an agent's resources.
@@ -72,22 +85,27 @@ pub struct Launched {
     pub wall_s: f64,
 }
 
-/// Kills and reaps every child when dropped.
-struct Children(Vec<Option<Child>>);
+/// Kills and reaps every child when dropped, then closes their standard inputs (so that no
+/// agent takes the closing for its launcher's death while the launcher still runs).
+struct Children {
+    procs: Vec<Option<Child>>,
+    inputs: Vec<Option<ChildStdin>>,
+}
 
 impl Drop for Children {
     fn drop(&mut self) {
-        for c in self.0.iter_mut().flatten() {
+        for c in self.procs.iter_mut().flatten() {
             let _ = c.kill();
             let _ = c.wait();
         }
+        self.inputs.clear();
     }
 }
 
-fn free_ports(n: usize) -> Result<Vec<SocketAddr>, String> {
-    let sockets: Vec<UdpSocket> =
-        (0..n).map(|_| UdpSocket::bind("127.0.0.1:0")).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
-    sockets.iter().map(|s| s.local_addr().map_err(|e| e.to_string())).collect()
+/// A line an agent wrote, and on which stream.
+enum Output {
+    Out(String),
+    Err(String),
 }
 
 fn proc_sample(pid: u32) -> Option<(usize, usize, u64)> {
@@ -99,73 +117,158 @@ fn proc_sample(pid: u32) -> Option<(usize, usize, u64)> {
     Some((fds, field("Threads:")? as usize, field("VmRSS:")?))
 }
 
+fn unix_ms() -> u64 {
+    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_millis() as u64)
+}
+
+/// How an agent ended, in words, with its last line of error output.
+fn ended(status: std::process::ExitStatus, last_err: &str) -> String {
+    let how = match status.code() {
+        Some(c) => format!("exited with status {c}"),
+        None => "was killed by a signal".to_string(),
+    };
+    if last_err.is_empty() { how } else { format!("{how}: {last_err}") }
+}
+
 /// Runs the team; `interrupted` (Ctrl-C) stops it, killing every agent.
-pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, String> {
+pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, TeamError> {
     let s = &cfg.scenario;
     let n = s.uavs.len();
-    let team = TeamFile { ground_station: cfg.ground_station, addresses: free_ports(n)? };
+    let name = |i: usize| s.uavs[i].name.clone();
     let logs_dir = cfg.dir.join("agents");
-    std::fs::create_dir_all(&logs_dir).map_err(|e| format!("{}: {e}", logs_dir.display()))?;
-    let team_path = cfg.dir.join("team.toml");
-    std::fs::write(&team_path, team.to_toml(s)).map_err(|e| format!("{}: {e}", team_path.display()))?;
+    std::fs::create_dir_all(&logs_dir).map_err(|e| TeamError::file(&logs_dir, "create", e))?;
     let scenario_path = cfg.dir.join("scenario.toml");
-    std::fs::write(&scenario_path, s.to_toml_string()).map_err(|e| format!("{}: {e}", scenario_path.display()))?;
-    // Interval 0 is planned before the start: leave time for every agent to start and plan it.
-    let lead_ms = 1500 + 250 * n as u64;
-    let now_ms = SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_millis() as u64);
-    let start_unix_ms = now_ms + lead_ms;
-    let epoch = Instant::now() + Duration::from_millis(lead_ms);
+    std::fs::write(&scenario_path, s.to_toml_string()).map_err(|e| TeamError::file(&scenario_path, "write", e))?;
     let mission_wall_s = s.mission.total_steps() as f64 * s.mission.slot_s / cfg.time_scale;
-
-    let (tx, rx) = mpsc::channel::<(usize, String)>();
-    let mut children = Children(Vec::with_capacity(n));
     let log_path = |i: usize| logs_dir.join(format!("{}.jsonl", crate::file_name(&s.uavs[i].name)));
+
+    // Start every agent and give it its setup.
+    let (tx, rx) = mpsc::channel::<(usize, Output)>();
+    let mut children = Children { procs: Vec::with_capacity(n), inputs: Vec::with_capacity(n) };
     for i in 0..n {
-        let f = &cfg.faults;
         let mut child = Command::new(&cfg.exe)
-            .arg("agent")
-            .arg(&scenario_path)
-            .args(["--uav", &s.uavs[i].name, "--team"])
-            .arg(&team_path)
-            .args(["--start-unix-ms", &start_unix_ms.to_string(), "--time-scale", &cfg.time_scale.to_string()])
-            .args(["--loss", &f.loss.to_string(), "--delay-ms", &f.delay_ms.to_string()])
-            .args(["--jitter-ms", &f.jitter_ms.to_string(), "--fault-seed", &f.seed.to_string()])
-            .args(["--threads", &cfg.threads.to_string(), "--watch-stdin", "--log"])
-            .arg(log_path(i))
-            .args(cfg.repeats.map(|r| format!("--repeats={r}")))
-            .args(["--acceptance", if s.planner.robust { "robust" } else { "plain" }])
+            .args(["agent", "--launched"])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
-            .map_err(|e| format!("cannot start {} agent: {e}", cfg.exe.display()))?;
+            .map_err(|e| TeamError::io(format!("cannot start {} agent", cfg.exe.display()), e))?;
         for (stream, is_err) in [
             (child.stdout.take().map(|o| Box::new(o) as Box<dyn std::io::Read + Send>), false),
             (child.stderr.take().map(|o| Box::new(o) as Box<dyn std::io::Read + Send>), true),
         ] {
-            let (tx, name) = (tx.clone(), s.uavs[i].name.clone());
+            let (tx, name) = (tx.clone(), name(i));
             if let Some(stream) = stream {
                 std::thread::spawn(move || {
                     for line in BufReader::new(stream).lines().map_while(Result::ok) {
                         if is_err {
                             eprintln!("{name}: {line}");
-                        } else if tx.send((i, line)).is_err() {
+                        }
+                        if tx.send((i, if is_err { Output::Err(line) } else { Output::Out(line) })).is_err() {
                             return;
                         }
                     }
                 });
             }
         }
-        children.0.push(Some(child));
+        let setup = AgentSetup {
+            scenario: scenario_path.clone(),
+            uav: name(i),
+            time_scale: cfg.time_scale,
+            faults: cfg.faults,
+            log: log_path(i),
+            threads: cfg.threads,
+            repeats: cfg.repeats,
+            key: cfg.key.clone(),
+            staging: cfg.remove_if_orphaned.then(|| cfg.dir.clone()),
+        };
+        let mut input = child.stdin.take();
+        // An agent that died at once closes its pipe: that shows below as its exit.
+        if let Some(pipe) = input.as_mut() {
+            let _ = pipe.write_all(crate::setup::line(&setup)?.as_bytes()).and_then(|()| pipe.flush());
+        }
+        children.procs.push(Some(child));
+        children.inputs.push(input);
     }
     drop(tx);
+
+    // Every agent reports the address it holds.
+    let mut last_err = vec![String::new(); n];
+    let mut progress_lines: Vec<(usize, String)> = Vec::new();
+    let mut bound: Vec<Option<SocketAddr>> = vec![None; n];
+    let start_deadline = Instant::now() + START_TIMEOUT;
+    while bound.iter().any(Option::is_none) {
+        if interrupted.load(Ordering::Relaxed) {
+            return Err(TeamError::Interrupted);
+        }
+        match rx.recv_timeout(Duration::from_millis(10)) {
+            Ok((i, Output::Err(line))) => last_err[i] = line,
+            Ok((i, Output::Out(line))) if bound[i].is_none() => match serde_json::from_str::<Bound>(&line) {
+                Ok(b) => bound[i] = Some(b.bound),
+                Err(_) => {
+                    return Err(TeamError::AgentStart {
+                        uav: name(i),
+                        reason: format!("it answered `{line}` instead of its address"),
+                    });
+                }
+            },
+            Ok((i, Output::Out(line))) => progress_lines.push((i, line)),
+            Err(_) => {}
+        }
+        for i in 0..n {
+            if bound[i].is_none()
+                && let Some(child) = children.procs[i].as_mut()
+                && let Ok(Some(status)) = child.try_wait()
+            {
+                // Its last words may still be in the pipe.
+                let until = Instant::now() + Duration::from_millis(500);
+                while let Ok((j, out)) = rx.recv_timeout(until.saturating_duration_since(Instant::now())) {
+                    if let (true, Output::Err(line)) = (j == i, out) {
+                        last_err[i] = line;
+                    }
+                }
+                return Err(TeamError::AgentStart { uav: name(i), reason: ended(status, &last_err[i]) });
+            }
+        }
+        if Instant::now() >= start_deadline {
+            let late = (0..n).find(|&i| bound[i].is_none()).map_or_else(String::new, name);
+            return Err(TeamError::AgentStart {
+                uav: late,
+                reason: format!("it did not report its address within {} s", START_TIMEOUT.as_secs()),
+            });
+        }
+    }
+    let addresses: Vec<SocketAddr> = bound.into_iter().flatten().collect();
+    if let Some(g) = cfg.ground_station.filter(|g| addresses.contains(g)) {
+        return Err(TeamError::Input(format!("--ground-station {g}: an agent holds that address; choose another")));
+    }
+    let team = TeamFile { ground_station: cfg.ground_station, addresses };
+    let team_text = team.to_toml(s);
+    let team_path = cfg.dir.join("team.toml");
+    std::fs::write(&team_path, &team_text).map_err(|e| TeamError::file(&team_path, "write", e))?;
+
+    // Interval 0 is planned before the start: leave time for every agent to plan it.
+    let lead_ms = 1500 + 250 * n as u64;
+    let not_before_unix_ms = unix_ms();
+    let start_unix_ms = not_before_unix_ms + lead_ms;
+    let epoch = Instant::now() + Duration::from_millis(lead_ms);
+    let assignment = crate::setup::line(&Assignment { team: team_text, start_unix_ms, not_before_unix_ms })?;
+    for i in 0..n {
+        let sent = children.inputs[i]
+            .as_mut()
+            .is_some_and(|p| p.write_all(assignment.as_bytes()).and_then(|()| p.flush()).is_ok());
+        if !sent {
+            return Err(TeamError::AgentStart { uav: name(i), reason: "its standard input closed".into() });
+        }
+    }
 
     let mut exits: Vec<Option<Option<i32>>> = vec![None; n];
     let mut resources = Vec::new();
     let mut next_sample = Instant::now();
     let mut reported = vec![0usize; s.mission.intervals];
     let mut adopted = vec![0usize; s.mission.intervals];
-    let deadline = epoch + Duration::from_secs_f64(mission_wall_s * 1.5 + 20.0);
+    let limit_s = mission_wall_s * 1.5 + 20.0;
+    let deadline = epoch + Duration::from_secs_f64(limit_s);
     let kill_at = cfg.kill.map(|(i, k)| {
         let slots = k as f64 * s.mission.slots as f64 + 0.5 * s.mission.slots as f64;
         (i, epoch + Duration::from_secs_f64(slots * s.mission.slot_s / cfg.time_scale))
@@ -173,14 +276,14 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     let mut killed = false;
     loop {
         if interrupted.load(Ordering::Relaxed) {
-            return Err("interrupted: stopped every agent; nothing written".into());
+            return Err(TeamError::Interrupted);
         }
         let now = Instant::now();
         if let Some((i, at)) = kill_at
             && !killed
             && now >= at
         {
-            if let Some(c) = children.0[i].as_mut() {
+            if let Some(c) = children.procs[i].as_mut() {
                 let _ = c.kill(); // SIGKILL
             }
             killed = true;
@@ -188,7 +291,13 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
                 eprintln!("killed the agent of {} (SIGKILL)", s.uavs[i].name);
             }
         }
-        while let Ok((i, line)) = rx.try_recv() {
+        while let Ok((i, out)) = rx.try_recv() {
+            match out {
+                Output::Err(line) => last_err[i] = line,
+                Output::Out(line) => progress_lines.push((i, line)),
+            }
+        }
+        for (_, line) in progress_lines.drain(..) {
             let mut w = line.split_whitespace().skip(1);
             if let (Some("interval"), Some(k), Some(why)) =
                 (w.next(), w.next().and_then(|k| k.parse::<usize>().ok()), w.next())
@@ -206,36 +315,40 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
                     );
                 }
             }
-            let _ = i;
         }
         if now >= next_sample {
             let t_s = now.saturating_duration_since(epoch).as_secs_f64();
-            for (i, c) in children.0.iter().enumerate() {
+            for (i, c) in children.procs.iter().enumerate() {
                 if let Some((fds, threads, rss_kb)) = c.as_ref().and_then(|c| proc_sample(c.id())) {
                     resources.push(Resources { t_s, uav: i, fds, threads, rss_kb });
                 }
             }
             next_sample = now + Duration::from_millis(500);
         }
-        for (i, c) in children.0.iter_mut().enumerate() {
+        for i in 0..n {
             if exits[i].is_none()
-                && let Some(child) = c
+                && let Some(child) = children.procs[i].as_mut()
                 && let Ok(Some(status)) = child.try_wait()
             {
+                let by_launcher = killed && cfg.kill.is_some_and(|(k, _)| k == i);
+                // An agent that stops with an error, or dies before the mission starts, is a
+                // failed run; one killed mid-mission is a UAV the team flies without.
+                if !by_launcher && status.code().is_some_and(|c| c != 0) {
+                    return Err(TeamError::AgentFailed { uav: name(i), reason: ended(status, &last_err[i]) });
+                }
+                if !by_launcher && status.code().is_none() && now < epoch {
+                    return Err(TeamError::AgentStart { uav: name(i), reason: ended(status, &last_err[i]) });
+                }
                 exits[i] = Some(status.code());
-                *c = None;
+                children.procs[i] = None;
             }
         }
         if exits.iter().all(Option::is_some) {
             break;
         }
         if now >= deadline {
-            let late: Vec<&str> = (0..n).filter(|&i| exits[i].is_none()).map(|i| s.uavs[i].name.as_str()).collect();
-            return Err(format!(
-                "agents {} did not finish within {:.0} s; stopped them",
-                late.join(", "),
-                mission_wall_s * 1.5 + 20.0
-            ));
+            let uavs = (0..n).filter(|&i| exits[i].is_none()).map(name).collect();
+            return Err(TeamError::Hung { uavs, limit_s });
         }
         std::thread::sleep(Duration::from_millis(10));
     }
@@ -243,15 +356,15 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     let exits: Vec<Option<i32>> = exits.into_iter().map(Option::flatten).collect();
     for (i, e) in exits.iter().enumerate() {
         let expected_kill = cfg.kill.is_some_and(|(k, _)| k == i);
-        if *e != Some(0) && !expected_kill {
-            eprintln!("warning: the agent of {} ended with {e:?}; its log is merged as far as it goes", s.uavs[i].name);
+        if e.is_none() && !expected_kill {
+            eprintln!("warning: the agent of {} was killed by a signal; its log is merged as far as it goes", name(i));
         }
     }
     let logs = (0..n)
         .map(|i| {
             let p = log_path(i);
             let text = std::fs::read_to_string(&p).unwrap_or_default();
-            AgentLog::parse(&text).map_err(|e| format!("{}: {e}", p.display()))
+            AgentLog::parse(&text, &p)
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Launched { logs, exits, resources, wall_s })
@@ -266,7 +379,7 @@ pub fn resources_csv(s: &Scenario, r: &[Resources]) -> Vec<u8> {
     out
 }
 
-/// Reads a file for a bad-input message.
-pub fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
+/// Reads a file given on the command line (a bad-input error names it).
+pub fn read(path: &Path) -> Result<String, TeamError> {
+    std::fs::read_to_string(path).map_err(|e| TeamError::Input(format!("{}: cannot read: {e}", path.display())))
 }

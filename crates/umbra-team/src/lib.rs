@@ -8,9 +8,11 @@
 //!   loop does (Fig. 4).
 //! - [`link`]: the MAVLink connections (UDP) and the messages of that interface.
 //! - The team, one process per UAV (docs/team.md): [`agent`] (one UAV's onboard loop),
-//!   [`protocol`] (its MAVLink 2 messages and the strict datagram check), [`teamfile`] (where
-//!   everyone listens), [`faults`] (seeded loss, delay and jitter), [`launcher`] (starts the
-//!   agents, injects faults, merges their logs into a run's outputs).
+//!   [`protocol`] (its MAVLink 2 messages and the strict datagram check), [`signing`] (MAVLink 2
+//!   message signing with the mission's key), [`teamfile`] (where everyone listens), [`faults`]
+//!   (seeded loss, delay and jitter), [`setup`] (how the launcher configures its agents),
+//!   [`launcher`] (starts the agents, injects faults, merges their logs into a run's outputs);
+//!   every failure is a [`TeamError`].
 //!
 //! docs/field.md has the message table, the lockstep convention that lets a simulator run
 //! faster than real time, and the commands for PX4 and ArduPilot SITL.
@@ -18,14 +20,18 @@
 #![deny(missing_docs)]
 
 pub mod agent;
+pub mod error;
 pub mod faults;
 pub mod launcher;
 pub mod link;
 pub mod merge;
 pub mod protocol;
+pub mod setup;
+pub mod signing;
 pub mod teamfile;
 pub mod vehicle;
 
+pub use error::TeamError;
 pub use vehicle::{MavlinkConfig, MavlinkVehicles, Pace, VehicleError};
 
 /// A UAV name as a file name: characters other than letters, digits, `-`, `_` and `.` become `_`.

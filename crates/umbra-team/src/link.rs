@@ -5,6 +5,7 @@
 //! `udpin:ADDR:PORT` listens and answers whoever sent last (as PX4 SITL's offboard port
 //! expects), `udpout:ADDR:PORT` sends to a vehicle that listens.
 
+use crate::vehicle::VehicleError;
 use mavlink::dialects::common::{
     ATTITUDE_DATA, GLOBAL_POSITION_INT_DATA, HEARTBEAT_DATA, MavAutopilot, MavFrame, MavMessage, MavModeFlag, MavState,
     MavType, PositionTargetTypemask, SET_POSITION_TARGET_GLOBAL_INT_DATA,
@@ -34,16 +35,20 @@ impl std::fmt::Debug for Link {
 
 impl Link {
     /// Opens `udpin:ADDR:PORT` or `udpout:ADDR:PORT`; a receive waits at most `read_timeout`.
-    pub fn open(url: &str, read_timeout: Duration) -> Result<Self, String> {
+    pub fn open(url: &str, read_timeout: Duration) -> Result<Self, VehicleError> {
         let (mode, addr) = match url.split_once(':') {
             Some(("udpin", a)) => (UdpMode::Udpin, a),
             Some(("udpout", a)) => (UdpMode::Udpout, a),
-            _ => return Err(format!("`{url}`: expected udpin:ADDRESS:PORT or udpout:ADDRESS:PORT")),
+            _ => {
+                return Err(VehicleError::Config(format!(
+                    "`{url}`: expected udpin:ADDRESS:PORT or udpout:ADDRESS:PORT"
+                )));
+            }
         };
         let mut conn = UdpConfig::new(addr.to_string(), mode)
             .read_timeout(read_timeout)
             .connect::<MavMessage>()
-            .map_err(|e| format!("`{url}`: {e}"))?;
+            .map_err(|e| VehicleError::Config(format!("`{url}`: {e}")))?;
         conn.set_protocol_version(mavlink::MavlinkVersion::V2);
         conn.set_allow_recv_any_version(true);
         Ok(Self { url: url.to_string(), conn: Box::new(conn) })
@@ -55,9 +60,12 @@ impl Link {
     }
 
     /// Sends a message as Umbra's ground station.
-    pub fn send(&self, msg: &MavMessage) -> Result<(), String> {
+    pub fn send(&self, msg: &MavMessage) -> Result<(), VehicleError> {
         let header = MavHeader { system_id: GCS_SYSTEM_ID.into(), component_id: GCS_COMPONENT_ID, sequence: 0 };
-        self.conn.send(&header, msg).map(|_| ()).map_err(|e| format!("{}: cannot send: {e}", self.url))
+        self.conn
+            .send(&header, msg)
+            .map(|_| ())
+            .map_err(|e| VehicleError::Link(format!("{}: cannot send: {e}", self.url)))
     }
 
     /// The next message and its sender's system id, or `None` when none arrived within the

@@ -6,8 +6,10 @@
 //! it had fixed and then loiter its last certified circle, as an autopilot does when its
 //! onboard computer is lost; those steps, and its missing team.csv rows, are marked `dead`.
 
+use crate::error::TeamError;
 use serde::Deserialize;
 use serde_json::json;
+use std::path::Path;
 use umbra::format::{Cell, cells_csv};
 use umbra::mission::{IntervalRecord, MissionRecord, Trajectory};
 use umbra::model::dynamics::{Choice, UavState};
@@ -43,7 +45,8 @@ pub struct IntervalLog {
     pub received: u64,
     /// Boundary states that came after their deadline.
     pub late: u64,
-    /// Datagrams from teammates missing in their sequence numbers.
+    /// Sequence numbers missing between a teammate's fresh frames (lost, dropped or overtaken
+    /// on the way).
     pub lost: u64,
     /// Boundary states received again (repeats).
     pub duplicate: u64,
@@ -53,7 +56,14 @@ pub struct IntervalLog {
     pub stale: u64,
     /// Datagrams that were not one valid MAVLink 2 frame.
     pub garbage: u64,
-    /// Valid frames from outside the team, or messages it does not use.
+    /// Valid frames without a signature.
+    pub unsigned: u64,
+    /// Signed frames whose signature is not the team key's.
+    pub bad_signature: u64,
+    /// Correctly signed frames seen before (timestamp not newer than the last of their
+    /// stream), from an address that is not their sender's, or the agent's own.
+    pub replay: u64,
+    /// Correctly signed frames from outside the team, or messages it does not use.
     pub foreign: u64,
     /// Datagrams the injected faults dropped.
     pub dropped: u64,
@@ -77,6 +87,14 @@ pub struct IntervalLog {
     pub plan_ms: Option<f64>,
 }
 
+impl IntervalLog {
+    /// Datagrams ignored: not valid, not signed with the key, replayed, foreign, or boundary
+    /// states that were stale or conflicting.
+    pub fn ignored(&self) -> u64 {
+        self.garbage + self.unsigned + self.bad_signature + self.replay + self.foreign + self.stale + self.conflicting
+    }
+}
+
 /// An agent's log, read.
 #[derive(Clone, Debug, Default)]
 pub struct AgentLog {
@@ -89,20 +107,24 @@ pub struct AgentLog {
 }
 
 impl AgentLog {
-    /// Reads a log; a last line cut short (a killed agent) is ignored.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    /// Reads the log `text` of the file `path`; a last line cut short (a killed agent) is
+    /// ignored.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, TeamError> {
         let mut log = AgentLog::default();
         let lines: Vec<&str> = text.lines().collect();
+        let bad = |n: usize, e: serde_json::Error| TeamError::Log {
+            path: path.to_path_buf(),
+            line: n + 1,
+            message: e.to_string(),
+        };
         for (n, line) in lines.iter().enumerate() {
             let v: serde_json::Value = match serde_json::from_str(line) {
                 Ok(v) => v,
                 Err(_) if n + 1 == lines.len() => break,
-                Err(e) => return Err(format!("line {}: {e}", n + 1)),
+                Err(e) => return Err(bad(n, e)),
             };
             match v.get("kind").and_then(|k| k.as_str()) {
-                Some("interval") => {
-                    log.intervals.push(serde_json::from_value(v).map_err(|e| format!("line {}: {e}", n + 1))?)
-                }
+                Some("interval") => log.intervals.push(serde_json::from_value(v).map_err(|e| bad(n, e))?),
                 Some("step") => {
                     let f = |k: &str| v.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
                     let step = v.get("step").and_then(serde_json::Value::as_u64).unwrap_or(0) as usize;
@@ -153,7 +175,7 @@ fn state(p: &[f64; 4]) -> UavState {
 
 /// Merges the logs of UAVs 0..N (`initial_turns`: the fallback of interval 0, for an agent
 /// that died before flying anything).
-pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Result<Merged, String> {
+pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Result<Merged, TeamError> {
     let (n, k_total, l) = (s.uavs.len(), s.mission.intervals, s.mission.slots);
     let mut trajectory = Trajectory::starting_at(&s.start_states());
     let mut rows = vec![vec![None; n]; k_total];
@@ -165,7 +187,7 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
             match log.intervals.get(k).filter(|r| r.interval == k && r.path.len() == l) {
                 Some(r) => {
                     if r.path.iter().flatten().any(|x| !x.is_finite()) {
-                        return Err(format!("`{}`: interval {k}: a non-finite state", s.uavs[i].name));
+                        return Err(TeamError::NonFinite { uav: s.uavs[i].name.clone(), interval: k });
                     }
                     trajectory.states[i].extend(r.path.iter().map(state));
                     turn = if r.turn == "plus" { Choice::Plus } else { Choice::Minus };
@@ -242,7 +264,7 @@ pub const TEAM_HEADER: [&str; 17] = [
 ];
 
 /// team.csv: one row per interval and agent.
-pub fn team_csv(s: &Scenario, m: &Merged) -> Result<Vec<u8>, String> {
+pub fn team_csv(s: &Scenario, m: &Merged) -> Result<Vec<u8>, TeamError> {
     let mut out = Vec::new();
     for (k, row) in m.rows.iter().enumerate() {
         for (i, r) in row.iter().enumerate() {
@@ -262,7 +284,7 @@ pub fn team_csv(s: &Scenario, m: &Merged) -> Result<Vec<u8>, String> {
                     Cell::Int(r.received),
                     Cell::Int(r.late),
                     Cell::Int(r.lost),
-                    Cell::Int(r.garbage + r.foreign + r.stale + r.conflicting),
+                    Cell::Int(r.ignored()),
                     Cell::Int(r.dropped),
                     Cell::opt(r.plan_ms),
                     Cell::opt(r.deadline_ms),
@@ -278,12 +300,12 @@ pub fn team_csv(s: &Scenario, m: &Merged) -> Result<Vec<u8>, String> {
             });
         }
     }
-    cells_csv(TEAM_HEADER, &out).map_err(|e| e.to_string())
+    Ok(cells_csv(TEAM_HEADER, &out)?)
 }
 
 /// intervals.csv as `umbra run` writes it, with every fallback named in `cause`
 /// (`fallback:NAME …`, `dead:NAME` for a UAV that was no longer running).
-pub fn intervals_csv(s: &Scenario, eval: &umbra::Evaluation, m: &Merged) -> Result<Vec<u8>, String> {
+pub fn intervals_csv(s: &Scenario, eval: &umbra::Evaluation, m: &Merged) -> Result<Vec<u8>, TeamError> {
     let mut cells = umbra::format::run::interval_cells(s, eval, &m.record);
     for (k, row) in cells.iter_mut().enumerate() {
         let mut notes: Vec<String> = Vec::new();
@@ -302,7 +324,7 @@ pub fn intervals_csv(s: &Scenario, eval: &umbra::Evaluation, m: &Merged) -> Resu
             row[4] = Cell::Text(format!("{old}{}", notes.join(" ")));
         }
     }
-    cells_csv(umbra::format::run::INTERVALS_HEADER, &cells).map_err(|e| e.to_string())
+    Ok(cells_csv(umbra::format::run::INTERVALS_HEADER, &cells)?)
 }
 
 /// metrics.json's `team` section.
@@ -362,6 +384,7 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
             "sent": sum(|r| r.sent), "received": sum(|r| r.received), "late": sum(|r| r.late),
             "lost": sum(|r| r.lost), "dropped_by_faults": sum(|r| r.dropped), "duplicate": sum(|r| r.duplicate),
             "conflicting": sum(|r| r.conflicting), "stale": sum(|r| r.stale), "garbage": sum(|r| r.garbage),
+            "unsigned": sum(|r| r.unsigned), "bad_signature": sum(|r| r.bad_signature), "replay": sum(|r| r.replay),
             "foreign": sum(|r| r.foreign),
         },
         "plan_ms": {"median": pct(0.5), "p95": pct(0.95), "max": plan_ms.last()},
@@ -377,17 +400,16 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
 
 /// Every output file of a team run, as (name, bytes): trajectory.csv, metrics.json (the
 /// evaluator's, with `team`), intervals.csv, team.csv and scenario.toml.
-pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(&'static str, Vec<u8>)>, String> {
-    let e = |x: umbra::format::FormatError| x.to_string();
-    let eval = umbra::evaluate(s, &m.record.trajectory).map_err(|x| x.to_string())?;
-    let between = umbra::continuous::evaluate_record(s, &m.record).map_err(|x| x.to_string())?;
-    let metrics = umbra::format::run::metrics_json(s, &eval, Some(&m.record), Some(&between)).map_err(e)?;
+pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(&'static str, Vec<u8>)>, TeamError> {
+    let eval = umbra::evaluate(s, &m.record.trajectory)?;
+    let between = umbra::continuous::evaluate_record(s, &m.record)?;
+    let metrics = umbra::format::run::metrics_json(s, &eval, Some(&m.record), Some(&between))?;
     // The evaluator's object as `umbra run` writes it, key order kept, with `team` last.
-    let team = serde_json::to_string_pretty(&team_summary(s, m, extra)).map_err(|x| x.to_string())?;
+    let team = serde_json::to_string_pretty(&team_summary(s, m, extra))?;
     let body = metrics.trim_end().strip_suffix('}').unwrap_or(&metrics).trim_end();
     let metrics = format!("{body},\n  \"team\": {}\n}}\n", team.replace('\n', "\n  "));
     Ok(vec![
-        ("trajectory.csv", umbra::format::run::trajectory_csv(s, &m.record.trajectory).map_err(e)?),
+        ("trajectory.csv", umbra::format::run::trajectory_csv(s, &m.record.trajectory)?),
         ("metrics.json", metrics.into_bytes()),
         ("intervals.csv", intervals_csv(s, &eval, m)?),
         ("team.csv", team_csv(s, m)?),

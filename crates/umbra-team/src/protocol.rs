@@ -9,16 +9,21 @@
 //! | `ATTITUDE` | every slot, with the position | same tag; yaw = π/2 − θ (clockwise from north), roll = pitch = 0 |
 //! | `TUNNEL` | from the moment a UAV's state at the next boundary is known until that interval's deadline, once a slot | the boundary state exactly ([`BoundaryMessage`]) |
 //!
+//! Every frame is signed (MAVLink 2 message signing, [`crate::signing`]); [`Receiver`] checks
+//! the signature before it trusts anything in a frame.
+//!
 //! `TUNNEL` is the common dialect's message for data "whose encoding is determined by the
 //! source". rust-mavlink types its `payload_type` as the registered enum, so the local range
 //! (≥ 32768) cannot be sent; the payload type is 0 (unknown) and the payload starts with the
 //! magic `UMB1`.
 
+use crate::signing::{self, Key, Signer, StreamClock};
 use mavlink::dialects::common::{
     ATTITUDE_DATA, HEARTBEAT_DATA, LOCAL_POSITION_NED_DATA, MavAutopilot, MavMessage, MavModeFlag, MavState,
     MavTunnelPayloadType, MavType, TUNNEL_DATA,
 };
-use mavlink::{MavHeader, MavlinkVersion};
+use mavlink::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message as _};
+use std::net::SocketAddr;
 use umbra::geo::yaw_from_heading;
 use umbra::model::dynamics::{Choice, UavState};
 use umbra::team::BoundaryState;
@@ -151,13 +156,9 @@ pub fn state_messages(time_ms: u32, s: &UavState, velocity_mps: [f64; 3]) -> [Ma
     ]
 }
 
-/// One datagram: a MAVLink 2 frame of `msg` from UAV `uav` (system `uav + 1`).
-pub fn encode(uav: usize, sequence: u8, msg: &MavMessage) -> Vec<u8> {
-    let header = MavHeader { system_id: (uav + 1) as u32, component_id: AGENT_COMPONENT_ID, sequence };
-    let mut out = Vec::with_capacity(64);
-    // Writing into a Vec cannot fail.
-    let _ = mavlink::write_v2_msg(&mut out, header, msg);
-    out
+/// One datagram: a signed MAVLink 2 frame of `msg` from UAV `uav` (system `uav + 1`).
+pub fn encode(signer: &Signer, uav: usize, sequence: u8, msg: &MavMessage) -> Vec<u8> {
+    signer.frame(MavHeader { system_id: (uav + 1) as u32, component_id: AGENT_COMPONENT_ID, sequence }, msg)
 }
 
 /// A datagram that passed the checks, from teammate `uav`.
@@ -187,49 +188,110 @@ pub enum InboundKind {
 pub enum Ignored {
     /// Not one well-formed MAVLink 2 frame with a valid checksum.
     Garbage(&'static str),
-    /// A valid frame from outside the team, or a message the team does not use.
+    /// A well-formed frame without a signature.
+    Unsigned,
+    /// A signed frame whose signature is not the team key's (another key, or altered bytes).
+    BadSignature,
+    /// A frame signed with the team key that its sender did not send to this agent now: its
+    /// timestamp is not newer than the last from its stream, or it comes from an address that
+    /// is not its sender's, or it is this agent's own.
+    Replay(&'static str),
+    /// A correctly signed frame from outside the team, or a message the team does not use.
     Foreign(&'static str),
 }
 
-/// Checks one datagram strictly: exactly one unsigned MAVLink 2 frame filling it, valid
-/// checksum, from system 1..=`team` and the agents' component, and one of the team's
-/// messages in its documented form. Never panics, whatever the bytes.
-pub fn classify(bytes: &[u8], team: usize) -> Result<Inbound, Ignored> {
-    if bytes.len() < 12 || bytes[0] != 0xFD {
-        return Err(Ignored::Garbage("not a MAVLink 2 frame"));
+/// The receiving end of an agent's links: the key, where each teammate sends from, and the
+/// last signing timestamp of every stream.
+#[derive(Clone, Debug)]
+pub struct Receiver {
+    key: Key,
+    team: usize,
+    me: Option<usize>,
+    addresses: Option<Vec<SocketAddr>>,
+    clock: StreamClock,
+}
+
+impl Receiver {
+    /// Checks frames of a team of `team` UAVs signed with `key`, from any address; a stream's
+    /// first frame must not be older than `not_before` (a signing timestamp).
+    pub fn new(key: Key, team: usize, not_before: u64) -> Self {
+        Self { key, team, me: None, addresses: None, clock: StreamClock::new(not_before) }
     }
-    if bytes[2] != 0 {
-        return Err(Ignored::Garbage("incompatibility flags (signing, 32-bit ids) are not used"));
+
+    /// The receiver of UAV `me`'s agent: teammate i's frames count only from `addresses[i]`.
+    pub fn for_agent(key: Key, addresses: Vec<SocketAddr>, me: usize, not_before: u64) -> Self {
+        let team = addresses.len();
+        Self { key, team, me: Some(me), addresses: Some(addresses), clock: StreamClock::new(not_before) }
     }
-    if bytes.len() != 12 + usize::from(bytes[1]) {
-        return Err(Ignored::Garbage("the datagram is not exactly one frame"));
-    }
-    let mut reader = mavlink::MavlinkReader::new(bytes);
-    let (h, msg) = reader
-        .read_message::<MavMessage>(MavlinkVersion::V2)
-        .map_err(|_| Ignored::Garbage("bad checksum or unknown message"))?;
-    let uav = match usize::try_from(h.system_id) {
-        Ok(s) if (1..=team).contains(&s) => s - 1,
-        _ => return Err(Ignored::Foreign("system id outside the team")),
-    };
-    if h.component_id != AGENT_COMPONENT_ID {
-        return Err(Ignored::Foreign("component is not an agent"));
-    }
-    let kind = match &msg {
-        MavMessage::TUNNEL(t) => {
-            let len = usize::from(t.payload_length).min(t.payload.len());
-            if t.payload_type != MavTunnelPayloadType::MAV_TUNNEL_PAYLOAD_TYPE_UNKNOWN {
-                return Err(Ignored::Foreign("tunnel payload type"));
-            }
-            InboundKind::Boundary(
-                BoundaryMessage::from_payload(&t.payload[..len]).ok_or(Ignored::Foreign("tunnel payload"))?,
-            )
+
+    /// Checks one datagram strictly, nothing in it trusted before its signature is: exactly
+    /// one MAVLink 2 frame filling it, valid checksum, signed (incompatibility flags exactly
+    /// 0x01) with the team key; then from system 1..=N and the agents' component, from that
+    /// system's address, not this agent's own; newer than the last from its stream; and one
+    /// of the team's messages in its documented form. Never panics, whatever the bytes.
+    pub fn classify(&mut self, bytes: &[u8], from: SocketAddr) -> Result<Inbound, Ignored> {
+        if bytes.len() < 12 || bytes[0] != mavlink::MAV_STX_V2 {
+            return Err(Ignored::Garbage("not a MAVLink 2 frame"));
         }
-        MavMessage::LOCAL_POSITION_NED(_) | MavMessage::ATTITUDE(_) => InboundKind::Slot,
-        MavMessage::HEARTBEAT(_) => InboundKind::Heartbeat,
-        _ => return Err(Ignored::Foreign("a message the team does not use")),
-    };
-    Ok(Inbound { uav, sequence: h.sequence, kind })
+        let signed = match bytes[2] {
+            0 => false,
+            f if f == mavlink::consts::v2::IFLAG_SIGNED => true,
+            _ => return Err(Ignored::Garbage("incompatibility flags other than signing")),
+        };
+        let signature = if signed { mavlink::consts::v2::SIGNATURE_SIZE } else { 0 };
+        if bytes.len() != 12 + usize::from(bytes[1]) + signature {
+            return Err(Ignored::Garbage("the datagram is not exactly one frame"));
+        }
+        let mut buf = [0u8; mavlink::consts::MAX_FRAME_SIZE];
+        buf[..bytes.len()].copy_from_slice(bytes);
+        let raw = MAVLinkV2MessageRaw::from_bytes_unparsed(buf);
+        if !raw.has_valid_crc::<MavMessage>() {
+            return Err(Ignored::Garbage("bad checksum or unknown message"));
+        }
+        if !signed {
+            return Err(Ignored::Unsigned);
+        }
+        if !signing::signed_with(&self.key, &raw) {
+            return Err(Ignored::BadSignature);
+        }
+        // From here on the header is the sender's own.
+        let uav = match usize::try_from(raw.system_id()) {
+            Ok(s) if (1..=self.team).contains(&s) => s - 1,
+            _ => return Err(Ignored::Foreign("system id outside the team")),
+        };
+        if raw.component_id() != AGENT_COMPONENT_ID {
+            return Err(Ignored::Foreign("component is not an agent"));
+        }
+        if self.me == Some(uav) {
+            return Err(Ignored::Replay("this agent's own frame"));
+        }
+        // Before the stream's clock moves: a copy relayed from elsewhere that overtakes the
+        // original must not make the original look like a replay.
+        if self.addresses.as_ref().is_some_and(|a| a[uav] != from) {
+            return Err(Ignored::Replay("a copy from an address that is not its sender's"));
+        }
+        let stream = (raw.signature_link_id(), raw.system_id(), raw.component_id());
+        if !self.clock.fresh(stream, raw.signature_timestamp()) {
+            return Err(Ignored::Replay("timestamp not newer than the last from its stream"));
+        }
+        let msg = MavMessage::parse(MavlinkVersion::V2, raw.message_id(), raw.payload())
+            .map_err(|_| Ignored::Garbage("unknown message"))?;
+        let kind = match &msg {
+            MavMessage::TUNNEL(t) => {
+                let len = usize::from(t.payload_length).min(t.payload.len());
+                if t.payload_type != MavTunnelPayloadType::MAV_TUNNEL_PAYLOAD_TYPE_UNKNOWN {
+                    return Err(Ignored::Foreign("tunnel payload type"));
+                }
+                InboundKind::Boundary(
+                    BoundaryMessage::from_payload(&t.payload[..len]).ok_or(Ignored::Foreign("tunnel payload"))?,
+                )
+            }
+            MavMessage::LOCAL_POSITION_NED(_) | MavMessage::ATTITUDE(_) => InboundKind::Slot,
+            MavMessage::HEARTBEAT(_) => InboundKind::Heartbeat,
+            _ => return Err(Ignored::Foreign("a message the team does not use")),
+        };
+        Ok(Inbound { uav, sequence: raw.sequence(), kind })
+    }
 }
 
 #[cfg(test)]
@@ -249,11 +311,19 @@ mod tests {
         }
     }
 
+    fn key() -> Key {
+        Key::from_bytes([0x5a; 32])
+    }
+
+    fn any() -> SocketAddr {
+        "127.0.0.1:9".parse().unwrap()
+    }
+
     #[test]
     fn a_boundary_state_travels_bit_for_bit() {
         let m = boundary();
-        let bytes = encode(2, 9, &m.message());
-        let got = classify(&bytes, 3).unwrap();
+        let bytes = encode(&Signer::new(&key(), 0), 2, 9, &m.message());
+        let got = Receiver::new(key(), 3, 0).classify(&bytes, any()).unwrap();
         assert_eq!(got, Inbound { uav: 2, sequence: 9, kind: InboundKind::Boundary(m) });
         // The documented layout, read by hand: x's bits at payload bytes 9..17.
         let p = m.payload();
@@ -264,22 +334,60 @@ mod tests {
 
     #[test]
     fn bad_datagrams_are_named() {
-        let good = encode(0, 0, &heartbeat());
-        assert!(classify(&good, 3).is_ok());
-        assert_eq!(classify(&good, 0), Err(Ignored::Foreign("system id outside the team")));
+        let signer = Signer::new(&key(), 0);
+        let check = |bytes: &[u8], team: usize| Receiver::new(key(), team, 0).classify(bytes, any());
+        let good = encode(&signer, 0, 0, &heartbeat());
+        assert!(check(&good, 3).is_ok());
+        assert_eq!(check(&good, 0), Err(Ignored::Foreign("system id outside the team")));
         let mut flipped = good.clone();
         let last = flipped.len() - 1;
         flipped[last] ^= 1;
-        assert!(matches!(classify(&flipped, 3), Err(Ignored::Garbage(_))));
+        assert_eq!(check(&flipped, 3), Err(Ignored::BadSignature));
+        let mut crc = good.clone();
+        crc[12 + usize::from(good[1]) - 1] ^= 1;
+        assert!(matches!(check(&crc, 3), Err(Ignored::Garbage(_))));
         let mut two = good.clone();
         two.extend_from_slice(&good);
-        assert!(matches!(classify(&two, 3), Err(Ignored::Garbage(_))));
-        assert!(matches!(classify(&good[..good.len() - 1], 3), Err(Ignored::Garbage(_))));
-        assert!(matches!(classify(b"hello", 3), Err(Ignored::Garbage(_))));
-        let outsider = encode(5, 0, &heartbeat());
-        assert!(matches!(classify(&outsider, 3), Err(Ignored::Foreign(_))));
+        assert!(matches!(check(&two, 3), Err(Ignored::Garbage(_))));
+        assert!(matches!(check(&good[..good.len() - 1], 3), Err(Ignored::Garbage(_))));
+        assert!(matches!(check(b"hello", 3), Err(Ignored::Garbage(_))));
+        let outsider = encode(&signer, 5, 0, &heartbeat());
+        assert!(matches!(check(&outsider, 3), Err(Ignored::Foreign(_))));
         let mut nan = boundary();
         nan.entry.state.position_m[1] = f64::NAN;
-        assert_eq!(classify(&encode(0, 0, &nan.message()), 3), Err(Ignored::Foreign("tunnel payload")));
+        assert_eq!(check(&encode(&signer, 0, 0, &nan.message()), 3), Err(Ignored::Foreign("tunnel payload")));
+        // Without the key: unsigned, or signed with another.
+        let mut unsigned = Vec::new();
+        let header = MavHeader { system_id: 1, component_id: AGENT_COMPONENT_ID, sequence: 0 };
+        mavlink::write_v2_msg(&mut unsigned, header, &boundary().message()).unwrap();
+        assert_eq!(check(&unsigned, 3), Err(Ignored::Unsigned));
+        let other = encode(&Signer::new(&Key::from_bytes([1; 32]), 0), 0, 0, &boundary().message());
+        assert_eq!(check(&other, 3), Err(Ignored::BadSignature));
+    }
+
+    #[test]
+    fn an_agent_takes_a_frame_once_from_its_senders_address_only() {
+        let addresses: Vec<SocketAddr> = (0..3).map(|i| format!("127.0.0.1:{}", 24000 + i).parse().unwrap()).collect();
+        let mut rx = Receiver::for_agent(key(), addresses.clone(), 0, 0);
+        let uav1 = Signer::new(&key(), 0);
+        let (a, b) = (encode(&uav1, 1, 0, &heartbeat()), encode(&uav1, 1, 1, &heartbeat()));
+        // A copy from elsewhere is a replay, and does not spend the original.
+        assert_eq!(
+            rx.classify(&a, addresses[2]),
+            Err(Ignored::Replay("a copy from an address that is not its sender's"))
+        );
+        assert!(rx.classify(&a, addresses[1]).is_ok());
+        // The same frame again, even from the right address, is a replay; so is an older one
+        // after a newer.
+        let replay = Err(Ignored::Replay("timestamp not newer than the last from its stream"));
+        assert_eq!(rx.classify(&a, addresses[1]), replay);
+        assert!(rx.classify(&b, addresses[1]).is_ok());
+        assert_eq!(rx.classify(&a, addresses[1]), replay);
+        // Its own frames, sent back to it.
+        let own = encode(&Signer::new(&key(), 0), 0, 0, &heartbeat());
+        assert_eq!(rx.classify(&own, addresses[0]), Err(Ignored::Replay("this agent's own frame")));
+        // A frame older than the mission opens no stream.
+        let mut late = Receiver::for_agent(key(), addresses.clone(), 0, signing::timestamp_now() + 10_000_000);
+        assert_eq!(late.classify(&encode(&uav1, 1, 2, &heartbeat()), addresses[1]), replay);
     }
 }

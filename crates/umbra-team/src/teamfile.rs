@@ -9,6 +9,7 @@
 //! address = "127.0.0.1:24101"          # the agent listens here and sends from here
 //! ```
 
+use crate::error::TeamError;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
 use umbra::Scenario;
@@ -39,7 +40,11 @@ pub struct TeamFile {
 
 impl TeamFile {
     /// Reads `text` for `scenario`; errors name the key.
-    pub fn parse(text: &str, scenario: &Scenario) -> Result<Self, String> {
+    pub fn parse(text: &str, scenario: &Scenario) -> Result<Self, TeamError> {
+        Self::parse_raw(text, scenario).map_err(TeamError::Input)
+    }
+
+    fn parse_raw(text: &str, scenario: &Scenario) -> Result<Self, String> {
         let raw: Raw = toml::from_str(text).map_err(|e| e.to_string().trim_end().to_string())?;
         let addr = |key: &str, a: &str| -> Result<SocketAddr, String> {
             a.parse().map_err(|_| format!("key `{key}`: `{a}` is not an address IP:PORT"))
@@ -98,7 +103,7 @@ mod tests {
         };
         assert_eq!(TeamFile::parse(&t.to_toml(&s), &s).unwrap(), t);
         let bad = |text: &str, key: &str| {
-            let e = TeamFile::parse(text, &s).unwrap_err();
+            let e = TeamFile::parse(text, &s).unwrap_err().to_string();
             assert!(e.contains(key), "{e}");
         };
         bad("[[agent]]\nuav = \"uav1\"\naddress = \"1.2.3.4:5\"\n", "no entry for `uav2`");

@@ -123,12 +123,7 @@ impl MavlinkVehicles {
             return Err(VehicleError::Config(format!("system ids {}.. do not fit {n} UAVs", config.first_system_id)));
         }
         let read_timeout = if config.urls.len() == 1 { Duration::from_millis(50) } else { Duration::from_millis(1) };
-        let links = config
-            .urls
-            .iter()
-            .map(|u| Link::open(u, read_timeout))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(VehicleError::Config)?;
+        let links = config.urls.iter().map(|u| Link::open(u, read_timeout)).collect::<Result<Vec<_>, _>>()?;
         let slot_s = scenario.mission.slot_s;
         let per_slot = scenario.execution.samples_per_slot(slot_s);
         let mut v = Self {
@@ -157,7 +152,7 @@ impl MavlinkVehicles {
 
     fn send_heartbeats(&self) -> Result<(), VehicleError> {
         for l in &self.links {
-            l.send(&link::gcs_heartbeat()).map_err(VehicleError::Link)?;
+            l.send(&link::gcs_heartbeat())?;
         }
         Ok(())
     }
@@ -229,7 +224,7 @@ impl MavlinkVehicles {
 
     /// Sends UAV i's target.
     fn send_target(&self, i: usize, t: &Target) -> Result<(), VehicleError> {
-        self.link(i).send(&link::position_target(self.system_ids[i], t)).map_err(VehicleError::Link)
+        self.link(i).send(&link::position_target(self.system_ids[i], t))
     }
 
     /// Every UAV's state at mission time `t_s`: in lockstep the first report stamped at or after

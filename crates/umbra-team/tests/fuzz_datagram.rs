@@ -1,7 +1,9 @@
-//! Fuzzing an agent's datagram input (`umbra_team::protocol::classify`): arbitrary bytes,
-//! mutated valid frames, and well-formed frames with hostile content. It must never panic,
-//! and nothing that is not a boundary state in its documented form (finite, in range) may pass
-//! as one. The default suite runs a short form; the long one (10⁵ cases per strategy):
+//! Fuzzing an agent's datagram input (`umbra_team::protocol::Receiver::classify`): arbitrary
+//! bytes, mutated signed frames, frames signed with another key, and correctly signed frames
+//! with hostile content (what an agent holding the key could send). It must never panic; a
+//! frame that is not byte for byte one the key's holder signed must never pass; and nothing
+//! that is not a boundary state in its documented form (finite, in range) may pass as one.
+//! The default suite runs a short form; the long one (10⁵ cases per strategy):
 //!
 //!     cargo test --release -p umbra-team --test fuzz_datagram -- --ignored --nocapture
 
@@ -11,14 +13,23 @@ use proptest::test_runner::{Config, TestRunner};
 use std::sync::atomic::{AtomicU64, Ordering};
 use umbra::model::dynamics::{Choice, UavState};
 use umbra::team::BoundaryState;
-use umbra_team::protocol::{self, BoundaryMessage, InboundKind};
+use umbra_team::protocol::{self, BoundaryMessage, Ignored, InboundKind, Receiver};
+use umbra_team::signing::{Key, Signer};
 
 static EXECUTIONS: AtomicU64 = AtomicU64::new(0);
 
-/// Classifies and checks what passed.
-fn check(bytes: &[u8]) {
+const KEY: [u8; 32] = [0x42; 32];
+
+fn from() -> std::net::SocketAddr {
+    "127.0.0.1:9".parse().unwrap()
+}
+
+/// Classifies `bytes` with a fresh receiver and checks what passed: only a frame in `signed`
+/// (every frame the key's holder made in this strategy) may.
+fn check(bytes: &[u8], signed: &[Vec<u8>]) {
     EXECUTIONS.fetch_add(1, Ordering::Relaxed);
-    if let Ok(m) = protocol::classify(bytes, 5) {
+    if let Ok(m) = Receiver::new(Key::from_bytes(KEY), 5, 0).classify(bytes, from()) {
+        assert!(signed.iter().any(|f| f == bytes), "an unsigned or altered frame passed: {bytes:02x?}");
         assert!(m.uav < 5);
         if let InboundKind::Boundary(b) = m.kind {
             let s = b.entry.state;
@@ -28,7 +39,7 @@ fn check(bytes: &[u8]) {
     }
 }
 
-fn valid_frames() -> Vec<Vec<u8>> {
+fn valid_frames(signer: &Signer) -> Vec<Vec<u8>> {
     let b = BoundaryMessage {
         interval: 3,
         entry: BoundaryState {
@@ -40,17 +51,19 @@ fn valid_frames() -> Vec<Vec<u8>> {
         last_plan: 42,
     };
     let s = UavState { position_m: [1.0, 2.0, 300.0], heading_rad: -0.5 };
-    let mut out = vec![protocol::encode(0, 1, &protocol::heartbeat()), protocol::encode(1, 2, &b.message())];
+    let mut out =
+        vec![protocol::encode(signer, 0, 1, &protocol::heartbeat()), protocol::encode(signer, 1, 2, &b.message())];
     for m in protocol::state_messages(15_000, &s, [20.0, 1.0, 0.0]) {
-        out.push(protocol::encode(2, 3, &m));
+        out.push(protocol::encode(signer, 2, 3, &m));
     }
     out
 }
 
-fn tunnel(sys: usize, len: u8, payload: Vec<u8>) -> Vec<u8> {
+fn tunnel(signer: &Signer, sys: usize, len: u8, payload: Vec<u8>) -> Vec<u8> {
     let mut p = [0u8; 128];
     p[..payload.len().min(128)].copy_from_slice(&payload[..payload.len().min(128)]);
     protocol::encode(
+        signer,
         sys,
         0,
         &MavMessage::TUNNEL(TUNNEL_DATA {
@@ -65,18 +78,20 @@ fn tunnel(sys: usize, len: u8, payload: Vec<u8>) -> Vec<u8> {
 
 fn run(cases: u32) {
     let config = Config { cases, failure_persistence: None, ..Config::default() };
-    let frames = valid_frames();
+    let signer = Signer::new(&Key::from_bytes(KEY), 0);
+    let frames = valid_frames(&signer);
     // 1. Arbitrary bytes, and arbitrary bytes behind a MAVLink 2 start byte.
     TestRunner::new(config.clone())
         .run(&(any::<bool>(), proptest::collection::vec(any::<u8>(), 0..300)), |(stx, mut bytes)| {
             if stx && !bytes.is_empty() {
                 bytes[0] = 0xFD;
             }
-            check(&bytes);
+            check(&bytes, &[]);
             Ok(())
         })
         .unwrap();
-    // 2. Valid frames, mutated: flipped bytes, cut, extended, length byte changed.
+    // 2. Signed frames, mutated: flipped bytes, cut, extended, length byte changed. Only an
+    //    unchanged frame may pass.
     let n = frames.len();
     TestRunner::new(config.clone())
         .run(
@@ -93,24 +108,42 @@ fn run(cases: u32) {
                     2 => b[1] = x,
                     _ => {}
                 }
-                check(&b);
+                check(&b, &frames);
                 Ok(())
             },
         )
         .unwrap();
-    // 3. Well-formed TUNNEL frames (valid checksum) with hostile payloads: any bytes, any
-    //    length, the magic with random state bits (NaN, infinities, huge values), any sender.
+    // 3. Well-formed TUNNEL frames with hostile payloads (any bytes, any length, the magic
+    //    with random state bits: NaN, infinities, huge values), from any sender, signed with
+    //    the key (an insider: they pass the signature, and the content check must hold) or
+    //    with another key (never pass).
     TestRunner::new(config)
         .run(
-            &(0usize..8, any::<u8>(), proptest::collection::vec(any::<u8>(), 0..128), any::<bool>(), any::<[u64; 4]>()),
-            |(sys, len, mut payload, magic, bits)| {
+            &(
+                0usize..8,
+                any::<u8>(),
+                proptest::collection::vec(any::<u8>(), 0..128),
+                any::<bool>(),
+                any::<[u64; 4]>(),
+                any::<bool>(),
+            ),
+            |(sys, len, mut payload, magic, bits, insider)| {
                 if magic && payload.len() >= 49 {
                     payload[..4].copy_from_slice(b"UMB1");
                     for (k, v) in bits.iter().enumerate() {
                         payload[9 + 8 * k..17 + 8 * k].copy_from_slice(&v.to_le_bytes());
                     }
                 }
-                check(&tunnel(sys, len, payload));
+                let frame = if insider {
+                    tunnel(&signer, sys, len, payload)
+                } else {
+                    tunnel(&Signer::new(&Key::from_bytes([0x43; 32]), 0), sys, len, payload)
+                };
+                if !insider {
+                    let got = Receiver::new(Key::from_bytes(KEY), 5, 0).classify(&frame, from());
+                    assert_eq!(got.err(), Some(Ignored::BadSignature));
+                }
+                check(&frame, if insider { std::slice::from_ref(&frame) } else { &[] });
                 Ok(())
             },
         )
@@ -120,9 +153,11 @@ fn run(cases: u32) {
 #[test]
 fn datagram_input_survives_a_short_fuzz_run() {
     run(2_000);
-    // And the known-good frames still pass.
-    for f in valid_frames() {
-        assert!(protocol::classify(&f, 5).is_ok());
+    // And the signed frames pass, once each.
+    let mut receiver = Receiver::new(Key::from_bytes(KEY), 5, 0);
+    for f in valid_frames(&Signer::new(&Key::from_bytes(KEY), 0)) {
+        assert!(receiver.classify(&f, from()).is_ok());
+        assert!(matches!(receiver.classify(&f, from()), Err(Ignored::Replay(_))));
     }
 }
 

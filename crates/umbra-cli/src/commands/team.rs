@@ -10,7 +10,14 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use umbra::Scenario;
 use umbra::scenario::{ExecutionKind, PlannerKind};
+use umbra_team::TeamError;
 use umbra_team::faults::FaultConfig;
+use umbra_team::signing::Key;
+
+/// A team error for `main`: bad input exits with 2.
+fn team_error(e: TeamError) -> anyhow::Error {
+    if e.is_bad_input() { bad(e.to_string()) } else { anyhow::Error::new(e) }
+}
 
 /// Options shared by `agent` and `team`.
 #[derive(Args, Clone, Debug)]
@@ -66,7 +73,7 @@ impl NetArgs {
             jitter_ms: self.jitter_ms.unwrap_or(0.0),
             seed: self.fault_seed.unwrap_or(s.mission.seed),
         };
-        faults.validate().map_err(bad)?;
+        faults.validate().map_err(team_error)?;
         if self.repeats == Some(0) {
             return Err(bad("--repeats: must be at least 1"));
         }
@@ -77,56 +84,69 @@ impl NetArgs {
 /// Options of `umbra agent`.
 #[derive(Args, Clone, Debug)]
 pub struct AgentArgs {
+    /// Take the whole configuration from standard input, as `umbra team` gives it to its
+    /// agents (docs/team.md), and end when standard input closes.
+    #[arg(long, exclusive = true)]
+    pub launched: bool,
     /// The UAV this agent flies (its name in the scenario).
-    #[arg(long)]
-    pub uav: String,
+    #[arg(long, required_unless_present = "launched")]
+    pub uav: Option<String>,
     /// The team file: every agent's address and the ground station's (docs/team.md).
-    #[arg(long, value_name = "FILE")]
-    pub team: PathBuf,
+    #[arg(long, value_name = "FILE", required_unless_present = "launched")]
+    pub team: Option<PathBuf>,
     /// Wall-clock time of mission time 0, ms since the Unix epoch (the same for every agent).
-    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
-    pub start_unix_ms: u64,
+    #[arg(long, value_name = "MS", allow_negative_numbers = true, required_unless_present = "launched")]
+    pub start_unix_ms: Option<u64>,
+    /// The mission's signing key, the same file for every agent: 64 hex digits (or 32 bytes),
+    /// readable by its owner only (mode 0600).
+    #[arg(long, value_name = "FILE", required_unless_present = "launched")]
+    pub key: Option<PathBuf>,
     /// The log file (JSON lines) [default: agent-<uav>.jsonl].
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
-    /// End when standard input closes (the launcher is gone).
-    #[arg(long)]
-    pub watch_stdin: bool,
     #[command(flatten)]
     pub net: NetArgs,
 }
 
-/// `umbra agent SCENARIO --uav NAME --team FILE --start-unix-ms MS`.
-pub fn agent(path: &Path, args: &AgentArgs) -> Result<()> {
+/// `umbra agent SCENARIO --uav NAME --team FILE --start-unix-ms MS --key FILE`, or
+/// `umbra agent --launched` (configured over standard input by `umbra team`).
+pub fn agent(path: Option<&Path>, args: &AgentArgs) -> Result<()> {
+    if args.launched {
+        let mut out = std::io::stdout();
+        return umbra_team::setup::run_launched(std::io::BufReader::new(std::io::stdin()), &mut out)
+            .map_err(team_error);
+    }
+    let (Some(path), Some(name), Some(team_path), Some(start_unix_ms), Some(key_path)) =
+        (path, &args.uav, &args.team, args.start_unix_ms, &args.key)
+    else {
+        return Err(bad("umbra agent: SCENARIO, --uav, --team, --start-unix-ms and --key are required"));
+    };
     let (scenario, time_scale, faults) = args.net.load(path)?;
-    let uav = scenario
-        .uav_index(&args.uav)
-        .ok_or_else(|| bad(format!("--uav: `{}` is not a UAV of {}", args.uav, path.display())))?;
-    let text = umbra_team::launcher::read(&args.team).map_err(bad)?;
+    let uav =
+        scenario.uav_index(name).ok_or_else(|| bad(format!("--uav: `{name}` is not a UAV of {}", path.display())))?;
+    let text = umbra_team::launcher::read(team_path).map_err(team_error)?;
     let team = umbra_team::teamfile::TeamFile::parse(&text, &scenario)
-        .map_err(|e| bad(format!("{}: {e}", args.team.display())))?;
-    let log =
-        args.log.clone().unwrap_or_else(|| PathBuf::from(format!("agent-{}.jsonl", umbra_team::file_name(&args.uav))));
+        .map_err(|e| bad(format!("{}: {e}", team_path.display())))?;
+    let key = Key::read_file(key_path).map_err(team_error)?;
+    let log = args.log.clone().unwrap_or_else(|| PathBuf::from(format!("agent-{}.jsonl", umbra_team::file_name(name))));
+    let socket = umbra_team::agent::bind(&team, uav, name).map_err(team_error)?;
     let cfg = umbra_team::agent::AgentConfig {
         scenario,
         uav,
         team,
-        start_unix_ms: args.start_unix_ms,
+        start_unix_ms,
         time_scale,
         faults,
         log,
         threads: args.net.threads.unwrap_or(1),
         repeats: args.net.repeats.unwrap_or(usize::MAX),
+        key,
+        // Teammates started by hand may have begun a little earlier: the signing
+        // specification's minute (6·10⁶ units of 10 µs) for a stream's first frame.
+        not_before: umbra_team::signing::timestamp_now().saturating_sub(6_000_000),
     };
     static STOP: AtomicBool = AtomicBool::new(false);
-    if args.watch_stdin {
-        std::thread::spawn(|| {
-            let mut sink = Vec::new();
-            let _ = std::io::Read::read_to_end(&mut std::io::stdin(), &mut sink);
-            STOP.store(true, Ordering::Relaxed);
-        });
-    }
-    umbra_team::agent::run(&cfg, &STOP).map_err(anyhow::Error::msg)
+    umbra_team::agent::run(&cfg, &socket, &STOP).map_err(team_error)
 }
 
 /// Options of `umbra team`.
@@ -141,6 +161,11 @@ pub struct TeamArgs {
     /// Kill (SIGKILL) one agent in the middle of an interval, `UAV@INTERVAL` (fault injection).
     #[arg(long, value_name = "UAV@K")]
     pub kill: Option<String>,
+    /// Sign every datagram with the key in FILE (64 hex digits or 32 bytes, mode 0600), e.g.
+    /// to give it to a ground station that checks signatures [default: a fresh random key per
+    /// mission, never written anywhere].
+    #[arg(long, value_name = "FILE")]
+    pub key: Option<PathBuf>,
     #[command(flatten)]
     pub net: NetArgs,
 }
@@ -173,7 +198,12 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     if threads == 0 {
         return Err(bad("--threads: must be at least 1"));
     }
+    let key = match &args.key {
+        Some(path) => Key::read_file(path).map_err(team_error)?,
+        None => Key::random().map_err(team_error)?,
+    };
     let out = out_dir(&args.out, &format!("{}-team", scenario.name));
+    remove_stale_staging(&out);
     let staged = Staged::new(&out)?;
     static INTERRUPTED: AtomicBool = AtomicBool::new(false);
     let _ = ctrlc_handler(&INTERRUPTED);
@@ -188,6 +218,8 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         kill,
         repeats: args.net.repeats,
         progress: true,
+        key,
+        remove_if_orphaned: true,
     };
     eprintln!(
         "{}: {n} agents, time scale {time_scale}, loss {}, delay {} ms ± {} ms, {} acceptance",
@@ -197,20 +229,21 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         faults.jitter_ms,
         if scenario.planner.robust { "robust" } else { "plain" }
     );
-    let launched = umbra_team::launcher::launch(&cfg, &INTERRUPTED).map_err(anyhow::Error::msg)?;
+    let launched = umbra_team::launcher::launch(&cfg, &INTERRUPTED).map_err(team_error)?;
     let start = scenario.start_states();
     let turns = match umbra::plan::Rrt::new(&scenario) {
         Ok(r) => r.initial_memory(&umbra::IntervalProblem::new(&scenario, &start, 0)).turns,
         Err(_) => Vec::new(),
     };
-    let merged = umbra_team::merge::merge(&scenario, &launched.logs, &turns).map_err(anyhow::Error::msg)?;
+    let merged = umbra_team::merge::merge(&scenario, &launched.logs, &turns).map_err(team_error)?;
     let extra = serde_json::json!({
         "time_scale": time_scale, "loss": faults.loss, "delay_ms": faults.delay_ms, "jitter_ms": faults.jitter_ms,
         "fault_seed": faults.seed, "acceptance": if scenario.planner.robust { "robust" } else { "plain" },
+        "signing_key": if args.key.is_some() { "from --key" } else { "random, this mission only" },
         "threads_per_agent": threads, "repeats": args.net.repeats.unwrap_or(scenario.mission.slots), "wall_s": launched.wall_s,
         "exits": launched.exits.iter().zip(&scenario.uavs).map(|(e, u)| serde_json::json!({"uav": u.name, "code": e})).collect::<Vec<_>>(),
     });
-    for (name, bytes) in umbra_team::merge::files(&scenario, &merged, extra).map_err(anyhow::Error::msg)? {
+    for (name, bytes) in umbra_team::merge::files(&scenario, &merged, extra).map_err(team_error)? {
         staged.write(name, bytes)?;
     }
     staged.write("resources.csv", umbra_team::launcher::resources_csv(&scenario, &launched.resources))?;
@@ -234,6 +267,34 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// Removes the staging directories of earlier runs into `out` whose launcher was killed
+/// outright before its agents could remove them: those whose process is gone (Linux `/proc`),
+/// and only if they hold Umbra's output marker.
+fn remove_stale_staging(out: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Some(name) = out.file_name() else { return };
+    let prefix = format!(".{}.umbra-tmp-", name.to_string_lossy());
+    for entry in std::fs::read_dir(parent).into_iter().flatten().flatten() {
+        let file = entry.file_name();
+        let Some(pid) = file.to_string_lossy().strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        let dir = entry.path();
+        if pid != std::process::id()
+            && !Path::new(&format!("/proc/{pid}")).exists()
+            && dir.join(crate::output::MARKER).is_file()
+        {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
 }
 
 /// Sets `flag` on Ctrl-C (once per process).
