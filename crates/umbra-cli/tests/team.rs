@@ -1,13 +1,18 @@
 //! `umbra team` and `umbra agent`: real agent processes on loopback UDP, compared with
-//! `umbra run`, under injected faults, with an agent killed, watched by pymavlink, and bad input.
+//! `umbra run`, under injected faults, with an agent killed, watched by pymavlink, and bad input;
+//! `security` has the adversaries (a local process that races for a UAV's address, forges and
+//! replays frames), an agent that cannot start, and liveness without loss.
 
 #[path = "../../../tools/python/python_env.rs"]
 mod python_env;
+#[path = "team/security.rs"]
+mod security;
 
 use std::io::{BufRead, BufReader};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::Duration;
+use umbra_team::signing::Key;
 
 fn umbra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
@@ -23,6 +28,17 @@ fn text(o: &Output) -> String {
 
 fn metrics(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap()
+}
+
+/// A fresh signing key in a file of `dir` (64 hex digits, mode 0600).
+fn key_file(dir: &Path) -> (PathBuf, Key) {
+    use std::io::Write as _;
+    use std::os::unix::fs::OpenOptionsExt as _;
+    let key = Key::random().unwrap();
+    let path = dir.join("team.key");
+    let mut f = std::fs::OpenOptions::new().write(true).create_new(true).mode(0o600).open(&path).unwrap();
+    writeln!(f, "{}", key.to_hex()).unwrap();
+    (path, key)
 }
 
 /// A child process killed (and reaped) when dropped, also when the test fails.
@@ -203,18 +219,23 @@ fn killing_an_agent_leaves_the_survivors_safe() {
     }
 }
 
-/// pymavlink as an independent ground station: every UAV's heartbeat, and every position and
-/// yaw of every step equal to trajectory.csv's in NED, rounded to float32.
+/// pymavlink as an independent ground station holding the mission's key: every frame it takes
+/// has a good signature by pymavlink's own check; every UAV's heartbeat, and every position and
+/// yaw of every step equal to trajectory.csv's in NED, rounded to float32. Three forgeries sent
+/// to it after the mission (unsigned, signed with another key, and a correctly signed frame
+/// with an old timestamp), each a position of step 0 that would change the comparison, are all
+/// rejected.
 #[test]
 fn pymavlink_sees_every_uav_and_the_merged_trajectory() {
     let Some(python) = python_env::python() else { return };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("gcs");
+    let (key_path, key) = key_file(dir.path());
     let port = std::net::UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
     let mut child = Command::new(&python)
         .arg(repo("tools/team/ground_station.py"))
         .args(["--port", &port.to_string(), "--run", out.to_str().unwrap(), "--uavs", "3", "--slot-s", "1"])
-        .args(["--idle-s", "2", "--timeout-s", "90"])
+        .args(["--idle-s", "2", "--timeout-s", "90", "--key-file", key_path.to_str().unwrap()])
         .env("MAVLINK20", "1")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -238,10 +259,16 @@ fn pymavlink_sees_every_uav_and_the_merged_trajectory() {
         "20",
         "--ground-station",
         &format!("127.0.0.1:{port}"),
+        "--key",
+        key_path.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o));
+    let sender = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    for forged in security::forged_positions(&key) {
+        sender.send_to(&forged, ("127.0.0.1", port)).unwrap();
+    }
     let verdict = rx.recv_timeout(Duration::from_secs(60)).expect("the ground station reports");
     let mut gcs = gcs;
     let status = gcs.0.wait().unwrap();
@@ -250,6 +277,11 @@ fn pymavlink_sees_every_uav_and_the_merged_trajectory() {
     assert_eq!(v["every_uav_heartbeat"], true);
     assert_eq!(v["positions_compared"], 3 * 46);
     assert_eq!(v["max_difference"], 0.0);
+    eprintln!("ground station: {v}");
+    assert_eq!(v["every_accepted_frame_signed"], true, "{v}");
+    assert!(v["accepted"].as_u64().unwrap() >= 3 * 46 * 2, "{v}");
+    let rejected: u64 = v["rejected"].as_object().unwrap().values().map(|c| c.as_u64().unwrap()).sum();
+    assert_eq!(rejected, 3, "{v}");
 }
 
 /// Bad input: exit 2, the option or file and key named, nothing written.
@@ -276,27 +308,60 @@ fn bad_team_input_is_refused_with_exit_2() {
         assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
+    // Key files: missing, not private, not a key.
+    let (key, _) = key_file(dir.path());
+    let open = dir.path().join("open.key");
+    std::fs::write(&open, Key::random().unwrap().to_hex()).unwrap();
+    let short = dir.path().join("short.key");
+    std::fs::write(&short, "abcd").unwrap();
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        std::fs::set_permissions(&open, std::fs::Permissions::from_mode(0o644)).unwrap();
+        std::fs::set_permissions(&short, std::fs::Permissions::from_mode(0o600)).unwrap();
+    }
+    let missing = dir.path().join("missing.key");
+    for (file, needle) in [(&missing, "cannot read"), (&open, "chmod 600"), (&short, "64 hex digits")] {
+        let o = umbra(&["team", case5.as_str(), "--key", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains(file.to_str().unwrap()) && text(&o).contains(needle), "{}", text(&o));
+        assert!(!out.exists());
+    }
     let team = dir.path().join("team.toml");
     std::fs::write(&team, "[[agent]]\nuav = \"uav1\"\naddress = \"127.0.0.1:1\"\n").unwrap();
-    let o = umbra(&["agent", &case5, "--uav", "uav1", "--team", team.to_str().unwrap(), "--start-unix-ms", "0"]);
+    let agent = |uav: &str, key: &Path| {
+        umbra(&[
+            "agent",
+            &case5,
+            "--uav",
+            uav,
+            "--team",
+            team.to_str().unwrap(),
+            "--start-unix-ms",
+            "0",
+            "--key",
+            key.to_str().unwrap(),
+        ])
+    };
+    let o = agent("uav1", &key);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("team.toml") && text(&o).contains("uav2"), "{}", text(&o));
-    let o = umbra(&["agent", &case5, "--uav", "uav7", "--team", team.to_str().unwrap(), "--start-unix-ms", "0"]);
+    let o = agent("uav7", &key);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("--uav"), "{}", text(&o));
+    let o = agent("uav1", &open);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("chmod 600"), "{}", text(&o));
+    // A hand-started agent without a key is refused.
+    let o = umbra(&["agent", &case5, "--uav", "uav1", "--team", team.to_str().unwrap(), "--start-unix-ms", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--key"), "{}", text(&o));
 }
 
 /// The agents' pids, from their logs in the launcher's staging directory beside `out`.
 fn agent_pids(out: &Path, n: usize) -> Vec<u32> {
-    let parent = out.parent().unwrap();
     let t0 = std::time::Instant::now();
     while t0.elapsed() < Duration::from_secs(20) {
-        let staging = std::fs::read_dir(parent)
-            .unwrap()
-            .flatten()
-            .map(|e| e.path())
-            .find(|p| p.file_name().is_some_and(|f| f.to_string_lossy().contains("umbra-tmp")));
-        if let Some(dir) = staging {
+        if let Some(dir) = staging_dir(out) {
             let pids: Vec<u32> = std::fs::read_dir(dir.join("agents"))
                 .into_iter()
                 .flatten()
@@ -330,8 +395,18 @@ fn wait_gone(pids: &[u32]) -> bool {
     false
 }
 
+/// The launcher's staging directory beside `out`, if any.
+fn staging_dir(out: &Path) -> Option<PathBuf> {
+    std::fs::read_dir(out.parent().unwrap())
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.file_name().is_some_and(|f| f.to_string_lossy().contains("umbra-tmp")))
+}
+
 /// Ctrl-C (SIGINT to the launcher) stops every agent and writes nothing; a launcher killed
-/// outright (SIGKILL) leaves no agent behind either (they watch their standard input).
+/// outright (SIGKILL) leaves no agent behind either (they watch their standard input), and
+/// no staging directory: the agents remove it when their standard input closes.
 #[test]
 fn the_launcher_leaves_no_agent_behind() {
     for signal in ["-INT", "-KILL"] {
@@ -352,7 +427,67 @@ fn the_launcher_leaves_no_agent_behind() {
         assert!(!status.success(), "{signal}: {status:?}");
         assert!(wait_gone(&pids), "{signal}: agents {pids:?} still running");
         assert!(!out.exists(), "{signal}: wrote {}", out.display());
+        let t0 = std::time::Instant::now();
+        while staging_dir(&out).is_some() && t0.elapsed() < Duration::from_secs(10) {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        assert_eq!(staging_dir(&out), None, "{signal}: the staging directory outlived the launcher");
     }
+}
+
+/// A launcher SIGKILLed together with its agents (agents stopped first, so none can clean up)
+/// leaves its staging directory behind; the next `umbra team` into the same output removes it,
+/// and only it: a staging directory of a process still running, and one without Umbra's
+/// output marker, are left alone.
+#[test]
+fn the_next_run_removes_a_staging_directory_left_by_a_killed_team() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("team");
+    let launcher = Command::new(env!("CARGO_BIN_EXE_umbra"))
+        .args(["team", &repo("scenarios/paper/case5.toml"), "--time-scale", "1", "--ground-station", "none"])
+        .args(["--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut launcher = Guard(launcher);
+    let pids = agent_pids(&out, 3);
+    let left = staging_dir(&out).unwrap();
+    let signal = |sig: &str, pids: &[u32]| {
+        let ids: Vec<String> = pids.iter().map(u32::to_string).collect();
+        assert!(Command::new("kill").arg(sig).args(&ids).status().unwrap().success());
+    };
+    signal("-STOP", &pids);
+    signal("-KILL", &[launcher.0.id()]);
+    launcher.0.wait().unwrap();
+    signal("-KILL", &pids);
+    assert!(wait_gone(&pids), "agents {pids:?} still running");
+    assert!(left.join(".umbra-output").is_file(), "{} is gone already", left.display());
+    // Decoys: a live process's staging directory (this test's), and an unmarked one of a dead pid.
+    let live = dir.path().join(format!(".team.umbra-tmp-{}", std::process::id()));
+    std::fs::create_dir(&live).unwrap();
+    std::fs::write(live.join(".umbra-output"), "written by umbra\n").unwrap();
+    let mut dead = Command::new("true").spawn().unwrap();
+    let dead_pid = dead.id();
+    dead.wait().unwrap();
+    let unmarked = dir.path().join(format!(".team.umbra-tmp-{dead_pid}"));
+    std::fs::create_dir(&unmarked).unwrap();
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/paper/case5.toml"),
+        "--set",
+        "mission.intervals=2",
+        "--time-scale",
+        "50",
+        "--ground-station",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!left.exists(), "{} outlived the next run", left.display());
+    assert!(live.is_dir() && unmarked.is_dir(), "a directory that was not stale was removed");
+    assert!(out.join("trajectory.csv").is_file());
 }
 
 /// Per agent, from resources.csv: (fds min, max), (threads min, max), RSS median of the first
@@ -464,15 +599,18 @@ fn a_team_in_flight_flies_what_umbra_run_flies() {
     assert!(std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap());
 }
 
-/// Three `umbra agent` processes started by hand from a team file, with a hostile ground
-/// station that sends them garbage, foreign frames and replays of their own datagrams from the
-/// wrong address: every datagram is ignored and counted, none enters a snapshot, every plan is
-/// agreed, and each agent flies exactly its row of `umbra run`'s trajectory.
+/// Three `umbra agent` processes started by hand from a team file and one key file, with a
+/// hostile ground station that sends them garbage, cut frames, frames altered after signing,
+/// replays of their own datagrams from its address, and false boundary states claiming to be
+/// uav2's, unsigned and signed with another key: every datagram is ignored and counted by
+/// kind, none enters a snapshot, no loss is counted, every plan is agreed, and each agent flies
+/// exactly its row of `umbra run`'s trajectory.
 #[test]
-fn agents_ignore_garbage_foreign_and_replayed_datagrams() {
+fn agents_ignore_garbage_forged_unsigned_and_replayed_datagrams() {
     use std::net::UdpSocket;
     let dir = tempfile::tempdir().unwrap();
     let case5 = repo("scenarios/paper/case5.toml");
+    let (key, _) = key_file(dir.path());
     let sockets: Vec<UdpSocket> = (0..4).map(|_| UdpSocket::bind("127.0.0.1:0").unwrap()).collect();
     let addrs: Vec<String> = sockets.iter().map(|s| s.local_addr().unwrap().to_string()).collect();
     drop(sockets);
@@ -491,7 +629,7 @@ fn agents_ignore_garbage_foreign_and_replayed_datagrams() {
                 Command::new(env!("CARGO_BIN_EXE_umbra"))
                     .args(["agent", &case5, "--uav", &format!("uav{i}"), "--team", team.to_str().unwrap()])
                     .args(["--start-unix-ms", &start.to_string(), "--time-scale", "20", "--set", "mission.intervals=3"])
-                    .args(["--log", log.to_str().unwrap()])
+                    .args(["--key", key.to_str().unwrap(), "--log", log.to_str().unwrap()])
                     .stdin(Stdio::null())
                     .stdout(Stdio::null())
                     .stderr(Stdio::null())
@@ -500,7 +638,7 @@ fn agents_ignore_garbage_foreign_and_replayed_datagrams() {
             )
         })
         .collect();
-    // The hostile station: replays what it hears, adds garbage and foreign frames.
+    // The hostile station: replays what it hears, alters, cuts, adds garbage and false states.
     hostile.set_read_timeout(Some(Duration::from_millis(5))).unwrap();
     let t0 = std::time::Instant::now();
     let mut buf = [0u8; 512];
@@ -511,10 +649,15 @@ fn agents_ignore_garbage_foreign_and_replayed_datagrams() {
             let _ = hostile.send_to(&buf[..n], &addrs[k % 3]);
             replayed += 1;
             let mut forged = buf[..n].to_vec();
-            forged[5] = 9; // system id 9: not in the team
+            forged[5] = 2; // now claims to be uav2: the signature no longer matches
             let _ = hostile.send_to(&forged, &addrs[(k + 1) % 3]);
             let _ = hostile.send_to(&buf[..n / 2], &addrs[(k + 2) % 3]);
             let _ = hostile.send_to(b"\xfd\x01\x00garbage", &addrs[k % 3]);
+            if k % 20 == 0 {
+                for frame in security::false_states(1, 1..=3) {
+                    let _ = hostile.send_to(&frame, &addrs[k % 3]);
+                }
+            }
             k += 1;
         }
         if agents.iter_mut().all(|a| a.0.try_wait().ok().flatten().is_some()) {
@@ -541,13 +684,10 @@ fn agents_ignore_garbage_foreign_and_replayed_datagrams() {
         assert_eq!(intervals.len(), 3);
         assert!(intervals.iter().all(|v| v["adopted"] == true), "uav{i}");
         let sum = |key: &str| intervals.iter().map(|v| v[key].as_u64().unwrap()).sum::<u64>();
-        assert!(
-            sum("garbage") > 0 && sum("foreign") > 0,
-            "uav{i}: garbage {} foreign {}",
-            sum("garbage"),
-            sum("foreign")
-        );
-        assert_eq!(sum("conflicting"), 0);
+        for kind in ["garbage", "bad_signature", "unsigned", "replay"] {
+            assert!(sum(kind) > 0, "uav{i}: no {kind} counted");
+        }
+        assert_eq!((sum("conflicting"), sum("lost")), (0, 0), "uav{i}");
         for v in lines.iter().filter(|v| v["kind"] == "step") {
             let row = expected
                 .lines()

@@ -20,8 +20,8 @@
 
 use crate::error::TeamError;
 use crate::faults::{FaultConfig, Outbox};
-use crate::protocol::{self, BoundaryMessage, Ignored, Inbound, InboundKind, Receiver};
-use crate::signing::{Key, Signer};
+use crate::protocol::{self, BoundaryMessage, Ignored, Inbound, InboundKind, Receiver, Sender};
+use crate::signing::Key;
 use crate::teamfile::TeamFile;
 use serde_json::json;
 use std::io::Write as _;
@@ -139,7 +139,7 @@ struct Counts {
     dropped: u64,
 }
 
-/// Per sender: the sequence number of its last fresh frame, for loss.
+/// Per sender and link: the sequence number of its last fresh frame, for loss.
 #[derive(Clone, Copy, Debug, Default)]
 struct SeqTrack {
     last: Option<u8>,
@@ -159,12 +159,12 @@ impl SeqTrack {
 /// An agent's incoming side: the checks of every datagram and the loss count per sender.
 struct Inbox {
     receiver: Receiver,
-    seqs: Vec<SeqTrack>,
+    seqs: Vec<[SeqTrack; 2]>,
 }
 
 impl Inbox {
     fn new(receiver: Receiver, team: usize) -> Self {
-        Self { receiver, seqs: vec![SeqTrack::default(); team] }
+        Self { receiver, seqs: vec![[SeqTrack::default(); 2]; team] }
     }
 
     /// Checks one datagram and counts it: a fresh frame from a teammate comes back, anything
@@ -174,7 +174,7 @@ impl Inbox {
         match self.receiver.classify(bytes, from) {
             Ok(m) => {
                 counts.received += 1;
-                counts.lost += self.seqs[m.uav].see(m.sequence);
+                counts.lost += self.seqs[m.uav][usize::from(m.link)].see(m.sequence);
                 Some(m)
             }
             Err(why) => {
@@ -264,9 +264,8 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
     let mut execution: Option<Flight> = (s.execution.kind == ExecutionKind::Flight).then(|| Flight::new(s));
     let streams = Streams::new(s.mission.seed);
     let mut outbox = Outbox::new(cfg.faults, me);
-    let signer = Signer::new(&cfg.key, 0);
+    let mut sender = Sender::new(&cfg.key, me);
     let mut inbox = Inbox::new(Receiver::for_agent(cfg.key.clone(), cfg.team.addresses.clone(), me, cfg.not_before), n);
-    let mut seq: u8 = 0;
     let mut counts = Counts::default();
     let mut totals = Counts::default();
 
@@ -325,9 +324,8 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
         let now = Instant::now();
         // Heartbeat.
         if now >= next_heartbeat {
-            let b = protocol::encode(&signer, me, seq, &protocol::heartbeat());
-            seq = seq.wrapping_add(1);
-            send_all(b, &mut outbox, &mut counts, &socket, now);
+            let b = sender.frame(&protocol::heartbeat());
+            send_all(b, &mut outbox, &mut counts, socket, now);
             next_heartbeat = now + Duration::from_millis(500);
         }
         // Results of the planner.
@@ -438,9 +436,8 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
                 entries[me] = Some(m);
                 gathering = Some(Gathering { interval: k, entries, complete_at: None, early: vec![None; n] });
                 boundary_msg = Some(m);
-                let b = protocol::encode(&signer, me, seq, &m.message());
-                seq = seq.wrapping_add(1);
-                send_all(b, &mut outbox, &mut counts, &socket, now);
+                let b = sender.frame(&m.message());
+                send_all(b, &mut outbox, &mut counts, socket, now);
             } else {
                 gathering = None;
                 boundary_msg = None;
@@ -454,17 +451,15 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
             queue.pop_front();
             let t_ms = protocol::slot_time_ms(step, tau);
             for m in protocol::state_messages(t_ms, &st, v) {
-                let b = protocol::encode(&signer, me, seq, &m);
-                seq = seq.wrapping_add(1);
-                send_all(b, &mut outbox, &mut counts, &socket, now);
+                let b = sender.frame(&m);
+                send_all(b, &mut outbox, &mut counts, socket, now);
             }
             if let Some(m) = &boundary_msg
                 && step % l != 0
                 && step % l < cfg.repeats
             {
-                let b = protocol::encode(&signer, me, seq, &m.message());
-                seq = seq.wrapping_add(1);
-                send_all(b, &mut outbox, &mut counts, &socket, now);
+                let b = sender.frame(&m.message());
+                send_all(b, &mut outbox, &mut counts, socket, now);
             }
             writeln!(
                 log,
@@ -582,9 +577,8 @@ mod tests {
         let key = Key::from_bytes([3; 32]);
         let addresses: Vec<SocketAddr> = (0..3).map(|i| format!("127.0.0.1:{}", 25000 + i).parse().unwrap()).collect();
         let mut inbox = Inbox::new(Receiver::for_agent(key.clone(), addresses.clone(), 0, 0), 3);
-        let signer = Signer::new(&key, 0);
-        let frames: Vec<Vec<u8>> =
-            (0..300).map(|i| protocol::encode(&signer, 1, (i % 256) as u8, &protocol::heartbeat())).collect();
+        let mut sender = Sender::new(&key, 1);
+        let frames: Vec<Vec<u8>> = (0..300).map(|_| sender.frame(&protocol::heartbeat())).collect();
         let mut counts = Counts::default();
         let mut fresh = 0;
         for f in &frames[..100] {
@@ -609,5 +603,56 @@ mod tests {
         // 100 replays, 100 copies, 19 duplicates (150 is lost).
         assert_eq!(counts.replay, 200 + 19);
         assert_eq!(counts.garbage + counts.unsigned + counts.bad_signature + counts.foreign, 0);
+    }
+
+    /// Teammate uav2 (index 1) sends 60 slots of position and attitude on the monitor link and
+    /// a boundary state every 6th slot on the boundary link; each boundary state arrives after
+    /// the next slot's frames (overtaken across links), the boundary state of slot 30 is lost,
+    /// and then every frame is sent again from uav2's own address. Loss is exactly the one
+    /// boundary state: per-link sequences do not count each other's numbers as gaps, and the
+    /// 130 replays from the right address (the lost frame's late copy among them) add nothing.
+    #[test]
+    fn replays_from_the_right_address_and_reordering_across_links_are_not_loss() {
+        let key = Key::from_bytes([4; 32]);
+        let addresses: Vec<SocketAddr> = (0..3).map(|i| format!("127.0.0.1:{}", 26000 + i).parse().unwrap()).collect();
+        let mut inbox = Inbox::new(Receiver::for_agent(key.clone(), addresses.clone(), 0, 0), 3);
+        let mut sender = Sender::new(&key, 1);
+        let state = UavState { position_m: [10.0, 20.0, 300.0], heading_rad: 0.25 };
+        let mut sent: Vec<Vec<u8>> = Vec::new();
+        let mut arriving: Vec<Vec<u8>> = Vec::new();
+        let mut held: Option<Vec<u8>> = None;
+        for slot in 0..60u32 {
+            let monitor: Vec<Vec<u8>> = protocol::state_messages(slot * 1000, &state, [20.0, 0.0, 0.0])
+                .iter()
+                .map(|m| sender.frame(m))
+                .collect();
+            sent.extend(monitor.iter().cloned());
+            arriving.extend(monitor);
+            arriving.extend(held.take());
+            if slot % 6 == 0 {
+                let m = BoundaryMessage {
+                    interval: slot / 6,
+                    entry: BoundaryState { state, turn: Choice::Plus, certified: true },
+                    adopted: true,
+                    last_plan: 7,
+                };
+                let frame = sender.frame(&m.message());
+                sent.push(frame.clone());
+                if slot != 30 {
+                    held = Some(frame);
+                }
+            }
+        }
+        arriving.extend(held.take());
+        let mut counts = Counts::default();
+        let fresh = arriving.iter().filter(|f| inbox.take(f, addresses[1], &mut counts).is_some()).count();
+        for f in &sent {
+            assert!(inbox.take(f, addresses[1], &mut counts).is_none());
+        }
+        // 120 monitor frames and 10 boundary states sent, 9 of those delivered.
+        assert_eq!((sent.len(), fresh), (130, 129));
+        assert_eq!(counts.received, 129);
+        assert_eq!(counts.lost, 1);
+        assert_eq!(counts.replay, 130);
     }
 }

@@ -10,7 +10,13 @@
 //! | `TUNNEL` | from the moment a UAV's state at the next boundary is known until that interval's deadline, once a slot | the boundary state exactly ([`BoundaryMessage`]) |
 //!
 //! Every frame is signed (MAVLink 2 message signing, [`crate::signing`]); [`Receiver`] checks
-//! the signature before it trusts anything in a frame.
+//! the signature before it trusts anything in a frame. An agent sends on two signing links,
+//! each with its own timestamps and sequence numbers ([`Sender`]): [`MONITOR_LINK`] for
+//! `HEARTBEAT`, `LOCAL_POSITION_NED` and `ATTITUDE`, [`BOUNDARY_LINK`] for `TUNNEL`. Signing
+//! rejects a frame that is older than the last of its link, so a network that reorders
+//! datagrams costs frames; with boundary states on a link of their own, a position frame that
+//! overtakes a boundary state cannot make it be rejected, and what a boundary-state frame can
+//! be overtaken by is a later copy of the same or a newer state.
 //!
 //! `TUNNEL` is the common dialect's message for data "whose encoding is determined by the
 //! source". rust-mavlink types its `payload_type` as the registered enum, so the local range
@@ -156,9 +162,43 @@ pub fn state_messages(time_ms: u32, s: &UavState, velocity_mps: [f64; 3]) -> [Ma
     ]
 }
 
-/// One datagram: a signed MAVLink 2 frame of `msg` from UAV `uav` (system `uav + 1`).
+/// The signing link of heartbeats, positions and attitudes.
+pub const MONITOR_LINK: u8 = 0;
+/// The signing link of boundary states (`TUNNEL`).
+pub const BOUNDARY_LINK: u8 = 1;
+
+/// The link a message travels on.
+pub fn link_of(msg: &MavMessage) -> u8 {
+    if matches!(msg, MavMessage::TUNNEL(_)) { BOUNDARY_LINK } else { MONITOR_LINK }
+}
+
+/// One datagram: a MAVLink 2 frame of `msg` from UAV `uav` (system `uav + 1`), signed by
+/// `signer` (whose link should be [`link_of`] the message).
 pub fn encode(signer: &Signer, uav: usize, sequence: u8, msg: &MavMessage) -> Vec<u8> {
     signer.frame(MavHeader { system_id: (uav + 1) as u32, component_id: AGENT_COMPONENT_ID, sequence }, msg)
+}
+
+/// An agent's sending side: one signer and one sequence counter per link.
+#[derive(Debug)]
+pub struct Sender {
+    uav: usize,
+    signers: [Signer; 2],
+    sequences: [u8; 2],
+}
+
+impl Sender {
+    /// UAV `uav`'s sender, signing with `key`.
+    pub fn new(key: &Key, uav: usize) -> Self {
+        Self { uav, signers: [Signer::new(key, MONITOR_LINK), Signer::new(key, BOUNDARY_LINK)], sequences: [0; 2] }
+    }
+
+    /// The next datagram of `msg`, on its link.
+    pub fn frame(&mut self, msg: &MavMessage) -> Vec<u8> {
+        let link = usize::from(link_of(msg));
+        let bytes = encode(&self.signers[link], self.uav, self.sequences[link], msg);
+        self.sequences[link] = self.sequences[link].wrapping_add(1);
+        bytes
+    }
 }
 
 /// A datagram that passed the checks, from teammate `uav`.
@@ -166,7 +206,9 @@ pub fn encode(signer: &Signer, uav: usize, sequence: u8, msg: &MavMessage) -> Ve
 pub struct Inbound {
     /// The sender's index (system id − 1).
     pub uav: usize,
-    /// Its MAVLink sequence number.
+    /// The signing link it came on ([`MONITOR_LINK`] or [`BOUNDARY_LINK`]).
+    pub link: u8,
+    /// Its MAVLink sequence number (counted per link).
     pub sequence: u8,
     /// What it says.
     pub kind: InboundKind,
@@ -228,7 +270,8 @@ impl Receiver {
     /// one MAVLink 2 frame filling it, valid checksum, signed (incompatibility flags exactly
     /// 0x01) with the team key; then from system 1..=N and the agents' component, from that
     /// system's address, not this agent's own; newer than the last from its stream; and one
-    /// of the team's messages in its documented form. Never panics, whatever the bytes.
+    /// of the team's messages in its documented form, on its link. Never panics, whatever the
+    /// bytes.
     pub fn classify(&mut self, bytes: &[u8], from: SocketAddr) -> Result<Inbound, Ignored> {
         if bytes.len() < 12 || bytes[0] != mavlink::MAV_STX_V2 {
             return Err(Ignored::Garbage("not a MAVLink 2 frame"));
@@ -290,7 +333,10 @@ impl Receiver {
             MavMessage::HEARTBEAT(_) => InboundKind::Heartbeat,
             _ => return Err(Ignored::Foreign("a message the team does not use")),
         };
-        Ok(Inbound { uav, sequence: raw.sequence(), kind })
+        if raw.signature_link_id() != link_of(&msg) {
+            return Err(Ignored::Foreign("a message on another link than its own"));
+        }
+        Ok(Inbound { uav, link: raw.signature_link_id(), sequence: raw.sequence(), kind })
     }
 }
 
@@ -322,9 +368,15 @@ mod tests {
     #[test]
     fn a_boundary_state_travels_bit_for_bit() {
         let m = boundary();
-        let bytes = encode(&Signer::new(&key(), 0), 2, 9, &m.message());
+        let bytes = encode(&Signer::new(&key(), BOUNDARY_LINK), 2, 9, &m.message());
         let got = Receiver::new(key(), 3, 0).classify(&bytes, any()).unwrap();
-        assert_eq!(got, Inbound { uav: 2, sequence: 9, kind: InboundKind::Boundary(m) });
+        assert_eq!(got, Inbound { uav: 2, link: BOUNDARY_LINK, sequence: 9, kind: InboundKind::Boundary(m) });
+        // On the other link it is refused.
+        let wrong = encode(&Signer::new(&key(), MONITOR_LINK), 2, 9, &m.message());
+        assert_eq!(
+            Receiver::new(key(), 3, 0).classify(&wrong, any()),
+            Err(Ignored::Foreign("a message on another link than its own"))
+        );
         // The documented layout, read by hand: x's bits at payload bytes 9..17.
         let p = m.payload();
         assert_eq!(&p[..4], b"UMB1");
@@ -355,13 +407,14 @@ mod tests {
         assert!(matches!(check(&outsider, 3), Err(Ignored::Foreign(_))));
         let mut nan = boundary();
         nan.entry.state.position_m[1] = f64::NAN;
-        assert_eq!(check(&encode(&signer, 0, 0, &nan.message()), 3), Err(Ignored::Foreign("tunnel payload")));
+        let tunnel_signer = Signer::new(&key(), BOUNDARY_LINK);
+        assert_eq!(check(&encode(&tunnel_signer, 0, 0, &nan.message()), 3), Err(Ignored::Foreign("tunnel payload")));
         // Without the key: unsigned, or signed with another.
         let mut unsigned = Vec::new();
         let header = MavHeader { system_id: 1, component_id: AGENT_COMPONENT_ID, sequence: 0 };
         mavlink::write_v2_msg(&mut unsigned, header, &boundary().message()).unwrap();
         assert_eq!(check(&unsigned, 3), Err(Ignored::Unsigned));
-        let other = encode(&Signer::new(&Key::from_bytes([1; 32]), 0), 0, 0, &boundary().message());
+        let other = encode(&Signer::new(&Key::from_bytes([1; 32]), BOUNDARY_LINK), 0, 0, &boundary().message());
         assert_eq!(check(&other, 3), Err(Ignored::BadSignature));
     }
 
@@ -389,5 +442,19 @@ mod tests {
         // A frame older than the mission opens no stream.
         let mut late = Receiver::for_agent(key(), addresses.clone(), 0, signing::timestamp_now() + 10_000_000);
         assert_eq!(late.classify(&encode(&uav1, 1, 2, &heartbeat()), addresses[1]), replay);
+    }
+
+    /// A position frame that overtakes a boundary state does not make it a replay: they are
+    /// on different links; within one link an overtaken frame is.
+    #[test]
+    fn links_keep_their_own_timestamps_and_sequences() {
+        let mut tx = Sender::new(&key(), 1);
+        let state = tx.frame(&boundary().message());
+        let [position, attitude] = state_messages(0, &boundary().entry.state, [0.0; 3]).map(|m| tx.frame(&m));
+        let mut rx = Receiver::new(key(), 3, 0);
+        let got = |r: Result<Inbound, Ignored>| r.map(|m| (m.link, m.sequence));
+        assert_eq!(got(rx.classify(&attitude, any())), Ok((MONITOR_LINK, 1)));
+        assert_eq!(got(rx.classify(&state, any())), Ok((BOUNDARY_LINK, 0)));
+        assert!(matches!(rx.classify(&position, any()), Err(Ignored::Replay(_))));
     }
 }

@@ -39,7 +39,11 @@ fn check(bytes: &[u8], signed: &[Vec<u8>]) {
     }
 }
 
-fn valid_frames(signer: &Signer) -> Vec<Vec<u8>> {
+fn valid_frames(key: &Key) -> Vec<Vec<u8>> {
+    let signers = [Signer::new(key, protocol::MONITOR_LINK), Signer::new(key, protocol::BOUNDARY_LINK)];
+    let frame = |uav: usize, seq: u8, m: &MavMessage| {
+        protocol::encode(&signers[usize::from(protocol::link_of(m))], uav, seq, m)
+    };
     let b = BoundaryMessage {
         interval: 3,
         entry: BoundaryState {
@@ -51,10 +55,9 @@ fn valid_frames(signer: &Signer) -> Vec<Vec<u8>> {
         last_plan: 42,
     };
     let s = UavState { position_m: [1.0, 2.0, 300.0], heading_rad: -0.5 };
-    let mut out =
-        vec![protocol::encode(signer, 0, 1, &protocol::heartbeat()), protocol::encode(signer, 1, 2, &b.message())];
+    let mut out = vec![frame(0, 1, &protocol::heartbeat()), frame(1, 2, &b.message())];
     for m in protocol::state_messages(15_000, &s, [20.0, 1.0, 0.0]) {
-        out.push(protocol::encode(signer, 2, 3, &m));
+        out.push(frame(2, 3, &m));
     }
     out
 }
@@ -78,8 +81,8 @@ fn tunnel(signer: &Signer, sys: usize, len: u8, payload: Vec<u8>) -> Vec<u8> {
 
 fn run(cases: u32) {
     let config = Config { cases, failure_persistence: None, ..Config::default() };
-    let signer = Signer::new(&Key::from_bytes(KEY), 0);
-    let frames = valid_frames(&signer);
+    let signer = Signer::new(&Key::from_bytes(KEY), protocol::BOUNDARY_LINK);
+    let frames = valid_frames(&Key::from_bytes(KEY));
     // 1. Arbitrary bytes, and arbitrary bytes behind a MAVLink 2 start byte.
     TestRunner::new(config.clone())
         .run(&(any::<bool>(), proptest::collection::vec(any::<u8>(), 0..300)), |(stx, mut bytes)| {
@@ -137,7 +140,7 @@ fn run(cases: u32) {
                 let frame = if insider {
                     tunnel(&signer, sys, len, payload)
                 } else {
-                    tunnel(&Signer::new(&Key::from_bytes([0x43; 32]), 0), sys, len, payload)
+                    tunnel(&Signer::new(&Key::from_bytes([0x43; 32]), protocol::BOUNDARY_LINK), sys, len, payload)
                 };
                 if !insider {
                     let got = Receiver::new(Key::from_bytes(KEY), 5, 0).classify(&frame, from());
@@ -155,7 +158,7 @@ fn datagram_input_survives_a_short_fuzz_run() {
     run(2_000);
     // And the signed frames pass, once each.
     let mut receiver = Receiver::new(Key::from_bytes(KEY), 5, 0);
-    for f in valid_frames(&Signer::new(&Key::from_bytes(KEY), 0)) {
+    for f in valid_frames(&Key::from_bytes(KEY)) {
         assert!(receiver.classify(&f, from()).is_ok());
         assert!(matches!(receiver.classify(&f, from()), Err(Ignored::Replay(_))));
     }

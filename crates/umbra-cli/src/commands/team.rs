@@ -124,10 +124,10 @@ pub fn agent(path: Option<&Path>, args: &AgentArgs) -> Result<()> {
     let (scenario, time_scale, faults) = args.net.load(path)?;
     let uav =
         scenario.uav_index(name).ok_or_else(|| bad(format!("--uav: `{name}` is not a UAV of {}", path.display())))?;
+    let key = Key::read_file(key_path).map_err(team_error)?;
     let text = umbra_team::launcher::read(team_path).map_err(team_error)?;
     let team = umbra_team::teamfile::TeamFile::parse(&text, &scenario)
         .map_err(|e| bad(format!("{}: {e}", team_path.display())))?;
-    let key = Key::read_file(key_path).map_err(team_error)?;
     let log = args.log.clone().unwrap_or_else(|| PathBuf::from(format!("agent-{}.jsonl", umbra_team::file_name(name))));
     let socket = umbra_team::agent::bind(&team, uav, name).map_err(team_error)?;
     let cfg = umbra_team::agent::AgentConfig {
