@@ -78,10 +78,10 @@ def load_scenario(path: str | Path) -> Scenario:
             raise ScenarioError(f"{path}: [[{key}]] is not supported by the SCA peer")
     eav = raw.get("eavesdropping", {})
     if eav.get("criterion", "mean") != "mean":
-        raise ScenarioError(f"{path}: eavesdropping.criterion: only \"mean\" is supported")
+        raise ScenarioError(f'{path}: eavesdropping.criterion: only "mean" is supported')
     node_tracks = raw.get("planner", {}).get("node_tracks", "known")
     if node_tracks != "known":
-        raise ScenarioError(f"{path}: planner.node_tracks: only \"known\" is supported")
+        raise ScenarioError(f'{path}: planner.node_tracks: only "known" is supported')
     tx = _get(raw, "channel.tx_power_dbm", 20.0, path)
     noise = _get(raw, "channel.noise_dbm", -80.0, path)
     g0 = _get(raw, "channel.reference_gain_db", -40.0, path)
@@ -287,6 +287,8 @@ def read_trajectory(s: Scenario, path: Path) -> list[State]:
 def controls_of(states: list[State]) -> tuple[np.ndarray, np.ndarray]:
     """Headings (N, L+1) unwrapped along the interval and altitudes (N, L) of states 0..L."""
     h = np.array([st.heading_rad for st in states]).T
-    h = h[:, :1] + np.concatenate((np.zeros((h.shape[0], 1)), np.cumsum(np.vectorize(wrap)(np.diff(h, axis=1)), axis=1)), axis=1)
+    h = h[:, :1] + np.concatenate(
+        (np.zeros((h.shape[0], 1)), np.cumsum(np.vectorize(wrap)(np.diff(h, axis=1)), axis=1)), axis=1
+    )
     z = np.array([st.position_m[:, 2] for st in states[1:]]).T
     return h, z

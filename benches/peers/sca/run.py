@@ -49,10 +49,26 @@ class Umbra:
     def rrt_plan(self, scenario: Path, s: m.Scenario, state: m.State, seed: int):
         """rrt's plan for one interval from a state: (states 0..L, plan ms), or None if refused."""
         out = self.work / "rrt-interval"
-        args = ["run", str(scenario), "--planner", "rrt", "--seed", str(seed), "--set", "mission.intervals=1", "--out", str(out)]
+        args = [
+            "run",
+            str(scenario),
+            "--planner",
+            "rrt",
+            "--seed",
+            str(seed),
+            "--set",
+            "mission.intervals=1",
+            "--out",
+            str(out),
+        ]
         for i in range(len(s.uavs)):
             x, y, z = (repr(float(v)) for v in state.position_m[i])
-            args += ["--set", f"uav[{i}].position_m=[{x},{y},{z}]", "--set", f"uav[{i}].heading_rad={repr(m.wrap(float(state.heading_rad[i])))}"]
+            args += [
+                "--set",
+                f"uav[{i}].position_m=[{x},{y},{z}]",
+                "--set",
+                f"uav[{i}].heading_rad={repr(m.wrap(float(state.heading_rad[i])))}",
+            ]
         try:
             self(*args)
         except RuntimeError as e:
@@ -67,15 +83,24 @@ class Umbra:
 
 def controls_from(states: list[m.State], start: m.State):
     """(headings (N, L+1), altitudes (N, L)) of a plan, its headings continued from start's."""
-    turns = np.array([[m.wrap(float(b.heading_rad[i] - a.heading_rad[i])) for a, b in zip(states, states[1:])] for i in range(len(start.heading_rad))])
-    headings = start.heading_rad[:, None] + np.concatenate((np.zeros((len(turns), 1)), np.cumsum(turns, axis=1)), axis=1)
+    turns = np.array(
+        [
+            [m.wrap(float(b.heading_rad[i] - a.heading_rad[i])) for a, b in zip(states, states[1:])]
+            for i in range(len(start.heading_rad))
+        ]
+    )
+    headings = start.heading_rad[:, None] + np.concatenate(
+        (np.zeros((len(turns), 1)), np.cumsum(turns, axis=1)), axis=1
+    )
     altitudes = np.array([st.position_m[:, 2] for st in states[1:]]).T
     return headings, altitudes
 
 
 def straight(s: m.Scenario, start: m.State):
     """The straight-line start: no turn, no climb."""
-    return np.repeat(start.heading_rad[:, None], s.slots + 1, axis=1), np.repeat(start.position_m[:, 2:3], s.slots, axis=1)
+    return np.repeat(start.heading_rad[:, None], s.slots + 1, axis=1), np.repeat(
+        start.position_m[:, 2:3], s.slots, axis=1
+    )
 
 
 @dataclass
@@ -107,7 +132,9 @@ def preference(it: sca.Iterate):
     return (feasible, it.objective if feasible else -it.violation)
 
 
-def fly_receding(umbra: Umbra, scenario: Path, s: m.Scenario, sub: sca.Subproblem, policy: str, variant: str, seed: int):
+def fly_receding(
+    umbra: Umbra, scenario: Path, s: m.Scenario, sub: sca.Subproblem, policy: str, variant: str, seed: int
+):
     """K intervals of SCA, each from the state the last one reached. Returns states, logs."""
     state = m.start_state(s)
     states = [state.copy()]
@@ -140,10 +167,22 @@ def fly_receding(umbra: Umbra, scenario: Path, s: m.Scenario, sub: sca.Subproble
         for start_name, h, z in starts:
             first = sca.make_iterate(s, state, *sca.project(s, state, h, z), first_step, sub.opt)
             best = results[start_name].best
-            fields |= {f"{start_name}_start_objective": first.objective, f"{start_name}_start_violation": first.violation,
-                       f"{start_name}_sca_objective": best.objective, f"{start_name}_sca_violation": best.violation}
-        for key in ("rrt_start_objective", "rrt_start_violation", "rrt_sca_objective", "rrt_sca_violation",
-                    "line_start_objective", "line_start_violation", "line_sca_objective", "line_sca_violation"):
+            fields |= {
+                f"{start_name}_start_objective": first.objective,
+                f"{start_name}_start_violation": first.violation,
+                f"{start_name}_sca_objective": best.objective,
+                f"{start_name}_sca_violation": best.violation,
+            }
+        for key in (
+            "rrt_start_objective",
+            "rrt_start_violation",
+            "rrt_sca_objective",
+            "rrt_sca_violation",
+            "line_start_objective",
+            "line_start_violation",
+            "line_sca_objective",
+            "line_sca_violation",
+        ):
             fields.setdefault(key, nan)
         logs.append(
             IntervalLog(
@@ -177,8 +216,19 @@ def structure(s: m.Scenario, states: list[m.State]) -> dict:
     dd, da = np.abs(np.diff(d, axis=2)), s.eta * np.abs(np.diff(a, axis=2))
     signs = np.sign(np.diff(d, axis=2))
     reversals = np.sum(signs[:, :, 1:] * signs[:, :, :-1] < 0)
+    # first-order split of each delta d into the horizontal move and the climb, and how well
+    # the horizontal move lines up with the node -> UAV direction (1: straight in or out)
+    v = pos[:, None, :-1, :] - s.nodes[None, :, None, :]  # (N, M, steps, 3), at each slot's start
+    step = np.diff(pos, axis=1)[:, None, :, :]  # (N, 1, steps, 3)
+    dist0 = np.linalg.norm(v, axis=-1)
+    vertical = v[..., 2] * step[..., 2] / dist0
+    horizontal_dir = step[..., :2] / np.linalg.norm(step[..., :2], axis=-1, keepdims=True)
+    radial_dir = v[..., :2] / np.linalg.norm(v[..., :2], axis=-1, keepdims=True)
+    alignment = np.abs(np.sum(horizontal_dir * radial_dir, axis=-1))
     tol = 1e-9
     return {
+        "radial_alignment": float(alignment.mean()),
+        "climb_share_of_delta_d": float(np.sum(signs * vertical) / np.sum(dd)),
         "turn_full_share": float(np.mean(np.abs(np.abs(turns) - u) <= tol)),
         "turn_zero_share": float(np.mean(np.abs(turns) <= tol)),
         "turn_between_share": float(np.mean((np.abs(turns) > tol) & (np.abs(np.abs(turns) - u) > tol))),
@@ -232,7 +282,9 @@ def reference_rows(case: str, compare_dir: Path, steps: int) -> list[dict]:
                 "infeasible_intervals": p["infeasible_intervals"],
                 "intervals": p["intervals"],
                 "min_snr_margin_db": min(float(r["min_snr_margin_db"]) for r in runs),
-                "min_separation_m": min((float(r["min_separation_m"]) for r in runs if r["min_separation_m"]), default=None),
+                "min_separation_m": min(
+                    (float(r["min_separation_m"]) for r in runs if r["min_separation_m"]), default=None
+                ),
                 "min_mean_distance_margin_m": min(float(r["min_mean_distance_margin_m"]) for r in runs),
                 "plan_ms_median": p["plan_ms"]["median"],
                 "plan_ms_p95": p["plan_ms"]["p95"],
@@ -241,12 +293,24 @@ def reference_rows(case: str, compare_dir: Path, steps: int) -> list[dict]:
     return rows
 
 
-def sca_row(case: str, planner: str, evaluations: list[dict], logs: list[list[IntervalLog]]) -> dict:
+def read_logs(path: Path) -> list[dict]:
+    """intervals.csv of one SCA run, with numbers as numbers."""
+    rows = []
+    for r in csv.DictReader(open(path)):
+        rows.append(
+            {k: (v if k == "start_used" else v == "True" if k == "converged" else float(v)) for k, v in r.items()}
+        )
+    return rows
+
+
+def sca_row(case: str, planner: str, evaluations: list[dict], logs: list[list[dict]]) -> dict:
     e = [x["eavesdropping_ratio"] for x in evaluations]
     d_mean, d_ci = mean_ci([x["mean_disguise"] for x in evaluations])
     v = lambda key: sum(x["violations"][key] for x in evaluations)  # noqa: E731
-    plan = [log.plan_ms for run in logs for log in run]
+    flat = [log for run in logs for log in run]
+    plan = [log["plan_ms"] for log in flat]
     seps = [x["min_separation_m"] for x in evaluations if x["min_separation_m"] is not None]
+    with_rrt = [log for log in flat if log["rrt_start_objective"] == log["rrt_start_objective"]]
     return {
         "case": case,
         "planner": planner,
@@ -270,21 +334,64 @@ def sca_row(case: str, planner: str, evaluations: list[dict], logs: list[list[In
             1
             for x in evaluations
             for v in x["violation_list"]
-            if v["constraint"] == "dynamics" and (v["turn_error_rad"] > 1e-3 or v["position_error_m"] > 1e-3 or v["outside_band"])
+            if v["constraint"] == "dynamics"
+            and (v["turn_error_rad"] > 1e-3 or v["position_error_m"] > 1e-3 or v["outside_band"])
         ),
         "max_turn_error_rad": max(x["dynamics"]["max_turn_error_rad"] for x in evaluations),
         "max_position_error_m": max(x["dynamics"]["max_position_error_m"] for x in evaluations),
-        "converged_share": statistics.fmean(log.converged for run in logs for log in run),
-        "rrt_start_won_share": statistics.fmean(log.start_used == "rrt" for run in logs for log in run),
-        "mean_iterations": statistics.fmean(log.iterations for run in logs for log in run),
+        # intervals whose SCA plan already broke (10)-(12) as planned (the rest of the
+        # evaluator's infeasible intervals broke when flown under (13), variant b)
+        "planned_infeasible_intervals": sum(log["planned_violation"] > 0 for log in flat),
+        # intervals from whose start rrt's own plan breaks (10)-(12) too
+        "rrt_start_infeasible_intervals": sum(log["rrt_start_violation"] > 0 for log in with_rrt),
+        # (9) of SCA from rrt's plan over (9) of that plan, intervals where both meet (10)-(12)
+        "sca_over_rrt_objective": statistics.fmean(
+            [
+                log["rrt_sca_objective"] / log["rrt_start_objective"]
+                for log in with_rrt
+                if log["rrt_start_violation"] == 0 and log["rrt_sca_violation"] == 0
+            ]
+            or [float("nan")]
+        ),
+        # (9) as flown over (9) as planned: 1 for variant a; what rounding to (13) costs for b
+        "flown_over_planned_objective": statistics.fmean(
+            log["flown_objective"] / log["planned_objective"] for log in flat
+        ),
+        "mean_iterations": statistics.fmean(log["iterations"] for log in flat),
+        "converged_share": statistics.fmean(log["converged"] for log in flat),
+        "rrt_start_won_share": statistics.fmean(log["start_used"] == "rrt" for log in flat),
     }
 
 
 COLUMNS = [
-    "case", "planner", "runs", "E", "E_min", "D", "D_ci95", "dynamics_violations", "dynamics_violations_over_1e-3", "eavesdropping_violations",
-    "safety_violations", "mean_distance_violations", "infeasible_intervals", "intervals", "min_snr_margin_db",
-    "min_separation_m", "min_mean_distance_margin_m", "max_turn_error_rad", "max_position_error_m", "plan_ms_median",
-    "plan_ms_p95", "mean_iterations", "converged_share", "rrt_start_won_share",
+    "case",
+    "planner",
+    "runs",
+    "E",
+    "E_min",
+    "D",
+    "D_ci95",
+    "dynamics_violations",
+    "dynamics_violations_over_1e-3",
+    "eavesdropping_violations",
+    "safety_violations",
+    "mean_distance_violations",
+    "infeasible_intervals",
+    "intervals",
+    "min_snr_margin_db",
+    "min_separation_m",
+    "min_mean_distance_margin_m",
+    "max_turn_error_rad",
+    "max_position_error_m",
+    "plan_ms_median",
+    "plan_ms_p95",
+    "planned_infeasible_intervals",
+    "rrt_start_infeasible_intervals",
+    "sca_over_rrt_objective",
+    "flown_over_planned_objective",
+    "mean_iterations",
+    "converged_share",
+    "rrt_start_won_share",
 ]
 
 
@@ -298,19 +405,187 @@ def fmt(value, digits=3) -> str:
     return str(value)
 
 
+def table_line(cells) -> str:
+    return "| " + " | ".join(str(c) for c in cells) + " |"
+
+
 def markdown(rows: list[dict]) -> str:
-    head = "| case | planner | runs | E (min) | D ± 95% CI | violations (10) / (11) / (12) / (13) (> 1e-3) | infeasible intervals | min SNR margin dB | min separation m | min (12) margin m | plan ms median / p95 |"
-    lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
+    head = [
+        "case", "planner", "runs", "E (min)", "D ± 95% CI", "violations (10) / (11) / (12) / (13) (> 1e-3)",
+        "infeasible intervals", "min SNR margin dB", "min separation m", "min (12) margin m", "plan ms median / p95",
+    ]  # fmt: skip
+    lines = [table_line(head), table_line(["---"] * len(head))]
     for r in rows:
-        viol = " / ".join(fmt(r.get(k)) for k in ("eavesdropping_violations", "safety_violations", "mean_distance_violations"))
-        viol += f" / {fmt(r.get('dynamics_violations'))}"
+        counts = ("eavesdropping_violations", "safety_violations", "mean_distance_violations", "dynamics_violations")
+        viol = " / ".join(fmt(r.get(k)) for k in counts)
         if r.get("dynamics_violations_over_1e-3") is not None:
             viol += f" ({fmt(r['dynamics_violations_over_1e-3'])})"
-        lines.append(
-            f"| {r['case']} | {r['planner']} | {r['runs']} | {fmt(r['E'])} ({fmt(r['E_min'])}) | {fmt(r['D'])} ± {fmt(r['D_ci95'])} | {viol} | "
-            f"{r['infeasible_intervals']} of {r['intervals']} | {fmt(r['min_snr_margin_db'])} | {fmt(r['min_separation_m'], 1)} | "
-            f"{fmt(r['min_mean_distance_margin_m'], 1)} | {fmt(r['plan_ms_median'], 2)} / {fmt(r['plan_ms_p95'], 2)} |"
+        cells = [
+            r["case"],
+            r["planner"],
+            r["runs"],
+            f"{fmt(r['E'])} ({fmt(r['E_min'])})",
+            f"{fmt(r['D'])} ± {fmt(r['D_ci95'])}",
+            viol,
+            f"{r['infeasible_intervals']} of {r['intervals']}",
+            fmt(r["min_snr_margin_db"]),
+            fmt(r["min_separation_m"], 1),
+            fmt(r["min_mean_distance_margin_m"], 1),
+            f"{fmt(r['plan_ms_median'], 2)} / {fmt(r['plan_ms_p95'], 2)}",
+        ]
+        lines.append(table_line(cells))
+    return "\n".join(lines)
+
+
+def fly_case(umbra: Umbra, out: Path, c: str, args, policies: list[str], opt: sca.Options) -> None:
+    """Every flight of one case, written to out/caseN/."""
+    case = f"case{c}"
+    case_dir = out / case
+    if case_dir.exists():
+        shutil.rmtree(case_dir)
+    case_dir.mkdir(parents=True)
+    scenario = case_dir / "scenario.toml"
+    gen = ["generate", "--base", f"scenarios/paper/{case}.toml", "--out", str(scenario)]
+    if args.intervals is not None:
+        gen += ["--set", f"mission.intervals={args.intervals}"]
+    umbra(*gen)
+    s = m.load_scenario(scenario)
+    if not args.no_compare:
+        t0 = time.perf_counter()
+        umbra(
+            "compare",
+            str(scenario),
+            "--planners",
+            ",".join(REFERENCE_PLANNERS),
+            "--runs",
+            str(args.seeds),
+            "--out",
+            str(case_dir / "compare"),
         )
+        print(f"{case}: umbra compare, {args.seeds} runs: {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+    t0 = time.perf_counter()
+    sub = sca.Subproblem(s, opt)
+    start = m.start_state(s)
+    sub.solve(start, sca.make_iterate(s, start, *straight(s, start), 1, opt), opt.radius_rad, 1)
+    print(
+        f"{case}: SCA subproblem compiled in {(time.perf_counter() - t0) * 1e3:.0f} ms (once per case, not in plan times)",
+        file=sys.stderr,
+    )
+    for policy in policies:
+        seeds = [s.seed] if policy == "line" else list(range(s.seed, s.seed + args.seeds))
+        for variant in VARIANTS:
+            t0 = time.perf_counter()
+            for seed in seeds:
+                states, logs = fly_receding(umbra, scenario, s, sub, policy, variant, seed)
+                run_dir = case_dir / f"sca-{policy}-{variant}-seed{seed}"
+                run_dir.mkdir()
+                traj = run_dir / "trajectory.csv"
+                m.write_trajectory(s, traj, states)
+                ev = umbra.evaluate(scenario, traj)
+                if len(ev["violation_list"]) != ev["violations"]["total"]:
+                    raise RuntimeError(f"{traj}: the violation list is cut short; counts above 1e-3 would be wrong")
+                (run_dir / "metrics.json").write_text(json.dumps(ev, indent=1))
+                with open(run_dir / "intervals.csv", "w", newline="") as f:
+                    w = csv.writer(f)
+                    w.writerow(list(IntervalLog.__dataclass_fields__))
+                    for log in logs:
+                        w.writerow(list(vars(log).values()))
+            print(
+                f"{case}: sca-{policy} ({variant}), {len(seeds)} runs: {time.perf_counter() - t0:.1f} s",
+                file=sys.stderr,
+            )
+    for planner in ("rrt",) + (("complete-certified",) if not args.no_compare else ()):
+        # one run of each Umbra planner at the scenario's seed, for the structure table
+        umbra(
+            "run",
+            str(scenario),
+            "--planner",
+            planner,
+            "--seed",
+            str(s.seed),
+            "--out",
+            str(case_dir / f"umbra-{planner}-seed{s.seed}"),
+        )
+
+
+def summarise(out: Path, cases: list[str], policies: list[str]) -> tuple[list[dict], list[dict]]:
+    """The table and the structure figures, from the files fly_case wrote."""
+    rows, structures = [], []
+    for c in cases:
+        case_dir = out / f"case{c}"
+        s = m.load_scenario(case_dir / "scenario.toml")
+        if (case_dir / "compare" / "compare.json").exists():
+            rows += reference_rows(c, case_dir / "compare", s.intervals * s.slots)
+        for policy in policies:
+            for variant in VARIANTS:
+                dirs = sorted(
+                    case_dir.glob(f"sca-{policy}-{variant}-seed*"), key=lambda p: int(p.name.rsplit("seed", 1)[1])
+                )
+                evaluations = [json.loads((d / "metrics.json").read_text()) for d in dirs]
+                logs = [read_logs(d / "intervals.csv") for d in dirs]
+                rows.append(sca_row(c, f"sca-{policy} ({variant})", evaluations, logs))
+                for d in dirs:
+                    st = structure(s, m.read_trajectory(s, d / "trajectory.csv"))
+                    structures.append(
+                        {
+                            "case": c,
+                            "planner": f"sca-{policy} ({variant})",
+                            "seed": int(d.name.rsplit("seed", 1)[1]),
+                            **st,
+                        }
+                    )
+        for d in sorted(case_dir.glob("umbra-*-seed*")):
+            planner, seed = d.name[len("umbra-") :].rsplit("-seed", 1)
+            structures.append(
+                {
+                    "case": c,
+                    "planner": planner,
+                    "seed": int(seed),
+                    **structure(s, m.read_trajectory(s, d / "trajectory.csv")),
+                }
+            )
+    with open(out / "sca-table.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    with open(out / "sca-structure.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(structures[0]))
+        w.writeheader()
+        w.writerows(structures)
+    return rows, structures
+
+
+def structure_markdown(structures: list[dict]) -> str:
+    """Means over the runs of each case and planner."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in structures:
+        groups.setdefault((r["case"], r["planner"]), []).append(r)
+    head = [
+        "case", "planner", "runs", "turns at ±U / 0 / between", "climbs at ±W / 0", "mean \\|Δd\\| m",
+        "of which climbs", "radial alignment", "mean η\\|Δα\\|", "Δd reversals per interval",
+        "altitude min–max (mean) m", "distance min–max m",
+    ]  # fmt: skip
+    lines = [table_line(head), table_line(["---"] * len(head))]
+    for (case, planner), rs in groups.items():
+        mean = lambda k: statistics.fmean(r[k] for r in rs)  # noqa: E731
+        low = lambda k: min(r[k] for r in rs)  # noqa: E731
+        high = lambda k: max(r[k] for r in rs)  # noqa: E731
+        cells = [
+            case,
+            planner,
+            len(rs),
+            f"{mean('turn_full_share'):.2f} / {mean('turn_zero_share'):.2f} / {mean('turn_between_share'):.2f}",
+            f"{mean('climb_full_share'):.2f} / {mean('climb_zero_share'):.2f}",
+            f"{mean('mean_abs_delta_d_m'):.2f}",
+            f"{mean('climb_share_of_delta_d'):.2f}",
+            f"{mean('radial_alignment'):.3f}",
+            f"{mean('mean_eta_abs_delta_alpha'):.3f}",
+            f"{mean('distance_reversals_per_interval'):.2f}",
+            f"{low('altitude_min_m'):.0f}–{high('altitude_max_m'):.0f} ({mean('altitude_mean_m'):.0f})",
+            f"{low('distance_min_m'):.0f}–{high('distance_max_m'):.0f}",
+        ]
+        lines.append(table_line(cells))
     return "\n".join(lines)
 
 
@@ -323,93 +598,45 @@ def main() -> int:
     ap.add_argument("--policies", default=",".join(POLICIES))
     ap.add_argument("--out", default="target/sca-peer")
     ap.add_argument("--no-compare", action="store_true", help="skip umbra compare (SCA rows only)")
+    ap.add_argument("--summarise", action="store_true", help="only rebuild the tables from the files in --out")
     args = ap.parse_args()
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    work = out / "tmp"
-    work.mkdir(exist_ok=True)
-    umbra = Umbra(args.umbra, work)
-    policies = args.policies.split(",")
-    rows, structures = [], []
-    opt = sca.Options()
-    started, load_at_start = time.perf_counter(), list(os.getloadavg())
-    for c in args.cases.split(","):
-        case = f"case{c}"
-        base = Path(f"scenarios/paper/{case}.toml")
-        case_dir = out / case
-        if case_dir.exists():
-            shutil.rmtree(case_dir)
-        case_dir.mkdir(parents=True)
-        scenario = case_dir / "scenario.toml"
-        gen = ["generate", "--base", str(base), "--out", str(scenario)]
-        if args.intervals is not None:
-            gen += ["--set", f"mission.intervals={args.intervals}"]
-        umbra(*gen)
-        s = m.load_scenario(scenario)
-        if not args.no_compare:
-            t0 = time.perf_counter()
-            umbra("compare", str(scenario), "--planners", ",".join(REFERENCE_PLANNERS), "--runs", str(args.seeds), "--out", str(case_dir / "compare"))
-            print(f"{case}: umbra compare, {args.seeds} runs: {time.perf_counter() - t0:.1f} s", file=sys.stderr)
-            rows += reference_rows(c, case_dir / "compare", s.intervals * s.slots)
-        t0 = time.perf_counter()
-        sub = sca.Subproblem(s, opt)
-        sub.solve(m.start_state(s), sca.make_iterate(s, m.start_state(s), *straight(s, m.start_state(s)), 1, opt), opt.radius_rad, 1)
-        print(f"{case}: SCA subproblem compiled in {(time.perf_counter() - t0) * 1e3:.0f} ms (once per case, not in plan times)", file=sys.stderr)
-        for policy in policies:
-            seeds = [1] if policy == "line" else list(range(s.seed, s.seed + args.seeds))
-            for variant in VARIANTS:
-                evaluations, logs = [], []
-                t0 = time.perf_counter()
-                for seed in seeds:
-                    states, run_logs = fly_receding(umbra, scenario, s, sub, policy, variant, seed)
-                    run_dir = case_dir / f"sca-{policy}-{variant}-seed{seed}"
-                    run_dir.mkdir()
-                    traj = run_dir / "trajectory.csv"
-                    m.write_trajectory(s, traj, states)
-                    ev = umbra.evaluate(scenario, traj)
-                    if len(ev["violation_list"]) != ev["violations"]["total"]:
-                        raise RuntimeError(f"{traj}: the violation list is cut short; counts above 1e-3 would be wrong")
-                    (run_dir / "metrics.json").write_text(json.dumps(ev, indent=1))
-                    with open(run_dir / "intervals.csv", "w", newline="") as f:
-                        w = csv.writer(f)
-                        w.writerow(list(IntervalLog.__dataclass_fields__))
-                        for log in run_logs:
-                            w.writerow(list(vars(log).values()))
-                    st = structure(s, states)
-                    structures.append({"case": c, "planner": f"sca-{policy}-{variant}", "seed": seed, **st})
-                    evaluations.append(ev)
-                    logs.append(run_logs)
-                row = sca_row(c, f"sca-{policy} ({variant})", evaluations, logs)
-                rows.append(row)
-                print(f"{case}: sca-{policy} ({variant}), {len(seeds)} runs: {time.perf_counter() - t0:.1f} s; E {row['E']:.3f}, D {row['D']:.3f}", file=sys.stderr)
-        for planner in ("rrt",) + (("complete-certified",) if not args.no_compare else ()):
-            # one run of each Umbra planner at seed 1, for the structure table
-            run_dir = case_dir / f"umbra-{planner}-seed1"
-            umbra("run", str(scenario), "--planner", planner, "--seed", str(s.seed), "--out", str(run_dir))
-            st = structure(s, m.read_trajectory(s, run_dir / "trajectory.csv"))
-            structures.append({"case": c, "planner": planner, "seed": s.seed, **st})
-    table = out / "sca-table.csv"
-    with open(table, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k, "") for k in COLUMNS})
-    with open(out / "sca-structure.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(structures[0]))
-        w.writeheader()
-        w.writerows(structures)
-    shutil.rmtree(work, ignore_errors=True)
-    import clarabel
-    import cvxpy
+    cases, policies = args.cases.split(","), args.policies.split(",")
+    if not args.summarise:
+        out.mkdir(parents=True, exist_ok=True)
+        work = out / "tmp"
+        work.mkdir(exist_ok=True)
+        umbra = Umbra(args.umbra, work)
+        started, load_at_start = time.perf_counter(), list(os.getloadavg())
+        for c in cases:
+            fly_case(umbra, out, c, args, policies, sca.Options())
+        shutil.rmtree(work, ignore_errors=True)
+        import clarabel
+        import cvxpy
 
-    (out / "environment.json").write_text(json.dumps({
-        "umbra": umbra("--version").strip(), "cvxpy": cvxpy.__version__, "clarabel": clarabel.__version__,
-        "numpy": np.__version__, "python": sys.version.split()[0], "load_average_at_start": load_at_start,
-        "load_average_at_end": list(os.getloadavg()), "wall_s": time.perf_counter() - started, "cases": args.cases,
-        "seeds": args.seeds, "intervals": args.intervals,
-    }, indent=1))
+        (out / "environment.json").write_text(
+            json.dumps(
+                {
+                    "umbra": umbra("--version").strip(),
+                    "cvxpy": cvxpy.__version__,
+                    "clarabel": clarabel.__version__,
+                    "numpy": np.__version__,
+                    "python": sys.version.split()[0],
+                    "load_average_at_start": load_at_start,
+                    "load_average_at_end": list(os.getloadavg()),
+                    "wall_s": time.perf_counter() - started,
+                    "cases": args.cases,
+                    "seeds": args.seeds,
+                    "intervals": args.intervals,
+                },
+                indent=1,
+            )
+        )
+    rows, structures = summarise(out, cases, policies)
     print(markdown(rows))
-    print(f"\nwrote {table} and {out / 'sca-structure.csv'}")
+    print()
+    print(structure_markdown(structures))
+    print(f"\nwrote {out / 'sca-table.csv'} and {out / 'sca-structure.csv'}")
     return 0
 
 

@@ -51,7 +51,9 @@ class Iterate:
 
 
 def with_penalty(it: Iterate, rho: float) -> Iterate:
-    return Iterate(it.headings, it.altitudes, it.positions, it.objective, it.violation, it.objective - rho * it.violation)
+    return Iterate(
+        it.headings, it.altitudes, it.positions, it.objective, it.violation, it.objective - rho * it.violation
+    )
 
 
 @dataclass
@@ -206,7 +208,9 @@ class Subproblem:
                 wa = sa - np.append(sa[1:], 0.0)  # coefficient of alpha_l, l = 1..L
                 wd = sd - np.append(sd[1:], 0.0)
                 vv, dd, rr = v[1:], d[1:], rho[1:]
-                grad_alpha = np.stack((-rr / dd**2, vv[:, 0] * vv[:, 1] / (rr * dd**2), vv[:, 0] * vv[:, 2] / (rr * dd**2)), axis=1)
+                grad_alpha = np.stack(
+                    (-rr / dd**2, vv[:, 0] * vv[:, 1] / (rr * dd**2), vv[:, 0] * vv[:, 2] / (rr * dd**2)), axis=1
+                )
                 grad_d = vv / dd[:, None]
                 grads[i] += (s.eta * wa[:, None] * grad_alpha + wd[:, None] * grad_d) / u.mean_distance_min_m
             self.grad[i].value = grads[i] * unit

@@ -78,11 +78,18 @@ class AgainstUmbra(unittest.TestCase):
         s = self.s
         rng = np.random.default_rng(7)
         start = m.start_state(s)
-        h = start.heading_rad[:, None] + np.concatenate((np.zeros((3, 1)), np.cumsum(rng.uniform(-1, 1, (3, s.slots)), axis=1)), axis=1)
+        h = start.heading_rad[:, None] + np.concatenate(
+            (np.zeros((3, 1)), np.cumsum(rng.uniform(-1, 1, (3, s.slots)), axis=1)), axis=1
+        )
         z = start.position_m[:, 2:3] + np.cumsum(rng.uniform(-10, 10, (3, s.slots)), axis=1)
         states = [start]
         for k in range(s.intervals):
-            hq, zq = m.quantise(s, states[-1], h - h[:, :1] + states[-1].heading_rad[:, None], z - z[:, :1] + states[-1].position_m[:, 2:3])
+            hq, zq = m.quantise(
+                s,
+                states[-1],
+                h - h[:, :1] + states[-1].heading_rad[:, None],
+                z - z[:, :1] + states[-1].position_m[:, 2:3],
+            )
             p = m.fly(s, states[-1], hq, zq)
             states += [m.State(p[:, l], hq[:, l + 1]) for l in range(s.slots)]
         path = Path(self.tmp.name) / "quantised.csv"
@@ -112,8 +119,12 @@ class Linearisations(unittest.TestCase):
         s, opt = self.s, sca.Options()
         sub = sca.Subproblem(s, opt)
         start = m.start_state(s)
-        h = start.heading_rad[:, None] + np.concatenate((np.zeros((3, 1)), np.cumsum(self.rng.choice([-1.0, 0.0, 1.0], (3, s.slots)), axis=1)), axis=1)
-        z = np.clip(start.position_m[:, 2:3] + np.cumsum(self.rng.choice([-10.0, 0.0, 10.0], (3, s.slots)), axis=1), 200, 600)
+        h = start.heading_rad[:, None] + np.concatenate(
+            (np.zeros((3, 1)), np.cumsum(self.rng.choice([-1.0, 0.0, 1.0], (3, s.slots)), axis=1)), axis=1
+        )
+        z = np.clip(
+            start.position_m[:, 2:3] + np.cumsum(self.rng.choice([-10.0, 0.0, 10.0], (3, s.slots)), axis=1), 200, 600
+        )
         it = sca.make_iterate(s, start, h, z, 1, opt)
         grads = sub._set(start, it, 0.5, 1)
         p0 = m.with_start(start, it.positions)
@@ -123,7 +134,12 @@ class Linearisations(unittest.TestCase):
 
         def surrogate(p):
             q = m.with_start(start, p)
-            return float(np.sum(w * (s.eta * signs_a * np.diff(m.angles(s, q), axis=2) + signs_d * np.diff(m.distances(s, q), axis=2))))
+            return float(
+                np.sum(
+                    w
+                    * (s.eta * signs_a * np.diff(m.angles(s, q), axis=2) + signs_d * np.diff(m.distances(s, q), axis=2))
+                )
+            )
 
         for _ in range(20):
             i, l, c = self.rng.integers(3), self.rng.integers(s.slots), self.rng.integers(3)
@@ -138,7 +154,9 @@ class Linearisations(unittest.TestCase):
         sub = sca.Subproblem(s, opt)
         start = m.start_state(s)
         for _ in range(5):
-            h = start.heading_rad[:, None] + np.concatenate((np.zeros((3, 1)), np.cumsum(self.rng.uniform(-1, 1, (3, s.slots)), axis=1)), axis=1)
+            h = start.heading_rad[:, None] + np.concatenate(
+                (np.zeros((3, 1)), np.cumsum(self.rng.uniform(-1, 1, (3, s.slots)), axis=1)), axis=1
+            )
             z = np.clip(start.position_m[:, 2:3] + np.cumsum(self.rng.uniform(-10, 10, (3, s.slots)), axis=1), 200, 600)
             it = sca.make_iterate(s, start, h, z, 1, opt)
             _, _, model_merit = sub.solve(start, it, 0.3, 1)
