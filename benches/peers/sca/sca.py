@@ -284,14 +284,17 @@ def optimise(sub: Subproblem, start: m.State, headings0: np.ndarray, altitudes0:
                 continue
             headings, altitudes, model_merit = solved
             predicted = model_merit - it.merit
-            if predicted <= opt.relative_tolerance * max(abs(it.merit), 1e-9):
+            # tolerances are relative to (9), not to the merit: at a large rho the merit's size is
+            # the penalty's, and a tolerance on it would stop short of feasibility
+            scale = max(abs(it.objective), 1e-9)
+            if predicted <= opt.relative_tolerance * scale:
                 converged = True  # the model sees no improvement left within the region
                 break
             h, z = project(s, start, headings, altitudes)
             cand = make_iterate(s, start, h, z, first_step, opt, rho)
             ratio = (cand.merit - it.merit) / predicted
             if ratio >= opt.accept_ratio:
-                change = abs(cand.merit - it.merit) / max(abs(it.merit), 1e-9)
+                change = abs(cand.merit - it.merit) / scale
                 it = cand
                 result.accepted += 1
                 result.history.append(it.merit)
