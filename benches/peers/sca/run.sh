@@ -3,6 +3,7 @@
 # beside rrt, rrt-paper and complete-certified. See benches/peers/sca/README.md.
 #
 #   bash benches/peers/sca/run.sh            # Cases 1-6, K = 10, seeds 1-5 (about an hour on 2 cores)
+#   bash benches/peers/sca/run.sh --check    # the checks (test_model.py) alone (seconds)
 #   bash benches/peers/sca/run.sh --quick    # checks, then Case 1, 2 intervals, seed 1 (seconds)
 #   bash benches/peers/sca/run.sh --cases 5 --seeds 3 --out target/sca-case5    # any run.py options
 #
@@ -35,6 +36,11 @@ fi
 exec 9>&-
 python="$(pwd)/$venv/bin/python"
 
+if [ "${1:-}" = "--check" ]; then
+  echo "== checks (test_model.py)" >&2
+  cd "$here"
+  exec env UMBRA="$umbra" "$python" -m unittest -q test_model
+fi
 if [ "${1:-}" = "--quick" ]; then
   shift
   echo "== checks (test_model.py)" >&2
