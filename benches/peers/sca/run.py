@@ -448,6 +448,8 @@ def fly_case(umbra: Umbra, out: Path, c: str, args, policies: list[str], opt: sc
     gen = ["generate", "--base", f"scenarios/paper/{case}.toml", "--out", str(scenario)]
     if args.intervals is not None:
         gen += ["--set", f"mission.intervals={args.intervals}"]
+    if args.budget_nodes is not None:
+        gen += ["--set", f"planner.budget_nodes={args.budget_nodes}"]  # complete-certified's only
     umbra(*gen)
     s = m.load_scenario(scenario)
     if not args.no_compare:
@@ -595,6 +597,12 @@ def main() -> int:
     ap.add_argument("--cases", default="1,2,3,4,5,6", help="paper cases, comma-separated")
     ap.add_argument("--seeds", type=int, default=5, help="seeds 1..S for rrt's starts (and compare --runs)")
     ap.add_argument("--intervals", type=int, default=None, help="K (default: the scenario's)")
+    ap.add_argument(
+        "--budget-nodes",
+        type=int,
+        default=200_000,
+        help="complete-certified's planner.budget_nodes per interval (default 2e5, as umbra reproduce table2)",
+    )
     ap.add_argument("--policies", default=",".join(POLICIES))
     ap.add_argument("--out", default="target/sca-peer")
     ap.add_argument("--no-compare", action="store_true", help="skip umbra compare (SCA rows only)")
@@ -628,6 +636,7 @@ def main() -> int:
                     "cases": args.cases,
                     "seeds": args.seeds,
                     "intervals": args.intervals,
+                    "budget_nodes": args.budget_nodes,
                 },
                 indent=1,
             )
