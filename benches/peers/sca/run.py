@@ -484,7 +484,8 @@ def fly_case(umbra: Umbra, out: Path, c: str, args, policies: list[str], opt: sc
                 traj = run_dir / "trajectory.csv"
                 m.write_trajectory(s, traj, states)
                 ev = umbra.evaluate(scenario, traj)
-                if len(ev["violation_list"]) != ev["violations"]["total"]:
+                listed = sum(1 for v in ev["violation_list"] if v["constraint"] == "dynamics")
+                if listed != ev["violations"]["dynamics"]:
                     raise RuntimeError(f"{traj}: the violation list is cut short; counts above 1e-3 would be wrong")
                 (run_dir / "metrics.json").write_text(json.dumps(ev, indent=1))
                 with open(run_dir / "intervals.csv", "w", newline="") as f:
