@@ -2,7 +2,8 @@
 # The SCA peer (successive convex approximation with CVXPY and Clarabel) on the paper's cases,
 # beside rrt, rrt-paper and complete-certified. See benches/peers/sca/README.md.
 #
-#   bash benches/peers/sca/run.sh            # Cases 1-6, K = 10, seeds 1-5 (about an hour on 2 cores)
+#   bash benches/peers/sca/run.sh            # Cases 1-6, K = 10, seeds 1-5 (with --seeds 3:
+#                                            #   3-10 min per case on 2 loaded cores)
 #   bash benches/peers/sca/run.sh --check    # the checks (test_model.py) alone (seconds)
 #   bash benches/peers/sca/run.sh --quick    # checks, then Case 1, 2 intervals, seed 1 (seconds)
 #   bash benches/peers/sca/run.sh --cases 5 --seeds 3 --out target/sca-case5    # any run.py options
