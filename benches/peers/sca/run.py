@@ -611,6 +611,14 @@ def main() -> int:
     args = ap.parse_args()
     out = Path(args.out)
     cases, policies = args.cases.split(","), args.policies.split(",")
+    bad = [c for c in cases if c not in ("1", "2", "3", "4", "5", "6")]
+    if bad:
+        print(f"--cases: {','.join(bad)} is not a paper case (1-6)", file=sys.stderr)
+        return 2
+    bad = [p for p in policies if p not in POLICIES]
+    if bad:
+        print(f"--policies: {','.join(bad)} is not one of {','.join(POLICIES)}", file=sys.stderr)
+        return 2
     if not args.summarise:
         out.mkdir(parents=True, exist_ok=True)
         work = out / "tmp"
@@ -651,4 +659,8 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except m.ScenarioError as e:  # a scenario the peer does not cover: names the file and key
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
