@@ -12,8 +12,10 @@ obstacle-aware one), the latest acquisition (s), mean E, mean E from the first e
 that enter an obstacle (exact), and rrt-paper's and random's mean E.
 
 --check exits 1 unless rrt shows, on every seed: 0 obstacle and 0 (11) violations at slots and
-between them, 0 (12) violations, (10) at every step and every fine instant from the acquisition
-step on, and acquisition within 1.3 x LB + one interval. Python standard library only.
+between them, 0 (12) violations at slots, (10) at every step and every fine instant from the
+acquisition step on, and acquisition within 1.3 x LB + one interval. The last column counts the
+(interval, UAV, node) triples whose mean distance over fine instants, (6), falls below D_i:
+reported, not promised (the planner keeps (12), the paper's mean over slots). Python standard library only.
 """
 import argparse
 import concurrent.futures
@@ -46,9 +48,13 @@ def problems(m):
     v, c = m["violations"], m["continuous"]
     cv = c["violations"]
     out = []
-    for key, what in [("safety", "(11)"), ("obstacle", "obstacle"), ("mean_distance", "(12)")]:
+    for key, what in [("safety", "(11)"), ("obstacle", "obstacle")]:
         if v.get(key, 0) or cv.get(key, 0):
             out.append(f"{what}: {v.get(key, 0)} at slots, {cv.get(key, 0)} between")
+    # (12) is the paper's mean over slot instants; its integral form (6) between slots is reported,
+    # not promised.
+    if v.get("mean_distance", 0):
+        out.append(f"(12): {v['mean_distance']} (interval, UAV, node) triples")
     if c.get("obstacle_segments"):
         out.append(f"{c['obstacle_segments']} segments enter an obstacle")
     acq, lb = m.get("acquisition_step"), m.get("arrival_lower_bound_s")
@@ -84,8 +90,8 @@ def main():
     print(f"Measured with `python3 tools/ingress_table.py --seeds {a.seeds}` (rrt; acquisition in seconds, "
           "against the obstacle-aware arrival lower bound LB and the target 1.3·LB + T):\n")
     print("| scenario | LB | acquisition (latest) | E | E from first eavesdrop | (11) violations, slots / between "
-          "| obstacle steps / segments entering | rrt-paper E | random E |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| obstacle steps / segments entering | rrt-paper E | random E | (6) between slots |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     bad = []
     mean = lambda xs: sum(xs) / len(xs)
     for s in scenarios:
@@ -105,7 +111,7 @@ def main():
         print(f"| {os.path.basename(s)[:-5]} | {lb:.1f} s | {max(acq) if acq else 'never'} s | "
               f"{mean([m['eavesdropping_ratio'] for m in rrt]):.3f} | {mean(first) if first else float('nan'):.3f} | "
               f"{safety[0]} / {safety[1]} | {f'{obstacle[0]} / {obstacle[1]}' if has_obstacles else '–'} | "
-              f"{paper:.3f} | {rand:.3f} |")
+              f"{paper:.3f} | {rand:.3f} | {sum(m['continuous']['violations']['mean_distance'] for m in rrt)} |")
     if bad:
         print("\nrrt breaks its promise:\n" + "\n".join(bad), file=sys.stderr)
         if a.check:
