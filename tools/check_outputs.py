@@ -14,9 +14,10 @@ import pathlib
 import sys
 
 # Columns that hold words, not numbers.
-WORDS = {"uav", "node", "status", "cause", "planner", "source", "param", "value", "feasible"}
+WORDS = {"uav", "node", "status", "cause", "planner", "source", "param", "value", "feasible", "certified"}
 # Columns that may be empty (documented in the README and docs/experiments.md).
-EMPTY_OK = {"cause", "min_separation_m", "bound", "gap", "nodes", "max_gap", "bounds_violations", "eta_s"}
+EMPTY_OK = {"cause", "min_separation_m", "bound", "gap", "nodes", "max_gap", "bounds_violations", "eta_s",
+            "certified_until_step"}
 
 
 def refuse(name):

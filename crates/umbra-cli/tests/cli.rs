@@ -287,7 +287,7 @@ mod runs {
         assert_eq!(header.lines().count(), 1 + 3 * 151);
         let iv = std::fs::read_to_string(a.join("intervals.csv")).unwrap();
         assert!(iv.starts_with(
-            "interval,first_step,last_step,status,cause,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,feasible,bound,gap,nodes,eta_s\n"
+            "interval,first_step,last_step,status,cause,objective,min_snr_margin_db,min_separation_m,min_mean_distance_margin_m,feasible,bound,gap,nodes,eta_s,certified,certified_until_step\n"
         ));
         let timing: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("timing.json")).unwrap()).unwrap();
         for k in ["median", "p95", "max"] {

@@ -10,7 +10,7 @@ use umbra::scenario::{Criterion, ExecutionKind, Obstacle, PlannerKind, Shape, Tr
 use umbra::{Scenario, continuous, evaluate, experiment, mission, plan};
 
 /// JSON keys whose value may be `null`, and why.
-const NULLABLE: [&str; 13] = [
+const NULLABLE: [&str; 14] = [
     "min_separation_m",                          // one UAV: no pair
     "planner_infeasible_intervals",              // a trajectory Umbra did not plan
     "bounds",                                    // ideal execution: (1) is not flown
@@ -24,11 +24,22 @@ const NULLABLE: [&str; 13] = [
     "arrival_lower_bound_s",                     // no transit flown
     "ingress_intervals",                         // a trajectory Umbra did not plan
     "lapses",                                    // a trajectory Umbra did not plan
+    "acquisition_s",                             // (4) fails at the last fine instant
 ];
-const EMPTY_OK: [&str; 8] =
-    ["cause", "min_separation_m", "bound", "gap", "nodes", "max_gap", "bounds_violations", "eta_s"];
+const EMPTY_OK: [&str; 9] = [
+    "cause",
+    "min_separation_m",
+    "bound",
+    "gap",
+    "nodes",
+    "max_gap",
+    "bounds_violations",
+    "eta_s",
+    "certified_until_step",
+];
 
-// CSV columns whose cell may be empty: EMPTY_OK above (`eta_s`: not a transit).
+// CSV columns whose cell may be empty: EMPTY_OK above (`eta_s`: not a transit;
+// `certified_until_step`: not certified, or certified for every step).
 
 fn check_json(v: &serde_json::Value, key: &str, path: &str) -> Result<(), TestCaseError> {
     match v {
@@ -181,7 +192,7 @@ fn infinite_search_bounds_are_written_as_empty_cells() {
     let e = evaluate(&s, &r.trajectory).unwrap();
     let text = String::from_utf8(intervals_csv(&s, &e, &r).unwrap()).unwrap();
     let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(&row[10..], ["", "0", &report.nodes.to_string(), ""], "{text}");
+    assert_eq!(&row[10..], ["", "0", &report.nodes.to_string(), "", "false", ""], "{text}");
     let results = experiment::compare(&s, &[PlannerKind::Complete.into()], 1, &()).unwrap();
     let csv = String::from_utf8(runs_csv(&[], &[(vec![], results.as_slice())]).unwrap()).unwrap();
     let cells: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
