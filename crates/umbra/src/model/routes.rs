@@ -175,12 +175,10 @@ impl Routes {
             .map(|v| if self.clear(*v, self.goal, c) { dist2(*v, self.goal) } else { f64::INFINITY })
             .collect();
         let mut done = vec![false; n];
-        loop {
-            let Some(u) =
-                (0..n).filter(|&u| !done[u] && dist[u].is_finite()).min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-            else {
-                break;
-            };
+        let nearest = |dist: &[f64], done: &[bool]| {
+            (0..n).filter(|&u| !done[u] && dist[u].is_finite()).min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+        };
+        while let Some(u) = nearest(&dist, &done) {
             done[u] = true;
             for v in 0..n {
                 if done[v] {
