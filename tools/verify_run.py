@@ -1,26 +1,50 @@
 #!/usr/bin/env python3
-"""Recompute every figure of an `umbra run` output directory from trajectory.csv alone.
+"""Recompute every figure of an `umbra run` (or `umbra team`) output directory from trajectory.csv.
 
-    python3 tools/verify_run.py SCENARIO.toml OUT_DIR
+    python3 tools/verify_run.py SCENARIO.toml OUT_DIR [--require-feasible] [--json FILE] [--quiet]
 
-An implementation of the paper's metrics that shares no code with Umbra (standard library
-only). It reads the scenario and DIR/trajectory.csv, recomputes E, D, the objective (9),
-every constraint margin, the infeasible-interval count and the per-interval rows, and
-compares them with DIR/metrics.json and DIR/intervals.csv. It also checks that every step
-is a move of the flight model (13). Moving nodes are placed on their tracks at each step, and
-obstacles give the smallest clearance at the steps and the steps with a UAV inside one. Under
-the outage criterion E and the feasible intervals are not recomputed (they need the outage
-probability; tools/outage_reference.py checks it), the other figures are. Exit code 0 when
-everything agrees, 1 otherwise.
+An implementation of the paper's metrics and of docs/model.md's extensions that shares no code
+with Umbra (Python standard library only). It reads the scenario and OUT_DIR/trajectory.csv and
+recomputes, at slot instants: E, D, the objective (9), every constraint margin, the violation
+counts, the infeasible intervals and the per-interval rows, moves of (13), the start; moving nodes
+on their tracks (T1); obstacles (O1) at each step, inside or not decided exactly; under the outage
+criterion the exact P(F_j < C) of (O8) at every step and node (a series of its own, see
+tools/verify_outage.py) against outage.csv, and the decoded fraction against its expectation.
+Between slots it recomputes metrics.json's `continuous` section at the same fine instants, and
+checks exactly what can be: whether each straight segment of (13) between slot states (or each
+fine step of a flown track.csv) enters an obstacle (O2), the least (O1) over every segment, and
+the closest approach of two UAVs over each slot (two straight flights at constant velocity).
+
+Exit status 0 when every recomputed figure agrees with the files; 1 when one disagrees, or, with
+--require-feasible, when a constraint is broken (at slots: (10)/(O8), (11), (12), obstacles,
+(13) for ideal runs, the start; between slots: (4), (5) and obstacles; (6) is reported only);
+2 on bad input. --json writes the recomputed figures, violations and disagreements.
 """
 
+import argparse
 import csv
 import json
 import math
+import os
 import sys
 import tomllib
+from fractions import Fraction as Q
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from verify_outage import OutageJudge, outage_probability  # noqa: E402
+from verify_world import (  # noqa: E402
+    Shape,
+    bbox_gap,
+    min_signed_distance,
+    node_track,
+    pair_min_distance,
+    relative_pieces,
+    segment_enters,
+)
 
 REL = 1e-9  # relative tolerance: the two implementations sum in different orders
+OUTAGE_REL = 1e-9  # outage probabilities: the series against Umbra's inversion
+OUTAGE_ABS = 1e-13
 
 
 def close(a, b, rel=REL, abs_=1e-9):
@@ -31,14 +55,6 @@ def close(a, b, rel=REL, abs_=1e-9):
     return abs(a - b) <= max(abs_, rel * max(abs(a), abs(b)))
 
 
-def threshold_at(sc, step):
-    c = sc["eavesdropping"]["threshold_db"]
-    for ch in sc["eavesdropping"].get("schedule", []):
-        if ch["from_step"] <= step:
-            c = ch["threshold_db"]
-    return c
-
-
 def wrap(a):
     """Angle into (-pi, pi]."""
     a = math.fmod(a + math.pi, 2 * math.pi)
@@ -47,236 +63,673 @@ def wrap(a):
     return a - math.pi
 
 
-def pad(p):
-    return list(p) + [0.0] * (3 - len(p))
+def dist(p, q):
+    return math.sqrt((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2)
 
 
-def node_at(n, t):
-    """A node's position at time t: stationary, at a constant velocity, or on timed waypoints
-    (linear between them, held before the first and after the last)."""
-    if "track" in n:
-        w = [(p["t_s"], pad(p["position_m"])) for p in n["track"]]
-        if t <= w[0][0]:
-            return w[0][1]
-        for (t0, a), (t1, b) in zip(w, w[1:]):
-            if t0 <= t <= t1:
-                f = (t - t0) / (t1 - t0)
-                return [a[k] + f * (b[k] - a[k]) for k in range(3)]
-        return w[-1][1]
-    p = pad(n["position_m"])
-    v = pad(n.get("velocity_mps", [0.0, 0.0]))
-    return [p[k] + t * v[k] for k in range(3)]
+def alpha(p, q):
+    """The angle between the x-axis and the vector from node q to UAV p, in [0, pi] (Fig. 2)."""
+    dx, dy, dz = p[0] - q[0], p[1] - q[1], p[2] - q[2]
+    return math.atan2(math.sqrt(dy * dy + dz * dz), dx)
 
 
-def offset_at(o, t):
-    if "track" in o:
-        return node_at({"track": [{"t_s": p["t_s"], "position_m": p["offset_m"]} for p in o["track"]]}, t)
-    v = pad(o.get("velocity_mps", [0.0, 0.0]))
-    return [t * v[k] for k in range(3)]
+class BadInput(Exception):
+    pass
 
 
-def seg_dist(p, a, b):
-    ax, ay = b[0] - a[0], b[1] - a[1]
-    L2 = ax * ax + ay * ay
-    s = 0.0 if L2 == 0 else max(0.0, min(1.0, ((p[0] - a[0]) * ax + (p[1] - a[1]) * ay) / L2))
-    return math.hypot(p[0] - a[0] - s * ax, p[1] - a[1] - s * ay)
+class Run:
+    """A scenario and the slot states of one run."""
+
+    def __init__(self, sc, rows):
+        self.sc = sc
+        for section, items in (("uav", sc.get("uav", [])), ("node", sc.get("node", []))):
+            for k, item in enumerate(items):
+                if "position_geo" in item:
+                    raise BadInput(
+                        f"{section}[{k}] gives position_geo: pass the run's OUT_DIR/scenario.toml, "
+                        "which holds the local positions Umbra resolved")
+        self.uavs = sc["uav"]
+        self.names = [u["name"] for u in self.uavs]
+        m = sc["mission"]
+        self.K, self.L, self.tau = m["intervals"], m["slots"], m["slot_s"]
+        self.steps = self.K * self.L
+        ch = sc["channel"]
+        self.gain = 10 ** ((ch["tx_power_dbm"] + ch["reference_gain_db"] - ch["noise_dbm"]) / 10) * ch["omega"]
+        self.a = ch["path_loss_exponent"]
+        self.kf = ch["rician_k"]
+        self.eta = sc["disguise"]["eta"]
+        self.d_safe = sc["safety"]["d_safe_m"]
+        ev = sc["eavesdropping"]
+        self.outage = ev.get("criterion", "mean") == "outage"
+        self.eps = ev.get("outage_max")
+        self.judge = OutageJudge(self.kf, self.eps) if self.outage else None
+        self.node_tracks = [node_track(n) for n in sc["node"]]
+        self.shapes = [Shape(o) for o in sc.get("obstacle", [])]
+        self.execution = sc.get("execution", {}).get("kind", "ideal")
+        self.pos = {}
+        for r in rows:
+            key = (int(r["step"]), r["uav"])
+            if key in self.pos:
+                raise BadInput(f"trajectory.csv: duplicate row for {key[1]} at step {key[0]}")
+            self.pos[key] = tuple(float(r[c]) for c in ("x_m", "y_m", "z_m", "heading_rad", "t_s"))
+        self.text = {(int(r["step"]), r["uav"]): (r["x_m"], r["y_m"], r["z_m"]) for r in rows}
+        for s in range(self.steps + 1):
+            for n in self.names:
+                if (s, n) not in self.pos:
+                    raise BadInput(f"trajectory.csv: no row for {n} at step {s}")
+                if abs(self.pos[(s, n)][4] - s * self.tau) > 1e-9:
+                    raise BadInput(f"trajectory.csv: t_s of {n} at step {s} is not step * tau")
+        if len(self.pos) != len(self.names) * (self.steps + 1):
+            raise BadInput("trajectory.csv: rows beyond the mission's steps or UAVs")
+
+    def threshold_db(self, step):
+        c = self.sc["eavesdropping"]["threshold_db"]
+        for ch in self.sc["eavesdropping"].get("schedule", []):
+            if ch["from_step"] <= step:
+                c = ch["threshold_db"]
+        return c
+
+    def exact(self, step, name):
+        """A slot state's position as exact Fractions (the decimal text is the float's shortest
+        round-trip form, so Fraction(float(text)) is the float itself)."""
+        return [Q(float(x)) for x in self.text[(step, name)]]
+
+    def weights(self, positions, q):
+        return [self.gain / dist(p, q) ** self.a for p in positions]  # terms of (3)
+
+    def clearance(self, p, t, exact_p=None, exact_t=None):
+        """min over obstacles of (O1) at p, time t; and whether p is strictly inside one (exact)."""
+        best, inside = math.inf, False
+        for sh in self.shapes:
+            off = sh.track.at_float(t)
+            rel = [p[i] - off[i] for i in range(3)]
+            if exact_p is None:
+                ep = [Q(x) for x in p]
+                et = Q(t)
+            else:
+                ep, et = exact_p, exact_t
+            eo = sh.track.at(et)
+            erel = [ep[i] - eo[i] for i in range(3)]
+            best = min(best, sh.signed_distance(rel, erel))
+            inside |= sh.point_inside(erel)
+        return best, inside
 
 
-def clearance(o, p, t):
-    """Signed distance from p to obstacle o at time t (negative inside)."""
-    off = offset_at(o, t)
-    x, y, z = p[0] - off[0], p[1] - off[1], p[2] - off[2]
-    if o["kind"] == "cylinder":
-        c = o["centre_m"]
-        h = math.hypot(x - c[0], y - c[1]) - o["radius_m"]
-    else:
-        f = o["footprint_m"]
-        d = min(seg_dist((x, y), f[k], f[(k + 1) % len(f)]) for k in range(len(f)))
-        inside = False
-        for k in range(len(f)):
-            (x0, y0), (x1, y1) = f[k], f[(k + 1) % len(f)]
-            if (y0 > y) != (y1 > y) and x < x0 + (y - y0) / (y1 - y0) * (x1 - x0):
-                inside = not inside
-        h = -d if inside and d > 0 else d
-    v = max(o["z_min_m"] - z, z - o["z_max_m"])
-    return max(h, v) if h <= 0 and v <= 0 else math.hypot(max(h, 0.0), max(v, 0.0))
+# --- at slot instants ----------------------------------------------------------------------------
 
 
-def recompute(sc, rows):
-    uavs = sc["uav"]
-    outage = sc["eavesdropping"].get("criterion", "mean") == "outage"
-    obstacles = sc.get("obstacle", [])
-    names = [u["name"] for u in uavs]
-    K, L, tau = sc["mission"]["intervals"], sc["mission"]["slots"], sc["mission"]["slot_s"]
-    steps = K * L
-    ch = sc["channel"]
-    gain = 10 ** ((ch["tx_power_dbm"] + ch["reference_gain_db"] - ch["noise_dbm"]) / 10) * ch["omega"]
-    a = ch["path_loss_exponent"]
-    eta = sc["disguise"]["eta"]
-    d_safe = sc["safety"]["d_safe_m"]
-
-    pos = {}
-    for r in rows:
-        pos[(int(r["step"]), r["uav"])] = (
-            float(r["x_m"]), float(r["y_m"]), float(r["z_m"]), float(r["heading_rad"]), float(r["t_s"]))
-    assert len(pos) == len(rows), "duplicate rows"
-    for s in range(steps + 1):
-        for n in names:
-            assert (s, n) in pos, f"missing row for {n} at step {s}"
-            assert abs(pos[(s, n)][4] - s * tau) < 1e-9, f"t_s of {n} at step {s}"
-
-    def dist(p, q):
-        return math.sqrt(sum((p[k] - q[k]) ** 2 for k in range(3)))
-
-    def alpha(p, q):
-        # angle between the x-axis and the vector from node q to UAV p, in [0, pi]
-        d = dist(p, q)
-        return 0.0 if d == 0 else math.acos(max(-1.0, min(1.0, (p[0] - q[0]) / d)))
-
-    out = {"intervals": []}
-    min_clear = math.inf
-    inside_steps = 0
-    ok_steps = 0
-    g_sum = 0.0
-    min_margin = math.inf
-    min_sep = None
-    min_md = math.inf
-    dyn_viol = 0
-    for k in range(K):
-        iv = {"objective": 0.0, "min_snr": math.inf, "min_sep": None, "ok": 0, "md": math.inf}
-        sums = [[0.0] * len(sc["node"]) for _ in uavs]
+def slot_figures(run):
+    names, uavs, L, tau = run.names, run.uavs, run.L, run.tau
+    M = len(run.node_tracks)
+    out = {"intervals": [], "outage": {}}
+    viol = {"eavesdropping": 0, "safety": 0, "mean_distance": 0, "dynamics": 0, "start": 0, "obstacle": 0}
+    min_clear, ok_flags = math.inf, []
+    g_sum, uav_g = 0.0, [0.0] * len(uavs)
+    node_ok, node_margin = [0] * M, [math.inf] * M
+    node_max_p, node_decoded = [0.0] * M, [0.0] * M
+    decoded_all, decoded_var, node_var = 0.0, 0.0, [0.0] * M
+    uav_md = [math.inf] * len(uavs)
+    for k in range(run.K):
+        iv = {"objective": 0.0, "min_snr": math.inf, "min_sep": None, "ok": 0, "md": math.inf, "inside": False}
+        sums = [[0.0] * M for _ in uavs]
         for s in range(k * L + 1, (k + 1) * L + 1):
-            P = [pos[(s, n)][:3] for n in names]
-            Q = [pos[(s - 1, n)][:3] for n in names]
-            c = threshold_at(sc, s)
-            nodes = [node_at(n, s * tau) for n in sc["node"]]
-            before = [node_at(n, (s - 1) * tau) for n in sc["node"]]
-            if obstacles:
-                here = min(clearance(o, p, s * tau) for o in obstacles for p in P)
+            P = [run.pos[(s, n)][:3] for n in names]
+            Pb = [run.pos[(s - 1, n)][:3] for n in names]
+            c_db = run.threshold_db(s)
+            c_lin = 10 ** (c_db / 10)
+            nodes = [tr.at_float(s * tau) for tr in run.node_tracks]
+            before = [tr.at_float((s - 1) * tau) for tr in run.node_tracks]
+            if run.shapes:
+                here, any_inside = math.inf, False
+                for n, p in zip(names, P):
+                    c, inside = run.clearance(p, s * tau, run.exact(s, n), Q(s) * Q(tau))
+                    here, any_inside = min(here, c), any_inside or inside
                 min_clear = min(min_clear, here)
-                if here < 0:
-                    inside_steps += 1
+                if any_inside:
+                    viol["obstacle"] += 1
                     iv["inside"] = True
-            all_ok = True
-            for q in nodes:
-                F = sum(gain / dist(p, q) ** a for p in P)  # (3)
-                m = 10 * math.log10(F) - c
+            all_ok, p_all = True, 1.0
+            for j, q in enumerate(nodes):
+                w = run.weights(P, q)
+                m = 10 * math.log10(sum(w)) - c_db  # (3), (10)
                 iv["min_snr"] = min(iv["min_snr"], m)
-                all_ok &= m >= 0
+                node_margin[j] = min(node_margin[j], m)
+                if run.outage:
+                    pr = outage_probability(w, c_lin, run.kf)  # (O5), by the series
+                    out["outage"][(s, j)] = pr
+                    node_max_p[j] = max(node_max_p[j], pr)
+                    node_decoded[j] += 1.0 - pr
+                    node_var[j] += pr * (1.0 - pr)
+                    p_all *= 1.0 - pr
+                    ok = pr <= run.eps  # (O8)
+                else:
+                    ok = m >= 0
+                node_ok[j] += ok
+                all_ok &= ok
+            if run.outage:
+                decoded_all += p_all
+                decoded_var += p_all * (1.0 - p_all)
+            ok_flags.append(all_ok)
             if all_ok:
-                ok_steps += 1
                 iv["ok"] += 1
+            else:
+                viol["eavesdropping"] += 1
+            step_sep = None
             for i in range(len(P)):
                 for h in range(i):
                     d = dist(P[i], P[h])
-                    iv["min_sep"] = d if iv["min_sep"] is None else min(iv["min_sep"], d)
+                    step_sep = d if step_sep is None else min(step_sep, d)
+            if step_sep is not None:
+                iv["min_sep"] = step_sep if iv["min_sep"] is None else min(iv["min_sep"], step_sep)
+                if step_sep < run.d_safe:  # (11)
+                    viol["safety"] += 1
             for i, u in enumerate(uavs):
                 for j, q in enumerate(nodes):
                     q0 = before[j]
-                    change = eta * abs(alpha(P[i], q) - alpha(Q[i], q0)) + abs(dist(P[i], q) - dist(Q[i], q0))
+                    change = run.eta * abs(alpha(P[i], q) - alpha(Pb[i], q0)) + abs(dist(P[i], q) - dist(Pb[i], q0))
                     g_sum += change / tau  # (7)
+                    uav_g[i] += change / tau
                     iv["objective"] += change / u["mean_distance_min_m"]  # (9)
                     sums[i][j] += dist(P[i], q)
         for i, u in enumerate(uavs):
-            for j in range(len(sc["node"])):
-                iv["md"] = min(iv["md"], sums[i][j] / L - u["mean_distance_min_m"])  # (12)
-        iv["feasible"] = (
-            iv["ok"] == L
-            and (iv["min_sep"] is None or iv["min_sep"] >= d_safe)
-            and iv["md"] >= 0
-            and not iv.get("inside")
-        )
-        min_margin = min(min_margin, iv["min_snr"])
-        if iv["min_sep"] is not None:
-            min_sep = iv["min_sep"] if min_sep is None else min(min_sep, iv["min_sep"])
-        min_md = min(min_md, iv["md"])
+            for j in range(M):
+                margin = sums[i][j] / L - u["mean_distance_min_m"]  # (12)
+                iv["md"] = min(iv["md"], margin)
+                uav_md[i] = min(uav_md[i], margin)
+                viol["mean_distance"] += margin < 0
+        iv["feasible"] = (iv["ok"] == L and (iv["min_sep"] is None or iv["min_sep"] >= run.d_safe)
+                          and iv["md"] >= 0 and not iv["inside"])
         out["intervals"].append(iv)
 
     # (13): each step moves V*tau along the previous heading, climbs by -W*tau, 0 or +W*tau,
     # turns by -U*tau, 0 or +U*tau, and stays in the altitude band.
-    zmin, zmax = sc["airspace"]["z_min_m"], sc["airspace"]["z_max_m"]
+    zmin, zmax = run.sc["airspace"]["z_min_m"], run.sc["airspace"]["z_max_m"]
     for u in uavs:
         V, W, U = u["speed_mps"] * tau, u["climb_rate_mps"] * tau, u["turn_rate_rps"] * tau
-        for s in range(1, steps + 1):
-            x0, y0, z0, h0, _ = pos[(s - 1, u["name"])]
-            x1, y1, z1, h1, _ = pos[(s, u["name"])]
+        for s in range(1, run.steps + 1):
+            x0, y0, z0, h0, _ = run.pos[(s - 1, u["name"])]
+            x1, y1, z1, h1, _ = run.pos[(s, u["name"])]
             exy = math.hypot(x1 - (x0 + V * math.cos(h0)), y1 - (y0 + V * math.sin(h0)))
             ez = min(abs((z1 - z0) - w) for w in (-W, 0.0, W))
             eh = min(abs(wrap(h1 - h0 - du)) for du in (-U, 0.0, U))
             if math.hypot(exy, ez) > 1e-6 or eh > 1e-9 or not (zmin <= z1 <= zmax):
-                dyn_viol += 1
+                viol["dynamics"] += 1
+        x, y, z, h, _ = run.pos[(0, u["name"])]
+        sx, sy, sz = (list(u["position_m"]) + [0.0])[:3]
+        if math.dist((x, y, z), (sx, sy, sz)) > 1e-6 or abs(wrap(h - u["heading_rad"])) > 1e-9:
+            viol["start"] += 1
 
+    steps = run.steps
+    M_ = max(M, 1)
+    first_ok = next((i + 1 for i, f in enumerate(ok_flags) if f), None)
+    last_bad = max((i + 1 for i, f in enumerate(ok_flags) if not f), default=0)
+    acquisition = last_bad + 1 if last_bad < steps else None
     out.update(
-        outage=outage,
-        min_obstacle_clearance_m=min_clear if obstacles else None,
-        obstacle_steps=inside_steps if obstacles else None,
-        eavesdropping_ratio=ok_steps / steps,
-        mean_disguise=g_sum / (steps * len(uavs) * len(sc["node"])),
+        min_obstacle_clearance_m=min_clear if run.shapes else None,
+        eavesdropping_ratio=sum(ok_flags) / steps,
+        mean_disguise=g_sum / (steps * len(uavs) * M_),
         objective=sum(iv["objective"] for iv in out["intervals"]),
-        min_snr_margin_db=min_margin,
-        min_separation_m=min_sep,
-        min_mean_distance_margin_m=min_md,
+        min_snr_margin_db=min(iv["min_snr"] for iv in out["intervals"]),
+        min_separation_m=min((iv["min_sep"] for iv in out["intervals"] if iv["min_sep"] is not None), default=None),
+        min_mean_distance_margin_m=min(iv["md"] for iv in out["intervals"]),
         infeasible_intervals=sum(not iv["feasible"] for iv in out["intervals"]),
-        dynamics_violations=dyn_viol,
+        violations=viol,
+        per_node=[{"eavesdropping_ratio": node_ok[j] / steps, "min_snr_margin_db": node_margin[j]} for j in range(M)],
+        per_uav=[{"mean_disguise": uav_g[i] / (steps * M_), "min_mean_distance_margin_m": uav_md[i]}
+                 for i in range(len(uavs))],
+        acquisition_step=acquisition,
+        time_to_first_eavesdrop_s=first_ok * run.tau if first_ok else None,
+        eavesdropping_ratio_after_first_eavesdrop=(
+            sum(ok_flags[first_ok - 1:]) / (steps - first_ok + 1) if first_ok else None),
+        eavesdropping_ratio_after_acquisition=1.0 if acquisition else None,
     )
+    if run.outage:
+        out["max_outage_probability"] = max(node_max_p)
+        out["node_max_outage"] = node_max_p
+        out["decoded_expected"] = decoded_all / steps
+        out["decoded_var"] = decoded_var / steps ** 2
+        out["node_decoded_expected"] = [x / steps for x in node_decoded]
+        out["node_decoded_var"] = [x / steps ** 2 for x in node_var]
     return out
 
 
-def main():
-    if len(sys.argv) != 3:
-        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
-        return 2
-    scenario_path, out_dir = sys.argv[1], sys.argv[2]
-    with open(scenario_path, "rb") as f:
-        sc = tomllib.load(f)
-    with open(f"{out_dir}/trajectory.csv", newline="") as f:
+# --- between slots -------------------------------------------------------------------------------
+
+
+def read_track(path, run):
+    """track.csv of a flown run: positions per UAV per fine instant, and the recorded airspeed."""
+    with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        assert reader.fieldnames == ["step", "t_s", "uav", "x_m", "y_m", "z_m", "heading_rad"], reader.fieldnames
-        rows = list(reader)
-    with open(f"{out_dir}/metrics.json") as f:
-        metrics = json.load(f)
-    with open(f"{out_dir}/intervals.csv", newline="") as f:
-        ivs = list(csv.DictReader(f))
+        want = ["t_s", "uav", "x_m", "y_m", "z_m", "heading_rad", "speed_mps"]
+        if reader.fieldnames != want:
+            raise BadInput(f"{path}: header {reader.fieldnames}, expected {want}")
+        per = {n: [] for n in run.names}
+        for r in reader:
+            per[r["uav"]].append((float(r["t_s"]), (r["x_m"], r["y_m"], r["z_m"]),
+                                  float(r["heading_rad"]), float(r["speed_mps"])))
+    return per
 
-    mine = recompute(sc, rows)
-    failures = []
 
-    def check(name, ours, theirs):
+def continuous_figures(run, n, source, track=None):
+    """metrics.json's `continuous` figures, recomputed at the same fine instants (n per slot), and
+    the exact segment checks. `track`: read_track's result for a flown run, else (13)'s segments."""
+    names, tau, L = run.names, run.tau, run.L
+    h = tau / n
+    total = run.steps * n
+    M = len(run.node_tracks)
+    uavs = run.uavs
+    if track is not None:
+        for nm in names:
+            if len(track[nm]) != total + 1:
+                raise BadInput(f"track.csv: {len(track[nm])} rows for {nm}, expected {total + 1}")
+        fpos = [[tuple(float(x) for x in track[nm][k][1]) for k in range(total + 1)] for nm in names]
+        epos = lambda i, k: [Q(float(x)) for x in track[names[i]][k][1]]  # noqa: E731
+    else:
+        slot = [[run.pos[(s, nm)][:3] for s in range(run.steps + 1)] for nm in names]
+
+        def seg_point(i, k):
+            l, r = divmod(k, n)
+            if r == 0:
+                return slot[i][l]
+            a, b = slot[i][l], slot[i][l + 1]
+            f = r / n
+            return tuple(a[c] + f * (b[c] - a[c]) for c in range(3))
+
+        fpos = [[seg_point(i, k) for k in range(total + 1)] for i in range(len(names))]
+        epos = None
+    counts = {"eavesdropping": 0, "safety": 0, "mean_distance": 0, "obstacle": 0}
+    ok_instants, min_margin, min_sep, min_clear = 0, math.inf, None, math.inf
+    change_sum, min_md = 0.0, math.inf
+    sums = [[0.0] * M for _ in uavs]
+    nodes_prev = [tr.at_float(0.0) for tr in run.node_tracks]
+    for k in range(1, total + 1):
+        t = k * h
+        step = -(-k // n)
+        c_db = run.threshold_db(step)
+        c_lin = 10 ** (c_db / 10)
+        P = [fpos[i][k] for i in range(len(names))]
+        Pb = [fpos[i][k - 1] for i in range(len(names))]
+        nodes = [tr.at_float(t) for tr in run.node_tracks]
+        all_ok = True
+        for j, q in enumerate(nodes):
+            w = run.weights(P, q)
+            m = 10 * math.log10(sum(w)) - c_db
+            min_margin = min(min_margin, m)
+            ok = run.judge.holds(w, c_lin) if run.outage else m >= 0  # (4), or (O8) at every instant
+            all_ok &= ok
+        ok_instants += all_ok
+        counts["eavesdropping"] += not all_ok
+        sep = None
+        for i in range(len(P)):
+            for g in range(i):
+                d = dist(P[i], P[g])
+                sep = d if sep is None else min(sep, d)
+        if sep is not None:
+            min_sep = sep if min_sep is None else min(min_sep, sep)
+            counts["safety"] += sep < run.d_safe  # (5)
+        if run.shapes:
+            here, any_inside = math.inf, False
+            for i, p in enumerate(P):
+                c, inside = run.clearance(p, t, epos(i, k) if epos else None, Q(k) * Q(tau) / n if epos else None)
+                here, any_inside = min(here, c), any_inside or inside
+            min_clear = min(min_clear, here)
+            counts["obstacle"] += any_inside
+        for i in range(len(uavs)):
+            for j, q in enumerate(nodes):
+                q0 = nodes_prev[j]
+                change_sum += run.eta * abs(alpha(P[i], q) - alpha(Pb[i], q0)) + abs(dist(P[i], q) - dist(Pb[i], q0))
+                sums[i][j] += dist(P[i], q)
+        nodes_prev = nodes
+        if k % (n * L) == 0:
+            for i, u in enumerate(uavs):
+                for j in range(M):
+                    margin = sums[i][j] / (n * L) - u["mean_distance_min_m"]  # (6), sampled
+                    min_md = min(min_md, margin)
+                    counts["mean_distance"] += margin < 0
+            sums = [[0.0] * M for _ in uavs]
+    out = {
+        "source": source,
+        "samples": total,
+        "eavesdropping_time_ratio": ok_instants / total,
+        "min_snr_margin_db": min_margin,
+        "min_separation_m": min_sep,
+        "min_mean_distance_margin_m": min_md,
+        "mean_disguise": change_sum / h / (total * len(uavs) * max(M, 1)),
+        "min_obstacle_clearance_m": min_clear if run.shapes else None,
+        "counts": counts,
+    }
+    # Exact checks over straight segments: (13)'s slot segments, or the flown fine steps.
+    if track is not None:
+        seg_n, seg_pos = total, lambda i, k: epos(i, k)  # noqa: E731
+        seg_t = lambda k: Q(k) * Q(tau) / n  # noqa: E731
+        fp = fpos
+    else:
+        seg_n, seg_pos = run.steps, lambda i, k: run.exact(k, names[i])  # noqa: E731
+        seg_t = lambda k: Q(k) * Q(tau)  # noqa: E731
+        fp = [[run.pos[(s, nm)][:3] for s in range(run.steps + 1)] for nm in names]
+    out.update(exact_segments(run, seg_n, seg_pos, seg_t, fp, min_clear))
+    if track is not None:
+        out["bounds_violations"] = bounds_violations(run, track, h)
+    return out
+
+
+def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper):
+    """Over `count` straight segments per UAV: (UAV, segment) pairs entering an obstacle (O2), the
+    least (O1) over them, and the closest approach of each pair of UAVs per segment."""
+    entering, entering_list = 0, []
+    best = clearance_upper
+    for i, nm in enumerate(run.names):
+        for k in range(1, count + 1):
+            fa, fb = fpos[i][k - 1], fpos[i][k]
+            a = b = None
+            hit = False
+            for sh in run.shapes:
+                ta, tb = float(exact_t(k - 1)), float(exact_t(k))
+                oa, ob = sh.track.at_float(ta), sh.track.at_float(tb)
+                span = max(abs(oa[c] - ob[c]) for c in range(3))
+                ra = [fa[c] - oa[c] for c in range(3)]
+                rb = [fb[c] - ob[c] for c in range(3)]
+                gap = bbox_gap(sh, [min(ra[c], rb[c]) - span for c in range(3)], [max(ra[c], rb[c]) + span for c in range(3)])
+                if gap > 1.0 and gap > best + 1.0:
+                    continue  # neither entering nor closer than the best so far
+                if a is None:
+                    a, b = exact_pos(i, k - 1), exact_pos(i, k)
+                t0, t1 = exact_t(k - 1), exact_t(k)
+                enters = segment_enters(sh, a, b, t0, t1)
+                hit |= enters
+                for pa, pb in relative_pieces(sh, a, b, t0, t1):
+                    if enters or bbox_gap(sh, [float(x) for x in pa], [float(x) for x in pb]) < best:
+                        best = min(best, min_signed_distance(sh, pa, pb))
+            if hit:
+                entering += 1
+                if len(entering_list) < 20:
+                    entering_list.append((nm, k))
+    pairs_below, exact_min_sep = 0, None
+    for k in range(1, count + 1):
+        for i in range(len(run.names)):
+            for g in range(i):
+                d = pair_min_distance(fpos[i][k - 1], fpos[i][k], fpos[g][k - 1], fpos[g][k])
+                exact_min_sep = d if exact_min_sep is None else min(exact_min_sep, d)
+                pairs_below += d < run.d_safe
+    return {
+        "obstacle_segments": entering if run.shapes else None,
+        "entering": entering_list,
+        "exact_min_obstacle_clearance_m": best if run.shapes else None,
+        "exact_min_separation_m": exact_min_sep,
+        "separation_segments": pairs_below,
+    }
+
+
+def bounds_violations(run, track, h):
+    """Fine samples of a flown track breaking a bound of (1) (docs/flight.md: speed in [0, V_i],
+    |wrap(dtheta)|/h <= U_i, |dz|/h <= W_i, each with 1e-9 relative and absolute slack; z in band)."""
+    zmin, zmax = run.sc["airspace"]["z_min_m"], run.sc["airspace"]["z_max_m"]
+    over = lambda x, lim: x > lim * (1 + 1e-9) + 1e-9  # noqa: E731
+    bad = 0
+    for u in run.uavs:
+        rows = track[u["name"]]
+        for k, (_, p, hd, v) in enumerate(rows):
+            z = float(p[2])
+            b = not (zmin <= z <= zmax) or v < 0 or over(v, u["speed_mps"])
+            if k > 0:
+                _, p0, h0, _ = rows[k - 1]
+                b |= over(abs(wrap(hd - h0)) / h, u["turn_rate_rps"])
+                b |= over(abs(z - float(p0[2])) / h, u["climb_rate_mps"])
+            bad += b
+    return bad
+
+
+# --- comparison ----------------------------------------------------------------------------------
+
+
+class Checker:
+    def __init__(self):
+        self.failures = []
+        self.notes = []
+
+    def check(self, name, ours, theirs, rel=REL, abs_=1e-9):
         if isinstance(ours, float) or isinstance(theirs, float):
-            good = close(ours, theirs)
+            good = close(ours, theirs, rel, abs_)
         else:
             good = ours == theirs
         if not good:
-            failures.append(f"{name}: recomputed {ours!r}, file says {theirs!r}")
+            self.failures.append(f"{name}: recomputed {ours!r}, file says {theirs!r}")
+        return good
 
-    keys = ["mean_disguise", "objective", "min_snr_margin_db", "min_separation_m", "min_mean_distance_margin_m"]
-    if not mine["outage"]:
-        keys += ["eavesdropping_ratio", "infeasible_intervals"]
+
+def compare_slots(run, mine, metrics, ivs, outage_rows, ck):
+    keys = ["eavesdropping_ratio", "mean_disguise", "objective", "min_snr_margin_db", "min_separation_m",
+            "min_mean_distance_margin_m", "infeasible_intervals", "acquisition_step", "time_to_first_eavesdrop_s",
+            "eavesdropping_ratio_after_first_eavesdrop", "eavesdropping_ratio_after_acquisition"]
     for key in keys:
-        check(key, mine[key], metrics[key])
-    if mine["min_obstacle_clearance_m"] is not None:
-        check("min_obstacle_clearance_m", mine["min_obstacle_clearance_m"], metrics["min_obstacle_clearance_m"])
-        check("violations.obstacle", mine["obstacle_steps"], metrics["violations"]["obstacle"])
-    check("dynamics.violations", mine["dynamics_violations"], metrics["dynamics"]["violations"])
-    check("interval rows", len(mine["intervals"]), len(ivs))
+        if key in metrics:
+            ck.check(key, mine[key], metrics[key])
+    v = metrics["violations"]
+    for key in ("eavesdropping", "safety", "mean_distance", "dynamics", "start"):
+        ck.check(f"violations.{key}", mine["violations"][key], v[key])
+    ck.check("start_matches_scenario", mine["violations"]["start"] == 0, metrics["start_matches_scenario"])
+    ck.check("dynamics.violations", mine["violations"]["dynamics"], metrics["dynamics"]["violations"])
+    if run.shapes:
+        ck.check("min_obstacle_clearance_m", mine["min_obstacle_clearance_m"], metrics["min_obstacle_clearance_m"])
+        ck.check("violations.obstacle", mine["violations"]["obstacle"], v["obstacle"])
+    total = sum(mine["violations"][k] for k in mine["violations"] if k != "obstacle" or run.shapes)
+    ck.check("violations.total", total, v["total"])
+    for j, (pn, node) in enumerate(zip(mine["per_node"], metrics["per_node"])):
+        for key in ("eavesdropping_ratio", "min_snr_margin_db"):
+            ck.check(f"per_node[{node['name']}].{key}", pn[key], node[key])
+        if run.outage:
+            ck.check(f"per_node[{node['name']}].max_outage_probability", mine["node_max_outage"][j],
+                     node["max_outage_probability"], OUTAGE_REL, OUTAGE_ABS)
+            check_decoded(ck, f"per_node[{node['name']}].decoded_fraction", node["decoded_fraction"],
+                          mine["node_decoded_expected"][j], mine["node_decoded_var"][j], metrics["fading_draws"])
+    for i, (pu, uav) in enumerate(zip(mine["per_uav"], metrics["per_uav"])):
+        for key in ("mean_disguise", "min_mean_distance_margin_m"):
+            ck.check(f"per_uav[{uav['name']}].{key}", pu[key], uav[key])
+    if run.outage:
+        ck.check("criterion", "outage", metrics.get("criterion"))
+        ck.check("outage_max", run.eps, metrics.get("outage_max"))
+        ck.check("max_outage_probability", mine["max_outage_probability"], metrics["max_outage_probability"],
+                 OUTAGE_REL, OUTAGE_ABS)
+        check_decoded(ck, "decoded_fraction", metrics["decoded_fraction"], mine["decoded_expected"],
+                      mine["decoded_var"], metrics["fading_draws"])
+        if outage_rows is None:
+            ck.failures.append("outage.csv is missing under the outage criterion")
+        else:
+            names = [n["name"] for n in run.sc["node"]]
+            ck.check("outage.csv rows", len(outage_rows), run.steps * len(names))
+            worst = 0.0
+            for r in outage_rows:
+                s, j = int(r["step"]), names.index(r["node"])
+                theirs, ours = float(r["outage_probability"]), mine["outage"][(s, j)]
+                worst = max(worst, abs(ours - theirs) / max(abs(theirs), 1e-300) if theirs else abs(ours))
+                ck.check(f"outage.csv step {s} {r['node']}", ours, theirs, OUTAGE_REL, OUTAGE_ABS)
+            mine["outage_csv_worst_rel"] = worst
+    if ivs is None:
+        ck.notes.append("no intervals.csv: interval rows not compared")
+        return
+    ck.check("interval rows", len(mine["intervals"]), len(ivs))
     for k, (iv, row) in enumerate(zip(mine["intervals"], ivs)):
-        check(f"interval {k} objective", iv["objective"], float(row["objective"]))
-        check(f"interval {k} min_snr_margin_db", iv["min_snr"], float(row["min_snr_margin_db"]))
+        ck.check(f"interval {k} objective", iv["objective"], float(row["objective"]))
+        ck.check(f"interval {k} min_snr_margin_db", iv["min_snr"], float(row["min_snr_margin_db"]))
         sep = float(row["min_separation_m"]) if row["min_separation_m"] else None
-        check(f"interval {k} min_separation_m", iv["min_sep"], sep)
-        check(f"interval {k} min_mean_distance_margin_m", iv["md"], float(row["min_mean_distance_margin_m"]))
-        if not mine["outage"]:
-            check(f"interval {k} feasible", iv["feasible"], row["feasible"] == "true")
+        ck.check(f"interval {k} min_separation_m", iv["min_sep"], sep)
+        ck.check(f"interval {k} min_mean_distance_margin_m", iv["md"], float(row["min_mean_distance_margin_m"]))
+        ck.check(f"interval {k} feasible", iv["feasible"], row["feasible"] == "true")
 
-    if failures:
-        print(f"{out_dir}: {len(failures)} figure(s) disagree:")
-        for f in failures:
-            print("  " + f)
-        return 1
-    print(f"{out_dir}: all figures reproduced from trajectory.csv "
-          f"(E {mine['eavesdropping_ratio']:.3f}, D {mine['mean_disguise']:.4f}, "
-          f"{len(rows)} rows, {mine['infeasible_intervals']} infeasible intervals)")
-    return 0
+
+def check_decoded(ck, name, observed, expected, var_mean, draws):
+    """The decoded fraction is a mean of independent seeded draws: it must lie within 6 standard
+    deviations of its expectation, the mean of 1 - P(F_j < C) (of the product over nodes)."""
+    sd = math.sqrt(var_mean / draws)
+    if sd == 0.0:
+        ck.check(name, expected, observed, 1e-12, 1e-12)
+    elif abs(observed - expected) > 6.0 * sd + 1e-12:
+        ck.failures.append(f"{name}: {observed!r} is {abs(observed - expected) / sd:.1f} standard deviations from "
+                           f"its expectation {expected!r}")
+
+
+def compare_continuous(run, cont, theirs, ck):
+    ck.check("continuous.samples", cont["samples"], theirs["samples"])
+    for key in ("eavesdropping_time_ratio", "min_snr_margin_db", "min_separation_m", "min_mean_distance_margin_m",
+                "mean_disguise"):
+        ck.check(f"continuous.{key}", cont[key], theirs[key])
+    for key in ("eavesdropping", "safety", "mean_distance"):
+        ck.check(f"continuous.violations.{key}", cont["counts"][key], theirs["violations"][key])
+    if run.shapes:
+        ck.check("continuous.violations.obstacle", cont["counts"]["obstacle"], theirs["violations"]["obstacle"])
+        ck.check("continuous.obstacle_segments (exact)", cont["obstacle_segments"], theirs["obstacle_segments"])
+        # docs/model.md defines it over the fine instants; the least (O1) over the whole segments
+        # is accepted too (and is what the instants approach from above).
+        exact, sampled, file = (cont["exact_min_obstacle_clearance_m"], cont["min_obstacle_clearance_m"],
+                                theirs["min_obstacle_clearance_m"])
+        if exact > sampled + 1e-9:
+            ck.failures.append(f"exact least (O1) over the segments {exact!r} is above the sampled {sampled!r}")
+        if close(file, exact, REL, 1e-6):
+            pass
+        elif close(file, sampled):
+            if sampled - exact > 1e-6:
+                ck.notes.append(f"continuous.min_obstacle_clearance_m {file:.6f} m is (O1) at the fine instants; "
+                                f"over the segments it is {exact:.6f} m (the instants miss {sampled - exact:.6f} m)")
+        else:
+            ck.failures.append(f"continuous.min_obstacle_clearance_m: file says {file!r}; recomputed {sampled!r} at "
+                               f"the fine instants, {exact!r} over the segments")
+    if cont["source"] == "segments":
+        ck.check("continuous.max_tracking_error_m", 0.0, theirs["max_tracking_error_m"])
+        ck.check("continuous.bounds", None, theirs["bounds"])
+    elif "bounds_violations" in cont:
+        ck.check("continuous.bounds.violations", cont["bounds_violations"], theirs["bounds"]["violations"])
+    if cont["exact_min_separation_m"] is not None and theirs["min_separation_m"] is not None:
+        if cont["exact_min_separation_m"] > theirs["min_separation_m"] + 1e-9:
+            ck.failures.append(f"exact closest approach {cont['exact_min_separation_m']!r} is above the sampled "
+                               f"{theirs['min_separation_m']!r}")
+
+
+def verify(scenario_path, out_dir):
+    """Recompute a run; returns a report dict (figures, violations, failures, notes)."""
+    with open(scenario_path, "rb") as f:
+        sc = tomllib.load(f)
+    with open(os.path.join(out_dir, "trajectory.csv"), newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames != ["step", "t_s", "uav", "x_m", "y_m", "z_m", "heading_rad"]:
+            raise BadInput(f"trajectory.csv: header {reader.fieldnames}")
+        rows = list(reader)
+    with open(os.path.join(out_dir, "metrics.json")) as f:
+        metrics = json.load(f)
+    ivs = None
+    if os.path.exists(os.path.join(out_dir, "intervals.csv")):
+        with open(os.path.join(out_dir, "intervals.csv"), newline="") as f:
+            ivs = list(csv.DictReader(f))
+    outage_rows = None
+    if os.path.exists(os.path.join(out_dir, "outage.csv")):
+        with open(os.path.join(out_dir, "outage.csv"), newline="") as f:
+            outage_rows = list(csv.DictReader(f))
+    run = Run(sc, rows)
+    ck = Checker()
+    mine = slot_figures(run)
+    compare_slots(run, mine, metrics, ivs, outage_rows, ck)
+    flown = metrics.get("execution") == "flight"
+    cont = None
+    theirs = metrics.get("continuous")
+    if theirs:
+        n = max(1, round(run.tau / theirs["step_s"]))
+        track_path = os.path.join(out_dir, "track.csv")
+        if theirs["source"] == "flight":
+            if os.path.exists(track_path):
+                cont = continuous_figures(run, n, "flight", read_track(track_path, run))
+                ck.notes.append("between slots: recomputed over track.csv's fine steps (the flown track); "
+                                "max_tracking_error_m needs the plan and is not recomputed")
+            else:
+                ck.notes.append("between slots: flown, but no track.csv; taken from metrics.json")
+        else:
+            cont = continuous_figures(run, n, "segments")
+        if cont is not None:
+            compare_continuous(run, cont, theirs, ck)
+    else:
+        ck.notes.append("metrics.json has no continuous section: between-slot figures not compared")
+    # Constraint violations, as this checker counts them.
+    v = dict(mine["violations"])
+    if flown:
+        v["dynamics"] = 0  # a flown run is not (13) (docs/flight.md); its bounds of (1) count instead
+    slot_total = sum(v[k] for k in ("eavesdropping", "safety", "mean_distance", "dynamics", "start", "obstacle"))
+    between = {}
+    if cont is not None:
+        between = {
+            "eavesdropping_instants": cont["counts"]["eavesdropping"],
+            "separation": cont["separation_segments"],
+            "obstacle_segments": cont["obstacle_segments"] or 0,
+            "bounds": cont.get("bounds_violations", 0),
+            "mean_distance_6": cont["counts"]["mean_distance"],
+        }
+    elif theirs:  # flown without track.csv: metrics.json's figures
+        between = {
+            "eavesdropping_instants": theirs["violations"]["eavesdropping"],
+            "separation": theirs["violations"]["safety"],
+            "obstacle_segments": theirs.get("obstacle_segments") or 0,
+            "bounds": (theirs.get("bounds") or {}).get("violations", 0),
+            "mean_distance_6": theirs["violations"]["mean_distance"],
+        }
+    between_total = sum(x for k, x in between.items() if k != "mean_distance_6")
+    return {
+        "scenario": scenario_path,
+        "out_dir": out_dir,
+        "execution": metrics.get("execution"),
+        "E": mine["eavesdropping_ratio"],
+        "D": mine["mean_disguise"],
+        "slot_violations": v,
+        "slot_violation_total": slot_total,
+        "between_violations": between,
+        "between_violation_total": between_total,
+        "between_source": (cont or {}).get("source") or (theirs or {}).get("source"),
+        "min_obstacle_clearance_m": mine["min_obstacle_clearance_m"],
+        "exact_min_obstacle_clearance_m": (cont or {}).get("exact_min_obstacle_clearance_m"),
+        "exact_min_separation_m": (cont or {}).get("exact_min_separation_m"),
+        "entering": (cont or {}).get("entering", []),
+        "outage_csv_worst_rel": mine.get("outage_csv_worst_rel"),
+        "infeasible_intervals": mine["infeasible_intervals"],
+        "failures": ck.failures,
+        "notes": ck.notes,
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("scenario")
+    ap.add_argument("out_dir")
+    ap.add_argument("--require-feasible", action="store_true",
+                    help="exit 1 also when a constraint is broken (at slots or between slots)")
+    ap.add_argument("--json", metavar="FILE", help="write the report as JSON")
+    ap.add_argument("--quiet", action="store_true", help="print only disagreements and violations")
+    args = ap.parse_args(argv)
+    try:
+        rep = verify(args.scenario, args.out_dir)
+    except (BadInput, OSError, KeyError, ValueError, tomllib.TOMLDecodeError) as e:
+        print(f"{args.out_dir}: cannot verify: {e.__class__.__name__}: {e}", file=sys.stderr)
+        return 2
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rep, f, indent=1, default=str)
+    status = 0
+    if rep["failures"]:
+        print(f"{args.out_dir}: {len(rep['failures'])} figure(s) disagree:")
+        for line in rep["failures"]:
+            print("  " + line)
+        status = 1
+    else:
+        print(f"{args.out_dir}: all figures reproduced from trajectory.csv "
+              f"(E {rep['E']:.3f}, D {rep['D']:.4f}, {rep['infeasible_intervals']} infeasible intervals)")
+    if not args.quiet:
+        for line in rep["notes"]:
+            print("  note: " + line)
+    broken = {k: x for k, x in rep["slot_violations"].items() if x}
+    broken_between = {k: x for k, x in rep["between_violations"].items() if x}
+    if broken or broken_between:
+        print(f"  constraints broken: at slots {broken or 'none'}; between slots {broken_between or 'none'}")
+        if rep["entering"]:
+            print("  segments entering an obstacle (UAV, step): " +
+                  ", ".join(f"({u}, {k})" for u, k in rep["entering"]))
+        if args.require_feasible and (rep["slot_violation_total"] or rep["between_violation_total"]):
+            status = 1
+    return status
 
 
 if __name__ == "__main__":
