@@ -338,6 +338,8 @@ def continuous_figures(run, n, source, track=None):
         fpos = [[seg_point(i, k) for k in range(total + 1)] for i in range(len(names))]
         epos = None
     counts = {"eavesdropping": 0, "safety": 0, "mean_distance": 0, "obstacle": 0}
+    per_iv = [{"eavesdropping": 0, "safety": 0, "obstacle": 0, "separation": 0, "obstacle_segments": 0}
+              for _ in range(run.K)]
     ok_instants, min_margin, min_sep, min_clear = 0, math.inf, None, math.inf
     change_sum, min_md = 0.0, math.inf
     sums = [[0.0] * M for _ in uavs]
@@ -359,6 +361,8 @@ def continuous_figures(run, n, source, track=None):
             all_ok &= ok
         ok_instants += all_ok
         counts["eavesdropping"] += not all_ok
+        iv = per_iv[(step - 1) // L]
+        iv["eavesdropping"] += not all_ok
         sep = None
         for i in range(len(P)):
             for g in range(i):
@@ -367,6 +371,7 @@ def continuous_figures(run, n, source, track=None):
         if sep is not None:
             min_sep = sep if min_sep is None else min(min_sep, sep)
             counts["safety"] += sep < run.d_safe  # (5)
+            iv["safety"] += sep < run.d_safe
         if run.shapes:
             here, any_inside = math.inf, False
             for i, p in enumerate(P):
@@ -374,6 +379,7 @@ def continuous_figures(run, n, source, track=None):
                 here, any_inside = min(here, c), any_inside or inside
             min_clear = min(min_clear, here)
             counts["obstacle"] += any_inside
+            iv["obstacle"] += any_inside
         for i in range(len(uavs)):
             for j, q in enumerate(nodes):
                 q0 = nodes_prev[j]
@@ -397,25 +403,29 @@ def continuous_figures(run, n, source, track=None):
         "mean_disguise": change_sum / h / (total * len(uavs) * max(M, 1)),
         "min_obstacle_clearance_m": min_clear if run.shapes else None,
         "counts": counts,
+        "per_interval": per_iv,
     }
     # Exact checks over straight segments: (13)'s slot segments, or the flown fine steps.
     if track is not None:
         seg_n, seg_pos = total, lambda i, k: epos(i, k)  # noqa: E731
         seg_t = lambda k: Q(k) * Q(tau) / n  # noqa: E731
         fp = fpos
+        seg_iv = lambda k: (-(-k // n) - 1) // L  # noqa: E731
     else:
         seg_n, seg_pos = run.steps, lambda i, k: run.exact(k, names[i])  # noqa: E731
         seg_t = lambda k: Q(k) * Q(tau)  # noqa: E731
         fp = [[run.pos[(s, nm)][:3] for s in range(run.steps + 1)] for nm in names]
-    out.update(exact_segments(run, seg_n, seg_pos, seg_t, fp, min_clear))
+        seg_iv = lambda k: (k - 1) // L  # noqa: E731
+    out.update(exact_segments(run, seg_n, seg_pos, seg_t, fp, min_clear, per_iv, seg_iv))
     if track is not None:
         out["bounds_violations"] = bounds_violations(run, track, h)
     return out
 
 
-def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper):
+def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv, seg_iv):
     """Over `count` straight segments per UAV: (UAV, segment) pairs entering an obstacle (O2), the
-    least (O1) over them, and the closest approach of each pair of UAVs per segment."""
+    least (O1) over them, and the closest approach of each pair of UAVs per segment; each also
+    counted in per_iv[seg_iv(segment)], its interval."""
     entering, entering_list = 0, []
     best = clearance_upper
     for i, nm in enumerate(run.names):
@@ -442,6 +452,7 @@ def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper):
                         best = min(best, min_signed_distance(sh, pa, pb))
             if hit:
                 entering += 1
+                per_iv[seg_iv(k)]["obstacle_segments"] += 1
                 if len(entering_list) < 20:
                     entering_list.append((nm, k))
     pairs_below, exact_min_sep = 0, None
@@ -451,6 +462,7 @@ def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper):
                 d = pair_min_distance(fpos[i][k - 1], fpos[i][k], fpos[g][k - 1], fpos[g][k])
                 exact_min_sep = d if exact_min_sep is None else min(exact_min_sep, d)
                 pairs_below += d < run.d_safe
+                per_iv[seg_iv(k)]["separation"] += d < run.d_safe
     return {
         "obstacle_segments": entering if run.shapes else None,
         "entering": entering_list,
@@ -686,6 +698,10 @@ def verify(scenario_path, out_dir):
         "entering": (cont or {}).get("entering", []),
         "outage_csv_worst_rel": mine.get("outage_csv_worst_rel"),
         "infeasible_intervals": mine["infeasible_intervals"],
+        # per interval: feasible at slots by this checker ((10)/(O8), (11), (12), obstacles), and
+        # the between-slot counts (fine instants, segments) that fall in it
+        "interval_feasible": [iv["feasible"] for iv in mine["intervals"]],
+        "interval_between": (cont or {}).get("per_interval"),
         "failures": ck.failures,
         "notes": ck.notes,
     }
