@@ -26,11 +26,14 @@ Violations counted per run (all recomputed by verify_run.py):
   between slots  fine instants breaking (4), slot segments (or flown fine steps) on which two
                  UAVs pass closer than d_safe, segments entering an obstacle (O2), fine steps
                  breaking a bound of (1)
-The gate for a certified planner (rrt, complete-certified): no obstacle or separation violation
-anywhere, at slots or between them; and every interval that follows an interval the run records
-as certified meets (10)/(O8), (11), (12) and the obstacles at its slots, and (4) between them.
-A violation of the gate in a cell that is not in KNOWN_EXCEPTIONS makes the exit status 1, as
-does any figure verify_run.py fails to reproduce, or a run that fails.
+The gate for a certified planner (rrt, complete-certified), in intervals:
+  covered        an interval that follows one the run records as certified (intervals.csv,
+                 column `certified`) and still breaks (10)/(O8), (11), (12) or an obstacle at a
+                 slot, or (4), (5) or an obstacle (O2) between slots: the certificate promised it
+  uncovered_hard any other interval in which a UAV enters an obstacle (O2) or two UAVs pass
+                 closer than d_safe: the planners check both on every candidate they fly
+A gate violation in a cell that is not in KNOWN_EXCEPTIONS makes the exit status 1, as does any
+figure verify_run.py fails to reproduce, or a run that fails.
 
 --short flies a few cells with one seed and three intervals (`--set mission.intervals=3`), for
 CI. Nothing here is random: the runs are Umbra's, seeded by --seeds.
@@ -95,11 +98,25 @@ SHORT_SET = ["--set", "mission.intervals=3"]
 KNOWN_EXCEPTIONS = [
     {
         "planner": "*certified*", "execution": "flight", "scenario": "*", "mode": "*",
-        "kinds": {"after_certified"},
+        "kinds": {"covered"},
         "reason": "flown with deviation_m = 0, the certificate covers the planned end states, not the "
                   "flown ones: 1-5 % of flown starts leave the certified set and an interval can then "
                   "break (10) or (4) (docs/flight.md, \"rrt under flight\"; docs/planners.md, "
                   "\"A certificate that survives flight\")",
+    },
+    {
+        "planner": "complete-certified", "execution": "*", "scenario": "scenarios/extensions/case5-outage.toml",
+        "mode": "*", "kinds": {"covered"},
+        "reason": "under the outage criterion complete-certified plans and certifies the mean (10), not "
+                  "(O8) (docs/planners.md, \"Obstacles, moving nodes and outage\"); the evaluator judges "
+                  "(O8)",
+    },
+    {
+        "planner": "*certified*", "execution": "*", "scenario": "*", "mode": "team",
+        "kinds": {"uncovered_hard"},
+        "reason": "a team before its first certified interval flies rrt's plain rule, which needs every "
+                  "UAV to fly it; a UAV that misses a plan (30 % of messages lost) loiters on an "
+                  "uncertified circle (docs/team.md, \"What is guaranteed, and what is not\")",
     },
 ]
 
@@ -270,22 +287,50 @@ def fly(job):
 
 
 def gate(rep, certified_ivs, certified):
-    """The certified planners' promise, broken how often: `hard` counts obstacle and separation
-    violations anywhere; `after_certified` the intervals following an interval recorded as
-    certified that break (10)/(O8), (11), (12) or an obstacle at a slot, or (4) between slots."""
+    """The certified planners' promise, broken in how many intervals (see the module's docstring).
+    Obstacles and separation per interval come from the exact segment counts between slots (a UAV
+    inside an obstacle or too close at a slot is so at the end of the segment leading there)."""
+    empty = {"covered": 0, "covered_intervals": [], "uncovered_hard": 0, "uncovered_hard_intervals": []}
     if not certified:
-        return {"hard": 0, "after_certified": 0, "intervals": []}
-    s, b = rep["slot_violations"], rep["between_violations"]
-    hard = s["obstacle"] + s["safety"] + b.get("obstacle_segments", 0) + b.get("separation", 0)
+        return empty
     feas = rep["interval_feasible"]
-    between = rep.get("interval_between") or [None] * len(feas)
-    bad = []
-    for k in range(1, len(feas)):
-        if k - 1 < len(certified_ivs) and certified_ivs[k - 1]:
-            eaves = (between[k] or {}).get("eavesdropping", 0)
-            if not feas[k] or eaves:
-                bad.append(k)
-    return {"hard": hard, "after_certified": len(bad), "intervals": bad}
+    between = rep.get("interval_between")
+    if between is None:  # no between-slot section: the slot figures alone
+        between = [{} for _ in feas]
+    out = dict(empty, covered_intervals=[], uncovered_hard_intervals=[])
+    for k in range(len(feas)):
+        b = between[k]
+        hard = b.get("obstacle_segments", 0) + b.get("separation", 0) + b.get("obstacle", 0) + b.get("safety", 0)
+        if k >= 1 and k - 1 < len(certified_ivs) and certified_ivs[k - 1]:
+            if not feas[k] or b.get("eavesdropping", 0) or hard:
+                out["covered_intervals"].append(k)
+        elif hard:
+            out["uncovered_hard_intervals"].append(k)
+    # a slot violation that the between-slot counts do not place (no continuous section)
+    s = rep["slot_violations"]
+    if not rep.get("interval_between") and (s["obstacle"] or s["safety"]):
+        out["uncovered_hard_intervals"].append(-1)
+    out["covered"] = len(out["covered_intervals"])
+    out["uncovered_hard"] = len(out["uncovered_hard_intervals"])
+    return out
+
+
+def regate(rec):
+    """Recompute a record's gate from its run's verify.json and intervals.csv."""
+    if rec["status"] != "ok":
+        return rec
+    with open(os.path.join(ROOT, rec["out"], "verify.json")) as f:
+        rep = json.load(f)
+    certified = []
+    ivp = os.path.join(ROOT, rec["out"], "intervals.csv")
+    if os.path.exists(ivp):
+        with open(ivp, newline="") as f:
+            certified = [r.get("certified") == "true" for r in csv.DictReader(f)]
+    rec["gate"] = gate(rep, certified, rec["planner"] in CERTIFIED)
+    return rec
+
+
+GATE_KINDS = ("covered", "uncovered_hard")
 
 
 # --- the table -------------------------------------------------------------------------------------
@@ -332,15 +377,16 @@ def summarise(records):
                 between_bounds=total("between", "bounds"),
                 E=sum(r["E"] for r in ok) / len(ok), E_min=min(r["E"] for r in ok),
                 D=sum(r["D"] for r in ok) / len(ok),
-                gate_hard=sum(r["gate"]["hard"] for r in ok),
-                gate_after_certified=sum(r["gate"]["after_certified"] for r in ok),
+                gate_covered=sum(r["gate"]["covered"] for r in ok),
+                gate_uncovered_hard=sum(r["gate"]["uncovered_hard"] for r in ok),
                 disagreements=sum(len(r["failures"]) for r in ok),
             )
             verdict = []
-            for kind, n in (("hard", row["gate_hard"]), ("after_certified", row["gate_after_certified"])):
+            for kind in GATE_KINDS:
+                n = row["gate_" + kind]
                 if n:
                     e = exception_for(planner, execution, scenario, mode, kind)
-                    verdict.append(f"{kind} {n}" + (" (known)" if e else " (NEW)"))
+                    verdict.append(f"{kind.replace('_', ' ')} {n}" + (" (known)" if e else " (NEW)"))
             row["gate"] = "; ".join(verdict) if planner in CERTIFIED else "n/a"
             if planner in CERTIFIED and not verdict:
                 row["gate"] = "clean"
@@ -360,20 +406,24 @@ def violations(rows, records):
         elif r["status"] == "ok":
             for f in r["failures"]:
                 bad.append(f"{r['command']}: verify_run disagrees: {f}")
-            for kind in ("hard", "after_certified"):
+            for kind in GATE_KINDS:
                 n = r["gate"][kind]
                 if n and not exception_for(r["planner"], r["execution"], r["scenario"], r["mode"], kind):
-                    what = f"intervals {r['gate']['intervals']}" if kind == "after_certified" else \
-                        f"slot {r['slot']}, between {r['between']}"
-                    bad.append(f"{r['command']}: certified planner breaks its promise ({kind} {n}: {what})")
+                    bad.append(f"{r['command']}: certified planner breaks its promise ({kind}: intervals "
+                               f"{r['gate'][kind + '_intervals']}; at slots {nonzero(r['slot'])}, between slots "
+                               f"{nonzero(r['between'])})")
     return bad
+
+
+def nonzero(d):
+    return {k: v for k, v in d.items() if v}
 
 
 CSV_FIELDS = ["planner", "execution", "world", "start", "mode", "scenario", "seeds", "runs", "skipped", "errors",
               "slot_total", "slot_eavesdropping", "slot_safety", "slot_mean_distance", "slot_obstacle",
               "slot_dynamics", "slot_start", "between_total", "between_eavesdropping", "between_separation",
-              "between_obstacle_segments", "between_bounds", "E", "E_min", "D", "gate_hard",
-              "gate_after_certified", "gate", "disagreements", "reason"]
+              "between_obstacle_segments", "between_bounds", "E", "E_min", "D", "gate_covered",
+              "gate_uncovered_hard", "gate", "disagreements", "reason"]
 
 
 def write_csv(path, rows):
@@ -420,12 +470,13 @@ def write_md(path, rows, records, argv_line, seconds):
         "  or the flown fine steps of track.csv), fine steps breaking a bound of (1);",
         "- **E**, **D**: the mean over runs of the eavesdropping ratio and mean disguise at slots",
         "  (E min: the worst run);",
-        "- **gate** (certified planners only): `hard` counts obstacle and separation violations at",
-        "  slots or between them; `after_certified` the intervals that follow an interval the run records",
-        "  as certified (intervals.csv column `certified`) and still break",
-        "  (10)/(O8), (11), (12) or an obstacle at a slot, or (4) between slots. Violations before a",
-        "  first certified interval (a team still flying in from 2 km away, say) are not promised",
-        "  away ([planners.md](planners.md)). `clean`: none; `(known)`: on the list below.",
+        "- **gate** (certified planners only), in intervals: `covered`, intervals that follow an interval",
+        "  the run records as certified (intervals.csv column `certified`) and still break (10)/(O8), (11),",
+        "  (12) or an obstacle at a slot, or (4), (5) or an obstacle between slots: the certificate",
+        "  promised them ([planners.md](planners.md)); `uncovered hard`, other intervals in which a UAV",
+        "  enters an obstacle or two UAVs pass closer than d_safe (both are checked on every candidate",
+        "  flown). (10) and (12) before a first certified interval (a team still flying in from 2 km",
+        "  away, say) are not promised. `clean`: none; `(known)`: on the list below.",
         "",
         "Execution `flight`: `--execution flight --wind-mps 5 --gust-mps 1`. Mode `team`:",
         "`umbra team SCENARIO " + " ".join(TEAM_ARGS) + "` (agent processes over MAVLink, 30 % of",
@@ -453,15 +504,17 @@ def write_md(path, rows, records, argv_line, seconds):
             extra = f" ({r['skipped']} skipped, {r['errors']} failed: {r['reason'].replace('|', '/')})"
         lines.append(f"{head} {r['runs']}{extra} | {fmt_slot(r)} | {fmt_between(r)} | {r['E']:.4f} "
                      f"({r['E_min']:.4f}) | {r['D']:.4f} | {r['gate']} |")
-    bad = [r for r in records if r["status"] == "ok" and (r["gate"]["hard"] or r["gate"]["after_certified"])]
+    bad = [r for r in records if r["status"] == "ok" and (r["gate"]["covered"] or r["gate"]["uncovered_hard"])]
     lines += ["", "## Runs of a certified planner with a gate violation", ""]
     if not bad:
         lines.append("None.")
     for r in bad:
-        lines.append(f"- `{r['command']}`: hard {r['gate']['hard']}, after a certified interval "
-                     f"{r['gate']['after_certified']} (intervals {r['gate']['intervals']}); at slots "
-                     f"{ {k: v for k, v in r['slot'].items() if v} }, between slots "
-                     f"{ {k: v for k, v in r['between'].items() if v} }")
+        known = all(exception_for(r["planner"], r["execution"], r["scenario"], r["mode"], k)
+                    for k in GATE_KINDS if r["gate"][k])
+        lines.append(f"- `{r['command']}`{'' if known else ' **(not a known exception)**'}: covered intervals "
+                     f"{r['gate']['covered_intervals']}, uncovered hard intervals "
+                     f"{r['gate']['uncovered_hard_intervals']}; at slots {nonzero(r['slot'])}, between slots "
+                     f"{nonzero(r['between'])}")
     dis = [r for r in records if r["status"] == "ok" and r["failures"]]
     lines += ["", "## Figures verify_run.py does not reproduce", ""]
     if not dis:
@@ -533,7 +586,7 @@ def main(argv=None):
             tag = rec["status"]
             if tag == "ok":
                 tag = (f"E {rec['E']:.4f} D {rec['D']:.4f} slots {rec['slot_total']} between {rec['between_total']} "
-                       f"gate {rec['gate']['hard']}/{rec['gate']['after_certified']}"
+                       f"gate {rec['gate']['covered']}/{rec['gate']['uncovered_hard']}"
                        + (f" DISAGREES {len(rec['failures'])}" if rec["failures"] else ""))
             else:
                 tag += ": " + rec["reason"]
@@ -544,6 +597,7 @@ def main(argv=None):
     else:
         seconds = sum(r["seconds"] for r in records) / args.jobs
     seeds = sorted({r["seed"] for r in records})
+    records = [regate(r) for r in records]
     rows = summarise(records)
     line = "python3 tools/feature_matrix.py" + (" --short" if args.short else "") + \
         f" --seeds {','.join(map(str, seeds))}" + (f" --only {shlex.quote(args.only)}" if args.only else "")
