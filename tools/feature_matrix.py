@@ -256,6 +256,11 @@ def fly(job):
     if p.returncode != 0:
         rec.update(status="error", reason=f"umbra exit {p.returncode}: {first_message(p.stderr)}")
         return rec
+    if mode == "team":
+        failed = agents_failed(out, p.stderr)
+        if failed:
+            rec.update(status="skipped" if failed[1] else "error", reason=failed[0])
+            return rec
     resolved = os.path.join(out, "scenario.toml")
     try:
         with open(os.path.join(ROOT, resolved), "rb") as f:
@@ -315,10 +320,32 @@ def gate(rep, certified_ivs, certified):
     return out
 
 
+def agents_failed(out, stderr=""):
+    """`umbra team` output whose agents exited with an error (none is killed here): (the reason,
+    whether every agent did), else None. Every agent failing at once is a refusal (the planner's
+    input check), not a run."""
+    try:
+        with open(os.path.join(ROOT, out, "metrics.json")) as f:
+            team = json.load(f).get("team") or {}
+    except (OSError, ValueError):
+        return None
+    codes = [e.get("code") for e in team.get("exits", []) if e.get("code") != 0]
+    if not codes:
+        return None
+    msg = [ln.strip() for ln in stderr.splitlines() if ": error:" in ln]
+    return (f"{len(codes)} of {team.get('agents')} agents exited with code(s) {sorted(set(codes))}"
+            + (f" ({msg[0]})" if msg else "") + "; umbra team itself exited 0", len(codes) == team.get("agents"))
+
+
 def regate(rec):
     """Recompute a record's gate from its run's verify.json and intervals.csv."""
     if rec["status"] != "ok":
         return rec
+    if rec["mode"] == "team":
+        failed = agents_failed(rec["out"])
+        if failed:
+            rec.update(status="skipped" if failed[1] else "error", reason=failed[0])
+            return rec
     with open(os.path.join(ROOT, rec["out"], "verify.json")) as f:
         rep = json.load(f)
     certified = []
