@@ -557,14 +557,18 @@ def write_md(path, rows, records, argv_line, seconds):
                      f"{r['gate']['uncovered_hard_intervals']}; at slots {nonzero(r['slot'])}, between slots "
                      f"{nonzero(r['between'])}")
     dis = [r for r in records if r["status"] == "ok" and r["failures"]]
-    lines += ["", "## Figures verify_run.py does not reproduce", ""]
+    lines += ["", "## Runs verify_run.py rejects (a figure not reproduced, or an output missing)", ""]
     if not dis:
         lines.append("None: every figure of every run agrees with the independent recomputation.")
+    groups = {}
     for r in dis:
-        lines.append(f"- `{r['command']}`: " + "; ".join(r["failures"][:5]))
+        groups.setdefault("; ".join(r["failures"][:5]), []).append(r)
+    for why, rs in groups.items():
+        lines.append(f"- {why}: {len(rs)} run(s), e.g. `{rs[0]['command']}`")
     n_ok = sum(r["status"] == "ok" for r in records)
     lines += ["", f"{n_ok} runs checked, {sum(r['status'] == 'skipped' for r in records)} skipped, "
-              f"{sum(r['status'] == 'error' for r in records)} failed; {seconds / 60:.0f} min wall time.", ""]
+              f"{sum(r['status'] == 'error' for r in records)} failed"
+              + (f"; {seconds / 60:.0f} min wall time." if seconds is not None else "."), ""]
     with open(path, "w") as f:
         f.write("\n".join(lines))
 
@@ -636,7 +640,7 @@ def main(argv=None):
     if log:
         log.close()
     else:
-        seconds = sum(r["seconds"] for r in records) / args.jobs
+        seconds = None  # the records' own invocation had the wall time
     seeds = sorted({r["seed"] for r in records})
     records = [regate(r) for r in records]
     rows = summarise(records)
@@ -656,7 +660,8 @@ def main(argv=None):
             print("  " + b)
         return 1
     print(f"ok: {sum(r['status'] == 'ok' for r in records)} runs checked, "
-          f"{sum(r['status'] == 'skipped' for r in records)} skipped, in {seconds:.0f} s")
+          f"{sum(r['status'] == 'skipped' for r in records)} skipped"
+          + (f", in {seconds:.0f} s" if seconds is not None else ""))
     return 0
 
 
