@@ -112,7 +112,13 @@ KNOWN_EXCEPTIONS = [
                   "(O8)",
     },
     {
-        "planner": "*certified*", "execution": "*", "scenario": "*", "mode": "team",
+        "planner": "complete-certified", "execution": "*", "scenario": "*", "mode": "team",
+        "kinds": {"covered", "uncovered_hard"},
+        "reason": "in a team only rrt has a certified fallback: for the other planners a missed plan is "
+                  "flown as loitering with no guarantee (docs/team.md)",
+    },
+    {
+        "planner": "rrt", "execution": "*", "scenario": "*", "mode": "team",
         "kinds": {"uncovered_hard"},
         "reason": "a team before its first certified interval flies rrt's plain rule, which needs every "
                   "UAV to fly it; a UAV that misses a plan (30 % of messages lost) loiters on an "
