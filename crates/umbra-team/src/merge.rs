@@ -229,9 +229,15 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
                 None => PlanStatus::FeasibleUncertified,
             };
             let certification = match flown.first() {
-                Some(r) => {
+                // A plan that only some UAVs flew certifies the team's ends only when every UAV
+                // ends on a certified circle: robust acceptance then proved the mix together.
+                Some(r) if flown.len() == n || all_certified => {
                     last_until = r.certification.map(|c| c.until_step);
                     r.certification.map_or(Certification::None, |c| Certification::Loiter { until_step: c.until_step })
+                }
+                Some(_) => {
+                    last_until = None;
+                    Certification::None
                 }
                 None => match last_until {
                     Some(until_step) if all_certified && until_step.is_none_or(|u| u >= (k + 1) * l) => {

@@ -18,7 +18,8 @@
 //!
 //! Before the first certified interval (a start that is not certified, none found in the
 //! budget) the planner flies what `complete` would, reported `feasible-uncertified` when it
-//! meets (10)–(12).
+//! meets (10)–(12); when `complete` finds nothing feasible, it flies `rrt`'s plan (a transit
+//! towards a certified formation, or `rrt`'s fallback), which keeps clear of every obstacle.
 
 use super::search::{ControlSearch, Rules};
 use super::{CHECKS, Complete, build, rescore, searched_plan};
@@ -209,8 +210,11 @@ impl Planner for CompleteCertified {
         tries.push(vec![Choice::Plus; n]);
         let mut incumbent: Option<Certified> =
             tries.iter().find_map(|t| loiter_plan(model, start, t, &thresholds, cert_db));
+        let mut rrt_plan = None;
         if self.plain.warm_start {
-            let (candidates, sc) = rescore(model, start, &thresholds, self.warm.plan(problem, streams));
+            let warm = self.warm.plan(problem, streams);
+            rrt_plan = Some(warm.clone());
+            let (candidates, sc) = rescore(model, start, &thresholds, warm);
             let turns = ends_of(model, &candidates).filter(|_| sc.is_feasible()).and_then(|ends| {
                 certificate::certifying_turns(model, &ends, self.warm.certified_turns(), cert_db, rho)
             });
@@ -244,9 +248,18 @@ impl Planner for CompleteCertified {
             return plan;
         }
 
-        // Nothing certified: what `complete` flies, and its status, not claiming a certificate.
+        // Nothing certified: what `complete` flies, and its status, not claiming a certificate;
+        // when `complete` finds nothing feasible, `rrt`'s plan instead, whose transit and
+        // fallback never enter an obstacle (complete's fallback is not checked against them).
         self.certified_turns = None;
         let mut plan = self.plain.plan(problem, streams);
+        if plan.status.is_infeasible() {
+            let rrt = match rrt_plan {
+                Some(p) => p,
+                None => self.warm.plan(problem, streams),
+            };
+            plan = IntervalPlan { search: plan.search, certification: crate::plan::Certification::None, ..rrt };
+        }
         if matches!(plan.status, PlanStatus::Optimal | PlanStatus::BestFound) {
             plan.status = PlanStatus::FeasibleUncertified;
         }
