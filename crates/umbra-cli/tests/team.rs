@@ -308,6 +308,13 @@ fn bad_team_input_is_refused_with_exit_2() {
         assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
+    // A planner that refuses the scenario (complete-certified with moving nodes) stops the
+    // team before any agent starts.
+    let convoy = repo("scenarios/extensions/convoy.toml");
+    let o = umbra(&["team", &convoy, "--set", "planner.kind=\"complete-certified\"", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("complete-certified") && text(&o).contains("node[0].track"), "{}", text(&o));
+    assert!(!out.exists());
     // Key files: missing, not private, not a key.
     let (key, _) = key_file(dir.path());
     let open = dir.path().join("open.key");

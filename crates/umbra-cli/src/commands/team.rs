@@ -63,6 +63,8 @@ impl NetArgs {
             Some("plain") => s.planner.robust = false,
             Some(other) => return Err(bad(format!("--acceptance: `{other}`: expected robust or plain"))),
         }
+        // A planner that refuses the scenario refuses it here, before any agent starts.
+        umbra::plan::build(&s).map_err(|e| bad(e.to_string()))?;
         let scale = self.time_scale.unwrap_or(1.0);
         if !(scale.is_finite() && scale > 0.0 && scale <= 1e4) {
             return Err(bad(format!("--time-scale: a number in (0, 10000], got {scale}")));
