@@ -2,8 +2,9 @@
 //!
 //! The binary is thin: it parses arguments, reads and writes files, and calls the
 //! `umbra` library. Exit codes: 0 success, 2 bad input (arguments, scenario, trajectory
-//! files), 3 `umbra check` proved the scenario infeasible, 1 anything else (for example a
-//! disk that cannot be written).
+//! files), 3 `umbra check` proved the scenario infeasible, 4 a `--strict` run or evaluation
+//! broke a constraint (its outputs are written), 1 anything else (for example a disk that
+//! cannot be written).
 
 /// `outln!` that ends the process quietly (exit 0) when stdout is a closed pipe
 /// (`umbra check … | head -1`), as a Unix filter should, instead of panicking.
@@ -21,6 +22,7 @@ mod input;
 mod output;
 mod progress;
 mod report;
+mod strict;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -122,6 +124,15 @@ enum Command {
         /// Print metrics.json (with the listed violations) instead of the summary.
         #[arg(long)]
         json: bool,
+        /// Exit with status 4 when any constraint is broken, at slots or between them
+        /// (after printing the figures).
+        #[arg(long)]
+        strict: bool,
+        /// How far each recorded position may be from the one flown, m: a step is a move of
+        /// (13) within twice this, step 0 the start within it (0.01 covers coordinates rounded
+        /// to centimetres).
+        #[arg(long, value_name = "M", default_value_t = umbra::evaluate::DEFAULT_POSITION_TOLERANCE_M, allow_negative_numbers = true)]
+        tolerance_m: f64,
     },
 }
 
@@ -143,13 +154,21 @@ fn main() -> ExitCode {
         Command::Agent { scenario, agent } => commands::team::agent(scenario.as_deref(), &agent),
         Command::Team { scenario, team } => commands::team::team(&scenario, &team),
         Command::Check { scenario } => commands::check::check(&scenario),
-        Command::Evaluate { scenario, trajectory, json } => commands::check::evaluate(&scenario, &trajectory, json),
+        Command::Evaluate { scenario, trajectory, json, strict, tolerance_m } => commands::check::evaluate(
+            &scenario,
+            &trajectory,
+            &commands::check::EvaluateArgs { json, strict, tolerance_m },
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) if err.downcast_ref::<commands::check::ProvenInfeasible>().is_some() => {
             eprintln!("{err}");
             ExitCode::from(3)
+        }
+        Err(err) if err.downcast_ref::<strict::ConstraintsViolated>().is_some() => {
+            eprintln!("{err}");
+            ExitCode::from(4)
         }
         Err(err) => {
             eprintln!("error: {err:#}");

@@ -67,6 +67,15 @@ impl Staged {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
+        // The nearest existing ancestor must be a directory: a file there makes the path unusable.
+        if let Some(file) = parent.ancestors().find(|a| !a.as_os_str().is_empty() && a.exists()).filter(|a| !a.is_dir())
+        {
+            return Err(crate::input::bad(format!(
+                "--out {}: {} exists and is not a directory, so nothing can be written below it",
+                target.display(),
+                file.display()
+            )));
+        }
         let created =
             parent.ancestors().take_while(|a| !a.as_os_str().is_empty() && !a.exists()).last().map(Path::to_path_buf);
         fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;

@@ -636,3 +636,277 @@ mod world {
         assert!(!text.contains("outage") && !text.contains("obstacle"), "{text}");
     }
 }
+
+/// Exit codes and tolerances for scripts: `--strict` (exit 4), `evaluate --tolerance-m`, an
+/// unusable `--out`, and trajectories beyond the scenario's limits.
+mod scripts {
+    use super::*;
+
+    fn metrics(dir: &Path) -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(dir.join("metrics.json")).unwrap()).unwrap()
+    }
+
+    /// `umbra run` of `scenario` with `args`, into `out`.
+    fn run(scenario: &str, args: &[&str], out: &Path) -> Output {
+        let s = repo(scenario);
+        umbra(&[&["run", s.to_str().unwrap()], args, &["--out", out.to_str().unwrap()]].concat())
+    }
+
+    /// A trajectory.csv with every x_m, y_m and z_m rounded to centimetres (2 decimals).
+    fn rounded(csv: &str) -> String {
+        let mut out = String::new();
+        for (k, line) in csv.lines().enumerate() {
+            let cells: Vec<String> =
+                line.split(',')
+                    .enumerate()
+                    .map(|(c, v)| {
+                        if k > 0 && (3..=5).contains(&c) {
+                            format!("{:.2}", v.parse::<f64>().unwrap())
+                        } else {
+                            v.into()
+                        }
+                    })
+                    .collect();
+            out += &cells.join(",");
+            out.push('\n');
+        }
+        out
+    }
+
+    #[test]
+    fn strict_runs_exit_4_after_writing_their_outputs() {
+        let dir = tempfile::tempdir().unwrap();
+        // `random` flies random moves: on Case 1 in one interval it loses node1 at some steps.
+        let (plain, strict) = (dir.path().join("plain"), dir.path().join("strict"));
+        let args = ["--planner", "random", "--set", "mission.intervals=1"];
+        let o = run("scenarios/paper/case1.toml", &args, &plain);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let o = run("scenarios/paper/case1.toml", &[&args[..], &["--strict"]].concat(), &strict);
+        assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+        // The outputs are written as usual, and the same as without --strict.
+        for f in ["trajectory.csv", "metrics.json", "intervals.csv", "scenario.toml"] {
+            assert_eq!(std::fs::read(plain.join(f)).unwrap(), std::fs::read(strict.join(f)).unwrap(), "{f}");
+        }
+        let m = metrics(&strict);
+        let counts = &m["violations"];
+        let eaves = counts["eavesdropping"].as_u64().unwrap();
+        assert!(eaves > 0, "{m}");
+        let err = stderr(&o);
+        assert!(err.contains(&format!("umbra run --strict: constraints violated ({eaves} steps break (10)")), "{err}");
+        assert!(err.trim_end().ends_with("exit status 4"), "{err}");
+        // A healthy run exits 0 with --strict: rrt on Case 1 breaks nothing, at slots or between.
+        let ok = dir.path().join("ok");
+        let o = run("scenarios/paper/case1.toml", &["--set", "mission.intervals=2", "--strict"], &ok);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(metrics(&ok)["violations"]["eavesdropping"], 0);
+    }
+
+    #[test]
+    fn evaluate_tolerates_centimetre_rounding_with_tolerance_m_and_strict_exits_4() {
+        let dir = tempfile::tempdir().unwrap();
+        let c5 = repo("scenarios/paper/case5.toml");
+        let out = dir.path().join("run");
+        let o =
+            run("scenarios/paper/case5.toml", &["--set", "mission.intervals=2", "--set", "planner.samples=500"], &out);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let exact = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        let file = dir.path().join("rounded.csv");
+        std::fs::write(&file, rounded(&exact)).unwrap();
+        let evaluate = |extra: &[&str]| {
+            umbra(&[&["evaluate", c5.to_str().unwrap(), file.to_str().unwrap(), "--json"], extra].concat())
+        };
+        let dynamics = |o: &Output| -> serde_json::Value {
+            let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            ev["violations"].clone()
+        };
+        // At the default 10⁻⁶ m, rounding breaks (13) at most of the 3 · 30 steps.
+        let o = evaluate(&[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let at_default = dynamics(&o)["dynamics"].as_u64().unwrap();
+        assert!(at_default > 45, "{at_default}");
+        let o = evaluate(&["--strict"]);
+        assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+        assert!(stderr(&o).contains(&format!("{at_default} UAV-steps are not moves of (13)")), "{}", stderr(&o));
+        assert!(!o.stdout.is_empty(), "the figures are printed before exit 4");
+        // Each rounded position is within 0.005·√3 = 0.0087 m of the flown one: 0.01 m covers
+        // every step (within 2 × 0.01 m) and the start.
+        let o = evaluate(&["--tolerance-m", "0.01", "--strict"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let counts = dynamics(&o);
+        assert_eq!((counts["dynamics"].as_u64(), counts["start"].as_u64()), (Some(0), Some(0)), "{counts}");
+        // 5 cm off at step 5 of uav2 breaks the steps into and out of it, and no other:
+        // 0.05 − 0.0173 > 0.02 there, 0.0173 ≤ 0.02 elsewhere.
+        let row = rounded(&exact).lines().position(|l| l.starts_with("5,5,uav2,")).unwrap();
+        let moved: Vec<String> = rounded(&exact)
+            .lines()
+            .enumerate()
+            .map(|(k, l)| {
+                if k != row {
+                    return l.to_string();
+                }
+                let mut c: Vec<String> = l.split(',').map(str::to_string).collect();
+                c[3] = format!("{:.2}", c[3].parse::<f64>().unwrap() + 0.05);
+                c.join(",")
+            })
+            .collect();
+        std::fs::write(&file, moved.join("\n") + "\n").unwrap();
+        let o = evaluate(&["--tolerance-m", "0.01"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(ev["violations"]["dynamics"], 2, "{}", ev["violations"]);
+        let listed: Vec<(u64, &str)> = ev["violation_list"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|v| v["constraint"] == "dynamics")
+            .map(|v| (v["step"].as_u64().unwrap(), v["uav"].as_str().unwrap()))
+            .collect();
+        assert_eq!(listed, [(5, "uav2"), (6, "uav2")]);
+        // A tolerance that is not a length is bad input.
+        for bad in ["-1", "nan", "inf"] {
+            let o = evaluate(&["--tolerance-m", bad]);
+            assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+            assert!(stderr(&o).contains("--tolerance-m"), "{}", stderr(&o));
+        }
+    }
+
+    #[test]
+    fn out_below_a_regular_file_exits_2_naming_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("afile");
+        std::fs::write(&file, "keep").unwrap();
+        for below in [file.join("sub"), file.join("sub/deeper")] {
+            let o = run("scenarios/paper/case1.toml", &["--set", "mission.intervals=1"], &below);
+            assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+            let want = format!("--out {}: {} exists and is not a directory", below.display(), file.display());
+            assert!(stderr(&o).contains(&want), "{}", stderr(&o));
+        }
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "nothing else created");
+    }
+
+    #[test]
+    fn evaluate_refuses_coordinates_beyond_the_limits_naming_file_and_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let c1 = repo("scenarios/paper/case1.toml");
+        let out = dir.path().join("run");
+        let o = run("scenarios/paper/case1.toml", &["--set", "mission.intervals=1"], &out);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let good = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        // Line 5 holds step 3 (line 1 is the header, one UAV).
+        let set = |col: usize, value: &str| -> String {
+            let mut lines: Vec<String> = good.lines().map(str::to_string).collect();
+            let mut c: Vec<String> = lines[4].split(',').map(str::to_string).collect();
+            assert_eq!(c[0], "3");
+            c[col] = value.to_string();
+            lines[4] = c.join(",");
+            lines.join("\n") + "\n"
+        };
+        let file = dir.path().join("t.csv");
+        for (col, value, name) in [(3, "1e308", "x_m"), (5, "-2e9", "z_m"), (6, "1e7", "heading_rad")] {
+            std::fs::write(&file, set(col, value)).unwrap();
+            let o = umbra(&["evaluate", c1.to_str().unwrap(), file.to_str().unwrap()]);
+            assert_eq!(o.status.code(), Some(2), "{value}: {}", stderr(&o));
+            let err = stderr(&o);
+            assert!(
+                err.contains("t.csv") && err.contains("line 5") && err.contains(&format!("column `{name}`")),
+                "{err}"
+            );
+            assert!(o.stdout.is_empty(), "{value}: nothing printed");
+        }
+        // At the limit itself (10⁹ m) every figure is a finite number.
+        std::fs::write(&file, set(3, "1e9")).unwrap();
+        let o = umbra(&["evaluate", c1.to_str().unwrap(), file.to_str().unwrap(), "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let ev: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for k in
+            ["eavesdropping_ratio", "mean_disguise", "objective", "min_snr_margin_db", "min_mean_distance_margin_m"]
+        {
+            assert!(ev[k].as_f64().is_some_and(f64::is_finite), "{k}: {}", ev[k]);
+        }
+        assert_eq!(ev["violations"]["dynamics"], 2, "the jump out to 10⁹ m and back");
+    }
+}
+
+/// Values that are valid but implausible warn, naming file, key, line and the likely unit
+/// mistake; a wind that cannot be flown is refused.
+mod implausible {
+    use super::*;
+
+    #[test]
+    fn unit_mistakes_warn_with_file_key_and_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("units.toml");
+        let text = case(1).replacen("turn_rate_rps = 1.0", "turn_rate_rps = 57.3", 1).replacen(
+            "slot_s = 1.0 ",
+            "slot_s = 1000.0 ",
+            1,
+        ) + "velocity_mps = [1000.0, 0.0]\n";
+        std::fs::write(&file, text).unwrap();
+        let o = umbra(&["check", file.to_str().unwrap()]);
+        assert!(o.status.code() == Some(0) || o.status.code() == Some(3), "{}", stderr(&o));
+        let err = stderr(&o);
+        let f = file.display();
+        for want in [
+            format!(
+                "warning: {f}: line 9: key `mission.slot_s`: 1000 s is above the plausible 0.01–60 s for a slot's length: milliseconds mistaken for seconds? (1000 ms is 1 s)"
+            ),
+            format!(
+                "warning: {f}: line 44: key `uav[0].turn_rate_rps`: 57.3 rad/s is above the plausible 0.01–3.1416 rad/s for a UAV's turn rate: degrees mistaken for radians? (57.3 °/s is 1.0001 rad/s)"
+            ),
+            format!(
+                "warning: {f}: line 51: key `node[0].velocity_mps`: 1000 m/s is above the plausible 0–70 m/s for a ground node's speed: km/h mistaken for m/s? (1000 km/h is 277.7778 m/s)"
+            ),
+        ] {
+            assert!(err.contains(&want), "lacks {want}\n{err}");
+        }
+        assert_eq!(err.matches("warning:").count(), 3, "{err}");
+        // The same warnings through --set, naming the key (no file line for a flag).
+        let o = umbra(&[
+            "run",
+            repo("scenarios/paper/case1.toml").to_str().unwrap(),
+            "--set",
+            "uav[0].turn_rate_rps=57.3",
+            "--set",
+            "mission.intervals=1",
+            "--out",
+            dir.path().join("o").to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stderr(&o).contains("warning: key `uav[0].turn_rate_rps`: 57.3 rad/s is above"), "{}", stderr(&o));
+    }
+
+    #[test]
+    fn wind_at_or_above_airspeed_under_flight_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let c5 = repo("scenarios/paper/case5.toml");
+        // Case 5's slowest UAV is uav3 at 20 m/s: 20 is refused, 1000 too.
+        for wind in ["1000", "20"] {
+            let o = umbra(&[
+                "run",
+                c5.to_str().unwrap(),
+                "--execution",
+                "flight",
+                "--wind-mps",
+                wind,
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert_eq!(o.status.code(), Some(2), "{wind}: {}", stderr(&o));
+            let want = format!(
+                "key `execution.wind_mps`: a mean wind of {wind} m/s is at or above the slowest UAV's airspeed (`uav3`, uav[2].speed_mps = 20 m/s)"
+            );
+            assert!(stderr(&o).contains(&want), "{wind}: {}", stderr(&o));
+            assert!(!out.exists());
+        }
+        // In the file, with its line; 12/20 = 0.6 of airspeed would only warn.
+        let file = dir.path().join("windy.toml");
+        let text = case(5) + "\n[execution]\nkind = \"flight\"\nwind_mps = 25.0\n";
+        let line = text.lines().position(|l| l.starts_with("wind_mps")).unwrap() + 1;
+        std::fs::write(&file, &text).unwrap();
+        let o = umbra(&["check", file.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(&format!("windy.toml: line {line}: key `execution.wind_mps`")), "{}", stderr(&o));
+    }
+}

@@ -47,7 +47,7 @@ pub struct Evaluation {
     pub nodes: Vec<NodeEvaluation>,
     /// Whether every step is a move of (13).
     pub dynamics: DynamicsCheck,
-    /// Whether step 0 is the scenario's start state (within 10⁻⁶ m and 10⁻⁹ rad) for every UAV.
+    /// Whether step 0 is the scenario's start state (within the position tolerance, 10⁻⁶ m by default, and 10⁻⁹ rad) for every UAV.
     pub start_matches: bool,
     /// How many times each constraint broke (steps for (10) and (11), (interval, UAV, node)
     /// triples for (12), UAV-steps for (13), UAVs for the start).
@@ -142,9 +142,10 @@ pub struct DynamicsCheck {
     pub violations: usize,
 }
 
-/// Tolerances of [`DynamicsCheck`] and of the start check: far above rounding, far below any
-/// real deviation.
-const POSITION_TOLERANCE_M: f64 = 1e-6;
+/// The default position tolerance of [`evaluate_with_tolerance`], m: far above rounding, far
+/// below any real deviation.
+pub const DEFAULT_POSITION_TOLERANCE_M: f64 = 1e-6;
+/// The heading tolerance of [`DynamicsCheck`] and of the start check, rad.
 const TURN_TOLERANCE_RAD: f64 = 1e-9;
 
 /// A trajectory (or fine track) that does not fit the scenario.
@@ -191,12 +192,27 @@ pub enum EvaluateError {
 /// meets (10) when every node's exact P(F_j < C) is at most ε, and [`Evaluation::outage`] holds
 /// the probabilities and the decoded fraction of seeded fading draws.
 pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluation, EvaluateError> {
+    evaluate_with_tolerance(scenario, trajectory, DEFAULT_POSITION_TOLERANCE_M)
+}
+
+/// [`evaluate`] with `tolerance_m`, how far each recorded position may lie from the one flown
+/// (for example 0.005·√3 = 0.0087 m for coordinates rounded to centimetres, so 0.01 covers
+/// them): step 0 is the start when it lies within `tolerance_m` of it, and a step is a move of
+/// (13) when its displacement is within 2·`tolerance_m` of one (both of its ends may be off by
+/// `tolerance_m`; (13)'s displacement does not depend on the position). Headings are checked to
+/// 10⁻⁹ rad whatever `tolerance_m` is. A `tolerance_m` that is negative or not finite counts as 0.
+pub fn evaluate_with_tolerance(
+    scenario: &Scenario,
+    trajectory: &Trajectory,
+    tolerance_m: f64,
+) -> Result<Evaluation, EvaluateError> {
+    let tolerance_m = if tolerance_m.is_finite() { tolerance_m.max(0.0) } else { 0.0 };
     check_shape(scenario, trajectory)?;
     let model = Model::new(scenario);
     let states = &trajectory.states;
     let mut t = tally(scenario, &model, 1, |i, k| states[i][k].position_m);
-    let start_matches = check_start(scenario, trajectory, &mut t);
-    let dynamics = check_dynamics(&model, trajectory, &mut t);
+    let start_matches = check_start(scenario, trajectory, tolerance_m, &mut t);
+    let dynamics = check_dynamics(&model, trajectory, 2.0 * tolerance_m, &mut t);
     let outage = scenario.eavesdropping.criterion.outage_max().map(|max| {
         let (node_decoded_fraction, decoded_fraction) = decoded(scenario, &model, trajectory);
         OutageEvaluation {
@@ -335,13 +351,13 @@ pub(crate) fn check_shape(scenario: &Scenario, trajectory: &Trajectory) -> Resul
 }
 
 /// Whether step 0 is the scenario's start for every UAV; lists the ones that are not.
-fn check_start(scenario: &Scenario, trajectory: &Trajectory, t: &mut Tally) -> bool {
+fn check_start(scenario: &Scenario, trajectory: &Trajectory, tolerance_m: f64, t: &mut Tally) -> bool {
     let mut ok = true;
     for (uav, (u, states)) in scenario.uavs.iter().zip(&trajectory.states).enumerate() {
         let s = &states[0];
         let position_error_m = distance(&s.position_m, &u.start.position_m);
         let heading_error_rad = wrap_angle(s.heading_rad - u.start.heading_rad).abs();
-        if position_error_m > POSITION_TOLERANCE_M || heading_error_rad > TURN_TOLERANCE_RAD {
+        if position_error_m > tolerance_m || heading_error_rad > TURN_TOLERANCE_RAD {
             ok = false;
             t.add(Violation::Start { uav, position_error_m, heading_error_rad });
         }
@@ -349,8 +365,9 @@ fn check_start(scenario: &Scenario, trajectory: &Trajectory, t: &mut Tally) -> b
     ok
 }
 
-/// Compares every recorded step with the moves (13) allows.
-fn check_dynamics(model: &Model, trajectory: &Trajectory, t: &mut Tally) -> DynamicsCheck {
+/// Compares every recorded step with the moves (13) allows: a step whose position is more than
+/// `tolerance_m` from every allowed one is a violation.
+fn check_dynamics(model: &Model, trajectory: &Trajectory, tolerance_m: f64, t: &mut Tally) -> DynamicsCheck {
     let mut check = DynamicsCheck { max_position_error_m: 0.0, max_turn_error_rad: 0.0, violations: 0 };
     for (uav, (kin, states)) in model.kinematics.iter().zip(&trajectory.states).enumerate() {
         for (step, w) in states.windows(2).enumerate() {
@@ -367,8 +384,11 @@ fn check_dynamics(model: &Model, trajectory: &Trajectory, t: &mut Tally) -> Dyna
                 .fold(f64::INFINITY, f64::min);
             check.max_position_error_m = check.max_position_error_m.max(position_error);
             check.max_turn_error_rad = check.max_turn_error_rad.max(turn_error);
-            let outside_band = !kin.airspace.contains(b.position_m[2]);
-            if position_error > POSITION_TOLERANCE_M || turn_error > TURN_TOLERANCE_RAD || outside_band {
+            // A recorded altitude may be off by half the step's tolerance, as its position.
+            let (z, band) = (b.position_m[2], &kin.airspace);
+            let outside_band = !band.contains(z)
+                && !(band.z_min_m - tolerance_m / 2.0..=band.z_max_m + tolerance_m / 2.0).contains(&z);
+            if position_error > tolerance_m || turn_error > TURN_TOLERANCE_RAD || outside_band {
                 check.violations += 1;
                 t.add(Violation::Dynamics {
                     step: step + 1,

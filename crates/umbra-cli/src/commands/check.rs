@@ -262,22 +262,41 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
     d.obstacles.len()
 }
 
+/// Options of `umbra evaluate`.
+pub struct EvaluateArgs {
+    /// Print metrics.json instead of the summary.
+    pub json: bool,
+    /// Exit 4 when a constraint is broken.
+    pub strict: bool,
+    /// How far each recorded position may be from the one flown, m.
+    pub tolerance_m: f64,
+}
+
 /// `umbra evaluate`: the figures of an existing trajectory and every broken constraint, as a
-/// summary or (`--json`) as metrics.json with the listed violations, on stdout.
-pub fn evaluate(scenario_path: &Path, trajectory_path: &Path, json: bool) -> Result<()> {
+/// summary or (`--json`) as metrics.json with the listed violations, on stdout; with
+/// `--strict`, [`crate::strict::ConstraintsViolated`] when any constraint is broken.
+pub fn evaluate(scenario_path: &Path, trajectory_path: &Path, args: &EvaluateArgs) -> Result<()> {
+    let tolerance_m = args.tolerance_m;
+    if !(tolerance_m.is_finite() && (0.0..=umbra::scenario::limits::MAX_EXTENT_M).contains(&tolerance_m)) {
+        return Err(bad(format!(
+            "--tolerance-m: must be a number of metres from 0 to {:e}, got {tolerance_m}",
+            umbra::scenario::limits::MAX_EXTENT_M
+        )));
+    }
     let scenario = load_scenario(scenario_path)?;
     let bytes =
         std::fs::read(trajectory_path).map_err(|e| bad(format!("{}: cannot read: {e}", trajectory_path.display())))?;
     let trajectory = files::read_trajectory_csv(&bytes, &scenario)
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
-    let eval =
-        umbra::evaluate(&scenario, &trajectory).map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
+    let eval = umbra::evaluate::evaluate_with_tolerance(&scenario, &trajectory, tolerance_m)
+        .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
     let per_slot = umbra::continuous::segment_samples_per_slot(&scenario);
     let between = umbra::continuous::evaluate_segments(&scenario, &trajectory, per_slot)
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
+    let json = args.json;
     if json {
         out!("{}", files::metrics_json(&scenario, &eval, None, Some(&between))?);
-        return Ok(());
+        return crate::strict::check(args.strict, "umbra evaluate", &scenario, &eval, Some(&between));
     }
     outln!(
         "{} · {} against {} · {} UAVs, {} nodes, {} intervals of {} slots",
@@ -297,5 +316,5 @@ pub fn evaluate(scenario_path: &Path, trajectory_path: &Path, json: bool) -> Res
         between.eavesdropping_time_ratio,
         between.min_separation_m.map_or("-".into(), |d| format!("{d:.1} m"))
     );
-    Ok(())
+    crate::strict::check(args.strict, "umbra evaluate", &scenario, &eval, Some(&between))
 }

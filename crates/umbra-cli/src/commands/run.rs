@@ -43,6 +43,10 @@ pub struct RunArgs {
     /// With `--execution mavlink`: seconds to wait for a vehicle's heartbeat or state [default 10].
     #[arg(long, value_name = "S")]
     pub mavlink_timeout_s: Option<f64>,
+    /// Exit with status 4 when the flown mission breaks any constraint, at slots or between
+    /// them (after writing the outputs as usual).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 impl RunArgs {
@@ -132,7 +136,13 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     if !exported.is_empty() {
         outln!("  wrote {}/{{{}}}", out.display(), exported.join(", "));
     }
-    Ok(())
+    crate::strict::check(
+        args.strict,
+        if path.is_none() { "umbra demo" } else { "umbra run" },
+        &scenario,
+        &eval,
+        Some(&between),
+    )
 }
 
 fn fly(

@@ -118,7 +118,27 @@ pub fn read_trajectory_csv(bytes: &[u8], scenario: &Scenario) -> Result<Trajecto
                 format!("column `t_s`: {t_s} is not step × τ = {step} × {} = {expected_t}", scenario.mission.slot_s),
             ));
         }
-        let state = UavState { position_m: [field(3)?, field(4)?, field(5)?], heading_rad: field(6)? };
+        // Within the scenario's own limits, every distance, angle and SNR computed from the
+        // states stays a finite number.
+        let within = |col: usize, max: f64| -> Result<f64> {
+            let v = field(col)?;
+            if v.abs() <= max {
+                Ok(v)
+            } else {
+                Err(bad(
+                    line,
+                    format!(
+                        "column `{}`: {v:e} is beyond ±{max:e}, the range within which Umbra's distances and SNRs stay finite",
+                        TRAJECTORY_HEADER[col]
+                    ),
+                ))
+            }
+        };
+        let extent = crate::scenario::limits::MAX_EXTENT_M;
+        let state = UavState {
+            position_m: [within(3, extent)?, within(4, extent)?, within(5, extent)?],
+            heading_rad: within(6, crate::scenario::limits::MAX_HEADING_RAD)?,
+        };
         let cell = &mut cells[step * n + i];
         if cell.is_some() {
             return Err(bad(line, format!("`{}` at step {step} appears twice", at(2))));

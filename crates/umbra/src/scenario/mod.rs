@@ -7,6 +7,7 @@
 mod overrides;
 mod parse;
 mod parse_world;
+pub mod plausible;
 mod world;
 
 pub use world::{Criterion, NodeTracks};
@@ -427,6 +428,8 @@ pub mod limits {
     pub const MAX_SLOT_S: f64 = 1e6;
     /// Largest rate (speed, climb rate, wind, gusts), m/s, and turn rate, rad/s.
     pub const MAX_RATE: f64 = 1e6;
+    /// Largest magnitude of a heading, rad (a start's, or a recorded trajectory's).
+    pub const MAX_HEADING_RAD: f64 = 1e6;
     /// Largest path-loss exponent a.
     pub const MAX_PATH_LOSS_EXPONENT: f64 = 10.0;
     /// Least distance between a node and the airspace band, m.
@@ -543,10 +546,12 @@ impl Scenario {
     }
 
     /// Things that are valid but probably not meant: a heading beyond ±2π (degrees given
-    /// where radians are expected), or `[execution]` disturbances that an `ideal` execution
-    /// ignores. Each names its key.
+    /// where radians are expected), a value outside its plausible physical range
+    /// ([`plausible::PLAUSIBLE`]: speeds, turn and climb rates, slot length, node speeds, wind
+    /// against airspeed) with the likely unit mistake, or `[execution]` disturbances that an
+    /// `ideal` execution ignores. Each names its key.
     pub fn warnings(&self) -> Vec<ScenarioError> {
-        let mut out = Vec::new();
+        let mut out = plausible::warnings(self);
         for (i, u) in self.uavs.iter().enumerate() {
             let h = u.start.heading_rad;
             if h.abs() > std::f64::consts::TAU {
@@ -741,7 +746,7 @@ impl Scenario {
             for (axis, v) in ["x", "y", "z"].iter().zip(u.start.position_m) {
                 at_most(&format!("{} ({axis})", key("position_m")), v, limits::MAX_EXTENT_M)?;
             }
-            at_most(&key("heading_rad"), u.start.heading_rad, 1e6)?;
+            at_most(&key("heading_rad"), u.start.heading_rad, limits::MAX_HEADING_RAD)?;
             positive(&key("speed_mps"), u.speed_mps)?;
             at_most(&key("speed_mps"), u.speed_mps, limits::MAX_RATE)?;
             positive(&key("turn_rate_rps"), u.turn_rate_rps)?;
@@ -806,6 +811,23 @@ impl Scenario {
                 return Err(ScenarioError::new(
                     key.clone(),
                     format!("duplicate name `{name}` (also used by `{first}`)"),
+                ));
+            }
+        }
+        if self.execution.kind == ExecutionKind::Flight {
+            // Into a wind w ≥ V_i the UAV's ground speed V_i − w is zero or negative: it cannot
+            // follow (13)'s plan at all, let alone at V_i.
+            let slowest = self.uavs.iter().enumerate().min_by(|a, b| a.1.speed_mps.total_cmp(&b.1.speed_mps));
+            if let Some((i, u)) = slowest.filter(|(_, u)| self.execution.wind_mps >= u.speed_mps) {
+                return Err(ScenarioError::new(
+                    "execution.wind_mps",
+                    format!(
+                        "a mean wind of {} m/s is at or above the slowest UAV's airspeed (`{}`, uav[{i}].speed_mps = {} m/s): \
+                         flown into the wind it stands still or drifts backwards, so no plan can be flown",
+                        short(self.execution.wind_mps),
+                        u.name,
+                        u.speed_mps
+                    ),
                 ));
             }
         }
