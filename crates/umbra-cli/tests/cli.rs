@@ -676,9 +676,12 @@ mod scripts {
     #[test]
     fn strict_runs_exit_4_after_writing_their_outputs() {
         let dir = tempfile::tempdir().unwrap();
-        // `random` flies random moves: on Case 1 in one interval it loses node1 at some steps.
+        // C = 30 dB cannot be met on Case 1: the UAV flies at least 200 m above node1, where the
+        // mean SNR is at most 20 + 80 − 40 − 20·log10(200) = 13.98 dB. So every one of the 15
+        // steps breaks (10), and every one of the 15 · 20 instants between slots (h = 0.05 s)
+        // breaks (4).
         let (plain, strict) = (dir.path().join("plain"), dir.path().join("strict"));
-        let args = ["--planner", "random", "--set", "mission.intervals=1"];
+        let args = ["--set", "mission.intervals=1", "--set", "eavesdropping.threshold_db=30"];
         let o = run("scenarios/paper/case1.toml", &args, &plain);
         assert!(o.status.success(), "{}", stderr(&o));
         let o = run("scenarios/paper/case1.toml", &[&args[..], &["--strict"]].concat(), &strict);
@@ -687,12 +690,17 @@ mod scripts {
         for f in ["trajectory.csv", "metrics.json", "intervals.csv", "scenario.toml"] {
             assert_eq!(std::fs::read(plain.join(f)).unwrap(), std::fs::read(strict.join(f)).unwrap(), "{f}");
         }
+        assert!(String::from_utf8_lossy(&o.stdout).contains("wrote "), "the summary is printed");
         let m = metrics(&strict);
-        let counts = &m["violations"];
-        let eaves = counts["eavesdropping"].as_u64().unwrap();
-        assert!(eaves > 0, "{m}");
+        assert_eq!(m["violations"]["eavesdropping"], 15, "{m}");
+        assert_eq!(m["continuous"]["violations"]["eavesdropping"], 300, "{m}");
         let err = stderr(&o);
-        assert!(err.contains(&format!("umbra run --strict: constraints violated ({eaves} steps break (10)")), "{err}");
+        assert!(
+            err.contains(
+                "umbra run --strict: constraints violated (15 steps break (10); 300 instants between slots break (4)"
+            ),
+            "{err}"
+        );
         assert!(err.trim_end().ends_with("exit status 4"), "{err}");
         // A healthy run exits 0 with --strict: rrt on Case 1 breaks nothing, at slots or between.
         let ok = dir.path().join("ok");
@@ -701,14 +709,47 @@ mod scripts {
         assert_eq!(metrics(&ok)["violations"]["eavesdropping"], 0);
     }
 
+    /// `umbra team --strict` shares the check: Case 1 at C = 30 dB, one agent, one interval.
+    #[test]
+    fn strict_team_exits_4_after_writing_its_outputs() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("team");
+        let c1 = repo("scenarios/paper/case1.toml");
+        let o = umbra(&[
+            "team",
+            c1.to_str().unwrap(),
+            "--set",
+            "mission.intervals=1",
+            "--set",
+            "eavesdropping.threshold_db=30",
+            "--time-scale",
+            "50",
+            "--ground-station",
+            "none",
+            "--strict",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+        assert_eq!(metrics(&out)["violations"]["eavesdropping"], 15);
+        assert!(
+            stderr(&o).contains(
+                "umbra team --strict: constraints violated (15 steps break (10); 300 instants between slots break (4)"
+            ),
+            "{}",
+            stderr(&o)
+        );
+    }
+
     #[test]
     fn evaluate_tolerates_centimetre_rounding_with_tolerance_m_and_strict_exits_4() {
         let dir = tempfile::tempdir().unwrap();
-        let c5 = repo("scenarios/paper/case5.toml");
         let out = dir.path().join("run");
         let o =
             run("scenarios/paper/case5.toml", &["--set", "mission.intervals=2", "--set", "planner.samples=500"], &out);
         assert!(o.status.success(), "{}", stderr(&o));
+        // The scenario as flown (2 intervals), as the run wrote it.
+        let c5 = out.join("scenario.toml");
         let exact = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         let file = dir.path().join("rounded.csv");
         std::fs::write(&file, rounded(&exact)).unwrap();
@@ -788,10 +829,10 @@ mod scripts {
     #[test]
     fn evaluate_refuses_coordinates_beyond_the_limits_naming_file_and_line() {
         let dir = tempfile::tempdir().unwrap();
-        let c1 = repo("scenarios/paper/case1.toml");
         let out = dir.path().join("run");
         let o = run("scenarios/paper/case1.toml", &["--set", "mission.intervals=1"], &out);
         assert!(o.status.success(), "{}", stderr(&o));
+        let c1 = out.join("scenario.toml");
         let good = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         // Line 5 holds step 3 (line 1 is the header, one UAV).
         let set = |col: usize, value: &str| -> String {

@@ -168,6 +168,10 @@ pub struct TeamArgs {
     pub key: Option<PathBuf>,
     #[command(flatten)]
     pub net: NetArgs,
+    /// Exit with status 4 when the merged mission breaks any constraint, at slots or between
+    /// them (after writing the outputs as usual).
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// `umbra team SCENARIO`.
@@ -266,7 +270,8 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         "  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, team.csv, resources.csv, scenario.toml, team.toml, agents/}}",
         out.display()
     );
-    Ok(())
+    let between = umbra::continuous::evaluate_record(&scenario, &merged.record)?;
+    crate::strict::check(args.strict, "umbra team", &scenario, &eval, Some(&between))
 }
 
 /// Removes the staging directories of earlier runs into `out` whose launcher was killed
