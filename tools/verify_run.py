@@ -203,7 +203,9 @@ def recompute(sc, rows):
             exy = math.hypot(x1 - (x0 + V * math.cos(h0)), y1 - (y0 + V * math.sin(h0)))
             ez = min(abs((z1 - z0) - w) for w in (-W, 0.0, W))
             eh = min(abs(wrap(h1 - h0 - du)) for du in (-U, 0.0, U))
-            if math.hypot(exy, ez) > 1e-6 or eh > 1e-9 or not (zmin <= z1 <= zmax):
+            # Each recorded position may be off by the evaluator's default tolerance of 1e-6 m,
+            # so a step by twice that, and an altitude by half the step's (docs/model.md).
+            if math.hypot(exy, ez) > 2e-6 or eh > 1e-9 or not (zmin - 1e-6 <= z1 <= zmax + 1e-6):
                 dyn_viol += 1
 
     out.update(
