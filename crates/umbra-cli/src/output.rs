@@ -38,6 +38,20 @@ fn replaceable(dir: &Path) -> Result<bool> {
     Ok(entries.next().is_none())
 }
 
+/// A bad-input error when the nearest existing ancestor of `--out target` is not a directory
+/// (`--out afile/sub` with `afile` a regular file): nothing can be written below it.
+pub fn refuse_file_ancestor(target: &Path) -> Result<()> {
+    let parent = target.parent().unwrap_or(Path::new(""));
+    if let Some(file) = parent.ancestors().find(|a| !a.as_os_str().is_empty() && a.exists()).filter(|a| !a.is_dir()) {
+        return Err(crate::input::bad(format!(
+            "--out {}: {} exists and is not a directory, so nothing can be written below it",
+            target.display(),
+            file.display()
+        )));
+    }
+    Ok(())
+}
+
 /// A staging directory that becomes `target` on [`Staged::commit`] and vanishes otherwise.
 pub struct Staged {
     target: PathBuf,
@@ -67,15 +81,7 @@ impl Staged {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        // The nearest existing ancestor must be a directory: a file there makes the path unusable.
-        if let Some(file) = parent.ancestors().find(|a| !a.as_os_str().is_empty() && a.exists()).filter(|a| !a.is_dir())
-        {
-            return Err(crate::input::bad(format!(
-                "--out {}: {} exists and is not a directory, so nothing can be written below it",
-                target.display(),
-                file.display()
-            )));
-        }
+        refuse_file_ancestor(target)?;
         let created =
             parent.ancestors().take_while(|a| !a.as_os_str().is_empty() && !a.exists()).last().map(Path::to_path_buf);
         fs::create_dir_all(&parent).with_context(|| format!("cannot create {}", parent.display()))?;

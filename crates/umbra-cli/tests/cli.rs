@@ -822,6 +822,16 @@ mod scripts {
             let want = format!("--out {}: {} exists and is not a directory", below.display(), file.display());
             assert!(stderr(&o).contains(&want), "{}", stderr(&o));
         }
+        // `generate --out` writes a file: the same below a file.
+        let below = file.join("sub.toml");
+        let c1 = repo("scenarios/paper/case1.toml");
+        let o = umbra(&["generate", "--base", c1.to_str().unwrap(), "--out", below.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(&format!(
+            "--out {}: {} exists and is not a directory",
+            below.display(),
+            file.display()
+        )));
         assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "nothing else created");
     }

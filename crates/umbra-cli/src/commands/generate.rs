@@ -59,6 +59,7 @@ pub fn generate(args: &GenerateArgs, command_line: &str) -> Result<()> {
     match &args.out {
         None => out!("{text}"),
         Some(path) => {
+            crate::output::refuse_file_ancestor(path)?;
             let tmp = path.with_extension("toml.umbra-tmp");
             std::fs::write(&tmp, &text).with_context(|| format!("cannot write {}", tmp.display()))?;
             std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
