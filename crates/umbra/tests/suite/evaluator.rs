@@ -96,3 +96,39 @@ fn wrong_shapes_are_errors_not_panics() {
     let err = evaluate(&s, &short).unwrap_err();
     assert!(err.to_string().contains("uav1"), "{err}");
 }
+
+/// The position tolerance X: step 0 is the start within X, a step a move of (13) within 2·X
+/// (both of its ends may be off by X). On the flyover of [`one_uav_flyover_by_hand`]:
+#[test]
+fn position_tolerance_by_hand() {
+    use umbra::evaluate::evaluate_with_tolerance;
+    let mut s = case(umbra::scenarios::CASE1, 1, 10);
+    s.mission.slots = 2;
+    s.uavs[0].speed_mps = 300.0;
+    s.uavs[0].start = st(-300.0, 0.0, 400.0, 0.0);
+    let flown = |dx: [f64; 3], middle_dx: f64| Trajectory {
+        states: vec![vec![
+            st(-300.0 + dx[0], dx[1], 400.0 + dx[2], 0.0),
+            st(dx[0] + middle_dx, dx[1], 400.0 + dx[2], 0.0),
+            st(300.0 + dx[0], dx[1], 400.0 + dx[2], 0.0),
+        ]],
+    };
+    // Every state 5 mm off (3-4-5): the start is 0.005 m away, every step exact.
+    let shifted = flown([0.003, 0.004, 0.0], 0.0);
+    for (x, start_ok) in [(0.0051, true), (0.0049, false), (evaluate::DEFAULT_POSITION_TOLERANCE_M, false)] {
+        let e = evaluate_with_tolerance(&s, &shifted, x).unwrap();
+        assert_eq!((e.start_matches, e.violation_counts.start), (start_ok, usize::from(!start_ok)), "X = {x}");
+        assert_eq!(e.dynamics.violations, 0, "X = {x}");
+    }
+    // The middle state 15 mm off along x: both steps are 0.015 m from (13)'s move, within
+    // 2 · 0.008 = 0.016 but not 2 · 0.007 = 0.014; a negative X counts as 0.
+    let bumped = flown([0.0; 3], 0.015);
+    for (x, violations) in [(0.008, 0), (0.007, 2), (-1.0, 2)] {
+        let e = evaluate_with_tolerance(&s, &bumped, x).unwrap();
+        assert_eq!(e.dynamics.violations, violations, "X = {x}");
+        assert!((e.dynamics.max_position_error_m - 0.015).abs() < 1e-9, "{}", e.dynamics.max_position_error_m);
+        assert!(e.start_matches);
+    }
+    // evaluate() is evaluate_with_tolerance at 10⁻⁶ m.
+    assert_eq!(evaluate(&s, &bumped).unwrap(), evaluate_with_tolerance(&s, &bumped, 1e-6).unwrap());
+}
