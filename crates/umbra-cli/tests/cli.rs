@@ -6,6 +6,9 @@
 //!   byte-identical across repeats and thread counts.
 //! - `experiments`: compare, sweep and reproduce, `--set` overrides, and `bench`'s frontier
 //!   (equal to compare's rows).
+//! - `scripts`: `--strict` (exit 4 after the outputs), `evaluate --tolerance-m` on a run rounded
+//!   to centimetres, `--out` below a regular file (exit 2), trajectories beyond the limits.
+//! - `implausible`: unit mistakes warned with file, key and line; wind at airspeed refused.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
