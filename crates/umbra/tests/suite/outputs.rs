@@ -141,7 +141,9 @@ proptest! {
         if flight {
             s.execution.kind = ExecutionKind::Flight;
             s.execution.fine_step_s = s.mission.slot_s / 4.0;
-            s.execution.wind_mps = 3.0;
+            // Below the slowest airspeed, which a flight mission requires.
+            let slowest = s.uavs.iter().map(|u| u.speed_mps).fold(f64::INFINITY, f64::min);
+            s.execution.wind_mps = 3.0_f64.min(0.5 * slowest);
             s.execution.gust_mps = 1.0;
             s.execution.noise_m = 0.5;
         }
