@@ -279,8 +279,11 @@ pub struct Transit {
 }
 
 /// One interval of transit for the team from `start` towards `targets`: per UAV a candidate
-/// path of L slots, and the latest time to arrival after it, s.
-pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> Transit {
+/// path of L slots, and the latest time to arrival after it, s. With `loiter_turns` (robust
+/// acceptance: the turn each UAV loiters when it misses a plan), every slot ends where the UAV
+/// can loiter that way clear of the obstacles, so that a UAV which misses the next plan and
+/// loiters from its end never enters one; without, either way.
+pub fn transit(model: &Model, start: &[UavState], targets: &Targets, loiter_turns: Option<&[Choice]>) -> Transit {
     let n = start.len();
     let slots = model.slots;
     let guidance = |i: usize| targets.guidance.get(i).and_then(Option::as_ref);
@@ -345,8 +348,12 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets) -> Transit 
                 // them all to the end of the mission (O3): a way on that is always safe.
                 let t0 = model.slot_time_s(l + 1);
                 let t1 = model.mission_end_s.max(t0);
+                let turns = match loiter_turns.and_then(|t| t.get(i)) {
+                    Some(&t) => vec![t],
+                    None => vec![Choice::Minus, Choice::Plus],
+                };
                 let safe = |s1: &UavState| {
-                    [Choice::Minus, Choice::Plus].into_iter().any(|turn| {
+                    turns.iter().copied().any(|turn| {
                         Loiter::from_state(kin, s1, turn)
                             .is_some_and(|c| c.clear_of(&model.world, c.sagitta_m(kin), t0, t1, margin))
                     })
@@ -438,7 +445,7 @@ mod tests {
         assert!(lb <= before + 1e-9, "the bound is a lower bound: {lb} vs {before}");
         let mut latest = before;
         for _ in 0..6 {
-            let Transit { paths, eta_s: after, .. } = transit(&m, &start, &targets);
+            let Transit { paths, eta_s: after, .. } = transit(&m, &start, &targets, None);
             assert!(after < latest, "{after} ≥ {latest}");
             latest = after;
             for i in 0..3 {

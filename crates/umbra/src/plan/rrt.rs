@@ -147,6 +147,12 @@ impl Rrt {
         }
     }
 
+    /// Under robust acceptance, the turn each UAV loiters when it misses the plan (the team
+    /// memory, else the initial one); `None` otherwise.
+    fn loiter_turns(&self, problem: &IntervalProblem<'_>) -> Option<Vec<Choice>> {
+        self.robust.then(|| self.fallback_turns.clone().unwrap_or_else(|| self.initial_memory(problem).turns))
+    }
+
     /// Whether UAV i, ending candidate `c`, can loiter from its end, turning `turn` (either way
     /// when `None`), clear of every obstacle to the end of the mission (O3), with the
     /// certificate's margin: from such an end some way of flying on always stays clear, so an
@@ -572,8 +578,14 @@ impl Rrt {
 
     /// [`Rrt::search`] at the model's current horizon.
     fn search_at(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, certify: bool) -> Option<IntervalPlan> {
-        // An uncertified plan among obstacles still ends where each UAV can loiter clear of them.
-        let clear = if certify { None } else { self.clear_ending(sets, None) };
+        // An uncertified plan among obstacles still ends where each UAV can loiter clear of them
+        // (the way it will be remembered, under robust acceptance).
+        let clear = if certify {
+            None
+        } else {
+            let turns = self.loiter_turns(problem);
+            self.clear_ending(sets, turns.as_deref())
+        };
         let sets = clear.as_deref().unwrap_or(sets);
         let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
@@ -604,8 +616,12 @@ impl Rrt {
         let mut chosen: Vec<Cand> = chosen.iter().zip(sets).map(|(&c, s)| s[c].clone()).collect();
         let unpolished = clear.is_some().then(|| chosen.clone());
         self.polish(&mut chosen, problem.start, &thresholds, cert_db, certify, self.polish, None);
+        let turns = if unpolished.is_some() { self.loiter_turns(problem) } else { None };
         if let Some(before) = unpolished
-            && !chosen.iter().enumerate().all(|(i, c)| self.ends_clear(i, c, None))
+            && !chosen
+                .iter()
+                .enumerate()
+                .all(|(i, c)| self.ends_clear(i, c, turns.as_ref().and_then(|t| t.get(i).copied())))
         {
             chosen = before;
         }
@@ -644,9 +660,12 @@ impl Rrt {
             self.transit = None;
         }
         let formation = self.formation.as_ref()?.1.as_ref()?;
+        // Under robust acceptance a UAV that misses the plan loiters its remembered turn.
+        let loiter_turns = self.loiter_turns(problem);
         let targets = self.transit.get_or_insert_with(|| ingress::assign(&self.model, problem.start, formation));
         let lower_bound_s = ingress::arrival_lower_bound_s(&self.model, problem.start, targets);
-        let ingress::Transit { paths, eta_s, trouble } = ingress::transit(&self.model, problem.start, targets);
+        let ingress::Transit { paths, eta_s, trouble } =
+            ingress::transit(&self.model, problem.start, targets, loiter_turns.as_deref());
         let picks: Vec<&Candidate> = paths.iter().collect();
         let status = trouble.map_or(PlanStatus::Ingress { eta_s }, PlanStatus::Infeasible);
         let mut plan = plan_of(&picks, &score(&self.model, thresholds, &picks), status);
