@@ -118,6 +118,20 @@ KNOWN_EXCEPTIONS = [
                   "flown as loitering with no guarantee (docs/team.md)",
     },
     {
+        "planner": "complete-certified", "execution": "ideal", "scenario": "*", "mode": "run",
+        "kinds": {"covered"},
+        "reason": "complete-certified keeps (10) at slot instants, as the paper states it, not between "
+                  "them: (4) can break on a segment of a certified interval (docs/planners.md, \"At every "
+                  "instant, not only at slots\")",
+    },
+    {
+        "planner": "*certified*", "execution": "flight", "scenario": "scenarios/ingress/*", "mode": "*",
+        "kinds": {"uncovered_hard"},
+        "reason": "flown with deviation_m = 0, obstacle clearance holds for the flown track only while the "
+                  "tracking error stays within margin_m: a gust can push a UAV past it (docs/model.md, "
+                  "\"Planners\" under (O1)-(O3))",
+    },
+    {
         "planner": "rrt", "execution": "*", "scenario": "*", "mode": "team",
         "kinds": {"uncovered_hard"},
         "reason": "a team before its first certified interval flies rrt's plain rule, which needs every "

@@ -706,3 +706,28 @@ fn agents_ignore_garbage_forged_unsigned_and_replayed_datagrams() {
         }
     }
 }
+
+/// Under the outage criterion a team writes outage.csv as `umbra run` does: the same bytes for
+/// the same trajectory (fault-free, so the team flies `umbra run`'s robust plans).
+#[test]
+fn a_team_under_the_outage_criterion_writes_outage_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let (team, run) = (dir.path().join("team"), dir.path().join("run"));
+    let scenario = repo("scenarios/extensions/case5-outage.toml");
+    let common = ["--set", "mission.intervals=2", "--set", "planner.robust=true"];
+    let mut a = vec!["team", scenario.as_str(), "--time-scale", "50", "--ground-station", "none"];
+    a.extend(common);
+    a.extend(["--out", team.to_str().unwrap()]);
+    let o = umbra(&a);
+    assert!(o.status.success(), "{}", text(&o));
+    let mut b = vec!["run", scenario.as_str()];
+    b.extend(common);
+    b.extend(["--out", run.to_str().unwrap()]);
+    let o = umbra(&b);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(std::fs::read(team.join("trajectory.csv")).unwrap(), std::fs::read(run.join("trajectory.csv")).unwrap());
+    let outage = std::fs::read_to_string(team.join("outage.csv")).unwrap();
+    assert!(outage.starts_with("step,t_s,node,outage_probability\n1,1,node1,"), "{outage}");
+    assert_eq!(outage.lines().count(), 1 + 2 * 15 * 3);
+    assert_eq!(outage, std::fs::read_to_string(run.join("outage.csv")).unwrap());
+}

@@ -432,7 +432,8 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
 }
 
 /// Every output file of a team run, as (name, bytes): trajectory.csv, metrics.json (the
-/// evaluator's, with `team`), intervals.csv, team.csv and scenario.toml.
+/// evaluator's, with `team`), intervals.csv, outage.csv (outage criterion only), team.csv and
+/// scenario.toml.
 pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(&'static str, Vec<u8>)>, TeamError> {
     let eval = umbra::evaluate(s, &m.record.trajectory)?;
     let between = umbra::continuous::evaluate_record(s, &m.record)?;
@@ -441,11 +442,15 @@ pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(
     let team = serde_json::to_string_pretty(&team_summary(s, m, extra))?;
     let body = metrics.trim_end().strip_suffix('}').unwrap_or(&metrics).trim_end();
     let metrics = format!("{body},\n  \"team\": {}\n}}\n", team.replace('\n', "\n  "));
-    Ok(vec![
+    let mut files = vec![
         ("trajectory.csv", umbra::format::run::trajectory_csv(s, &m.record.trajectory)?),
         ("metrics.json", metrics.into_bytes()),
         ("intervals.csv", intervals_csv(s, &eval, m)?),
-        ("team.csv", team_csv(s, m)?),
-        ("scenario.toml", s.to_toml_string().into_bytes()),
-    ])
+    ];
+    if let Some(bytes) = umbra::format::run::outage_csv(s, &eval)? {
+        files.push(("outage.csv", bytes));
+    }
+    files.push(("team.csv", team_csv(s, m)?));
+    files.push(("scenario.toml", s.to_toml_string().into_bytes()));
+    Ok(files)
 }

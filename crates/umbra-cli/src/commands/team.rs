@@ -268,8 +268,9 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     for d in summary["dead"].as_array().into_iter().flatten() {
         outln!("  {} stopped at step {}: assumed to loiter its last certified circle", d["uav"], d["from_step"]);
     }
+    let outage = if scenario.eavesdropping.criterion.outage_max().is_some() { "outage.csv, " } else { "" };
     outln!(
-        "  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, team.csv, resources.csv, scenario.toml, team.toml, agents/}}",
+        "  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, {outage}team.csv, resources.csv, scenario.toml, team.toml, agents/}}",
         out.display()
     );
     let between = umbra::continuous::evaluate_record(&scenario, &merged.record)?;
