@@ -42,6 +42,7 @@ CI. Nothing here is random: the runs are Umbra's, seeded by --seeds.
 import argparse
 import concurrent.futures
 import csv
+import fnmatch
 import json
 import math
 import os
@@ -164,7 +165,7 @@ def exception_for(planner, execution, scenario, mode, kind):
                 continue
         elif e["planner"] != planner:
             continue
-        if e["execution"] not in ("*", execution) or e["scenario"] not in ("*", scenario):
+        if e["execution"] not in ("*", execution) or not fnmatch.fnmatchcase(scenario, e["scenario"]):
             continue
         if e["mode"] not in ("*", mode) or kind not in e["kinds"]:
             continue
