@@ -348,16 +348,9 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets, loiter_turn
                 // them all to the end of the mission (O3): a way on that is always safe.
                 let t0 = model.slot_time_s(l + 1);
                 let t1 = model.mission_end_s.max(t0);
-                let turns = match loiter_turns.and_then(|t| t.get(i)) {
-                    Some(&t) => vec![t],
-                    None => vec![Choice::Minus, Choice::Plus],
-                };
-                let safe = |s1: &UavState| {
-                    turns.iter().copied().any(|turn| {
-                        Loiter::from_state(kin, s1, turn)
-                            .is_some_and(|c| c.clear_of(&model.world, c.sagitta_m(kin), t0, t1, margin))
-                    })
-                };
+                let both = [Choice::Minus, Choice::Plus];
+                let turns = loiter_turns.and_then(|t| t.get(i)).map_or(&both[..], std::slice::from_ref);
+                let safe = |s1: &UavState| Loiter::can_loiter_clear(kin, s1, turns, &model.world, t0, t1, margin);
                 let clear_now: Vec<_> = options.iter().copied().filter(|o| clear(&state, &o.2, l + 1)).collect();
                 if clear_now.is_empty() {
                     trouble.get_or_insert(Infeasibility::Obstacle { uav: i });

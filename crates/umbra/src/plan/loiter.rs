@@ -148,6 +148,24 @@ impl Loiter {
             || world.ring_clear(self.centre, self.z_m, self.radius_m - sagitta_m, self.radius_m, t0_s, t1_s, margin_m)
     }
 
+    /// Whether a UAV of `kin` at `state` can loiter, turning one of `turns`, on a circle whose
+    /// chords keep `margin_m` from every obstacle of `world` over [`t0_s`, `t1_s`] (O3): from
+    /// such a state some way of flying on stays clear.
+    pub fn can_loiter_clear(
+        kin: &Kinematics,
+        state: &UavState,
+        turns: &[Choice],
+        world: &crate::model::world::World,
+        t0_s: f64,
+        t1_s: f64,
+        margin_m: f64,
+    ) -> bool {
+        turns.iter().any(|&turn| {
+            Loiter::from_state(kin, state, turn)
+                .is_some_and(|c| c.clear_of(world, c.sagitta_m(kin), t0_s, t1_s, margin_m))
+        })
+    }
+
     /// The smallest distance between any point of this circle and any point of `other`.
     pub fn min_separation_m(&self, other: &Loiter) -> f64 {
         let gap = (self.centre[0] - other.centre[0]).hypot(self.centre[1] - other.centre[1]);

@@ -163,13 +163,9 @@ impl Rrt {
         let Some(end) = c.path.states.last() else { return true };
         let (t0, t1) = m.cert_obstacle_window_s();
         let margin = self.cert_rho() + m.obstacle_margin_m;
-        let loiters_clear = |t: Choice| {
-            Loiter::from_state(kin, end, t).is_some_and(|l| l.clear_of(&m.world, l.sagitta_m(kin), t0, t1, margin))
-        };
-        match turn {
-            Some(t) => loiters_clear(t),
-            None => loiters_clear(Choice::Minus) || loiters_clear(Choice::Plus),
-        }
+        let both = [Choice::Minus, Choice::Plus];
+        let turns = turn.as_ref().map_or(&both[..], std::slice::from_ref);
+        Loiter::can_loiter_clear(kin, end, turns, &m.world, t0, t1, margin)
     }
 
     /// `sets` with only the candidates that end clear ([`Rrt::ends_clear`], turning `turns[i]`
