@@ -2,8 +2,8 @@
 //! are written as usual.
 
 use umbra::Scenario;
-use umbra::continuous::ContinuousEvaluation;
 use umbra::evaluate::Evaluation;
+use umbra::evaluate::continuous::ContinuousEvaluation;
 
 /// The constraints a `--strict` command found broken: exit status 4.
 #[derive(Debug)]

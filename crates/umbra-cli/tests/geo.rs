@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use umbra::Scenario;
-use umbra::geo::{Frame, Geodetic, Origin};
+use umbra::model::geodetic::{Frame, Geodetic, Origin};
 
 fn umbra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 use umbra::Scenario;
-use umbra::geo::Frame;
+use umbra::model::geodetic::Frame;
 
 fn umbra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")

@@ -8,7 +8,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use std::path::PathBuf;
-use umbra::continuous::{ContinuousEvaluation, evaluate_record, evaluate_segments, segment_samples_per_slot};
+use umbra::evaluate::continuous::{ContinuousEvaluation, evaluate_record, evaluate_segments, segment_samples_per_slot};
 use umbra::format::run as files;
 use umbra::mission::{self, MissionRecord};
 use umbra::plan::{self, Planner};

@@ -12,7 +12,7 @@ use mavlink::dialects::common::{
 };
 use mavlink::{Connectable, MavConnection, MavHeader, UdpConfig, UdpMode};
 use std::time::Duration;
-use umbra::geo::{Frame, Geodetic, heading_from_yaw, yaw_from_heading};
+use umbra::model::geodetic::{Frame, Geodetic, heading_from_yaw, yaw_from_heading};
 
 /// Umbra's MAVLink system id (the conventional ground-station id).
 pub const GCS_SYSTEM_ID: u8 = 255;

@@ -436,7 +436,7 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
 /// scenario.toml.
 pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(&'static str, Vec<u8>)>, TeamError> {
     let eval = umbra::evaluate(s, &m.record.trajectory)?;
-    let between = umbra::continuous::evaluate_record(s, &m.record)?;
+    let between = umbra::evaluate::continuous::evaluate_record(s, &m.record)?;
     let metrics = umbra::format::run::metrics_json(s, &eval, Some(&m.record), Some(&between))?;
     // The evaluator's object as `umbra run` writes it, key order kept, with `team` last.
     let team = serde_json::to_string_pretty(&team_summary(s, m, extra))?;

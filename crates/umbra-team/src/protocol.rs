@@ -30,8 +30,8 @@ use mavlink::dialects::common::{
 };
 use mavlink::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message as _};
 use std::net::SocketAddr;
-use umbra::geo::yaw_from_heading;
 use umbra::model::dynamics::{Choice, UavState};
+use umbra::model::geodetic::yaw_from_heading;
 use umbra::team::BoundaryState;
 
 /// The agents' component id (`MAV_COMP_ID_ONBOARD_COMPUTER`).

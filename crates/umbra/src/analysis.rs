@@ -11,16 +11,16 @@
 //!   Σ_i w_ij ≥ (1 − ε)·C (Markov's inequality: P(F ≥ C) ≤ E\[F\]/C).
 //! - **Whether the start is certified**: whether the team could loiter from its start states
 //!   forever with (10)–(12) holding (the terminal set of planner `rrt`).
-//! - **A target formation** ([`crate::formation`]), found by a deterministic search: circles,
+//! - **A target formation** ([`crate::plan::formation`]), found by a deterministic search: circles,
 //!   one per UAV, on which the team can loiter forever, with the time each UAV needs at least
 //!   to reach its circle. Finding a certified one shows the scenario admits E = 1 once the
 //!   team gets there; not finding one is not a proof.
 
-use crate::formation::{self, Formation, FormationSearch};
 use crate::model::channel::linear_to_db;
 use crate::model::dynamics::{Choice, Control, UavState};
+use crate::model::loiter::Loiter;
 use crate::model::{Model, Point, distance};
-use crate::plan::loiter::Loiter;
+use crate::plan::formation::{self, Formation, FormationSearch};
 use crate::scenario::Scenario;
 
 /// A proof that no plan meets (10)–(12) throughout.

@@ -155,8 +155,12 @@ pub fn team(n: usize) -> Scenario {
 }
 
 /// The formation search of `umbra check` (and of `rrt`'s ingress), on `s`.
-pub fn placement_search(s: &Scenario) -> Option<crate::formation::Formation> {
-    crate::formation::search(s, s.eavesdropping.max_threshold_db(), &crate::formation::FormationSearch::default())
+pub fn placement_search(s: &Scenario) -> Option<crate::plan::formation::Formation> {
+    crate::plan::formation::search(
+        s,
+        s.eavesdropping.max_threshold_db(),
+        &crate::plan::formation::FormationSearch::default(),
+    )
 }
 
 /// Plans the first interval of `s` from its start with planner `kind` (seed 1).

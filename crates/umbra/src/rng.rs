@@ -34,7 +34,7 @@ pub enum Purpose {
     /// Headings and climbs of the random-walk planner.
     RandomWalk = 8,
     /// Which UAVs fly each plan when adoption is partial
-    /// ([`crate::experiment::adoption::fly_adopting`]).
+    /// (`experiment::adoption::fly_adopting`).
     Adoption = 9,
 }
 

@@ -7,8 +7,8 @@
 //! the `umbra-team` crate (docs/team.md).
 
 use crate::model::dynamics::{Choice, Control, UavState};
+use crate::model::loiter::Loiter;
 use crate::plan::IntervalPlan;
-use crate::plan::loiter::Loiter;
 use crate::plan::rrt::TeamMemory;
 use crate::scenario::Scenario;
 

@@ -198,7 +198,7 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
     for o in &d.obstacles {
         outln!("  INFEASIBLE: {}", o.describe(s));
     }
-    let describe = |p: &umbra::formation::Formation| {
+    let describe = |p: &umbra::plan::formation::Formation| {
         format!(
             "worst-case margins {:.2} dB (10), {:.1} m (12){}",
             p.snr_margin_db,
@@ -290,8 +290,8 @@ pub fn evaluate(scenario_path: &Path, trajectory_path: &Path, args: &EvaluateArg
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
     let eval = umbra::evaluate::evaluate_with_tolerance(&scenario, &trajectory, tolerance_m)
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
-    let per_slot = umbra::continuous::segment_samples_per_slot(&scenario);
-    let between = umbra::continuous::evaluate_segments(&scenario, &trajectory, per_slot)
+    let per_slot = umbra::evaluate::continuous::segment_samples_per_slot(&scenario);
+    let between = umbra::evaluate::continuous::evaluate_segments(&scenario, &trajectory, per_slot)
         .map_err(|e| bad(format!("{}: {e}", trajectory_path.display())))?;
     let json = args.json;
     if json {

@@ -6,7 +6,7 @@ use crate::output::Staged;
 use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
-use umbra::geo::{self, ExportFormat, GeoRun, Style};
+use umbra::format::export::{self, ExportFormat, GeoRun, Style};
 use umbra::mission::Trajectory;
 use umbra::{Evaluation, Scenario};
 
@@ -42,7 +42,7 @@ pub fn style(scenario: &Scenario) -> Style {
 /// the scenario came from.
 pub fn require_origin(scenario: &Scenario, what: &str) -> Result<()> {
     if scenario.origin.is_none() {
-        return Err(bad(format!("{what}: key `origin`: {}", geo::ExportError::NoOrigin)));
+        return Err(bad(format!("{what}: key `origin`: {}", export::ExportError::NoOrigin)));
     }
     Ok(())
 }
@@ -58,7 +58,7 @@ pub fn write(
     formats: &[ExportFormat],
 ) -> Result<Vec<String>> {
     let run = GeoRun::new(scenario, trajectory, eval).map_err(|e| bad(e.to_string()))?;
-    let files = geo::export(&run, formats, &style(scenario));
+    let files = export::export(&run, formats, &style(scenario));
     let mut names = Vec::with_capacity(files.len());
     for f in files {
         let path = format!("{prefix}{}", f.path);

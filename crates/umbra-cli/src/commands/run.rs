@@ -5,7 +5,7 @@ use crate::output::Staged;
 use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
-use umbra::continuous::{ContinuousEvaluation, TrackSource};
+use umbra::evaluate::continuous::{ContinuousEvaluation, TrackSource};
 use umbra::format::run as files;
 use umbra::scenario::ExecutionKind;
 use umbra::{Scenario, mission, plan};
@@ -107,7 +107,7 @@ pub fn run(path: Option<&Path>, args: &RunArgs) -> Result<()> {
     let (flown, threads) =
         with_threads(args.threads, "--threads", || (fly(&scenario, mavlink.as_ref()), rayon::current_num_threads()))?;
     let (record, eval) = flown?;
-    let between = umbra::continuous::evaluate_record(&scenario, &record)?;
+    let between = umbra::evaluate::continuous::evaluate_record(&scenario, &record)?;
 
     for (name, bytes) in files::run_files(&scenario, &record, &eval, &between, threads)? {
         staged.write(name, bytes)?;

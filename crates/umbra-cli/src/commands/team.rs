@@ -273,7 +273,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         "  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, {outage}team.csv, resources.csv, scenario.toml, team.toml, agents/}}",
         out.display()
     );
-    let between = umbra::continuous::evaluate_record(&scenario, &merged.record)?;
+    let between = umbra::evaluate::continuous::evaluate_record(&scenario, &merged.record)?;
     crate::strict::check(args.strict, "umbra team", &scenario, &eval, Some(&between))
 }
 

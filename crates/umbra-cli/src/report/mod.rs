@@ -6,7 +6,7 @@
 //!   view.
 //! - [`stats`]: figures of `compare`, `sweep` and `reproduce`.
 //!
-//! Every number comes from the evaluator or from [`umbra::series::Series`], which
+//! Every number comes from the evaluator or from [`umbra::evaluate::series::Series`], which
 //! recomputes the evaluator's per-step figures. Figures are written under `DIR/figures/`
 //! through [`Staged`], so a failed run leaves nothing behind.
 
@@ -24,11 +24,11 @@ use anyhow::Result;
 use html::{Page, esc};
 use plot::{Legended, Rendered, hex, node_color, render, uav_color};
 use run_figs::{FineData, RunData};
-use umbra::continuous::{BoundsCheck, ContinuousEvaluation, TrackSource};
+use umbra::evaluate::continuous::{BoundsCheck, ContinuousEvaluation, TrackSource};
+use umbra::evaluate::series::Series;
 use umbra::format::run as files;
 use umbra::model::channel::{LinkBudget, linear_to_db};
 use umbra::scenario::ExecutionKind;
-use umbra::series::Series;
 use umbra::{Evaluation, Scenario, mission::MissionRecord};
 
 /// Writes `figures/NAME.svg` and `figures/NAME.png` for each figure.
@@ -277,7 +277,7 @@ fn obstacles_view(scenario: &Scenario) -> serde_json::Value {
 /// view's label (`null` without one).
 fn geo_view(scenario: &Scenario, series: &Series) -> serde_json::Value {
     let Some(origin) = scenario.origin else { return serde_json::Value::Null };
-    let frame = umbra::geo::Frame::new(origin);
+    let frame = umbra::model::geodetic::Frame::new(origin);
     let point = |p: &[f64; 3]| {
         let g = frame.to_geodetic(p);
         [
@@ -288,7 +288,7 @@ fn geo_view(scenario: &Scenario, series: &Series) -> serde_json::Value {
     };
     serde_json::json!({
         "origin": [origin.latitude_deg, origin.longitude_deg, origin.altitude_m],
-        "datum": umbra::geo::ALTITUDE_DATUM,
+        "datum": umbra::model::geodetic::ALTITUDE_DATUM,
         "uavs": series.positions_m.iter().map(|path| path.iter().map(point).collect::<Vec<_>>()).collect::<Vec<_>>(),
     })
 }
@@ -518,7 +518,7 @@ pub fn write_run(
     let data = RunData::new(scenario, series).with_transit(record);
     let figures = run_figures(&data)?;
     write_figures(staged, &figures)?;
-    let continuous = umbra::continuous::evaluate_record(scenario, record)?;
+    let continuous = umbra::evaluate::continuous::evaluate_record(scenario, record)?;
     let fine = FineData::new(scenario, record);
     let between = between_figures(&fine, &continuous)?;
     write_figures(staged, &between)?;
@@ -526,7 +526,7 @@ pub fn write_run(
 
     let mut page = Page::new(&format!("Umbra: {} · {} · seed {}", scenario.name, record.planner, record.seed));
     page.p(&format!(
-        "{} UAVs, {} nodes, {} intervals of {} slots. Every figure is recomputed from trajectory.csv by the evaluator's model (umbra::series).",
+        "{} UAVs, {} nodes, {} intervals of {} slots. Every figure is recomputed from trajectory.csv by the evaluator's model (umbra::evaluate::series).",
         scenario.uavs.len(),
         scenario.nodes.len(),
         scenario.mission.intervals,
@@ -555,11 +555,11 @@ pub fn write_run(
     page.h2("Between slots");
     page.p(&match continuous.source {
         TrackSource::Flight => format!(
-            "The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t. These figures are computed at every fine instant (h = {} s) of the flown track, the true positions of model (1), and compared with the plan at the same instant (umbra::continuous over record.track).",
+            "The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t. These figures are computed at every fine instant (h = {} s) of the flown track, the true positions of model (1), and compared with the plan at the same instant (umbra::evaluate::continuous over record.track).",
             continuous.step_s
         ),
         _ => format!(
-            "The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t. An ideal run flies (13)'s straight segments between slot states: these figures sample them every h = {} s (umbra::continuous::segments), which is what a slot-only check misses.",
+            "The planners check (10)–(12) at slot instants; the paper's (4) and (5) hold for all t. An ideal run flies (13)'s straight segments between slot states: these figures sample them every h = {} s (umbra::evaluate::continuous::segments), which is what a slot-only check misses.",
             continuous.step_s
         ),
     });

@@ -13,13 +13,13 @@ use super::plot::{
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use umbra::Scenario;
-use umbra::continuous::{TrackSource, segment_samples_per_slot, segments};
+use umbra::evaluate::continuous::{TrackSource, segment_samples_per_slot, segments};
+use umbra::evaluate::series::{LoneUavRegion, Series, max_threshold_db};
 use umbra::execution::FineTrack;
 use umbra::mission::MissionRecord;
 use umbra::model::channel::{LinkBudget, linear_to_db};
 use umbra::model::constraints::min_separation_m;
 use umbra::model::{Point, distance};
-use umbra::series::{LoneUavRegion, Series, max_threshold_db};
 
 /// Teams larger than this get, in the tracks figure, each UAV's name at its start, in the
 /// disguise CDF a pooled curve and in the tracking error the maximum over UAVs: with this many
@@ -53,7 +53,7 @@ pub struct RunData<'a> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transit {
     /// UAV i's target circle.
-    pub targets: Vec<umbra::plan::loiter::Loiter>,
+    pub targets: Vec<umbra::model::loiter::Loiter>,
     /// The steps flown in transit intervals (the slots of every `ingress` interval).
     pub steps: Vec<std::ops::RangeInclusive<usize>>,
 }
@@ -248,7 +248,7 @@ impl Panel for Tracks<'_, '_> {
         let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
         let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
         // With an [origin], the top and right axes give longitude and latitude.
-        let frame = d.scenario.origin.map(umbra::geo::Frame::new);
+        let frame = d.scenario.origin.map(umbra::model::geodetic::Frame::new);
         let (geo_w, geo_h) = if frame.is_some() { (GEO_LABEL_AREA, X_LABEL_AREA) } else { (0, 0) };
         // Equal scales on both axes: widen the narrower range to the plot area's aspect.
         let (pw, ph) = plot_px(area);

@@ -10,9 +10,9 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use umbra::Scenario;
+use umbra::evaluate::series::Series;
 use umbra::experiment::RunResult;
 use umbra::experiment::{PlannerSummary, Summary};
-use umbra::series::Series;
 
 /// Tick labels for categorical axes drawn on f64 coordinates: the name at integers.
 fn category_label(names: &[String]) -> impl Fn(&f64) -> String + '_ {

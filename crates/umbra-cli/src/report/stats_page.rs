@@ -9,8 +9,8 @@ use super::{command_line, parameter_rows, write_figures};
 use crate::output::Staged;
 use anyhow::Result;
 use umbra::Scenario;
+use umbra::evaluate::series::Series;
 use umbra::experiment::RunResult;
-use umbra::series::Series;
 
 /// Writes `figures/*` (with `extra`, e.g. [`example_track`]) and a `report.html` that shows
 /// `markdown` (the command's own .md report), the figures and, when given, the scenario's

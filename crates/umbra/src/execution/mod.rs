@@ -14,7 +14,7 @@
 //! - `mavlink` (the `umbra-team` crate) flies external vehicles behind MAVLink; the library
 //!   does no I/O, so [`build`] cannot make it.
 //!
-//! [`crate::mission::fly_with`] runs a mission with any execution; [`build`] makes the one a
+//! `mission::fly_with`, one layer up, runs a mission with any execution; [`build`] makes the one a
 //! scenario's `[execution]` table asks for. docs/flight.md describes the model, the
 //! controller and its gains, and the disturbances.
 

@@ -19,7 +19,7 @@ pub use summary::{
     ContinuousSummary, PairedDifference, PlanMs, PlannerSummary, Summary, paired_difference, percentile, summarize,
 };
 
-use crate::continuous::{ContinuousEvaluation, evaluate_record};
+use crate::evaluate::continuous::{ContinuousEvaluation, evaluate_record};
 use crate::evaluate::{EvaluateError, Evaluation, evaluate};
 use crate::mission::{self, IntervalRecord, MissionError, Trajectory};
 use crate::plan::{self, Planner};
@@ -131,9 +131,9 @@ pub struct RunResult {
     pub evaluation: Evaluation,
     /// The planner's per-interval records (status, claim, search report, plan time).
     pub intervals: Vec<IntervalRecord>,
-    /// What was flown (for per-step figures, e.g. [`crate::series::Series`]).
+    /// What was flown (for per-step figures, e.g. [`crate::evaluate::series::Series`]).
     pub trajectory: Trajectory,
-    /// The between-slot figures ([`crate::continuous`]): over the flown track with `flight`,
+    /// The between-slot figures ([`crate::evaluate::continuous`]): over the flown track with `flight`,
     /// over (13)'s segments with `ideal`.
     pub continuous: ContinuousEvaluation,
 }

@@ -3,7 +3,7 @@
 //! Shard K of N (1-based) holds runs ⌊(K − 1)·R/N⌋ .. ⌊K·R/N⌋ of every planner (and, in a
 //! sweep, of every point), so the N slices cover runs 0..R once each. Run r keeps its seed
 //! `scenario seed + r` wherever it runs, so merging the shards' rows in (planner, run) order
-//! gives exactly the unsharded experiment's ([`crate::format::shard::merge`]).
+//! gives exactly the unsharded experiment's (`format::shard::merge`).
 
 use std::fmt;
 use std::ops::Range;

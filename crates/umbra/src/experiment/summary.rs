@@ -80,7 +80,7 @@ impl PlanMs {
     }
 }
 
-/// Between-slot figures across runs ([`crate::continuous`]).
+/// Between-slot figures across runs ([`crate::evaluate::continuous`]).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ContinuousSummary {

@@ -75,7 +75,7 @@ fn grouped_csv(
 }
 
 /// The header of continuous.csv after any leading columns, exactly: the between-slot figures
-/// of each run (umbra::continuous), keyed like compare.csv.
+/// of each run (umbra::evaluate::continuous), keyed like compare.csv.
 pub const CONTINUOUS_HEADER: [&str; 12] = [
     "planner",
     "run",

@@ -6,6 +6,8 @@
 //! - [`run`]: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
 //! - [`experiment`]: compare.csv (and sweep.csv), continuous.csv, timing.csv.
 //! - [`shard`]: shard.json, which a sharded experiment writes, and merging shards' tables.
+//! - [`export`]: the mission files field tools read: QGroundControl plans, MAVLink waypoint
+//!   files, KML, GeoJSON.
 //!
 //! Table rows are also given as typed [`Cell`]s (e.g. [`experiment::run_cells`]), for callers
 //! that want the numbers rather than the text, such as the Python package.
@@ -13,6 +15,7 @@
 //! Numbers are written in the shortest form that parses back to the same `f64`.
 
 pub mod experiment;
+pub mod export;
 pub mod run;
 pub mod shard;
 

@@ -1,8 +1,8 @@
 //! One run's files: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
 
 use super::{Cell, FormatError, Result, cells_csv, num};
-use crate::continuous::ContinuousEvaluation;
 use crate::evaluate::Evaluation;
+use crate::evaluate::continuous::ContinuousEvaluation;
 use crate::execution::FineTrack;
 use crate::mission::{MissionRecord, Trajectory};
 use crate::model::dynamics::UavState;
@@ -274,7 +274,7 @@ fn violation_json(s: &Scenario, v: &crate::evaluate::Violation) -> serde_json::V
     }
 }
 
-/// metrics.json's `continuous` object (umbra::continuous).
+/// metrics.json's `continuous` object (umbra::evaluate::continuous).
 #[derive(Serialize)]
 pub struct Continuous<'a> {
     source: &'a str,

@@ -1,6 +1,7 @@
 //! The paper's model (Section III and (9)–(13)): dynamics, channel, disguise, constraints; and
 //! what Umbra adds to it: moving nodes and obstacles ([`track`], [`obstacle`]) and outage under
-//! Rician fading ([`outage`]).
+//! Rician fading ([`outage`]); the loiter circle that certifies a plan ([`loiter`]); and the
+//! local frame on the Earth ([`geodetic`]).
 //!
 //! Everything here is a pure function of positions and parameters; planners and the
 //! evaluator share it, so a metric can never mean one thing in a planner and another
@@ -10,6 +11,8 @@ pub mod channel;
 pub mod constraints;
 pub mod disguise;
 pub mod dynamics;
+pub mod geodetic;
+pub mod loiter;
 pub mod obstacle;
 pub mod outage;
 pub mod rician;
@@ -40,7 +43,7 @@ use dynamics::Kinematics;
 
 /// A scenario's numbers in the form hot loops want: per-UAV increments, the link budget,
 /// node points. Built once per run with `Model::new(&scenario)` (defined beside
-/// [`crate::Scenario`], which depends on this module, never the reverse).
+/// `Scenario`, which depends on this module, never the reverse).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     /// Per UAV: V_i·τ, W_i·τ, U_i·τ and the band.
@@ -61,7 +64,7 @@ pub struct Model {
     pub slot_s: f64,
     /// ρ: how far a flown position may be from its planned one, m (0 for the evaluator). A
     /// planner that plans against it takes each UAV's SNR at d + ρ and its distances for (12)
-    /// at d − ρ (see [`crate::plan::candidates`]); it raises d_safe by 2ρ itself.
+    /// at d − ρ (see `plan::candidates`); it raises d_safe by 2ρ itself.
     pub deviation_m: f64,
     /// Obstacles and node tracks (shared, read-only).
     pub world: std::sync::Arc<world::World>,

@@ -23,10 +23,10 @@
 //! which the loiter may no longer hear them.
 
 use super::Certification;
-use super::loiter::Loiter;
 use crate::model::Model;
 use crate::model::channel::linear_to_db;
 use crate::model::dynamics::{Choice, UavState};
+use crate::model::loiter::Loiter;
 
 /// Slack on certificate margins (dB and m), far above rounding in repeated steps of (13).
 pub const CERT_SLACK: f64 = 1e-6;

@@ -2,7 +2,7 @@
 //!
 //! A team launched kilometres from the nodes, or pushed off its circles, may have no path of
 //! one interval that ends certified. Planner `rrt` then flies a **transit** towards a target
-//! [`Formation`] (one certified loiter circle per UAV, [`crate::formation`]) instead of a
+//! [`Formation`] (one certified loiter circle per UAV, [`crate::plan::formation`]) instead of a
 //! least-violation hover, and plans normally again as soon as a certified plan is reachable.
 //!
 //! - **Targets.** Each UAV is assigned a circle of the formation so that the last arrival is as
@@ -42,12 +42,12 @@
 
 use super::Infeasibility;
 use super::candidates::Candidate;
-use crate::formation::{self, Formation};
 use crate::model::constraints::segment_min_distance_sq;
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
+use crate::model::loiter::Loiter;
 use crate::model::routes::{Routes, blocking_footprints};
 use crate::model::{Model, distance};
-use crate::plan::loiter::Loiter;
+use crate::plan::formation::{self, Formation};
 use std::f64::consts::TAU;
 
 /// A transit's targets: one circle per UAV, with the turn it will loiter.

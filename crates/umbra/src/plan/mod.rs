@@ -4,7 +4,10 @@
 //! the interval's index) into an [`IntervalPlan`]: L controls and states per UAV, a
 //! [`PlanStatus`] that says whether the planner believes (10)–(12) hold and why not, and
 //! the planner's own [`PlanClaim`]. Claims are for diagnosis only: every reported metric
-//! comes from [`crate::evaluate()`], which looks at what was flown.
+//! comes from the evaluator (`evaluate()`, a higher layer), which looks at what was flown.
+//!
+//! [`formation`] finds the target formation, one certified loiter circle per UAV, that
+//! `rrt` and the ingress transit fly to.
 //!
 //! "No valid plan" is an answer, not an error: the planner still returns the plan it would
 //! fly (eavesdropping and safety ranked above disguise) with an infeasible status.
@@ -12,10 +15,10 @@
 pub mod candidates;
 pub mod certificate;
 pub mod complete;
+pub mod formation;
 pub mod given;
 pub mod index;
 pub mod ingress;
-pub mod loiter;
 pub mod ops;
 pub mod random;
 pub mod random_walk;
@@ -282,7 +285,7 @@ impl IntervalPlan {
 #[derive(Clone, Debug, PartialEq)]
 pub struct IngressReport {
     /// UAV i's target circle, in team order.
-    pub targets: Vec<loiter::Loiter>,
+    pub targets: Vec<crate::model::loiter::Loiter>,
     /// The least time the latest UAV needs from the interval's start to reach its circle, s
     /// ([`ingress::arrival_lower_bound_s`]).
     pub lower_bound_s: f64,
@@ -293,7 +296,7 @@ pub struct IngressReport {
 /// A planner for one interval at a time; missions call it once per interval.
 ///
 /// Implement it to fly your own method through Umbra's missions, evaluator and experiments
-/// ([`crate::experiment::PlannerFactory`]): return L controls and states per UAV, with the
+/// (`experiment::PlannerFactory`): return L controls and states per UAV, with the
 /// status you believe. The mission checks the plan's shape; the evaluator judges the rest.
 pub trait Planner: Send {
     /// The planner's name as used on the command line and in output files.

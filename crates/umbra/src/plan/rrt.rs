@@ -32,12 +32,12 @@
 use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked};
 use super::certificate;
 use super::ingress;
-use super::loiter::{Loiter, LoiterTurns};
 use super::ops::NoOps;
 use super::tree::{Cylinder, Env, Tree, Turns, steer_with};
 use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanStatus, Planner};
 use crate::model::channel::db_to_linear;
 use crate::model::dynamics::{Choice, Kinematics, UavState};
+use crate::model::loiter::{Loiter, LoiterTurns};
 use crate::model::{Model, Point};
 use crate::rng::{Purpose, Streams, UmbraRng};
 use crate::scenario::{Scenario, ScenarioError};
@@ -70,7 +70,7 @@ pub struct Rrt {
     /// certified at (`None` inside: none found). The search is a function of the scenario and
     /// that threshold alone, so the cache never makes two planners that saw different intervals
     /// (agents that missed some) hold different formations.
-    formation: Option<(f64, Option<crate::formation::Formation>)>,
+    formation: Option<(f64, Option<crate::plan::formation::Formation>)>,
     /// The targets of the transit under way.
     transit: Option<ingress::Targets>,
     /// Robust acceptance (`planner.robust`, [`robust`]).
@@ -640,18 +640,18 @@ impl Rrt {
     /// plan is within reach when the transit arrives.
     fn ingress(&mut self, problem: &IntervalProblem<'_>, thresholds: &[f64]) -> Option<IntervalPlan> {
         // Under the outage criterion the formation meets its sufficient mean condition (O7).
-        let cert_db = problem.max_future_threshold_db() + crate::formation::outage_margin_db(&self.model);
+        let cert_db = problem.max_future_threshold_db() + crate::plan::formation::outage_margin_db(&self.model);
         // Moving nodes: the formation of this interval's next one.
         if self.formation.as_ref().is_none_or(|(c, _)| c.to_bits() != cert_db.to_bits())
             || self.model.world.has_moving_nodes()
         {
             let half_step = self.model.kinematics.iter().map(|k| 0.5 * k.step_m).fold(0.0, f64::max);
-            let opts = crate::formation::FormationSearch {
+            let opts = crate::plan::formation::FormationSearch {
                 slack_m: 2.0 * self.model.deviation_m + half_step,
                 ..Default::default()
             };
-            let found = crate::formation::search_with(problem.scenario, &self.model, cert_db, &opts)
-                .filter(crate::formation::Formation::is_certified);
+            let found = crate::plan::formation::search_with(problem.scenario, &self.model, cert_db, &opts)
+                .filter(crate::plan::formation::Formation::is_certified);
             self.formation = Some((cert_db, found));
             self.transit = None;
         }

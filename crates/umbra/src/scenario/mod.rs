@@ -44,8 +44,8 @@ pub struct Scenario {
     /// (optional table `[execution]`; default ideal).
     pub execution: ExecutionParams,
     /// Where the local frame lies on the Earth (optional table `[origin]`): x east, y north,
-    /// z up at this geodetic point ([`crate::geo`]). Needed by `position_geo` and the exports.
-    pub origin: Option<crate::geo::Origin>,
+    /// z up at this geodetic point. Needed by `position_geo` and the exports.
+    pub origin: Option<crate::model::geodetic::Origin>,
     /// The UAV team, in the order used everywhere (uav index i).
     pub uavs: Vec<Uav>,
     /// The ground nodes, in the order used everywhere (node index j).
@@ -140,13 +140,13 @@ pub struct Safety {
 
 macro_rules! define_planner_kind {
     ($($variant:ident, $name:literal, $ty:path, $summary:literal;)*) => {
-        /// The planners Umbra ships (the list is in `planners.rs`; [`crate::plan::build`] makes
+        /// The planners Umbra ships (the list is in `planners.rs`; `plan::build` makes
         /// one).
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
         #[non_exhaustive]
         pub enum PlannerKind {
             $(
-                #[doc = concat!("`", $name, "`: ", $summary, " ([`", stringify!($ty), "`]).")]
+                #[doc = concat!("`", $name, "`: ", $summary, " (`", stringify!($ty), "`).")]
                 $variant,
             )*
         }
@@ -263,7 +263,7 @@ impl PlannerParams {
     pub const DEFAULT_CERTIFY_INTERVALS: usize = 4;
 }
 
-/// How a mission flies its plans ([`crate::execution`]).
+/// How a mission flies its plans (module `execution`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 #[non_exhaustive]
 pub enum ExecutionKind {
@@ -271,7 +271,7 @@ pub enum ExecutionKind {
     #[default]
     Ideal,
     /// The continuous model (1), integrated at a fine step, tracked by a controller, with
-    /// wind, gusts and measurement noise ([`crate::execution::Flight`]).
+    /// wind, gusts and measurement noise (`execution::Flight`).
     Flight,
     /// External vehicles flown over MAVLink: position targets out, their state read back
     /// (the `umbra-team` crate; the library itself does no I/O and cannot build it).
@@ -937,7 +937,7 @@ impl Model {
 
     /// The model a planner plans against: d_safe raised by `[planner] margin_m`, and the same
     /// margin kept from obstacles. (The threshold margin is applied by
-    /// [`crate::plan::IntervalProblem::thresholds_db`].)
+    /// `plan::IntervalProblem::thresholds_db`.)
     pub fn planning(s: &Scenario) -> Self {
         let mut m = Self::new(s);
         m.d_safe_m += s.planner.margin_m;

@@ -160,7 +160,7 @@ struct RawExecution {
     noise_m: f64,
 }
 
-/// `[origin]`: the geodetic point at the local frame's origin (crate::geo).
+/// `[origin]`: the geodetic point at the local frame's origin (crate::format::export).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawOrigin {
@@ -262,7 +262,7 @@ fn local_position(
     key: &str,
     position_m: Option<Vec<f64>>,
     position_geo: Option<Vec<f64>>,
-    frame: Option<&crate::geo::Frame>,
+    frame: Option<&crate::model::geodetic::Frame>,
     metres: fn(&[f64]) -> Option<[f64; 3]>,
     shape: &str,
 ) -> Result<[f64; 3], ScenarioError> {
@@ -305,7 +305,7 @@ fn local_position(
                     ),
                 ));
             }
-            let g = crate::geo::Geodetic { latitude_deg: lat, longitude_deg: lon, altitude_m: alt };
+            let g = crate::model::geodetic::Geodetic { latitude_deg: lat, longitude_deg: lon, altitude_m: alt };
             Ok(frame.to_local(&g))
         }
     }
@@ -355,7 +355,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
     let origin = match raw.origin {
         None => None,
         Some(o) => {
-            let origin = crate::geo::Origin {
+            let origin = crate::model::geodetic::Origin {
                 latitude_deg: o.latitude_deg,
                 longitude_deg: o.longitude_deg,
                 altitude_m: o.altitude_m,
@@ -365,7 +365,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             Some(origin)
         }
     };
-    let frame = origin.map(crate::geo::Frame::new);
+    let frame = origin.map(crate::model::geodetic::Frame::new);
     let mut uavs = Vec::with_capacity(raw.uav.len());
     for (i, u) in raw.uav.into_iter().enumerate() {
         let position_m = local_position(

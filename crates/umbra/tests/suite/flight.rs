@@ -3,7 +3,7 @@
 use crate::fixtures::{Random, case, fly_seeded};
 use proptest::prelude::*;
 use std::f64::consts::PI;
-use umbra::continuous::{TrackSource, evaluate_record, evaluate_segments, evaluate_track, segments};
+use umbra::evaluate::continuous::{TrackSource, evaluate_record, evaluate_segments, evaluate_track, segments};
 use umbra::execution::controller::{Command, Limits, step};
 use umbra::execution::{Execution, Flight};
 use umbra::mission::{Trajectory, fly_with};

@@ -13,9 +13,10 @@
 //! (`UMBRA_FUZZ_CASES=N` sets the count of the long form.)
 
 use proptest::prelude::*;
+use umbra::evaluate::continuous;
 use umbra::format::run::{read_trajectory_csv, trajectory_csv};
 use umbra::scenario::PlannerKind;
-use umbra::{Scenario, continuous, evaluate, mission, plan};
+use umbra::{Scenario, evaluate, mission, plan};
 
 fn long_cases() -> u32 {
     std::env::var("UMBRA_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(100_000)

@@ -10,8 +10,8 @@
 
 use proptest::prelude::*;
 use umbra::Scenario;
-use umbra::continuous::{evaluate_segments, evaluate_track, segments};
 use umbra::evaluate;
+use umbra::evaluate::continuous::{evaluate_segments, evaluate_track, segments};
 use umbra::mission::Trajectory;
 use umbra::model::dynamics::UavState;
 use umbra::model::obstacle::{

@@ -84,7 +84,7 @@ fn a_team_launched_far_away_flies_in_and_then_eavesdrops() {
     assert!(acq as f64 * s.mission.slot_s <= 1.3 * lb + t, "acquired at step {acq}, bound {lb} s");
     assert_eq!(e.acquisition.eavesdropping_ratio_after_first, Some(1.0));
     assert_eq!(e.violation_counts.safety, 0);
-    let c = umbra::continuous::evaluate_record(&s, &r).unwrap();
+    let c = umbra::evaluate::continuous::evaluate_record(&s, &r).unwrap();
     assert_eq!(c.violations.safety, 0, "{c:?}");
     assert!(r.lapses().is_empty());
 }
@@ -108,7 +108,7 @@ fn transits_keep_clear_of_walls_no_fly_zones_and_moving_obstacles() {
         assert_eq!(e.violation_counts.obstacle, 0, "{name}");
         assert_eq!(e.violation_counts.safety, 0, "{name}");
         assert_eq!(e.violation_counts.mean_distance, 0, "{name}");
-        let c = umbra::continuous::evaluate_record(&s, &r).unwrap();
+        let c = umbra::evaluate::continuous::evaluate_record(&s, &r).unwrap();
         assert_eq!(c.obstacle_segments, Some(0), "{name}");
         assert!(c.min_obstacle_clearance_m.unwrap() >= 0.0, "{name}: {:?}", c.min_obstacle_clearance_m);
         assert_eq!(c.violations.safety, 0, "{name}");
@@ -136,7 +136,7 @@ fn the_arrival_bound_goes_round_a_no_fly_zone() {
     let f = d.formation.expect("a formation");
     let around = d.arrival_lower_bound_s.expect("bounds");
     for ((u, k), (c, lb)) in s.uavs.iter().zip(&m.kinematics).zip(f.circles.iter().zip(&around)) {
-        let straight = umbra::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c);
+        let straight = umbra::plan::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c);
         assert!(*lb >= straight - 1e-9, "{}: {lb} < {straight}", u.name);
     }
     let straight_team = s
@@ -144,7 +144,7 @@ fn the_arrival_bound_goes_round_a_no_fly_zone() {
         .iter()
         .zip(&m.kinematics)
         .zip(&f.circles)
-        .map(|((u, k), c)| umbra::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c))
+        .map(|((u, k), c)| umbra::plan::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c))
         .fold(0.0, f64::max);
     let team = around.iter().copied().fold(0.0, f64::max);
     assert!(team > straight_team + 1.0, "{team} vs straight {straight_team}");

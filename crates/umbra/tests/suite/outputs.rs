@@ -4,10 +4,11 @@
 
 use crate::fixtures::Random;
 use proptest::prelude::*;
+use umbra::evaluate::continuous;
 use umbra::format::experiment::{continuous_csv, runs_csv, timing_csv};
 use umbra::format::run::{intervals_csv, metrics_json, outage_csv, timing_json, track_csv, trajectory_csv};
 use umbra::scenario::{Criterion, ExecutionKind, Obstacle, PlannerKind, Shape, Track};
-use umbra::{Scenario, continuous, evaluate, experiment, mission, plan};
+use umbra::{Scenario, evaluate, experiment, mission, plan};
 
 /// JSON keys whose value may be `null`, and why.
 const NULLABLE: [&str; 14] = [

@@ -3,8 +3,8 @@
 use crate::fixtures::{Random, fly_kind};
 use proptest::prelude::*;
 use std::f64::consts::PI;
-use umbra::continuous::evaluate_segments;
 use umbra::evaluate;
+use umbra::evaluate::continuous::evaluate_segments;
 use umbra::model::dynamics::{Choice, Control, Kinematics, UavState};
 use umbra::plan::PlanStatus;
 use umbra::scenario::Airspace;

@@ -2,7 +2,7 @@
 //! planner's promise, and the shipped scenarios of `scenarios/extensions/`.
 
 use crate::fixtures::{case, fly_kind};
-use umbra::continuous::evaluate_record;
+use umbra::evaluate::continuous::evaluate_record;
 use umbra::mission::Trajectory;
 use umbra::model::dynamics::UavState;
 use umbra::plan::{IntervalProblem, PlanStatus};
@@ -71,7 +71,7 @@ fn the_evaluator_moves_nodes_and_measures_obstacles_by_hand() {
     assert_eq!((e.violation_counts.obstacle, e.infeasible_intervals), (0, 0));
     // Between slots: three fine instants inside the wide tower, 20 m deep at x = 150; both
     // segments enter a tower, which the exact check finds and sampling finds once.
-    let c = umbra::continuous::evaluate_segments(&s, &t, 20).unwrap();
+    let c = umbra::evaluate::continuous::evaluate_segments(&s, &t, 20).unwrap();
     assert_eq!(c.violations.obstacle, 3);
     assert!((c.min_obstacle_clearance_m.unwrap() + 20.0).abs() < 1e-9);
     assert_eq!(c.obstacle_segments, Some(2));
@@ -307,7 +307,7 @@ fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
         assert!(missed > 0, "{name}");
         let e = evaluate(&s, &traj).unwrap();
         assert_eq!(e.violation_counts.total(), 0, "{name}: {:?}", e.violation_counts);
-        let c = umbra::continuous::evaluate_segments(&s, &traj, 20).unwrap();
+        let c = umbra::evaluate::continuous::evaluate_segments(&s, &traj, 20).unwrap();
         assert_eq!(c.violations.total(), 0, "{name}: between slots {:?}", c.violations);
         if let Some(o) = &e.outage {
             assert!(o.max_outage_probability <= o.outage_max, "{name}: {}", o.max_outage_probability);
@@ -322,7 +322,7 @@ fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
 /// Violations of a trajectory at slots and between them (obstacle segments by the exact test).
 fn violations_of(s: &Scenario, traj: &Trajectory) -> (usize, usize) {
     let e = evaluate(s, traj).unwrap();
-    let c = umbra::continuous::evaluate_segments(s, traj, 20).unwrap();
+    let c = umbra::evaluate::continuous::evaluate_segments(s, traj, 20).unwrap();
     (e.violation_counts.total(), c.violations.total() + c.obstacle_segments.unwrap_or(0))
 }
 

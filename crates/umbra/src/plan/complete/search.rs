@@ -7,8 +7,8 @@ use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::constraints::segment_min_distance_sq;
 use crate::model::disguise::{bearing, slot_change};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
+use crate::model::loiter::Loiter;
 use crate::model::{Model, Point};
-use crate::plan::loiter::Loiter;
 use std::time::Instant;
 
 /// Expansions between two looks at the clock when `budget_s` is set.

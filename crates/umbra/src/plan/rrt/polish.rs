@@ -447,7 +447,7 @@ mod tests {
             assert!(r.intervals.iter().all(|i| i.status == PlanStatus::Feasible), "{}", s.name);
             let e = crate::evaluate(&s, &r.trajectory).unwrap();
             assert_eq!(e.violation_counts.total(), 0, "{}: {:?}", s.name, e.violation_counts);
-            let c = crate::continuous::evaluate_record(&s, &r).unwrap();
+            let c = crate::evaluate::continuous::evaluate_record(&s, &r).unwrap();
             assert_eq!(c.violations.total(), 0, "{}: {:?}", s.name, c.violations);
         }
     }

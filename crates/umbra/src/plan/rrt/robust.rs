@@ -104,7 +104,7 @@ impl Rrt {
                 [Choice::Minus, Choice::Plus]
                     .into_iter()
                     .filter_map(|turn| {
-                        let l = crate::plan::loiter::Loiter::from_state(kin, start, turn)?;
+                        let l = crate::model::loiter::Loiter::from_state(kin, start, turn)?;
                         let (states, controls) = l.fly(kin, start, m.slots);
                         (states.len() == m.slots).then(|| {
                             let mut c = self.cand(i, start, Candidate::new(m, i, start, states, controls), turn);
@@ -312,7 +312,7 @@ mod tests {
             assert_eq!(feasible, s.mission.intervals, "{}: every interval robustly certified", s.name);
             let e = crate::evaluate(&s, &traj).unwrap();
             assert_eq!(e.violation_counts.total(), 0, "{}: {:?}", s.name, e.violation_counts);
-            let c = crate::continuous::evaluate_segments(&s, &traj, 20).unwrap();
+            let c = crate::evaluate::continuous::evaluate_segments(&s, &traj, 20).unwrap();
             assert_eq!(c.violations.total(), 0, "{}: between slots {:?}", s.name, c.violations);
             assert!(c.min_separation_m.unwrap() >= s.safety.d_safe_m);
         }

@@ -1,31 +1,22 @@
-//! Umbra on the Earth: the local frame at a geodetic origin, and the mission files that field
-//! tools read.
+//! The mission files that field tools read, from a flown mission placed on the Earth.
 //!
-//! - [`frame`]: [`Origin`] (a scenario's `[origin]` table), [`Frame`] (East-North-Up at the
-//!   origin on WGS84: x east, y north, z up, headings anticlockwise from east) and the
-//!   [`Geodetic`] points it converts to and from. The altitude datum is mean sea level
-//!   ([`ALTITUDE_DATUM`]); the frame's docs say how ellipsoidal heights follow.
-//! - [`export`]: every export of one flown mission, as bytes, from [`GeoRun`]:
-//!   [`qgc`] (QGroundControl `.plan`, one per UAV), [`wpl`] ("QGC WPL 110" text missions, one
-//!   per UAV), [`kml`] (one `gx:Track` per UAV, for Google Earth) and [`geojson`] (RFC 7946).
+//! [`export`] gives every export of one flown mission, as bytes, from a [`GeoRun`] (the
+//! mission in the geodetic frame of [`crate::model::geodetic`]): [`qgc`] (QGroundControl
+//! `.plan`, one per UAV), [`wpl`] ("QGC WPL 110" text missions, one per UAV), [`kml`] (one
+//! `gx:Track` per UAV, for Google Earth) and [`geojson`] (RFC 7946). Altitudes are above mean
+//! sea level ([`ALTITUDE_DATUM`](crate::model::geodetic::ALTITUDE_DATUM)).
 //!
 //! Like the rest of the library this writes no file: the binary puts the bytes on disk.
 
-pub mod frame;
 pub mod geojson;
 pub mod kml;
 pub mod qgc;
 pub mod wpl;
 
-pub use frame::{Frame, Geodetic, Origin, heading_from_yaw, yaw_from_heading};
-
 use crate::evaluate::Evaluation;
 use crate::mission::Trajectory;
+use crate::model::geodetic::{Frame, Geodetic};
 use crate::scenario::Scenario;
-
-/// The altitude datum of every altitude in a scenario and in the exports (GeoJSON converts
-/// to ellipsoidal heights, as RFC 7946 requires).
-pub const ALTITUDE_DATUM: &str = "altitude above mean sea level (orthometric, m), as MAV_FRAME_GLOBAL and KML absolute";
 
 /// Why a mission cannot be exported.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]

@@ -16,6 +16,10 @@
 use crate::model::Point;
 use map_3d::Ellipsoid;
 
+/// The altitude datum of every altitude in a scenario and in the exports (GeoJSON converts
+/// to ellipsoidal heights, as RFC 7946 requires).
+pub const ALTITUDE_DATUM: &str = "altitude above mean sea level (orthometric, m), as MAV_FRAME_GLOBAL and KML absolute";
+
 /// A point on the Earth: WGS84 latitude and longitude, and altitude above mean sea level.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geodetic {

@@ -8,7 +8,8 @@
 //! `team_mean_disguise` (D); for a node, `name`, `eavesdropping_ratio` (its E) and
 //! `min_snr_margin_db`. A foreign member `umbra` names the height datum.
 
-use super::{GeoRun, Geodetic};
+use super::GeoRun;
+use crate::model::geodetic::Geodetic;
 use serde_json::{Value, json};
 
 /// The height datum of the GeoJSON positions.

@@ -1,6 +1,6 @@
 //! The per-instant metric kernel: (3), (7), (10), (11) and the distances of (12) at one instant
 //! of a flown mission, computed once for the evaluator ([`crate::evaluate()`]), the
-//! between-slot checks ([`crate::continuous`]) and the per-step series ([`crate::series`]).
+//! between-slot checks ([`crate::evaluate::continuous`]) and the per-step series ([`crate::evaluate::series`]).
 //!
 //! A mission of K intervals of L slots, sampled n times per slot, has instants
 //! k = 0, 1, …, K·L·n at t = k·τ/n. Instant k belongs to step ⌈k/n⌉, whose threshold C

@@ -6,7 +6,8 @@
 //! level, KML's datum and Umbra's. Each UAV's and each node's style has its colour in the
 //! report's figures. `ExtendedData` carries the evaluator's figures.
 
-use super::{ALTITUDE_DATUM, GeoRun, Style, num};
+use super::{GeoRun, Style, num};
+use crate::model::geodetic::ALTITUDE_DATUM;
 use std::fmt::Write as _;
 
 /// The instant of mission time 0 in the `<when>` stamps.

@@ -16,9 +16,9 @@
 
 use crate::model::channel::linear_to_db;
 use crate::model::dynamics::{Choice, Kinematics, UavState};
+use crate::model::loiter::Loiter;
 use crate::model::obstacle::Obstacle;
 use crate::model::{Model, Point};
-use crate::plan::loiter::Loiter;
 use crate::rng::{Purpose, Streams};
 use crate::scenario::Airspace;
 use crate::scenario::Scenario;

@@ -19,7 +19,8 @@
 //! `plannedHomePosition` is the ground point (z = 0) below the start; `geoFence` and
 //! `rallyPoints` are present and empty. An `umbra` member names the altitude datum.
 
-use super::{ALTITUDE_DATUM, GeoRun};
+use super::GeoRun;
+use crate::model::geodetic::ALTITUDE_DATUM;
 use serde_json::{Value, json};
 
 /// `MAV_CMD_NAV_WAYPOINT`.

@@ -13,8 +13,8 @@
 //! Per-step vectors indexed by step have K·L + 1 entries; those of (7), which needs a
 //! previous state, have K·L entries, index `step − 1`.
 
+use crate::evaluate::kernel::{Tally, sweep};
 use crate::evaluate::{EvaluateError, check_shape};
-use crate::kernel::{Tally, sweep};
 use crate::mission::Trajectory;
 use crate::model::{Model, Point};
 use crate::scenario::Scenario;

@@ -14,9 +14,9 @@
 //! t > 0, as the slot evaluator's range over steps 1..=K·L; with n = 1 they are the slot
 //! evaluator's figures.
 
+use crate::evaluate::kernel::tally;
 use crate::evaluate::{EvaluateError, ViolationCounts};
 use crate::execution::{FineSample, FineTrack};
-use crate::kernel::tally;
 use crate::mission::{MissionRecord, Trajectory};
 use crate::model::dynamics::wrap_angle;
 use crate::model::{Model, Point, distance};

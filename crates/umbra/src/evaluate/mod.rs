@@ -11,14 +11,22 @@
 //! Steps are numbered as in trajectory.csv: step 0 is the start, steps 1..=K·L are the
 //! slots flown, and interval k holds steps k·L+1 ..= (k+1)·L. Per-step metrics (E, D, the
 //! margins) range over steps 1..=K·L.
+//!
+//! [`continuous`] checks the same constraints between slots, on the fine-step track, and
+//! [`series`] gives the per-step figures of plots and reports; both share the per-instant
+//! kernel with [`evaluate`].
 
-pub use crate::kernel::{MAX_LISTED_VIOLATIONS, Violation, ViolationCounts};
+pub mod continuous;
+mod kernel;
+pub mod series;
 
-use crate::kernel::{Tally, tally};
+pub use kernel::{MAX_LISTED_VIOLATIONS, Violation, ViolationCounts};
+
 use crate::mission::Trajectory;
 use crate::model::dynamics::{Choice, wrap_angle};
 use crate::model::{Model, distance};
 use crate::scenario::Scenario;
+use kernel::{Tally, tally};
 
 /// Everything measured on a flown mission.
 #[derive(Clone, Debug, PartialEq)]
@@ -188,7 +196,7 @@ pub enum EvaluateError {
 /// Evaluates a flown trajectory against a scenario. See the [module docs](self).
 ///
 /// Node positions are those of their tracks at each step; obstacles are checked at each step
-/// (the segments between steps are [`crate::continuous`]'s). Under the outage criterion a step
+/// (the segments between steps are [`crate::evaluate::continuous`]'s). Under the outage criterion a step
 /// meets (10) when every node's exact P(F_j < C) is at most ε, and [`Evaluation::outage`] holds
 /// the probabilities and the decoded fraction of seeded fading draws.
 pub fn evaluate(scenario: &Scenario, trajectory: &Trajectory) -> Result<Evaluation, EvaluateError> {
