@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use umbra::Scenario;
-use umbra::model::geodetic::{Frame, Geodetic, Origin};
+use umbra::model::geodetic::{EnuFrame, Geodetic, Origin};
 
 fn umbra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
@@ -43,7 +43,7 @@ fn conversions_agree_with_proj_to_a_millimetre_within_20_km() {
         (80.0, -179.9, 0.0, 30.0),
     ] {
         let frame =
-            Frame::new(Origin { latitude_deg: lat0, longitude_deg: lon0, altitude_m: alt0, geoid_height_m: geoid });
+            EnuFrame::new(Origin { latitude_deg: lat0, longitude_deg: lon0, altitude_m: alt0, geoid_height_m: geoid });
         for &e in &offsets {
             for &n in &offsets {
                 if (e * e + n * n) > 20_000.0f64.powi(2) {

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 use umbra::Scenario;
-use umbra::model::geodetic::Frame;
+use umbra::model::geodetic::EnuFrame;
 
 fn umbra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
@@ -103,7 +103,7 @@ fn jsbsim_flies_a_short_mission_behind_mavlink_faster_than_real_time() {
 
     // track.csv: every UAV at every 0.05 s, as the aircraft reported it.
     let scenario = Scenario::from_toml_str(&std::fs::read_to_string(&scenario_path).unwrap()).unwrap();
-    let frame = Frame::new(scenario.origin.unwrap());
+    let frame = EnuFrame::new(scenario.origin.unwrap());
     let track = std::fs::read_to_string(out.join("track.csv")).unwrap();
     let rows: Vec<Vec<&str>> = track.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 3 * (3 * 15 * 20 + 1));

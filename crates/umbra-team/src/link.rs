@@ -12,7 +12,7 @@ use mavlink::dialects::common::{
 };
 use mavlink::{Connectable, MavConnection, MavHeader, UdpConfig, UdpMode};
 use std::time::Duration;
-use umbra::model::geodetic::{Frame, Geodetic, heading_from_yaw, yaw_from_heading};
+use umbra::model::geodetic::{EnuFrame, Geodetic, heading_from_yaw, yaw_from_heading};
 
 /// Umbra's MAVLink system id (the conventional ground-station id).
 pub const GCS_SYSTEM_ID: u8 = 255;
@@ -105,7 +105,7 @@ pub struct Target {
 /// `SET_POSITION_TARGET_GLOBAL_INT` in `MAV_FRAME_GLOBAL` (altitude above mean sea level) with
 /// position and velocity used, acceleration, yaw and yaw rate ignored (`type_mask` 0x0DC0).
 pub fn position_target(system_id: u8, t: &Target) -> MavMessage {
-    let v = Frame::ned(&t.velocity_enu_mps);
+    let v = EnuFrame::ned(&t.velocity_enu_mps);
     let ignore = PositionTargetTypemask::POSITION_TARGET_TYPEMASK_AX_IGNORE
         | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_AY_IGNORE
         | PositionTargetTypemask::POSITION_TARGET_TYPEMASK_AZ_IGNORE
@@ -173,7 +173,7 @@ impl Reported {
     }
 
     /// The state in `frame`, if a position has been reported.
-    pub fn state(&self, frame: &Frame) -> Option<VehicleState> {
+    pub fn state(&self, frame: &EnuFrame) -> Option<VehicleState> {
         let p = self.position.as_ref()?;
         let g = Geodetic {
             latitude_deg: f64::from(p.lat) * 1e-7,

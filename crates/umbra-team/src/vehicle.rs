@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 use umbra::execution::controller::Reference;
 use umbra::execution::{Execution, ExecutionError, FineSample, FineTrack};
 use umbra::model::dynamics::UavState;
-use umbra::model::geodetic::Frame;
+use umbra::model::geodetic::EnuFrame;
 use umbra::plan::{IntervalPlan, IntervalProblem};
 use umbra::rng::Streams;
 use umbra::scenario::{ExecutionKind, Scenario};
@@ -87,7 +87,7 @@ pub struct MavlinkVehicles {
     system_ids: Vec<u8>,
     names: Vec<String>,
     speeds_mps: Vec<f64>,
-    frame: Frame,
+    frame: EnuFrame,
     pace: Pace,
     timeout: Duration,
     slot_s: f64,
@@ -131,7 +131,7 @@ impl MavlinkVehicles {
             system_ids: (0..n).map(|i| config.first_system_id + i as u8).collect(),
             names: scenario.uavs.iter().map(|u| u.name.clone()).collect(),
             speeds_mps: scenario.uavs.iter().map(|u| u.speed_mps).collect(),
-            frame: Frame::new(origin),
+            frame: EnuFrame::new(origin),
             pace: config.pace,
             timeout: config.timeout,
             slot_s,

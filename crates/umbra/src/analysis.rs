@@ -2,7 +2,7 @@
 //!
 //! [`diagnose`] gives three kinds of answer:
 //!
-//! - **Proofs of infeasibility** ([`Obstacle`]), each a bound that no plan can beat:
+//! - **Proofs of infeasibility** ([`InfeasibilityProof`]), each a bound that no plan can beat:
 //!   a node that even the whole team hovering at the altitude floor directly above it
 //!   cannot hear at C; a first slot that (10) cannot meet from the start states (every UAV
 //!   closes at most one step); a lone UAV whose D_i exceeds its hearing range; a node under a
@@ -26,7 +26,7 @@ use crate::scenario::Scenario;
 /// A proof that no plan meets (10)–(12) throughout.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
-pub enum Obstacle {
+pub enum InfeasibilityProof {
     /// Node `node` cannot be heard at `threshold_db` even with every UAV at the altitude
     /// floor directly above it (best possible F_j: `best_db`).
     Unreachable {
@@ -78,29 +78,29 @@ pub enum Obstacle {
     },
 }
 
-impl Obstacle {
+impl InfeasibilityProof {
     /// A sentence for `umbra check`, naming nodes by name.
     pub fn describe(&self, s: &Scenario) -> String {
         let name = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
         match self {
-            Obstacle::Unreachable { node, threshold_db, best_db } => format!(
+            InfeasibilityProof::Unreachable { node, threshold_db, best_db } => format!(
                 "`{}` cannot be heard at C = {threshold_db} dB even with every UAV at the altitude floor directly above it (best F = {best_db:.2} dB): (10) is infeasible",
                 name(*node)
             ),
-            Obstacle::FirstSlot { node, threshold_db, best_db } => format!(
+            InfeasibilityProof::FirstSlot { node, threshold_db, best_db } => format!(
                 "from the start states, `{}` cannot reach C = {threshold_db} dB at step 1 (best F = {best_db:.2} dB with every UAV closing a full step): (10) fails at once",
                 name(*node)
             ),
-            Obstacle::Shadowed { node, threshold_db, closest_m, best_db } => format!(
+            InfeasibilityProof::Shadowed { node, threshold_db, closest_m, best_db } => format!(
                 "`{}` lies under no-fly zones spanning the whole altitude band: no UAV comes within {closest_m:.1} m of it, where even the whole team gives F = {best_db:.2} dB < C = {threshold_db} dB: (10) is infeasible",
                 name(*node)
             ),
-            Obstacle::Blocked { uav, obstacle } => format!(
+            InfeasibilityProof::Blocked { uav, obstacle } => format!(
                 "every move of `{}` in its first slot enters an obstacle (straight and level enters `{}`): a collision cannot be avoided",
                 s.uavs.get(*uav).map_or("?", |u| u.name.as_str()),
                 s.obstacles.get(*obstacle).map_or("?", |o| o.name.as_str())
             ),
-            Obstacle::LoneRange { node, mean_distance_min_m, range_m } => format!(
+            InfeasibilityProof::LoneRange { node, mean_distance_min_m, range_m } => format!(
                 "the lone UAV must average at least D = {mean_distance_min_m} m from `{}` but hears it only within {range_m:.1} m: (10) and (12) cannot both hold",
                 name(*node)
             ),
@@ -112,7 +112,7 @@ impl Obstacle {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnosis {
     /// Proofs that E = 1 is impossible (empty when none was found).
-    pub obstacles: Vec<Obstacle>,
+    pub proofs: Vec<InfeasibilityProof>,
     /// The largest threshold of the mission, dB.
     pub max_threshold_db: f64,
     /// The team can loiter from its start states (each UAV turning its better way) for ever.
@@ -166,14 +166,14 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
     // (10) needs at least this much of C from the mean: all of it, or (1 − ε) under the outage
     // criterion (Markov).
     let necessary_db = e.criterion.outage_max().map_or(0.0, |eps| linear_to_db(1.0 - eps));
-    let mut obstacles = Vec::new();
+    let mut proofs = Vec::new();
     let n = s.uavs.len() as f64;
     for (j, q) in model.nodes.iter().enumerate() {
         let h = floor_gap(s, q);
         if h > 0.0 {
             let best_db = linear_to_db(n * model.budget.snr_at_sq(h * h));
             if best_db < max_threshold_db + necessary_db {
-                obstacles.push(Obstacle::Unreachable { node: j, threshold_db: max_threshold_db, best_db });
+                proofs.push(InfeasibilityProof::Unreachable { node: j, threshold_db: max_threshold_db, best_db });
             }
         }
         if s.nodes[j].track.is_none()
@@ -181,7 +181,12 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
         {
             let best_db = linear_to_db(n * model.budget.snr_at_sq(closest_m * closest_m));
             if h > 0.0 && best_db < max_threshold_db + necessary_db {
-                obstacles.push(Obstacle::Shadowed { node: j, threshold_db: max_threshold_db, closest_m, best_db });
+                proofs.push(InfeasibilityProof::Shadowed {
+                    node: j,
+                    threshold_db: max_threshold_db,
+                    closest_m,
+                    best_db,
+                });
             }
         }
         let c1 = e.threshold_db_at(1) + necessary_db;
@@ -195,7 +200,7 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
             })
             .sum();
         if linear_to_db(f1) < c1 {
-            obstacles.push(Obstacle::FirstSlot {
+            proofs.push(InfeasibilityProof::FirstSlot {
                 node: j,
                 threshold_db: e.threshold_db_at(1),
                 best_db: linear_to_db(f1),
@@ -204,7 +209,7 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
         if s.uavs.len() == 1 {
             let range_m = model.budget.range_m(max_threshold_db);
             if s.uavs[0].mean_distance_min_m > range_m {
-                obstacles.push(Obstacle::LoneRange {
+                proofs.push(InfeasibilityProof::LoneRange {
                     node: j,
                     mean_distance_min_m: s.uavs[0].mean_distance_min_m,
                     range_m,
@@ -220,7 +225,7 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
         if kin.allowed(&u.start).all(|c| hit(c).flatten().is_some())
             && let Some(Some(obstacle)) = hit(Control::STRAIGHT)
         {
-            obstacles.push(Obstacle::Blocked { uav: i, obstacle });
+            proofs.push(InfeasibilityProof::Blocked { uav: i, obstacle });
         }
     }
     // Under the outage criterion, certificates at the threshold of its sufficient condition (O7).
@@ -233,11 +238,11 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
             .zip(&model.kinematics)
             .zip(&f.circles)
             .map(|((u, k), c)| {
-                formation::arrival_lower_bound_around_s(&model.world.obstacles, k, s.mission.slot_s, &u.start, c)
+                formation::uav_arrival_lower_bound_around_s(&model.world.obstacles, k, s.mission.slot_s, &u.start, c)
             })
             .collect()
     });
-    Diagnosis { obstacles, max_threshold_db, start_certified, formation, arrival_lower_bound_s }
+    Diagnosis { proofs, max_threshold_db, start_certified, formation, arrival_lower_bound_s }
 }
 
 /// The best of the team's start circles over the turn assignments (every one for up to 12
@@ -278,11 +283,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shipped_cases_have_certified_formations_and_no_obstacles() {
+    fn shipped_cases_have_certified_formations_and_no_proofs() {
         for (stem, text) in crate::scenarios::PAPER_CASES {
             let s = Scenario::from_toml_str(text).unwrap();
             let d = diagnose(&s);
-            assert!(d.obstacles.is_empty(), "{stem}: {:?}", d.obstacles);
+            assert!(d.proofs.is_empty(), "{stem}: {:?}", d.proofs);
             assert!(d.certified_formation().is_some(), "{stem}: {:?}", d.formation);
             let lb = d.arrival_lower_bound_s.unwrap();
             assert_eq!(lb.len(), s.uavs.len());
@@ -320,17 +325,17 @@ mod tests {
         s.eavesdropping.threshold_db = 30.0;
         let d = diagnose(&s);
         assert!(
-            matches!(d.obstacles[0], Obstacle::Unreachable { node: 0, best_db, .. } if (best_db - 13.979).abs() < 1e-3)
+            matches!(d.proofs[0], InfeasibilityProof::Unreachable { node: 0, best_db, .. } if (best_db - 13.979).abs() < 1e-3)
         );
         assert!(d.certified_formation().is_none() && d.start_certified.is_none());
         // A lone UAV with D = 800 m cannot stay within 708 m.
         let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
         s.uavs[0].mean_distance_min_m = 800.0;
-        assert!(diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::LoneRange { .. })));
+        assert!(diagnose(&s).proofs.iter().any(|o| matches!(o, InfeasibilityProof::LoneRange { .. })));
         // Starting 2 km away: step 1 cannot reach 3 dB.
         let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
         s.uavs[0].start.position_m = [2000.0, 0.0, 400.0];
-        assert!(diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::FirstSlot { .. })));
+        assert!(diagnose(&s).proofs.iter().any(|o| matches!(o, InfeasibilityProof::FirstSlot { .. })));
     }
 
     fn zone(shape: crate::model::obstacle::Shape) -> crate::model::obstacle::Obstacle {
@@ -347,8 +352,8 @@ mod tests {
         s.obstacles.push(zone(Shape::Cylinder { centre_m: [0.0, 0.0], radius_m: 800.0 }));
         s.validate().unwrap();
         let d = diagnose(&s);
-        let shadow = d.obstacles.iter().find_map(|o| match o {
-            Obstacle::Shadowed { closest_m, best_db, .. } => Some((*closest_m, *best_db)),
+        let shadow = d.proofs.iter().find_map(|o| match o {
+            InfeasibilityProof::Shadowed { closest_m, best_db, .. } => Some((*closest_m, *best_db)),
             _ => None,
         });
         let (closest, best) = shadow.expect("a proof");
@@ -358,7 +363,7 @@ mod tests {
         // 500 m is close enough (539 m: 5.37 dB): no proof.
         s.obstacles[0].shape = Shape::Cylinder { centre_m: [0.0, 0.0], radius_m: 500.0 };
         s.uavs[0].start.position_m = [0.0, -600.0, 400.0];
-        assert!(!diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::Shadowed { .. })));
+        assert!(!diagnose(&s).proofs.iter().any(|o| matches!(o, InfeasibilityProof::Shadowed { .. })));
         // A wall 5 m ahead of Case 1's UAV (heading east at 30 m/s), across the whole band: every
         // first move enters it.
         let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
@@ -366,10 +371,10 @@ mod tests {
             footprint_m: vec![[5.0, -400.0], [100.0, -400.0], [100.0, -200.0], [5.0, -200.0]],
         }));
         s.validate().unwrap();
-        assert!(diagnose(&s).obstacles.iter().any(|o| matches!(o, Obstacle::Blocked { uav: 0, obstacle: 0 })));
+        assert!(diagnose(&s).proofs.iter().any(|o| matches!(o, InfeasibilityProof::Blocked { uav: 0, obstacle: 0 })));
         // 40 m ahead, beyond the first step: nothing is proven.
         s.obstacles[0].shape =
             Shape::Prism { footprint_m: vec![[40.0, -400.0], [100.0, -400.0], [100.0, -200.0], [40.0, -200.0]] };
-        assert!(diagnose(&s).obstacles.is_empty());
+        assert!(diagnose(&s).proofs.is_empty());
     }
 }

@@ -192,10 +192,10 @@ fn track_text(t: &umbra::scenario::Track, duration_s: f64) -> String {
 fn print_diagnosis(s: &umbra::Scenario) -> usize {
     let d = umbra::analysis::diagnose(s);
     outln!("feasibility (at the largest threshold, C = {} dB)", d.max_threshold_db);
-    if d.obstacles.is_empty() {
+    if d.proofs.is_empty() {
         outln!("  no proof of infeasibility found");
     }
-    for o in &d.obstacles {
+    for o in &d.proofs {
         outln!("  INFEASIBLE: {}", o.describe(s));
     }
     let describe = |p: &umbra::plan::formation::Formation| {
@@ -259,7 +259,7 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
             outln!("  no formation: a UAV turns a whole number of revolutions per slot, so it has no loiter circle")
         }
     }
-    d.obstacles.len()
+    d.proofs.len()
 }
 
 /// Options of `umbra evaluate`.

@@ -277,7 +277,7 @@ fn obstacles_view(scenario: &Scenario) -> serde_json::Value {
 /// view's label (`null` without one).
 fn geo_view(scenario: &Scenario, series: &Series) -> serde_json::Value {
     let Some(origin) = scenario.origin else { return serde_json::Value::Null };
-    let frame = umbra::model::geodetic::Frame::new(origin);
+    let frame = umbra::model::geodetic::EnuFrame::new(origin);
     let point = |p: &[f64; 3]| {
         let g = frame.to_geodetic(p);
         [

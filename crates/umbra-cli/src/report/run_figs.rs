@@ -248,7 +248,7 @@ impl Panel for Tracks<'_, '_> {
         let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
         let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
         // With an [origin], the top and right axes give longitude and latitude.
-        let frame = d.scenario.origin.map(umbra::model::geodetic::Frame::new);
+        let frame = d.scenario.origin.map(umbra::model::geodetic::EnuFrame::new);
         let (geo_w, geo_h) = if frame.is_some() { (GEO_LABEL_AREA, X_LABEL_AREA) } else { (0, 0) };
         // Equal scales on both axes: widen the narrower range to the plot area's aspect.
         let (pw, ph) = plot_px(area);

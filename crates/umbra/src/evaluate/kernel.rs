@@ -18,7 +18,7 @@ use crate::scenario::{Criterion, Scenario};
 pub const MAX_LISTED_VIOLATIONS: usize = 1000;
 
 /// Every figure at one instant.
-pub(crate) struct Instant<'b> {
+pub(crate) struct InstantFigures<'b> {
     /// Instant index k, 0..=K·L·n.
     pub k: usize,
     /// The step it belongs to, ⌈k/n⌉ (0 for k = 0).
@@ -54,7 +54,7 @@ pub(crate) fn sweep(
     model: &Model,
     n: usize,
     position: impl Fn(usize, usize) -> Point,
-    mut visit: impl FnMut(&Instant<'_>),
+    mut visit: impl FnMut(&InstantFigures<'_>),
 ) {
     let (uavs, m) = (model.uav_count(), model.nodes.len());
     let total = scenario.mission.total_steps() * n;
@@ -123,7 +123,7 @@ pub(crate) fn sweep(
                 dist[ij] = next.1;
             }
         }
-        visit(&Instant {
+        visit(&InstantFigures {
             k,
             step,
             threshold_db,
@@ -363,7 +363,7 @@ impl Tally {
     }
 
     /// Takes one instant of [`sweep`] (instant 0 is the start and is skipped).
-    pub fn visit(&mut self, at: &Instant<'_>) {
+    pub fn visit(&mut self, at: &InstantFigures<'_>) {
         if at.k == 0 {
             return;
         }

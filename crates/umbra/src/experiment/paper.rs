@@ -18,7 +18,7 @@ use serde::Deserialize;
 
 /// One point of a sweep: the axis, its value, the scenario.
 #[derive(Clone, Debug)]
-pub struct Point {
+pub struct SweepPoint {
     /// `L`, `N`, `M` or `C`.
     pub axis: &'static str,
     /// The axis value.
@@ -27,13 +27,17 @@ pub struct Point {
     pub scenario: Scenario,
 }
 
-fn point(axis: &'static str, value: f64, scenario: Result<Scenario, ScenarioError>) -> Result<Point, ScenarioError> {
-    Ok(Point { axis, value, scenario: scenario? })
+fn point(
+    axis: &'static str,
+    value: f64,
+    scenario: Result<Scenario, ScenarioError>,
+) -> Result<SweepPoint, ScenarioError> {
+    Ok(SweepPoint { axis, value, scenario: scenario? })
 }
 
 /// Table III: L ∈ {5, 10, 15, 20} (N = 3, M = 3); N ∈ {1, 2, 3, 4} (L = 15, M = 3);
 /// M ∈ {1, 2, 3, 4} (N = 3, L = 15). `case5` is the base.
-pub fn table3(case5: &Scenario) -> Result<Vec<Point>, ScenarioError> {
+pub fn table3(case5: &Scenario) -> Result<Vec<SweepPoint>, ScenarioError> {
     let mut out = Vec::new();
     for l in [5, 10, 15, 20] {
         let mut s = case5.clone();
@@ -52,7 +56,7 @@ pub fn table3(case5: &Scenario) -> Result<Vec<Point>, ScenarioError> {
 
 /// Fig. 12: C ∈ {1, …, 6} dB (N = 3, M = 3); N ∈ {1, …, 6} (C = 3, M = 3);
 /// M ∈ {1, …, 6} (C = 3, N = 3). `case5` is the base.
-pub fn fig12(case5: &Scenario) -> Result<Vec<Point>, ScenarioError> {
+pub fn fig12(case5: &Scenario) -> Result<Vec<SweepPoint>, ScenarioError> {
     let mut out = Vec::new();
     for c in 1..=6 {
         let mut s = case5.clone();

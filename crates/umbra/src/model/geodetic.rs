@@ -91,14 +91,14 @@ impl Origin {
 
 /// The ENU frame at an [`Origin`]: converts local positions to geodetic ones and back.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame {
+pub struct EnuFrame {
     origin: Origin,
     lat0_rad: f64,
     lon0_rad: f64,
     h0_m: f64,
 }
 
-impl Frame {
+impl EnuFrame {
     /// The frame at `origin` (which should pass [`Origin::check`]).
     pub fn new(origin: Origin) -> Self {
         Self {
@@ -177,7 +177,7 @@ mod tests {
 
     #[test]
     fn origin_is_the_frame_origin_and_axes_point_east_north_up() {
-        let f = Frame::new(origin(50.0, 8.0, 120.0));
+        let f = EnuFrame::new(origin(50.0, 8.0, 120.0));
         let g = f.to_geodetic(&[0.0, 0.0, 0.0]);
         assert!((g.latitude_deg - 50.0).abs() < 1e-12 && (g.longitude_deg - 8.0).abs() < 1e-12);
         assert!((g.altitude_m - 120.0).abs() < 1e-6);
@@ -200,7 +200,7 @@ mod tests {
     #[test]
     fn local_and_geodetic_round_trip() {
         for lat in [-80.0, -33.9, 0.0, 47.4, 80.0] {
-            let f = Frame::new(Origin { geoid_height_m: 47.0, ..origin(lat, -120.5, 300.0) });
+            let f = EnuFrame::new(Origin { geoid_height_m: 47.0, ..origin(lat, -120.5, 300.0) });
             for p in [[0.0, 0.0, 0.0], [15_000.0, -12_000.0, 600.0], [-19_999.0, 250.0, -50.0]] {
                 let q = f.to_local(&f.to_geodetic(&p));
                 let err = (0..3).map(|k| (q[k] - p[k]).abs()).fold(0.0, f64::max);
@@ -211,8 +211,8 @@ mod tests {
 
     #[test]
     fn geoid_height_shifts_the_ellipsoid_not_the_altitude() {
-        let a = Frame::new(origin(45.0, 10.0, 100.0));
-        let b = Frame::new(Origin { geoid_height_m: 50.0, ..origin(45.0, 10.0, 100.0) });
+        let a = EnuFrame::new(origin(45.0, 10.0, 100.0));
+        let b = EnuFrame::new(Origin { geoid_height_m: 50.0, ..origin(45.0, 10.0, 100.0) });
         let (ga, gb) = (a.to_geodetic(&[0.0, 0.0, 200.0]), b.to_geodetic(&[0.0, 0.0, 200.0]));
         assert!((ga.altitude_m - 300.0).abs() < 1e-6 && (gb.altitude_m - 300.0).abs() < 1e-6);
         // The ellipsoidal heights differ by N: |ECEF| differs by 50 m straight up.
@@ -238,6 +238,6 @@ mod tests {
         for h in [-3.0, -1.0, 0.0, 0.5, 3.1] {
             assert!((heading_from_yaw(yaw_from_heading(h)) - h).abs() < 1e-12);
         }
-        assert_eq!(Frame::ned(&[1.0, 2.0, 3.0]), [2.0, 1.0, -3.0]);
+        assert_eq!(EnuFrame::ned(&[1.0, 2.0, 3.0]), [2.0, 1.0, -3.0]);
     }
 }

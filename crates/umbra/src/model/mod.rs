@@ -70,7 +70,7 @@ pub struct Model {
     pub world: std::sync::Arc<world::World>,
     /// The nodes over the interval being planned ([`Model::set_interval`]); empty for stationary
     /// nodes and for the evaluator, which reads [`Model::world`] at every instant.
-    pub frame: world::Frame,
+    pub interval_nodes: world::IntervalNodes,
     /// Candidates check every segment against the obstacles (`rrt`, `complete`); the others
     /// leave it to the evaluator (`rrt-paper` removes samples and vertices inside them itself).
     pub check_obstacles: bool,
@@ -99,14 +99,14 @@ impl Model {
     #[inline]
     pub fn nodes_at(&self, l: usize) -> &[Point] {
         let m = self.nodes.len();
-        if self.frame.nodes.is_empty() { &self.nodes } else { &self.frame.nodes[l * m..(l + 1) * m] }
+        if self.interval_nodes.nodes.is_empty() { &self.nodes } else { &self.interval_nodes.nodes[l * m..(l + 1) * m] }
     }
 
     /// The polyline node j follows over the next [`Model::cert_horizon`] intervals (a single point
     /// when stationary): what a terminal certificate must hold against.
     #[inline]
     pub fn cert_nodes(&self, j: usize) -> &[Point] {
-        match self.frame.windows.get(self.cert_horizon.max(1) - 1).and_then(|w| w.get(j)) {
+        match self.interval_nodes.windows.get(self.cert_horizon.max(1) - 1).and_then(|w| w.get(j)) {
             Some(w) => w,
             None => std::slice::from_ref(&self.nodes[j]),
         }
@@ -125,21 +125,22 @@ impl Model {
     /// The time of slot l (0..=L) of the interval being planned, s.
     #[inline]
     pub fn slot_time_s(&self, l: usize) -> f64 {
-        self.frame.start_s + l as f64 * self.slot_s
+        self.interval_nodes.start_s + l as f64 * self.slot_s
     }
 
     /// Makes this model plan the interval whose first slot is mission step `first_step`: the
-    /// frame of node positions (known or predicted) and the clock of moving obstacles.
+    /// node positions over it (known or predicted) and the clock of moving obstacles.
     pub fn set_interval(&mut self, first_step: usize) {
         let start_s = first_step.saturating_sub(1) as f64 * self.slot_s;
-        self.frame = self.world.frame(&self.nodes, start_s, self.slots, self.slot_s, self.cert_intervals);
-        self.frame.first_step = first_step;
+        self.interval_nodes =
+            self.world.interval_nodes(&self.nodes, start_s, self.slots, self.slot_s, self.cert_intervals);
+        self.interval_nodes.first_step = first_step;
     }
 
     /// Whether planning the interval of `first_step` needs [`Model::set_interval`] first: something
-    /// moves, and the frame is another interval's.
+    /// moves, and the interval nodes are another interval's.
     pub fn needs_interval(&self, first_step: usize) -> bool {
-        self.world.moves() && self.frame.first_step != first_step
+        self.world.moves() && self.interval_nodes.first_step != first_step
     }
 
     /// This model set to the interval of `first_step`, borrowed when nothing needs to change.

@@ -3,11 +3,11 @@
 //!
 //! A [`World`] holds every obstacle and each node's track (none: stationary). The evaluator
 //! reads it at any instant ([`World::node_at`], [`World::clearance`]). A planner plans one
-//! interval against a [`Frame`]: the nodes' positions at the interval's slot instants and over
+//! interval against its [`IntervalNodes`]: the nodes' positions at the interval's slot instants and over
 //! the next interval (where its terminal certificate must hold), either as the tracks say
 //! (tracks known in advance, the paper's assumption) or, when the scenario declares them unknown
 //! beyond the present, predicted at constant velocity from what was seen up to the interval's
-//! start. With stationary nodes the frame is empty and every planner reads the same node
+//! start. With stationary nodes these are empty and every planner reads the same node
 //! positions as before.
 
 use super::Point;
@@ -27,7 +27,7 @@ pub struct World {
 
 /// The nodes as a planner sees them over one interval (empty vectors: stationary nodes).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Frame {
+pub struct IntervalNodes {
     /// The mission step of the interval's first slot (0: no interval set).
     pub first_step: usize,
     /// Time of the interval's slot 0, s.
@@ -123,12 +123,19 @@ impl World {
         Some(Track::Velocity { start_m: [0, 1, 2].map(|x| p[x] - v[x] * now_s), velocity_mps: v }) // (T2)
     }
 
-    /// The frame of the interval whose slot 0 is at `start_s`, of `slots` slots of `slot_s`, for
+    /// The nodes over the interval whose slot 0 is at `start_s`, of `slots` slots of `slot_s`, for
     /// nodes stationary at `fixed` unless they have tracks, with certificate windows over the
     /// next 1..=`horizons` intervals.
-    pub fn frame(&self, fixed: &[Point], start_s: f64, slots: usize, slot_s: f64, horizons: usize) -> Frame {
+    pub fn interval_nodes(
+        &self,
+        fixed: &[Point],
+        start_s: f64,
+        slots: usize,
+        slot_s: f64,
+        horizons: usize,
+    ) -> IntervalNodes {
         if !self.has_moving_nodes() {
-            return Frame { start_s, ..Frame::default() };
+            return IntervalNodes { start_s, ..IntervalNodes::default() };
         }
         let tracks: Vec<Option<Track>> = (0..fixed.len()).map(|j| self.seen(j, start_s, slot_s)).collect();
         let at = |j: usize, t: f64| tracks[j].as_ref().map_or(fixed[j], |tr| tr.at(t));
@@ -155,7 +162,7 @@ impl World {
                 breaks.push((l, (t - t0) / slot_s, (0..m).map(|j| at(j, t)).collect()));
             }
         }
-        Frame { first_step: 0, start_s, nodes, windows, breaks }
+        IntervalNodes { first_step: 0, start_s, nodes, windows, breaks }
     }
 }
 
@@ -174,7 +181,7 @@ mod tests {
         let mut w = World { obstacles: vec![], node_tracks: vec![Some(track), None], tracks_known: true };
         let fixed = [[0.0; 3], [500.0, 0.0, 0.0]];
         // Interval from t = 5 s of 3 slots of 2 s: slots at 5, 7, 9, 11.
-        let f = w.frame(&fixed, 5.0, 3, 2.0, 2);
+        let f = w.interval_nodes(&fixed, 5.0, 3, 2.0, 2);
         let xs: Vec<[f64; 3]> = (0..4).map(|l| f.nodes[l * 2]).collect();
         assert_eq!(xs, vec![[50.0, 0.0, 0.0], [70.0, 0.0, 0.0], [90.0, 0.0, 0.0], [100.0, 10.0, 0.0]]);
         assert_eq!(f.nodes[7], [500.0, 0.0, 0.0]);
@@ -188,12 +195,12 @@ mod tests {
         // Unknown beyond the present: at t = 9 s the node was seen moving +x at 10 m/s, so it is
         // predicted at (100 + 10·2, 0) at t = 11 s, where in truth it has turned.
         w.tracks_known = false;
-        let p = w.frame(&fixed, 9.0, 3, 2.0, 1);
+        let p = w.interval_nodes(&fixed, 9.0, 3, 2.0, 1);
         assert_eq!(p.nodes[2], [110.0, 0.0, 0.0]);
         assert!(p.breaks.is_empty());
         assert_eq!(w.node_at(0, 11.0, &fixed[0]), [100.0, 10.0, 0.0]);
         // Stationary nodes: an empty frame.
-        let s = World::default().frame(&fixed, 0.0, 3, 1.0, 1);
+        let s = World::default().interval_nodes(&fixed, 0.0, 3, 1.0, 1);
         assert!(s.nodes.is_empty() && s.windows.is_empty());
     }
 }

@@ -101,7 +101,7 @@ impl Candidate {
         points.push(start.position_m);
         points.extend(states.iter().map(|s| s.position_m));
         let d_min = model.mean_distance_min_m[uav];
-        let moving = !model.frame.nodes.is_empty();
+        let moving = !model.interval_nodes.nodes.is_empty();
         let objective = if with_objective { objective_of(model, uav, &points) } else { 0.0 };
         let rho = model.deviation_m;
         let term = |p: &Point, q: &Point| {
@@ -124,7 +124,7 @@ impl Candidate {
         }
         // Where a node track turns inside a slot, the relative motion bends: the distance is
         // convex on each side, so the turn is one more place its maximum may be.
-        for (l, frac, at) in model.frame.breaks.iter().filter(|b| b.0 <= states.len()) {
+        for (l, frac, at) in model.interval_nodes.breaks.iter().filter(|b| b.0 <= states.len()) {
             let (a, b) = (&points[l - 1], &points[*l]);
             let p = [0, 1, 2].map(|x| a[x] + frac * (b[x] - a[x]));
             for (j, q) in at.iter().enumerate() {
@@ -165,7 +165,7 @@ impl Candidate {
 /// nodes where the model's interval puts them.
 pub fn objective_of(model: &Model, uav: usize, points: &[Point]) -> f64 {
     let d_min = model.mean_distance_min_m[uav];
-    if model.frame.nodes.is_empty() {
+    if model.interval_nodes.nodes.is_empty() {
         path_objective(model.eta, d_min, points, &model.nodes)
     } else {
         path_objective_along(model.eta, d_min, points, |l| model.nodes_at(l))
@@ -238,7 +238,8 @@ impl Score {
     }
 }
 
-/// Which constraints a score also checks between slots, on (13)'s straight segments.
+/// Which constraints a score also checks between slots, on (13)'s straight segments (the
+/// default: none, slot instants only, as the paper's (10)–(12)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Checks {
     /// (10) on segments, through `snr_low`: (4) at every instant.
@@ -248,8 +249,6 @@ pub struct Checks {
 }
 
 impl Checks {
-    /// Slot instants only, as the paper's (10)–(12).
-    pub const SLOTS: Checks = Checks { segment_eavesdropping: false, segment_safety: false };
     /// (10) and (11) at every instant.
     pub const CONTINUOUS: Checks = Checks { segment_eavesdropping: true, segment_safety: true };
 }

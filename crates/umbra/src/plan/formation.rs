@@ -429,7 +429,7 @@ pub fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearc
 /// A lower bound on the time UAV `kin` needs from `start` to reach circle `c`: the horizontal
 /// distance to the circle (centre distance less radius) at speed V_i, or the climb at W_i,
 /// whichever is longer, s.
-pub fn arrival_lower_bound_s(kin: &Kinematics, slot_s: f64, start: &UavState, c: &Loiter) -> f64 {
+pub fn uav_arrival_lower_bound_s(kin: &Kinematics, slot_s: f64, start: &UavState, c: &Loiter) -> f64 {
     let [x, y, z] = start.position_m;
     let horizontal = ((x - c.centre[0]).hypot(y - c.centre[1]) - c.radius_m).max(0.0);
     let v = kin.step_m / slot_s;
@@ -455,16 +455,16 @@ fn walls_around(obstacles: &[Obstacle], band: Airspace, circle: &Loiter) -> Vec<
 /// A lower bound on the time UAV `kin` needs from `start` to reach circle `c` when stationary
 /// obstacles that span the altitude band stand in the way: the shortest route around their
 /// footprints ([`crate::model::routes`]) to the circle's centre, less the radius, at V_i, or the
-/// climb at W_i, whichever is longer, s; [`arrival_lower_bound_s`] without such obstacles, and ∞
+/// climb at W_i, whichever is longer, s; [`uav_arrival_lower_bound_s`] without such obstacles, and ∞
 /// when every way is closed.
-pub fn arrival_lower_bound_around_s(
+pub fn uav_arrival_lower_bound_around_s(
     obstacles: &[Obstacle],
     kin: &Kinematics,
     slot_s: f64,
     start: &UavState,
     c: &Loiter,
 ) -> f64 {
-    let straight = arrival_lower_bound_s(kin, slot_s, start, c);
+    let straight = uav_arrival_lower_bound_s(kin, slot_s, start, c);
     let walls = walls_around(obstacles, kin.airspace, c);
     if walls.is_empty() {
         return straight;
@@ -525,10 +525,10 @@ mod tests {
         let c = Loiter { centre: [0.0, 1000.0], radius_m: 15.0, z_m: 300.0, turn: Choice::Plus };
         let start = UavState { position_m: [0.0, -300.0, 400.0], heading_rad: 0.0 };
         // 1300 − 15 = 1285 m at 30 m/s = 42.83 s; 100 m of climb at 10 m/s = 10 s.
-        let lb = arrival_lower_bound_s(&m.kinematics[0], 1.0, &start, &c);
+        let lb = uav_arrival_lower_bound_s(&m.kinematics[0], 1.0, &start, &c);
         assert!((lb - 1285.0 / 30.0).abs() < 1e-9, "{lb}");
         let low = UavState { position_m: [0.0, 985.0, 201.0], heading_rad: 0.0 };
-        assert!((arrival_lower_bound_s(&m.kinematics[0], 1.0, &low, &c) - 9.9).abs() < 1e-9);
+        assert!((uav_arrival_lower_bound_s(&m.kinematics[0], 1.0, &low, &c) - 9.9).abs() < 1e-9);
     }
 
     #[test]
@@ -548,15 +548,15 @@ mod tests {
         };
         // Above the ceiling (600 m): round a corner, (±400, 0) then (±400, 20).
         let route = 400.0f64.hypot(300.0) + 20.0 + 400.0f64.hypot(980.0) - 15.0;
-        let lb = arrival_lower_bound_around_s(&[wall(1000.0)], kin, 1.0, &start, &c);
+        let lb = uav_arrival_lower_bound_around_s(&[wall(1000.0)], kin, 1.0, &start, &c);
         assert!((lb - route / 30.0).abs() < 1e-9, "{lb} vs {}", route / 30.0);
         // Up to the ceiling exactly: its top surface is free to fly on, so the straight bound.
-        let straight = arrival_lower_bound_s(kin, 1.0, &start, &c);
-        assert_eq!(arrival_lower_bound_around_s(&[wall(600.0)], kin, 1.0, &start, &c), straight);
+        let straight = uav_arrival_lower_bound_s(kin, 1.0, &start, &c);
+        assert_eq!(uav_arrival_lower_bound_around_s(&[wall(600.0)], kin, 1.0, &start, &c), straight);
         // A wall that reaches into the circle's disc is left out (the bound stays valid).
         let mut near = wall(1000.0);
         near.shape =
             Shape::Prism { footprint_m: vec![[-400.0, 990.0], [400.0, 990.0], [400.0, 995.0], [-400.0, 995.0]] };
-        assert_eq!(arrival_lower_bound_around_s(&[near], kin, 1.0, &start, &c), straight);
+        assert_eq!(uav_arrival_lower_bound_around_s(&[near], kin, 1.0, &start, &c), straight);
     }
 }

@@ -9,9 +9,9 @@
 //!   early as possible: every assignment is tried for up to 8 UAVs (each one certified again,
 //!   since a circle's radius and (12) depend on the UAV), the formation's own order beyond.
 //!   Each UAV loiters its circle the way that reaches it sooner.
-//! - **Lower bound.** [`arrival_lower_bound_s`] is the least time any path needs to each circle,
+//! - **Lower bound.** [`team_arrival_lower_bound_s`] is the least time any path needs to each circle,
 //!   around the stationary obstacles that span the whole altitude band
-//!   ([`formation::arrival_lower_bound_around_s`]).
+//!   ([`formation::uav_arrival_lower_bound_around_s`]).
 //! - **Time to arrival.** Turning the way a UAV will loiter leaves the centre of its current
 //!   loiter circle in place while the heading turns at U_i; flying straight moves that centre
 //!   along the heading at V_i. So the time of a turn-then-straight path that brings the centre
@@ -209,7 +209,7 @@ pub fn assign(model: &Model, start: &[UavState], formation: &Formation) -> Targe
         if obstacles.is_empty() {
             eta
         } else {
-            eta.max(formation::arrival_lower_bound_around_s(
+            eta.max(formation::uav_arrival_lower_bound_around_s(
                 obstacles,
                 &model.kinematics[i],
                 model.slot_s,
@@ -384,14 +384,14 @@ pub fn transit(model: &Model, start: &[UavState], targets: &Targets, loiter_turn
 }
 
 /// The least time any UAV needs from `start` to reach its target circle, around the stationary
-/// obstacles that span the altitude band ([`formation::arrival_lower_bound_around_s`]): the
+/// obstacles that span the altitude band ([`formation::uav_arrival_lower_bound_around_s`]): the
 /// latest over the team, s (∞ when every way is closed for some UAV).
-pub fn arrival_lower_bound_s(model: &Model, start: &[UavState], targets: &Targets) -> f64 {
+pub fn team_arrival_lower_bound_s(model: &Model, start: &[UavState], targets: &Targets) -> f64 {
     start
         .iter()
         .zip(&targets.circles)
         .zip(&model.kinematics)
-        .map(|((s, c), k)| formation::arrival_lower_bound_around_s(&model.world.obstacles, k, model.slot_s, s, c))
+        .map(|((s, c), k)| formation::uav_arrival_lower_bound_around_s(&model.world.obstacles, k, model.slot_s, s, c))
         .fold(0.0, f64::max)
 }
 
@@ -434,7 +434,7 @@ mod tests {
         let targets = assign(&m, &s.start_states(), &f);
         let mut start = s.start_states();
         let before = (0..3).map(|i| eta_s(&m.kinematics[i], 1.0, &start[i], &targets.circles[i])).fold(0.0, f64::max);
-        let lb = arrival_lower_bound_s(&m, &start, &targets);
+        let lb = team_arrival_lower_bound_s(&m, &start, &targets);
         assert!(lb <= before + 1e-9, "the bound is a lower bound: {lb} vs {before}");
         let mut latest = before;
         for _ in 0..6 {

@@ -12,13 +12,13 @@
 //! "No valid plan" is an answer, not an error: the planner still returns the plan it would
 //! fly (eavesdropping and safety ranked above disguise) with an infeasible status.
 
-pub mod candidates;
-pub mod certificate;
+pub(crate) mod candidates;
+pub(crate) mod certificate;
 pub mod complete;
 pub mod formation;
-pub mod given;
-pub mod index;
-pub mod ingress;
+pub(crate) mod given;
+pub(crate) mod index;
+pub(crate) mod ingress;
 pub mod ops;
 pub mod random;
 pub mod random_walk;
@@ -96,12 +96,12 @@ pub enum Infeasibility {
     /// Every combination tried broke (10) or (11); some broke only one of them.
     EavesdroppingOrSafety,
     /// No route around the stationary obstacles leads this UAV to its target circle, at any
-    /// altitude of the band (a transit, [`ingress`]).
+    /// altitude of the band (a transit).
     Unreachable {
         /// UAV index.
         uav: usize,
     },
-    /// Every move of (13) this UAV had in some slot entered an obstacle (a transit, [`ingress`]).
+    /// Every move of (13) this UAV had in some slot entered an obstacle (a transit).
     Obstacle {
         /// UAV index.
         uav: usize,
@@ -159,7 +159,7 @@ pub enum PlanStatus {
     /// No plan meeting (10)–(12) was found; the plan returned is the planner's fallback.
     Infeasible(Infeasibility),
     /// No certified plan was within reach: the plan is a transit towards the target formation
-    /// (planner `rrt`, [`ingress`]); `eta_s` is the latest estimated time to arrival after it.
+    /// (planner `rrt`, docs/planners.md); `eta_s` is the latest estimated time to arrival after it.
     Ingress {
         /// Seconds to arrival after this interval, for the latest UAV.
         eta_s: f64,
@@ -204,7 +204,7 @@ pub enum Certification {
     /// Nothing is proven beyond the interval.
     #[default]
     None,
-    /// The end states lie on certified loiter circles ([`certificate`]): every UAV loitering its
+    /// The end states lie on certified loiter circles ([`crate::model::loiter`]): every UAV loitering its
     /// circle keeps (10)–(12), (11) between the circles and clear of every obstacle, up to and
     /// including mission step `until_step` (`None`: for ever, when nothing in the world moves).
     /// `rrt` and `complete-certified` certify this way.
@@ -287,7 +287,7 @@ pub struct IngressReport {
     /// UAV i's target circle, in team order.
     pub targets: Vec<crate::model::loiter::Loiter>,
     /// The least time the latest UAV needs from the interval's start to reach its circle, s
-    /// ([`ingress::arrival_lower_bound_s`]).
+    /// (the latest over the team of [`formation::uav_arrival_lower_bound_around_s`]).
     pub lower_bound_s: f64,
     /// The latest estimated time to arrival after this interval, s.
     pub eta_s: f64,

@@ -659,7 +659,7 @@ impl Rrt {
         // Under robust acceptance a UAV that misses the plan loiters its remembered turn.
         let loiter_turns = self.loiter_turns(problem);
         let targets = self.transit.get_or_insert_with(|| ingress::assign(&self.model, problem.start, formation));
-        let lower_bound_s = ingress::arrival_lower_bound_s(&self.model, problem.start, targets);
+        let lower_bound_s = ingress::team_arrival_lower_bound_s(&self.model, problem.start, targets);
         let ingress::Transit { paths, eta_s, trouble } =
             ingress::transit(&self.model, problem.start, targets, loiter_turns.as_deref());
         let picks: Vec<&Candidate> = paths.iter().collect();

@@ -925,7 +925,7 @@ impl Model {
                 node_tracks: s.nodes.iter().map(|n| n.track.clone()).collect(),
                 tracks_known: s.planner.node_tracks == NodeTracks::Known,
             }),
-            frame: crate::model::world::Frame::default(),
+            interval_nodes: crate::model::world::IntervalNodes::default(),
             check_obstacles: false,
             outage: None,
             obstacle_margin_m: 0.0,

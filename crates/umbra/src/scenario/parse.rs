@@ -160,7 +160,7 @@ struct RawExecution {
     noise_m: f64,
 }
 
-/// `[origin]`: the geodetic point at the local frame's origin (crate::format::export).
+/// `[origin]`: the geodetic point at the local frame's origin (`model::geodetic`).
 #[derive(Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 struct RawOrigin {
@@ -262,7 +262,7 @@ fn local_position(
     key: &str,
     position_m: Option<Vec<f64>>,
     position_geo: Option<Vec<f64>>,
-    frame: Option<&crate::model::geodetic::Frame>,
+    frame: Option<&crate::model::geodetic::EnuFrame>,
     metres: fn(&[f64]) -> Option<[f64; 3]>,
     shape: &str,
 ) -> Result<[f64; 3], ScenarioError> {
@@ -365,7 +365,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             Some(origin)
         }
     };
-    let frame = origin.map(crate::model::geodetic::Frame::new);
+    let frame = origin.map(crate::model::geodetic::EnuFrame::new);
     let mut uavs = Vec::with_capacity(raw.uav.len());
     for (i, u) in raw.uav.into_iter().enumerate() {
         let position_m = local_position(

@@ -136,7 +136,7 @@ fn the_arrival_bound_goes_round_a_no_fly_zone() {
     let f = d.formation.expect("a formation");
     let around = d.arrival_lower_bound_s.expect("bounds");
     for ((u, k), (c, lb)) in s.uavs.iter().zip(&m.kinematics).zip(f.circles.iter().zip(&around)) {
-        let straight = umbra::plan::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c);
+        let straight = umbra::plan::formation::uav_arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c);
         assert!(*lb >= straight - 1e-9, "{}: {lb} < {straight}", u.name);
     }
     let straight_team = s
@@ -144,7 +144,7 @@ fn the_arrival_bound_goes_round_a_no_fly_zone() {
         .iter()
         .zip(&m.kinematics)
         .zip(&f.circles)
-        .map(|((u, k), c)| umbra::plan::formation::arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c))
+        .map(|((u, k), c)| umbra::plan::formation::uav_arrival_lower_bound_s(k, s.mission.slot_s, &u.start, c))
         .fold(0.0, f64::max);
     let team = around.iter().copied().fold(0.0, f64::max);
     assert!(team > straight_team + 1.0, "{team} vs straight {straight_team}");

@@ -15,7 +15,7 @@ pub mod wpl;
 
 use crate::evaluate::Evaluation;
 use crate::mission::Trajectory;
-use crate::model::geodetic::{Frame, Geodetic};
+use crate::model::geodetic::{EnuFrame, Geodetic};
 use crate::scenario::Scenario;
 
 /// Why a mission cannot be exported.
@@ -135,7 +135,7 @@ pub struct GeoRun<'a> {
     /// The evaluator's figures of that trajectory (E, D, per UAV and node).
     pub evaluation: &'a Evaluation,
     /// The frame at the scenario's origin.
-    pub frame: Frame,
+    pub frame: EnuFrame,
     /// `states[i][step]`: UAV i at each step, geodetic.
     pub states: Vec<Vec<Geodetic>>,
     /// Node j, geodetic.
@@ -153,7 +153,7 @@ impl<'a> GeoRun<'a> {
         if trajectory.states.len() != scenario.uavs.len() {
             return Err(ExportError::Shape { got: trajectory.states.len(), want: scenario.uavs.len() });
         }
-        let frame = Frame::new(origin);
+        let frame = EnuFrame::new(origin);
         let states = trajectory
             .states
             .iter()

@@ -308,7 +308,11 @@ impl Terms {
             distances: vec![0.0; (states.len() + 1) * nodes],
             rho: m.deviation_m,
             scratch: Vec::with_capacity(4 * nodes),
-            columns: m.frame.nodes.is_empty().then(|| [0, 1, 2].map(|c| m.nodes.iter().map(|q| q[c]).collect())),
+            columns: m
+                .interval_nodes
+                .nodes
+                .is_empty()
+                .then(|| [0, 1, 2].map(|c| m.nodes.iter().map(|q| q[c]).collect())),
             dirs: std::iter::once(start)
                 .chain(states)
                 .map(|s| {
