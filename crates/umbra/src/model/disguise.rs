@@ -25,14 +25,14 @@ pub fn bearing(uav: &Point, node: &Point) -> (f64, f64) {
 }
 
 /// Largest error of [`fast_angle`] against [`angle`], rad (tested on a dense grid).
-pub const FAST_ANGLE_MAX_ERROR: f64 = 3e-8;
+pub(crate) const FAST_ANGLE_MAX_ERROR: f64 = 3e-8;
 
 /// α_ij as [`angle`], by Abramowitz & Stegun's polynomial 4.4.49 for arctan on [0, 1] (error
 /// below 2·10⁻⁸) and its reflections: for screening many paths cheaply. Within
 /// [`FAST_ANGLE_MAX_ERROR`] of [`angle`]; a choice that matters is always checked with
 /// [`angle`].
 #[inline]
-pub fn fast_angle(uav: &Point, node: &Point) -> f64 {
+pub(crate) fn fast_angle(uav: &Point, node: &Point) -> f64 {
     let dx = uav[0] - node[0];
     let dy = uav[1] - node[1];
     let dz = uav[2] - node[2];

@@ -83,7 +83,7 @@ fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// Distance from `p` to the segment [a, b] in the plane: the same value (to the bit) whichever
 /// way the segment is given, and 0 only on it.
-pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+pub(crate) fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (a, b) = if (a[0], a[1]) <= (b[0], b[1]) { (a, b) } else { (b, a) };
     let (ab, ap) = (sub2(b, a), sub2(p, a));
     let len2 = dot(ab, ab);

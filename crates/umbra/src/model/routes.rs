@@ -245,7 +245,7 @@ fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// The footprints of the stationary obstacles whose solid, grown by `margin_m` vertically, spans
 /// every altitude in (z_lo, z_hi): the ones a UAV in that layer must go around. `circumscribed`
 /// chooses how cylinders enter ([module docs](self)).
-pub fn blocking_footprints(
+pub(crate) fn blocking_footprints(
     obstacles: &[Obstacle],
     z_lo: f64,
     z_hi: f64,
@@ -260,7 +260,7 @@ pub fn blocking_footprints(
 }
 
 /// The footprint of `o` as an exact lower-bound polygon (a cylinder's inscribed polygon).
-pub fn inner_footprint(o: &Obstacle) -> Vec<[f64; 2]> {
+pub(crate) fn inner_footprint(o: &Obstacle) -> Vec<[f64; 2]> {
     footprint(o, false)
 }
 

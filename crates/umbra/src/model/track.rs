@@ -107,7 +107,7 @@ impl Track {
 
 /// The times at which UAV motion from `t0_s` to `t1_s` must be split so that every track in
 /// `tracks` is linear on each piece: t0, every break inside, t1, increasing and distinct.
-pub fn pieces<'a>(tracks: impl IntoIterator<Item = &'a Track>, t0_s: f64, t1_s: f64) -> Vec<f64> {
+pub(crate) fn pieces<'a>(tracks: impl IntoIterator<Item = &'a Track>, t0_s: f64, t1_s: f64) -> Vec<f64> {
     let mut t = vec![t0_s, t1_s];
     for tr in tracks {
         t.extend(tr.breaks(t0_s, t1_s));

@@ -76,7 +76,7 @@ struct Rank {
 }
 
 /// Robustness beyond this (1 dB, or 50 m) is not worth a less compact formation.
-pub const ENOUGH_ROBUSTNESS: f64 = 1.0;
+pub(crate) const ENOUGH_ROBUSTNESS: f64 = 1.0;
 
 impl Rank {
     fn of(f: &Formation, circles: &[Loiter], centroid: [f64; 2]) -> Self {
@@ -117,7 +117,7 @@ impl Default for FormationSearch {
 /// The threshold increase under which a formation certified for the mean criterion meets the
 /// outage criterion the model plans for: 10·log10 of the single-link factor (O7), dB; 0 under
 /// the mean criterion.
-pub fn outage_margin_db(model: &Model) -> f64 {
+pub(crate) fn outage_margin_db(model: &Model) -> f64 {
     model.outage.map_or(0.0, |o| {
         crate::model::channel::linear_to_db(crate::model::outage::single_link_factor(o.rician_k, o.max))
     })
@@ -315,7 +315,7 @@ pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formati
 }
 
 /// [`search`] against `model` (e.g. a planner's, whose d_safe includes its margins).
-pub fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearch) -> Option<Formation> {
+pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearch) -> Option<Formation> {
     let n = s.uavs.len();
     let shapes: Vec<Loiter> = model.kinematics.iter().map(|k| shape(k, Choice::Plus)).collect::<Option<Vec<_>>>()?;
     let sag: Vec<f64> = shapes.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();

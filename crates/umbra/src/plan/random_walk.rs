@@ -40,7 +40,7 @@ impl RandomWalk {
 /// One slot of the random walk from `state`: the move along its heading with a climb drawn
 /// among the allowed ones, then a heading drawn uniformly in [0, 2π). Returns the new state
 /// and the control reported for it.
-pub fn walk_step(kin: &Kinematics, state: &UavState, rng: &mut UmbraRng) -> (UavState, Control) {
+pub(crate) fn walk_step(kin: &Kinematics, state: &UavState, rng: &mut UmbraRng) -> (UavState, Control) {
     let heading = rng.random_range(0.0..TAU);
     let climbs: Vec<(Choice, f64)> =
         Choice::ALL.into_iter().filter_map(|w| kin.climb_to(state.position_m[2], w).map(|z| (w, z))).collect();

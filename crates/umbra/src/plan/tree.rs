@@ -321,7 +321,7 @@ pub fn steer(kin: &Kinematics, from: &UavState, target: &Point) -> (Control, Uav
 
 /// (cos, sin) of the turn per slot U_i·τ, for rotating heading vectors.
 #[derive(Clone, Copy, Debug)]
-pub struct Turns {
+pub(crate) struct Turns {
     cos: f64,
     sin: f64,
 }
@@ -336,7 +336,7 @@ impl Turns {
 
 /// [`steer`] given `dir` = (cos θ, sin θ) of `from`'s heading (see [`Tree::dir`]), counting
 /// its operations into `ops`.
-pub fn steer_with<O: Ops>(
+pub(crate) fn steer_with<O: Ops>(
     kin: &Kinematics,
     from: &UavState,
     dir: [f64; 2],

@@ -44,7 +44,7 @@ fn coord3(p: P2, z: f64) -> Coord3D<f64> {
 /// The exact sign of the orientation of (a, b, c): +1 when c is left of a → b, −1 right, 0 on
 /// the line.
 #[inline]
-pub fn orient(a: P2, b: P2, c: P2) -> i8 {
+pub(crate) fn orient(a: P2, b: P2, c: P2) -> i8 {
     sign(orient2d(coord(a), coord(b), coord(c)))
 }
 
