@@ -7,6 +7,7 @@
 mod overrides;
 mod parse;
 mod parse_world;
+pub mod params;
 pub mod plausible;
 mod world;
 
@@ -155,6 +156,9 @@ macro_rules! define_planner_kind {
             /// Every kind, in the order they are documented.
             pub const ALL: &'static [PlannerKind] = &[$(PlannerKind::$variant),*];
 
+            /// Every kind's name, in the same order.
+            pub const NAMES: &'static [&'static str] = &[$($name),*];
+
             /// The name used in files and on the command line.
             pub fn name(self) -> &'static str {
                 match self {
@@ -251,16 +255,16 @@ pub struct PlannerParams {
 }
 
 impl PlannerParams {
-    /// Default of `budget_nodes`.
-    pub const DEFAULT_BUDGET_NODES: u64 = 2_000_000;
-    /// Default of `search_nodes`.
-    pub const DEFAULT_SEARCH_NODES: u64 = 20_000;
-    /// Default of `rrt_samples`.
-    pub const DEFAULT_RRT_SAMPLES: usize = 250;
-    /// Default of `polish`.
-    pub const DEFAULT_POLISH: u32 = 2;
-    /// Default of `certify_intervals`.
-    pub const DEFAULT_CERTIFY_INTERVALS: usize = 4;
+    /// Default of `budget_nodes` ([`params::BUDGET_NODES`]).
+    pub const DEFAULT_BUDGET_NODES: u64 = params::BUDGET_NODES.default_count();
+    /// Default of `search_nodes` ([`params::SEARCH_NODES`]).
+    pub const DEFAULT_SEARCH_NODES: u64 = params::SEARCH_NODES.default_count();
+    /// Default of `rrt_samples` ([`params::RRT_SAMPLES`]).
+    pub const DEFAULT_RRT_SAMPLES: usize = params::RRT_SAMPLES.default_count() as usize;
+    /// Default of `polish` ([`params::POLISH`]).
+    pub const DEFAULT_POLISH: u32 = params::POLISH.default_count() as u32;
+    /// Default of `certify_intervals` ([`params::CERTIFY_INTERVALS`]).
+    pub const DEFAULT_CERTIFY_INTERVALS: usize = params::CERTIFY_INTERVALS.default_count() as usize;
 }
 
 /// How a mission flies its plans ([`crate::execution`]).
@@ -281,6 +285,9 @@ pub enum ExecutionKind {
 impl ExecutionKind {
     /// Every kind, in the order they are documented.
     pub const ALL: &'static [ExecutionKind] = &[ExecutionKind::Ideal, ExecutionKind::Flight, ExecutionKind::Mavlink];
+
+    /// Every kind's name, in the same order.
+    pub const NAMES: &'static [&'static str] = &["ideal", "flight", "mavlink"];
 
     /// The name used in files and on the command line.
     pub fn name(self) -> &'static str {
@@ -341,10 +348,10 @@ pub struct ExecutionParams {
 }
 
 impl ExecutionParams {
-    /// Default of `fine_step_s`.
-    pub const DEFAULT_FINE_STEP_S: f64 = 0.05;
-    /// Default of `gust_tau_s`.
-    pub const DEFAULT_GUST_TAU_S: f64 = 5.0;
+    /// Default of `fine_step_s` ([`params::FINE_STEP_S`]).
+    pub const DEFAULT_FINE_STEP_S: f64 = params::FINE_STEP_S.default_real();
+    /// Default of `gust_tau_s` ([`params::GUST_TAU_S`]).
+    pub const DEFAULT_GUST_TAU_S: f64 = params::GUST_TAU_S.default_real();
 
     /// The fine samples per slot of τ seconds: ⌈τ/fine_step_s⌉ (at least 1).
     pub fn samples_per_slot(&self, slot_s: f64) -> usize {
@@ -364,11 +371,11 @@ impl Default for ExecutionParams {
         Self {
             kind: ExecutionKind::Ideal,
             fine_step_s: Self::DEFAULT_FINE_STEP_S,
-            wind_mps: 0.0,
-            wind_dir_deg: 0.0,
-            gust_mps: 0.0,
+            wind_mps: params::WIND_MPS.default_real(),
+            wind_dir_deg: params::WIND_DIR_DEG.default_real(),
+            gust_mps: params::GUST_MPS.default_real(),
             gust_tau_s: Self::DEFAULT_GUST_TAU_S,
-            noise_m: 0.0,
+            noise_m: params::NOISE_M.default_real(),
         }
     }
 }
@@ -660,37 +667,21 @@ impl Scenario {
         non_negative("safety.d_safe_m", self.safety.d_safe_m)?;
         at_most("safety.d_safe_m", self.safety.d_safe_m, limits::MAX_EXTENT_M)?;
 
+        // The declared ranges of every [planner] key (params.rs).
         let p = &self.planner;
-        count_in("planner.samples", p.samples, limits::MAX_SAMPLES)?;
-        count_in("planner.rrt_samples", p.rrt_samples, limits::MAX_SAMPLES)?;
-        count_in("planner.certify_intervals", p.certify_intervals, limits::MAX_CERTIFY_INTERVALS)?;
-        count_in("planner.paths", p.paths, 1_000_000)?;
-        count_in("planner.combinations", p.combinations, 1_000_000_000)?;
-        non_negative("planner.margin_db", p.margin_db)?;
-        at_most("planner.margin_db", p.margin_db, limits::MAX_LEVEL_DB)?;
-        non_negative("planner.margin_m", p.margin_m)?;
-        at_most("planner.margin_m", p.margin_m, limits::MAX_EXTENT_M)?;
-        non_negative("planner.deviation_m", p.deviation_m)?;
-        at_most("planner.deviation_m", p.deviation_m, limits::MAX_EXTENT_M)?;
-        if p.polish > limits::MAX_POLISH {
-            return Err(ScenarioError::new(
-                "planner.polish",
-                format!(
-                    "{} passes is more than {}: each pass already tries every single-control change",
-                    p.polish,
-                    limits::MAX_POLISH
-                ),
-            ));
-        }
-        if p.search_nodes == 0 {
-            return Err(ScenarioError::new("planner.search_nodes", "must be at least 1"));
-        }
-        if p.budget_nodes == 0 {
-            return Err(ScenarioError::new("planner.budget_nodes", "must be at least 1"));
-        }
+        params::SAMPLES.check_count(p.samples as u64)?;
+        params::RRT_SAMPLES.check_count(p.rrt_samples as u64)?;
+        params::CERTIFY_INTERVALS.check_count(p.certify_intervals as u64)?;
+        params::PATHS.check_count(p.paths as u64)?;
+        params::COMBINATIONS.check_count(p.combinations as u64)?;
+        params::MARGIN_DB.check_real(p.margin_db)?;
+        params::MARGIN_M.check_real(p.margin_m)?;
+        params::DEVIATION_M.check_real(p.deviation_m)?;
+        params::POLISH.check_count(u64::from(p.polish))?;
+        params::SEARCH_NODES.check_count(p.search_nodes)?;
+        params::BUDGET_NODES.check_count(p.budget_nodes)?;
         if let Some(b) = p.budget_s {
-            positive("planner.budget_s", b)?;
-            at_most("planner.budget_s", b, 1e9)?;
+            params::BUDGET_S.check_real(b)?;
         }
 
         if let Some(o) = &self.origin {
@@ -698,17 +689,13 @@ impl Scenario {
         }
 
         let x = &self.execution;
-        positive("execution.fine_step_s", x.fine_step_s)?;
-        at_most("execution.fine_step_s", x.fine_step_s, limits::MAX_SLOT_S)?;
-        non_negative("execution.wind_mps", x.wind_mps)?;
-        at_most("execution.wind_mps", x.wind_mps, limits::MAX_RATE)?;
-        at_most("execution.wind_dir_deg", x.wind_dir_deg, 1e9)?;
-        non_negative("execution.gust_mps", x.gust_mps)?;
-        at_most("execution.gust_mps", x.gust_mps, limits::MAX_RATE)?;
-        positive("execution.gust_tau_s", x.gust_tau_s)?;
-        at_most("execution.gust_tau_s", x.gust_tau_s, 1e12)?;
-        non_negative("execution.noise_m", x.noise_m)?;
-        at_most("execution.noise_m", x.noise_m, limits::MAX_EXTENT_M)?;
+        // The declared ranges of every [execution] key (params.rs).
+        params::FINE_STEP_S.check_real(x.fine_step_s)?;
+        params::WIND_MPS.check_real(x.wind_mps)?;
+        params::WIND_DIR_DEG.check_real(x.wind_dir_deg)?;
+        params::GUST_MPS.check_real(x.gust_mps)?;
+        params::GUST_TAU_S.check_real(x.gust_tau_s)?;
+        params::NOISE_M.check_real(x.noise_m)?;
 
         count_in("uav", self.uavs.len(), limits::MAX_UAVS)?;
         count_in("node", self.nodes.len(), limits::MAX_NODES)?;

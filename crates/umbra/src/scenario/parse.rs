@@ -81,7 +81,7 @@ fn is_mean(c: &str) -> bool {
 }
 
 fn default_node_tracks() -> String {
-    NodeTracks::Known.name().to_string()
+    super::params::NODE_TRACKS.default_word().to_string()
 }
 
 fn is_known(c: &str) -> bool {
@@ -120,7 +120,7 @@ struct RawPlanner {
     budget_nodes: u64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     budget_s: Option<f64>,
-    #[serde(default = "yes")]
+    #[serde(default = "default_warm_start")]
     warm_start: bool,
     #[serde(default = "default_search_nodes")]
     search_nodes: u64,
@@ -172,7 +172,7 @@ struct RawOrigin {
 }
 
 fn default_execution_kind() -> String {
-    ExecutionKind::Ideal.name().to_string()
+    super::params::EXECUTION_KIND.default_word().to_string()
 }
 
 fn default_fine_step_s() -> f64 {
@@ -223,8 +223,8 @@ fn is_false(b: &bool) -> bool {
     !*b
 }
 
-fn yes() -> bool {
-    true
+fn default_warm_start() -> bool {
+    super::params::WARM_START.default_flag()
 }
 
 #[derive(Deserialize, Serialize)]

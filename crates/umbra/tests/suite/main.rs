@@ -1,5 +1,6 @@
 //! Integration tests of the umbra library, in one binary.
 //!
+//! - `docs`: the README's key table and schema defaults against the declarations.
 //! - `evaluator`: hand-computed metrics of hand-made trajectories.
 //! - `fuzz`: arbitrary and mutated scenario files and trajectory.csv files never panic.
 //! - `flight`: the continuous model (1), its bounds, determinism, tracking, and the
@@ -13,6 +14,7 @@
 //! - `regressions`: the library's conventions, one test per defect they guard against.
 //! - `world`: moving nodes, obstacles and the outage criterion, by hand and end to end.
 
+mod docs;
 mod evaluator;
 mod fixtures;
 mod flight;

@@ -1,0 +1,599 @@
+//! The declaration of every `[planner]` and `[execution]` key: name, symbol, unit, range,
+//! default and meaning, once.
+//!
+//! The scenario parser takes its defaults from here, the validator its ranges, the command
+//! line its help and the Python package its parameter list; the README's key table is
+//! [`markdown_table`] (a test compares them). A range is the set of values the validator
+//! accepts; values inside it may still draw a plausibility warning ([`super::plausible`]).
+
+use super::limits;
+use super::{ExecutionKind, PlannerKind, ScenarioError};
+
+/// The values a key accepts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Range {
+    /// An integer in `min..=max`.
+    Count {
+        /// Smallest value.
+        min: u64,
+        /// Largest value.
+        max: u64,
+    },
+    /// A finite real number above `min` (strictly when `above_strictly`; no lower bound when
+    /// `min` is −∞) whose magnitude is at most `max`.
+    Real {
+        /// Lower bound.
+        min: f64,
+        /// Whether `min` itself is refused.
+        above_strictly: bool,
+        /// Largest magnitude.
+        max: f64,
+    },
+    /// One of these words.
+    Word(&'static [&'static str]),
+    /// `true` or `false`.
+    Flag,
+}
+
+/// A key's value when the scenario leaves it out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Default {
+    /// The key must be given.
+    Required,
+    /// Absent means "none" (the feature is off).
+    Absent,
+    /// An integer.
+    Count(u64),
+    /// A real number.
+    Real(f64),
+    /// A word.
+    Word(&'static str),
+    /// A flag.
+    Flag(bool),
+}
+
+/// One declared key.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Param {
+    /// The dotted key, e.g. `planner.samples`.
+    pub key: &'static str,
+    /// The paper's (or the docs') symbol, e.g. `R`; empty when none.
+    pub symbol: &'static str,
+    /// The unit, e.g. `m`; empty for a pure number or a word.
+    pub unit: &'static str,
+    /// The values it accepts.
+    pub range: Range,
+    /// Its value when left out.
+    pub default: Default,
+    /// Which planners or executions read it (`all` when every one does).
+    pub applies_to: &'static str,
+    /// What it means, in one sentence.
+    pub doc: &'static str,
+}
+
+impl Param {
+    /// The key without its table, e.g. `samples`.
+    pub fn name(&self) -> &'static str {
+        self.key.rsplit('.').next().unwrap_or(self.key)
+    }
+
+    /// The default as an integer (0 when the default is not one).
+    pub const fn default_count(&self) -> u64 {
+        match self.default {
+            Default::Count(v) => v,
+            _ => 0,
+        }
+    }
+
+    /// The default as a real number (0 when the default is not one).
+    pub const fn default_real(&self) -> f64 {
+        match self.default {
+            Default::Real(v) => v,
+            _ => 0.0,
+        }
+    }
+
+    /// The default as a flag (`false` when the default is not one).
+    pub const fn default_flag(&self) -> bool {
+        matches!(self.default, Default::Flag(true))
+    }
+
+    /// The default as a word (empty when the default is not one).
+    pub const fn default_word(&self) -> &'static str {
+        match self.default {
+            Default::Word(w) => w,
+            _ => "",
+        }
+    }
+
+    /// The default as TOML text, as the README's schema shows it; `None` when required or absent.
+    pub fn default_toml(&self) -> Option<String> {
+        match self.default {
+            Default::Required | Default::Absent => None,
+            Default::Count(v) => Some(v.to_string()),
+            Default::Real(v) => Some(format!("{v:?}")),
+            Default::Word(w) => Some(format!("\"{w}\"")),
+            Default::Flag(b) => Some(b.to_string()),
+        }
+    }
+
+    /// `Ok` when the integer `v` is in range; the error names the key.
+    pub fn check_count(&self, v: u64) -> Result<(), ScenarioError> {
+        let Range::Count { min, max } = self.range else { return Ok(()) };
+        if v < min {
+            Err(ScenarioError::new(self.key, format!("must be at least {min}")))
+        } else if v > max {
+            Err(ScenarioError::new(self.key, format!("must be at most {max}, got {v}")))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// `Ok` when the real `v` is in range; the error names the key.
+    pub fn check_real(&self, v: f64) -> Result<(), ScenarioError> {
+        let Range::Real { min, above_strictly, max } = self.range else { return Ok(()) };
+        if !v.is_finite() {
+            return Err(ScenarioError::new(self.key, format!("must be a finite number, got {v}")));
+        }
+        if above_strictly && v <= min {
+            let what = if min == 0.0 { "positive".to_string() } else { format!("above {min}") };
+            return Err(ScenarioError::new(self.key, format!("must be {what}, got {v}")));
+        }
+        if !above_strictly && v < min {
+            let what = if min == 0.0 { "zero or more".to_string() } else { format!("at least {min}") };
+            return Err(ScenarioError::new(self.key, format!("must be {what}, got {v}")));
+        }
+        if v.abs() > max {
+            return Err(ScenarioError::new(
+                self.key,
+                format!(
+                    "{} is beyond ±{max:e}, the range within which Umbra's distances and SNRs stay finite",
+                    super::short(v)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The range as the README's table shows it.
+    pub fn range_text(&self) -> String {
+        match self.range {
+            Range::Count { min, max } if max == u64::MAX => format!("integer ≥ {min}"),
+            Range::Count { min, max } => format!("{min} to {max}"),
+            Range::Real { min, max, .. } if min == f64::NEG_INFINITY => format!("\\|x\\| ≤ {max:e}"),
+            Range::Real { min, above_strictly, max } => {
+                format!("{}{min}, {max:e}]", if above_strictly { "(" } else { "[" })
+            }
+            Range::Word(words) => words.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(" \\| "),
+            Range::Flag => "`true` \\| `false`".to_string(),
+        }
+    }
+
+    /// The default as the README's table shows it.
+    pub fn default_text(&self) -> String {
+        match self.default {
+            Default::Required => "required".to_string(),
+            Default::Absent => "none".to_string(),
+            _ => format!("`{}`", self.default_toml().unwrap_or_default()),
+        }
+    }
+}
+
+const fn count(min: u64, max: usize) -> Range {
+    Range::Count { min, max: max as u64 }
+}
+
+const fn at_least(min: f64, max: f64) -> Range {
+    Range::Real { min, above_strictly: false, max }
+}
+
+const fn above(min: f64, max: f64) -> Range {
+    Range::Real { min, above_strictly: true, max }
+}
+
+/// `planner.kind`.
+pub const KIND: Param = Param {
+    key: "planner.kind",
+    symbol: "",
+    unit: "",
+    range: Range::Word(PlannerKind::NAMES),
+    default: Default::Required,
+    applies_to: "all",
+    doc: "Which planner flies the mission (docs/planners.md).",
+};
+/// `planner.samples`.
+pub const SAMPLES: Param = Param {
+    key: "planner.samples",
+    symbol: "R",
+    unit: "",
+    range: count(1, limits::MAX_SAMPLES),
+    default: Default::Required,
+    applies_to: "rrt-paper, complete, rrt",
+    doc: "Random samples per tree of Algorithm 1 (paper: 5000); complete's warm start; rrt grows on to it only when its own trees find no certified plan.",
+};
+/// `planner.paths`.
+pub const PATHS: Param = Param {
+    key: "planner.paths",
+    symbol: "β",
+    unit: "",
+    range: count(1, 1_000_000),
+    default: Default::Required,
+    applies_to: "rrt-paper, rrt",
+    doc: "Candidate paths kept per UAV (paper: 20).",
+};
+/// `planner.combinations`.
+pub const COMBINATIONS: Param = Param {
+    key: "planner.combinations",
+    symbol: "γ",
+    unit: "",
+    range: count(1, 1_000_000_000),
+    default: Default::Required,
+    applies_to: "rrt-paper",
+    doc: "Random combinations tested per interval (paper: 100).",
+};
+/// `planner.budget_nodes`.
+pub const BUDGET_NODES: Param = Param {
+    key: "planner.budget_nodes",
+    symbol: "",
+    unit: "",
+    range: Range::Count { min: 1, max: u64::MAX },
+    default: Default::Count(2_000_000),
+    applies_to: "complete, complete-certified",
+    doc: "Search nodes per interval of the exhaustive search; deterministic.",
+};
+/// `planner.budget_s`.
+pub const BUDGET_S: Param = Param {
+    key: "planner.budget_s",
+    symbol: "",
+    unit: "s",
+    range: above(0.0, 1e9),
+    default: Default::Absent,
+    applies_to: "complete, complete-certified",
+    doc: "Wall-clock seconds per interval of the exhaustive search; makes results depend on the machine.",
+};
+/// `planner.warm_start`.
+pub const WARM_START: Param = Param {
+    key: "planner.warm_start",
+    symbol: "",
+    unit: "",
+    range: Range::Flag,
+    default: Default::Flag(true),
+    applies_to: "complete",
+    doc: "Start the exhaustive search from rrt-paper's plan as the incumbent.",
+};
+/// `planner.search_nodes`.
+pub const SEARCH_NODES: Param = Param {
+    key: "planner.search_nodes",
+    symbol: "",
+    unit: "",
+    range: Range::Count { min: 1, max: u64::MAX },
+    default: Default::Count(20_000),
+    applies_to: "rrt",
+    doc: "Candidates the exact combination search may try per interval; deterministic.",
+};
+/// `planner.rrt_samples`.
+pub const RRT_SAMPLES: Param = Param {
+    key: "planner.rrt_samples",
+    symbol: "",
+    unit: "",
+    range: count(1, limits::MAX_SAMPLES),
+    default: Default::Count(250),
+    applies_to: "rrt",
+    doc: "Samples per tree that rrt grows first; its local improvement makes small trees enough.",
+};
+/// `planner.polish`.
+pub const POLISH: Param = Param {
+    key: "planner.polish",
+    symbol: "",
+    unit: "",
+    range: Range::Count { min: 0, max: limits::MAX_POLISH as u64 },
+    default: Default::Count(2),
+    applies_to: "rrt",
+    doc: "Passes of local improvement over the chosen combination (0: none); each pass tries every single-control change.",
+};
+/// `planner.margin_db`.
+pub const MARGIN_DB: Param = Param {
+    key: "planner.margin_db",
+    symbol: "",
+    unit: "dB",
+    range: at_least(0.0, limits::MAX_LEVEL_DB),
+    default: Default::Real(0.0),
+    applies_to: "all that check (10)",
+    doc: "Planners require F_j ≥ C + margin_db at slots; the evaluator still judges against C.",
+};
+/// `planner.margin_m`.
+pub const MARGIN_M: Param = Param {
+    key: "planner.margin_m",
+    symbol: "",
+    unit: "m",
+    range: at_least(0.0, limits::MAX_EXTENT_M),
+    default: Default::Real(0.0),
+    applies_to: "all that check (11)",
+    doc: "Planners require δ_ih ≥ d_safe + margin_m; rrt and complete also keep it from obstacles.",
+};
+/// `planner.deviation_m`.
+pub const DEVIATION_M: Param = Param {
+    key: "planner.deviation_m",
+    symbol: "ρ",
+    unit: "m",
+    range: at_least(0.0, limits::MAX_EXTENT_M),
+    default: Default::Real(0.0),
+    applies_to: "rrt",
+    doc: "How far a flown position may be from its planned one: plans keep (10)–(12) for every position within ρ (docs/planners.md).",
+};
+/// `planner.node_tracks`.
+pub const NODE_TRACKS: Param = Param {
+    key: "planner.node_tracks",
+    symbol: "",
+    unit: "",
+    range: Range::Word(&["known", "unknown"]),
+    default: Default::Word("known"),
+    applies_to: "all",
+    doc: "Whether planners know moving nodes' tracks in advance (known) or predict them at constant velocity (unknown).",
+};
+/// `planner.robust`.
+pub const ROBUST: Param = Param {
+    key: "planner.robust",
+    symbol: "",
+    unit: "",
+    range: Range::Flag,
+    default: Default::Flag(false),
+    applies_to: "rrt",
+    doc: "Accept only plans that hold whichever UAVs fly them, the others loitering on their last certified circles (docs/team.md).",
+};
+/// `planner.certify_intervals`.
+pub const CERTIFY_INTERVALS: Param = Param {
+    key: "planner.certify_intervals",
+    symbol: "H",
+    unit: "",
+    range: count(1, limits::MAX_CERTIFY_INTERVALS),
+    default: Default::Count(4),
+    applies_to: "rrt, complete-certified",
+    doc: "With moving nodes, the most intervals over which a terminal certificate holds them (docs/planners.md).",
+};
+
+/// `execution.kind`.
+pub const EXECUTION_KIND: Param = Param {
+    key: "execution.kind",
+    symbol: "",
+    unit: "",
+    range: Range::Word(ExecutionKind::NAMES),
+    default: Default::Word("ideal"),
+    applies_to: "all",
+    doc: "How plans are flown: ideal ((13) exactly), flight (model (1) with a tracking controller) or mavlink (vehicles behind MAVLink).",
+};
+/// `execution.fine_step_s`.
+pub const FINE_STEP_S: Param = Param {
+    key: "execution.fine_step_s",
+    symbol: "h",
+    unit: "s",
+    range: above(0.0, limits::MAX_SLOT_S),
+    default: Default::Real(0.05),
+    applies_to: "all",
+    doc: "Fine step of flight's integration and of the between-slot check.",
+};
+/// `execution.wind_mps`.
+pub const WIND_MPS: Param = Param {
+    key: "execution.wind_mps",
+    symbol: "",
+    unit: "m/s",
+    range: at_least(0.0, limits::MAX_RATE),
+    default: Default::Real(0.0),
+    applies_to: "flight",
+    doc: "Mean horizontal wind speed.",
+};
+/// `execution.wind_dir_deg`.
+pub const WIND_DIR_DEG: Param = Param {
+    key: "execution.wind_dir_deg",
+    symbol: "",
+    unit: "°",
+    range: at_least(f64::NEG_INFINITY, 1e9),
+    default: Default::Real(0.0),
+    applies_to: "flight",
+    doc: "Direction the mean wind blows towards, anticlockwise from the x-axis.",
+};
+/// `execution.gust_mps`.
+pub const GUST_MPS: Param = Param {
+    key: "execution.gust_mps",
+    symbol: "",
+    unit: "m/s",
+    range: at_least(0.0, limits::MAX_RATE),
+    default: Default::Real(0.0),
+    applies_to: "flight",
+    doc: "Gust standard deviation per horizontal axis (first-order Gauss–Markov).",
+};
+/// `execution.gust_tau_s`.
+pub const GUST_TAU_S: Param = Param {
+    key: "execution.gust_tau_s",
+    symbol: "",
+    unit: "s",
+    range: above(0.0, 1e12),
+    default: Default::Real(5.0),
+    applies_to: "flight",
+    doc: "Gust correlation time.",
+};
+/// `execution.noise_m`.
+pub const NOISE_M: Param = Param {
+    key: "execution.noise_m",
+    symbol: "",
+    unit: "m",
+    range: at_least(0.0, limits::MAX_EXTENT_M),
+    default: Default::Real(0.0),
+    applies_to: "flight",
+    doc: "Position measurement noise per axis (standard deviation).",
+};
+
+/// Every declared key, in the order the README's schema lists them.
+pub const PARAMS: &[Param] = &[
+    KIND,
+    SAMPLES,
+    PATHS,
+    COMBINATIONS,
+    BUDGET_NODES,
+    BUDGET_S,
+    WARM_START,
+    SEARCH_NODES,
+    RRT_SAMPLES,
+    POLISH,
+    MARGIN_DB,
+    MARGIN_M,
+    DEVIATION_M,
+    NODE_TRACKS,
+    ROBUST,
+    CERTIFY_INTERVALS,
+    EXECUTION_KIND,
+    FINE_STEP_S,
+    WIND_MPS,
+    WIND_DIR_DEG,
+    GUST_MPS,
+    GUST_TAU_S,
+    NOISE_M,
+];
+
+/// The declaration of `key` (`planner.samples`), if it is declared.
+pub fn param(key: &str) -> Option<&'static Param> {
+    PARAMS.iter().find(|p| p.key == key)
+}
+
+/// The unit of `key` for an axis label: `" (m)"`, or empty when it has none or is not declared.
+pub fn unit_suffix(key: &str) -> String {
+    match param(key) {
+        Some(p) if !p.unit.is_empty() => format!(" ({})", p.unit),
+        _ => String::new(),
+    }
+}
+
+/// A command-line flag's help: the key's meaning, the key it overrides, and its default.
+pub fn flag_help(p: &Param) -> String {
+    let (table, name) = p.key.split_once('.').unwrap_or(("", p.key));
+    let default = match p.default {
+        Default::Required | Default::Absent => String::new(),
+        _ => format!(" [default {}]", p.default_toml().unwrap_or_default().trim_matches('"')),
+    };
+    let unit = if p.unit.is_empty() { String::new() } else { format!(", {}", p.unit) };
+    format!("{}{unit} (overrides `[{table}] {name}`){default}", p.doc.trim_end_matches('.'))
+}
+
+/// The README's table of every declared key.
+pub fn markdown_table() -> String {
+    let mut out = String::from("| key | symbol | unit | range | default | read by | meaning |\n|---|---|---|---|---|---|---|\n");
+    for p in PARAMS {
+        let dash = |s: &str| if s.is_empty() { "–".to_string() } else { s.to_string() };
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} | {} | {} |\n",
+            p.key,
+            dash(p.symbol),
+            dash(p.unit),
+            p.range_text(),
+            p.default_text(),
+            p.applies_to,
+            p.doc.replace('|', "\\|")
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+
+    fn case5() -> Scenario {
+        Scenario::from_toml_str(crate::scenarios::CASE5).unwrap()
+    }
+
+    /// A value just beyond each declared bound is refused by the scenario's validator, naming
+    /// the key, and the bound itself is accepted: the declaration and the validator agree.
+    #[test]
+    fn the_validator_enforces_every_declared_range() {
+        let s = case5();
+        for p in PARAMS {
+            let (inside, outside): (Vec<String>, Vec<String>) = match p.range {
+                Range::Count { min, max } => {
+                    let mut inside = vec![min.to_string()];
+                    let mut outside = vec![];
+                    if min > 0 {
+                        outside.push((min - 1).to_string());
+                    }
+                    if max < u64::MAX {
+                        outside.push((max + 1).to_string());
+                    }
+                    // The largest sample and polish counts are valid but slow to build; the
+                    // smallest are enough to show acceptance.
+                    if max <= 1000 {
+                        inside.push(max.to_string());
+                    }
+                    (inside, outside)
+                }
+                Range::Real { min, above_strictly, max } => {
+                    let mut outside = vec![format!("{:?}", max * 1.5), "nan".to_string()];
+                    if min.is_finite() {
+                        outside.push(format!("{:?}", if above_strictly { min } else { min - 1.0 }));
+                    } else {
+                        outside.push(format!("{:?}", -max * 1.5));
+                    }
+                    let lo = if above_strictly { min + 1e-3 } else if min.is_finite() { min } else { -max };
+                    (vec![format!("{lo:?}")], outside)
+                }
+                Range::Word(words) => (words.iter().map(|w| format!("\"{w}\"")).collect(), vec!["\"nonsense\"".into()]),
+                Range::Flag => (vec!["true".into(), "false".into()], vec!["3".into()]),
+            };
+            for v in &inside {
+                // mavlink cannot be built by the library, but the scenario is valid.
+                let r = s.with_overrides([(p.key, v.as_str())]);
+                assert!(r.is_ok(), "{} = {v} should be accepted: {:?}", p.key, r.err());
+            }
+            for v in &outside {
+                let e = s.with_overrides([(p.key, v.as_str())]).expect_err(&format!("{} = {v} should be refused", p.key));
+                assert_eq!(e.key, p.key, "{} = {v}: {e}", p.key);
+            }
+        }
+    }
+
+    /// A scenario that leaves every optional key out gets the declared defaults.
+    #[test]
+    fn omitted_keys_take_the_declared_defaults() {
+        let text = crate::scenarios::CASE1;
+        let s = Scenario::from_toml_str(text).unwrap();
+        assert!(!text.contains("budget_nodes") && !text.contains("[execution]"));
+        let p = &s.planner;
+        assert_eq!(p.budget_nodes, BUDGET_NODES.default_count());
+        assert_eq!(p.budget_s, None);
+        assert_eq!(p.warm_start, WARM_START.default_flag());
+        assert_eq!(p.search_nodes, SEARCH_NODES.default_count());
+        assert_eq!(p.rrt_samples as u64, RRT_SAMPLES.default_count());
+        assert_eq!(p.polish as u64, POLISH.default_count());
+        assert_eq!(p.margin_db, MARGIN_DB.default_real());
+        assert_eq!(p.margin_m, MARGIN_M.default_real());
+        assert_eq!(p.deviation_m, DEVIATION_M.default_real());
+        assert_eq!(p.node_tracks.name(), NODE_TRACKS.default_word());
+        assert_eq!(p.robust, ROBUST.default_flag());
+        assert_eq!(p.certify_intervals as u64, CERTIFY_INTERVALS.default_count());
+        let x = &s.execution;
+        assert_eq!(x.kind.name(), EXECUTION_KIND.default_word());
+        assert_eq!(x.fine_step_s, FINE_STEP_S.default_real());
+        assert_eq!(x.wind_mps, WIND_MPS.default_real());
+        assert_eq!(x.wind_dir_deg, WIND_DIR_DEG.default_real());
+        assert_eq!(x.gust_mps, GUST_MPS.default_real());
+        assert_eq!(x.gust_tau_s, GUST_TAU_S.default_real());
+        assert_eq!(x.noise_m, NOISE_M.default_real());
+    }
+
+    #[test]
+    fn every_key_is_declared_once_and_reads_back() {
+        for (i, p) in PARAMS.iter().enumerate() {
+            assert!(PARAMS[..i].iter().all(|q| q.key != p.key), "{} declared twice", p.key);
+            assert_eq!(param(p.key), Some(p));
+            assert!(p.doc.ends_with('.'), "{}: doc is a sentence", p.key);
+        }
+        assert_eq!(unit_suffix("planner.margin_m"), " (m)");
+        assert_eq!(unit_suffix("planner.samples"), "");
+        assert_eq!(unit_suffix("no.such"), "");
+        assert_eq!(
+            flag_help(&BUDGET_NODES),
+            "Search nodes per interval of the exhaustive search; deterministic (overrides `[planner] budget_nodes`) [default 2000000]"
+        );
+        assert_eq!(FINE_STEP_S.range_text(), "(0, 1e6]");
+        assert_eq!(POLISH.range_text(), "0 to 1000");
+    }
+}
