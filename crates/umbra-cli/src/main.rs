@@ -134,6 +134,9 @@ enum Command {
         #[arg(long, value_name = "M", default_value_t = umbra::evaluate::DEFAULT_POSITION_TOLERANCE_M, allow_negative_numbers = true)]
         tolerance_m: f64,
     },
+    /// List every `[planner]` and `[execution]` key: symbol, unit, range, default and meaning
+    /// (the table of README.md, from the library's declaration).
+    Keys,
 }
 
 fn main() -> ExitCode {
@@ -154,6 +157,10 @@ fn main() -> ExitCode {
         Command::Agent { scenario, agent } => commands::team::agent(scenario.as_deref(), &agent),
         Command::Team { scenario, team } => commands::team::team(&scenario, &team),
         Command::Check { scenario } => commands::check::check(&scenario),
+        Command::Keys => {
+            print!("{}", umbra::scenario::params::markdown_table());
+            Ok(())
+        }
         Command::Evaluate { scenario, trajectory, json, strict, tolerance_m } => commands::check::evaluate(
             &scenario,
             &trajectory,

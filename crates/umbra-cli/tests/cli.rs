@@ -964,3 +964,18 @@ mod implausible {
         assert!(stderr(&o).contains(&format!("windy.toml: line {line}: key `execution.wind_mps`")), "{}", stderr(&o));
     }
 }
+
+/// `umbra keys` prints the README's key table, and the flags that override a key carry the
+/// declared default in their help.
+#[test]
+fn keys_prints_the_readme_table_and_flags_show_declared_defaults() {
+    let out = umbra(&["keys"]);
+    assert!(out.status.success());
+    let table = String::from_utf8(out.stdout).unwrap();
+    let readme = std::fs::read_to_string(repo("README.md")).unwrap();
+    assert!(readme.contains(&table), "README.md does not contain `umbra keys`'s table:\n{table}");
+    assert!(table.lines().any(|l| l.starts_with("| `planner.budget_nodes` |") && l.contains("`2000000`")));
+    let help = String::from_utf8(umbra(&["run", "--help"]).stdout).unwrap();
+    assert!(help.contains("(overrides `[planner] budget_nodes`) [default 2000000]"), "{help}");
+    assert!(help.contains("(overrides `[execution] gust_tau_s`) [default 5.0]"), "{help}");
+}

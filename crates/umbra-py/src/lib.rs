@@ -6,6 +6,7 @@
 
 mod convert;
 mod experiment;
+mod params;
 mod planner;
 mod run;
 mod save;
@@ -37,5 +38,6 @@ fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiment::fly_row, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::columns, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::check_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(params::params, m)?)?;
     Ok(())
 }

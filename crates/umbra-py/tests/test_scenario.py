@@ -133,3 +133,21 @@ def test_warnings_and_bad_trajectory_files(tmp_path: Path) -> None:
     csv.write_text("step,t_s,uav,x_m,y_m,z_m,heading_rad\n0,0,uav1,0,-300,400,0\n1,1,uav1,30,-300,four,0\n")
     with pytest.raises(ValueError, match=r"trajectory.csv: line 3: column `z_m`: `four` is not a finite number"):
         umbra.read_trajectory(s, csv)
+
+
+@pytest.mark.skipif(tomllib is None, reason="tomllib needs Python 3.11")
+def test_params_are_the_declared_keys_with_their_defaults() -> None:
+    params = {p["key"]: p for p in umbra.params()}
+    assert params["planner.budget_nodes"]["default"] == 2_000_000
+    assert params["planner.deviation_m"]["symbol"] == "ρ" and params["planner.deviation_m"]["unit"] == "m"
+    assert params["execution.kind"]["choices"] == ["ideal", "flight", "mavlink"]
+    assert params["planner.samples"]["required"] and params["planner.samples"]["default"] is None
+    # A key set to its declared default gives the same scenario as the key left out.
+    s = umbra.Scenario.load(case(1))
+    for key, p in params.items():
+        if p["default"] is not None and key.startswith("planner."):
+            assert s.with_overrides({key: p["default"]}) == s, key
+    # A value beyond the declared maximum is refused, naming the key.
+    with pytest.raises(umbra.ScenarioError) as e:
+        s.with_overrides({"planner.polish": int(params["planner.polish"]["max"]) + 1})
+    assert e.value.key == "planner.polish"

@@ -15,34 +15,28 @@ use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::Scenario;
+use umbra::scenario::params::{self, flag_help};
 use umbra::scenario::{ExecutionKind, PlannerKind};
 
 /// How to get the scenario a command works on, and overrides of its keys.
 #[derive(Args, Clone, Debug, Default)]
 pub struct ScenarioArgs {
     /// Override a scenario key, e.g. `--set planner.samples=1000` or `--set uav[0].speed_mps=25`
-    /// (repeatable; the value is TOML).
+    /// (repeatable; the value is TOML; `umbra keys` lists the planner and execution keys).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Seed (overrides `[mission] seed`).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// `complete`: search nodes per interval (overrides `[planner] budget_nodes`).
-    #[arg(long)]
+    #[arg(long, help = flag_help(&params::BUDGET_NODES))]
     pub budget_nodes: Option<u64>,
-    /// `complete`: wall-clock seconds per interval (overrides `[planner] budget_s`; makes
-    /// results machine-dependent).
-    #[arg(long)]
+    #[arg(long, help = flag_help(&params::BUDGET_S))]
     pub budget_s: Option<f64>,
-    /// Planners require F_j ≥ C + this many dB at slots (overrides `[planner] margin_db`).
-    #[arg(long)]
+    #[arg(long, help = flag_help(&params::MARGIN_DB))]
     pub margin_db: Option<f64>,
-    /// Planners require δ_ih ≥ d_safe + this many metres (overrides `[planner] margin_m`).
-    #[arg(long)]
+    #[arg(long, help = flag_help(&params::MARGIN_M))]
     pub margin_m: Option<f64>,
-    /// `rrt` plans for flown positions within this many metres of the planned ones
-    /// (overrides `[planner] deviation_m`; docs/planners.md).
-    #[arg(long)]
+    #[arg(long, help = flag_help(&params::DEVIATION_M))]
     pub deviation_m: Option<f64>,
     #[command(flatten)]
     pub execution: ExecutionArgs,
@@ -56,23 +50,17 @@ pub struct ExecutionArgs {
     /// `umbra run` only: see --mavlink) (overrides `[execution] kind`).
     #[arg(long, value_name = "ideal|flight|mavlink")]
     pub execution: Option<String>,
-    /// Fine step of `flight` and of the between-slot check, s [default 0.05].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true, help = flag_help(&params::FINE_STEP_S))]
     pub fine_step_s: Option<f64>,
-    /// Mean horizontal wind speed, m/s [default 0].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true, help = flag_help(&params::WIND_MPS))]
     pub wind_mps: Option<f64>,
-    /// Direction the mean wind blows towards, degrees anticlockwise from the x-axis [default 0].
-    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    #[arg(long, value_name = "D", allow_negative_numbers = true, help = flag_help(&params::WIND_DIR_DEG))]
     pub wind_dir_deg: Option<f64>,
-    /// Gust standard deviation per horizontal axis (first-order Gauss–Markov), m/s [default 0].
-    #[arg(long, value_name = "σ", allow_negative_numbers = true)]
+    #[arg(long, value_name = "σ", allow_negative_numbers = true, help = flag_help(&params::GUST_MPS))]
     pub gust_mps: Option<f64>,
-    /// Gust correlation time, s [default 5].
-    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    #[arg(long, value_name = "T", allow_negative_numbers = true, help = flag_help(&params::GUST_TAU_S))]
     pub gust_tau_s: Option<f64>,
-    /// Position measurement noise per axis (standard deviation), m [default 0].
-    #[arg(long, value_name = "σ", allow_negative_numbers = true)]
+    #[arg(long, value_name = "σ", allow_negative_numbers = true, help = flag_help(&params::NOISE_M))]
     pub noise_m: Option<f64>,
 }
 

@@ -10,6 +10,8 @@ loop, evaluator and file formats as the ``umbra`` command line tool.
 - :func:`run`: plan and fly a scenario with a built-in planner or your own
   (:class:`Planner`), as ``umbra run`` does; the :class:`Run` holds the trajectory as a NumPy
   array, the metrics, the intervals, and ``save(dir)`` writes ``umbra run``'s files.
+- :func:`params`: every ``[planner]`` and ``[execution]`` key with its unit, range and default,
+  from the library's declaration.
 - :func:`evaluate`: every metric of any trajectory array, as ``umbra evaluate`` gives them.
 - :func:`compare`: many runs of several planners, as ``umbra compare``'s compare.csv, on this
   machine or on any :class:`concurrent.futures.Executor` (process pools, Dask, Ray).
@@ -34,6 +36,7 @@ from ._umbra import (
     ScenarioError,
     __version__,
     evaluate,
+    params,
     read_trajectory,
     run,
 )
@@ -50,6 +53,7 @@ __all__ = [
     "__version__",
     "compare",
     "evaluate",
+    "params",
     "read_trajectory",
     "run",
 ]

@@ -471,7 +471,8 @@ pub fn flag_help(p: &Param) -> String {
         _ => format!(" [default {}]", p.default_toml().unwrap_or_default().trim_matches('"')),
     };
     let unit = if p.unit.is_empty() { String::new() } else { format!(", {}", p.unit) };
-    format!("{}{unit} (overrides `[{table}] {name}`){default}", p.doc.trim_end_matches('.'))
+    let who = if p.applies_to.starts_with("all") { String::new() } else { format!("{}: ", p.applies_to) };
+    format!("{who}{}{unit} (overrides `[{table}] {name}`){default}", p.doc.trim_end_matches('.'))
 }
 
 /// The README's table of every declared key.
@@ -591,7 +592,8 @@ mod tests {
         assert_eq!(unit_suffix("no.such"), "");
         assert_eq!(
             flag_help(&BUDGET_NODES),
-            "Search nodes per interval of the exhaustive search; deterministic (overrides `[planner] budget_nodes`) [default 2000000]"
+            "complete, complete-certified: Search nodes per interval of the exhaustive search; deterministic \
+             (overrides `[planner] budget_nodes`) [default 2000000]"
         );
         assert_eq!(FINE_STEP_S.range_text(), "(0, 1e6]");
         assert_eq!(POLISH.range_text(), "0 to 1000");
