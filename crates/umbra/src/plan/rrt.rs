@@ -129,7 +129,7 @@ impl Rrt {
             certified_turns: None,
             formation: None,
             transit: None,
-            robust: scenario.planner.robust,
+            robust: scenario.planner.acceptance.is_robust(),
             fallback_turns: None,
         })
     }

@@ -5,9 +5,9 @@
 //! Units are in the field names (`_m`, `_s`, `_mps`, `_rps`, `_db`, `_dbm`).
 
 mod overrides;
+pub mod params;
 mod parse;
 mod parse_world;
-pub mod params;
 pub mod plausible;
 mod world;
 
@@ -248,10 +248,41 @@ pub struct PlannerParams {
     /// intervals whatever it finds later (docs/planners.md). Without moving nodes loiter
     /// circles hear the nodes for ever, and H does not matter.
     pub certify_intervals: usize,
-    /// `rrt`: robust acceptance (optional key `robust`, default false): accept a combination
-    /// only if (10)–(12) hold whichever UAVs fly it while the others loiter their last
-    /// certified circles, as agents that may miss a plan need (docs/team.md).
-    pub robust: bool,
+    /// `rrt`: which combinations it accepts (optional key `robust`, default false: plain):
+    /// robust acceptance takes a combination only if (10)–(12) hold whichever UAVs fly it
+    /// while the others loiter their last certified circles, as agents that may miss a plan
+    /// need (docs/team.md).
+    pub acceptance: Acceptance,
+}
+
+/// Which combinations `rrt` accepts (`planner.robust`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Acceptance {
+    /// (10)–(12) hold when every UAV flies the plan (the paper's rule; `robust = false`).
+    #[default]
+    Plain,
+    /// (10)–(12) hold whichever UAVs fly it, the others loitering (`robust = true`).
+    Robust,
+}
+
+impl Acceptance {
+    /// The word used in outputs: `plain` or `robust`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Acceptance::Plain => "plain",
+            Acceptance::Robust => "robust",
+        }
+    }
+
+    /// `Robust` when `robust`, else `Plain`.
+    pub fn robust_if(robust: bool) -> Self {
+        if robust { Acceptance::Robust } else { Acceptance::Plain }
+    }
+
+    /// Whether this is robust acceptance.
+    pub fn is_robust(self) -> bool {
+        self == Acceptance::Robust
+    }
 }
 
 impl PlannerParams {
@@ -591,7 +622,7 @@ impl Scenario {
                 }
             }
         }
-        if self.planner.robust && self.nodes.iter().any(|n| n.track.is_some()) {
+        if self.planner.acceptance.is_robust() && self.nodes.iter().any(|n| n.track.is_some()) {
             out.push(ScenarioError::new(
                 "planner.robust",
                 "with moving nodes, a UAV that misses plans loiters while the nodes move on: (10)-(12) hold \

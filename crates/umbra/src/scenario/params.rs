@@ -477,7 +477,8 @@ pub fn flag_help(p: &Param) -> String {
 
 /// The README's table of every declared key.
 pub fn markdown_table() -> String {
-    let mut out = String::from("| key | symbol | unit | range | default | read by | meaning |\n|---|---|---|---|---|---|---|\n");
+    let mut out =
+        String::from("| key | symbol | unit | range | default | read by | meaning |\n|---|---|---|---|---|---|---|\n");
     for p in PARAMS {
         let dash = |s: &str| if s.is_empty() { "–".to_string() } else { s.to_string() };
         out.push_str(&format!(
@@ -533,7 +534,13 @@ mod tests {
                     } else {
                         outside.push(format!("{:?}", -max * 1.5));
                     }
-                    let lo = if above_strictly { min + 1e-3 } else if min.is_finite() { min } else { -max };
+                    let lo = if above_strictly {
+                        min + 1e-3
+                    } else if min.is_finite() {
+                        min
+                    } else {
+                        -max
+                    };
                     (vec![format!("{lo:?}")], outside)
                 }
                 Range::Word(words) => (words.iter().map(|w| format!("\"{w}\"")).collect(), vec!["\"nonsense\"".into()]),
@@ -545,7 +552,8 @@ mod tests {
                 assert!(r.is_ok(), "{} = {v} should be accepted: {:?}", p.key, r.err());
             }
             for v in &outside {
-                let e = s.with_overrides([(p.key, v.as_str())]).expect_err(&format!("{} = {v} should be refused", p.key));
+                let e =
+                    s.with_overrides([(p.key, v.as_str())]).expect_err(&format!("{} = {v} should be refused", p.key));
                 assert_eq!(e.key, p.key, "{} = {v}: {e}", p.key);
             }
         }
@@ -568,7 +576,7 @@ mod tests {
         assert_eq!(p.margin_m, MARGIN_M.default_real());
         assert_eq!(p.deviation_m, DEVIATION_M.default_real());
         assert_eq!(p.node_tracks.name(), NODE_TRACKS.default_word());
-        assert_eq!(p.robust, ROBUST.default_flag());
+        assert_eq!(p.acceptance.is_robust(), ROBUST.default_flag());
         assert_eq!(p.certify_intervals as u64, CERTIFY_INTERVALS.default_count());
         let x = &s.execution;
         assert_eq!(x.kind.name(), EXECUTION_KIND.default_word());

@@ -2,8 +2,8 @@
 
 use super::parse_world::{RawObstacle, RawWaypoint, node_track, obstacle_of, point_of, raw_node, raw_obstacle};
 use super::{
-    Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node,
-    NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
+    Acceptance, Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams,
+    Node, NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
 };
 use crate::model::dynamics::UavState;
 use crate::model::track::Track;
@@ -499,7 +499,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
             node_tracks,
-            robust: raw.planner.robust,
+            acceptance: Acceptance::robust_if(raw.planner.robust),
         },
         execution,
         origin,
@@ -558,7 +558,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
             node_tracks: s.planner.node_tracks.name().to_string(),
-            robust: s.planner.robust,
+            robust: s.planner.acceptance.is_robust(),
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.

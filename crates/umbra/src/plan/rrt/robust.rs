@@ -301,7 +301,7 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         for (text, seed) in [(crate::scenarios::CASE5, 3u64), (crate::scenarios::CASE6, 4)] {
             let mut s = crate::Scenario::from_toml_str(text).unwrap();
-            s.planner.robust = true;
+            s.planner.acceptance = crate::scenario::Acceptance::Robust;
             s.planner.rrt_samples = 800;
             s.mission.intervals = 8;
             s.mission.seed = seed;
@@ -323,7 +323,7 @@ mod tests {
         // Every UAV adopting every plan, with the memory carried as agents carry it, is
         // `umbra run` with planner.robust: the same trajectory, bit for bit.
         let mut s = crate::Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
-        s.planner.robust = true;
+        s.planner.acceptance = crate::scenario::Acceptance::Robust;
         s.planner.rrt_samples = 800;
         s.mission.intervals = 5;
         let (traj, _) = fly_subsets(&s, |_, _| true);
