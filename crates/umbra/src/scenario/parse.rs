@@ -2,8 +2,8 @@
 
 use super::parse_world::{RawObstacle, RawWaypoint, node_track, obstacle_of, point_of, raw_node, raw_obstacle};
 use super::{
-    Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams, Node,
-    NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
+    Acceptance, Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams,
+    Node, NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
 };
 use crate::model::dynamics::UavState;
 use crate::model::track::Track;
@@ -81,7 +81,7 @@ fn is_mean(c: &str) -> bool {
 }
 
 fn default_node_tracks() -> String {
-    NodeTracks::Known.name().to_string()
+    super::params::NODE_TRACKS.default_word().to_string()
 }
 
 fn is_known(c: &str) -> bool {
@@ -120,7 +120,7 @@ struct RawPlanner {
     budget_nodes: u64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     budget_s: Option<f64>,
-    #[serde(default = "yes")]
+    #[serde(default = "default_warm_start")]
     warm_start: bool,
     #[serde(default = "default_search_nodes")]
     search_nodes: u64,
@@ -172,7 +172,7 @@ struct RawOrigin {
 }
 
 fn default_execution_kind() -> String {
-    ExecutionKind::Ideal.name().to_string()
+    super::params::EXECUTION_KIND.default_word().to_string()
 }
 
 fn default_fine_step_s() -> f64 {
@@ -223,8 +223,8 @@ fn is_false(b: &bool) -> bool {
     !*b
 }
 
-fn yes() -> bool {
-    true
+fn default_warm_start() -> bool {
+    super::params::WARM_START.default_flag()
 }
 
 #[derive(Deserialize, Serialize)]
@@ -499,7 +499,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             margin_m: raw.planner.margin_m,
             deviation_m: raw.planner.deviation_m,
             node_tracks,
-            robust: raw.planner.robust,
+            acceptance: Acceptance::robust_if(raw.planner.robust),
         },
         execution,
         origin,
@@ -558,7 +558,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             margin_m: s.planner.margin_m,
             deviation_m: s.planner.deviation_m,
             node_tracks: s.planner.node_tracks.name().to_string(),
-            robust: s.planner.robust,
+            robust: s.planner.acceptance.is_robust(),
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.
