@@ -146,8 +146,10 @@ fn main() -> ExitCode {
         Command::Merge { merge } => commands::shard::merge(&merge),
         Command::Reproduce { reproduce } => commands::reproduce::reproduce(&reproduce),
         Command::Generate { generate } => {
+            // Shell-quoted, so the file's first line reruns the command that made it.
             let line: Vec<String> = std::env::args().skip(1).collect();
-            commands::generate::generate(&generate, &format!("umbra {}", line.join(" ")))
+            let line = shlex::try_join(line.iter().map(String::as_str)).unwrap_or_else(|_| line.join(" "));
+            commands::generate::generate(&generate, &format!("umbra {line}"))
         }
         Command::Bench { bench } => commands::bench::bench(&bench),
         Command::Export { export } => commands::export::export(&export),

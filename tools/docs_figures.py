@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+"""The figures the docs quote, measured: every block between
+`<!-- figure NAME -->` and `<!-- /figure NAME -->` in README.md and docs/*.md is the output of
+one generator below, and every generated scenario's first line reruns the command that made it.
+
+    python3 tools/docs_figures.py [--umbra target/release/umbra] [--write] [--short]
+                                  [--work DIR] [--only NAME]
+
+Without --write it checks: exit 1, naming the document and the figure, when a block differs
+from what the generator gives now (a change of defaults that moves a documented figure fails
+here), or when a scenario's first line does not regenerate it. --write rewrites the blocks.
+--short leaves out the generators marked long (the JSBSim seed sweep: 50 flights). Generators
+that fly JSBSim need tools/python/env.sh's environment. Python standard library only.
+"""
+import argparse
+import glob
+import json
+import os
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+class Runner:
+    def __init__(self, umbra, work):
+        self.umbra = umbra
+        self.work = work
+
+    def run(self, name, argv):
+        """`umbra run ARGV --out WORK/NAME` once; its metrics.json."""
+        out = os.path.join(self.work, name)
+        if not os.path.exists(os.path.join(out, "metrics.json")):
+            self.check([self.umbra, "run"] + argv + ["--out", out])
+        with open(os.path.join(out, "metrics.json")) as f:
+            return json.load(f)
+
+    def jsbsim(self, name, argv):
+        """tools/vehicles/fly_jsbsim.sh ARGV --out WORK/NAME once; its metrics.json."""
+        out = os.path.join(self.work, name)
+        if not os.path.exists(os.path.join(out, "metrics.json")):
+            env = dict(os.environ, UMBRA=self.umbra)
+            self.check(["bash", os.path.join(ROOT, "tools/vehicles/fly_jsbsim.sh")] + argv + ["--out", out], env)
+        with open(os.path.join(out, "metrics.json")) as f:
+            return json.load(f)
+
+    @staticmethod
+    def check(cmd, env=None):
+        p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
+        if p.returncode != 0:
+            sys.exit(f"{shlex.join(cmd)} exited {p.returncode}:\n{p.stderr[-3000:]}")
+        return p.stdout
+
+
+def signed(x, digits):
+    """A number with a real minus sign, as the docs print them."""
+    return f"{x:.{digits}f}".replace("-", "−")
+
+
+def python_example(r):
+    m = r.run("case5-rrt", ["scenarios/paper/case5.toml", "--planner", "rrt", "--seed", "1"])
+    return f"prints `E {m['eavesdropping_ratio']:.3f}  D {m['mean_disguise']:.4f}`"
+
+
+def readme_rrt(r):
+    rrt = r.run("case5-rrt", ["scenarios/paper/case5.toml", "--planner", "rrt", "--seed", "1"])
+    paper = r.run("case5-rrt-paper", ["scenarios/paper/case5.toml", "--planner", "rrt-paper", "--seed", "1"])
+    return (f"on Case 5 (seed 1), D {rrt['mean_disguise']:.2f} against rrt-paper's "
+            f"{paper['mean_disguise']:.2f} (plan times: docs/performance.md)")
+
+
+JSBSIM = "scenarios/jsbsim/case5.toml"
+
+
+def jsbsim_row(m):
+    c = m["continuous"]
+    return (f"{c['eavesdropping_time_ratio']:.4f}", f"{signed(c['min_snr_margin_db'], 3)} dB",
+            f"{c['min_separation_m']:.1f} m", f"{c['max_tracking_error_m']:.1f} m",
+            f"{m['eavesdropping_ratio']:.4f}", f"{m['mean_disguise']:.3f}",
+            f"{m['planner_infeasible_intervals']} of {m['intervals']}")
+
+
+def jsbsim_margins(r):
+    rows = ["| margin | continuous E | min SNR margin between slots | min separation (d_safe 20 m) | "
+            "max tracking error | E at slots | D | planner-infeasible intervals |",
+            "|---|---|---|---|---|---|---|---|"]
+    for label, margin in [("0 dB", "0"), ("0.5 dB", "0.5"), ("1 dB", "1")]:
+        m = r.jsbsim(f"js-m{margin}", [JSBSIM, "--margin-db", margin])
+        rows.append("| " + " | ".join((label,) + jsbsim_row(m)) + " |")
+    return "\n".join(rows)
+
+
+def jsbsim_seeds(r):
+    rows = ["| setting | continuous E: mean (worst) | runs with E < 1 | min SNR margin | min separation | "
+            "max tracking error: mean (worst) | D (mean) | planner-infeasible intervals |",
+            "|---|---|---|---|---|---|---|---|"]
+    settings = [("0 dB", ["--margin-db", "0"]), ("0.5 dB", ["--margin-db", "0.5"]), ("1 dB", ["--margin-db", "1"]),
+                ("2 dB", ["--margin-db", "2"]), ("1 dB, `--margin-m 100`", ["--margin-db", "1", "--margin-m", "100"])]
+    for label, extra in settings:
+        ms = [r.jsbsim(f"js-{'-'.join(extra)}-s{s}", [JSBSIM, "--seed", str(s)] + extra) for s in range(1, 11)]
+        e = [m["continuous"]["eavesdropping_time_ratio"] for m in ms]
+        err = [m["continuous"]["max_tracking_error_m"] for m in ms]
+        rows.append("| " + " | ".join([
+            label, f"{sum(e) / len(e):.4f} ({min(e):.4f})", str(sum(1 for x in e if x < 1.0)),
+            f"{signed(min(m['continuous']['min_snr_margin_db'] for m in ms), 3)} dB",
+            f"{min(m['continuous']['min_separation_m'] for m in ms):.1f} m",
+            f"{sum(err) / len(err):.1f} m ({max(err):.1f} m)",
+            f"{sum(m['mean_disguise'] for m in ms) / len(ms):.3f}",
+            f"{sum(m['planner_infeasible_intervals'] for m in ms)} of {sum(m['intervals'] for m in ms)}",
+        ]) + " |")
+    return "\n".join(rows)
+
+
+# name -> (generator, long)
+FIGURES = {
+    "python-example": (python_example, False),
+    "readme-rrt": (readme_rrt, False),
+    "jsbsim-margins": (jsbsim_margins, False),
+    "jsbsim-seeds": (jsbsim_seeds, True),
+}
+
+MARK = re.compile(r"<!-- figure ([a-z0-9-]+) -->(.*?)<!-- /figure \1 -->", re.S)
+
+
+def documents():
+    return [os.path.join(ROOT, "README.md")] + sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
+
+
+def regenerated_scenarios(umbra, work):
+    """Problems with scenario files whose first line is `# Generated by: umbra generate …`."""
+    problems = []
+    for path in sorted(glob.glob(os.path.join(ROOT, "scenarios", "**", "*.toml"), recursive=True)):
+        with open(path) as f:
+            first, body = f.readline(), f.read()
+        if not first.startswith("# Generated by: umbra generate "):
+            continue
+        rel = os.path.relpath(path, ROOT)
+        argv = shlex.split(first[len("# Generated by: umbra "):])
+        if "--out" in argv:
+            i = argv.index("--out")
+            del argv[i:i + 2]
+        out = os.path.join(work, "regenerated-" + rel.replace("/", "-"))
+        p = subprocess.run([umbra] + argv + ["--out", out], cwd=ROOT, capture_output=True, text=True)
+        if p.returncode != 0:
+            problems.append(f"{rel}: its first line does not run ({p.stderr.strip()})")
+            continue
+        with open(out) as f:
+            f.readline()
+            if f.read() != body:
+                problems.append(f"{rel}: its first line makes a different scenario (diff {rel} {out})")
+    return problems
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--umbra", default=os.path.join(ROOT, "target/release/umbra"))
+    ap.add_argument("--write", action="store_true", help="rewrite the blocks instead of checking them")
+    ap.add_argument("--short", action="store_true", help="leave out the long generators")
+    ap.add_argument("--work", help="keep the runs here (default: a temporary directory)")
+    ap.add_argument("--only", help="only this figure")
+    a = ap.parse_args()
+    umbra = os.path.abspath(a.umbra)
+    work = a.work or tempfile.mkdtemp(prefix="umbra-docs-figures-")
+    runner = Runner(umbra, work)
+    problems, seen, cache = [], set(), {}
+    for doc in documents():
+        with open(doc) as f:
+            text = f.read()
+
+        def replace(match):
+            name, old = match.group(1), match.group(2)
+            seen.add(name)
+            if name not in FIGURES:
+                problems.append(f"{os.path.relpath(doc, ROOT)}: unknown figure `{name}`")
+                return match.group(0)
+            make, long = FIGURES[name]
+            if (a.only and name != a.only) or (a.short and long):
+                return match.group(0)
+            if name not in cache:
+                cache[name] = make(runner)
+            # A block that starts on its own line keeps its line breaks.
+            new = f"\n{cache[name]}\n" if old.startswith("\n") else cache[name]
+            if new != old:
+                problems.append(f"{os.path.relpath(doc, ROOT)}: figure `{name}` is stale; now:\n{cache[name]}")
+            return f"<!-- figure {name} -->{new}<!-- /figure {name} -->"
+
+        new_text = MARK.sub(replace, text)
+        if a.write and new_text != text:
+            with open(doc, "w") as f:
+                f.write(new_text)
+    for name in FIGURES:
+        if name not in seen:
+            problems.append(f"figure `{name}` appears in no document")
+    if not a.only:
+        problems += regenerated_scenarios(umbra, work)
+    if a.write:
+        print(f"docs figures: {len(cache)} generated")
+        problems = [p for p in problems if "is stale" not in p]
+    if problems:
+        print("\n".join(problems))
+        return 1
+    if not a.write:
+        print(f"docs figures: {len(cache)} checked, generated scenarios rerun")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
