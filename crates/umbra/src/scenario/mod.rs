@@ -218,9 +218,9 @@ pub struct PlannerParams {
     /// `complete`: stop an interval's search after this many seconds of wall time
     /// (optional key `budget_s`, default none). Makes results depend on machine speed.
     pub budget_s: Option<f64>,
-    /// `complete`: start from rrt-paper's plan as the incumbent (optional key
-    /// `warm_start`, default true).
-    pub warm_start: bool,
+    /// `complete`: whether its search starts from a heuristic planner's plan as the incumbent
+    /// (optional key `warm_start`, default true: [`WarmStart::Heuristic`]).
+    pub warm_start: WarmStart,
     /// `rrt`: candidates its exact combination search may try per interval (optional key
     /// `search_nodes`, default 20 000). Deterministic.
     pub search_nodes: u64,
@@ -282,6 +282,30 @@ impl Acceptance {
     /// Whether this is robust acceptance.
     pub fn is_robust(self) -> bool {
         self == Acceptance::Robust
+    }
+}
+
+/// Where the exhaustive search of `complete` and `complete-certified` starts
+/// (`planner.warm_start`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum WarmStart {
+    /// The search starts from the heuristic planner's plan when it meets the constraints:
+    /// rrt-paper's for `complete`, rrt's for `complete-certified` (`warm_start = true`).
+    #[default]
+    Heuristic,
+    /// The search starts with no incumbent but its own (`warm_start = false`).
+    Cold,
+}
+
+impl WarmStart {
+    /// `Heuristic` when `warm`, else `Cold`.
+    pub fn heuristic_if(warm: bool) -> Self {
+        if warm { WarmStart::Heuristic } else { WarmStart::Cold }
+    }
+
+    /// Whether the search starts from the heuristic planner's plan.
+    pub fn is_heuristic(self) -> bool {
+        self == WarmStart::Heuristic
     }
 }
 

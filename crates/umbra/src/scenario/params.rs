@@ -568,7 +568,7 @@ mod tests {
         let p = &s.planner;
         assert_eq!(p.budget_nodes, BUDGET_NODES.default_count());
         assert_eq!(p.budget_s, None);
-        assert_eq!(p.warm_start, WARM_START.default_flag());
+        assert_eq!(p.warm_start.is_heuristic(), WARM_START.default_flag());
         assert_eq!(p.search_nodes, SEARCH_NODES.default_count());
         assert_eq!(p.rrt_samples as u64, RRT_SAMPLES.default_count());
         assert_eq!(p.polish as u64, POLISH.default_count());

@@ -3,7 +3,7 @@
 use super::parse_world::{RawObstacle, RawWaypoint, node_track, obstacle_of, point_of, raw_node, raw_obstacle};
 use super::{
     Acceptance, Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams,
-    Node, NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav,
+    Node, NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav, WarmStart,
 };
 use crate::model::dynamics::UavState;
 use crate::model::track::Track;
@@ -490,7 +490,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             combinations: raw.planner.combinations,
             budget_nodes: raw.planner.budget_nodes,
             budget_s: raw.planner.budget_s,
-            warm_start: raw.planner.warm_start,
+            warm_start: WarmStart::heuristic_if(raw.planner.warm_start),
             search_nodes: raw.planner.search_nodes,
             rrt_samples: raw.planner.rrt_samples,
             polish: raw.planner.polish,
@@ -549,7 +549,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             combinations: s.planner.combinations,
             budget_nodes: s.planner.budget_nodes,
             budget_s: s.planner.budget_s,
-            warm_start: s.planner.warm_start,
+            warm_start: s.planner.warm_start.is_heuristic(),
             search_nodes: s.planner.search_nodes,
             rrt_samples: s.planner.rrt_samples,
             polish: s.planner.polish,

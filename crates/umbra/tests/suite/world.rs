@@ -228,7 +228,7 @@ fn complete_prunes_on_obstacles_and_refuses_moving_nodes() {
     let mut s = case(umbra::scenarios::CASE1, 1, 100);
     s.mission.slots = 4;
     s.planner.budget_nodes = 200_000;
-    s.planner.warm_start = false;
+    s.planner.warm_start = umbra::scenario::WarmStart::Cold;
     // A post 45 m ahead of the UAV (which starts at (0, −300) heading east at 30 m/s): the
     // straight path's second segment runs through it; turning at slot 1 avoids it.
     s.obstacles = vec![Obstacle {

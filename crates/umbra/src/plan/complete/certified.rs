@@ -211,7 +211,7 @@ impl Planner for CompleteCertified {
         let mut incumbent: Option<Certified> =
             tries.iter().find_map(|t| loiter_plan(model, start, t, &thresholds, cert_db));
         let mut rrt_plan = None;
-        if self.plain.warm_start {
+        if self.plain.warm_start.is_heuristic() {
             let warm = self.warm.plan(problem, streams);
             rrt_plan = Some(warm.clone());
             let (candidates, sc) = rescore(model, start, &thresholds, warm);

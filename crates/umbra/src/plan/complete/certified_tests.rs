@@ -95,7 +95,7 @@ fn the_loiter_incumbent_carries_a_one_node_budget() {
     let mut s = Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
     s.mission.intervals = 4;
     s.planner.budget_nodes = 1;
-    s.planner.warm_start = false;
+    s.planner.warm_start = crate::scenario::WarmStart::Cold;
     let r = fly(&s, &mut CompleteCertified::new(&s).unwrap()).unwrap();
     let e = evaluate(&s, &r.trajectory).unwrap();
     assert_eq!((e.eavesdropping_ratio, e.infeasible_intervals), (1.0, 0));
@@ -182,7 +182,7 @@ fn with_no_budget_limit_it_equals_brute_force_over_certified_sequences() {
         {
             let mut s = scenario(text, slots, uavs, 1);
             s.planner.budget_nodes = u64::MAX;
-            s.planner.warm_start = false;
+            s.planner.warm_start = crate::scenario::WarmStart::Cold;
             for u in &mut s.uavs {
                 u.mean_distance_min_m += d_extra;
             }

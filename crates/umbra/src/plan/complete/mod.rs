@@ -42,7 +42,7 @@ use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner, RrtPaper, Search
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::Streams;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError, WarmStart};
 pub use certified::CompleteCertified;
 use diagnosis::diagnose;
 use search::{ControlSearch, Rules};
@@ -56,7 +56,7 @@ pub struct Complete {
     warm: RrtPaper,
     budget_nodes: u64,
     budget_s: Option<f64>,
-    warm_start: bool,
+    warm_start: WarmStart,
 }
 
 impl Complete {
@@ -111,7 +111,7 @@ impl Planner for Complete {
         let start = problem.start;
         let n = model.uav_count();
 
-        let warm = self.warm_start.then(|| rescore(model, start, &thresholds, self.warm.plan(problem, streams)));
+        let warm = self.warm_start.is_heuristic().then(|| rescore(model, start, &thresholds, self.warm.plan(problem, streams)));
         let warm_value = warm.as_ref().filter(|w| w.1.is_feasible()).map(|w| w.1.objective);
 
         let team: Vec<usize> = (0..n).collect();

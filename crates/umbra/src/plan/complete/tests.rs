@@ -143,7 +143,7 @@ fn matches_brute_force_one_uav_on_the_paper_cases() {
         for slots in 1..=5 {
             for warm in [true, false] {
                 let mut s = shortened(text, slots, 1);
-                s.planner.warm_start = warm;
+                s.planner.warm_start = crate::scenario::WarmStart::heuristic_if(warm);
                 agrees(&s, &format!("{name} L={slots} warm={warm}"));
             }
         }
@@ -245,7 +245,7 @@ fn budgets_give_proven_bounds_and_never_a_worse_plan() {
         let mut last = f64::NEG_INFINITY;
         for budget in [1, 3, 10, 100, 1000, 10_000] {
             s.planner.budget_nodes = budget;
-            s.planner.warm_start = warm;
+            s.planner.warm_start = crate::scenario::WarmStart::heuristic_if(warm);
             let plan = run(&s);
             let r = plan.search.unwrap();
             let label = format!("warm={warm} budget={budget}");
@@ -285,7 +285,7 @@ fn complete_diagnosis_shares_the_interval_budget() {
         let mut s = shortened(case, slots, 5);
         s.eavesdropping.threshold_db = threshold_db;
         s.uavs.iter_mut().for_each(|u| u.mean_distance_min_m *= scale);
-        s.planner.warm_start = false;
+        s.planner.warm_start = crate::scenario::WarmStart::Cold;
         s.planner.budget_nodes = budget;
         s.validate().unwrap();
         s
@@ -521,7 +521,7 @@ fn harsh_layout(seed: u64, uavs: usize, nodes: usize, slots: usize) -> Scenario 
             vec![crate::scenario::ThresholdChange { from_step: 2, threshold_db: rng.random_range(-5.0..12.0) }];
     }
     s.safety.d_safe_m = rng.random_range(0.0..60.0);
-    s.planner.warm_start = rng.random_bool(0.5);
+    s.planner.warm_start = crate::scenario::WarmStart::heuristic_if(rng.random_bool(0.5));
     s
 }
 
