@@ -114,12 +114,37 @@ def jsbsim_seeds(r):
     return "\n".join(rows)
 
 
+def jsbsim_least_margin(r):
+    """The sentence on the least margin that keeps continuous E = 1 on the scenario's seed."""
+    ok = [label for label, margin in [("0 dB", "0"), ("0.5 dB", "0.5"), ("1 dB", "1")]
+          if r.jsbsim(f"js-m{margin}", [JSBSIM, "--margin-db", margin])["continuous"]["eavesdropping_time_ratio"] >= 1.0]
+    if not ok:
+        return "none of 0, 0.5 and 1 dB keeps continuous E = 1 on the scenario's own seed"
+    return f"{ok[0]} is the least of 0, 0.5 and 1 dB that keeps continuous E = 1 on the scenario's own seed"
+
+
+def jsbsim_all_seeds(r):
+    """The sentence on which margins keep continuous E = 1 on all ten seeds."""
+    settings = [("0 dB", ["--margin-db", "0"]), ("0.5 dB", ["--margin-db", "0.5"]), ("1 dB", ["--margin-db", "1"]),
+                ("2 dB", ["--margin-db", "2"])]
+    ok = []
+    for label, extra in settings:
+        ms = [r.jsbsim(f"js-{'-'.join(extra)}-s{s}", [JSBSIM, "--seed", str(s)] + extra) for s in range(1, 11)]
+        if all(m["continuous"]["eavesdropping_time_ratio"] >= 1.0 for m in ms):
+            ok.append(label)
+    if not ok:
+        return "no margin up to 2 dB keeps it on all ten seeds"
+    return f"{ok[0]} keeps it on all ten seeds"
+
+
 # name -> (generator, long)
 FIGURES = {
     "python-example": (python_example, False),
     "readme-rrt": (readme_rrt, False),
     "jsbsim-margins": (jsbsim_margins, False),
     "jsbsim-seeds": (jsbsim_seeds, True),
+    "jsbsim-least-margin": (jsbsim_least_margin, False),
+    "jsbsim-all-seeds": (jsbsim_all_seeds, True),
 }
 
 MARK = re.compile(r"<!-- figure ([a-z0-9-]+) -->(.*?)<!-- /figure \1 -->", re.S)

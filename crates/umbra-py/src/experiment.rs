@@ -53,6 +53,12 @@ fn setup(
 }
 
 /// An experiment's error as a Python exception: the planner's own when it raised one.
+/// A Python int as a count of runs: a negative one is a `ValueError` (not the `OverflowError` of
+/// a conversion to an unsigned integer); the library checks the range.
+fn run_count(runs: i64) -> PyResult<usize> {
+    usize::try_from(runs).map_err(|_| PyValueError::new_err(format!("runs must be at least 1, got {runs}")))
+}
+
 fn raise(e: ExperimentError, errors: &ErrorSlot) -> PyErr {
     if let Some(py_err) = errors.lock().ok().and_then(|mut s| s.take()) {
         return py_err;
@@ -90,9 +96,10 @@ pub fn columns() -> (Vec<&'static str>, Vec<&'static str>) {
 pub fn check_compare(
     scenario: &PyScenario,
     planners: &Bound<'_, PyAny>,
-    runs: usize,
+    runs: i64,
     seed: Option<u64>,
 ) -> PyResult<Vec<String>> {
+    let runs = run_count(runs)?;
     let errors = ErrorSlot::default();
     let (s, factories) = setup(scenario, planners, seed, &errors)?;
     experiment::check_experiment(&factories, runs).map_err(|e| raise(e, &errors))?;
@@ -108,10 +115,11 @@ pub fn compare_rows<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
     planners: &Bound<'py, PyAny>,
-    runs: usize,
+    runs: i64,
     seed: Option<u64>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let runs = run_count(runs)?;
     let errors = ErrorSlot::default();
     let (s, factories) = setup(scenario, planners, seed, &errors)?;
     let (results, _) = py.detach(|| with_threads(threads, || experiment::compare(&s, &factories, runs, &())))?;

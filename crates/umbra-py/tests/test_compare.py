@@ -57,6 +57,8 @@ def test_compare_refuses_bad_experiments(small: Path) -> None:
         umbra.compare(s, ["rrt", "rrt"], 2)
     with pytest.raises(ValueError, match="runs must be between 1 and"):
         umbra.compare(s, ["rrt"], 0)
+    with pytest.raises(ValueError, match="runs must be at least 1, got -1"):
+        umbra.compare(s, ["rrt"], -1)
     with pytest.raises(ValueError, match="unknown planner"):
         umbra.compare(s, ["nope"], 2)
     with pytest.raises(ValueError, match="table must be"):

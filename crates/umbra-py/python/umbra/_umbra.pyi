@@ -17,6 +17,7 @@ __all__ = [
     "compare_rows",
     "evaluate",
     "fly_row",
+    "params",
     "read_trajectory",
     "run",
 ]

@@ -62,6 +62,10 @@ fn set_path(doc: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), 
                 (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
                 (_, v) => v,
             };
+            if let (Some(toml::Value::Table(t)), false) = (table.get(name), value.is_table()) {
+                let example = t.keys().next().map_or("KEY", String::as_str);
+                return Err(format!("`{name}` is a table: set one of its keys, e.g. `{key}.{example}=VALUE`"));
+            }
             // A position is given one way: setting one form replaces the other.
             match name {
                 "position_geo" => drop(table.remove("position_m")),
@@ -113,5 +117,14 @@ mod tests {
         let e = s.with_overrides([("planner.samples", "0")]).unwrap_err();
         assert_eq!(e.key, "planner.samples");
         assert!(s.with_overrides([("planner.colour", "1")]).is_err());
+    }
+
+    #[test]
+    fn a_table_replaced_by_a_value_is_refused_in_the_schema_words() {
+        let s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        let e = s.with_overrides([("mission", "5")]).unwrap_err();
+        assert_eq!(e.key, "mission");
+        assert!(e.message.starts_with("`mission` is a table: set one of its keys, e.g. `mission."), "{e}");
+        assert!(!e.message.contains("Raw"), "{e}");
     }
 }

@@ -314,10 +314,21 @@ fn local_position(
 pub(super) fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
     let raw: RawScenario = toml::from_str(text).map_err(|e| {
         let span = e.span();
-        ScenarioError {
-            key: span.as_ref().map(|s| key_at(text, s.start)).unwrap_or_default(),
-            line: span.map(|s| line_of(text, s.start)),
-            message: e.message().to_string(),
+        let line = span.as_ref().map(|s| line_of(text, s.start));
+        match span.filter(|_| e.message().starts_with("duplicate key")) {
+            // The document does not parse, so `key_at` cannot find the key: name it from the
+            // span (the repeated key) and the table it sits in.
+            Some(s) => {
+                let name = text.get(s.clone()).unwrap_or_default().trim();
+                let table = table_at(text, s.start);
+                let key = if table.is_empty() { name.to_string() } else { format!("{table}.{name}") };
+                ScenarioError { message: format!("duplicate key `{key}`: give each key once"), key, line }
+            }
+            None => ScenarioError {
+                key: span.as_ref().map(|s| key_at(text, s.start)).unwrap_or_default(),
+                line,
+                message: schema_words(e.message()),
+            },
         }
     })?;
     convert(raw).and_then(|s| s.validate().map(|()| s)).map_err(|mut e| {
@@ -602,6 +613,45 @@ fn line_of(text: &str, offset: usize) -> usize {
     text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
+/// The table that the line at `offset` belongs to, from the last header above it: `""` for the
+/// top level, `mission` for `[mission]`, `uav[1]` for the second `[[uav]]`. Reads lines only, so
+/// it works on a document that does not parse.
+fn table_at(text: &str, offset: usize) -> String {
+    let before = &text[..offset.min(text.len())];
+    let headers: Vec<&str> = before
+        .lines()
+        .map(|l| l.split('#').next().unwrap_or_default().trim())
+        .filter(|l| l.starts_with('[') && l.ends_with(']'))
+        .collect();
+    let Some(last) = headers.last() else { return String::new() };
+    match last.strip_prefix("[[").and_then(|l| l.strip_suffix("]]")) {
+        Some(name) => {
+            let name = name.trim();
+            let index = headers
+                .iter()
+                .filter(|h| h.strip_prefix("[[").and_then(|l| l.strip_suffix("]]")).map(str::trim) == Some(name))
+                .count()
+                - 1;
+            format!("{name}[{index}]")
+        }
+        None => last[1..last.len() - 1].trim().to_string(),
+    }
+}
+
+/// A deserialiser's message in the scenario's words: the parser's internal struct names
+/// (`expected struct RawMission`) become "a table".
+fn schema_words(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(i) = rest.find("struct Raw") {
+        out.push_str(&rest[..i]);
+        rest = rest[i + "struct Raw".len()..].trim_start_matches(|c: char| c.is_ascii_alphanumeric());
+        out.push_str("a table");
+    }
+    out.push_str(rest);
+    out
+}
+
 /// The dotted key path whose key, value or table header is the smallest span holding `offset`.
 fn key_at(text: &str, offset: usize) -> String {
     let Ok(doc) = DeTable::parse(text) else { return String::new() };
@@ -664,5 +714,40 @@ mod tests {
         assert_eq!(line_of_key(text, "uav[1]"), Some(4));
         let off = text.find("'fast'").unwrap();
         assert_eq!(key_at(text, off), "uav[1].speed_mps");
+    }
+
+    #[test]
+    fn a_duplicate_key_is_named_with_its_table_and_line() {
+        let case1 = crate::scenarios::CASE1;
+        // The second `[[uav]]` gets its speed twice, on the line after the first.
+        let (at, line) = case1.match_indices("[[uav]]").nth(1).map(|(i, _)| (i, line_of(case1, i))).unwrap();
+        let speed = at + case1[at..].find("speed_mps").unwrap();
+        let speed_line = line_of(case1, speed);
+        let eol = speed + case1[speed..].find('\n').unwrap() + 1;
+        let text = format!("{}speed_mps = 9.0\n{}", &case1[..eol], &case1[eol..]);
+        let e = from_toml_str(&text).unwrap_err();
+        assert_eq!(e.key, "uav[1].speed_mps", "{e}");
+        assert_eq!(e.line, Some(speed_line + 1), "second uav table at line {line}: {e}");
+        assert_eq!(e.message, "duplicate key `uav[1].speed_mps`: give each key once");
+        // At the top level: the scenario's own `name` comes second.
+        let text = format!("name = \"x\"\n{case1}");
+        let e = from_toml_str(&text).unwrap_err();
+        assert_eq!(
+            (e.key.as_str(), e.line),
+            ("name", Some(line_of(case1, case1.find("\nname").unwrap() + 1) + 1)),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn schema_words_hide_the_parser_structs() {
+        assert_eq!(
+            schema_words("invalid type: integer `5`, expected struct RawMission"),
+            "invalid type: integer `5`, expected a table"
+        );
+        assert_eq!(schema_words("missing field `name`"), "missing field `name`");
+        assert_eq!(table_at("a = 1\n[[uav]]\nx = 1\n[[uav]]\n# [y]\nx = 2\n", 40), "uav[1]");
+        assert_eq!(table_at("[mission] # c\nslots = 1\n", 20), "mission");
+        assert_eq!(table_at("a = 1\n", 3), "");
     }
 }

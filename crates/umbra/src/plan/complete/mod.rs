@@ -111,7 +111,10 @@ impl Planner for Complete {
         let start = problem.start;
         let n = model.uav_count();
 
-        let warm = self.warm_start.is_heuristic().then(|| rescore(model, start, &thresholds, self.warm.plan(problem, streams)));
+        let warm = self
+            .warm_start
+            .is_heuristic()
+            .then(|| rescore(model, start, &thresholds, self.warm.plan(problem, streams)));
         let warm_value = warm.as_ref().filter(|w| w.1.is_feasible()).map(|w| w.1.objective);
 
         let team: Vec<usize> = (0..n).collect();
