@@ -315,7 +315,7 @@ pub(super) fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
     let raw: RawScenario = toml::from_str(text).map_err(|e| {
         let span = e.span();
         let line = span.as_ref().map(|s| line_of(text, s.start));
-        match span.filter(|_| e.message().starts_with("duplicate key")) {
+        match span.clone().filter(|_| e.message().starts_with("duplicate key")) {
             // The document does not parse, so `key_at` cannot find the key: name it from the
             // span (the repeated key) and the table it sits in.
             Some(s) => {
@@ -718,23 +718,23 @@ mod tests {
 
     #[test]
     fn a_duplicate_key_is_named_with_its_table_and_line() {
-        let case1 = crate::scenarios::CASE1;
+        let case5 = crate::scenarios::CASE5;
         // The second `[[uav]]` gets its speed twice, on the line after the first.
-        let (at, line) = case1.match_indices("[[uav]]").nth(1).map(|(i, _)| (i, line_of(case1, i))).unwrap();
-        let speed = at + case1[at..].find("speed_mps").unwrap();
-        let speed_line = line_of(case1, speed);
-        let eol = speed + case1[speed..].find('\n').unwrap() + 1;
-        let text = format!("{}speed_mps = 9.0\n{}", &case1[..eol], &case1[eol..]);
+        let (at, line) = case5.match_indices("[[uav]]").nth(1).map(|(i, _)| (i, line_of(case5, i))).unwrap();
+        let speed = at + case5[at..].find("speed_mps").unwrap();
+        let speed_line = line_of(case5, speed);
+        let eol = speed + case5[speed..].find('\n').unwrap() + 1;
+        let text = format!("{}speed_mps = 9.0\n{}", &case5[..eol], &case5[eol..]);
         let e = from_toml_str(&text).unwrap_err();
         assert_eq!(e.key, "uav[1].speed_mps", "{e}");
         assert_eq!(e.line, Some(speed_line + 1), "second uav table at line {line}: {e}");
         assert_eq!(e.message, "duplicate key `uav[1].speed_mps`: give each key once");
         // At the top level: the scenario's own `name` comes second.
-        let text = format!("name = \"x\"\n{case1}");
+        let text = format!("name = \"x\"\n{case5}");
         let e = from_toml_str(&text).unwrap_err();
         assert_eq!(
             (e.key.as_str(), e.line),
-            ("name", Some(line_of(case1, case1.find("\nname").unwrap() + 1) + 1)),
+            ("name", Some(line_of(case5, case5.find("\nname").unwrap() + 1) + 1)),
             "{e}"
         );
     }
