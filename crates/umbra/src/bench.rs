@@ -163,11 +163,18 @@ pub fn placement_search(s: &Scenario) -> Option<crate::plan::formation::Formatio
     )
 }
 
-/// Plans the first interval of `s` from its start with planner `kind` (seed 1).
-pub fn first_interval(s: &Scenario, kind: PlannerKind) -> IntervalPlan {
+/// Plans the first interval of `s` from its start with planner `kind` (seed 1); an error for a
+/// scenario the planner refuses.
+pub fn first_interval(s: &Scenario, kind: PlannerKind) -> Result<IntervalPlan, crate::mission::MissionError> {
+    use crate::mission::MissionError;
     let start = s.start_states();
-    let mut planner = crate::plan::build_as(kind, s).expect("a valid scenario");
-    planner.plan(&IntervalProblem::new(s, &start, 0), &Streams::new(1))
+    let mut planner = crate::plan::build_as(kind, s)?;
+    let problem = IntervalProblem::new(s, &start, 0).map_err(|error| MissionError::Problem { interval: 0, error })?;
+    planner.plan(&problem, &Streams::new(1)).map_err(|error| MissionError::Plan {
+        planner: kind.name().to_string(),
+        interval: 0,
+        error,
+    })
 }
 
 #[cfg(test)]

@@ -75,5 +75,5 @@ pub mod scenarios;
 pub mod team;
 
 pub use evaluate::{Evaluation, evaluate};
-pub use plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
+pub use plan::{IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner};
 pub use scenario::{Scenario, ScenarioError};

@@ -10,10 +10,11 @@
 //! flies it, and records what was flown. A plan of the wrong shape is an error
 //! ([`MissionError::PlanShape`]), never a silently truncated trajectory.
 
-use crate::execution::{self, Execution, FineTrack};
+use crate::execution::{self, Execution, ExecutionError, FineTrack};
 use crate::model::dynamics::UavState;
 use crate::plan::{
-    Certification, IngressReport, IntervalPlan, IntervalProblem, PlanClaim, PlanStatus, Planner, SearchReport,
+    Certification, IngressReport, IntervalPlan, IntervalProblem, PlanClaim, PlanError, PlanStatus, Planner,
+    ProblemError, SearchReport,
 };
 use crate::rng::Streams;
 use crate::scenario::{ExecutionKind, Scenario, ScenarioError};
@@ -140,15 +141,42 @@ pub enum MissionError {
         /// What does not fit.
         detail: String,
     },
+    /// The interval's problem could not be made from the states reached (for example, an
+    /// execution reached a non-finite state).
+    #[error("interval {interval}: {error}")]
+    Problem {
+        /// The 0-based interval.
+        interval: usize,
+        /// What is wrong with the problem.
+        error: ProblemError,
+    },
+    /// The planner refused the interval (for example, a planner built for another scenario).
+    #[error("planner `{planner}`, interval {interval}: {error}")]
+    Plan {
+        /// The planner's name.
+        planner: String,
+        /// The 0-based interval.
+        interval: usize,
+        /// Why it refused.
+        error: PlanError,
+    },
+    /// A UAV's fallback loiter could not be flown ([`crate::team::fallback_path`]).
+    #[error("interval {interval}: {error}")]
+    Fallback {
+        /// The 0-based interval.
+        interval: usize,
+        /// Why.
+        error: crate::team::FallbackError,
+    },
     /// An execution could not fly a plan (for example, a vehicle stopped answering).
-    #[error("execution `{execution}`, interval {interval}: {detail}")]
+    #[error("execution `{execution}`, interval {interval}: {error}")]
     Execution {
         /// The execution's kind.
         execution: ExecutionKind,
         /// The 0-based interval.
         interval: usize,
         /// What went wrong.
-        detail: String,
+        error: ExecutionError,
     },
     /// An execution returned flown states that do not have one row of L states per UAV.
     #[error("execution `{execution}`, interval {interval}: {detail}")]
@@ -207,19 +235,24 @@ pub fn fly_with(
     planner.reset();
     for k in 0..k_total {
         let start = trajectory.last_states();
-        let problem = IntervalProblem::new(scenario, &start, k);
+        let problem =
+            IntervalProblem::new(scenario, &start, k).map_err(|error| MissionError::Problem { interval: k, error })?;
         let t0 = Instant::now();
-        let plan = planner.plan(&problem, &streams);
+        let plan = planner.plan(&problem, &streams).map_err(|error| MissionError::Plan {
+            planner: planner.name().to_string(),
+            interval: k,
+            error,
+        })?;
         let plan_time = t0.elapsed();
         check_plan(scenario, &plan).map_err(|detail| MissionError::PlanShape {
             planner: planner.name().to_string(),
             interval: k,
             detail,
         })?;
-        let flown = execution.fly(&problem, &plan, &streams).map_err(|e| MissionError::Execution {
+        let flown = execution.fly(&problem, &plan, &streams).map_err(|error| MissionError::Execution {
             execution: execution.kind(),
             interval: k,
-            detail: e.0,
+            error,
         })?;
         check_rows(scenario, &flown, "flown states").map_err(|detail| MissionError::FlownShape {
             execution: execution.kind(),

@@ -106,12 +106,48 @@ pub fn plan_hash(plan: &IntervalPlan) -> u64 {
     fnv1a64(&b)
 }
 
+/// Why [`fallback_path`] refused its inputs.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FallbackError {
+    /// A UAV index past the team's last.
+    #[error("UAV index {uav} is not one of the {uavs} UAVs of `{scenario}`")]
+    UavIndex {
+        /// The index asked for.
+        uav: usize,
+        /// UAVs in the scenario.
+        uavs: usize,
+        /// The scenario's name.
+        scenario: String,
+    },
+    /// A start state with a coordinate or heading that is NaN or infinite.
+    #[error("`{name}` (uav[{uav}]) has a non-finite start state")]
+    NonFiniteStart {
+        /// The UAV's index.
+        uav: usize,
+        /// Its name.
+        name: String,
+    },
+}
+
 /// UAV `uav`'s fallback for one interval from `start`: loitering turning `turn` for L slots
-/// under (13) (straight and level where U_i·τ makes no circle).
-pub fn fallback_path(scenario: &Scenario, uav: usize, start: &UavState, turn: Choice) -> (Vec<UavState>, Vec<Control>) {
-    let kin = scenario.uavs[uav].kinematics(scenario.mission.slot_s, scenario.airspace);
+/// under (13) (straight and level where U_i·τ makes no circle). An error for a UAV index the
+/// scenario does not have, or a non-finite start.
+pub fn fallback_path(
+    scenario: &Scenario,
+    uav: usize,
+    start: &UavState,
+    turn: Choice,
+) -> Result<(Vec<UavState>, Vec<Control>), FallbackError> {
+    let Some(u) = scenario.uavs.get(uav) else {
+        return Err(FallbackError::UavIndex { uav, uavs: scenario.uavs.len(), scenario: scenario.name.clone() });
+    };
+    if !(start.position_m.iter().all(|x| x.is_finite()) && start.heading_rad.is_finite()) {
+        return Err(FallbackError::NonFiniteStart { uav, name: u.name.clone() });
+    }
+    let kin = u.kinematics(scenario.mission.slot_s, scenario.airspace);
     let slots = scenario.mission.slots;
-    match Loiter::from_state(&kin, start, turn) {
+    Ok(match Loiter::from_state(&kin, start, turn) {
         Some(l) => l.fly(&kin, start, slots),
         None => {
             let c = Control::STRAIGHT;
@@ -120,7 +156,7 @@ pub fn fallback_path(scenario: &Scenario, uav: usize, start: &UavState, turn: Ch
             let n = states.len();
             (states, vec![c; n])
         }
-    }
+    })
 }
 
 #[cfg(test)]

@@ -112,6 +112,9 @@ pub fn evaluate_track(scenario: &Scenario, track: &FineTrack) -> Result<Continuo
     let n = track.per_slot;
     let expected = scenario.mission.total_steps() * n + 1;
     check_shape(scenario, track.samples.len(), n)?;
+    if !(track.step_s.is_finite() && track.step_s > 0.0) {
+        return Err(EvaluateError::TrackStep { step_s: track.step_s });
+    }
     for (i, s) in track.samples.iter().enumerate() {
         let uav = || scenario.uavs[i].name.clone();
         if s.len() != expected {
@@ -260,6 +263,7 @@ pub fn segments(scenario: &Scenario, trajectory: &Trajectory, per_slot: usize) -
 }
 
 fn check_shape(scenario: &Scenario, uavs: usize, n: usize) -> Result<(), EvaluateError> {
+    scenario.validate().map_err(EvaluateError::Scenario)?;
     if uavs != scenario.uavs.len() {
         return Err(EvaluateError::Uavs { recorded: uavs, expected: scenario.uavs.len() });
     }

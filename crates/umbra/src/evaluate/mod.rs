@@ -25,7 +25,7 @@ pub use kernel::{MAX_LISTED_VIOLATIONS, Violation, ViolationCounts};
 use crate::mission::Trajectory;
 use crate::model::dynamics::{Choice, wrap_angle};
 use crate::model::{Model, distance};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ScenarioError};
 use kernel::{Tally, tally};
 
 /// Everything measured on a flown mission.
@@ -156,10 +156,14 @@ pub const DEFAULT_POSITION_TOLERANCE_M: f64 = 1e-6;
 /// The heading tolerance of [`DynamicsCheck`] and of the start check, rad.
 const TURN_TOLERANCE_RAD: f64 = 1e-9;
 
-/// A trajectory (or fine track) that does not fit the scenario.
+/// A trajectory (or fine track) that does not fit the scenario, or a scenario that is not valid.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum EvaluateError {
+    /// The scenario is not valid ([`Scenario::validate`]): its figures would be meaningless
+    /// (no slots, for example, divides by zero).
+    #[error("invalid scenario: {0}")]
+    Scenario(ScenarioError),
     /// Not one row of states per UAV.
     #[error("{recorded} UAVs recorded, the scenario has {expected}")]
     Uavs {
@@ -191,6 +195,12 @@ pub enum EvaluateError {
     /// A fine track with no samples per slot.
     #[error("a fine track needs at least one sample per slot")]
     NoSamples,
+    /// A fine track whose step is not a positive, finite number of seconds.
+    #[error("a fine track needs a positive, finite step, got {step_s} s")]
+    TrackStep {
+        /// The track's step, s.
+        step_s: f64,
+    },
 }
 
 /// Evaluates a flown trajectory against a scenario. See the [module docs](self).
@@ -337,9 +347,10 @@ fn from_tally(scenario: &Scenario, t: Tally, dynamics: DynamicsCheck, start_matc
     }
 }
 
-/// Checks that `trajectory` holds every UAV of `scenario` at every step 0..=K·L, with finite
-/// numbers only.
+/// Checks that `scenario` is valid and that `trajectory` holds every UAV of it at every step
+/// 0..=K·L, with finite numbers only.
 pub(crate) fn check_shape(scenario: &Scenario, trajectory: &Trajectory) -> Result<(), EvaluateError> {
+    scenario.validate().map_err(EvaluateError::Scenario)?;
     let (n, steps) = (scenario.uavs.len(), scenario.mission.total_steps());
     if trajectory.states.len() != n {
         return Err(EvaluateError::Uavs { recorded: trajectory.states.len(), expected: n });

@@ -5,6 +5,7 @@ use super::controller::{self, Gains, Limits, Reference};
 use super::disturbance::Disturbances;
 use super::{Execution, ExecutionError, FineSample, FineTrack};
 use crate::model::dynamics::UavState;
+use crate::model::fingerprint::Fingerprint;
 use crate::plan::{IntervalPlan, IntervalProblem};
 use crate::rng::{Purpose, Streams};
 use crate::scenario::{ExecutionKind, Scenario};
@@ -27,10 +28,13 @@ pub struct Flight {
     step_s: f64,
     gusts: Vec<[f64; 2]>,
     track: Option<FineTrack>,
+    /// The fingerprint of the scenario it was built for.
+    fingerprint: Fingerprint,
 }
 
 impl Flight {
     /// The flight execution of a (valid) scenario's `[execution]` table, with [`Gains::DEFAULT`].
+    /// It flies problems of that scenario only ([`ExecutionError::ScenarioMismatch`] otherwise).
     pub fn new(scenario: &Scenario) -> Self {
         Self::with_gains(scenario, Gains::DEFAULT)
     }
@@ -60,6 +64,7 @@ impl Flight {
             step_s,
             gusts: Vec::new(),
             track: None,
+            fingerprint: scenario.fingerprint(),
         }
     }
 
@@ -80,8 +85,17 @@ impl Execution for Flight {
         plan: &IntervalPlan,
         streams: &Streams,
     ) -> Result<Vec<Vec<UavState>>, ExecutionError> {
+        if problem.fingerprint() != self.fingerprint {
+            return Err(ExecutionError::ScenarioMismatch {
+                execution: ExecutionKind::Flight,
+                scenario: problem.scenario().name.clone(),
+                expected: self.fingerprint,
+                found: problem.fingerprint(),
+            });
+        }
+        ExecutionError::check_plan(problem, plan)?;
         let n = self.per_slot;
-        let k = problem.interval;
+        let k = problem.interval();
         let first = self.track.is_none();
         if first {
             // A new mission (or the first since the track was taken): fresh gusts.
@@ -91,7 +105,7 @@ impl Execution for Flight {
             step_s: self.step_s,
             per_slot: n,
             samples: problem
-                .start
+                .start()
                 .iter()
                 .zip(&self.limits)
                 .map(|(s, lim)| {
@@ -104,8 +118,8 @@ impl Execution for Flight {
                 })
                 .collect(),
         });
-        let mut out = Vec::with_capacity(problem.start.len());
-        for (i, (start, planned)) in problem.start.iter().zip(&plan.states).enumerate() {
+        let mut out = Vec::with_capacity(problem.start().len());
+        for (i, (start, planned)) in problem.start().iter().zip(&plan.states).enumerate() {
             let lim = &self.limits[i];
             let mut rng = streams.rng(Purpose::Execution, k, i);
             if first {

@@ -27,6 +27,7 @@ pub use flight::Flight;
 
 use crate::model::Point;
 use crate::model::dynamics::UavState;
+use crate::model::fingerprint::Fingerprint;
 use crate::plan::{IntervalPlan, IntervalProblem};
 use crate::rng::Streams;
 use crate::scenario::Scenario;
@@ -68,10 +69,69 @@ impl FineTrack {
     }
 }
 
-/// Why an execution could not fly a plan (for example, a vehicle stopped answering).
+/// Why an execution could not fly a plan.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct ExecutionError(pub String);
+#[non_exhaustive]
+pub enum ExecutionError {
+    /// The problem is of another scenario than the one the execution was built for: its UAVs'
+    /// limits would be the wrong ones.
+    #[error(
+        "execution `{execution}` was built for another scenario (fingerprint {expected}), not this problem's `{scenario}` (fingerprint {found})"
+    )]
+    ScenarioMismatch {
+        /// The execution's kind.
+        execution: ExecutionKind,
+        /// The problem's scenario's name.
+        scenario: String,
+        /// The fingerprint of the scenario the execution was built for.
+        expected: Fingerprint,
+        /// The fingerprint of the problem's scenario.
+        found: Fingerprint,
+    },
+    /// A plan without one row of planned states per UAV.
+    #[error("plan states for {rows} UAVs, the problem has {uavs}")]
+    PlanUavs {
+        /// Rows of states in the plan.
+        rows: usize,
+        /// UAVs in the problem.
+        uavs: usize,
+    },
+    /// A plan whose row of states for a UAV is not L long.
+    #[error("plan states: `{name}` has {slots} slots, an interval has L = {expected}")]
+    PlanSlots {
+        /// The UAV's index.
+        uav: usize,
+        /// Its name.
+        name: String,
+        /// States in its row.
+        slots: usize,
+        /// L.
+        expected: usize,
+    },
+    /// An external vehicle failed (for example, it stopped answering), in its driver's words.
+    #[error("{0}")]
+    Vehicle(String),
+}
+
+impl ExecutionError {
+    /// `Ok` when `plan` has one row of L planned states per UAV of `problem`'s scenario.
+    pub fn check_plan(problem: &IntervalProblem<'_>, plan: &IntervalPlan) -> Result<(), ExecutionError> {
+        let s = problem.scenario();
+        let (n, l) = (s.uavs.len(), s.mission.slots);
+        if plan.states.len() != n {
+            return Err(ExecutionError::PlanUavs { rows: plan.states.len(), uavs: n });
+        }
+        match plan.states.iter().position(|r| r.len() != l) {
+            Some(uav) => Err(ExecutionError::PlanSlots {
+                uav,
+                name: s.uavs[uav].name.clone(),
+                slots: plan.states[uav].len(),
+                expected: l,
+            }),
+            None => Ok(()),
+        }
+    }
+}
 
 /// How a mission flies each interval's plan.
 pub trait Execution: Send {

@@ -3,6 +3,7 @@
 //! carried exactly as the agents carry it.
 
 use crate::mission::{MissionError, Trajectory};
+use crate::model::dynamics::UavState;
 use crate::plan::rrt::{Rrt, TeamMemory};
 use crate::plan::{IntervalProblem, PlanStatus, Planner};
 use crate::rng::{Purpose, Streams};
@@ -33,12 +34,16 @@ pub fn fly_adopting_with(
     let streams = Streams::new(scenario.mission.seed);
     let start = scenario.start_states();
     let mut trajectory = Trajectory::starting_at(&start);
-    let mut memory = rrt.initial_memory(&IntervalProblem::new(scenario, &start, 0));
+    fn problem<'a>(s: &'a Scenario, start: &'a [UavState], k: usize) -> Result<IntervalProblem<'a>, MissionError> {
+        IntervalProblem::new(s, start, k).map_err(|error| MissionError::Problem { interval: k, error })
+    }
+    let planning = |k: usize| move |error| MissionError::Plan { planner: "rrt".into(), interval: k, error };
+    let mut memory = rrt.initial_memory(&problem(scenario, &start, 0)?).map_err(planning(0))?;
     let (mut certified_intervals, mut missed) = (0, 0);
     for k in 0..scenario.mission.intervals {
         let start = trajectory.last_states();
-        rrt.set_team_memory(memory.clone());
-        let plan = rrt.plan(&IntervalProblem::new(scenario, &start, k), &streams);
+        rrt.set_team_memory(memory.clone()).map_err(planning(k))?;
+        let plan = rrt.plan(&problem(scenario, &start, k)?, &streams).map_err(planning(k))?;
         certified_intervals += usize::from(plan.status == PlanStatus::Feasible);
         let next = rrt.team_memory().unwrap_or_else(|| memory.clone());
         let mut turns = memory.turns.clone();
@@ -48,7 +53,9 @@ pub fn fly_adopting_with(
                 turns[i] = next.turns[i];
             } else {
                 missed += 1;
-                states.extend(crate::team::fallback_path(scenario, i, &start[i], memory.turns[i]).0);
+                let (path, _) = crate::team::fallback_path(scenario, i, &start[i], memory.turns[i])
+                    .map_err(|error| MissionError::Fallback { interval: k, error })?;
+                states.extend(path);
             }
         }
         memory = TeamMemory { turns, certified: memory.certified && next.certified };

@@ -87,9 +87,15 @@ pub enum ExperimentError {
     /// The scenario is not valid, or a planner refused it.
     #[error("invalid scenario: {0}")]
     Scenario(#[from] ScenarioError),
-    /// No planner, or a planner named twice (its runs would be merged into one row).
-    #[error("{0}")]
-    Planners(String),
+    /// No planner given.
+    #[error("name at least one planner")]
+    NoPlanners,
+    /// A planner named twice (its runs would be merged into one row).
+    #[error("planner `{name}` is named twice; each planner runs once per run index")]
+    DuplicatePlanner {
+        /// The name given twice.
+        name: String,
+    },
     /// Runs outside 1..=[`MAX_RUNS`].
     #[error("runs must be between 1 and {max}, got {runs}", max = MAX_RUNS)]
     Runs {
@@ -168,14 +174,11 @@ impl ExperimentObserver for () {}
 /// Checks an experiment's planners (at least one, no name twice) and run count.
 pub fn check_experiment(planners: &[PlannerFactory], runs: usize) -> Result<(), ExperimentError> {
     if planners.is_empty() {
-        return Err(ExperimentError::Planners("name at least one planner".into()));
+        return Err(ExperimentError::NoPlanners);
     }
     for (k, p) in planners.iter().enumerate() {
         if planners[..k].iter().any(|q| q.name() == p.name()) {
-            return Err(ExperimentError::Planners(format!(
-                "planner `{}` is named twice; each planner runs once per run index",
-                p.name()
-            )));
+            return Err(ExperimentError::DuplicatePlanner { name: p.name().to_string() });
         }
     }
     if runs == 0 || runs > MAX_RUNS {
@@ -267,7 +270,13 @@ mod tests {
     #[test]
     fn duplicate_planners_are_refused() {
         let p: Vec<PlannerFactory> = [PlannerKind::Random, PlannerKind::Random].into_iter().map(Into::into).collect();
-        assert!(matches!(check_experiment(&p, 3), Err(ExperimentError::Planners(_))));
+        assert_eq!(check_experiment(&p, 3), Err(ExperimentError::DuplicatePlanner { name: "random".into() }));
+        assert_eq!(
+            check_experiment(&p, 3).unwrap_err().to_string(),
+            "planner `random` is named twice; each planner runs once per run index"
+        );
+        assert_eq!(check_experiment(&[], 3), Err(ExperimentError::NoPlanners));
+        assert_eq!(ExperimentError::NoPlanners.to_string(), "name at least one planner");
         assert!(matches!(check_experiment(&p[..1], 0), Err(ExperimentError::Runs { runs: 0 })));
         assert!(matches!(check_experiment(&p[..1], usize::MAX), Err(ExperimentError::Runs { .. })));
         assert!(check_experiment(&p[..1], 3).is_ok());

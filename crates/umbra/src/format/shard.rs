@@ -8,8 +8,10 @@
 //! planners, run counts, sweeps or Umbra versions, and names missing and duplicated slices.
 
 use crate::experiment::Shard;
+use crate::experiment::shard::ShardError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// What one shard of an experiment holds, as shard.json records it.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,10 +45,171 @@ pub struct ShardManifest {
     pub files: Vec<String>,
 }
 
-/// Why shards could not be merged.
+/// Why shards could not be merged. Shards are named by their `source` ([`ShardInput::source`]).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct MergeError(pub String);
+#[non_exhaustive]
+pub enum MergeError {
+    /// No shard given.
+    #[error("name at least one shard directory")]
+    NoShards,
+    /// shard.json that is not a manifest.
+    #[error("shard.json: {detail}")]
+    Manifest {
+        /// The JSON reader's message.
+        detail: String,
+    },
+    /// A file the manifest names is missing.
+    #[error("{shard}: no {name}")]
+    MissingFile {
+        /// The shard.
+        shard: String,
+        /// The file.
+        name: String,
+    },
+    /// Two shards of different experiments.
+    #[error("shards of different {what}: {first} has {first_value}, {second} has {second_value}; merge only the shards of one experiment")]
+    Different {
+        /// What differs: `Umbra versions`, `commands`, `scenarios`, `planners`, `run counts`,
+        /// `shard counts` or `sweeps`.
+        what: &'static str,
+        /// The first shard.
+        first: String,
+        /// Its value.
+        first_value: String,
+        /// The other shard.
+        second: String,
+        /// Its value.
+        second_value: String,
+    },
+    /// A file every shard holds identically differs.
+    #[error("shards of different scenarios: {name} differs between {first} and {second}")]
+    DifferentFile {
+        /// The file.
+        name: String,
+        /// The first shard.
+        first: String,
+        /// The other shard.
+        second: String,
+    },
+    /// A manifest whose K/N is not a shard.
+    #[error("{shard}: {error}")]
+    Shard {
+        /// The shard.
+        shard: String,
+        /// What is wrong with its K/N.
+        error: ShardError,
+    },
+    /// A manifest whose runs are not its K/N's.
+    #[error("{dir}: shard {shard} of {runs} runs holds runs {}..{}, its shard.json says {}..{}", expected.start, expected.end, recorded.start, recorded.end)]
+    SliceRuns {
+        /// The shard.
+        dir: String,
+        /// Its K/N.
+        shard: Shard,
+        /// The experiment's runs.
+        runs: usize,
+        /// The runs K/N holds.
+        expected: Range<usize>,
+        /// The runs its shard.json says.
+        recorded: Range<usize>,
+    },
+    /// One K given twice.
+    #[error("duplicated slice: shard {shard} is both {first} and {second}")]
+    Duplicated {
+        /// The K/N.
+        shard: Shard,
+        /// The first directory holding it.
+        first: String,
+        /// The second.
+        second: String,
+    },
+    /// Some K of 1..=N not given.
+    #[error("missing slices: shard {}", missing_list(.missing))]
+    Missing {
+        /// Each missing shard with its runs.
+        missing: Vec<(Shard, Range<usize>)>,
+    },
+    /// A row of a shard's table that does not belong there.
+    #[error("{shard}/{table} line {line}: {problem}")]
+    Row {
+        /// The shard.
+        shard: String,
+        /// The table.
+        table: String,
+        /// The 1-based line.
+        line: u64,
+        /// What is wrong with it.
+        problem: RowProblem,
+    },
+    /// A key of the merged table (point, planner, run) with no row or more than one.
+    #[error("{table}: {} for {}planner {planner}, run {run}", if *.rows == 0 { "no row" } else { "more than one row" }, point_prefix(.point))]
+    RowCount {
+        /// The table.
+        table: String,
+        /// Rows found (not 1).
+        rows: usize,
+        /// The sweep's (param, value), if a sweep.
+        point: Option<(String, String)>,
+        /// The planner.
+        planner: String,
+        /// The run index.
+        run: usize,
+    },
+    /// The CSV writer failed.
+    #[error("{0}")]
+    Csv(String),
+}
+
+/// What is wrong with a row of a shard's table ([`MergeError::Row`]).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RowProblem {
+    /// The header is not the other shards'.
+    #[error("the header differs from the other shards'")]
+    Header,
+    /// A sweep row of another parameter.
+    #[error("param `{found}` is not the sweep's `{param}`")]
+    Param {
+        /// The row's parameter.
+        found: String,
+        /// The sweep's.
+        param: String,
+    },
+    /// A sweep row of a value not swept.
+    #[error("value `{value}` is not one of the sweep's")]
+    Value {
+        /// The row's value.
+        value: String,
+    },
+    /// A row of a planner not in the experiment.
+    #[error("planner `{planner}` is not one of the experiment's")]
+    Planner {
+        /// The row's planner.
+        planner: String,
+    },
+    /// A row whose run is not one of the shard's.
+    #[error("run `{run}` is not in shard {shard}'s runs {}..{}", runs.start, runs.end)]
+    Run {
+        /// The row's run field.
+        run: String,
+        /// The shard's K/N as its shard.json says.
+        shard: String,
+        /// The shard's runs.
+        runs: Range<usize>,
+    },
+    /// CSV that cannot be read.
+    #[error("{0}")]
+    Csv(String),
+}
+
+fn missing_list(missing: &[(Shard, Range<usize>)]) -> String {
+    let list: Vec<String> = missing.iter().map(|(s, r)| format!("{s} (runs {}..{})", r.start, r.end)).collect();
+    list.join(", shard ")
+}
+
+fn point_prefix(point: &Option<(String, String)>) -> String {
+    point.as_ref().map_or(String::new(), |(param, value)| format!("{param} = {value}, "))
+}
 
 /// One shard given to [`merge`]: where it came from (for messages), its shard.json, and the
 /// files [`ShardManifest::inputs`] names.
@@ -70,8 +233,8 @@ impl ShardManifest {
             scenario: scenario.to_string(),
             planners: planners.iter().map(|p| p.to_string()).collect(),
             runs,
-            index: shard.index,
-            count: shard.count,
+            index: shard.index(),
+            count: shard.count(),
             first_run: slice.start,
             end_run: slice.end,
             param: None,
@@ -87,7 +250,7 @@ impl ShardManifest {
 
     /// Reads shard.json.
     pub fn from_json(bytes: &[u8]) -> Result<Self, MergeError> {
-        serde_json::from_slice(bytes).map_err(|e| MergeError(format!("shard.json: {e}")))
+        serde_json::from_slice(bytes).map_err(|e| MergeError::Manifest { detail: e.to_string() })
     }
 
     /// The runs table's file name: compare.csv or sweep.csv.
@@ -112,7 +275,7 @@ impl ShardManifest {
 /// Merges the shards of one experiment into its files (name, bytes): the tables, scenario.toml
 /// and the manifest's further files. See the [module docs](self).
 pub fn merge(shards: &[ShardInput]) -> Result<Vec<(String, Vec<u8>)>, MergeError> {
-    let first = shards.first().ok_or_else(|| MergeError("name at least one shard directory".into()))?;
+    let first = shards.first().ok_or(MergeError::NoShards)?;
     check_same(shards)?;
     check_slices(shards)?;
     let m = &first.manifest;
@@ -127,7 +290,10 @@ pub fn merge(shards: &[ShardInput]) -> Result<Vec<(String, Vec<u8>)>, MergeError
 }
 
 fn file<'a>(shard: &'a ShardInput, name: &str) -> Result<&'a [u8], MergeError> {
-    shard.files.get(name).map(Vec::as_slice).ok_or_else(|| MergeError(format!("{}: no {name}", shard.source)))
+    shard.files.get(name).map(Vec::as_slice).ok_or_else(|| MergeError::MissingFile {
+        shard: shard.source.clone(),
+        name: name.to_string(),
+    })
 }
 
 /// Every shard comes from the same experiment: version, command, scenario, planners, runs,
@@ -136,13 +302,14 @@ fn check_same(shards: &[ShardInput]) -> Result<(), MergeError> {
     let a = &shards[0];
     for b in &shards[1..] {
         let (x, y) = (&a.manifest, &b.manifest);
-        let differ = |what: &str, u: String, v: String| {
-            MergeError(format!(
-                "shards of different {what}: {} has {u}, {} has {v}; merge only the shards of one experiment",
-                a.source, b.source
-            ))
+        let differ = |what: &'static str, u: String, v: String| MergeError::Different {
+            what,
+            first: a.source.clone(),
+            first_value: u,
+            second: b.source.clone(),
+            second_value: v,
         };
-        let fields: [(&str, String, String); 7] = [
+        let fields: [(&'static str, String, String); 7] = [
             ("Umbra versions", x.umbra_version.clone(), y.umbra_version.clone()),
             ("commands", x.command.clone(), y.command.clone()),
             ("scenarios", x.scenario.clone(), y.scenario.clone()),
@@ -156,10 +323,11 @@ fn check_same(shards: &[ShardInput]) -> Result<(), MergeError> {
         }
         for name in std::iter::once("scenario.toml").chain(x.files.iter().map(String::as_str)) {
             if file(a, name)? != file(b, name)? {
-                return Err(MergeError(format!(
-                    "shards of different scenarios: {name} differs between {} and {}",
-                    a.source, b.source
-                )));
+                return Err(MergeError::DifferentFile {
+                    name: name.to_string(),
+                    first: a.source.clone(),
+                    second: b.source.clone(),
+                });
             }
         }
     }
@@ -171,28 +339,30 @@ fn check_slices(shards: &[ShardInput]) -> Result<(), MergeError> {
     let m = &shards[0].manifest;
     let mut seen: BTreeMap<usize, &str> = BTreeMap::new();
     for s in shards {
-        let sh =
-            Shard::new(s.manifest.index, s.manifest.count).map_err(|e| MergeError(format!("{}: {e}", s.source)))?;
+        let sh = Shard::new(s.manifest.index, s.manifest.count)
+            .map_err(|error| MergeError::Shard { shard: s.source.clone(), error })?;
         let slice = sh.runs(m.runs);
         if (s.manifest.first_run, s.manifest.end_run) != (slice.start, slice.end) {
-            return Err(MergeError(format!(
-                "{}: shard {sh} of {} runs holds runs {}..{}, its shard.json says {}..{}",
-                s.source, m.runs, slice.start, slice.end, s.manifest.first_run, s.manifest.end_run
-            )));
+            return Err(MergeError::SliceRuns {
+                dir: s.source.clone(),
+                shard: sh,
+                runs: m.runs,
+                expected: slice,
+                recorded: s.manifest.first_run..s.manifest.end_run,
+            });
         }
-        if let Some(other) = seen.insert(sh.index, &s.source) {
-            return Err(MergeError(format!("duplicated slice: shard {sh} is both {other} and {}", s.source)));
+        if let Some(other) = seen.insert(sh.index(), &s.source) {
+            return Err(MergeError::Duplicated { shard: sh, first: other.to_string(), second: s.source.clone() });
         }
     }
-    let missing: Vec<String> = (1..=m.count)
+    // Every manifest's count is the first's (check_same) and valid (above).
+    let missing: Vec<(Shard, Range<usize>)> = (1..=m.count)
         .filter(|k| !seen.contains_key(k))
-        .map(|k| {
-            let r = Shard { index: k, count: m.count }.runs(m.runs);
-            format!("{k}/{} (runs {}..{})", m.count, r.start, r.end)
-        })
+        .filter_map(|k| Shard::new(k, m.count).ok())
+        .map(|sh| (sh, sh.runs(m.runs)))
         .collect();
     if !missing.is_empty() {
-        return Err(MergeError(format!("missing slices: shard {}", missing.join(", shard "))));
+        return Err(MergeError::Missing { missing });
     }
     Ok(())
 }
@@ -207,30 +377,35 @@ fn merge_table(shards: &[ShardInput], table: &str) -> Result<Vec<u8>, MergeError
     let mut slots: Vec<Vec<csv::StringRecord>> = vec![Vec::new(); groups * p * r];
     let mut header: Option<csv::StringRecord> = None;
     for s in shards {
-        let at = |line: u64, msg: String| MergeError(format!("{}/{table} line {line}: {msg}", s.source));
+        let at = |line: u64, problem: RowProblem| MergeError::Row {
+            shard: s.source.clone(),
+            table: table.to_string(),
+            line,
+            problem,
+        };
         let mut rd = csv::ReaderBuilder::new().from_reader(file(s, table)?);
-        let h = rd.headers().map_err(|e| at(1, e.to_string()))?.clone();
+        let h = rd.headers().map_err(|e| at(1, RowProblem::Csv(e.to_string())))?.clone();
         match &header {
-            Some(h0) if *h0 != h => return Err(at(1, "the header differs from the other shards'".into())),
+            Some(h0) if *h0 != h => return Err(at(1, RowProblem::Header)),
             _ => header = Some(h),
         }
         for rec in rd.records() {
-            let rec = rec.map_err(|e| at(e.position().map_or(0, |p| p.line()), e.to_string()))?;
+            let rec = rec.map_err(|e| at(e.position().map_or(0, |p| p.line()), RowProblem::Csv(e.to_string())))?;
             let line = rec.position().map_or(0, |p| p.line());
             let field = |k: usize| rec.get(k).unwrap_or("");
             let g = match &m.param {
                 Some(param) if field(0) != param => {
-                    return Err(at(line, format!("param `{}` is not the sweep's `{param}`", field(0))));
+                    return Err(at(line, RowProblem::Param { found: field(0).to_string(), param: param.clone() }));
                 }
                 Some(_) => m.values.iter().position(|v| v == field(1)),
                 None => Some(0),
             }
-            .ok_or_else(|| at(line, format!("value `{}` is not one of the sweep's", field(1))))?;
+            .ok_or_else(|| at(line, RowProblem::Value { value: field(1).to_string() }))?;
             let pi = m
                 .planners
                 .iter()
                 .position(|x| x == field(lead))
-                .ok_or_else(|| at(line, format!("planner `{}` is not one of the experiment's", field(lead))))?;
+                .ok_or_else(|| at(line, RowProblem::Planner { planner: field(lead).to_string() }))?;
             let run = field(lead + 1)
                 .parse::<usize>()
                 .ok()
@@ -238,14 +413,11 @@ fn merge_table(shards: &[ShardInput], table: &str) -> Result<Vec<u8>, MergeError
                 .ok_or_else(|| {
                     at(
                         line,
-                        format!(
-                            "run `{}` is not in shard {}/{}'s runs {}..{}",
-                            field(lead + 1),
-                            s.manifest.index,
-                            s.manifest.count,
-                            s.manifest.first_run,
-                            s.manifest.end_run
-                        ),
+                        RowProblem::Run {
+                            run: field(lead + 1).to_string(),
+                            shard: format!("{}/{}", s.manifest.index, s.manifest.count),
+                            runs: s.manifest.first_run..s.manifest.end_run,
+                        },
                     )
                 })?;
             slots[(g * p + pi) * r + run].push(rec);
@@ -257,21 +429,25 @@ fn merge_table(shards: &[ShardInput], table: &str) -> Result<Vec<u8>, MergeError
     for (k, rows) in slots.iter().enumerate() {
         if once && rows.len() != 1 {
             let (g, pi, run) = (k / (p * r), k / r % p, k % r);
-            let point =
-                m.values.get(g).map_or(String::new(), |v| format!("{} = {v}, ", m.param.as_deref().unwrap_or("")));
-            let what = if rows.is_empty() { "no row" } else { "more than one row" };
-            return Err(MergeError(format!("{table}: {what} for {point}planner {}, run {run}", m.planners[pi])));
+            let point = m.values.get(g).map(|v| (m.param.clone().unwrap_or_default(), v.clone()));
+            return Err(MergeError::RowCount {
+                table: table.to_string(),
+                rows: rows.len(),
+                point,
+                planner: m.planners[pi].clone(),
+                run,
+            });
         }
         for rec in rows {
             w.write_record(rec)?;
         }
     }
-    w.into_inner().map_err(|e| MergeError(e.to_string()))
+    w.into_inner().map_err(|e| MergeError::Csv(e.to_string()))
 }
 
 impl From<csv::Error> for MergeError {
     fn from(e: csv::Error) -> Self {
-        MergeError(e.to_string())
+        MergeError::Csv(e.to_string())
     }
 }
 
@@ -313,22 +489,51 @@ mod tests {
     #[test]
     fn refuses_missing_duplicated_and_foreign_shards() {
         let e = merge(&[shard(1, 3, 5), shard(3, 3, 5)]).unwrap_err();
-        assert_eq!(e.0, "missing slices: shard 2/3 (runs 1..3)");
+        let two = Shard::new(2, 3).unwrap();
+        assert_eq!(e, MergeError::Missing { missing: vec![(two, 1..3)] });
+        assert_eq!(e.to_string(), "missing slices: shard 2/3 (runs 1..3)");
         let e = merge(&[shard(1, 2, 5), shard(1, 2, 5), shard(2, 2, 5)]).unwrap_err();
-        assert!(e.0.contains("duplicated slice: shard 1/2"), "{e}");
+        assert!(matches!(e, MergeError::Duplicated { .. }), "{e:?}");
+        assert_eq!(e.to_string(), "duplicated slice: shard 1/2 is both s1 and s1");
         let mut other = shard(2, 2, 5);
         other.manifest.umbra_version = "0.0.1".into();
         let e = merge(&[shard(1, 2, 5), other]).unwrap_err();
-        assert!(e.0.contains("different Umbra versions"), "{e}");
+        assert!(matches!(e, MergeError::Different { what: "Umbra versions", .. }), "{e:?}");
+        assert!(e.to_string().contains("different Umbra versions"), "{e}");
         let mut other = shard(2, 2, 5);
         other.files.insert("scenario.toml".into(), b"y".to_vec());
-        assert!(merge(&[shard(1, 2, 5), other]).unwrap_err().0.contains("different scenarios"));
+        let e = merge(&[shard(1, 2, 5), other]).unwrap_err();
+        assert_eq!(e.to_string(), "shards of different scenarios: scenario.toml differs between s1 and s2");
         let mut other = shard(2, 2, 5);
         other.manifest.planners = vec!["a".into(), "c".into()];
-        assert!(merge(&[shard(1, 2, 5), other]).unwrap_err().0.contains("different planners"));
+        let e = merge(&[shard(1, 2, 5), other]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "shards of different planners: s1 has a,b, s2 has a,c; merge only the shards of one experiment"
+        );
         let mut other = shard(2, 2, 5);
         other.files.insert("compare.csv".into(), b"planner,run,x\na,0,0\n".to_vec());
         let e = merge(&[shard(1, 2, 5), other]).unwrap_err();
-        assert!(e.0.contains("s2/compare.csv line 2: run `0` is not in shard 2/2's runs 2..5"), "{e}");
+        assert!(matches!(e, MergeError::Row { line: 2, problem: RowProblem::Run { .. }, .. }), "{e:?}");
+        assert_eq!(e.to_string(), "s2/compare.csv line 2: run `0` is not in shard 2/2's runs 2..5");
+        assert_eq!(merge(&[]), Err(MergeError::NoShards));
+        // A manifest whose K/N is not a shard (0/0), and one whose runs are not its K/N's.
+        let mut zero = shard(1, 1, 5);
+        (zero.manifest.index, zero.manifest.count) = (0, 0);
+        let e = merge(&[zero]).unwrap_err();
+        assert_eq!(
+            e,
+            MergeError::Shard { shard: "s1".into(), error: ShardError::OutOfRange { index: 0, count: 0 } }
+        );
+        assert_eq!(e.to_string(), "s1: shard 0/0: expected K/N with 1 ≤ K ≤ N");
+        let mut past = shard(2, 2, 5);
+        past.manifest.end_run = 7;
+        let e = merge(&[shard(1, 2, 5), past]).unwrap_err();
+        assert_eq!(e.to_string(), "s2: shard 2/2 of 5 runs holds runs 2..5, its shard.json says 2..7");
+        // A key with no row.
+        let mut short = shard(2, 2, 5);
+        short.files.insert("compare.csv".into(), b"planner,run,x\na,2,20\n".to_vec());
+        let e = merge(&[shard(1, 2, 5), short]).unwrap_err();
+        assert_eq!(e.to_string(), "compare.csv: no row for planner a, run 3");
     }
 }

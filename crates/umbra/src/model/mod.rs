@@ -11,6 +11,7 @@ pub mod channel;
 pub mod constraints;
 pub mod disguise;
 pub mod dynamics;
+pub mod fingerprint;
 pub mod geodetic;
 pub mod loiter;
 pub mod obstacle;
@@ -87,6 +88,9 @@ pub struct Model {
     pub cert_intervals: usize,
     /// The horizon h ∈ 1..=H that [`Model::cert_nodes`] gives windows for.
     pub cert_horizon: usize,
+    /// The fingerprint of the scenario the model was built from ([`fingerprint`]): what planners
+    /// and plan builders compare with a problem's before using the model on it.
+    pub fingerprint: fingerprint::Fingerprint,
 }
 
 impl Model {

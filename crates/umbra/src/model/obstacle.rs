@@ -152,17 +152,48 @@ pub fn segment_enters_polygon(p0: [f64; 2], p1: [f64; 2], poly: &[[f64; 2]]) -> 
     exact::chord_enters(&Chord::between(p0, p1), poly)
 }
 
+/// Why a polygon is not simple ([`check_simple`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PolygonError {
+    /// Fewer than three vertices.
+    #[error("a polygon needs at least 3 vertices, got {vertices}")]
+    TooFewVertices {
+        /// Vertices given.
+        vertices: usize,
+    },
+    /// Two consecutive vertices at the same point (a zero-length edge).
+    #[error("vertices {first} and {second} coincide")]
+    CoincidentVertices {
+        /// The first vertex's index.
+        first: usize,
+        /// The next vertex's index.
+        second: usize,
+    },
+    /// Two edges that cross or touch other than adjacent ones at their shared vertex.
+    #[error("edges {first} and {second} cross or touch: the polygon is not simple")]
+    EdgesMeet {
+        /// The first edge's index (edge k runs from vertex k to vertex k + 1).
+        first: usize,
+        /// The second edge's index.
+        second: usize,
+    },
+    /// Every vertex on one line.
+    #[error("the polygon has zero area")]
+    ZeroArea,
+}
+
 /// Whether a polygon is simple: at least three vertices, no zero-length edge, and no two edges
 /// meeting except adjacent ones at their shared vertex, decided exactly; `Err` says what is
 /// wrong.
-pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), String> {
+pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), PolygonError> {
     let n = poly.len();
     if n < 3 {
-        return Err(format!("a polygon needs at least 3 vertices, got {n}"));
+        return Err(PolygonError::TooFewVertices { vertices: n });
     }
     for k in 0..n {
         if poly[k] == poly[(k + 1) % n] {
-            return Err(format!("vertices {k} and {} coincide", (k + 1) % n));
+            return Err(PolygonError::CoincidentVertices { first: k, second: (k + 1) % n });
         }
     }
     for i in 0..n {
@@ -178,12 +209,12 @@ pub fn check_simple(poly: &[[f64; 2]]) -> Result<(), String> {
                 segments_meet(a0, a1, b0, b1)
             };
             if bad {
-                return Err(format!("edges {i} and {j} cross or touch: the polygon is not simple"));
+                return Err(PolygonError::EdgesMeet { first: i, second: j });
             }
         }
     }
     if (2..n).all(|k| exact::orient(poly[0], poly[1], poly[k]) == 0) {
-        return Err("the polygon has zero area".into());
+        return Err(PolygonError::ZeroArea);
     }
     Ok(())
 }
@@ -754,12 +785,22 @@ mod tests {
             })
             .is_ok()
         );
-        // A bow tie crosses itself.
-        assert!(check_simple(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).is_err());
-        // Two vertices, a repeated vertex, a flat polygon.
-        assert!(check_simple(&[[0.0, 0.0], [1.0, 0.0]]).is_err());
-        assert!(check_simple(&[[0.0, 0.0], [0.0, 0.0], [1.0, 1.0]]).is_err());
-        assert!(check_simple(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]).is_err());
+        // A bow tie crosses itself: edge 0 ((0, 0)–(1, 1)) meets edge 2 ((1, 0)–(0, 1)).
+        let e = check_simple(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]);
+        assert_eq!(e, Err(PolygonError::EdgesMeet { first: 0, second: 2 }));
+        assert_eq!(e.unwrap_err().to_string(), "edges 0 and 2 cross or touch: the polygon is not simple");
+        // Two vertices, a repeated vertex, a flat polygon (its closing edge runs back over edge 0).
+        let e = check_simple(&[[0.0, 0.0], [1.0, 0.0]]);
+        assert_eq!(e, Err(PolygonError::TooFewVertices { vertices: 2 }));
+        assert_eq!(e.unwrap_err().to_string(), "a polygon needs at least 3 vertices, got 2");
+        let e = check_simple(&[[0.0, 0.0], [0.0, 0.0], [1.0, 1.0]]);
+        assert_eq!(e, Err(PolygonError::CoincidentVertices { first: 0, second: 1 }));
+        assert_eq!(e.unwrap_err().to_string(), "vertices 0 and 1 coincide");
+        assert_eq!(
+            check_simple(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]),
+            Err(PolygonError::EdgesMeet { first: 0, second: 2 })
+        );
+        assert_eq!(PolygonError::ZeroArea.to_string(), "the polygon has zero area");
         // A spike that doubles back along itself.
         assert!(check_simple(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]]).is_err());
         // Three collinear vertices in a row are still simple.

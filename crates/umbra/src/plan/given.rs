@@ -4,11 +4,12 @@
 //!
 //! [`plan_from_controls`] checks that there is one control per UAV and slot and that every
 //! climb keeps the UAV inside the altitude band, as (13) requires; anything else is an
-//! [`IllegalControls`] error naming the UAV and the slot. The plan's status is
+//! [`IllegalControls`] error naming the UAV and the slot, and that the model is of the problem's
+//! scenario ([`PlanError::ScenarioMismatch`] otherwise). The plan's status is
 //! [`PlanStatus::Unchecked`]: the evaluator decides which constraints held.
 
 use super::candidates::{Candidate, plan_of, score};
-use super::{IntervalPlan, IntervalProblem, PlanStatus};
+use super::{IntervalPlan, IntervalProblem, PlanError, PlanStatus};
 use crate::model::Model;
 use crate::model::dynamics::{Choice, Control};
 
@@ -24,22 +25,24 @@ pub struct IllegalControls {
     pub message: String,
 }
 
-/// The plan that flies `controls[i][l]` (UAV i, slot l + 1) by (13) from `problem.start`.
-/// `model` is [`Model::new`] of the problem's scenario.
+/// The plan that flies `controls[i][l]` (UAV i, slot l + 1) by (13) from `problem.start()`.
+/// `model` is [`Model::new`] of the problem's scenario: a model of another scenario is
+/// [`PlanError::ScenarioMismatch`], controls (13) cannot fly [`PlanError::IllegalControls`].
 pub fn plan_from_controls(
     problem: &IntervalProblem<'_>,
     model: &Model,
     controls: Vec<Vec<Control>>,
-) -> Result<IntervalPlan, IllegalControls> {
+) -> Result<IntervalPlan, PlanError> {
+    problem.expect_scenario("given", model.fingerprint)?;
     let s = problem.scenario;
     let (n, l) = (s.uavs.len(), s.mission.slots);
     let fail = |uav, slot, message| IllegalControls { uav, slot, message };
     if controls.len() != n {
-        return Err(fail(None, None, format!("controls for {} UAVs, the scenario has {n}", controls.len())));
+        return Err(fail(None, None, format!("controls for {} UAVs, the scenario has {n}", controls.len())).into());
     }
     if let Some(i) = controls.iter().position(|c| c.len() != l) {
         let message = format!("`{}` has {} controls, an interval has L = {l}", s.uavs[i].name, controls[i].len());
-        return Err(fail(Some(i), None, message));
+        return Err(fail(Some(i), None, message).into());
     }
     let mut candidates = Vec::with_capacity(n);
     for (i, row) in controls.into_iter().enumerate() {

@@ -15,6 +15,7 @@
 pub(crate) mod candidates;
 pub(crate) mod certificate;
 pub mod complete;
+mod error;
 pub mod formation;
 pub(crate) mod given;
 pub(crate) mod index;
@@ -27,6 +28,7 @@ pub mod rrt_paper;
 pub mod tree;
 
 pub use complete::{Complete, CompleteCertified};
+pub use error::{PlanError, ProblemError};
 pub use given::{IllegalControls, plan_from_controls};
 pub use index::NearestIndex;
 pub use random::RandomFlight;
@@ -35,27 +37,94 @@ pub use rrt::Rrt;
 pub use rrt_paper::RrtPaper;
 
 use crate::model::dynamics::{Control, UavState};
+use crate::model::fingerprint::Fingerprint;
 use crate::rng::Streams;
 use crate::scenario::{PlannerKind, Scenario, ScenarioError};
 use std::fmt;
 
 /// One interval to plan: slots `first_step ..= first_step + L − 1` of the mission.
+///
+/// Made only by [`IntervalProblem::new`], which checks that there is one finite start state per
+/// UAV and that the interval is one of the mission's, and records the scenario's
+/// [`Fingerprint`] so that planners can refuse a problem of another scenario.
 #[derive(Clone, Copy, Debug)]
 pub struct IntervalProblem<'a> {
-    /// The scenario being flown.
-    pub scenario: &'a Scenario,
-    /// Each UAV's state at the start of the interval (slot 0).
-    pub start: &'a [UavState],
-    /// k, the interval's 0-based index (names its random streams).
-    pub interval: usize,
-    /// The mission step of the interval's first slot, k·L + 1.
-    pub first_step: usize,
+    scenario: &'a Scenario,
+    start: &'a [UavState],
+    interval: usize,
+    first_step: usize,
+    fingerprint: Fingerprint,
 }
 
 impl<'a> IntervalProblem<'a> {
-    /// The problem of interval `k` of `scenario`, starting from `start`.
-    pub fn new(scenario: &'a Scenario, start: &'a [UavState], interval: usize) -> Self {
-        Self { scenario, start, interval, first_step: interval * scenario.mission.slots + 1 }
+    /// The problem of interval `k` of `scenario`, starting from `start`: an error unless `start`
+    /// has one finite state per UAV (within [`crate::scenario::limits::MAX_EXTENT_M`]) and
+    /// `interval` is below K.
+    pub fn new(scenario: &'a Scenario, start: &'a [UavState], interval: usize) -> Result<Self, ProblemError> {
+        let m = &scenario.mission;
+        if start.len() != scenario.uavs.len() {
+            return Err(ProblemError::StartCount {
+                scenario: scenario.name.clone(),
+                given: start.len(),
+                uavs: scenario.uavs.len(),
+            });
+        }
+        let first_step = match interval.checked_mul(m.slots).and_then(|s| s.checked_add(1)) {
+            Some(step) if interval < m.intervals => step,
+            _ => return Err(ProblemError::Interval { interval, intervals: m.intervals }),
+        };
+        use crate::scenario::limits::{MAX_EXTENT_M, MAX_HEADING_RAD};
+        for (uav, s) in start.iter().enumerate() {
+            let name = || scenario.uavs[uav].name.clone();
+            if !(s.position_m.iter().all(|x| x.is_finite()) && s.heading_rad.is_finite()) {
+                return Err(ProblemError::NonFiniteStart { uav, name: name() });
+            }
+            if s.position_m.iter().any(|x| x.abs() > MAX_EXTENT_M) || s.heading_rad.abs() > MAX_HEADING_RAD {
+                return Err(ProblemError::StartOutOfRange { uav, name: name() });
+            }
+        }
+        Ok(Self { scenario, start, interval, first_step, fingerprint: scenario.fingerprint() })
+    }
+
+    /// The scenario being flown.
+    pub fn scenario(&self) -> &'a Scenario {
+        self.scenario
+    }
+
+    /// Each UAV's state at the start of the interval (slot 0), in team order.
+    pub fn start(&self) -> &'a [UavState] {
+        self.start
+    }
+
+    /// k, the interval's 0-based index (names its random streams).
+    pub fn interval(&self) -> usize {
+        self.interval
+    }
+
+    /// The mission step of the interval's first slot, k·L + 1.
+    pub fn first_step(&self) -> usize {
+        self.first_step
+    }
+
+    /// The fingerprint of the problem's scenario ([`Scenario::fingerprint`]).
+    pub fn fingerprint(&self) -> Fingerprint {
+        self.fingerprint
+    }
+
+    /// `Ok` when the problem is of the scenario whose fingerprint is `expected` (the one
+    /// `planner` was built for), else [`PlanError::ScenarioMismatch`]. Every built-in planner
+    /// calls it first; out-of-tree planners can too.
+    pub fn expect_scenario(&self, planner: &str, expected: Fingerprint) -> Result<(), PlanError> {
+        if self.fingerprint == expected {
+            Ok(())
+        } else {
+            Err(PlanError::ScenarioMismatch {
+                planner: planner.to_string(),
+                scenario: self.scenario.name.clone(),
+                expected,
+                found: self.fingerprint,
+            })
+        }
     }
 
     /// The largest threshold a planner must meet at any step after this interval (the one a
@@ -302,8 +371,12 @@ pub trait Planner: Send {
     /// The planner's name as used on the command line and in output files.
     fn name(&self) -> &str;
 
-    /// Plans interval `problem.interval`, drawing randomness only from `streams`.
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan;
+    /// Plans interval `problem.interval()`, drawing randomness only from `streams`.
+    ///
+    /// "No valid plan" is a plan with an infeasible status, not an error; an error says the
+    /// problem cannot be planned at all, e.g. [`PlanError::ScenarioMismatch`] for a problem of
+    /// another scenario than the one the planner was built for.
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError>;
 
     /// Forgets everything learned in earlier intervals, as OMPL's `clear()`: the next plan is
     /// the one a freshly built planner would make. Missions call it before their first

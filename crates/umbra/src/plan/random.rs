@@ -6,7 +6,7 @@
 //! evaluator decides which intervals met (10)–(12).
 
 use super::candidates::{Candidate, plan_of, score};
-use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner};
+use super::{IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner};
 use crate::model::Model;
 use crate::model::dynamics::{Control, Kinematics, UavState};
 use crate::rng::{Purpose, Streams, UmbraRng};
@@ -32,7 +32,8 @@ impl Planner for RandomFlight {
         "random"
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
         unchecked_flight(&mut self.model, problem, streams, Purpose::RandomFlight, |kin, state, rng| {
             let allowed: Vec<Control> = kin.allowed(state).collect();
             let c = allowed[rng.random_range(0..allowed.len())];
@@ -44,14 +45,14 @@ impl Planner for RandomFlight {
 
 /// The plan of a planner that checks nothing (status `unchecked`): each UAV flies L slots of
 /// `step`, drawing from its own stream (`purpose`, interval, UAV), so the plan does not depend
-/// on the thread count.
+/// on the thread count. The caller has checked that `problem` is of `model`'s scenario.
 pub(super) fn unchecked_flight(
     model: &mut Model,
     problem: &IntervalProblem<'_>,
     streams: &Streams,
     purpose: Purpose,
     step: impl Fn(&Kinematics, &UavState, &mut UmbraRng) -> (UavState, Control),
-) -> IntervalPlan {
+) -> Result<IntervalPlan, PlanError> {
     if model.needs_interval(problem.first_step) {
         model.set_interval(problem.first_step);
     }
@@ -72,7 +73,7 @@ pub(super) fn unchecked_flight(
         })
         .collect();
     let picks: Vec<&Candidate> = candidates.iter().collect();
-    plan_of(&picks, &score(m, &problem.thresholds_db(), &picks), PlanStatus::Unchecked)
+    Ok(plan_of(&picks, &score(m, &problem.thresholds_db(), &picks), PlanStatus::Unchecked))
 }
 
 #[cfg(test)]
@@ -87,7 +88,8 @@ mod tests {
         // Start at the ceiling: climbing is not allowed at step 1, so only 6 controls are.
         s.uavs[0].start.position_m[2] = 600.0;
         let start = s.start_states();
-        let plan = RandomFlight::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(5));
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+        let plan = RandomFlight::new(&s).unwrap().plan(&problem, &Streams::new(5)).unwrap();
         let mut counts = std::collections::BTreeMap::new();
         for c in &plan.controls[0] {
             *counts.entry(*c).or_insert(0usize) += 1;

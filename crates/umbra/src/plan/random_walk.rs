@@ -15,7 +15,7 @@
 //! (10)–(12). The controls reported carry the drawn climb and, for the turn, only the sign of
 //! the heading change (its size is in the states).
 
-use super::{IntervalPlan, IntervalProblem, Planner};
+use super::{IntervalPlan, IntervalProblem, PlanError, Planner};
 use crate::model::Model;
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState, wrap_angle};
 use crate::rng::{Purpose, Streams, UmbraRng};
@@ -65,7 +65,8 @@ impl Planner for RandomWalk {
         "random-walk"
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
         super::random::unchecked_flight(&mut self.model, problem, streams, Purpose::RandomWalk, walk_step)
     }
 }

@@ -34,7 +34,7 @@ use super::certificate;
 use super::ingress;
 use super::ops::NoOps;
 use super::tree::{Cylinder, Env, Tree, Turns, steer_with};
-use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanStatus, Planner};
+use super::{Infeasibility, IntervalPlan, IntervalProblem, NearestIndex, PlanError, PlanStatus, Planner};
 use crate::model::channel::db_to_linear;
 use crate::model::dynamics::{Choice, Kinematics, UavState};
 use crate::model::loiter::{Loiter, LoiterTurns};
@@ -150,7 +150,7 @@ impl Rrt {
     /// Under robust acceptance, the turn each UAV loiters when it misses the plan (the team
     /// memory, else the initial one); `None` otherwise.
     fn loiter_turns(&self, problem: &IntervalProblem<'_>) -> Option<Vec<Choice>> {
-        self.robust.then(|| self.fallback_turns.clone().unwrap_or_else(|| self.initial_memory(problem).turns))
+        self.robust.then(|| self.fallback_turns.clone().unwrap_or_else(|| self.initial_memory_of(problem).turns))
     }
 
     /// Whether UAV i, ending candidate `c`, can loiter from its end, turning `turn` (either way
@@ -409,6 +409,8 @@ fn grow(
 #[derive(Clone, Debug)]
 pub struct RrtCandidates {
     sets: Vec<Vec<Cand>>,
+    /// The fingerprint of the problem's scenario, and its first step.
+    of: (crate::model::fingerprint::Fingerprint, usize),
 }
 
 impl RrtCandidates {
@@ -423,11 +425,12 @@ impl Planner for Rrt {
         "rrt"
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
         if self.model.needs_interval(problem.first_step) {
             self.model.set_interval(problem.first_step);
         }
-        let sets = self.candidate_sets(problem, streams);
+        let sets = self.candidate_sets(problem, streams)?;
         self.choose(&sets, problem, streams)
     }
 
@@ -442,9 +445,11 @@ impl Planner for Rrt {
 
 impl Rrt {
     /// Tree growth and path selection for every UAV, in parallel (each UAV has its own
-    /// streams, so the result does not depend on the thread count).
-    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> RrtCandidates {
-        self.candidate_sets_of(problem, streams, self.samples)
+    /// streams, so the result does not depend on the thread count); an error for a problem of
+    /// another scenario than the planner's.
+    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<RrtCandidates, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
+        Ok(self.candidate_sets_of(problem, streams, self.samples))
     }
 
     /// [`Rrt::candidate_sets`] with `samples` per tree. Each tree's samples come from its own
@@ -471,12 +476,28 @@ impl Rrt {
                 self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams, samples)
             })
             .collect();
-        RrtCandidates { sets }
+        RrtCandidates { sets, of: (problem.fingerprint(), problem.first_step) }
     }
 
     /// The combination search over `sets`, then the fallback; with `planner.robust`, the
-    /// robust acceptance first ([`robust`]).
-    pub fn choose(&mut self, sets: &RrtCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    /// robust acceptance first ([`robust`]). An error for a problem of another scenario than the
+    /// planner's, or for candidates of another problem.
+    pub fn choose(
+        &mut self,
+        sets: &RrtCandidates,
+        problem: &IntervalProblem<'_>,
+        streams: &Streams,
+    ) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
+        if sets.of != (problem.fingerprint(), problem.first_step) {
+            return Err(PlanError::CandidatesMismatch {
+                planner: self.name().to_string(),
+                candidates: sets.of.0,
+                candidates_step: sets.of.1,
+                problem: problem.fingerprint(),
+                problem_step: problem.first_step,
+            });
+        }
         if self.model.needs_interval(problem.first_step) {
             self.model.set_interval(problem.first_step);
         }
@@ -491,7 +512,7 @@ impl Rrt {
             plan.status = PlanStatus::FeasibleUncertified;
             plan.certification = super::Certification::None;
         }
-        plan
+        Ok(plan)
     }
 
     /// The combination search of plain `rrt`: certified; if none, certified again over trees

@@ -28,7 +28,7 @@
 use super::candidates::{Candidate, Score, plan_of, score};
 use super::ops::NoOps;
 use super::tree::{Env, Tree, grow_paper_in};
-use super::{Infeasibility, IntervalPlan, IntervalProblem, PlanStatus, Planner};
+use super::{Infeasibility, IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner};
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::{Purpose, Streams, UmbraRng};
@@ -49,6 +49,8 @@ pub struct RrtPaper {
 #[derive(Clone, Debug)]
 pub struct PaperCandidates {
     sets: Vec<UavCandidates>,
+    /// The fingerprint of the problem's scenario, and its first step.
+    of: (crate::model::fingerprint::Fingerprint, usize),
 }
 
 impl PaperCandidates {
@@ -155,28 +157,51 @@ impl Planner for RrtPaper {
         "rrt-paper"
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        let sets = self.candidate_sets(problem, streams);
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        let sets = self.candidate_sets(problem, streams)?;
         self.choose(&sets, problem, streams)
     }
 }
 
 impl RrtPaper {
     /// Lines 1–4: the trees are independent, so they grow in parallel; each has its own
-    /// stream, so the result does not depend on the thread count.
-    pub fn candidate_sets(&self, problem: &IntervalProblem<'_>, streams: &Streams) -> PaperCandidates {
+    /// stream, so the result does not depend on the thread count. An error for a problem of
+    /// another scenario than the planner's.
+    pub fn candidate_sets(
+        &self,
+        problem: &IntervalProblem<'_>,
+        streams: &Streams,
+    ) -> Result<PaperCandidates, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
         let k = problem.interval;
         let model = self.model.at_interval(problem.first_step);
-        PaperCandidates {
+        Ok(PaperCandidates {
             sets: (0..self.model.uav_count())
                 .into_par_iter()
                 .map(|i| self.candidates_for(&model, i, &problem.start[i], k, streams))
                 .collect(),
-        }
+            of: (problem.fingerprint(), problem.first_step),
+        })
     }
 
-    /// Lines 5–11: γ random combinations of `sets`, and the fallback.
-    pub fn choose(&self, sets: &PaperCandidates, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    /// Lines 5–11: γ random combinations of `sets`, and the fallback. An error for a problem of
+    /// another scenario than the planner's, or for candidates of another problem.
+    pub fn choose(
+        &self,
+        sets: &PaperCandidates,
+        problem: &IntervalProblem<'_>,
+        streams: &Streams,
+    ) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
+        if sets.of != (problem.fingerprint(), problem.first_step) {
+            return Err(PlanError::CandidatesMismatch {
+                planner: self.name().to_string(),
+                candidates: sets.of.0,
+                candidates_step: sets.of.1,
+                problem: problem.fingerprint(),
+                problem_step: problem.first_step,
+            });
+        }
         let sets = &sets.sets;
         let k = problem.interval;
         let thresholds = problem.thresholds_db();
@@ -222,7 +247,7 @@ impl RrtPaper {
             }
         };
         let picks: Vec<&Candidate> = chosen.iter().zip(sets).map(|(&p, s)| &s.candidates[p]).collect();
-        plan_of(&picks, &sc, status)
+        Ok(plan_of(&picks, &sc, status))
     }
 }
 

@@ -18,6 +18,7 @@ pub use crate::model::channel::Channel;
 use crate::model::channel::LinkBudget;
 pub use crate::model::dynamics::Airspace;
 use crate::model::dynamics::{Kinematics, UavState};
+pub use crate::model::fingerprint::Fingerprint;
 pub use crate::model::obstacle::{Obstacle, Shape};
 pub use crate::model::track::{Track, Waypoint};
 use std::fmt;
@@ -929,6 +930,13 @@ impl Scenario {
         Ok(())
     }
 
+    /// The identity of this scenario's content ([`crate::model::fingerprint`]): equal for equal
+    /// scenarios, different when any field differs. Planners, executions and models keep the
+    /// fingerprint of the scenario they were built for and refuse problems of another.
+    pub fn fingerprint(&self) -> Fingerprint {
+        Fingerprint::of(self)
+    }
+
     /// The UAVs' start states, in team order.
     pub fn start_states(&self) -> Vec<UavState> {
         self.uavs.iter().map(|u| u.start).collect()
@@ -974,6 +982,7 @@ impl Model {
             mission_end_s: s.mission.total_steps() as f64 * s.mission.slot_s,
             cert_intervals: s.planner.certify_intervals,
             cert_horizon: 1,
+            fingerprint: s.fingerprint(),
         }
     }
 

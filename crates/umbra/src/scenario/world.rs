@@ -202,7 +202,7 @@ impl Scenario {
                             at_most(&format!("{} (vertex {v}, {axis})", key("footprint_m")), *x, limits::MAX_EXTENT_M)?;
                         }
                     }
-                    check_simple(footprint_m).map_err(|m| ScenarioError::new(key("footprint_m"), m))?;
+                    check_simple(footprint_m).map_err(|e| ScenarioError::new(key("footprint_m"), e.to_string()))?;
                 }
                 Shape::Cylinder { centre_m, radius_m } => {
                     for (axis, x) in ["x", "y"].iter().zip(centre_m) {

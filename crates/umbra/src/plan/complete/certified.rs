@@ -29,7 +29,7 @@ use crate::model::dynamics::{Choice, UavState};
 use crate::model::loiter::Loiter;
 use crate::plan::candidates::{Candidate, Score, score_checked};
 use crate::plan::certificate::{self, CERT_SLACK, circles_apart};
-use crate::plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner, Rrt};
+use crate::plan::{IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner, Rrt};
 use crate::rng::Streams;
 use crate::scenario::{Scenario, ScenarioError};
 use std::time::{Duration, Instant};
@@ -191,7 +191,8 @@ impl Planner for CompleteCertified {
         self.plain.reset();
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.plain.model.fingerprint)?;
         if self.plain.model.needs_interval(problem.first_step) {
             self.plain.model.set_interval(problem.first_step);
         }
@@ -212,7 +213,7 @@ impl Planner for CompleteCertified {
             tries.iter().find_map(|t| loiter_plan(model, start, t, &thresholds, cert_db));
         let mut rrt_plan = None;
         if self.plain.warm_start.is_heuristic() {
-            let warm = self.warm.plan(problem, streams);
+            let warm = self.warm.plan(problem, streams)?;
             rrt_plan = Some(warm.clone());
             let (candidates, sc) = rescore(model, start, &thresholds, warm);
             let turns = ends_of(model, &candidates).filter(|_| sc.is_feasible()).and_then(|ends| {
@@ -245,18 +246,18 @@ impl Planner for CompleteCertified {
             self.certified_turns = Some(turns);
             let mut plan = searched_plan(model, &thresholds, &candidates, &sc, &out);
             plan.certification = certificate::certification(model);
-            return plan;
+            return Ok(plan);
         }
 
         // Nothing certified: what `complete` flies, and its status, not claiming a certificate;
         // when `complete` finds nothing feasible, `rrt`'s plan instead, whose transit and
         // fallback never enter an obstacle (complete's fallback is not checked against them).
         self.certified_turns = None;
-        let mut plan = self.plain.plan(problem, streams);
+        let mut plan = self.plain.plan(problem, streams)?;
         if plan.status.is_infeasible() {
             let rrt = match rrt_plan {
                 Some(p) => p,
-                None => self.warm.plan(problem, streams),
+                None => self.warm.plan(problem, streams)?,
             };
             plan = IntervalPlan { search: plan.search, certification: crate::plan::Certification::None, ..rrt };
         }
@@ -266,7 +267,7 @@ impl Planner for CompleteCertified {
         if let Some(r) = plan.search.as_mut() {
             r.nodes += out.nodes;
         }
-        plan
+        Ok(plan)
     }
 }
 

@@ -38,7 +38,7 @@ mod search;
 mod tests;
 
 use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked};
-use super::{IntervalPlan, IntervalProblem, PlanStatus, Planner, RrtPaper, SearchReport};
+use super::{IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner, RrtPaper, SearchReport};
 use crate::model::Model;
 use crate::model::dynamics::{Control, UavState};
 use crate::rng::Streams;
@@ -101,7 +101,8 @@ impl Planner for Complete {
         self.warm.reset();
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
         if self.model.needs_interval(problem.first_step) {
             self.model.set_interval(problem.first_step);
         }
@@ -111,10 +112,11 @@ impl Planner for Complete {
         let start = problem.start;
         let n = model.uav_count();
 
-        let warm = self
-            .warm_start
-            .is_heuristic()
-            .then(|| rescore(model, start, &thresholds, self.warm.plan(problem, streams)));
+        let warm = if self.warm_start.is_heuristic() {
+            Some(rescore(model, start, &thresholds, self.warm.plan(problem, streams)?))
+        } else {
+            None
+        };
         let warm_value = warm.as_ref().filter(|w| w.1.is_feasible()).map(|w| w.1.objective);
 
         let team: Vec<usize> = (0..n).collect();
@@ -128,7 +130,7 @@ impl Planner for Complete {
             _ => warm.clone().filter(|w| w.1.is_feasible()),
         };
         if let Some((candidates, sc)) = incumbent {
-            return searched_plan(model, &thresholds, &candidates, &sc, &out);
+            return Ok(searched_plan(model, &thresholds, &candidates, &sc, &out));
         }
 
         // No feasible plan: find out why, and what to fly instead, within what the search left
@@ -153,7 +155,7 @@ impl Planner for Complete {
         // Proven: nothing feasible exists, and the bound is the maximum over an empty set.
         let (bound, gap) = if out.complete { (f64::NEG_INFINITY, 0.0) } else { (out.open_bound, f64::INFINITY) };
         plan.search = Some(SearchReport { bound, gap, nodes: out.nodes + diag.nodes });
-        plan
+        Ok(plan)
     }
 }
 

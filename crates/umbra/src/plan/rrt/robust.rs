@@ -25,7 +25,7 @@
 use super::{Cand, CombinationSearch, Rrt};
 use crate::model::dynamics::Choice;
 use crate::plan::candidates::{Candidate, plan_of, score};
-use crate::plan::{IntervalPlan, IntervalProblem, PlanStatus};
+use crate::plan::{IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner};
 use crate::rng::Streams;
 
 /// What a robust `rrt` remembers between intervals: each UAV's fallback turn, and whether the
@@ -87,16 +87,33 @@ impl Rrt {
     /// Replaces the memory between intervals by `memory` (an agent's snapshot carries it), and
     /// forgets the transit under way, so that the next plan depends only on the problem and
     /// `memory`.
-    pub fn set_team_memory(&mut self, memory: TeamMemory) {
+    ///
+    /// An error when `memory` does not have one turn per UAV.
+    pub fn set_team_memory(&mut self, memory: TeamMemory) -> Result<(), PlanError> {
+        if memory.turns.len() != self.model.uav_count() {
+            return Err(PlanError::MemoryLength {
+                planner: self.name().to_string(),
+                turns: memory.turns.len(),
+                uavs: self.model.uav_count(),
+            });
+        }
         self.certified_turns = memory.certified.then(|| memory.turns.clone());
         self.fallback_turns = Some(memory.turns);
         self.transit = None;
+        Ok(())
     }
 
     /// The fallback of interval 0, known to every UAV from the scenario alone: the first of
     /// all-clockwise and all-anticlockwise loitering from the start that is feasible and
-    /// certified (`certified` true), else all clockwise (`certified` false).
-    pub fn initial_memory(&self, problem: &IntervalProblem<'_>) -> TeamMemory {
+    /// certified (`certified` true), else all clockwise (`certified` false). An error for a
+    /// problem of another scenario than the planner's.
+    pub fn initial_memory(&self, problem: &IntervalProblem<'_>) -> Result<TeamMemory, PlanError> {
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
+        Ok(self.initial_memory_of(problem))
+    }
+
+    /// [`Rrt::initial_memory`] of a problem of the planner's scenario.
+    pub(super) fn initial_memory_of(&self, problem: &IntervalProblem<'_>) -> TeamMemory {
         let m = &self.model;
         let sets: Vec<Vec<Cand>> = (0..m.uav_count())
             .map(|i| {
@@ -147,7 +164,7 @@ pub(super) fn choose(
     rrt.transit = None;
     let turns = match &rrt.fallback_turns {
         Some(t) => t.clone(),
-        None => rrt.initial_memory(problem).turns,
+        None => rrt.initial_memory_of(problem).turns,
     };
     if let Some(fallback) = loiter_indices(sets, &turns) {
         // Certified at each horizon, longest first, then uncertified.
