@@ -4,7 +4,8 @@
 //! Each interval the mission calls [`PyPlanner::plan`], which takes the GIL, hands the object a
 //! [`PyProblem`], and turns the (L, N, 2) array of turn and climb choices it returns into a plan
 //! with `umbra::plan::plan_from_controls` ((13) from the interval's start). A Python exception
-//! or illegal controls end the mission; the caller raises that error, not the mission's.
+//! or illegal controls end the mission (the plan is a [`PlanError::External`]); the caller
+//! raises that error, not the mission's.
 
 use crate::convert::{float_array, shape_error, states_array};
 use crate::scenario::PyScenario;
@@ -15,7 +16,7 @@ use pyo3::prelude::*;
 use std::sync::{Arc, Mutex};
 use umbra::model::Model;
 use umbra::model::dynamics::{Choice, Control, UavState};
-use umbra::plan::{IntervalPlan, IntervalProblem, PlanStatus, Planner, plan_from_controls};
+use umbra::plan::{IntervalPlan, IntervalProblem, PlanError, Planner, plan_from_controls};
 use umbra::rng::{Purpose, Streams};
 use umbra::scenario::Scenario;
 
@@ -59,18 +60,18 @@ impl PyPlanner {
     }
 
     fn call(&self, py: Python<'_>, problem: &IntervalProblem<'_>, streams: &Streams) -> PyResult<IntervalPlan> {
-        let k = problem.interval;
+        let k = problem.interval();
         let p = PyProblem {
-            scenario: PyScenario { inner: problem.scenario.clone() },
-            start: problem.start.to_vec(),
+            scenario: PyScenario { inner: problem.scenario().clone() },
+            start: problem.start().to_vec(),
             interval: k,
-            first_step: problem.first_step,
+            first_step: problem.first_step(),
             thresholds_db: problem.thresholds_db(),
             seed: rand_seed(streams, k),
         };
         let controls = self.obj.bind(py).call_method1("plan", (p,))?;
-        let controls = controls_from(problem.scenario, &controls)?;
-        let model = Model::new(problem.scenario);
+        let controls = controls_from(problem.scenario(), &controls)?;
+        let model = Model::new(problem.scenario());
         plan_from_controls(problem, &model, controls)
             .map_err(|e| PyValueError::new_err(format!("planner `{}`, interval {k}: {e}", self.name)))
     }
@@ -88,15 +89,17 @@ impl Planner for PyPlanner {
         &self.name
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        if !self.failed() {
-            match Python::attach(|py| self.call(py, problem, streams)) {
-                Ok(plan) => return plan,
-                Err(e) => self.fail(e),
-            }
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        // The mission stops with this error, and the caller raises the stored Python one.
+        let external = |detail: String| PlanError::External { planner: self.name.clone(), detail };
+        if self.failed() {
+            return Err(external("a Python planner raised an error earlier".into()));
         }
-        // No rows: the mission stops with a shape error, and the caller raises the stored one.
-        IntervalPlan::new(Vec::new(), Vec::new(), PlanStatus::Unchecked)
+        Python::attach(|py| self.call(py, problem, streams)).map_err(|e| {
+            let detail = e.to_string();
+            self.fail(e);
+            external(detail)
+        })
     }
 
     fn reset(&mut self) {
@@ -204,7 +207,8 @@ impl PyProblem {
     fn fly<'py>(&self, py: Python<'py>, controls: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let s = &self.scenario.inner;
         let controls = controls_from(s, controls)?;
-        let problem = IntervalProblem::new(s, &self.start, self.interval);
+        let problem =
+            IntervalProblem::new(s, &self.start, self.interval).map_err(|e| PyValueError::new_err(e.to_string()))?;
         let plan =
             plan_from_controls(&problem, &Model::new(s), controls).map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(states_array(py, &plan.states))

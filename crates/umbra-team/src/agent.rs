@@ -93,29 +93,29 @@ impl TeamPlanner {
         })
     }
 
-    fn initial_memory(&self, s: &Scenario) -> TeamMemory {
+    fn initial_memory(&self, s: &Scenario) -> Result<TeamMemory, TeamError> {
         let start = s.start_states();
-        match self {
-            TeamPlanner::Rrt(r) => r.initial_memory(&IntervalProblem::new(s, &start, 0)),
+        Ok(match self {
+            TeamPlanner::Rrt(r) => r.initial_memory(&IntervalProblem::new(s, &start, 0)?)?,
             TeamPlanner::Other(_) => TeamMemory { turns: vec![Choice::Minus; s.uavs.len()], certified: false },
-        }
+        })
     }
 
-    fn plan(&mut self, s: &Scenario, snap: &Snapshot) -> (IntervalPlan, TeamMemory) {
+    fn plan(&mut self, s: &Scenario, snap: &Snapshot) -> Result<(IntervalPlan, TeamMemory), TeamError> {
         let start = snap.starts();
-        let problem = IntervalProblem::new(s, &start, snap.interval);
+        let problem = IntervalProblem::new(s, &start, snap.interval)?;
         let streams = Streams::new(s.mission.seed);
-        match self {
+        Ok(match self {
             TeamPlanner::Rrt(r) => {
-                r.set_team_memory(snap.memory());
-                let plan = r.plan(&problem, &streams);
+                r.set_team_memory(snap.memory())?;
+                let plan = r.plan(&problem, &streams)?;
                 (plan, r.team_memory().unwrap_or_else(|| snap.memory()))
             }
             TeamPlanner::Other(p) => {
-                let plan = p.plan(&problem, &streams);
+                let plan = p.plan(&problem, &streams)?;
                 (plan, TeamMemory { certified: false, ..snap.memory() })
             }
-        }
+        })
     }
 }
 
@@ -240,22 +240,28 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
 
     // The planner thread.
     let mut planner = TeamPlanner::new(s)?;
-    let memory0 = planner.initial_memory(s);
+    let memory0 = planner.initial_memory(s)?;
     let (job_tx, job_rx) = mpsc::channel::<Job>();
-    let (done_tx, done_rx) = mpsc::channel::<Done>();
+    let (done_tx, done_rx) = mpsc::channel::<Result<Done, TeamError>>();
     let threads = cfg.threads.max(1);
     let scenario = s.clone();
     let worker = std::thread::spawn(move || {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok();
         while let Ok(job) = job_rx.recv() {
             let t = Instant::now();
-            let (plan, memory) = match &pool {
+            let planned = match &pool {
                 Some(p) => p.install(|| planner.plan(&scenario, &job.snapshot)),
                 None => planner.plan(&scenario, &job.snapshot),
             };
             let plan_ms = t.elapsed().as_secs_f64() * 1e3;
-            let d = Done { interval: job.interval, snapshot_hash: job.snapshot.hash(), plan, memory, plan_ms };
-            if done_tx.send(d).is_err() {
+            // A refusal ends the agent (the main loop returns it); the planner stops here.
+            let (d, stop) = match planned {
+                Ok((plan, memory)) => {
+                    (Ok(Done { interval: job.interval, snapshot_hash: job.snapshot.hash(), plan, memory, plan_ms }), false)
+                }
+                Err(e) => (Err(e), true),
+            };
+            if done_tx.send(d).is_err() || stop {
                 break;
             }
         }
@@ -330,6 +336,7 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
         }
         // Results of the planner.
         while let Ok(d) = done_rx.try_recv() {
+            let d = d?;
             if d.interval >= k {
                 done = Some(d);
             }
@@ -380,7 +387,7 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
                 }
                 None => {
                     let why = if !complete { "incomplete-snapshot" } else { "late-plan" };
-                    (fallback_path(s, me, &own.state, own.turn).0, why, json!({"plan_hash": null, "status": null}))
+                    (fallback_path(s, me, &own.state, own.turn)?.0, why, json!({"plan_hash": null, "status": null}))
                 }
             };
             let adopted_last = planned.is_some();
@@ -392,7 +399,7 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
                     let starts = vec![start; n];
                     let plan =
                         IntervalPlan::new(vec![Vec::new(); n], vec![path.clone(); n], umbra::PlanStatus::Unchecked);
-                    let problem = IntervalProblem::new(s, &starts, k);
+                    let problem = IntervalProblem::new(s, &starts, k)?;
                     f.fly(&problem, &plan, &streams)?.swap_remove(me)
                 }
             };

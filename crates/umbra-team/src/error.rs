@@ -96,6 +96,15 @@ pub enum TeamError {
     /// The in-process vehicle failed.
     #[error("the vehicle: {0}")]
     Execution(#[from] umbra::execution::ExecutionError),
+    /// An interval's problem could not be made from the team's boundary states.
+    #[error(transparent)]
+    Problem(#[from] umbra::plan::ProblemError),
+    /// The planner refused an interval.
+    #[error(transparent)]
+    Plan(#[from] umbra::PlanError),
+    /// A UAV's fallback loiter could not be flown.
+    #[error(transparent)]
+    Fallback(#[from] umbra::team::FallbackError),
     /// The evaluator failed on the merged trajectory.
     #[error(transparent)]
     Evaluate(#[from] umbra::evaluate::EvaluateError),

@@ -211,7 +211,7 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
                 }
                 None => {
                     dead_from_step[i].get_or_insert(k * l + 1);
-                    trajectory.states[i].extend(fallback_path(s, i, &start, turn).0);
+                    trajectory.states[i].extend(fallback_path(s, i, &start, turn)?.0);
                 }
             }
         }

@@ -96,6 +96,8 @@ pub struct MavlinkVehicles {
     reported: Vec<Reported>,
     track: Option<FineTrack>,
     wall_start: Option<Instant>,
+    /// The fingerprint of the scenario the vehicles were connected for.
+    fingerprint: umbra::scenario::Fingerprint,
 }
 
 /// Mission time in ms, as sent in `time_boot_ms`.
@@ -140,6 +142,7 @@ impl MavlinkVehicles {
             reported: vec![Reported::default(); n],
             track: None,
             wall_start: None,
+            fingerprint: scenario.fingerprint(),
         };
         v.wait_for_heartbeats()?;
         Ok(v)
@@ -267,11 +270,11 @@ impl MavlinkVehicles {
         plan: &IntervalPlan,
     ) -> Result<Vec<Vec<UavState>>, VehicleError> {
         let n = self.per_slot;
-        let slots = problem.scenario.mission.slots;
-        let t0 = problem.interval as f64 * slots as f64 * self.slot_s;
+        let slots = problem.scenario().mission.slots;
+        let t0 = problem.interval() as f64 * slots as f64 * self.slot_s;
         if self.track.is_none() {
             // The first target, at the interval's start: a simulator starts its aircraft there.
-            for (i, s) in problem.start.iter().enumerate() {
+            for (i, s) in problem.start().iter().enumerate() {
                 let t = self.target(t0, s.position_m, s.heading_rad, self.speeds_mps[i], 0.0);
                 self.send_target(i, &t)?;
             }
@@ -281,7 +284,7 @@ impl MavlinkVehicles {
                 per_slot: n,
                 samples: states
                     .iter()
-                    .zip(problem.start)
+                    .zip(problem.start())
                     .map(|(s, start)| {
                         vec![FineSample {
                             position_m: s.position_m,
@@ -294,13 +297,13 @@ impl MavlinkVehicles {
             });
         }
         let references: Vec<Reference<'_>> = problem
-            .start
+            .start()
             .iter()
             .zip(&plan.states)
             .zip(&self.speeds_mps)
             .map(|((s, planned), &v)| Reference::new(*s, planned, self.slot_s, v))
             .collect();
-        let mut flown = vec![Vec::with_capacity(slots); problem.start.len()];
+        let mut flown = vec![Vec::with_capacity(slots); problem.start().len()];
         for j in 0..slots * n {
             let tl = (j + 1) as f64 * self.step_s;
             for (i, r) in references.iter().enumerate() {
@@ -342,7 +345,16 @@ impl Execution for MavlinkVehicles {
         plan: &IntervalPlan,
         _: &Streams,
     ) -> Result<Vec<Vec<UavState>>, ExecutionError> {
-        self.fly_interval(problem, plan).map_err(|e| ExecutionError(e.to_string()))
+        if problem.fingerprint() != self.fingerprint {
+            return Err(ExecutionError::ScenarioMismatch {
+                execution: ExecutionKind::Mavlink,
+                scenario: problem.scenario().name.clone(),
+                expected: self.fingerprint,
+                found: problem.fingerprint(),
+            });
+        }
+        ExecutionError::check_plan(problem, plan)?;
+        self.fly_interval(problem, plan).map_err(|e| ExecutionError::Vehicle(e.to_string()))
     }
 
     fn take_track(&mut self) -> Option<FineTrack> {

@@ -69,7 +69,7 @@ impl Setting {
 /// Maps an experiment's error to the CLI's kinds: bad input (exit 2) for planners and runs.
 pub fn experiment_error(e: ExperimentError) -> anyhow::Error {
     match e {
-        ExperimentError::Planners(m) => bad(format!("--planners: {m}")),
+        ExperimentError::NoPlanners | ExperimentError::DuplicatePlanner { .. } => bad(format!("--planners: {e}")),
         ExperimentError::Runs { .. } => bad(format!("--runs: {e}")),
         ExperimentError::Scenario(_) => bad(e.to_string()),
         other => anyhow::Error::new(other),

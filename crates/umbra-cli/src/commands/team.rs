@@ -238,7 +238,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     let launched = umbra_team::launcher::launch(&cfg, &INTERRUPTED).map_err(team_error)?;
     let start = scenario.start_states();
     let turns = match umbra::plan::Rrt::new(&scenario) {
-        Ok(r) => r.initial_memory(&umbra::IntervalProblem::new(&scenario, &start, 0)).turns,
+        Ok(r) => r.initial_memory(&umbra::IntervalProblem::new(&scenario, &start, 0)?)?.turns,
         Err(_) => Vec::new(),
     };
     let merged = umbra_team::merge::merge(&scenario, &launched.logs, &turns).map_err(team_error)?;

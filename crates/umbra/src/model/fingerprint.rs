@@ -6,10 +6,10 @@
 //! built for, every [`crate::plan::IntervalProblem`] carries its scenario's, and the two are
 //! compared before anything is planned or flown.
 //!
-//! The fingerprint is 64-bit FNV-1a (Fowler–Noll–Vo, variant 1a) over the value's `Debug`
+//! The fingerprint is 64-bit FNV-1a (Fowler–Noll–Vo, variant 1a) over a value's `Debug`
 //! rendering, which names every field and writes every `f64` in its shortest round-trip form,
-//! so two scenarios that differ in any field, down to the last bit of a number, have different
-//! renderings. It is deterministic within one build of Umbra (it is compared in memory and
+//! so two values that differ in any field rendered, down to the last bit of a number, have
+//! different renderings ([`crate::Scenario::fingerprint`] renders every field but the seed). It is deterministic within one build of Umbra (it is compared in memory and
 //! between agents of the same binary, never stored in files), and is not meant to be stable
 //! across versions.
 

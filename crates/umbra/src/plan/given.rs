@@ -84,7 +84,7 @@ mod tests {
         let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
         s.mission.slots = 3;
         let start = s.start_states();
-        let problem = IntervalProblem::new(&s, &start, 0);
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
         let model = Model::new(&s);
         let left_up = Control { turn: Choice::Plus, climb: Choice::Plus };
         let plan =
@@ -103,15 +103,33 @@ mod tests {
         high.uavs[0].start.position_m[2] = 600.0;
         high.uavs[0].start.heading_rad = FRAC_PI_2;
         let start = high.start_states();
-        let problem = IntervalProblem::new(&high, &start, 2);
+        let problem = IntervalProblem::new(&high, &start, 2).unwrap();
         let model = Model::new(&high);
-        let e = plan_from_controls(&problem, &model, vec![vec![Control::STRAIGHT, left_up, Control::STRAIGHT]])
-            .unwrap_err();
+        let illegal = |e: PlanError| match e {
+            PlanError::IllegalControls(e) => e,
+            other => panic!("not illegal controls: {other:?}"),
+        };
+        let e = illegal(
+            plan_from_controls(&problem, &model, vec![vec![Control::STRAIGHT, left_up, Control::STRAIGHT]])
+                .unwrap_err(),
+        );
         assert_eq!((e.uav, e.slot), (Some(0), Some(2)));
         assert!(e.message.contains("`uav1`, slot 2 (step 8)"), "{e}");
         assert!(e.message.contains("altitude band [200, 600]"), "{e}");
-        let e = plan_from_controls(&problem, &model, vec![vec![Control::STRAIGHT; 2]]).unwrap_err();
+        let e = illegal(plan_from_controls(&problem, &model, vec![vec![Control::STRAIGHT; 2]]).unwrap_err());
         assert!(e.message.contains("has 2 controls, an interval has L = 3"), "{e}");
         assert!(plan_from_controls(&problem, &model, vec![]).is_err());
+        // The model of another scenario (here `s`, whose start is lower) is refused before any
+        // control is flown.
+        let e = plan_from_controls(&problem, &Model::new(&s), vec![vec![Control::STRAIGHT; 3]]).unwrap_err();
+        assert_eq!(
+            e,
+            PlanError::ScenarioMismatch {
+                planner: "given".into(),
+                scenario: high.name.clone(),
+                expected: s.fingerprint(),
+                found: high.fingerprint(),
+            }
+        );
     }
 }

@@ -930,11 +930,14 @@ impl Scenario {
         Ok(())
     }
 
-    /// The identity of this scenario's content ([`crate::model::fingerprint`]): equal for equal
-    /// scenarios, different when any field differs. Planners, executions and models keep the
-    /// fingerprint of the scenario they were built for and refuse problems of another.
+    /// The identity of this scenario's content ([`crate::model::fingerprint`]): equal for
+    /// scenarios equal in every field but `mission.seed`, different when any other field
+    /// differs. Planners, executions and models keep the fingerprint of the scenario they were
+    /// built for and refuse problems of another. The seed is left out: it names a run's random
+    /// streams, which planners and executions are handed with each interval, so one planner may
+    /// fly the same scenario under many seeds.
     pub fn fingerprint(&self) -> Fingerprint {
-        Fingerprint::of(self)
+        Fingerprint::of(&Content(self))
     }
 
     /// The UAVs' start states, in team order.
@@ -945,6 +948,48 @@ impl Scenario {
     /// The index of the UAV with this name.
     pub fn uav_index(&self, name: &str) -> Option<usize> {
         self.uavs.iter().position(|u| u.name == name)
+    }
+}
+
+/// A scenario's fields but the seed, rendered for [`Scenario::fingerprint`]. The patterns name
+/// every field, so a field added to [`Scenario`] or [`MissionParams`] must be added here.
+struct Content<'a>(&'a Scenario);
+
+impl fmt::Debug for Content<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Scenario {
+            name,
+            mission,
+            airspace,
+            channel,
+            eavesdropping,
+            disguise,
+            safety,
+            planner,
+            execution,
+            origin,
+            uavs,
+            nodes,
+            obstacles,
+        } = self.0;
+        let MissionParams { intervals, slots, slot_s, seed: _ } = mission;
+        f.debug_struct("Scenario")
+            .field("name", name)
+            .field("intervals", intervals)
+            .field("slots", slots)
+            .field("slot_s", slot_s)
+            .field("airspace", airspace)
+            .field("channel", channel)
+            .field("eavesdropping", eavesdropping)
+            .field("disguise", disguise)
+            .field("safety", safety)
+            .field("planner", planner)
+            .field("execution", execution)
+            .field("origin", origin)
+            .field("uavs", uavs)
+            .field("nodes", nodes)
+            .field("obstacles", obstacles)
+            .finish()
     }
 }
 

@@ -20,7 +20,7 @@ fn scenario(text: &str, slots: usize, uavs: usize, intervals: usize) -> Scenario
 
 fn first_plan(s: &Scenario) -> IntervalPlan {
     let start = s.start_states();
-    CompleteCertified::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed))
+    CompleteCertified::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed)).unwrap()
 }
 
 /// The plan's end states, loitered for `more` intervals with `turns`, judged by the evaluator.
@@ -62,7 +62,7 @@ fn its_plan_ends_on_circles_the_team_can_loiter_without_a_violation() {
         assert!(e.min_snr_margin_db >= 0.0 && e.infeasible_intervals == 0);
 
         let start = s.start_states();
-        let plain = Complete::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(1));
+        let plain = Complete::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).unwrap();
         assert_eq!(plain.status, PlanStatus::Optimal);
         let plain_ends: Vec<UavState> = plain.states.iter().map(|r| *r.last().unwrap()).collect();
         assert!(certificate::certifying_turns(&model, &plain_ends, None, cert_db, 0.0).is_none(), "{}", s.name);
@@ -137,7 +137,7 @@ fn sequences(model: &Model, i: usize, start: &UavState) -> Vec<Candidate> {
 fn brute_force(s: &Scenario) -> (Option<f64>, Option<f64>, usize) {
     let model = Model::planning(s);
     let start = s.start_states();
-    let problem = IntervalProblem::new(s, &start, 0);
+    let problem = IntervalProblem::new(s, &start, 0).unwrap();
     let (thresholds, cert_db) = (problem.thresholds_db(), problem.max_future_threshold_db());
     let sets: Vec<Vec<Candidate>> = (0..start.len()).map(|i| sequences(&model, i, &start[i])).collect();
     let (mut feasible, mut certified, mut count) = (None::<f64>, None::<f64>, 0);

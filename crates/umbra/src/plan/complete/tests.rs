@@ -21,7 +21,7 @@ fn shortened(text: &str, slots: usize, uavs: usize) -> Scenario {
 
 fn run(s: &Scenario) -> IntervalPlan {
     let start = s.start_states();
-    Complete::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed))
+    Complete::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed)).unwrap()
 }
 
 /// Every control sequence of UAV i: 9^L paths (fewer at the band's edges), no pruning.
@@ -49,7 +49,7 @@ fn all_paths(model: &Model, i: usize, start: &UavState) -> Vec<Candidate> {
 fn brute_force(s: &Scenario) -> (Option<f64>, usize, usize) {
     let model = Model::new(s);
     let start = s.start_states();
-    let thresholds = IntervalProblem::new(s, &start, 0).thresholds_db();
+    let thresholds = IntervalProblem::new(s, &start, 0).unwrap().thresholds_db();
     let sets: Vec<Vec<Candidate>> = (0..start.len()).map(|i| all_paths(&model, i, &start[i])).collect();
     let mut best: Option<f64> = None;
     let (mut feasible, mut total) = (0, 0);
@@ -558,13 +558,13 @@ fn measure() {
         s.mission.intervals = 1;
         s.planner.budget_nodes = budget;
         let start = s.start_states();
-        let problem = IntervalProblem::new(&s, &start, 0);
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
         let streams = Streams::new(s.mission.seed);
         let t0 = Instant::now();
-        let rrt = RrtPaper::new(&s).unwrap().plan(&problem, &streams);
+        let rrt = RrtPaper::new(&s).unwrap().plan(&problem, &streams).unwrap();
         let rrt_s = t0.elapsed().as_secs_f64();
         let t0 = Instant::now();
-        let plan = Complete::new(&s).unwrap().plan(&problem, &streams);
+        let plan = Complete::new(&s).unwrap().plan(&problem, &streams).unwrap();
         let secs = t0.elapsed().as_secs_f64();
         let r = plan.search.unwrap();
         println!(

@@ -289,8 +289,8 @@ mod tests {
         let s = crate::Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
         let rrt = Rrt::new(&s).unwrap();
         let start = s.start_states();
-        let problem = IntervalProblem::new(&s, &start, 0);
-        let m = rrt.initial_memory(&problem);
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+        let m = rrt.initial_memory(&problem).unwrap();
         // Case 5 starts certified (umbra check), clockwise first.
         assert_eq!(m, TeamMemory { turns: vec![Choice::Minus; 3], certified: true });
         // The same plan as the all-clockwise loiter flown with the plain rule, a budget of one
@@ -298,7 +298,8 @@ mod tests {
         let mut plain = s.clone();
         plain.planner.search_nodes = 1;
         plain.planner.polish = 0;
-        let p = Rrt::new(&plain).unwrap().plan(&problem, &Streams::new(1));
+        let problem = IntervalProblem::new(&plain, &start, 0).unwrap();
+        let p = Rrt::new(&plain).unwrap().plan(&problem, &Streams::new(1)).unwrap();
         assert!(p.controls.iter().flatten().all(|c| c.turn == Choice::Minus && c.climb == Choice::Zero));
     }
 

@@ -58,8 +58,8 @@ fn large_team(n: usize) -> (Rrt, RrtCandidates, Vec<f64>, f64) {
     s.planner.rrt_samples = 200;
     let rrt = Rrt::new(&s).unwrap();
     let start = s.start_states();
-    let problem = IntervalProblem::new(&s, &start, 0);
-    let sets = rrt.candidate_sets(&problem, &Streams::new(1));
+    let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+    let sets = rrt.candidate_sets(&problem, &Streams::new(1)).unwrap();
     (rrt, sets, problem.thresholds_db(), problem.max_future_threshold_db())
 }
 
@@ -118,11 +118,11 @@ fn small_trees_grow_on_to_planner_samples_when_they_hold_no_certified_plan() {
     s.uavs[0].start.position_m = [-500.0, -150.0, 250.0];
     s.planner.rrt_samples = 20;
     let start = s.start_states();
-    let problem = IntervalProblem::new(&s, &start, 0);
+    let problem = IntervalProblem::new(&s, &start, 0).unwrap();
     let status = |samples: usize| {
         let mut s = s.clone();
         s.planner.samples = samples;
-        Rrt::new(&s).unwrap().plan(&problem, &Streams::new(1)).status
+        Rrt::new(&s).unwrap().plan(&problem, &Streams::new(1)).unwrap().status
     };
     assert!(matches!(status(5), PlanStatus::Ingress { .. }), "{:?}", status(5));
     assert_eq!(status(5000), PlanStatus::Feasible);
@@ -150,19 +150,20 @@ fn rrt_reset_forgets_the_last_missions_certified_turns() {
     assert!(flown.intervals.iter().all(|i| i.status == PlanStatus::Feasible));
     assert_eq!(planner.certified_turns, Some(vec![Choice::Plus; 2]));
 
+    // Mission `a` again, from Case 2's start (a planner refuses problems of other scenarios).
     let start = b.start_states();
-    let problem = IntervalProblem::new(&b, &start, 0);
+    let problem = IntervalProblem::new(&a, &start, 0).unwrap();
     let streams = Streams::new(b.mission.seed);
-    let fresh = Rrt::new(&b).unwrap().plan(&problem, &streams);
+    let fresh = Rrt::new(&a).unwrap().plan(&problem, &streams).unwrap();
     // Both ways are certified at Case 2's start: a fresh planner tries clockwise first, a
     // used one the turns it certified last.
     let turns = |p: &IntervalPlan| p.controls.iter().flatten().map(|c| (c.turn, c.climb)).collect::<Vec<_>>();
     assert_eq!(fresh.status, PlanStatus::Feasible);
     assert_eq!(turns(&fresh), vec![(Choice::Minus, Choice::Zero); 30]);
-    let stale = planner.clone().plan(&problem, &streams);
+    let stale = planner.clone().plan(&problem, &streams).unwrap();
     assert_eq!(turns(&stale), vec![(Choice::Plus, Choice::Zero); 30]);
     planner.reset();
-    assert_eq!(planner.plan(&problem, &streams), fresh);
+    assert_eq!(planner.plan(&problem, &streams).unwrap(), fresh);
 }
 
 #[test]
@@ -176,16 +177,17 @@ fn every_planner_after_reset_plans_as_a_fresh_one() {
     a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
     a.uavs[1].start.heading_rad = 0.0;
     a.mission.intervals = 2;
-    let start = b.start_states();
-    let problem = IntervalProblem::new(&b, &start, 0);
-    let streams = Streams::new(b.mission.seed);
+    // Mission `a` again, from Case 2's start (a planner refuses problems of other scenarios).
     a.mission.seed = 1;
+    let start = b.start_states();
+    let problem = IntervalProblem::new(&a, &start, 0).unwrap();
+    let streams = Streams::new(b.mission.seed);
     for &kind in PlannerKind::ALL {
         let mut planner = crate::plan::build_as(kind, &a).unwrap();
         fly(&a, planner.as_mut()).unwrap();
         planner.reset();
-        let fresh = crate::plan::build_as(kind, &b).unwrap().plan(&problem, &streams);
-        assert_eq!(planner.plan(&problem, &streams), fresh, "{kind:?}");
+        let fresh = crate::plan::build_as(kind, &a).unwrap().plan(&problem, &streams).unwrap();
+        assert_eq!(planner.plan(&problem, &streams).unwrap(), fresh, "{kind:?}");
     }
 }
 
