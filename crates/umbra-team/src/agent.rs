@@ -256,9 +256,10 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
             let plan_ms = t.elapsed().as_secs_f64() * 1e3;
             // A refusal ends the agent (the main loop returns it); the planner stops here.
             let (d, stop) = match planned {
-                Ok((plan, memory)) => {
-                    (Ok(Done { interval: job.interval, snapshot_hash: job.snapshot.hash(), plan, memory, plan_ms }), false)
-                }
+                Ok((plan, memory)) => (
+                    Ok(Done { interval: job.interval, snapshot_hash: job.snapshot.hash(), plan, memory, plan_ms }),
+                    false,
+                ),
                 Err(e) => (Err(e), true),
             };
             if done_tx.send(d).is_err() || stop {

@@ -10,6 +10,7 @@ use mavlink::{Connectable, MavConnection, MavHeader, UdpConfig, UdpMode};
 use std::net::UdpSocket;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
+use umbra::execution::ExecutionError;
 use umbra::mission::{self, MissionError};
 use umbra::{Scenario, plan};
 use umbra_team::{MavlinkConfig, MavlinkVehicles};
@@ -158,7 +159,7 @@ fn a_vehicle_that_stops_answering_is_an_error() {
     let mut vehicles = MavlinkVehicles::connect(&s, &config).unwrap();
     let mut planner = plan::build(&s).unwrap();
     match mission::fly_with(&s, planner.as_mut(), &mut vehicles, &mut ()) {
-        Err(MissionError::Execution { interval: 0, detail, .. }) => {
+        Err(MissionError::Execution { interval: 0, error: ExecutionError::Vehicle(detail), .. }) => {
             assert!(
                 detail.contains("GLOBAL_POSITION_INT") && detail.contains("`uav1`") && detail.contains("system 1"),
                 "{detail}"

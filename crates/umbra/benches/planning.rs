@@ -42,7 +42,7 @@ mod phases {
         let s = case(5);
         let start = s.start_states();
         let p = RrtPaper::new(&s).unwrap();
-        b.bench(|| p.candidate_sets(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).sizes());
+        b.bench(|| p.candidate_sets(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(1)).unwrap().sizes());
     }
 
     #[divan::bench]
@@ -50,9 +50,9 @@ mod phases {
         let s = case(5);
         let start = s.start_states();
         let p = RrtPaper::new(&s).unwrap();
-        let problem = IntervalProblem::new(&s, &start, 0);
-        let sets = p.candidate_sets(&problem, &Streams::new(1));
-        b.bench(|| p.choose(&sets, &problem, &Streams::new(1)).claim.objective);
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+        let sets = p.candidate_sets(&problem, &Streams::new(1)).unwrap();
+        b.bench(|| p.choose(&sets, &problem, &Streams::new(1)).unwrap().claim.objective);
     }
 
     #[divan::bench]
@@ -60,17 +60,17 @@ mod phases {
         let s = case(5);
         let start = s.start_states();
         let p = Rrt::new(&s).unwrap();
-        b.bench(|| p.candidate_sets(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).sizes());
+        b.bench(|| p.candidate_sets(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(1)).unwrap().sizes());
     }
 
     #[divan::bench]
     fn rrt_combinations(b: Bencher) {
         let s = case(5);
         let start = s.start_states();
-        let problem = IntervalProblem::new(&s, &start, 0);
-        let sets = Rrt::new(&s).unwrap().candidate_sets(&problem, &Streams::new(1));
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+        let sets = Rrt::new(&s).unwrap().candidate_sets(&problem, &Streams::new(1)).unwrap();
         b.with_inputs(|| Rrt::new(&s).unwrap())
-            .bench_local_refs(|p| p.choose(&sets, &problem, &Streams::new(1)).claim.objective);
+            .bench_local_refs(|p| p.choose(&sets, &problem, &Streams::new(1)).unwrap().claim.objective);
     }
 }
 
@@ -83,26 +83,26 @@ mod interval {
     #[divan::bench(args = CASES)]
     fn rrt(b: Bencher, n: usize) {
         let s = case(n);
-        b.bench(|| first_interval(&s, PlannerKind::Rrt).claim.objective);
+        b.bench(|| first_interval(&s, PlannerKind::Rrt).unwrap().claim.objective);
     }
 
     #[divan::bench(args = CASES)]
     fn rrt_paper(b: Bencher, n: usize) {
         let s = case(n);
-        b.bench(|| first_interval(&s, PlannerKind::RrtPaper).claim.objective);
+        b.bench(|| first_interval(&s, PlannerKind::RrtPaper).unwrap().claim.objective);
     }
 
     #[divan::bench(args = CASES)]
     fn random(b: Bencher, n: usize) {
         let s = case(n);
-        b.bench(|| first_interval(&s, PlannerKind::Random).claim.objective);
+        b.bench(|| first_interval(&s, PlannerKind::Random).unwrap().claim.objective);
     }
 
     #[divan::bench(args = CASES, sample_count = 3, sample_size = 1)]
     fn complete(b: Bencher, n: usize) {
         let mut s = case(n);
         s.planner.budget_nodes = 100_000;
-        b.bench(|| first_interval(&s, PlannerKind::Complete).claim.objective);
+        b.bench(|| first_interval(&s, PlannerKind::Complete).unwrap().claim.objective);
     }
 }
 

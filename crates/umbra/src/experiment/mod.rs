@@ -109,8 +109,8 @@ pub enum ExperimentError {
         planner: String,
         /// The run index.
         run: usize,
-        /// What went wrong.
-        source: MissionError,
+        /// What went wrong (boxed: a mission's error is large, and rare).
+        source: Box<MissionError>,
     },
     /// The evaluator rejected a flown trajectory.
     #[error("{planner}, run {run}: {source}")]
@@ -235,7 +235,7 @@ pub fn fly_one(scenario: &Scenario, factory: &PlannerFactory, run: usize) -> Res
     let record = mission::fly(&s, planner.as_mut()).map_err(|source| ExperimentError::Mission {
         planner: name.clone(),
         run,
-        source,
+        source: Box::new(source),
     })?;
     let evaluation = evaluate(&s, &record.trajectory).map_err(|source| ExperimentError::Evaluate {
         planner: name.clone(),

@@ -67,7 +67,9 @@ pub enum MergeError {
         name: String,
     },
     /// Two shards of different experiments.
-    #[error("shards of different {what}: {first} has {first_value}, {second} has {second_value}; merge only the shards of one experiment")]
+    #[error(
+        "shards of different {what}: {first} has {first_value}, {second} has {second_value}; merge only the shards of one experiment"
+    )]
     Different {
         /// What differs: `Umbra versions`, `commands`, `scenarios`, `planners`, `run counts`,
         /// `shard counts` or `sweeps`.
@@ -290,10 +292,11 @@ pub fn merge(shards: &[ShardInput]) -> Result<Vec<(String, Vec<u8>)>, MergeError
 }
 
 fn file<'a>(shard: &'a ShardInput, name: &str) -> Result<&'a [u8], MergeError> {
-    shard.files.get(name).map(Vec::as_slice).ok_or_else(|| MergeError::MissingFile {
-        shard: shard.source.clone(),
-        name: name.to_string(),
-    })
+    shard
+        .files
+        .get(name)
+        .map(Vec::as_slice)
+        .ok_or_else(|| MergeError::MissingFile { shard: shard.source.clone(), name: name.to_string() })
 }
 
 /// Every shard comes from the same experiment: version, command, scenario, planners, runs,
@@ -521,10 +524,7 @@ mod tests {
         let mut zero = shard(1, 1, 5);
         (zero.manifest.index, zero.manifest.count) = (0, 0);
         let e = merge(&[zero]).unwrap_err();
-        assert_eq!(
-            e,
-            MergeError::Shard { shard: "s1".into(), error: ShardError::OutOfRange { index: 0, count: 0 } }
-        );
+        assert_eq!(e, MergeError::Shard { shard: "s1".into(), error: ShardError::OutOfRange { index: 0, count: 0 } });
         assert_eq!(e.to_string(), "s1: shard 0/0: expected K/N with 1 ≤ K ≤ N");
         let mut past = shard(2, 2, 5);
         past.manifest.end_run = 7;

@@ -3,15 +3,15 @@
 //! A planner, an execution or a [`super::Model`] is built for one scenario and keeps numbers
 //! taken from it (increments, limits, nodes); a problem from another scenario would be planned
 //! or flown with the wrong ones. Each of them keeps the fingerprint of the scenario it was
-//! built for, every [`crate::plan::IntervalProblem`] carries its scenario's, and the two are
-//! compared before anything is planned or flown.
+//! built for, every interval problem carries its scenario's, and the two are compared before
+//! anything is planned or flown.
 //!
 //! The fingerprint is 64-bit FNV-1a (Fowler–Noll–Vo, variant 1a) over a value's `Debug`
 //! rendering, which names every field and writes every `f64` in its shortest round-trip form,
 //! so two values that differ in any field rendered, down to the last bit of a number, have
-//! different renderings ([`crate::Scenario::fingerprint`] renders every field but the seed). It is deterministic within one build of Umbra (it is compared in memory and
-//! between agents of the same binary, never stored in files), and is not meant to be stable
-//! across versions.
+//! different renderings (a scenario's fingerprint renders every field but the seed). It is
+//! deterministic within one build of Umbra (it is compared in memory and between agents of the
+//! same binary, never stored in files), and is not meant to be stable across versions.
 
 use std::fmt;
 

@@ -19,7 +19,7 @@ fn one_slot_moves_v_tau_along_the_heading_and_then_draws_a_new_one() {
     s.uavs[0].start.heading_rad = 0.0;
     let start = s.start_states();
     let streams = Streams::new(7);
-    let plan = RandomWalk::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &streams).unwrap();
+    let plan = RandomWalk::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &streams).unwrap();
     let first = plan.states[0][0];
     assert_eq!([first.position_m[0], first.position_m[1]], [30.0, 0.0]);
     assert!([390.0, 400.0, 410.0].contains(&first.position_m[2]), "{:?}", first.position_m);
@@ -57,7 +57,8 @@ fn headings_are_uniform_and_climbs_are_drawn_among_the_allowed() {
     let mut s = case1();
     s.mission.slots = 9000;
     let start = s.start_states();
-    let plan = RandomWalk::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(3)).unwrap();
+    let plan =
+        RandomWalk::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(3)).unwrap();
     let headings: Vec<f64> = plan.states[0].iter().map(|st| st.heading_rad.rem_euclid(TAU)).collect();
     // 9000 draws in 36 bins, 250 expected per bin: under uniformity the statistic exceeds the
     // z = 5 quantile of χ²(35) (≈ 94.6) with probability about 3·10⁻⁷.

@@ -8,7 +8,7 @@ use umbra::execution::controller::{Command, Limits, step};
 use umbra::execution::{Execution, Flight};
 use umbra::mission::{Trajectory, fly_with};
 use umbra::model::dynamics::{UavState, wrap_angle};
-use umbra::plan::{IntervalPlan, IntervalProblem, Planner};
+use umbra::plan::{IntervalPlan, IntervalProblem, PlanError, Planner};
 use umbra::rng::Streams;
 use umbra::scenario::{ExecutionKind, Node, Uav};
 use umbra::{Scenario, evaluate, plan};
@@ -146,8 +146,8 @@ impl Planner for Recording {
         "recording"
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
-        self.starts.push(problem.start.to_vec());
+    fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+        self.starts.push(problem.start().to_vec());
         self.inner.plan(problem, streams)
     }
 }

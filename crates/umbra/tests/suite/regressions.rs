@@ -5,7 +5,7 @@ use umbra::experiment::{self, PlannerFactory, PlannerSummary};
 use umbra::mission::{self, MissionError, MissionObserver, Progress};
 use umbra::model::Model;
 use umbra::model::dynamics::{Control, UavState};
-use umbra::plan::{self, IntervalPlan, IntervalProblem, PlanStatus, Planner};
+use umbra::plan::{self, IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner};
 use umbra::rng::Streams;
 use umbra::scenario::{ExecutionKind, PlannerKind};
 use umbra::{Scenario, ScenarioError, evaluate};
@@ -132,17 +132,19 @@ impl Planner for StraightAndLevel {
         "straight"
     }
 
-    fn plan(&mut self, problem: &IntervalProblem<'_>, _: &Streams) -> IntervalPlan {
+    fn plan(&mut self, problem: &IntervalProblem<'_>, _: &Streams) -> Result<IntervalPlan, PlanError> {
+        // A problem of another scenario would be flown with this model's increments: refused.
+        problem.expect_scenario(self.name(), self.model.fingerprint)?;
         let m = &self.model;
         let states: Vec<Vec<UavState>> = (0..m.uav_count())
             .map(|i| {
-                std::iter::successors(Some(problem.start[i]), |s| m.kinematics[i].step(s, Control::STRAIGHT))
+                std::iter::successors(Some(problem.start()[i]), |s| m.kinematics[i].step(s, Control::STRAIGHT))
                     .skip(1)
                     .take(m.slots)
                     .collect()
             })
             .collect();
-        IntervalPlan::new(vec![vec![Control::STRAIGHT; m.slots]; m.uav_count()], states, PlanStatus::Unchecked)
+        Ok(IntervalPlan::new(vec![vec![Control::STRAIGHT; m.slots]; m.uav_count()], states, PlanStatus::Unchecked))
     }
 }
 
@@ -174,7 +176,10 @@ fn an_out_of_tree_planner_runs_through_the_experiment_harness() {
     assert_eq!(summaries[0].eavesdropping_ratio.sd, Some(0.0), "identical runs");
     // The harness refuses a name given twice, and a factory that refuses the scenario.
     let twice = [PlannerFactory::from(PlannerKind::Random), PlannerFactory::from(PlannerKind::Random)];
-    assert!(matches!(experiment::compare(&s, &twice, 1, &()), Err(experiment::ExperimentError::Planners(_))));
+    assert!(matches!(
+        experiment::compare(&s, &twice, 1, &()),
+        Err(experiment::ExperimentError::DuplicatePlanner { .. })
+    ));
     let picky = PlannerFactory::new("picky", |_: &Scenario| -> Result<Box<dyn Planner>, ScenarioError> {
         Err(ScenarioError::new("planner.kind", "not for this scenario"))
     });

@@ -276,8 +276,8 @@ fn interval_problems_see_the_nodes_where_their_tracks_put_them() {
     let s = Scenario::from_toml_str(EXTENSIONS[0].1).unwrap();
     let mut m = umbra::model::Model::planning(&s);
     let start = s.start_states();
-    let p = IntervalProblem::new(&s, &start, 1);
-    m.set_interval(p.first_step);
+    let p = IntervalProblem::new(&s, &start, 1).unwrap();
+    m.set_interval(p.first_step());
     // Interval 1 starts at t = 15 s: the lead is 150 m along its first leg, at (−250, 0).
     assert!((m.nodes_at(0)[0][0] + 250.0).abs() < 1e-9 && m.nodes_at(0)[0][1].abs() < 1e-9);
     // At its end (30 s), at (−100, 0).

@@ -20,7 +20,10 @@ fn scenario(text: &str, slots: usize, uavs: usize, intervals: usize) -> Scenario
 
 fn first_plan(s: &Scenario) -> IntervalPlan {
     let start = s.start_states();
-    CompleteCertified::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed)).unwrap()
+    CompleteCertified::new(s)
+        .unwrap()
+        .plan(&IntervalProblem::new(s, &start, 0).unwrap(), &Streams::new(s.mission.seed))
+        .unwrap()
 }
 
 /// The plan's end states, loitered for `more` intervals with `turns`, judged by the evaluator.
@@ -62,7 +65,8 @@ fn its_plan_ends_on_circles_the_team_can_loiter_without_a_violation() {
         assert!(e.min_snr_margin_db >= 0.0 && e.infeasible_intervals == 0);
 
         let start = s.start_states();
-        let plain = Complete::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).unwrap();
+        let plain =
+            Complete::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(1)).unwrap();
         assert_eq!(plain.status, PlanStatus::Optimal);
         let plain_ends: Vec<UavState> = plain.states.iter().map(|r| *r.last().unwrap()).collect();
         assert!(certificate::certifying_turns(&model, &plain_ends, None, cert_db, 0.0).is_none(), "{}", s.name);

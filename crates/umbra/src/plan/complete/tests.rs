@@ -21,7 +21,7 @@ fn shortened(text: &str, slots: usize, uavs: usize) -> Scenario {
 
 fn run(s: &Scenario) -> IntervalPlan {
     let start = s.start_states();
-    Complete::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0), &Streams::new(s.mission.seed)).unwrap()
+    Complete::new(s).unwrap().plan(&IntervalProblem::new(s, &start, 0).unwrap(), &Streams::new(s.mission.seed)).unwrap()
 }
 
 /// Every control sequence of UAV i: 9^L paths (fewer at the band's edges), no pruning.

@@ -428,7 +428,7 @@ mod tests {
         let mut s = s.clone();
         s.planner.polish = polish;
         let start = s.start_states();
-        Rrt::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0), &Streams::new(1)).unwrap()
+        Rrt::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(1)).unwrap()
     }
 
     #[test]
