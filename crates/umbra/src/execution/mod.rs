@@ -152,7 +152,8 @@ pub trait Execution: Send {
     fn take_track(&mut self) -> Option<FineTrack>;
 }
 
-/// Flies (13) exactly: the flown states are the planned states.
+/// Flies (13) exactly: the flown states are the planned states (an error for a plan without
+/// one row of L states per UAV).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Ideal;
 
@@ -163,10 +164,11 @@ impl Execution for Ideal {
 
     fn fly(
         &mut self,
-        _: &IntervalProblem<'_>,
+        problem: &IntervalProblem<'_>,
         plan: &IntervalPlan,
         _: &Streams,
     ) -> Result<Vec<Vec<UavState>>, ExecutionError> {
+        ExecutionError::check_plan(problem, plan)?;
         Ok(plan.states.clone())
     }
 

@@ -14,7 +14,7 @@ pub mod shard;
 mod summary;
 
 pub use frontier::{FrontierPoint, frontier};
-pub use shard::Shard;
+pub use shard::{Shard, ShardError};
 pub use summary::{
     ContinuousSummary, PairedDifference, PlanMs, PlannerSummary, Summary, paired_difference, percentile, summarize,
 };

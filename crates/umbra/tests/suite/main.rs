@@ -12,6 +12,8 @@
 //! - `planners`: every planner on a shared fixture, with a minimum success rate each.
 //! - `properties`: invariants over random scenarios (proptest).
 //! - `regressions`: the library's conventions, one test per defect they guard against.
+//! - `validation`: mismatched and malformed inputs to the public API are typed errors, never
+//!   panics (proptest).
 //! - `world`: moving nodes, obstacles and the outage criterion, by hand and end to end.
 
 mod docs;
@@ -25,4 +27,5 @@ mod outputs;
 mod planners;
 mod properties;
 mod regressions;
+mod validation;
 mod world;
