@@ -53,7 +53,7 @@ fn spoiled(mut s: UavState, at: usize, bad: f64) -> UavState {
 
 /// Two different indices into [`scenarios`].
 fn pair() -> impl Strategy<Value = (usize, usize)> {
-    let n = 7;
+    let n = 7usize;
     (0..n, 1..n).prop_map(move |(a, d)| (a, (a + d) % n))
 }
 

@@ -118,10 +118,10 @@ fn small_trees_grow_on_to_planner_samples_when_they_hold_no_certified_plan() {
     s.uavs[0].start.position_m = [-500.0, -150.0, 250.0];
     s.planner.rrt_samples = 20;
     let start = s.start_states();
-    let problem = IntervalProblem::new(&s, &start, 0).unwrap();
     let status = |samples: usize| {
         let mut s = s.clone();
         s.planner.samples = samples;
+        let problem = IntervalProblem::new(&s, &start, 0).unwrap();
         Rrt::new(&s).unwrap().plan(&problem, &Streams::new(1)).unwrap().status
     };
     assert!(matches!(status(5), PlanStatus::Ingress { .. }), "{:?}", status(5));
