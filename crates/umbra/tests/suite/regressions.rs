@@ -29,23 +29,35 @@ fn build_refuses_an_invalid_scenario_instead_of_panicking() {
 }
 
 /// A planner built for Case 1 (one UAV) flown on Case 5 (three) used to be silently truncated
-/// to one UAV; the mission now refuses the plan's shape.
+/// to one UAV; built-in planners now refuse a problem of another scenario, and a plan of the
+/// wrong shape from any planner is a mission error.
 #[test]
 fn a_plan_of_the_wrong_shape_is_a_mission_error() {
     let c1 = case(umbra::scenarios::CASE1, 2, 200);
     let c5 = case(umbra::scenarios::CASE5, 2, 200);
     let mut p = plan::build(&c1).unwrap();
     match mission::fly(&c5, p.as_mut()) {
+        Err(MissionError::Plan { interval: 0, error: PlanError::ScenarioMismatch { expected, found, .. }, .. }) => {
+            assert_eq!((expected, found), (c1.fingerprint(), c5.fingerprint()));
+        }
+        other => panic!("{other:?}"),
+    }
+    // A planner that checks nothing, built for Case 1, plans one UAV: the mission refuses the
+    // plan's shape.
+    let mut careless = StraightAndLevel { model: Model::new(&c1), check: false };
+    match mission::fly(&c5, &mut careless) {
         Err(MissionError::PlanShape { interval: 0, detail, .. }) => {
             assert!(detail.contains("1 UAVs, the scenario has 3"), "{detail}")
         }
         other => panic!("{other:?}"),
     }
-    // L differs: Case 5 with L = 8 against a planner for L = 15.
+    // L differs: Case 5 with L = 8 against planners for L = 15.
     let mut short = c5.clone();
     short.mission.slots = 8;
+    let mut careless = StraightAndLevel { model: Model::new(&c5), check: false };
+    assert!(matches!(mission::fly(&short, &mut careless), Err(MissionError::PlanShape { .. })));
     let mut p = plan::build(&c5).unwrap();
-    assert!(matches!(mission::fly(&short, p.as_mut()), Err(MissionError::PlanShape { .. })));
+    assert!(matches!(mission::fly(&short, p.as_mut()), Err(MissionError::Plan { .. })));
     // An invalid scenario is refused before anything flies.
     let mut bad = c5.clone();
     bad.mission.slot_s = -1.0;
@@ -73,22 +85,19 @@ fn fly_honours_the_scenarios_execution_and_seed() {
 }
 
 /// Reusing a planner for a second mission gives exactly what a fresh one gives: missions reset
-/// it first (rrt used to keep the last mission's certified turns).
+/// it first (rrt used to keep the last mission's certified turns). A planner flies missions of
+/// the scenario it was built for, under any seed, and refuses those of another.
 #[test]
 fn a_reused_planner_flies_like_a_fresh_one() {
     // Case 2 with a one-candidate search, so the incumbent (the certified turns) is the plan.
     let mut b = case(umbra::scenarios::CASE2, 2, 300);
     b.planner.search_nodes = 1;
     b.planner.budget_nodes = 2000;
-    // First a mission of the same team with uav2 80 m to uav1's right on the same heading:
-    // only anticlockwise circles keep d_safe there, so it ends certified anticlockwise, while
-    // a fresh planner at Case 2's start tries clockwise first.
-    let mut a = b.clone();
-    a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
-    a.uavs[1].start.heading_rad = 0.0;
+    let mut reseeded = b.clone();
+    reseeded.mission.seed += 1;
     for &kind in PlannerKind::ALL {
         let mut reused = plan::build_as(kind, &b).unwrap();
-        mission::fly(&a, reused.as_mut()).unwrap();
+        assert_eq!(mission::fly(&reseeded, reused.as_mut()).unwrap().seed, reseeded.mission.seed);
         let second = mission::fly(&b, reused.as_mut()).unwrap();
         let fresh = mission::fly(&b, plan::build_as(kind, &b).unwrap().as_mut()).unwrap();
         assert_eq!(second.trajectory, fresh.trajectory, "{kind}");
@@ -97,6 +106,42 @@ fn a_reused_planner_flies_like_a_fresh_one() {
             fresh.intervals.iter().map(|i| i.status).collect::<Vec<_>>(),
             "{kind}"
         );
+    }
+
+    // Every mission resets its planner before the first of its K = 2 intervals.
+    struct Logged {
+        inner: Box<dyn Planner>,
+        log: Vec<&'static str>,
+    }
+    impl Planner for Logged {
+        fn name(&self) -> &str {
+            "logged"
+        }
+        fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
+            self.log.push("plan");
+            self.inner.plan(problem, streams)
+        }
+        fn reset(&mut self) {
+            self.log.push("reset");
+            self.inner.reset();
+        }
+    }
+    let mut logged = Logged { inner: plan::build(&b).unwrap(), log: Vec::new() };
+    mission::fly(&reseeded, &mut logged).unwrap();
+    mission::fly(&b, &mut logged).unwrap();
+    assert_eq!(logged.log, ["reset", "plan", "plan", "reset", "plan", "plan"]);
+
+    // Another mission of the same team, uav2 80 m to uav1's right on the same heading: a
+    // planner built for it refuses Case 2.
+    let mut a = b.clone();
+    a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
+    a.uavs[1].start.heading_rad = 0.0;
+    let mut p = plan::build(&a).unwrap();
+    match mission::fly(&b, p.as_mut()) {
+        Err(MissionError::Plan { interval: 0, error: PlanError::ScenarioMismatch { scenario, .. }, .. }) => {
+            assert_eq!(scenario, b.name)
+        }
+        other => panic!("{other:?}"),
     }
 }
 
@@ -122,9 +167,11 @@ fn observers_see_every_interval() {
     assert_eq!(mission::fly_with(&s, p.as_mut(), &mut x, &mut ()).unwrap().trajectory, r.trajectory);
 }
 
-/// A planner written outside the library: every UAV flies straight and level.
+/// A planner written outside the library: every UAV flies straight and level. With `check`,
+/// it refuses problems of another scenario than its model's, as the built-in planners do.
 struct StraightAndLevel {
     model: Model,
+    check: bool,
 }
 
 impl Planner for StraightAndLevel {
@@ -134,7 +181,9 @@ impl Planner for StraightAndLevel {
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, _: &Streams) -> Result<IntervalPlan, PlanError> {
         // A problem of another scenario would be flown with this model's increments: refused.
-        problem.expect_scenario(self.name(), self.model.fingerprint)?;
+        if self.check {
+            problem.expect_scenario(self.name(), self.model.fingerprint)?;
+        }
         let m = &self.model;
         let states: Vec<Vec<UavState>> = (0..m.uav_count())
             .map(|i| {
@@ -155,7 +204,7 @@ fn an_out_of_tree_planner_runs_through_the_experiment_harness() {
     let s = case(umbra::scenarios::CASE5, 2, 300);
     let straight = PlannerFactory::new("straight", |s: &Scenario| -> Result<Box<dyn Planner>, ScenarioError> {
         s.validate()?;
-        Ok(Box::new(StraightAndLevel { model: Model::new(s) }))
+        Ok(Box::new(StraightAndLevel { model: Model::new(s), check: true }))
     });
     let planners = [straight, PlannerFactory::from(PlannerKind::Random)];
     let results = experiment::compare(&s, &planners, 3, &()).unwrap();
