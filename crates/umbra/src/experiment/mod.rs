@@ -10,14 +10,21 @@ pub mod fig3;
 pub mod frontier;
 pub mod generate;
 pub mod paper;
+mod planners;
 pub mod shard;
 mod summary;
+pub mod sweep;
+#[cfg(feature = "bench")]
+pub mod bench;
 
 pub use frontier::{FrontierPoint, frontier};
+pub use planners::{planner_kind, planner_list};
 pub use shard::{Shard, ShardError};
 pub use summary::{
-    ContinuousSummary, PairedDifference, PlanMs, PlannerSummary, Summary, paired_difference, percentile, summarize,
+    ContinuousSummary, Metric, PairedDifference, PlanMs, PlannerSummary, Summary, Verdict, paired, paired_difference,
+    percentile, pooled_disguise, summarize,
 };
+pub use sweep::{Comparison, Param, Sweep, SweepError, SweepPoint, comparison, sweep, sweep_values};
 
 use crate::evaluate::continuous::{ContinuousEvaluation, evaluate_record};
 use crate::evaluate::{EvaluateError, Evaluation, evaluate};
@@ -96,12 +103,30 @@ pub enum ExperimentError {
         /// The name given twice.
         name: String,
     },
+    /// A name in a list of planners that names no built-in planner.
+    #[error("unknown planner `{name}`; expected one of: {}", PlannerKind::names())]
+    UnknownPlanner {
+        /// The name as given.
+        name: String,
+    },
+    /// A list of planners that names one twice.
+    #[error("`{name}` is named twice; each planner runs once per run index (use --runs for more runs)")]
+    RepeatedPlanner {
+        /// The name given twice.
+        name: String,
+    },
     /// Runs outside 1..=[`MAX_RUNS`].
     #[error("runs must be between 1 and {max}, got {runs}", max = MAX_RUNS)]
     Runs {
         /// The runs asked for.
         runs: usize,
     },
+    /// Zero worker threads asked for.
+    #[error("must be at least 1")]
+    Jobs,
+    /// The pool of worker threads could not be made.
+    #[error("{0}")]
+    Threads(String),
     /// A mission failed (a planner returned a plan of the wrong shape).
     #[error("{planner}, run {run}: {source}")]
     Mission {
@@ -162,11 +187,23 @@ impl RunResult {
 }
 
 /// Watches an experiment from any worker thread. `()` watches nothing.
+///
+/// An experiment of several stages (a sweep's points, the cases of Table II) calls
+/// [`begin`](Self::begin) before each stage, [`run_done`](Self::run_done) as its runs finish, and
+/// [`end`](Self::end) after it; [`compare`] alone only calls `run_done`.
 pub trait ExperimentObserver: Sync {
+    /// A stage named `label` (e.g. `table2 case1 complete`) of `total` runs begins.
+    fn begin(&self, label: &str, total: usize) {
+        let _ = (label, total);
+    }
+
     /// `done` of `total` runs have finished (in any order).
     fn run_done(&self, done: usize, total: usize) {
         let _ = (done, total);
     }
+
+    /// The stage begun last has ended.
+    fn end(&self) {}
 }
 
 impl ExperimentObserver for () {}
@@ -176,15 +213,29 @@ pub fn check_experiment(planners: &[PlannerFactory], runs: usize) -> Result<(), 
     if planners.is_empty() {
         return Err(ExperimentError::NoPlanners);
     }
-    for (k, p) in planners.iter().enumerate() {
-        if planners[..k].iter().any(|q| q.name() == p.name()) {
-            return Err(ExperimentError::DuplicatePlanner { name: p.name().to_string() });
-        }
+    let names: Vec<&str> = planners.iter().map(PlannerFactory::name).collect();
+    if let Some(name) = planners::first_repeat(&names) {
+        return Err(ExperimentError::DuplicatePlanner { name: name.to_string() });
     }
     if runs == 0 || runs > MAX_RUNS {
         return Err(ExperimentError::Runs { runs });
     }
     Ok(())
+}
+
+/// Runs `f` on a rayon pool of `jobs` worker threads, or on the current pool when `None`.
+pub fn on_threads<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, ExperimentError> {
+    match jobs {
+        None => Ok(f()),
+        Some(0) => Err(ExperimentError::Jobs),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| ExperimentError::Threads(e.to_string()))?;
+            Ok(pool.install(f))
+        }
+    }
 }
 
 /// Flies `runs` runs of each planner on `scenario`, in parallel on the current rayon pool.

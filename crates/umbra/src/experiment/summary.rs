@@ -5,6 +5,8 @@
 
 use super::RunResult;
 use crate::plan::PlanStatus;
+use crate::scenario::Scenario;
+use crate::series::Series;
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
 /// Mean with a 95% confidence interval (Student's t), and the extremes.
@@ -24,6 +26,14 @@ pub struct Summary {
     pub min: f64,
     /// Largest value; NaN when empty.
     pub max: f64,
+}
+
+impl Summary {
+    /// (mean, half-width of the 95% CI), the half-width 0 where it is undefined (fewer than 2
+    /// values): what a figure draws as a point and its band.
+    pub fn mean_ci(&self) -> (f64, f64) {
+        (self.mean, self.ci95.unwrap_or(0.0))
+    }
 }
 
 /// Summarises values.
@@ -186,13 +196,63 @@ impl PlannerSummary {
     }
 }
 
+/// A figure of one run that planners are compared on, paired by run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub enum Metric {
+    /// E, the eavesdropping ratio of (10).
+    #[cfg_attr(feature = "serde", serde(rename = "E"))]
+    E,
+    /// D, the mean disguise of (7).
+    #[cfg_attr(feature = "serde", serde(rename = "D"))]
+    D,
+    /// The objective (9), summed over intervals.
+    #[cfg_attr(feature = "serde", serde(rename = "objective"))]
+    Objective,
+    /// The run's smallest SNR margin of (10) at slots, dB.
+    #[cfg_attr(feature = "serde", serde(rename = "min_snr_margin_db"))]
+    MinSnrMarginDb,
+}
+
+impl Metric {
+    /// The metrics `umbra compare` pairs: E, then D.
+    pub const COMPARED: [Metric; 2] = [Metric::E, Metric::D];
+
+    /// The metric's name in tables and compare.json: `E`, `D`, `objective`, `min_snr_margin_db`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::E => "E",
+            Metric::D => "D",
+            Metric::Objective => "objective",
+            Metric::MinSnrMarginDb => "min_snr_margin_db",
+        }
+    }
+
+    /// The metric's value for one run.
+    pub fn of(self, r: &RunResult) -> f64 {
+        let e = &r.evaluation;
+        match self {
+            Metric::E => e.eavesdropping_ratio,
+            Metric::D => e.mean_disguise,
+            Metric::Objective => e.objective,
+            Metric::MinSnrMarginDb => e.min_snr_margin_db,
+        }
+    }
+}
+
+impl std::fmt::Display for Metric {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The difference `b − a` of one metric between two planners, paired by run (runs of the same
 /// index share their seed, so they face the same random streams of the scenario).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PairedDifference {
-    /// The metric's name.
-    pub metric: String,
+    /// The metric.
+    pub metric: Metric,
     /// The baseline planner.
     pub a: String,
     /// The planner compared with it.
@@ -202,15 +262,47 @@ pub struct PairedDifference {
     pub difference: Summary,
 }
 
+/// What a paired difference says at the 5% level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The 95% CI of b − a lies above 0.
+    Greater,
+    /// The 95% CI of b − a lies below 0.
+    Less,
+    /// The 95% CI of b − a contains 0.
+    NoDifference,
+    /// Fewer than 2 paired runs: no CI.
+    Undefined,
+}
+
+impl Verdict {
+    /// As compare.md writes it: `b > a`, `b < a`, `no`, `–`.
+    pub fn text(self) -> &'static str {
+        match self {
+            Verdict::Greater => "b > a",
+            Verdict::Less => "b < a",
+            Verdict::NoDifference => "no",
+            Verdict::Undefined => "–",
+        }
+    }
+}
+
+impl PairedDifference {
+    /// Whether b differs from a: mean − CI > 0, mean + CI < 0, or neither.
+    pub fn verdict(&self) -> Verdict {
+        let d = &self.difference;
+        match d.ci95 {
+            Some(c) if d.mean - c > 0.0 => Verdict::Greater,
+            Some(c) if d.mean + c < 0.0 => Verdict::Less,
+            Some(_) => Verdict::NoDifference,
+            None => Verdict::Undefined,
+        }
+    }
+}
+
 /// `b − a` of `metric` over the runs both planners flew with the same run index and seed,
 /// in run order; `None` when they share no run.
-pub fn paired_difference(
-    results: &[RunResult],
-    a: &str,
-    b: &str,
-    metric: &str,
-    value: impl Fn(&RunResult) -> f64,
-) -> Option<PairedDifference> {
+pub fn paired_difference(results: &[RunResult], a: &str, b: &str, metric: Metric) -> Option<PairedDifference> {
     let mut runs_a: Vec<&RunResult> = results.iter().filter(|r| r.planner == a).collect();
     runs_a.sort_by_key(|r| r.run);
     let diffs: Vec<f64> = runs_a
@@ -219,15 +311,43 @@ pub fn paired_difference(
             results
                 .iter()
                 .find(|rb| rb.planner == b && rb.run == ra.run && rb.seed == ra.seed)
-                .map(|rb| value(rb) - value(ra))
+                .map(|rb| metric.of(rb) - metric.of(ra))
         })
         .collect();
     (!diffs.is_empty()).then(|| PairedDifference {
-        metric: metric.to_string(),
+        metric,
         a: a.to_string(),
         b: b.to_string(),
         difference: summarize(&diffs),
     })
+}
+
+/// The paired differences of every planner in `results` other than `baseline` (in the order
+/// they first appear) against `baseline`, each of `metrics` in turn.
+pub fn paired(results: &[RunResult], baseline: &str, metrics: &[Metric]) -> Vec<PairedDifference> {
+    let mut others: Vec<&str> = Vec::new();
+    for r in results {
+        if r.planner != baseline && !others.contains(&r.planner.as_str()) {
+            others.push(&r.planner);
+        }
+    }
+    others
+        .iter()
+        .flat_map(|b| metrics.iter().filter_map(move |&m| paired_difference(results, baseline, b, m)))
+        .collect()
+}
+
+/// Every g_ij of (7) over every UAV, node, step and run of `runs`, sorted: the sample of a
+/// disguise CDF. A run whose trajectory does not fit `scenario` adds nothing.
+pub fn pooled_disguise(scenario: &Scenario, runs: &[&RunResult]) -> Vec<f64> {
+    let mut all = Vec::new();
+    for r in runs {
+        if let Ok(s) = Series::new(scenario, &r.trajectory) {
+            all.extend(s.disguise.iter().flatten().flatten().copied());
+        }
+    }
+    all.sort_by(f64::total_cmp);
+    all
 }
 
 #[cfg(test)]

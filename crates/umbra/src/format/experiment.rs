@@ -1,4 +1,8 @@
-//! The files of many runs: compare.csv (and sweep.csv), continuous.csv, timing.csv.
+//! The files of many runs: compare.csv (and sweep.csv), continuous.csv, timing.csv; the
+//! Markdown of `compare` and `sweep` ([`markdown`]); the files of `reproduce` ([`paper`]).
+
+pub mod markdown;
+pub mod paper;
 
 use super::{Cell, Result, cells_csv, num};
 use crate::experiment::RunResult;

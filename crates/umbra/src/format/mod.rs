@@ -4,7 +4,9 @@
 //! other tools depend on them, so they change only by adding.
 //!
 //! - [`run`]: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
-//! - [`experiment`]: compare.csv (and sweep.csv), continuous.csv, timing.csv.
+//! - [`experiment`]: compare.csv (and sweep.csv), continuous.csv, timing.csv, compare.md and
+//!   sweep.md ([`experiment::markdown`]), and `umbra reproduce`'s table2.csv, table3.csv,
+//!   table4.csv, fig3.csv, fig12.csv and reproduce.md ([`experiment::paper`]).
 //! - [`shard`]: shard.json, which a sharded experiment writes, and merging shards' tables.
 //! - [`export`]: the mission files field tools read: QGroundControl plans, MAVLink waypoint
 //!   files, KML, GeoJSON.
