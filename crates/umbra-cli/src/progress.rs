@@ -62,8 +62,29 @@ impl Progress {
     }
 }
 
-impl umbra::experiment::ExperimentObserver for Progress {
+/// The progress of an experiment of stages: one [`Progress`] per stage, labelled as the
+/// library names it (`compare case5`, `table2 case1 complete`, …).
+#[derive(Default)]
+pub struct Stages(Mutex<Option<Progress>>);
+
+impl umbra::experiment::ExperimentObserver for Stages {
+    fn begin(&self, label: &str, total: usize) {
+        if let Ok(mut p) = self.0.lock() {
+            *p = Some(Progress::new(label, total));
+        }
+    }
+
     fn run_done(&self, done: usize, _total: usize) {
-        self.tick(done);
+        if let Ok(p) = self.0.lock()
+            && let Some(p) = p.as_ref()
+        {
+            p.tick(done);
+        }
+    }
+
+    fn end(&self) {
+        if let Some(p) = self.0.lock().ok().and_then(|mut p| p.take()) {
+            p.finish();
+        }
     }
 }

@@ -1,20 +1,17 @@
 //! `umbra bench`: plan time per interval for each case and planner beside the paper's Table
-//! III, the nearest-neighbour floor, and the machine. Wall-clock figures, so they vary from
-//! run to run; the divan benches (`cargo bench -p umbra --features bench`) are the reference.
+//! III, the nearest-neighbour floor, and the machine ([`umbra::experiment::bench`]).
+//! Wall-clock figures, so they vary from run to run; the divan benches
+//! (`cargo bench -p umbra --features bench`) are the reference.
 
-use super::compare::pm;
 use super::with_threads;
 use crate::input::bad;
 use anyhow::{Context, Result};
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
-use std::time::Instant;
-use umbra::bench::{PEER_UAV, Replay, TreeProblem, case, paper_tree, tree_of_size};
-use umbra::experiment::frontier::{FRONTIER_SAMPLES, PAPER_SAMPLES};
-use umbra::experiment::paper::published;
-use umbra::experiment::{FrontierPoint, PlannerFactory, Summary, fly_one, frontier, percentile};
-use umbra::scenario::PlannerKind;
+use umbra::experiment::bench::{BenchReport, BenchSettings, FRONTIER_SCENARIO, bench as measure, tree_timing};
+use umbra::experiment::frontier::FRONTIER_SAMPLES;
+use umbra::format::experiment::markdown::pm;
 
 /// Options of `bench`.
 #[derive(Args, Clone, Debug)]
@@ -45,116 +42,27 @@ pub struct BenchArgs {
     pub reps: usize,
 }
 
+/// The JSON file: the machine, then the library's report.
 #[derive(Serialize)]
-struct Row {
-    case: usize,
-    planner: &'static str,
-    intervals: usize,
-    plan_ms_median: f64,
-    plan_ms_p95: f64,
-    paper_s: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct Report {
+struct Report<'a> {
     machine: String,
-    threads: usize,
-    quick: bool,
-    rows: Vec<Row>,
-    floor_ms: f64,
-    tree_growth_ms: f64,
-    tree_to_floor: f64,
-    scale_n20_m20_rrt_ms: Option<f64>,
-    frontier_scenario: &'static str,
-    frontier_runs: usize,
-    frontier_first_seed: u64,
-    frontier: Vec<FrontierRow>,
+    #[serde(flatten)]
+    report: &'a BenchReport,
 }
-
-/// A frontier row of the JSON output.
-#[derive(Serialize)]
-struct FrontierRow {
-    planner: String,
-    samples: usize,
-    /// R is the planner's default in the shipped Case 5 (`planner.rrt_samples` for rrt).
-    default_samples: bool,
-    runs: usize,
-    mean_disguise: Summary,
-    eavesdropping_ratio: Summary,
-    plan_ms_median: f64,
-    infeasible_intervals: usize,
-    intervals: usize,
-}
-
-impl FrontierRow {
-    fn of(p: &FrontierPoint) -> Self {
-        let s = &p.summary;
-        Self {
-            planner: p.planner.clone(),
-            samples: p.samples,
-            default_samples: p.scenario_default,
-            runs: s.runs,
-            mean_disguise: s.mean_disguise,
-            eavesdropping_ratio: s.eavesdropping_ratio,
-            plan_ms_median: s.plan_ms.median,
-            infeasible_intervals: s.infeasible_intervals,
-            intervals: s.intervals,
-        }
-    }
-}
-
-/// The frontier's scenario, as `umbra compare` would be given it.
-const FRONTIER_SCENARIO: &str = "scenarios/paper/case5.toml";
 
 /// Parses `--frontier-samples`.
 fn frontier_samples(list: Option<&str>) -> Result<Vec<usize>> {
     let Some(list) = list else { return Ok(FRONTIER_SAMPLES.to_vec()) };
-    let values: Vec<usize> = list
-        .split(',')
+    let max = umbra::scenario::limits::MAX_SAMPLES;
+    list.split(',')
         .map(|v| {
-            v.trim()
-                .parse::<usize>()
+            let v = v.trim();
+            v.parse::<usize>()
                 .ok()
-                .filter(|&r| (1..=umbra::scenario::limits::MAX_SAMPLES).contains(&r))
-                .ok_or_else(|| {
-                    bad(format!(
-                        "--frontier-samples: `{}` is not a number of samples (1 to {})",
-                        v.trim(),
-                        umbra::scenario::limits::MAX_SAMPLES
-                    ))
-                })
+                .filter(|&r| (1..=max).contains(&r))
+                .ok_or_else(|| bad(format!("--frontier-samples: `{v}` is not a number of samples (1 to {max})")))
         })
-        .collect::<Result<_>>()?;
-    Ok(values)
-}
-
-/// The paper's Table III figure for a case's (N, M) at L = 15, when the table has it: its
-/// N rows hold M = 3, i.e. Cases 4 (N = 2) and 5 (N = 3).
-fn paper_seconds(case: usize, planner: PlannerKind) -> Option<f64> {
-    let n = match case {
-        4 => 2,
-        5 => 3,
-        _ => return None,
-    };
-    let (proposed, complete) = published().table3.at("N", n);
-    let s = match planner {
-        PlannerKind::RrtPaper => proposed,
-        PlannerKind::Complete => complete,
-        _ => return None,
-    };
-    s.is_finite().then_some(s)
-}
-
-/// Median of `reps` timings of `f`, in ms.
-fn time_ms(reps: usize, mut f: impl FnMut()) -> f64 {
-    let ms: Vec<f64> = (0..reps)
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    percentile(&ms, 0.5)
+        .collect()
 }
 
 /// `umbra bench`.
@@ -170,70 +78,20 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     if frontier_runs == 0 || frontier_runs > umbra::experiment::MAX_RUNS {
         return Err(bad(format!("--runs: must be between 1 and {}", umbra::experiment::MAX_RUNS)));
     }
-    let (runs, intervals, budget, reps) = if args.quick { (1, 3, 20_000, 5) } else { (3, 10, 200_000, 30) };
-    let report = with_threads(Some(args.threads), "--threads", || -> Result<Report> {
-        let mut rows = Vec::new();
-        for n in 1..=6 {
-            let mut s = case(n);
-            s.mission.intervals = intervals;
-            s.planner.budget_nodes = budget;
-            for &kind in PlannerKind::ALL {
-                let factory = PlannerFactory::from(kind);
-                let mut ms = Vec::new();
-                for r in 0..runs {
-                    ms.extend(fly_one(&s, &factory, r).map_err(anyhow::Error::new)?.plan_ms());
-                }
-                rows.push(Row {
-                    case: n,
-                    planner: kind.name(),
-                    intervals: ms.len(),
-                    plan_ms_median: percentile(&ms, 0.5),
-                    plan_ms_p95: percentile(&ms, 0.95),
-                    paper_s: paper_seconds(n, kind),
-                });
-            }
-        }
-        let c5 = case(5);
-        let replay = Replay::record(&c5, 5000);
-        let floor_ms = time_ms(reps, || {
-            std::hint::black_box(replay.run_kiddo());
-        });
-        let tree_growth_ms = time_ms(reps, || {
-            std::hint::black_box(paper_tree(&c5, 5000).len());
-        });
-        let scale = umbra::Scenario::from_toml_str(include_str!("../../../../scenarios/scale/n20-m20.toml"))
-            .map_err(|e| anyhow::anyhow!("shipped n20-m20: {e}"))?;
-        let scale_ms = (!args.quick).then(|| {
-            let mut s = scale.clone();
-            s.mission.intervals = 3;
-            fly_one(&s, &PlannerKind::Rrt.into(), 0).map(|r| percentile(&r.plan_ms().collect::<Vec<_>>(), 0.5))
-        });
-        let scale_ms = scale_ms.transpose().map_err(anyhow::Error::new)?;
-        let mut frontier = frontier(&c5, PlannerKind::Rrt, &samples, frontier_runs, &()).map_err(anyhow::Error::new)?;
-        frontier.extend(
-            umbra::experiment::frontier(&c5, PlannerKind::RrtPaper, &[PAPER_SAMPLES], frontier_runs, &())
-                .map_err(anyhow::Error::new)?,
-        );
-        Ok(Report {
-            machine: super::machine(),
-            threads: args.threads,
-            quick: args.quick,
-            rows,
-            floor_ms,
-            tree_growth_ms,
-            tree_to_floor: tree_growth_ms / floor_ms,
-            scale_n20_m20_rrt_ms: scale_ms,
-            frontier_scenario: FRONTIER_SCENARIO,
-            frontier_runs,
-            frontier_first_seed: c5.mission.seed,
-            frontier: frontier.iter().map(FrontierRow::of).collect(),
-        })
-    })??;
-
+    let scale = umbra::Scenario::from_toml_str(include_str!("../../../../scenarios/scale/n20-m20.toml"))
+        .map_err(|e| anyhow::anyhow!("shipped n20-m20: {e}"))?;
+    let settings = BenchSettings {
+        threads: args.threads,
+        frontier_samples: samples,
+        scale: Some(scale),
+        ..BenchSettings::new(args.quick, frontier_runs)
+    };
+    let report = measure(&settings).map_err(anyhow::Error::new)?;
+    let machine = super::machine();
+    let (runs, intervals, budget, reps) = (report.runs, report.intervals, report.budget_nodes, report.reps);
     outln!(
-        "umbra bench — {} thread(s), {}{}; frontier: {} run(s) per row, seeds {}..={}",
+        "umbra bench — {} thread(s), {machine}{}; frontier: {} run(s) per row, seeds {}..={}",
         report.threads,
-        report.machine,
         if report.quick { ", quick" } else { "" },
         report.frontier_runs,
         report.frontier_first_seed,
@@ -260,7 +118,7 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     }
     print_frontier(&report);
     if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&report)? + "\n";
+        let text = serde_json::to_string_pretty(&Report { machine, report: &report })? + "\n";
         let tmp = path.with_extension("json.umbra-tmp");
         std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
         std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
@@ -270,7 +128,7 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
 }
 
 /// Prints the frontier table of `report`.
-fn print_frontier(report: &Report) {
+fn print_frontier(report: &BenchReport) {
     let (runs, first) = (report.frontier_runs, report.frontier_first_seed);
     let last = umbra::experiment::run_seed(first, runs - 1);
     outln!(
@@ -283,20 +141,16 @@ fn print_frontier(report: &Report) {
     );
     outln!("|---|---|---|---|---|---|---|");
     for r in &report.frontier {
-        let note = match (r.planner.as_str(), r.default_samples) {
-            ("rrt", true) => "rrt's default R",
-            ("rrt-paper", _) => "the paper's R",
-            _ => "",
-        };
         outln!(
-            "| {} | {} | {} | {} | {:.2} | {} of {} | {note} |",
+            "| {} | {} | {} | {} | {:.2} | {} of {} | {} |",
             r.planner,
             r.samples,
             pm(&r.mean_disguise, 3),
             pm(&r.eavesdropping_ratio, 3),
             r.plan_ms_median,
             r.infeasible_intervals,
-            r.intervals
+            r.intervals,
+            r.note()
         );
     }
 }
@@ -310,17 +164,10 @@ fn tree(vertices: usize, reps: usize, threads: usize) -> Result<()> {
     if reps == 0 {
         return Err(bad("--reps: must be at least 1"));
     }
-    let s = case(5);
-    let p = TreeProblem::of(&s, PEER_UAV).context("Case 5 has the peer benchmark's UAV")?;
-    let mut grown = 0;
-    let ms = with_threads(Some(threads), "--threads", || {
-        time_ms(reps, || {
-            grown = tree_of_size(&s, PEER_UAV, vertices).map_or(0, |t| t.len());
-            std::hint::black_box(grown);
-        })
-    })?;
-    let k = &p.kinematics;
-    outln!("umbra tree growth (Algorithm 1, Case 5 {}), {}", s.uavs[PEER_UAV].name, super::machine());
+    let t = with_threads(Some(threads), "--threads", || tree_timing(vertices, reps))?
+        .context("Case 5 has the peer benchmark's UAV")?;
+    let (p, k, ms) = (&t.problem, &t.problem.kinematics, t.median_ms);
+    outln!("umbra tree growth (Algorithm 1, Case 5 {}), {}", t.uav, super::machine());
     outln!(
         "problem x0={} y0={} z0={} heading0={} step_m={} climb_m={} turn_rad={} tau_s={} depth={} zmin={} zmax={} cx={} cy={} radius={} zlo={} zhi={}",
         p.root.position_m[0],
@@ -341,9 +188,10 @@ fn tree(vertices: usize, reps: usize, threads: usize) -> Result<()> {
         p.region.z_hi_m
     );
     outln!(
-        "result peer=umbra vertices={grown} samples={} reps={reps} median_ms={ms:.4} vertices_per_s={:.0}",
+        "result peer=umbra vertices={} samples={} reps={reps} median_ms={ms:.4} vertices_per_s={:.0}",
+        t.vertices,
         vertices - 1,
-        grown as f64 / (ms / 1e3)
+        t.vertices as f64 / (ms / 1e3)
     );
     Ok(())
 }

@@ -171,25 +171,15 @@ impl ScenarioArgs {
     }
 }
 
-/// Parses a planner name.
+/// Parses a planner name ([`umbra::experiment::planner_kind`]).
 pub fn planner_kind(name: &str, flag: &str) -> Result<PlannerKind> {
-    PlannerKind::from_name(name.trim())
-        .ok_or_else(|| bad(format!("{flag}: unknown planner `{name}`; expected one of: {}", PlannerKind::names())))
+    umbra::experiment::planner_kind(name).map_err(|e| bad(format!("{flag}: {e}")))
 }
 
-/// Parses a comma-separated list of planner names, each at most once.
+/// Parses a comma-separated list of planner names, each at most once
+/// ([`umbra::experiment::planner_list`]).
 pub fn planner_list(list: &str, flag: &str) -> Result<Vec<PlannerKind>> {
-    let kinds =
-        list.split(',').filter(|s| !s.trim().is_empty()).map(|n| planner_kind(n, flag)).collect::<Result<Vec<_>>>()?;
-    if kinds.is_empty() {
-        return Err(bad(format!("{flag}: name at least one planner")));
-    }
-    if let Some(k) = kinds.iter().enumerate().find_map(|(i, k)| kinds[..i].contains(k).then_some(k)) {
-        return Err(bad(format!(
-            "{flag}: `{k}` is named twice; each planner runs once per run index (use --runs for more runs)"
-        )));
-    }
-    Ok(kinds)
+    umbra::experiment::planner_list(list).map_err(|e| bad(format!("{flag}: {e}")))
 }
 
 /// The help text of a planner option: every built-in planner with its summary.

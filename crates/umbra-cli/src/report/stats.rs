@@ -10,9 +10,9 @@ use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use umbra::Scenario;
-use umbra::evaluate::series::Series;
-use umbra::experiment::RunResult;
-use umbra::experiment::{PlannerSummary, Summary};
+use umbra::experiment::paper::{Axis, Fig12, PaperMethod, TABLE2_PLANNERS, Table2, Table2Row, Table3};
+use umbra::experiment::{Param, PlannerSummary, RunResult, SweepPoint, pooled_disguise};
+use umbra::scenario::PlannerKind;
 
 /// Tick labels for categorical axes drawn on f64 coordinates: the name at integers.
 fn category_label(names: &[String]) -> impl Fn(&f64) -> String + '_ {
@@ -144,17 +144,6 @@ impl Panel for Cdfs {
     }
 }
 
-fn pooled_disguise(scenario: &Scenario, runs: &[&RunResult]) -> Vec<f64> {
-    let mut all = Vec::new();
-    for r in runs {
-        if let Ok(s) = Series::new(scenario, &r.trajectory) {
-            all.extend(s.disguise.iter().flatten().flatten().copied());
-        }
-    }
-    all.sort_by(f64::total_cmp);
-    all
-}
-
 /// The figures of `compare --report`.
 pub fn compare_figures(
     scenario: &Scenario,
@@ -184,13 +173,13 @@ pub fn compare_figures(
         e: panel(
             &format!("E per planner — {}", scenario.name),
             "eavesdropping ratio E",
-            &|s| mean_ci(&s.eavesdropping_ratio),
+            &|s| s.eavesdropping_ratio.mean_ci(),
             &|r| r.evaluation.eavesdropping_ratio,
         ),
         d: panel(
             &format!("D per planner — {}", scenario.name),
             "mean disguise D (7)",
-            &|s| mean_ci(&s.mean_disguise),
+            &|s| s.mean_disguise.mean_ci(),
             &|r| r.evaluation.mean_disguise,
         ),
     };
@@ -198,14 +187,13 @@ pub fn compare_figures(
         title: format!("Plan time per interval — {}", scenario.name),
         x_desc: "plan time per interval (ms, log scale)".into(),
         log_x: true,
-        curves: names
+        curves: summaries
             .iter()
-            .map(|n| {
-                let mut v: Vec<f64> =
-                    by(n).iter().flat_map(|r| r.intervals.iter().map(|i| i.plan_time.as_secs_f64() * 1e3)).collect();
+            .map(|s| {
+                let n = &s.planner;
+                let mut v: Vec<f64> = by(n).iter().flat_map(|r| r.plan_ms()).collect();
                 v.sort_by(f64::total_cmp);
-                let median = umbra::experiment::percentile(&v, 0.5);
-                (format!("{n} (median {median:.2} ms)"), planner_color(n), v)
+                (format!("{n} (median {:.2} ms)", s.plan_ms.median), planner_color(n), v)
             })
             .collect(),
     };
@@ -400,60 +388,12 @@ impl Figure for Panels {
     }
 }
 
-/// (mean, half-width of the 95% CI), the half-width 0 where it is undefined (fewer than 2 runs:
-/// no band is drawn).
-pub fn mean_ci(s: &Summary) -> (f64, f64) {
-    (s.mean, s.ci95.unwrap_or(0.0))
-}
-
-/// A human axis label for a sweep parameter: the symbol and unit of the keys the paper names,
-/// else the key with the unit its suffix gives.
-pub fn param_label(param: &str) -> String {
-    let known = match param {
-        "uavs" => Some("N, UAVs"),
-        "nodes" => Some("M, ground nodes"),
-        "eavesdropping.threshold_db" => Some("threshold C (dB)"),
-        "mission.slots" => Some("L, slots per interval"),
-        "mission.slot_s" => Some("slot length τ (s)"),
-        "mission.intervals" => Some("K, intervals"),
-        "planner.samples" => Some("R, samples per tree"),
-        "planner.paths" => Some("β, candidate paths per UAV"),
-        "planner.combinations" => Some("γ, combinations"),
-        "planner.margin_db" => Some("planning SNR margin (dB)"),
-        "planner.margin_m" => Some("planning separation margin (m)"),
-        "safety.d_safe_m" => Some("d_safe (m)"),
-        "disguise.eta" => Some("angle weight η"),
-        "channel.path_loss_exponent" => Some("path-loss exponent a"),
-        "channel.rician_k" => Some("Rician factor K"),
-        "execution.wind_mps" => Some("wind speed (m/s)"),
-        "execution.gust_mps" => Some("gust σ (m/s)"),
-        "execution.noise_m" => Some("position noise σ (m)"),
-        _ => None,
-    };
-    if let Some(k) = known {
-        return k.to_string();
-    }
-    let units = [
-        ("_mps", "m/s"),
-        ("_rps", "rad/s"),
-        ("_dbm", "dBm"),
-        ("_db", "dB"),
-        ("_deg", "°"),
-        ("_m", "m"),
-        ("_s", "s"),
-        ("_rad", "rad"),
-    ];
-    for (suffix, unit) in units {
-        if let Some(stem) = param.strip_suffix(suffix) {
-            return format!("{} ({unit})", stem.replace('_', " "));
-        }
-    }
-    param.to_string()
-}
-
 /// The figure of `sweep --report`: E, D, infeasible intervals, the smallest SNR margin and the
 /// plan time against the swept value, per planner.
-pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummary)]) -> Result<Vec<Rendered>> {
+pub fn sweep_figures(param: &Param, scenario: &str, points: &[SweepPoint]) -> Result<Vec<Rendered>> {
+    let rows: Vec<(String, &PlannerSummary)> =
+        points.iter().flat_map(|p| p.comparison.summaries.iter().map(move |s| (p.value.clone(), s))).collect();
+    let rows = &rows[..];
     let mut values: Vec<String> = Vec::new();
     for (v, _) in rows {
         if !values.contains(v) {
@@ -492,7 +432,7 @@ pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummar
             .collect()
     };
     let cats = numeric.is_none().then(|| values.clone());
-    let label = param_label(param);
+    let label = param.label();
     let panel = |title: &str,
                  y_desc: &str,
                  log_y: bool,
@@ -511,8 +451,8 @@ pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummar
     let main = Panels {
         height: 560,
         panels: vec![
-            panel("E", "eavesdropping ratio E", false, Some((0.0, 1.0)), &|s| mean_ci(&s.eavesdropping_ratio)),
-            panel("D", "mean disguise D (7)", false, None, &|s| mean_ci(&s.mean_disguise)),
+            panel("E", "eavesdropping ratio E", false, Some((0.0, 1.0)), &|s| s.eavesdropping_ratio.mean_ci()),
+            panel("D", "mean disguise D (7)", false, None, &|s| s.mean_disguise.mean_ci()),
         ],
     };
     let health = Panels {
@@ -522,7 +462,7 @@ pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummar
                 (s.infeasible_intervals as f64 / s.intervals.max(1) as f64, 0.0)
             }),
             panel("Smallest SNR margin", "min over steps of F_j − C (dB), mean of runs", false, None, &|s| {
-                mean_ci(&s.min_snr_margin_db)
+                s.min_snr_margin_db.mean_ci()
             }),
             panel("Plan time", "median plan time per interval (ms, log)", true, None, &|s| (s.plan_ms.median, 0.0)),
         ],
@@ -546,75 +486,48 @@ pub fn sweep_figures(param: &str, scenario: &str, rows: &[(String, PlannerSummar
     ])
 }
 
-/// One planner's Table II figures on one case.
-#[derive(Clone, Debug)]
-pub struct Table2Point {
-    /// Case number, 1–6.
-    pub case: usize,
-    /// Umbra's planner.
-    pub planner: String,
-    /// E: mean and CI.
-    pub e: (f64, f64),
-    /// D: mean and CI.
-    pub d: (f64, f64),
-    /// The paper's E and D for the corresponding method (NaN where it has none).
-    pub paper: (f64, f64),
-}
-
 /// Table II as a figure: E per case, and D relative to the proposed method (Umbra's
 /// rrt-paper, the paper's proposed), each beside the paper's numbers.
-pub fn table2_figure(points: &[Table2Point]) -> Result<Rendered> {
-    let planners = ["rrt-paper", "random", "complete", "rrt", "random-walk", "complete-certified"];
-    let paper_name = |p: &str| match p {
-        "rrt-paper" => Some("proposed"),
-        "random" => Some("random"),
-        "complete" => Some("complete"),
-        _ => None,
-    };
-    let base_d =
-        |case: usize| points.iter().find(|q| q.case == case && q.planner == "rrt-paper").map(|q| (q.d.0, q.paper.1));
+pub fn table2_figure(table: &Table2) -> Result<Rendered> {
     let mut e_curves = Vec::new();
     let mut d_curves = Vec::new();
-    for (k, p) in planners.iter().enumerate() {
-        let pts: Vec<&Table2Point> = points.iter().filter(|q| q.planner == *p).collect();
+    for (k, kind) in TABLE2_PLANNERS.iter().enumerate() {
+        let pts: Vec<&Table2Row> = table.rows.iter().filter(|q| q.planner == *kind).collect();
         if pts.is_empty() {
             continue;
         }
+        let p = kind.name();
         let dx = (k as f64 - 1.5) * 0.08;
+        let x = |q: &Table2Row| q.case as f64 + dx;
         let col = planner_color(p);
         e_curves.push(Curve {
             name: format!("Umbra {p}"),
             color: col,
-            points: pts.iter().map(|q| (q.case as f64 + dx, q.e.0, q.e.1)).collect(),
+            points: pts
+                .iter()
+                .map(|q| (x(q), q.summary.eavesdropping_ratio.mean, q.summary.eavesdropping_ratio.mean_ci().1))
+                .collect(),
             dashed: false,
         });
-        let ratio = |q: &Table2Point| base_d(q.case).map_or((f64::NAN, 0.0), |(b, _)| (q.d.0 / b, q.d.1 / b));
         d_curves.push(Curve {
             name: format!("Umbra {p}"),
             color: col,
             points: pts
                 .iter()
-                .map(|q| {
-                    let (r, c) = ratio(q);
-                    (q.case as f64 + dx, r, c)
-                })
-                .filter(|p| p.1.is_finite())
+                .filter_map(|q| q.d_over_proposed.filter(|r| r.is_finite()).map(|r| (x(q), r, q.d_ci_over_proposed)))
                 .collect(),
             dashed: false,
         });
-        if let Some(pn) = paper_name(p) {
-            let pe: Vec<(f64, f64, f64)> = pts
-                .iter()
-                .filter(|q| q.paper.0.is_finite())
-                .map(|q| (q.case as f64 + dx + 0.035, q.paper.0, 0.0))
-                .collect();
+        if let Some(method) = PaperMethod::of_planner(*kind) {
+            let pn = method.name();
+            let pe: Vec<(f64, f64, f64)> =
+                pts.iter().filter(|q| q.paper.0.is_finite()).map(|q| (x(q) + 0.035, q.paper.0, 0.0)).collect();
             if !pe.is_empty() {
                 e_curves.push(Curve { name: format!("paper: {pn}"), color: col, points: pe, dashed: true });
             }
             let pd: Vec<(f64, f64, f64)> = pts
                 .iter()
-                .filter_map(|q| base_d(q.case).map(|(_, b)| (q.case as f64 + dx + 0.035, q.paper.1 / b, 0.0)))
-                .filter(|p| p.1.is_finite())
+                .filter_map(|q| q.paper_d_over_proposed.filter(|r| r.is_finite()).map(|r| (x(q) + 0.035, r, 0.0)))
                 .collect();
             if !pd.is_empty() {
                 d_curves.push(Curve { name: format!("paper: {pn}"), color: col, points: pd, dashed: true });
@@ -655,38 +568,24 @@ pub fn table2_figure(points: &[Table2Point]) -> Result<Rendered> {
     )
 }
 
-/// One Table III point: an axis (L, N or M), its value, a planner, Umbra's median plan
-/// time and the paper's.
-#[derive(Clone, Debug)]
-pub struct Table3Point {
-    /// `L`, `N` or `M`.
-    pub axis: String,
-    /// The axis value.
-    pub value: f64,
-    /// Planner.
-    pub planner: String,
-    /// Umbra's median plan time per interval, ms.
-    pub ms: f64,
-    /// The paper's, s (NaN where blank).
-    pub paper_s: f64,
-}
-
 /// Table III as a figure: plan time against L, N and M, Umbra beside the paper (log scale).
-pub fn table3_figure(points: &[Table3Point]) -> Result<Rendered> {
-    let panels = ["L", "N", "M"]
-        .iter()
+pub fn table3_figure(table: &Table3) -> Result<Rendered> {
+    let panels = [Axis::L, Axis::N, Axis::M]
+        .into_iter()
         .map(|axis| {
             let mut curves = Vec::new();
-            for (p, pn) in [("rrt-paper", "proposed"), ("complete", "complete")] {
-                let pts: Vec<&Table3Point> = points.iter().filter(|q| q.axis == *axis && q.planner == p).collect();
+            for method in [PaperMethod::Proposed, PaperMethod::Complete] {
+                let kind: PlannerKind = method.planner();
+                let pts: Vec<_> = table.rows.iter().filter(|q| q.axis == axis && q.planner == kind).collect();
                 if pts.is_empty() {
                     continue;
                 }
+                let p = kind.name();
                 let col = planner_color(p);
                 curves.push(Curve {
                     name: format!("Umbra {p}"),
                     color: col,
-                    points: pts.iter().map(|q| (q.value, q.ms, 0.0)).collect(),
+                    points: pts.iter().map(|q| (q.value, q.plan_ms_median, 0.0)).collect(),
                     dashed: false,
                 });
                 let paper: Vec<(f64, f64, f64)> = pts
@@ -695,14 +594,19 @@ pub fn table3_figure(points: &[Table3Point]) -> Result<Rendered> {
                     .map(|q| (q.value, q.paper_s * 1e3, 0.0))
                     .collect();
                 if !paper.is_empty() {
-                    curves.push(Curve { name: format!("paper: {pn}"), color: col, points: paper, dashed: true });
+                    curves.push(Curve {
+                        name: format!("paper: {}", method.name()),
+                        color: col,
+                        points: paper,
+                        dashed: true,
+                    });
                 }
             }
             CurvePanel {
                 title: format!("Table III: plan time against {axis}"),
-                x_desc: match *axis {
-                    "L" => "L (slots per interval)".into(),
-                    "N" => "N (UAVs)".into(),
+                x_desc: match axis {
+                    Axis::L => "L (slots per interval)".into(),
+                    Axis::N => "N (UAVs)".into(),
                     _ => "M (nodes)".into(),
                 },
                 y_desc: "median plan time per interval (ms, log)".into(),
@@ -722,25 +626,12 @@ pub fn table3_figure(points: &[Table3Point]) -> Result<Rendered> {
     )
 }
 
-/// One Fig. 12 point.
-#[derive(Clone, Debug)]
-pub struct Fig12Point {
-    /// `C`, `N` or `M`.
-    pub axis: String,
-    /// The axis value.
-    pub value: f64,
-    /// D: mean and CI.
-    pub d: (f64, f64),
-    /// E: mean and CI.
-    pub e: (f64, f64),
-}
-
 /// Fig. 12 as figures: D (the paper's curves) and E against C, N and M, with 95% CI bands.
-pub fn fig12_figures(points: &[Fig12Point], runs: usize) -> Result<Vec<Rendered>> {
-    let panels = |metric: &str, y_desc: &str, f: &dyn Fn(&Fig12Point) -> (f64, f64)| -> Vec<CurvePanel> {
+pub fn fig12_figures(fig: &Fig12, runs: usize) -> Result<Vec<Rendered>> {
+    let panels = |metric: &str, y_desc: &str, f: &dyn Fn(&PlannerSummary) -> (f64, f64)| -> Vec<CurvePanel> {
         let clip = (metric == "E").then_some((0.0, 1.0));
-        [("C", "C (dB)"), ("N", "N (UAVs)"), ("M", "M (nodes)")]
-            .iter()
+        [(Axis::C, "C (dB)"), (Axis::N, "N (UAVs)"), (Axis::M, "M (nodes)")]
+            .into_iter()
             .map(|(axis, desc)| CurvePanel {
                 title: format!("Fig. 12: {metric} against {axis}"),
                 x_desc: desc.to_string(),
@@ -753,11 +644,12 @@ pub fn fig12_figures(points: &[Fig12Point], runs: usize) -> Result<Vec<Rendered>
                 curves: vec![Curve {
                     name: "Umbra rrt-paper, mean ± 95% CI".into(),
                     color: planner_color("rrt-paper"),
-                    points: points
+                    points: fig
+                        .rows
                         .iter()
-                        .filter(|p| p.axis == *axis)
+                        .filter(|p| p.axis == axis)
                         .map(|p| {
-                            let (m, c) = f(p);
+                            let (m, c) = f(&p.summary);
                             (p.value, m, c)
                         })
                         .collect(),
@@ -772,14 +664,14 @@ pub fn fig12_figures(points: &[Fig12Point], runs: usize) -> Result<Vec<Rendered>
             format!(
                 "Fig. 12: rrt-paper's mean disguise D against C, N and M around Case 5, {runs} runs per point; shaded: 95% confidence bands. The paper gives curves only (its trends are in reproduce.md)."
             ),
-            &Panels { panels: panels("D", "mean disguise D (7)", &|p| p.d), height: 540 },
+            &Panels { panels: panels("D", "mean disguise D (7)", &|s| s.mean_disguise.mean_ci()), height: 540 },
         )?,
         render(
             "fig12_e",
             format!(
                 "The same points: eavesdropping ratio E against C, N and M, {runs} runs per point, 95% confidence bands."
             ),
-            &Panels { panels: panels("E", "eavesdropping ratio E", &|p| p.e), height: 540 },
+            &Panels { panels: panels("E", "eavesdropping ratio E", &|s| s.eavesdropping_ratio.mean_ci()), height: 540 },
         )?,
     ])
 }

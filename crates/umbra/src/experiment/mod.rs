@@ -6,6 +6,8 @@
 //! depend on the thread count.
 
 pub mod adoption;
+#[cfg(feature = "bench")]
+pub mod bench;
 pub mod fig3;
 pub mod frontier;
 pub mod generate;
@@ -14,8 +16,6 @@ mod planners;
 pub mod shard;
 mod summary;
 pub mod sweep;
-#[cfg(feature = "bench")]
-pub mod bench;
 
 pub use frontier::{FrontierPoint, frontier};
 pub use planners::{planner_kind, planner_list};

@@ -247,7 +247,8 @@ impl Sweep {
     /// The scenarios of `param` at each of `values` on `base`; every value is checked before
     /// anything flies.
     pub fn new(base: &Scenario, param: Param, values: &[String]) -> Result<Self, SweepError> {
-        let points = values.iter().map(|v| Ok((v.clone(), param.apply(base, v)?))).collect::<Result<_, SweepError>>()?;
+        let points =
+            values.iter().map(|v| Ok((v.clone(), param.apply(base, v)?))).collect::<Result<_, SweepError>>()?;
         Ok(Self { param, points })
     }
 
@@ -315,7 +316,9 @@ mod tests {
         let e = Param::Uavs.apply(&base, "0").unwrap_err().to_string();
         assert_eq!(e, "`0` is not a count from 1 to 10000 for `uavs`");
         match Param::parse("nosuch.key").apply(&base, "1") {
-            Err(SweepError::Key { kv, key, .. }) => assert_eq!((kv.as_str(), key.as_str()), ("nosuch.key=1", "nosuch.key")),
+            Err(SweepError::Key { kv, key, .. }) => {
+                assert_eq!((kv.as_str(), key.as_str()), ("nosuch.key=1", "nosuch.key"))
+            }
             other => panic!("{other:?}"),
         }
         assert_eq!(Param::Uavs.label(), "N, UAVs");
@@ -330,8 +333,8 @@ mod tests {
         base.mission.intervals = 1;
         let planners: Vec<PlannerFactory> = [PlannerKind::Random, PlannerKind::RandomWalk].map(Into::into).to_vec();
         let values = sweep_values("3,2").unwrap();
-        let points = sweep(&base, Param::parse("eavesdropping.threshold_db"), &values, &planners, 2, Shard::WHOLE, &())
-            .unwrap();
+        let points =
+            sweep(&base, Param::parse("eavesdropping.threshold_db"), &values, &planners, 2, Shard::WHOLE, &()).unwrap();
         assert_eq!(points.iter().map(|p| p.value.as_str()).collect::<Vec<_>>(), ["2", "3"]);
         let mut at3 = base.clone();
         at3.eavesdropping.threshold_db = 3.0;

@@ -1,7 +1,9 @@
 //! What a reproduction of the paper's experiments runs with, and the experiments by name.
 
 use super::{Fig3, Fig12, Table2, Table3, Table4, fig3, fig12, table2, table3, table4};
-use crate::experiment::{ExperimentError, ExperimentObserver, MAX_RUNS, PlannerFactory, RunResult, compare, on_threads};
+use crate::experiment::{
+    ExperimentError, ExperimentObserver, MAX_RUNS, PlannerFactory, RunResult, compare, on_threads,
+};
 use crate::scenario::{PlannerKind, Scenario};
 
 /// How many runs, which budgets, how many workers and which seed the paper's experiments use.
@@ -63,9 +65,8 @@ impl Settings {
 
     /// A shipped scenario with this seed and `complete`'s node budget.
     pub(super) fn shipped(&self, name: &str, text: &str) -> Result<Scenario, ExperimentError> {
-        let s = Scenario::from_toml_str(text).map_err(|e| {
-            ExperimentError::Scenario(crate::ScenarioError::new("", format!("shipped {name}: {e}")))
-        })?;
+        let s = Scenario::from_toml_str(text)
+            .map_err(|e| ExperimentError::Scenario(crate::ScenarioError::new("", format!("shipped {name}: {e}"))))?;
         Ok(self.apply(s))
     }
 

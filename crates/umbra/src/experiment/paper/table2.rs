@@ -69,7 +69,11 @@ pub fn ratio(a: f64, b: f64) -> Option<f64> {
 /// The rows of case `case` from its planners' summaries in [`PLANNERS`]' order.
 pub fn case_rows(case: usize, summaries: Vec<PlannerSummary>, paper: &PublishedTable2) -> Vec<Table2Row> {
     let d_of = |kind: PlannerKind| {
-        PLANNERS.iter().position(|&k| k == kind).and_then(|i| summaries.get(i)).map_or(f64::NAN, |s| s.mean_disguise.mean)
+        PLANNERS
+            .iter()
+            .position(|&k| k == kind)
+            .and_then(|i| summaries.get(i))
+            .map_or(f64::NAN, |s| s.mean_disguise.mean)
     };
     let (proposed_d, rrt_d) = (d_of(PlannerKind::RrtPaper), d_of(PlannerKind::Rrt));
     let paper_proposed_d = paper.of(PaperMethod::Proposed, case).1;
@@ -163,12 +167,10 @@ mod tests {
         assert_eq!(rows[0].paper_d_over_proposed, Some(1.0));
         assert_eq!(rows[1].paper_d_over_proposed, Some(paper.random_d[4] / 2.11));
         assert_eq!(rows[3].paper_d_over_proposed, None);
-        assert_eq!(rows.iter().map(|r| r.method).collect::<Vec<_>>()[..4], [
-            Some(PaperMethod::Proposed),
-            Some(PaperMethod::Random),
-            Some(PaperMethod::Complete),
-            None
-        ]);
+        assert_eq!(
+            rows.iter().map(|r| r.method).collect::<Vec<_>>()[..4],
+            [Some(PaperMethod::Proposed), Some(PaperMethod::Random), Some(PaperMethod::Complete), None]
+        );
         assert_eq!(rows[0].paper_infeasible, Some("0"));
         assert!(rows[3].paper.0.is_nan() && rows[3].paper_infeasible.is_none());
         assert_eq!(ratio(1.0, f64::NAN), None);

@@ -64,8 +64,9 @@ pub fn table3(settings: &Settings, observer: &dyn ExperimentObserver) -> Result<
             (PlannerKind::Complete, settings.complete_runs, pc, &short),
         ] {
             let factory = PlannerFactory::from(kind);
-            let results =
-                on_threads(settings.jobs, || (0..n).map(|r| fly_one(scenario, &factory, r)).collect::<Result<Vec<_>, _>>());
+            let results = on_threads(settings.jobs, || {
+                (0..n).map(|r| fly_one(scenario, &factory, r)).collect::<Result<Vec<_>, _>>()
+            });
             let results = match results {
                 Ok(Ok(r)) => r,
                 Ok(Err(e)) | Err(e) => {

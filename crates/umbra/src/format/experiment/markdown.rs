@@ -88,7 +88,13 @@ pub fn paired_table(diffs: &[PairedDifference]) -> String {
 
 /// compare.md: the title, what the numbers are, `setting` (where it ran), the command that
 /// regenerates it, and the three tables.
-pub fn compare_markdown(scenario: &Scenario, runs: usize, comparison: &Comparison, setting: &str, command: &str) -> String {
+pub fn compare_markdown(
+    scenario: &Scenario,
+    runs: usize,
+    comparison: &Comparison,
+    setting: &str,
+    command: &str,
+) -> String {
     format!(
         "# {} — {} runs per planner\n\nSeeds {}..{} (scenario seed + run). E and D are means with 95% confidence intervals (Student's t) across runs (– where fewer than 2 runs leave it undefined); infeasible intervals are counted by the evaluator over all runs. {}\n\nRegenerate with `{}`.\n\n{}\n{}\n{}",
         scenario.name,

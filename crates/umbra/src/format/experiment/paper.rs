@@ -40,18 +40,8 @@ pub const TABLE4_HEADER: [&str; 10] =
 pub const FIG3_HEADER: [&str; 5] = ["pattern", "mean_disguise", "ci95", "runs", "paper"];
 
 /// fig12.csv's header, exactly.
-pub const FIG12_HEADER: [&str; 10] = [
-    "axis",
-    "value",
-    "planner",
-    "runs",
-    "d_mean",
-    "d_ci95",
-    "e_mean",
-    "e_ci95",
-    "infeasible_intervals",
-    "intervals",
-];
+pub const FIG12_HEADER: [&str; 10] =
+    ["axis", "value", "planner", "runs", "d_mean", "d_ci95", "e_mean", "e_ci95", "infeasible_intervals", "intervals"];
 
 /// A finite number, or an empty cell (a figure the paper leaves blank).
 fn finite(x: f64) -> Cell {
@@ -253,8 +243,13 @@ fn table2_markdown(t: &Table2, settings: &Settings) -> String {
         let sums: Vec<&PlannerSummary> = rows.iter().map(|r| &r.summary).collect();
         let cell = |s: &Summary| pm(s, 3);
         let gap = |s: &PlannerSummary| s.max_gap.map_or("–".into(), |g| format!("{g:.3}"));
-        let complete_note =
-            format!(" ({} runs; proven {}/{}; gap ≤ {})", sums[2].runs, sums[2].optimal_intervals, sums[2].intervals, gap(sums[2]));
+        let complete_note = format!(
+            " ({} runs; proven {}/{}; gap ≤ {})",
+            sums[2].runs,
+            sums[2].optimal_intervals,
+            sums[2].intervals,
+            gap(sums[2])
+        );
         let certified_note = format!(
             " ({} runs, {} nodes; proven {}/{}; gap ≤ {})",
             sums[5].runs,
@@ -315,9 +310,8 @@ fn table2_markdown(t: &Table2, settings: &Settings) -> String {
             ratio(rows[5].rrt_d_over)
         );
         let count = |s: &PlannerSummary| format!("{} of {}", s.infeasible_intervals, s.intervals);
-        let implied = |m: PaperMethod| {
-            rows.iter().find(|r| r.method == Some(m)).and_then(|r| r.paper_infeasible).unwrap_or("–")
-        };
+        let implied =
+            |m: PaperMethod| rows.iter().find(|r| r.method == Some(m)).and_then(|r| r.paper_infeasible).unwrap_or("–");
         let _ = writeln!(
             md,
             "| | infeasible intervals | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
