@@ -1,6 +1,6 @@
 //! `umbra._umbra`, the native module of the `umbra` Python package: a thin layer over the
 //! `umbra` library. Scenarios, runs, the evaluator, Python planners flown through the
-//! library's mission loop, and the per-run tasks of experiments; planning and evaluation
+//! library's mission loop, the per-run tasks of experiments and the paper's experiments; planning and evaluation
 //! release the GIL. The package's public names are re-exported by `python/umbra/__init__.py`
 //! and typed in `python/umbra/_umbra.pyi`.
 
@@ -8,6 +8,7 @@ mod convert;
 mod experiment;
 mod params;
 mod planner;
+mod reproduce;
 mod run;
 mod save;
 mod scenario;
@@ -39,5 +40,6 @@ fn _umbra(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiment::columns, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::check_compare, m)?)?;
     m.add_function(wrap_pyfunction!(params::params, m)?)?;
+    m.add_function(wrap_pyfunction!(reproduce::reproduce, m)?)?;
     Ok(())
 }

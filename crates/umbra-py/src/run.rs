@@ -50,11 +50,9 @@ pub fn planner_of(
     }
 }
 
-/// A built-in planner's kind by name.
+/// A built-in planner's kind by name ([`umbra::experiment::planner_kind`]).
 pub fn kind_of(name: &str) -> PyResult<PlannerKind> {
-    PlannerKind::from_name(name.trim()).ok_or_else(|| {
-        PyValueError::new_err(format!("unknown planner `{name}`; expected one of: {}", PlannerKind::names()))
-    })
+    umbra::experiment::planner_kind(name).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The scenario a run flies: `seed`, `execution` and the keyword options applied.

@@ -15,6 +15,8 @@ loop, evaluator and file formats as the ``umbra`` command line tool.
 - :func:`evaluate`: every metric of any trajectory array, as ``umbra evaluate`` gives them.
 - :func:`compare`: many runs of several planners, as ``umbra compare``'s compare.csv, on this
   machine or on any :class:`concurrent.futures.Executor` (process pools, Dask, Ray).
+- :func:`reproduce`: the paper's experiments (Tables II-IV, Figs. 3 and 12), as
+  ``umbra reproduce`` runs them, one dict per row of the CSV file it writes.
 
 Equations are numbered as in the paper: the flight model (13), the eavesdropping SNR (3),
 disguise (7) and the objective (9), and the constraints (10) eavesdropping, (11) safety and
@@ -38,6 +40,7 @@ from ._umbra import (
     evaluate,
     params,
     read_trajectory,
+    reproduce,
     run,
 )
 
@@ -55,6 +58,7 @@ __all__ = [
     "evaluate",
     "params",
     "read_trajectory",
+    "reproduce",
     "run",
 ]
 

@@ -19,6 +19,7 @@ __all__ = [
     "fly_row",
     "params",
     "read_trajectory",
+    "reproduce",
     "run",
 ]
 
@@ -135,3 +136,14 @@ def compare_rows(
 def fly_row(
     scenario: Scenario, planner: Any, run: int, seed: Optional[int] = None, threads: Optional[int] = None
 ) -> _Row: ...
+def reproduce(
+    what: str,
+    *,
+    runs: Optional[int] = None,
+    complete_runs: Optional[int] = None,
+    timing_runs: Optional[int] = None,
+    budget_nodes: Optional[int] = None,
+    certified_budget_nodes: Optional[int] = None,
+    seed: Optional[int] = None,
+    threads: Optional[int] = None,
+) -> List[Dict[str, _Cell]]: ...

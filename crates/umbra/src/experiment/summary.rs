@@ -367,6 +367,70 @@ mod tests {
         assert_eq!(percentile(&[5.0, 1.0, 3.0, 2.0, 4.0], 0.95), 5.0);
     }
 
+    /// Runs of `planner` with run indices 0.. and seeds 1.., E and D as given (the rest of
+    /// each run is one flown run of Case 1, cloned).
+    fn runs(planner: &str, e: &[f64], d: &[f64]) -> Vec<RunResult> {
+        let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        s.mission.intervals = 1;
+        let template = super::super::fly_one(&s, &crate::scenario::PlannerKind::Random.into(), 0).unwrap();
+        e.iter()
+            .zip(d)
+            .enumerate()
+            .map(|(k, (&e, &d))| {
+                let mut r = template.clone();
+                r.planner = planner.to_string();
+                (r.run, r.seed) = (k, 1 + k as u64);
+                (r.evaluation.eavesdropping_ratio, r.evaluation.mean_disguise) = (e, d);
+                r
+            })
+            .collect()
+    }
+
+    #[test]
+    fn paired_differences_by_hand() {
+        let mut results = runs("a", &[0.5, 0.5, 0.5], &[10.0, 12.0, 14.0]);
+        results.extend(runs("b", &[0.75, 0.75, 0.75], &[11.0, 14.0, 15.0]));
+        results.extend(runs("c", &[0.25, 0.5, 0.75], &[9.0, 11.0, 13.0]));
+        // D of b − a: 1, 2, 1. Mean 4/3, s = √(1/3); t(0.975, 2) = 4.302653, so the half-width
+        // is 4.302653·√(1/3)/√3 = 4.302653/3 = 1.434218: the interval holds 0.
+        let d = paired_difference(&results, "a", "b", Metric::D).unwrap();
+        assert_eq!((d.metric, d.difference.n), (Metric::D, 3));
+        assert!((d.difference.mean - 4.0 / 3.0).abs() < 1e-12);
+        assert!((d.difference.sd.unwrap() - (1.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert!((d.difference.ci95.unwrap() - 4.302_653 / 3.0).abs() < 1e-6);
+        assert_eq!(d.verdict(), Verdict::NoDifference);
+        // E of b − a: 0.25 each run, sd 0: b > a. D of c − a: −1 each run: c < a.
+        let e = paired_difference(&results, "a", "b", Metric::E).unwrap();
+        assert_eq!((e.difference.mean, e.difference.ci95), (0.25, Some(0.0)));
+        assert_eq!(e.verdict(), Verdict::Greater);
+        assert_eq!(paired_difference(&results, "a", "c", Metric::D).unwrap().verdict(), Verdict::Less);
+        // Every other planner against the baseline, E then D.
+        let all: Vec<(String, Metric)> =
+            paired(&results, "a", &Metric::COMPARED).into_iter().map(|p| (p.b, p.metric)).collect();
+        let want = [("b", Metric::E), ("b", Metric::D), ("c", Metric::E), ("c", Metric::D)];
+        assert_eq!(all, want.map(|(b, m)| (b.to_string(), m)));
+        // A run of b with another seed has no partner: one pair is left, without a CI.
+        let mut shifted = results.clone();
+        shifted[4].seed += 100;
+        shifted[5].seed += 100;
+        let one = paired_difference(&shifted, "a", "b", Metric::D).unwrap();
+        assert_eq!((one.difference.n, one.difference.mean, one.verdict()), (1, 1.0, Verdict::Undefined));
+        assert!(paired_difference(&results, "a", "nobody", Metric::D).is_none());
+        assert_eq!(Verdict::Less.text(), "b < a");
+    }
+
+    #[test]
+    fn pooled_disguise_is_every_g_of_every_run_sorted() {
+        let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
+        s.mission.intervals = 1;
+        let r = runs("a", &[1.0, 1.0], &[1.0, 1.0]);
+        let series = Series::new(&s, &r[0].trajectory).unwrap();
+        let one: usize = series.disguise.iter().flatten().flatten().count();
+        let pooled = pooled_disguise(&s, &[&r[0], &r[1]]);
+        assert_eq!(pooled.len(), 2 * one);
+        assert!(pooled.windows(2).all(|w| w[0] <= w[1]));
+    }
+
     #[test]
     fn one_run_has_no_confidence_interval() {
         let s = summarize(&[4.0]);
