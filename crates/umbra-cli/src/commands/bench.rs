@@ -1,5 +1,5 @@
 //! `umbra bench`: plan time per interval for each case and planner beside the paper's Table
-//! III, the nearest-neighbour floor, and the machine ([`umbra::experiment::bench`]).
+//! III, the nearest-neighbour floor, and the machine ([`umbra::bench::suite`]).
 //! Wall-clock figures, so they vary from run to run; the divan benches
 //! (`cargo bench -p umbra --features bench`) are the reference.
 
@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use serde::Serialize;
 use std::path::PathBuf;
-use umbra::experiment::bench::{BenchReport, BenchSettings, FRONTIER_SCENARIO, bench as measure, tree_timing};
+use umbra::bench::suite::{BenchReport, BenchSettings, FRONTIER_SCENARIO, bench as measure, tree_timing};
 use umbra::experiment::frontier::FRONTIER_SAMPLES;
 use umbra::format::experiment::markdown::pm;
 

@@ -6,8 +6,6 @@
 //! depend on the thread count.
 
 pub mod adoption;
-#[cfg(feature = "bench")]
-pub mod bench;
 pub mod fig3;
 pub mod frontier;
 pub mod generate;

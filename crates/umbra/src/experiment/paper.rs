@@ -3,7 +3,7 @@
 //!
 //! - [`table2`], [`table3`], [`table4`], [`fig3`] and [`fig12`] (or [`reproduce`] by name) fly
 //!   or count one experiment with the [`Settings`] given and return its rows, typed; the files
-//!   `umbra reproduce` writes from them are [`crate::format::experiment::paper`]'s.
+//!   `umbra reproduce` writes from them are `umbra::format::experiment::paper`'s.
 //! - The sweeps behind Table III and Fig. 12 ([`table3_points`], [`fig12_points`]): bases are
 //!   the shipped cases; variants change one thing at a time, through
 //!   [`generate`](super::generate), so that the middle point of every Table III axis is Case 5

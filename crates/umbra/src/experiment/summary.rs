@@ -4,9 +4,9 @@
 //! With `feature = "serde"` every summary type is `Serialize`, in the form compare.json holds.
 
 use super::RunResult;
+use crate::evaluate::series::Series;
 use crate::plan::PlanStatus;
 use crate::scenario::Scenario;
-use crate::series::Series;
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
 /// Mean with a 95% confidence interval (Student's t), and the extremes.

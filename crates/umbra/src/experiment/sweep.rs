@@ -6,7 +6,7 @@ use super::{
     ExperimentError, ExperimentObserver, Metric, PairedDifference, PlannerFactory, PlannerSummary, RunResult, Shard,
     check_experiment, compare_runs, generate, paired,
 };
-use crate::scenario::{Scenario, ScenarioError, limits};
+use crate::scenario::{Scenario, ScenarioError, limits, params};
 use std::fmt;
 
 /// The runs of several planners on one scenario, with their statistics.
@@ -89,50 +89,39 @@ impl Param {
         }
     }
 
-    /// An axis label: the symbol and unit of the parameters the paper names, else the key
-    /// with the unit its suffix gives (`_mps` m/s, `_db` dB, `_m` m, …).
+    /// An axis label: the symbol and meaning of the parameters the paper names, else the key
+    /// without its unit suffix; then the key's unit ([`params::split_unit`]: the declared one,
+    /// else the one its suffix means, `_mps` m/s, `_db` dB, `_m` m, …).
     pub fn label(&self) -> String {
-        let param = self.name();
-        let known = match param {
-            "uavs" => Some("N, UAVs"),
-            "nodes" => Some("M, ground nodes"),
-            "eavesdropping.threshold_db" => Some("threshold C (dB)"),
+        let key = match self {
+            Param::Uavs => return "N, UAVs".into(),
+            Param::Nodes => return "M, ground nodes".into(),
+            Param::Key(k) => k.as_str(),
+        };
+        let named = match key {
+            "eavesdropping.threshold_db" => Some("threshold C"),
             "mission.slots" => Some("L, slots per interval"),
-            "mission.slot_s" => Some("slot length τ (s)"),
+            "mission.slot_s" => Some("slot length τ"),
             "mission.intervals" => Some("K, intervals"),
             "planner.samples" => Some("R, samples per tree"),
             "planner.paths" => Some("β, candidate paths per UAV"),
             "planner.combinations" => Some("γ, combinations"),
-            "planner.margin_db" => Some("planning SNR margin (dB)"),
-            "planner.margin_m" => Some("planning separation margin (m)"),
-            "safety.d_safe_m" => Some("d_safe (m)"),
+            "planner.margin_db" => Some("planning SNR margin"),
+            "planner.margin_m" => Some("planning separation margin"),
+            "safety.d_safe_m" => Some("d_safe"),
             "disguise.eta" => Some("angle weight η"),
             "channel.path_loss_exponent" => Some("path-loss exponent a"),
             "channel.rician_k" => Some("Rician factor K"),
-            "execution.wind_mps" => Some("wind speed (m/s)"),
-            "execution.gust_mps" => Some("gust σ (m/s)"),
-            "execution.noise_m" => Some("position noise σ (m)"),
+            "execution.wind_mps" => Some("wind speed"),
+            "execution.gust_mps" => Some("gust σ"),
+            "execution.noise_m" => Some("position noise σ"),
             _ => None,
         };
-        if let Some(k) = known {
-            return k.to_string();
+        match (named, params::split_unit(key)) {
+            (Some(name), (_, unit)) => format!("{name}{}", unit.map_or_else(String::new, |u| format!(" ({u})"))),
+            (None, (stem, Some(unit))) => format!("{} ({unit})", stem.replace('_', " ")),
+            (None, (_, None)) => key.to_string(),
         }
-        let units = [
-            ("_mps", "m/s"),
-            ("_rps", "rad/s"),
-            ("_dbm", "dBm"),
-            ("_db", "dB"),
-            ("_deg", "°"),
-            ("_m", "m"),
-            ("_s", "s"),
-            ("_rad", "rad"),
-        ];
-        for (suffix, unit) in units {
-            if let Some(stem) = param.strip_suffix(suffix) {
-                return format!("{} ({unit})", stem.replace('_', " "));
-            }
-        }
-        param.to_string()
     }
 
     /// `base` with this parameter at `value`.
@@ -325,6 +314,12 @@ mod tests {
         assert_eq!(Param::parse("uav[0].speed_mps").label(), "uav[0].speed (m/s)");
         assert_eq!(Param::parse("planner.budget_nodes").label(), "planner.budget_nodes");
         assert_eq!(Param::parse("mission.fine_step_s").label(), "mission.fine step (s)");
+        // Named parameters take their unit from the same place: declared, or by suffix.
+        assert_eq!(Param::parse("planner.margin_db").label(), "planning SNR margin (dB)");
+        assert_eq!(Param::parse("eavesdropping.threshold_db").label(), "threshold C (dB)");
+        assert_eq!(Param::parse("mission.slots").label(), "L, slots per interval");
+        assert_eq!(Param::parse("execution.wind_dir_deg").label(), "execution.wind dir (°)");
+        assert_eq!(Param::parse("execution.gust_tau_s").label(), "execution.gust tau (s)");
     }
 
     #[test]

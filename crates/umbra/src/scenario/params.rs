@@ -455,12 +455,34 @@ pub fn param(key: &str) -> Option<&'static Param> {
     PARAMS.iter().find(|p| p.key == key)
 }
 
-/// The unit of `key` for an axis label: `" (m)"`, or empty when it has none or is not declared.
-pub fn unit_suffix(key: &str) -> String {
+/// The name suffixes of scenario keys that have a unit, and the unit each means
+/// (`wind_mps` is in m/s), longer suffixes before the shorter ones they end with.
+pub const UNIT_SUFFIXES: &[(&str, &str)] = &[
+    ("_mps", "m/s"),
+    ("_rps", "rad/s"),
+    ("_dbm", "dBm"),
+    ("_db", "dB"),
+    ("_deg", "°"),
+    ("_m", "m"),
+    ("_s", "s"),
+    ("_rad", "rad"),
+];
+
+/// `key` split into its name without the unit suffix and its unit: the declared unit of a
+/// declared key, else the one its suffix means ([`UNIT_SUFFIXES`]); `(key, None)` for a pure
+/// number or a word. `uav[0].speed_mps` → (`uav[0].speed`, m/s).
+pub fn split_unit(key: &str) -> (&str, Option<&'static str>) {
+    let suffixed = UNIT_SUFFIXES.iter().find_map(|&(suffix, unit)| Some((key.strip_suffix(suffix)?, unit)));
     match param(key) {
-        Some(p) if !p.unit.is_empty() => format!(" ({})", p.unit),
-        _ => String::new(),
+        Some(p) if p.unit.is_empty() => (key, None),
+        Some(p) => (suffixed.map_or(key, |(stem, _)| stem), Some(p.unit)),
+        None => suffixed.map_or((key, None), |(stem, unit)| (stem, Some(unit))),
     }
+}
+
+/// The unit of `key` for an axis label ([`split_unit`]): `" (m)"`, or empty when it has none.
+pub fn unit_suffix(key: &str) -> String {
+    split_unit(key).1.map_or_else(String::new, |unit| format!(" ({unit})"))
 }
 
 /// A command-line flag's help: the key's meaning, the key it overrides, and its default.
@@ -588,6 +610,16 @@ mod tests {
         assert_eq!(x.noise_m, NOISE_M.default_real());
     }
 
+    /// A declared unit is the one its key's suffix means, and a key without a unit has no
+    /// unit suffix: names and declarations tell one story.
+    #[test]
+    fn declared_units_agree_with_key_suffixes() {
+        for p in PARAMS {
+            let by_name = UNIT_SUFFIXES.iter().find(|(suffix, _)| p.key.ends_with(suffix)).map(|&(_, unit)| unit);
+            assert_eq!(by_name.unwrap_or(""), p.unit, "{}", p.key);
+        }
+    }
+
     #[test]
     fn every_key_is_declared_once_and_reads_back() {
         for (i, p) in PARAMS.iter().enumerate() {
@@ -598,6 +630,10 @@ mod tests {
         assert_eq!(unit_suffix("planner.margin_m"), " (m)");
         assert_eq!(unit_suffix("planner.samples"), "");
         assert_eq!(unit_suffix("no.such"), "");
+        assert_eq!(unit_suffix("uav[0].speed_mps"), " (m/s)");
+        assert_eq!(unit_suffix("channel.noise_dbm"), " (dBm)");
+        assert_eq!(split_unit("execution.wind_dir_deg"), ("execution.wind_dir", Some("°")));
+        assert_eq!(split_unit("planner.budget_nodes"), ("planner.budget_nodes", None));
         assert_eq!(
             flag_help(&BUDGET_NODES),
             "complete, complete-certified: Search nodes per interval of the exhaustive search; deterministic \

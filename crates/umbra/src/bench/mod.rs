@@ -4,6 +4,9 @@
 //! so the benches and the command measure the same thing. The **floor** is the cost of the
 //! nearest-neighbour work alone with a good general index: kiddo's k-d tree answering the
 //! same R queries, and taking the same inserts, as Algorithm 1's tree growth does.
+//! [`suite`] is what `umbra bench` measures with them.
+
+pub mod suite;
 
 use crate::model::dynamics::{Kinematics, UavState};
 use crate::model::{Model, Point};

@@ -1,11 +1,13 @@
 //! What `umbra bench` measures (feature `bench`): plan time per interval for each shipped
 //! case and planner beside the paper's Table III, tree growth against the nearest-neighbour
-//! floor ([`crate::bench`]), a large team, and the quality–time [`frontier`]. Wall-clock
+//! floor ([`super`]), a large team, and the quality–time [`frontier`]. Wall-clock
 //! figures vary from run to run; every other figure is deterministic.
 
-use super::frontier::{FRONTIER_SAMPLES, PAPER_SAMPLES};
-use super::{ExperimentError, FrontierPoint, PlannerFactory, Summary, fly_one, frontier, on_threads, percentile};
-use crate::bench::{PEER_UAV, Replay, TreeProblem, case, paper_tree, tree_of_size};
+use super::{PEER_UAV, Replay, TreeProblem, case, paper_tree, tree_of_size};
+use crate::experiment::frontier::{FRONTIER_SAMPLES, PAPER_SAMPLES};
+use crate::experiment::{
+    ExperimentError, FrontierPoint, PlannerFactory, Summary, fly_one, frontier, on_threads, percentile,
+};
 use crate::scenario::{PlannerKind, Scenario};
 use std::time::Instant;
 
@@ -170,7 +172,7 @@ pub fn bench(settings: &BenchSettings) -> Result<BenchReport, ExperimentError> {
 
 fn measure(settings: &BenchSettings) -> Result<BenchReport, ExperimentError> {
     let (runs, intervals, budget, reps) = settings.effort();
-    let table3 = super::paper::published().table3;
+    let table3 = crate::experiment::paper::published().table3;
     let mut rows = Vec::new();
     for n in 1..=6 {
         let mut s = case(n);
@@ -262,7 +264,7 @@ mod tests {
 
     #[test]
     fn paper_seconds_are_those_of_cases_4_and_5() {
-        let t = super::super::paper::published().table3;
+        let t = crate::experiment::paper::published().table3;
         let rows: Vec<(usize, PlannerKind, Option<f64>)> =
             [(4, PlannerKind::Complete), (5, PlannerKind::RrtPaper), (6, PlannerKind::RrtPaper)]
                 .into_iter()
