@@ -1,6 +1,6 @@
 //! What `umbra bench` measures (feature `bench`): plan time per interval for each shipped
 //! case and planner beside the paper's Table III, tree growth against the nearest-neighbour
-//! floor ([`super`]), a large team, and the quality–time [`frontier`]. Wall-clock
+//! floor ([`super`]), a large team, and the quality–time [`frontier()`]. Wall-clock
 //! figures vary from run to run; every other figure is deterministic.
 
 use super::{PEER_UAV, Replay, TreeProblem, case, paper_tree, tree_of_size};

@@ -23,7 +23,7 @@ mod table4;
 pub use figures::{Fig3, Fig3Row, Fig12, Fig12Row, fig3, fig12};
 pub use settings::{Experiment, Section, Settings, reproduce};
 pub use table2::{PLANNERS as TABLE2_PLANNERS, Table2, Table2Row, table2};
-pub use table3::{Table3, Table3Row, table3};
+pub use table3::{COMPLETE_INTERVALS, Table3, Table3Row, table3};
 pub use table4::{CombinationRow, GrowthExponent, Table4, TreeRow, empirical_exponent, table4};
 
 use super::Param;

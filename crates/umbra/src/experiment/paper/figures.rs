@@ -17,7 +17,7 @@ pub struct Fig3Row {
     pub mean_disguise: f64,
     /// Half-width of its 95% CI over the runs (`None` for one run).
     pub ci95: Option<f64>,
-    /// Runs: [`Settings::runs`] for the random pattern, 1 for the others (they do not depend
+    /// Runs: [`Settings::runs`](Settings#structfield.runs) for the random pattern, 1 for the others (they do not depend
     /// on the seed).
     pub runs: usize,
     /// The paper's value.
@@ -78,7 +78,7 @@ pub struct Fig12 {
     pub rows: Vec<Fig12Row>,
 }
 
-/// Fig. 12: [`Settings::runs`] runs of `rrt-paper` at each point of [`fig12_points`] around
+/// Fig. 12: [`Settings::runs`](Settings#structfield.runs) runs of `rrt-paper` at each point of [`fig12_points`] around
 /// shipped Case 5 (seed from `settings`), each point a stage `fig12 AXIS = VALUE` of `observer`.
 pub fn fig12(settings: &Settings, observer: &dyn ExperimentObserver) -> Result<Fig12, ExperimentError> {
     settings.check()?;

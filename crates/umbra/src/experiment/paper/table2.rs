@@ -101,8 +101,8 @@ pub fn case_rows(case: usize, summaries: Vec<PlannerSummary>, paper: &PublishedT
 }
 
 /// Table II: on each shipped case (its `complete` budget and seed from `settings`), the fast
-/// planners (`rrt-paper`, `random`, `rrt`, `random-walk`) fly [`Settings::runs`] runs,
-/// `complete` [`Settings::complete_runs`] and `complete-certified` [`Settings::runs`] within
+/// planners (`rrt-paper`, `random`, `rrt`, `random-walk`) fly [`Settings::runs`](Settings#structfield.runs) runs,
+/// `complete` [`Settings::complete_runs`] and `complete-certified` [`Settings::runs`](Settings#structfield.runs) within
 /// [`Settings::certified_budget_nodes`]. Stages `table2 NAME`, `table2 NAME complete` and
 /// `table2 NAME complete-certified` of `observer`.
 pub fn table2(settings: &Settings, observer: &dyn ExperimentObserver) -> Result<Table2, ExperimentError> {
