@@ -334,7 +334,13 @@ mod tests {
         let mut at3 = base.clone();
         at3.eavesdropping.threshold_db = 3.0;
         let direct = comparison(&at3, &planners, 2, Shard::WHOLE, &()).unwrap();
-        assert_eq!(points[1].comparison.summaries, direct.summaries);
+        // Everything but the plan times, which are measured afresh.
+        let timeless = |c: &Comparison| -> Vec<PlannerSummary> {
+            let zero = crate::experiment::PlanMs { median: 0.0, p95: 0.0, max: 0.0 };
+            c.summaries.iter().cloned().map(|s| PlannerSummary { plan_ms: zero, ..s }).collect()
+        };
+        assert_eq!(timeless(&points[1].comparison), timeless(&direct));
+        assert_ne!(timeless(&points[0].comparison), timeless(&direct));
         assert_eq!(points[1].comparison.paired, direct.paired);
         // random-walk against random: E then D.
         let metrics: Vec<Metric> = direct.paired.iter().map(|d| d.metric).collect();
