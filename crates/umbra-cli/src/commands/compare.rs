@@ -73,7 +73,10 @@ impl Setting {
 /// workers.
 pub fn experiment_error(e: ExperimentError) -> anyhow::Error {
     match e {
-        ExperimentError::NoPlanners | ExperimentError::DuplicatePlanner { .. } => bad(format!("--planners: {e}")),
+        ExperimentError::NoPlanners
+        | ExperimentError::DuplicatePlanner { .. }
+        | ExperimentError::UnknownPlanner { .. }
+        | ExperimentError::RepeatedPlanner { .. } => bad(format!("--planners: {e}")),
         ExperimentError::Runs { .. } => bad(format!("--runs: {e}")),
         ExperimentError::Jobs => bad(format!("--jobs: {e}")),
         ExperimentError::Scenario(_) => bad(e.to_string()),
