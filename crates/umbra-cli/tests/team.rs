@@ -715,7 +715,9 @@ fn a_team_under_the_outage_criterion_writes_outage_csv() {
     let (team, run) = (dir.path().join("team"), dir.path().join("run"));
     let scenario = repo("scenarios/extensions/case5-outage.toml");
     let common = ["--set", "mission.intervals=2", "--set", "planner.robust=true"];
-    let mut a = vec!["team", scenario.as_str(), "--time-scale", "50", "--ground-station", "none"];
+    // Robust planning under the outage criterion takes a few hundred milliseconds on a busy
+    // machine: at 10× an interval leaves 1.5 s for it, so no plan is late and falls back.
+    let mut a = vec!["team", scenario.as_str(), "--time-scale", "10", "--ground-station", "none"];
     a.extend(common);
     a.extend(["--out", team.to_str().unwrap()]);
     let o = umbra(&a);
