@@ -1,5 +1,5 @@
 """Fixtures of the umbra package's tests: the repository, the `umbra` binary (from the
-environment variable UMBRA_BIN, set by crates/umbra-cli/tests/python.rs), and small scenarios."""
+environment variable UMBRA_BIN, set by crates/umbra-cli/tests/suite/python.rs), and small scenarios."""
 
 from __future__ import annotations
 

@@ -1,31 +1,7 @@
 //! Regression tests of the `umbra` binary, one per defect, each named after what it guards.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel).to_str().unwrap().to_string()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(o));
-}
-
-fn json(path: PathBuf) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
-}
+use crate::common::{json, ok, repo_string as repo, stderr, stdout, umbra};
+use std::process::{Command, Stdio};
 
 /// The cells of every row of the first Markdown table after `heading` in `md`.
 fn table_rows(md: &str, heading: &str) -> Vec<Vec<String>> {

@@ -1,20 +1,9 @@
 //! End-to-end tests of `--execution flight`: track.csv, metrics.json `continuous`,
 //! determinism, compare's continuous.csv, and bad input.
 
-use std::path::{Path, PathBuf};
+use crate::common::{repo, stderr, umbra};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// The documented flight example (docs/flight.md), on a shorter mission (3 intervals, R = 1000).
 fn done_when(out: &Path, threads: &str) -> Output {

@@ -10,24 +10,9 @@
 //!   to centimetres, `--out` below a regular file (exit 2), trajectories beyond the limits.
 //! - `implausible`: unit mistakes warned with file, key and line; wind at airspeed refused.
 
-use std::path::{Path, PathBuf};
+use crate::common::{case, repo, stderr, umbra};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
-}
-
-fn case(n: u32) -> String {
-    std::fs::read_to_string(repo(&format!("scenarios/paper/case{n}.toml"))).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 mod bad_input {
     use super::*;

@@ -3,7 +3,7 @@
 //! socket (unsigned, or signed with a key of its own), and replays every signed frame it
 //! captures. Also: an agent that cannot start, and liveness with one announcement and no loss.
 
-use super::{Guard, metrics, repo, text, umbra};
+use super::{Guard, gone, metrics, repo, text, umbra};
 use mavlink::dialects::common::{LOCAL_POSITION_NED_DATA, MavMessage};
 use mavlink::{MAVLinkV2MessageRaw, MavHeader};
 use std::net::{SocketAddr, UdpSocket};
@@ -176,11 +176,6 @@ fn a_local_process_can_neither_take_a_uavs_address_nor_feed_the_team_a_false_sta
         std::fs::read(out.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap(),
         "the team flew something else than umbra run"
     );
-}
-
-/// Whether process `pid` is gone (or a zombie nobody reaped yet).
-fn gone(pid: u32) -> bool {
-    std::fs::read_to_string(format!("/proc/{pid}/stat")).map_or(true, |s| s.split(' ').nth(2) == Some("Z"))
 }
 
 /// The launcher with an agent executable that runs the real `umbra agent` for uav1 and uav3

@@ -2,27 +2,15 @@
 //! behind the MAVLink interface, on loopback: a short mission faster than real time, the
 //! flown states read back from the vehicle, and bad input.
 
-#[path = "../../../tools/python/python_env.rs"]
-mod python_env;
+use crate::common::{repo, text, umbra};
+use crate::python_env;
 
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use umbra::Scenario;
 use umbra::model::geodetic::EnuFrame;
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
-}
-
-fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
-}
 
 /// The simulator process, killed (and reaped) when dropped.
 struct Vehicle(Child);

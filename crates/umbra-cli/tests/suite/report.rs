@@ -8,31 +8,15 @@
 //! set, as `.ci/run` does after installing chromium: then a missing browser fails them.
 //! `UMBRA_CHROMIUM` names another binary.
 
+use crate::common::{ok, repo_string as repo, umbra};
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The figures of every run: (a)–(e) at slot instants, then SNR and separation between slots.
 const FIGURES: [&str; 7] =
     ["tracks", "altitude", "snr", "disguise_cdf", "separation", "snr_between", "separation_between"];
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel).to_string_lossy().into_owned()
-}
-
-fn ok(o: &Output) {
-    assert!(
-        o.status.success(),
-        "umbra failed: {}\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
 
 /// A short run of Case 5 with a report (3 intervals, 500 samples: well under a second).
 fn short_report(out: &Path) {

@@ -7,21 +7,9 @@
 //! - merge refuses shards of different scenarios, planners or versions, and names missing and
 //!   duplicated slices; bad `--shard` values exit 2 and write nothing.
 
+use crate::common::{repo, umbra_env as umbra};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
-}
-
-fn umbra(args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_umbra"));
-    c.args(args);
-    for k in ["SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_STEP"] {
-        c.env_remove(k);
-    }
-    c.envs(env.iter().copied()).output().expect("umbra runs")
-}
+use std::process::Output;
 
 fn ok(o: Output) -> Output {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

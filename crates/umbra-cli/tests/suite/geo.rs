@@ -2,26 +2,14 @@
 //! PROJ, `umbra export` / `umbra run --export` read back by independent tools (pymavlink,
 //! pyogrio/GDAL, fastkml, a schema check of the .plan), and bad input.
 
-#[path = "../../../tools/python/python_env.rs"]
-mod python_env;
+use crate::common::{repo, text, umbra};
+use crate::python_env;
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 use umbra::Scenario;
 use umbra::model::geodetic::{EnuFrame, Geodetic, Origin};
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
-}
-
-fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
-}
 
 fn python_tool(python: &Path, script: &str, args: &[&Path]) -> Output {
     Command::new(python).arg(repo(script)).args(args).output().expect("python runs")

@@ -3,32 +3,15 @@
 //! `security` has the adversaries (a local process that races for a UAV's address, forges and
 //! replays frames), an agent that cannot start, and liveness without loss.
 
-#[path = "../../../tools/python/python_env.rs"]
-mod python_env;
-#[path = "team/security.rs"]
+use crate::common::{gone, metrics, repo_string as repo, text, umbra};
+use crate::python_env;
 mod security;
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 use umbra_team::signing::Key;
-
-fn umbra(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_umbra")).args(args).output().expect("umbra runs")
-}
-
-fn repo(rel: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel).to_string_lossy().into_owned()
-}
-
-fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
-}
-
-fn metrics(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap()
-}
 
 /// A fresh signing key in a file of `dir` (64 hex digits, mode 0600).
 fn key_file(dir: &Path) -> (PathBuf, Key) {
@@ -386,11 +369,6 @@ fn agent_pids(out: &Path, n: usize) -> Vec<u32> {
     panic!("the agents did not start");
 }
 
-/// Whether process `pid` is gone (or a zombie nobody reaped yet).
-fn gone(pid: u32) -> bool {
-    std::fs::read_to_string(format!("/proc/{pid}/stat")).map_or(true, |s| s.split(' ').nth(2) == Some("Z"))
-}
-
 fn wait_gone(pids: &[u32]) -> bool {
     let t0 = std::time::Instant::now();
     while t0.elapsed() < Duration::from_secs(10) {
@@ -535,7 +513,7 @@ fn resources(out: &Path, from_s: f64) -> Vec<Usage> {
 /// open sockets and files and the same threads throughout, and its memory flat (the last
 /// tenth's median within 10 % + 1 MB of the first tenth's), E = 1, every plan agreed.
 ///
-///     cargo test --release -p umbra-cli --test team -- --ignored --nocapture
+///     cargo test --release -p umbra-cli --test suite team:: -- --ignored --nocapture
 #[test]
 #[ignore = "long: 2 hours of mission time at 100× (about 75 s); run with --ignored"]
 fn a_two_hour_team_mission_keeps_sockets_threads_and_memory_flat() {

@@ -1,8 +1,7 @@
 //! The outage probability of one Rician link against SciPy's non-central χ² (an independent
 //! implementation of the Marcum-Q closed form), through tools/outage_reference.py.
 
-#[path = "../../../tools/python/python_env.rs"]
-mod python_env;
+use crate::python_env;
 
 use std::path::Path;
 

@@ -5,8 +5,7 @@
 //! Skipped with a warning where no Python environment can be made; CI sets
 //! UMBRA_REQUIRE_PYTHON=1, where it must run.
 
-#[path = "../../../tools/python/python_env.rs"]
-mod python_env;
+use crate::python_env;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
