@@ -12,11 +12,12 @@ use umbra::evaluate::continuous::{ContinuousEvaluation, evaluate_record, evaluat
 use umbra::format::run as files;
 use umbra::mission::{self, MissionRecord};
 use umbra::plan::{self, Planner};
-use umbra::scenario::{ExecutionKind, PlannerKind, Scenario};
+use umbra::scenario::disturbances::{self, Disturbance};
+use umbra::scenario::{PlannerKind, Scenario};
 use umbra::{Evaluation, evaluate as evaluate_trajectory};
 
-/// `[execution]` keys `umbra.run` takes as keyword arguments; those after the first are
-/// disturbances, which an `ideal` run would ignore.
+/// `[execution]` keys `umbra.run` takes as keyword arguments; all but `fine_step_s` are
+/// disturbances ([`disturbances::Disturbance`]), which only a `flight` run flies.
 const EXECUTION_OPTIONS: [&str; 6] = ["fine_step_s", "wind_mps", "wind_dir_deg", "gust_mps", "gust_tau_s", "noise_m"];
 /// `[planner]` keys `umbra.run` takes as keyword arguments.
 const PLANNER_OPTIONS: [&str; 8] =
@@ -64,16 +65,14 @@ fn scenario_for(
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Scenario> {
     let mut pairs = Vec::new();
-    let mut disturbances = Vec::new();
+    let mut given = Vec::new();
     if let Some(kind) = execution {
         pairs.push(("execution.kind".to_string(), PyString::new(py, kind).into_any()));
     }
     for (k, v) in options.into_iter().flat_map(|d| d.iter()) {
         let k: String = k.extract()?;
-        let key = if let Some(pos) = EXECUTION_OPTIONS.iter().position(|o| *o == k) {
-            if pos > 0 {
-                disturbances.push(k.clone());
-            }
+        let key = if EXECUTION_OPTIONS.contains(&k.as_str()) {
+            given.extend(Disturbance::from_key(&k));
             format!("execution.{k}")
         } else if PLANNER_OPTIONS.contains(&k.as_str()) {
             format!("planner.{k}")
@@ -87,12 +86,11 @@ fn scenario_for(
         pairs.push((key, v));
     }
     let mut s = if pairs.is_empty() { scenario.inner.clone() } else { scenario.overridden(pairs)? };
-    if s.execution.kind != ExecutionKind::Flight
-        && let Some(k) = disturbances.first()
-    {
+    if let disturbances::Check::Error(u) = disturbances::check(&s.execution, &given) {
+        let k = u.disturbance.key();
         return Err(key_error(
             &format!("execution.{k}"),
-            format!("`{k}` has no effect with execution `{}`; pass execution=\"flight\"", s.execution.kind),
+            format!("`{k}` has no effect with execution `{}`; pass execution=\"flight\"", u.kind),
         ));
     }
     if let Some(seed) = seed {

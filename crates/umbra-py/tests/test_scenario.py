@@ -95,6 +95,10 @@ def test_bad_overrides_and_options() -> None:
     with pytest.raises(umbra.ScenarioError) as e:
         umbra.run(s, wind_mps=3)
     assert e.value.key == "execution.wind_mps" and 'execution="flight"' in str(e.value)
+    # Any kind but flight refuses a disturbance asked for, whatever its value.
+    with pytest.raises(umbra.ScenarioError) as e:
+        umbra.run(s, execution="mavlink", noise_m=0)
+    assert e.value.key == "execution.noise_m" and "`mavlink`" in str(e.value)
     with pytest.raises(umbra.ScenarioError) as e:
         umbra.run(s, execution="flight", wind_mps=-1)
     assert e.value.key == "execution.wind_mps"

@@ -15,6 +15,7 @@ use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
 use umbra::Scenario;
+use umbra::scenario::disturbances::{self, Disturbance};
 use umbra::scenario::params::{self, flag_help};
 use umbra::scenario::{ExecutionKind, PlannerKind};
 
@@ -65,8 +66,8 @@ pub struct ExecutionArgs {
 }
 
 impl ExecutionArgs {
-    /// Applies the overrides to a scenario. A disturbance option with an `ideal` execution is
-    /// an error: it would be silently ignored.
+    /// Applies the overrides to a scenario. A disturbance option with an execution other than
+    /// `flight` is an error: it would be silently ignored ([`disturbances::check`]).
     pub fn apply(&self, s: &mut Scenario) -> Result<()> {
         let x = &mut s.execution;
         if let Some(name) = &self.execution {
@@ -74,21 +75,13 @@ impl ExecutionArgs {
                 bad(format!("--execution: unknown execution `{name}`; expected one of: {}", ExecutionKind::names()))
             })?;
         }
-        if x.kind != ExecutionKind::Flight {
-            let given = [
-                ("--wind-mps", self.wind_mps),
-                ("--wind-dir-deg", self.wind_dir_deg),
-                ("--gust-mps", self.gust_mps),
-                ("--gust-tau-s", self.gust_tau_s),
-                ("--noise-m", self.noise_m),
-            ];
-            if let Some((flag, _)) = given.iter().find(|(_, v)| v.is_some()) {
-                return Err(bad(format!(
-                    "{flag}: has no effect with execution `{}`; add --execution flight (or set [execution] kind = \"flight\")",
-                    x.kind
-                )));
-            }
-        }
+        let given = [
+            (Disturbance::WindMps, self.wind_mps),
+            (Disturbance::WindDirDeg, self.wind_dir_deg),
+            (Disturbance::GustMps, self.gust_mps),
+            (Disturbance::GustTauS, self.gust_tau_s),
+            (Disturbance::NoiseM, self.noise_m),
+        ];
         for (value, field) in [
             (self.fine_step_s, &mut x.fine_step_s),
             (self.wind_mps, &mut x.wind_mps),
@@ -100,6 +93,14 @@ impl ExecutionArgs {
             if let Some(v) = value {
                 *field = v;
             }
+        }
+        let given: Vec<Disturbance> = given.iter().filter(|(_, v)| v.is_some()).map(|(d, _)| *d).collect();
+        if let disturbances::Check::Error(u) = disturbances::check(x, &given) {
+            return Err(bad(format!(
+                "--{}: has no effect with execution `{}`; add --execution flight (or set [execution] kind = \"flight\")",
+                u.disturbance.key().replace('_', "-"),
+                u.kind
+            )));
         }
         Ok(())
     }

@@ -221,6 +221,29 @@ fn flight_options_without_flight_are_refused_and_warned() {
         "{}",
         stderr(&o)
     );
+    // Every kind but flight, not only ideal: under mavlink a flag is refused whatever its value
+    // (here the default), and a disturbance in the file is warned of, key and line named.
+    let o = umbra(&["run", &c5, "--execution", "mavlink", "--noise-m", "0", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--noise-m: has no effect with execution `mavlink`"), "{}", stderr(&o));
+    assert!(!out.exists());
+    let f = dir.path().join("gusty.toml");
+    let text = std::fs::read_to_string(&c5).unwrap() + "\n[execution]\nkind = \"mavlink\"\ngust_mps = 2.5\n";
+    std::fs::write(&f, &text).unwrap();
+    let o = umbra(&["check", f.to_str().unwrap()]);
+    ok(&o);
+    let line = text.lines().position(|l| l.starts_with("gust_mps")).unwrap() + 1;
+    assert!(
+        stderr(&o)
+            .contains(&format!("line {line}: key `execution.gust_mps`: 2.5 has no effect with kind = \"mavlink\"")),
+        "{}",
+        stderr(&o)
+    );
+    // Under flight the same file flies the gusts: no warning.
+    std::fs::write(&f, text.replace("kind = \"mavlink\"", "kind = \"flight\"")).unwrap();
+    let o = umbra(&["check", f.to_str().unwrap()]);
+    ok(&o);
+    assert!(!stderr(&o).contains("has no effect"), "{}", stderr(&o));
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! either way [`Scenario::validate`] decides whether it describes a problem Umbra can fly.
 //! Units are in the field names (`_m`, `_s`, `_mps`, `_rps`, `_db`, `_dbm`).
 
+pub mod disturbances;
 mod overrides;
 pub mod params;
 mod parse;
@@ -611,8 +612,8 @@ impl Scenario {
     /// Things that are valid but probably not meant: a heading beyond ±2π (degrees given
     /// where radians are expected), a value outside its plausible physical range
     /// ([`plausible::PLAUSIBLE`]: speeds, turn and climb rates, slot length, node speeds, wind
-    /// against airspeed) with the likely unit mistake, or `[execution]` disturbances that an
-    /// `ideal` execution ignores. Each names its key.
+    /// against airspeed) with the likely unit mistake, or `[execution]` disturbances that a kind
+    /// other than `flight` ignores ([`disturbances`]). Each names its key.
     pub fn warnings(&self) -> Vec<ScenarioError> {
         let mut out = plausible::warnings(self);
         for (i, u) in self.uavs.iter().enumerate() {
@@ -627,25 +628,8 @@ impl Scenario {
                 ));
             }
         }
-        let x = &self.execution;
-        if x.kind == ExecutionKind::Ideal {
-            let d = ExecutionParams::default();
-            for (key, value, default) in [
-                ("wind_mps", x.wind_mps, d.wind_mps),
-                ("wind_dir_deg", x.wind_dir_deg, d.wind_dir_deg),
-                ("gust_mps", x.gust_mps, d.gust_mps),
-                ("gust_tau_s", x.gust_tau_s, d.gust_tau_s),
-                ("noise_m", x.noise_m, d.noise_m),
-            ] {
-                if value != default {
-                    out.push(ScenarioError::new(
-                        format!("execution.{key}"),
-                        format!(
-                            "{value} has no effect with kind = \"ideal\" (set kind = \"flight\" to fly disturbances)"
-                        ),
-                    ));
-                }
-            }
+        if let disturbances::Check::Warning(unflown) = disturbances::check(&self.execution, &[]) {
+            out.extend(unflown.iter().map(disturbances::Unflown::to_warning));
         }
         if self.planner.acceptance.is_robust() && self.nodes.iter().any(|n| n.track.is_some()) {
             out.push(ScenarioError::new(
