@@ -140,7 +140,8 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     let scenario_path = cfg.dir.join("scenario.toml");
     std::fs::write(&scenario_path, s.to_toml_string()).map_err(|e| TeamError::file(&scenario_path, "write", e))?;
     let mission_wall_s = s.mission.total_steps() as f64 * s.mission.slot_s / cfg.time_scale;
-    let log_path = |i: usize| logs_dir.join(format!("{}.jsonl", crate::file_name(&s.uavs[i].name)));
+    let stems = umbra::format::names::uav_file_stems(s);
+    let log_path = |i: usize| logs_dir.join(format!("{}.jsonl", stems[i]));
 
     // Start every agent and give it its setup.
     let (tx, rx) = mpsc::channel::<(usize, Output)>();
@@ -382,4 +383,74 @@ pub fn resources_csv(s: &Scenario, r: &[Resources]) -> Vec<u8> {
 /// Reads a file given on the command line (a bad-input error names it).
 pub fn read(path: &Path) -> Result<String, TeamError> {
     std::fs::read_to_string(path).map_err(|e| TeamError::Input(format!("{}: cannot read: {e}", path.display())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each UAV logs to a file of its own, even where two names map to one file name: a
+    /// stand-in agent (a shell script) records the setup line the launcher gives it, then
+    /// refuses to start, which fails the launch naming its UAV.
+    #[test]
+    fn names_that_share_a_file_name_log_to_files_of_their_own() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = tempfile::tempdir().unwrap();
+        let record = dir.path().join("record");
+        std::fs::create_dir(&record).unwrap();
+        let exe = dir.path().join("agent.sh");
+        // Each stand-in records its arguments and setup line (whole, by a rename), waits (up to
+        // 10 s) until all three have, then exits 3: every record is complete before the
+        // launcher sees the first exit and stops the others.
+        let script = format!(
+            "#!/bin/sh\nd='{}'\nIFS= read -r setup\nprintf '%s %s\\n%s\\n' \"$1\" \"$2\" \"$setup\" > \"$d/$$.tmp\"\n\
+             mv \"$d/$$.tmp\" \"$d/$$.txt\"\ni=0\nwhile [ \"$(ls \"$d\" | grep -c txt)\" -lt 3 ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done\n\
+             echo stand-in >&2\nexit 3\n",
+            record.display()
+        );
+        std::fs::write(&exe, script).unwrap();
+        std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let mut scenario = Scenario::from_toml_str(umbra::scenarios::CASE5).unwrap();
+        scenario.uavs[0].name = "uav 1".into();
+        scenario.uavs[1].name = "uav_1".into();
+        let run = dir.path().join("run");
+        std::fs::create_dir(&run).unwrap();
+        let cfg = LaunchConfig {
+            scenario: scenario.clone(),
+            exe,
+            dir: run.clone(),
+            time_scale: 50.0,
+            faults: FaultConfig::default(),
+            ground_station: None,
+            threads: 1,
+            kill: None,
+            repeats: Some(2),
+            progress: false,
+            key: Key::random().unwrap(),
+            remove_if_orphaned: false,
+        };
+        match launch(&cfg, &AtomicBool::new(false)) {
+            Err(TeamError::AgentStart { uav, reason }) => {
+                assert!(scenario.uav_index(&uav).is_some(), "{uav}");
+                assert!(reason.contains("exited with status 3"), "{reason}");
+            }
+            other => panic!("expected the stand-in agent to fail the start, got {:?}", other.map(|l| l.exits)),
+        }
+        let records: Vec<String> =
+            std::fs::read_dir(&record).unwrap().map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap()).collect();
+        assert_eq!(records.len(), 3, "{records:?}");
+        // By hand: `uav 1` → `uav_1`; `uav_1` is then taken, so the second is `uav_1-2`.
+        let stems = ["uav_1", "uav_1-2", "uav3"];
+        let mut seen = Vec::new();
+        for r in &records {
+            let (args, line) = r.split_once('\n').unwrap();
+            assert_eq!(args, "agent --launched");
+            let setup: AgentSetup = serde_json::from_str(line.trim_end()).unwrap();
+            let i = scenario.uav_index(&setup.uav).unwrap();
+            assert_eq!(setup.log, run.join("agents").join(format!("{}.jsonl", stems[i])));
+            seen.push(i);
+        }
+        seen.sort();
+        assert_eq!(seen, [0, 1, 2]);
+    }
 }

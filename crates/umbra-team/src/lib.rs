@@ -33,8 +33,3 @@ pub mod vehicle;
 
 pub use error::TeamError;
 pub use vehicle::{MavlinkConfig, MavlinkVehicles, Pace, VehicleError};
-
-/// A UAV name as a file name: characters other than letters, digits, `-`, `_` and `.` become `_`.
-pub fn file_name(name: &str) -> String {
-    name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect()
-}

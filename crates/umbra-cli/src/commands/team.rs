@@ -130,7 +130,9 @@ pub fn agent(path: Option<&Path>, args: &AgentArgs) -> Result<()> {
     let text = umbra_team::launcher::read(team_path).map_err(team_error)?;
     let team = umbra_team::teamfile::TeamFile::parse(&text, &scenario)
         .map_err(|e| bad(format!("{}: {e}", team_path.display())))?;
-    let log = args.log.clone().unwrap_or_else(|| PathBuf::from(format!("agent-{}.jsonl", umbra_team::file_name(name))));
+    let log = args.log.clone().unwrap_or_else(|| {
+        PathBuf::from(format!("agent-{}.jsonl", umbra::format::names::uav_file_stems(&scenario)[uav]))
+    });
     let socket = umbra_team::agent::bind(&team, uav, name).map_err(team_error)?;
     let cfg = umbra_team::agent::AgentConfig {
         scenario,

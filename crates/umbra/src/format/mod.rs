@@ -10,6 +10,7 @@
 //! - [`shard`]: shard.json, which a sharded experiment writes, and merging shards' tables.
 //! - [`export`]: the mission files field tools read: QGroundControl plans, MAVLink waypoint
 //!   files, KML, GeoJSON.
+//! - [`names`]: the one rule by which a UAV's name becomes a file name.
 //!
 //! Table rows are also given as typed [`Cell`]s (e.g. [`experiment::run_cells`]), for callers
 //! that want the numbers rather than the text, such as the Python package.
@@ -18,6 +19,7 @@
 
 pub mod experiment;
 pub mod export;
+pub mod names;
 pub mod run;
 pub mod shard;
 

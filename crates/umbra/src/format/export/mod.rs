@@ -212,22 +212,9 @@ pub fn export(run: &GeoRun<'_>, formats: &[ExportFormat], style: &Style) -> Vec<
     out
 }
 
-/// A file name for each UAV: its name with characters other than letters, digits, `-`, `_`
-/// and `.` replaced by `_`, made unique with `-<index>` where two would clash.
+/// A file name for each UAV, all different ([`crate::format::names`]).
 pub fn file_stems(scenario: &Scenario) -> Vec<String> {
-    let mut out: Vec<String> = Vec::with_capacity(scenario.uavs.len());
-    for (i, u) in scenario.uavs.iter().enumerate() {
-        let mut stem: String =
-            u.name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
-        if stem.trim_matches('.').is_empty() {
-            stem = format!("uav{}", i + 1);
-        }
-        if out.contains(&stem) {
-            stem = format!("{stem}-{i}");
-        }
-        out.push(stem);
-    }
-    out
+    crate::format::names::uav_file_stems(scenario)
 }
 
 /// Shortest text that parses back to the same f64 (NaN never occurs: states are finite).
