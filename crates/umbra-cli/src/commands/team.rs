@@ -211,7 +211,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         None => Key::random().map_err(team_error)?,
     };
     let out = out_dir(&args.out, &format!("{}-team", scenario.name));
-    remove_stale_staging(&out);
+    crate::output::remove_stale_staging(&out);
     let staged = Staged::new(&out)?;
     static INTERRUPTED: AtomicBool = AtomicBool::new(false);
     let _ = ctrlc_handler(&INTERRUPTED);
@@ -277,34 +277,6 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     );
     let between = umbra::evaluate::continuous::evaluate_record(&scenario, &merged.record)?;
     crate::strict::check(args.strict, "umbra team", &scenario, &eval, Some(&between))
-}
-
-/// Removes the staging directories of earlier runs into `out` whose launcher was killed
-/// outright before its agents could remove them: those whose process is gone (Linux `/proc`),
-/// and only if they hold Umbra's output marker.
-fn remove_stale_staging(out: &Path) {
-    if !Path::new("/proc/self").exists() {
-        return;
-    }
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let Some(name) = out.file_name() else { return };
-    let prefix = format!(".{}.umbra-tmp-", name.to_string_lossy());
-    for entry in std::fs::read_dir(parent).into_iter().flatten().flatten() {
-        let file = entry.file_name();
-        let Some(pid) = file.to_string_lossy().strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else {
-            continue;
-        };
-        let dir = entry.path();
-        if pid != std::process::id()
-            && !Path::new(&format!("/proc/{pid}")).exists()
-            && dir.join(crate::output::MARKER).is_file()
-        {
-            let _ = std::fs::remove_dir_all(&dir);
-        }
-    }
 }
 
 /// Sets `flag` on Ctrl-C (once per process).
