@@ -69,3 +69,11 @@ pub fn metrics(dir: &Path) -> serde_json::Value {
 pub fn gone(pid: u32) -> bool {
     std::fs::read_to_string(format!("/proc/{pid}/stat")).map_or(true, |s| s.split(' ').nth(2) == Some("Z"))
 }
+
+/// Says on standard error that `test` was skipped, and why: one line `SKIPPED: <test>:
+/// <reason>`, which `.ci/run` counts. It goes straight to the process's standard error, past
+/// the test harness's capture, so that a passing run shows it too.
+pub fn skipped(test: &str, reason: &str) {
+    use std::io::Write as _;
+    let _ = std::io::stderr().lock().write_all(format!("\nSKIPPED: {test}: {reason}\n").as_bytes());
+}

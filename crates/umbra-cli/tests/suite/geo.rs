@@ -19,7 +19,9 @@ fn python_tool(python: &Path, script: &str, args: &[&Path]) -> Output {
 /// latitudes from −80° to 80°, with and without a geoid height, in both directions.
 #[test]
 fn conversions_agree_with_proj_to_a_millimetre_within_20_km() {
-    let Some(python) = python_env::python() else { return };
+    let Some(python) = python_env::python("geo::conversions_agree_with_proj_to_a_millimetre_within_20_km") else {
+        return;
+    };
     let mut csv = String::from("kind,lat0,lon0,alt0,geoid,e,n,u,lat,lon,alt\n");
     let offsets = [-20_000.0, -14_142.0, -5_000.0, 0.0, 777.7, 9_000.0, 14_142.0, 20_000.0];
     for (lat0, lon0, alt0, geoid) in [
@@ -110,7 +112,9 @@ fn exports_of_the_geo_example_pass_every_independent_reader() {
     let wpl = std::fs::read_to_string(export.join("wpl/uav1.waypoints")).unwrap();
     assert!(wpl.starts_with("QGC WPL 110\n0\t1\t0\t16\t"), "{wpl:.80}");
     assert_eq!(wpl.lines().count(), 1 + 2 + 4 * 15 + 1);
-    let Some(python) = python_env::python() else { return };
+    let Some(python) = python_env::python("geo::exports_of_the_geo_example_pass_every_independent_reader") else {
+        return;
+    };
     let o = python_tool(&python, "tools/geo/check_exports.py", &[&out, &export]);
     eprintln!("{}", text(&o));
     assert!(o.status.success(), "{}", text(&o));

@@ -14,8 +14,9 @@
 //! - `team`: `umbra team` and `umbra agent`, real agent processes on loopback; `team::security`
 //!   has the adversaries.
 //!
-//! The tests that need the pinned Python environment (tools/python) are skipped with a warning
-//! when it cannot be made, and fail instead with `UMBRA_REQUIRE_PYTHON=1` (CI).
+//! The tests that need the pinned Python environment (tools/python) print
+//! `SKIPPED: <test>: <reason>` on standard error when it cannot be made, and fail instead with
+//! `UMBRA_REQUIRE_PYTHON=1` (CI).
 
 #[path = "../../../../tools/python/python_env.rs"]
 mod python_env;

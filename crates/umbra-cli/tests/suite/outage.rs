@@ -7,7 +7,7 @@ use std::path::Path;
 
 #[test]
 fn one_link_outage_agrees_with_scipy_ncx2_to_1e_9() {
-    let Some(python) = python_env::python() else { return };
+    let Some(python) = python_env::python("outage::one_link_outage_agrees_with_scipy_ncx2_to_1e_9") else { return };
     let mut values = Vec::new();
     for k in [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 25.0, 40.0, 60.0, 100.0] {
         for q in [1e-3, 0.01, 0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9, 1.0, 1.1, 1.3, 1.7, 2.5, 4.0] {

@@ -47,7 +47,7 @@ fn run(what: &str, cmd: &mut Command, limit: Duration) -> String {
 
 #[test]
 fn python_package_tests() {
-    let Some(python) = python_env::python() else { return };
+    let Some(python) = python_env::python("python::python_package_tests") else { return };
     let root = repo();
     let tmp = tempfile::tempdir().unwrap();
     // A target directory of its own: the one this test runs from is locked by cargo.

@@ -3,16 +3,20 @@
 //! renders in headless Chromium with no console errors, every image decoded and a 3-D view
 //! that drew something.
 //!
-//! The browser tests need Debian's `chromium`. Without it they print a warning and pass, so
+//! The browser tests need Debian's `chromium`. Without it they print `SKIPPED: <test>: <reason>`
+//! on standard error and pass, so
 //! that `cargo test --release` works on a fresh machine, unless `UMBRA_REQUIRE_BROWSER=1` is
 //! set, as `.ci/run` does after installing chromium: then a missing browser fails them.
 //! `UMBRA_CHROMIUM` names another binary.
 
-use crate::common::{ok, repo_string as repo, umbra};
+use crate::common::{ok, repo_string as repo, skipped, umbra};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
+
+/// Why a browser test was skipped.
+const NO_CHROMIUM: &str = "headless Chromium not found (apt-get install -y chromium)";
 
 /// The figures of every run: (a)–(e) at slot instants, then SNR and separation between slots.
 const FIGURES: [&str; 7] =
@@ -516,7 +520,7 @@ fn report_renders_in_headless_chromium() {
             "UMBRA_REQUIRE_BROWSER=1 but headless Chromium was not found (looked for chromium, chromium-browser, \
              google-chrome on PATH and $UMBRA_CHROMIUM): apt-get install -y chromium"
         );
-        eprintln!("WARNING: headless Chromium not found; skipping the browser test (apt-get install -y chromium)");
+        skipped("report::report_renders_in_headless_chromium", NO_CHROMIUM);
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -541,7 +545,8 @@ fn report_renders_in_headless_chromium() {
 fn selftest_catches_a_broken_page() {
     // The check itself must fail on a broken page: a failing image and a script error.
     let Some(chromium) = find_chromium() else {
-        return; // covered by the message of report_renders_in_headless_chromium
+        skipped("report::selftest_catches_a_broken_page", NO_CHROMIUM);
+        return;
     };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");
@@ -562,7 +567,8 @@ fn selftest_catches_a_broken_page() {
 #[test]
 fn the_3d_view_draws_obstacles_and_moving_nodes_where_they_are_at_the_slider() {
     let Some(chromium) = find_chromium() else {
-        return; // covered by the message of report_renders_in_headless_chromium
+        skipped("report::the_3d_view_draws_obstacles_and_moving_nodes_where_they_are_at_the_slider", NO_CHROMIUM);
+        return;
     };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("mix");

@@ -210,7 +210,7 @@ fn killing_an_agent_leaves_the_survivors_safe() {
 /// rejected.
 #[test]
 fn pymavlink_sees_every_uav_and_the_merged_trajectory() {
-    let Some(python) = python_env::python() else { return };
+    let Some(python) = python_env::python("team::pymavlink_sees_every_uav_and_the_merged_trajectory") else { return };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("gcs");
     let (key_path, key) = key_file(dir.path());
