@@ -1,7 +1,8 @@
 //! `umbra team`: one agent process per UAV on loopback, faults on every link, the logs merged.
 //!
-//! The launcher writes the scenario as run into the run's directory and starts
-//! `umbra agent --launched` once per UAV, configuring each over its standard input
+//! The launcher writes the scenario as run into the run's directory and starts the agent
+//! program its caller names ([`AgentProgram`], `umbra agent --launched` for the command line)
+//! once per UAV, configuring each over its standard input
 //! ([`crate::setup`]): each agent binds a free loopback port itself and reports it, so no
 //! address is ever free between being chosen and being held. Once all have reported, the
 //! launcher writes the team file and gives every agent the team and a common start time. It
@@ -13,7 +14,7 @@
 use crate::error::TeamError;
 use crate::faults::FaultConfig;
 use crate::merge::AgentLog;
-use crate::setup::{AgentSetup, Assignment, Bound};
+use crate::setup::{AgentProgram, AgentSetup, Assignment, Bound};
 use crate::signing::Key;
 use crate::teamfile::TeamFile;
 use std::io::{BufRead, BufReader, Write as _};
@@ -33,8 +34,8 @@ const START_TIMEOUT: Duration = Duration::from_secs(30);
 pub struct LaunchConfig {
     /// The scenario as run.
     pub scenario: Scenario,
-    /// The `umbra` executable that runs `umbra agent`.
-    pub exe: PathBuf,
+    /// The program that runs one agent, configured over its standard input.
+    pub agent: AgentProgram,
     /// Where the team file, the scenario and the agents' logs go (`agents/NAME.jsonl`).
     pub dir: PathBuf,
     /// Mission seconds per wall-clock second.
@@ -147,13 +148,13 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     let (tx, rx) = mpsc::channel::<(usize, Output)>();
     let mut children = Children { procs: Vec::with_capacity(n), inputs: Vec::with_capacity(n) };
     for i in 0..n {
-        let mut child = Command::new(&cfg.exe)
-            .args(["agent", "--launched"])
+        let mut child = Command::new(&cfg.agent.program)
+            .args(&cfg.agent.args)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
-            .map_err(|e| TeamError::io(format!("cannot start {} agent", cfg.exe.display()), e))?;
+            .map_err(|e| TeamError::io(format!("cannot start {} agent", cfg.agent.program.display()), e))?;
         for (stream, is_err) in [
             (child.stdout.take().map(|o| Box::new(o) as Box<dyn std::io::Read + Send>), false),
             (child.stderr.take().map(|o| Box::new(o) as Box<dyn std::io::Read + Send>), true),
@@ -173,6 +174,7 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
             }
         }
         let setup = AgentSetup {
+            version: AgentSetup::VERSION,
             scenario: scenario_path.clone(),
             uav: name(i),
             time_scale: cfg.time_scale,
@@ -389,27 +391,20 @@ pub fn read(path: &Path) -> Result<String, TeamError> {
 mod tests {
     use super::*;
 
-    /// Each UAV logs to a file of its own, even where two names map to one file name: a
-    /// stand-in agent (a shell script) records the setup line the launcher gives it, then
-    /// refuses to start, which fails the launch naming its UAV.
+    /// The launcher starts exactly the program and arguments it is given, configures it with
+    /// one typed line on its standard input, and gives each UAV a log of its own, even where
+    /// two names map to one file name. Each stand-in agent (a shell script) records its
+    /// arguments and its setup line (whole, by a rename), waits (up to 10 s) until all three
+    /// have, then refuses to start, which fails the launch naming its UAV.
     #[test]
-    fn names_that_share_a_file_name_log_to_files_of_their_own() {
-        use std::os::unix::fs::PermissionsExt as _;
+    fn agents_are_the_callers_program_configured_by_a_typed_setup_and_log_apart() {
         let dir = tempfile::tempdir().unwrap();
         let record = dir.path().join("record");
         std::fs::create_dir(&record).unwrap();
-        let exe = dir.path().join("agent.sh");
-        // Each stand-in records its arguments and setup line (whole, by a rename), waits (up to
-        // 10 s) until all three have, then exits 3: every record is complete before the
-        // launcher sees the first exit and stops the others.
-        let script = format!(
-            "#!/bin/sh\nd='{}'\nIFS= read -r setup\nprintf '%s %s\\n%s\\n' \"$1\" \"$2\" \"$setup\" > \"$d/$$.tmp\"\n\
-             mv \"$d/$$.tmp\" \"$d/$$.txt\"\ni=0\nwhile [ \"$(ls \"$d\" | grep -c txt)\" -lt 3 ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done\n\
-             echo stand-in >&2\nexit 3\n",
-            record.display()
-        );
-        std::fs::write(&exe, script).unwrap();
-        std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let script = "d=$0\nIFS= read -r setup\nprintf '%s %s\\n%s\\n' \"$#\" \"$1\" \"$setup\" > \"$d/$$.tmp\"\n\
+                      mv \"$d/$$.tmp\" \"$d/$$.txt\"\ni=0\n\
+                      while [ \"$(ls \"$d\" | grep -c txt)\" -lt 3 ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done\n\
+                      echo stand-in >&2\nexit 3\n";
         let mut scenario = Scenario::from_toml_str(umbra::scenarios::CASE5).unwrap();
         scenario.uavs[0].name = "uav 1".into();
         scenario.uavs[1].name = "uav_1".into();
@@ -417,7 +412,10 @@ mod tests {
         std::fs::create_dir(&run).unwrap();
         let cfg = LaunchConfig {
             scenario: scenario.clone(),
-            exe,
+            agent: AgentProgram {
+                program: "/bin/sh".into(),
+                args: vec!["-c".into(), script.into(), record.clone().into(), "given-argument".into()],
+            },
             dir: run.clone(),
             time_scale: 50.0,
             faults: FaultConfig::default(),
@@ -444,8 +442,11 @@ mod tests {
         let mut seen = Vec::new();
         for r in &records {
             let (args, line) = r.split_once('\n').unwrap();
-            assert_eq!(args, "agent --launched");
+            assert_eq!(args, "1 given-argument");
             let setup: AgentSetup = serde_json::from_str(line.trim_end()).unwrap();
+            assert_eq!(setup.version, AgentSetup::VERSION);
+            assert_eq!(setup.scenario, run.join("scenario.toml"));
+            assert_eq!((setup.threads, setup.repeats, setup.time_scale, setup.staging), (1, Some(2), 50.0, None));
             let i = scenario.uav_index(&setup.uav).unwrap();
             assert_eq!(setup.log, run.join("agents").join(format!("{}.jsonl", stems[i])));
             seen.push(i);

@@ -1,8 +1,11 @@
 //! How the launcher configures its agents: over each agent's standard input, never on its
 //! command line (which every local user can read) or in a file.
 //!
-//! 1. The launcher starts `umbra agent --launched` and writes one JSON line to its standard
-//!    input: an [`AgentSetup`] (the scenario file, the UAV, the faults, the log, the key…).
+//! 1. The launcher starts the agent program its caller names ([`AgentProgram`]: for the
+//!    command line, `umbra agent --launched`) and writes one JSON line to its standard input:
+//!    an [`AgentSetup`] (the scenario file, the UAV, the faults, the log, the key…). That line,
+//!    not a command line, is the contract between the launcher and the agent: the launcher
+//!    knows no agent flag.
 //! 2. The agent binds a free loopback port itself and answers with one JSON line on its
 //!    standard output: [`Bound`]. It holds that socket until it exits, so no other process
 //!    can take its address at any moment.
@@ -27,10 +30,23 @@ use umbra::Scenario;
 /// Where launched agents listen: a free port on loopback.
 pub const BIND: &str = "127.0.0.1:0";
 
+/// The program that runs one agent, and its arguments: it reads an [`AgentSetup`] from its
+/// standard input and goes on as [`run_launched`] does. The caller that knows the program's
+/// syntax says how to start it (the command line: its own executable, `agent --launched`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AgentProgram {
+    /// The executable.
+    pub program: PathBuf,
+    /// Its arguments.
+    pub args: Vec<std::ffi::OsString>,
+}
+
 /// What the launcher tells an agent first.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AgentSetup {
+    /// The version of this setup's fields ([`AgentSetup::VERSION`]); an agent refuses any other.
+    pub version: u32,
     /// The scenario as run (a file the launcher wrote).
     pub scenario: PathBuf,
     /// The UAV this agent flies.
@@ -49,6 +65,11 @@ pub struct AgentSetup {
     pub key: Key,
     /// The launcher's staging directory, removed by the agent if the launcher dies.
     pub staging: Option<PathBuf>,
+}
+
+impl AgentSetup {
+    /// The version of the fields this build writes and reads.
+    pub const VERSION: u32 = 1;
 }
 
 /// The agent's answer: the address it holds.
@@ -97,6 +118,13 @@ fn remove_staging(dir: &Path) {
 /// `output`, reads its assignment, flies, and stops when `input` closes.
 pub fn run_launched(mut input: impl BufRead + Send + 'static, output: &mut impl Write) -> Result<(), TeamError> {
     let setup: AgentSetup = read_line(&mut input, "the agent's setup")?;
+    if setup.version != AgentSetup::VERSION {
+        return Err(TeamError::Handshake(format!(
+            "the agent's setup has version {}; this agent reads version {}",
+            setup.version,
+            AgentSetup::VERSION
+        )));
+    }
     let result = fly_launched(&setup, input, output);
     if let (Err(TeamError::Orphaned), Some(dir)) = (&result, &setup.staging) {
         remove_staging(dir);
@@ -150,4 +178,44 @@ fn fly_launched(
         not_before: signing::timestamp_of_unix_ms(assignment.not_before_unix_ms),
     };
     agent::run(&cfg, &socket, &stop)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An agent reads only the setup version it was built for: another version is refused
+    /// before it binds or flies, naming both versions, and a setup without one is refused too.
+    #[test]
+    fn an_agent_refuses_a_setup_of_another_version() {
+        let dir = tempfile::tempdir().unwrap();
+        let setup = AgentSetup {
+            version: AgentSetup::VERSION + 1,
+            scenario: dir.path().join("scenario.toml"),
+            uav: "uav1".into(),
+            time_scale: 1.0,
+            faults: FaultConfig::default(),
+            log: dir.path().join("uav1.jsonl"),
+            threads: 1,
+            repeats: None,
+            key: Key::random().unwrap(),
+            staging: None,
+        };
+        let text = line(&setup).unwrap();
+        let mut out = Vec::new();
+        match run_launched(std::io::Cursor::new(text.clone().into_bytes()), &mut out) {
+            Err(TeamError::Handshake(m)) => {
+                assert_eq!(m, "the agent's setup has version 2; this agent reads version 1");
+            }
+            other => panic!("expected a refused version, got {other:?}"),
+        }
+        assert!(out.is_empty(), "it answered before refusing");
+        assert!(!setup.log.exists());
+        let unversioned = text.replacen("\"version\":2,", "", 1);
+        assert_ne!(unversioned, text);
+        match run_launched(std::io::Cursor::new(unversioned.into_bytes()), &mut out) {
+            Err(TeamError::Handshake(m)) => assert!(m.contains("version"), "{m}"),
+            other => panic!("expected a refused setup, got {other:?}"),
+        }
+    }
 }

@@ -217,7 +217,11 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     let _ = ctrlc_handler(&INTERRUPTED);
     let cfg = umbra_team::launcher::LaunchConfig {
         scenario: scenario.clone(),
-        exe: std::env::current_exe()?,
+        // `umbra agent --launched` reads its whole configuration from standard input.
+        agent: umbra_team::setup::AgentProgram {
+            program: std::env::current_exe()?,
+            args: vec!["agent".into(), "--launched".into()],
+        },
         dir: staged.path(""),
         time_scale,
         faults,

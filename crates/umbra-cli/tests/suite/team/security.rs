@@ -208,7 +208,7 @@ fn an_agent_that_cannot_start_stops_the_team_naming_its_uav() {
     std::fs::create_dir(&run_dir).unwrap();
     let cfg = umbra_team::launcher::LaunchConfig {
         scenario,
-        exe: wrapper,
+        agent: umbra_team::setup::AgentProgram { program: wrapper, args: vec!["agent".into(), "--launched".into()] },
         dir: run_dir,
         time_scale: 50.0,
         faults: Default::default(),
