@@ -22,41 +22,8 @@
 //!   condition for the outage criterion (O7). Jensen's inequality gives a necessary one for the
 //!   bound: e^(sC)·Λ(s) ≥ e^(s(C − Σ w_i)), so a bound below 1 needs Σ_i w_i > C.
 
+use num_complex::Complex64;
 use rand::Rng;
-
-/// A complex number, for the inversion integral.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct C64 {
-    re: f64,
-    im: f64,
-}
-
-impl C64 {
-    const fn new(re: f64, im: f64) -> Self {
-        Self { re, im }
-    }
-    fn add(self, o: C64) -> C64 {
-        C64::new(self.re + o.re, self.im + o.im)
-    }
-    fn sub(self, o: C64) -> C64 {
-        C64::new(self.re - o.re, self.im - o.im)
-    }
-    fn div(self, o: C64) -> C64 {
-        let d = o.re * o.re + o.im * o.im;
-        C64::new((self.re * o.re + self.im * o.im) / d, (self.im * o.re - self.re * o.im) / d)
-    }
-    fn scale(self, k: f64) -> C64 {
-        C64::new(self.re * k, self.im * k)
-    }
-    fn ln(self) -> C64 {
-        C64::new(self.re.hypot(self.im).ln(), self.im.atan2(self.re))
-    }
-    fn exp(self) -> C64 {
-        let (s, c) = self.im.sin_cos();
-        let m = self.re.exp();
-        C64::new(m * c, m * s)
-    }
-}
 
 /// The normalised weights u_i = w_i/C of the links that contribute (w_i > 0).
 fn normalised(terms: &[f64], threshold: f64) -> Vec<f64> {
@@ -74,13 +41,13 @@ fn log_laplace(u: &[f64], k: f64, s: f64) -> f64 {
 }
 
 /// log Λ(s) for complex s.
-fn log_laplace_c(u: &[f64], k: f64, s: C64) -> C64 {
-    let mut acc = C64::new(0.0, 0.0);
+fn log_laplace_c(u: &[f64], k: f64, s: Complex64) -> Complex64 {
+    let mut acc = Complex64::new(0.0, 0.0);
     for &w in u {
         // z = w·s/(K+1); each factor is exp(−ln(1 + z) − K·z/(1 + z)).
-        let z = s.scale(w / (k + 1.0));
-        let one_z = C64::new(1.0 + z.re, z.im);
-        acc = acc.sub(one_z.ln()).sub(z.scale(k).div(one_z));
+        let z = s * (w / (k + 1.0));
+        let one_z = Complex64::new(1.0 + z.re, z.im);
+        acc = acc - one_z.ln() - (z * k) / one_z;
     }
     acc
 }
@@ -145,8 +112,8 @@ pub fn outage_probability(terms: &[f64], k: f64, threshold: f64) -> f64 {
     let n_alike = u.iter().sum::<f64>().powi(2) / u.iter().map(|x| x * x).sum::<f64>();
     let mu = saddlepoint(&u, k).max(1.0).max(n_alike * k / 16.0);
     let f = |theta: f64| -> f64 {
-        let s = C64::new(mu * (1.0 - theta * theta), 2.0 * mu * theta);
-        let e = s.add(log_laplace_c(&u, k, s)).sub(C64::new(1.0, theta).ln());
+        let s = Complex64::new(mu * (1.0 - theta * theta), 2.0 * mu * theta);
+        let e = s + log_laplace_c(&u, k, s) - Complex64::new(1.0, theta).ln();
         e.exp().re
     };
     let scale = f(0.0).abs().max(f64::MIN_POSITIVE);
