@@ -4,6 +4,7 @@
 //! With `feature = "serde"` every summary type is `Serialize`, in the form compare.json holds.
 
 use super::RunResult;
+use crate::evaluate::continuous::TrackSource;
 use crate::evaluate::series::Series;
 use crate::plan::PlanStatus;
 use crate::scenario::Scenario;
@@ -94,8 +95,10 @@ impl PlanMs {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ContinuousSummary {
-    /// `flight` (the flown track) or `segments` ((13)'s segments), for the first run.
-    pub source: String,
+    /// Where the first run's fine instants came from: the flown track or (13)'s segments;
+    /// `None` without runs. compare.json writes its word (`flight`, `segments`, or `""`).
+    #[cfg_attr(feature = "serde", serde(serialize_with = "source_word"))]
+    pub source: Option<TrackSource>,
     /// The fine step, s.
     pub step_s: f64,
     /// The continuous eavesdropping ratio across runs.
@@ -176,7 +179,7 @@ impl PlannerSummary {
                 .reduce(f64::max),
             plan_ms: PlanMs::of(&ms),
             continuous: ContinuousSummary {
-                source: rs.first().map_or("", |r| r.continuous.source.word()).to_string(),
+                source: rs.first().map(|r| r.continuous.source),
                 step_s: rs.first().map_or(f64::NAN, |r| r.continuous.step_s),
                 eavesdropping_time_ratio: stat(&|r| r.continuous.eavesdropping_time_ratio),
                 min_snr_margin_db: rs.iter().map(|r| r.continuous.min_snr_margin_db).fold(f64::INFINITY, f64::min),
@@ -348,6 +351,12 @@ pub fn pooled_disguise(scenario: &Scenario, runs: &[&RunResult]) -> Vec<f64> {
     }
     all.sort_by(f64::total_cmp);
     all
+}
+
+/// [`ContinuousSummary::source`] as compare.json writes it: the word, or `""` without runs.
+#[cfg(feature = "serde")]
+fn source_word<S: serde::Serializer>(source: &Option<TrackSource>, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(source.map_or("", TrackSource::word))
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! compare.md and sweep.md: the Markdown tables `umbra compare` and `umbra sweep` print and
 //! write.
 
+use crate::evaluate::continuous::TrackSource;
 use crate::experiment::{Comparison, PairedDifference, PlannerSummary, Summary, SweepPoint, run_seed};
 use crate::scenario::Scenario;
 use std::fmt::Write as _;
@@ -37,8 +38,8 @@ pub fn summary_table(summaries: &[PlannerSummary]) -> String {
 
 /// The between-slot table: continuous E, the slot D beside it, separation and tracking error.
 pub fn continuous_table(scenario: &Scenario, summaries: &[PlannerSummary]) -> String {
-    let source = summaries.first().map_or("", |s| s.continuous.source.as_str());
-    let what = if source == "flight" { "the flown track" } else { "(13)'s straight segments" };
+    let source = summaries.first().and_then(|s| s.continuous.source);
+    let what = if source == Some(TrackSource::Flight) { "the flown track" } else { "(13)'s straight segments" };
     let mut t = format!(
         "Between slots ({what}, every {} s; d_safe = {} m): continuous E is the share of fine instants at which every node has F_j ≥ C; tracking error is the distance from the planned (13) position at the same instant (mean of each run's maximum ± 95% CI, and the worst).\n\n| planner | continuous E (mean ± 95% CI) | worst continuous E | D (mean ± 95% CI) | min SNR margin | min separation | max tracking error | bound violations |\n|---|---|---|---|---|---|---|---|\n",
         summaries.first().map_or(f64::NAN, |s| s.continuous.step_s),
