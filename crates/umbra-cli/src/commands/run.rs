@@ -2,6 +2,7 @@
 
 use super::{ScenarioArgs, out_dir, planner_kind, with_threads};
 use crate::output::Staged;
+use crate::progress::Progress;
 use anyhow::Result;
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -150,16 +151,21 @@ fn fly(
     mavlink: Option<&umbra_team::MavlinkConfig>,
 ) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
     let mut planner = plan::build(scenario).map_err(|e| crate::input::bad(e.to_string()))?;
+    let mut progress = Progress::counting(format!("run {}", scenario.name), scenario.mission.intervals, "intervals");
     let record = match mavlink {
-        None => mission::fly(scenario, planner.as_mut())?,
+        None => {
+            let mut execution = umbra::execution::build(scenario).map_err(mission::MissionError::from)?;
+            mission::fly_with(scenario, planner.as_mut(), execution.as_mut(), &mut progress)?
+        }
         Some(config) => {
             let mut vehicles = umbra_team::MavlinkVehicles::connect(scenario, config).map_err(|e| match e {
                 umbra_team::VehicleError::Config(m) => crate::input::bad(m),
                 other => anyhow::Error::new(other),
             })?;
-            mission::fly_with(scenario, planner.as_mut(), &mut vehicles, &mut ())?
+            mission::fly_with(scenario, planner.as_mut(), &mut vehicles, &mut progress)?
         }
     };
+    progress.finish();
     let eval = umbra::evaluate(scenario, &record.trajectory)?;
     Ok((record, eval))
 }
