@@ -136,11 +136,12 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
         let manifest = ShardManifest::new("compare", &scenario.name, &names, args.runs, shard);
         staged.write("shard.json", manifest.to_json()?)?;
     }
+    let mut page = None;
     if args.report {
         let figures = report::stats::compare_figures(&scenario, &c.summaries, &c.results)?;
         let extra = report::example_track(&scenario, &c.results)?;
         let title = format!("Umbra compare: {}", scenario.name);
-        report::write_stats_page(&staged, &title, &md, &figures, Some(&scenario), &extra)?;
+        page = Some(report::write_stats_page(&staged, &title, &md, &figures, Some(&scenario), &extra)?);
     }
     let out = staged.commit()?;
     outln!("{}", summary_table(&c.summaries));
@@ -150,11 +151,8 @@ pub fn compare(path: &Path, args: &CompareArgs) -> Result<()> {
         "wrote {}/{{compare.csv, continuous.csv, timing.csv, compare.json, compare.md, scenario.toml}}",
         out.display()
     );
-    if args.report {
-        outln!(
-            "wrote {}/report.html and figures/{{compare_metrics, plan_times, disguise_cdf, example_tracks}}.{{svg, png}}",
-            out.display()
-        );
+    if let Some(page) = page {
+        outln!("wrote {}/{page}", out.display());
     }
     Ok(())
 }
@@ -239,10 +237,11 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
         manifest.files = values.iter().map(|v| format!("points/{}.toml", point_file(v))).collect();
         staged.write("shard.json", manifest.to_json()?)?;
     }
+    let mut page = None;
     if args.compare.report {
         let figures = report::stats::sweep_figures(&sweep.param, &base.name, &points)?;
         let title = format!("Umbra sweep: {} on {}", args.param, base.name);
-        report::write_stats_page(&staged, &title, &md, &figures, Some(&base), &[])?;
+        page = Some(report::write_stats_page(&staged, &title, &md, &figures, Some(&base), &[])?);
     }
     let out = staged.commit()?;
     outln!("{}", sweep_table(&args.param, &points));
@@ -250,8 +249,8 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
         "wrote {}/{{sweep.csv, continuous.csv, timing.csv, sweep.json, sweep.md, scenario.toml, points/}}",
         out.display()
     );
-    if args.compare.report {
-        outln!("wrote {}/report.html and figures/sweep.{{svg, png}}", out.display());
+    if let Some(page) = page {
+        outln!("wrote {}/{page}", out.display());
     }
     Ok(())
 }

@@ -122,14 +122,10 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     }
     md += files::DIFFERENCES;
     staged.write("reproduce.md", &md)?;
-    report::write_stats_page(&staged, "Umbra beside Huang, Savkin & Ni (2021)", &md, &all_figures, None, &[])?;
+    let page =
+        report::write_stats_page(&staged, "Umbra beside Huang, Savkin & Ni (2021)", &md, &all_figures, None, &[])?;
     let out = staged.commit()?;
     outln!("{md}");
-    outln!(
-        "wrote {}/reproduce.md, report.html, {} and figures/{{{}}}.{{svg, png}}",
-        out.display(),
-        csv_names.join(", "),
-        all_figures.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(", ")
-    );
+    outln!("wrote {}/reproduce.md, {}, {page}", out.display(), csv_names.join(", "));
     Ok(())
 }

@@ -193,7 +193,7 @@ pub fn compare_figures(
                 let n = &s.planner;
                 let mut v: Vec<f64> = by(n).iter().flat_map(|r| r.plan_ms()).collect();
                 v.sort_by(f64::total_cmp);
-                (format!("{n} (median {:.2} ms)", s.plan_ms.median), planner_color(n), v)
+                (format!("{n} (median {} ms)", three_digits(s.plan_ms.median)), planner_color(n), v)
             })
             .collect(),
     };
@@ -674,4 +674,30 @@ pub fn fig12_figures(fig: &Fig12, runs: usize) -> Result<Vec<Rendered>> {
             &Panels { panels: panels("E", "eavesdropping ratio E", &|s| s.eavesdropping_ratio.mean_ci()), height: 540 },
         )?,
     ])
+}
+
+/// `x` to three significant digits in fixed notation (0.00421, 4.21, 421): a plan time of a few
+/// microseconds must not read "0.00 ms".
+fn three_digits(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (2 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
+    format!("{x:.decimals$}")
+}
+
+#[cfg(test)]
+mod three_digit_tests {
+    use super::three_digits;
+
+    #[test]
+    fn small_plan_times_keep_their_digits() {
+        assert_eq!(three_digits(0.004213), "0.00421");
+        assert_eq!(three_digits(0.05), "0.0500");
+        assert_eq!(three_digits(4.2137), "4.21");
+        assert_eq!(three_digits(42.137), "42.1");
+        assert_eq!(three_digits(421.37), "421");
+        assert_eq!(three_digits(12345.6), "12346");
+        assert_eq!(three_digits(0.0), "0");
+    }
 }

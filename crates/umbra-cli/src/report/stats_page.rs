@@ -14,7 +14,7 @@ use umbra::experiment::RunResult;
 
 /// Writes `figures/*` (with `extra`, e.g. [`example_track`]) and a `report.html` that shows
 /// `markdown` (the command's own .md report), the figures and, when given, the scenario's
-/// parameters.
+/// parameters. Returns what it wrote as the terminal lists it ([`written_files`]).
 pub fn write_stats_page(
     staged: &Staged,
     title: &str,
@@ -22,7 +22,7 @@ pub fn write_stats_page(
     figures: &[Rendered],
     scenario: Option<&Scenario>,
     extra: &[Rendered],
-) -> Result<()> {
+) -> Result<String> {
     write_figures(staged, figures)?;
     write_figures(staged, extra)?;
     let mut page = Page::new(title);
@@ -43,7 +43,18 @@ pub fn write_stats_page(
     }
     page.h2("Regenerate");
     page.raw(&format!("<pre>{}</pre>", esc(&command_line())));
-    staged.write("report.html", page.finish())
+    staged.write("report.html", page.finish())?;
+    Ok(written_files(figures.iter().chain(extra)))
+}
+
+/// `report.html and figures/{a, b}.{svg, png}`: the page and the figures it shows, by name.
+pub fn written_files<'a>(figures: impl IntoIterator<Item = &'a Rendered>) -> String {
+    let names: Vec<&str> = figures.into_iter().map(|f| f.name.as_str()).collect();
+    if names.is_empty() {
+        "report.html".to_string()
+    } else {
+        format!("report.html and figures/{{{}}}.{{svg, png}}", names.join(", "))
+    }
 }
 
 /// The tracks of the first run of each planner (at most the first one shown), as one figure:

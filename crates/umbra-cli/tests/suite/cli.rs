@@ -555,6 +555,9 @@ mod experiments {
         assert!(md.contains("Differences from the paper's setting"));
         let o = umbra(&["reproduce", "fig3", "--runs", "3", "--out", out.to_str().unwrap()]);
         assert!(o.status.success(), "{}", stderr(&o));
+        // Fig. 3 draws no figure: the terminal does not list an empty `figures/{}`.
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(stdout.contains("reproduce.md, fig3.csv, report.html\n") && !stdout.contains("figures/{}"), "{stdout}");
         let csv = std::fs::read_to_string(out.join("fig3.csv")).unwrap();
         assert!(csv.starts_with("pattern,mean_disguise,ci95,runs,paper\nstraight line,"), "{csv}");
         assert!(!out.join("table4.csv").exists(), "the directory holds one run's files: table4.csv went with its run");

@@ -152,8 +152,16 @@ fn compare_and_sweep_reports_draw_their_plots() {
     let scenario = repo("scenarios/paper/case2.toml");
     let mut args = vec!["compare", &scenario, "--report", "--out", c.to_str().unwrap()];
     args.extend(common);
-    ok(&umbra(&args));
+    let o = umbra(&args);
+    ok(&o);
     check_figures(&c, &["compare_metrics", "plan_times", "disguise_cdf", "example_tracks"]);
+    // The terminal lists the figures written, by name.
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout
+            .contains("report.html and figures/{compare_metrics, plan_times, disguise_cdf, example_tracks}.{svg, png}"),
+        "{stdout}"
+    );
     let html = std::fs::read_to_string(c.join("report.html")).unwrap();
     check_self_contained(&html);
     assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 4);
@@ -164,8 +172,11 @@ fn compare_and_sweep_reports_draw_their_plots() {
     let mut args = vec!["sweep", &scenario, "--param", "eavesdropping.threshold_db", "--values", "2,3", "--report"];
     args.extend(["--out", s.to_str().unwrap()]);
     args.extend(common);
-    ok(&umbra(&args));
+    let o = umbra(&args);
+    ok(&o);
     check_figures(&s, &["sweep", "sweep_health"]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("report.html and figures/{sweep, sweep_health}.{svg, png}"), "{stdout}");
     check_self_contained(&std::fs::read_to_string(s.join("report.html")).unwrap());
 }
 
