@@ -141,6 +141,9 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if !matches!(cli.command, Command::Team { .. } | Command::Agent { .. }) {
+        output::clean_up_on_interrupt();
+    }
     let result = match cli.command {
         Command::Run { scenario, run } => commands::run::run(Some(&scenario), &run),
         Command::Demo { run } => commands::run::run(None, &run),

@@ -11,6 +11,7 @@
 use anyhow::Result;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use umbra_stage::{Marker, Stage, StageError};
 
 /// Writes to stdout; a closed pipe ends the process quietly with exit 0 (everything the
@@ -58,12 +59,44 @@ pub fn remove_stale_staging(target: &Path) {
 /// ([`umbra_stage::Stage`]).
 pub struct Staged(Stage);
 
+/// What the staging directories of this process would remove if dropped uncommitted
+/// ([`Stage::cleanup_paths`]); an interrupt removes them. A committed stage's staging directory
+/// is gone (it became the target) and its created parent holds the target, so its entry is
+/// removed on commit.
+static UNCOMMITTED: Mutex<Vec<(PathBuf, Vec<PathBuf>)>> = Mutex::new(Vec::new());
+
+/// Exit status of a command interrupted by SIGINT (Ctrl-C): 128 + 2, as shells report it.
+pub const INTERRUPTED_EXIT: i32 = 130;
+
+/// On SIGINT (Ctrl-C), removes this process's uncommitted staging directories (and the parent
+/// directories they created) and exits with [`INTERRUPTED_EXIT`], so an interrupted command
+/// leaves nothing behind. Commands that handle interrupts themselves (`team`, `agent`) do not
+/// install it.
+pub fn clean_up_on_interrupt() {
+    // Only one handler per process; a second install fails, and then the first stays.
+    let _ = ctrlc::set_handler(|| {
+        if let Ok(stages) = UNCOMMITTED.lock() {
+            for (_, paths) in stages.iter() {
+                for p in paths {
+                    std::fs::remove_dir_all(p).ok();
+                }
+            }
+        }
+        eprintln!("interrupted: removed the unfinished output");
+        std::process::exit(INTERRUPTED_EXIT);
+    });
+}
+
 impl Staged {
     /// Starts staging files for `target`. An existing `target` must be a directory that is
     /// empty or that Umbra wrote; otherwise this is a bad-input error, before any work is done.
     pub fn new(target: &Path) -> Result<Self> {
         let marker = umbra::format::output_marker();
-        Stage::new(target, Marker { name: MARKER, contents: &marker }).map(Staged).map_err(stage_error)
+        let stage = Stage::new(target, Marker { name: MARKER, contents: &marker }).map_err(stage_error)?;
+        if let Ok(mut stages) = UNCOMMITTED.lock() {
+            stages.push((stage.path(""), stage.cleanup_paths()));
+        }
+        Ok(Staged(stage))
     }
 
     /// The path at which to write `name` before the commit.
@@ -78,6 +111,12 @@ impl Staged {
 
     /// Makes the staging directory the target, replacing an earlier output directory whole.
     pub fn commit(self) -> Result<PathBuf> {
+        let staging = self.0.path("");
+        // Unregistered first: once the staging directory has become the target, an interrupt
+        // must not remove what it moved into place.
+        if let Ok(mut stages) = UNCOMMITTED.lock() {
+            stages.retain(|(s, _)| *s != staging);
+        }
         self.0.commit().map_err(stage_error)
     }
 }

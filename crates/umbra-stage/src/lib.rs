@@ -213,6 +213,13 @@ impl Stage {
         &self.target
     }
 
+    /// What dropping the stage uncommitted removes: the staging directory, then the topmost
+    /// parent directory the stage created, if any. For a signal handler that must clean up
+    /// without the stage itself.
+    pub fn cleanup_paths(&self) -> Vec<PathBuf> {
+        std::iter::once(self.staging.clone()).chain(self.created.clone()).collect()
+    }
+
     /// The path at which to write `name` before the commit (`""`: the staging directory).
     pub fn path(&self, name: &str) -> PathBuf {
         self.staging.join(name)

@@ -9,6 +9,7 @@
 //! - `scripts`: `--strict` (exit 4 after the outputs), `evaluate --tolerance-m` on a run rounded
 //!   to centimetres, `--out` below a regular file (exit 2), trajectories beyond the limits.
 //! - `implausible`: unit mistakes warned with file, key and line; wind at airspeed refused.
+//! - `interrupt`: Ctrl-C (SIGINT) during a run removes its staging directory and exits 130.
 
 use crate::common::{case, repo, stderr, umbra};
 use std::path::Path;
@@ -966,4 +967,60 @@ fn keys_prints_the_readme_table_and_flags_show_declared_defaults() {
     let help = String::from_utf8(umbra(&["run", "--help"]).stdout).unwrap();
     assert!(help.contains("(overrides `[planner] budget_nodes`) [default 2000000]"), "{help}");
     assert!(help.contains("(overrides `[execution] gust_tau_s`) [default 5.0]"), "{help}");
+}
+
+mod interrupt {
+    use super::*;
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+
+    /// The entries of `dir` whose names mark a staging directory.
+    fn staging(dir: &Path) -> Vec<String> {
+        std::fs::read_dir(dir)
+            .map(|d| d.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect::<Vec<_>>())
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|n| n.contains(".umbra-tmp-"))
+            .collect()
+    }
+
+    #[test]
+    fn ctrl_c_during_a_run_leaves_nothing_behind() {
+        let dir = tempfile::tempdir().unwrap();
+        // `o` does not exist yet: the run creates it, and the interrupt must remove it too.
+        let parent = dir.path().join("o");
+        let out = parent.join("x");
+        // complete's exhaustive search over 40 intervals: many seconds, all of it after
+        // the staging directory exists.
+        let mut child = Command::new(env!("CARGO_BIN_EXE_umbra"))
+            .args(["run", &repo("scenarios/paper/case5.toml").to_string_lossy(), "--planner", "complete"])
+            .args(["--set", "mission.intervals=40", "--out", out.to_str().unwrap()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t0 = Instant::now();
+        while staging(&parent).is_empty() && t0.elapsed() < Duration::from_secs(30) {
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        let name = staging(&parent);
+        assert_eq!(name.len(), 1, "the run staged its output: {name:?}");
+        assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+        let t0 = Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            if t0.elapsed() > Duration::from_secs(30) {
+                child.kill().ok();
+                panic!("the run did not stop on SIGINT");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+        assert_eq!(status.code(), Some(130), "{err}");
+        assert!(err.contains("interrupted: removed the unfinished output"), "{err}");
+        assert!(!out.exists() && !parent.exists(), "nothing stays: {:?}", staging(dir.path()));
+    }
 }
