@@ -11,7 +11,7 @@
 //! - `implausible`: unit mistakes warned with file, key and line; wind at airspeed refused.
 //! - `interrupt`: Ctrl-C (SIGINT) during a run removes its staging directory and exits 130.
 
-use crate::common::{case, repo, stderr, umbra};
+use crate::common::{case, repo, stderr, umbra, verify_run};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -250,13 +250,7 @@ mod runs {
         for n in [1, 5] {
             let out = dir.path().join(format!("case{n}"));
             run_case(n, "1", "2", &out);
-            let v = Command::new("python3")
-                .arg(repo("tools/verify_run.py"))
-                .arg(repo(&format!("scenarios/paper/case{n}.toml")))
-                .arg(&out)
-                .output()
-                .expect("python3 is installed (see README)");
-            assert!(v.status.success(), "case {n}: {}{}", String::from_utf8_lossy(&v.stdout), stderr(&v));
+            verify_run(&format!("case {n}: "), &repo(&format!("scenarios/paper/case{n}.toml")), &out);
         }
     }
 

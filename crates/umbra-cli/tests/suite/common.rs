@@ -55,6 +55,18 @@ pub fn ok(o: &Output) {
     assert!(o.status.success(), "exit {:?}: {}", o.status.code(), text(o));
 }
 
+/// `python3 tools/verify_run.py SCENARIO OUT`: the independent recomputation of a run's
+/// figures, asserted to agree (its report in the failure message, prefixed by `what`).
+pub fn verify_run(what: &str, scenario: &Path, out: &Path) {
+    let v = Command::new("python3")
+        .arg(repo("tools/verify_run.py"))
+        .arg(scenario)
+        .arg(out)
+        .output()
+        .expect("python3 is installed (see README)");
+    assert!(v.status.success(), "{what}{}", text(&v));
+}
+
 /// A JSON file.
 pub fn json(path: PathBuf) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()

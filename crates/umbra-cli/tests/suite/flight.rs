@@ -1,9 +1,9 @@
 //! End-to-end tests of `--execution flight`: track.csv, metrics.json `continuous`,
 //! determinism, compare's continuous.csv, and bad input.
 
-use crate::common::{repo, stderr, umbra};
+use crate::common::{repo, stderr, umbra, verify_run};
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// The documented flight example (docs/flight.md), on a shorter mission (3 intervals, R = 1000).
 fn done_when(out: &Path, threads: &str) -> Output {
@@ -92,13 +92,7 @@ fn done_when_command_writes_a_track_within_the_bounds_of_model_1() {
     assert_eq!(traj.lines().count(), 1 + 3 * 46);
     assert!(m["dynamics"]["violations"].as_u64().unwrap() > 0);
     // The independent recomputation agrees with metrics.json on the slot figures.
-    let v = Command::new("python3")
-        .arg(repo("tools/verify_run.py"))
-        .arg(out.join("scenario.toml"))
-        .arg(&out)
-        .output()
-        .expect("python3 is installed (see README)");
-    assert!(v.status.success(), "{}{}", String::from_utf8_lossy(&v.stdout), stderr(&v));
+    verify_run("", &out.join("scenario.toml"), &out);
 }
 
 /// Same seed: the same bytes of track.csv (and every output but timing.json), whatever the

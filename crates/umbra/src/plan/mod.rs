@@ -127,6 +127,23 @@ impl<'a> IntervalProblem<'a> {
         }
     }
 
+    /// `Ok` when candidates made `of` (fingerprint, first step) are this problem's, else
+    /// [`PlanError::CandidatesMismatch`]: the check of the planners that grow candidates and
+    /// choose among them in two calls.
+    pub fn expect_candidates(&self, planner: &str, of: (Fingerprint, usize)) -> Result<(), PlanError> {
+        if of == (self.fingerprint, self.first_step) {
+            Ok(())
+        } else {
+            Err(PlanError::CandidatesMismatch {
+                planner: planner.to_string(),
+                candidates: of.0,
+                candidates_step: of.1,
+                problem: self.fingerprint,
+                problem_step: self.first_step,
+            })
+        }
+    }
+
     /// The largest threshold a planner must meet at any step after this interval (the one a
     /// plan's end state must be ready for): C + `[planner] margin_db`, dB.
     pub fn max_future_threshold_db(&self) -> f64 {

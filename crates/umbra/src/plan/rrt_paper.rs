@@ -193,15 +193,7 @@ impl RrtPaper {
         streams: &Streams,
     ) -> Result<IntervalPlan, PlanError> {
         problem.expect_scenario(self.name(), self.model.fingerprint)?;
-        if sets.of != (problem.fingerprint(), problem.first_step) {
-            return Err(PlanError::CandidatesMismatch {
-                planner: self.name().to_string(),
-                candidates: sets.of.0,
-                candidates_step: sets.of.1,
-                problem: problem.fingerprint(),
-                problem_step: problem.first_step,
-            });
-        }
+        problem.expect_candidates(self.name(), sets.of)?;
         let sets = &sets.sets;
         let k = problem.interval;
         let thresholds = problem.thresholds_db();
