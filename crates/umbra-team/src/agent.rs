@@ -281,7 +281,7 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
         "{}",
         json!({"kind": "agent", "uav": s.uavs[me].name, "index": me, "pid": std::process::id(),
                "start_unix_ms": cfg.start_unix_ms, "time_scale": cfg.time_scale, "slot_wall_ms": slot_wall_ms,
-               "robust": s.planner.acceptance.is_robust(), "planner": s.planner.kind.name(), "signed": true})
+               "robust": s.planner.rrt.acceptance.is_robust(), "planner": s.planner.kind.name(), "signed": true})
     )
     .map_err(log_error)?;
 

@@ -86,7 +86,7 @@ fn stand_in(n: u8, answer_targets: bool) -> (String, Arc<Mutex<Vec<SET_POSITION_
 fn scenario(intervals: usize) -> Scenario {
     let mut s = Scenario::from_toml_str(GEO_CASE5).unwrap();
     s.mission.intervals = intervals;
-    s.planner.samples = 500;
+    s.planner.tree.samples = 500;
     s.execution.kind = umbra::scenario::ExecutionKind::Mavlink;
     s.execution.fine_step_s = 0.25;
     s

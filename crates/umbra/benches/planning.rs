@@ -101,7 +101,7 @@ mod interval {
     #[divan::bench(args = CASES, sample_count = 3, sample_size = 1)]
     fn complete(b: Bencher, n: usize) {
         let mut s = case(n);
-        s.planner.budget_nodes = 100_000;
+        s.planner.search.budget_nodes = 100_000;
         b.bench(|| first_interval(&s, PlannerKind::Complete).unwrap().claim.objective);
     }
 }

@@ -46,7 +46,7 @@
 //!
 //! let mut scenario = Scenario::from_toml_str(umbra::scenarios::CASE1).unwrap();
 //! scenario.mission.intervals = 2; // keep the example quick
-//! scenario.planner.samples = 500;
+//! scenario.planner.tree.samples = 500;
 //! let mut planner = plan::build(&scenario).unwrap();
 //! let record = mission::fly(&scenario, planner.as_mut()).unwrap();
 //! let eval = evaluate(&scenario, &record.trajectory).unwrap();

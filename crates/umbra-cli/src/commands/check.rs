@@ -67,9 +67,9 @@ pub fn check(path: &Path) -> Result<()> {
     outln!(
         "  planner    {} (R = {}, β = {}, γ = {}; margins {} dB, {} m)",
         s.planner.kind,
-        s.planner.samples,
-        s.planner.paths,
-        s.planner.combinations,
+        s.planner.tree.samples,
+        s.planner.tree.paths,
+        s.planner.tree.combinations,
         s.planner.margin_db,
         s.planner.margin_m
     );

@@ -152,10 +152,10 @@ impl ScenarioArgs {
             s.mission.seed = seed;
         }
         if let Some(n) = self.budget_nodes {
-            s.planner.budget_nodes = n;
+            s.planner.search.budget_nodes = n;
         }
         if let Some(b) = self.budget_s {
-            s.planner.budget_s = Some(b);
+            s.planner.search.budget_s = Some(b);
         }
         if let Some(m) = self.margin_db {
             s.planner.margin_db = m;
@@ -164,7 +164,7 @@ impl ScenarioArgs {
             s.planner.margin_m = m;
         }
         if let Some(d) = self.deviation_m {
-            s.planner.deviation_m = d;
+            s.planner.rrt.deviation_m = d;
         }
         self.execution.apply(&mut s)?;
         s.validate().map_err(|e| bad(format!("after overrides: {e}")))?;

@@ -59,8 +59,10 @@ impl NetArgs {
             return Err(bad("--execution mavlink: agents fly their own vehicle in-process (ideal or flight)"));
         }
         match self.acceptance.as_deref().map(str::trim) {
-            None | Some("robust") => s.planner.acceptance = Acceptance::robust_if(s.planner.kind == PlannerKind::Rrt),
-            Some("plain") => s.planner.acceptance = Acceptance::Plain,
+            None | Some("robust") => {
+                s.planner.rrt.acceptance = Acceptance::robust_if(s.planner.kind == PlannerKind::Rrt)
+            }
+            Some("plain") => s.planner.rrt.acceptance = Acceptance::Plain,
             Some(other) => return Err(bad(format!("--acceptance: `{other}`: expected robust or plain"))),
         }
         // A planner that refuses the scenario refuses it here, before any agent starts.
@@ -239,7 +241,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         faults.loss,
         faults.delay_ms,
         faults.jitter_ms,
-        scenario.planner.acceptance.name()
+        scenario.planner.rrt.acceptance.name()
     );
     let launched = umbra_team::launcher::launch(&cfg, &INTERRUPTED).map_err(team_error)?;
     let start = scenario.start_states();
@@ -250,7 +252,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     let merged = umbra_team::merge::merge(&scenario, &launched.logs, &turns).map_err(team_error)?;
     let extra = serde_json::json!({
         "time_scale": time_scale, "loss": faults.loss, "delay_ms": faults.delay_ms, "jitter_ms": faults.jitter_ms,
-        "fault_seed": faults.seed, "acceptance": scenario.planner.acceptance.name(),
+        "fault_seed": faults.seed, "acceptance": scenario.planner.rrt.acceptance.name(),
         "signing_key": if args.key.is_some() { "from --key" } else { "random, this mission only" },
         "threads_per_agent": threads, "repeats": args.net.repeats.unwrap_or(scenario.mission.slots), "wall_s": launched.wall_s,
         "exits": launched.exits.iter().zip(&scenario.uavs).map(|(e, u)| serde_json::json!({"uav": u.name, "code": e})).collect::<Vec<_>>(),

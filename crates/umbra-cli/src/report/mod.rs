@@ -403,9 +403,9 @@ pub(crate) fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
             format!(
                 "{}; R = {}, β = {}, γ = {}; margins {} dB, {} m",
                 s.planner.kind,
-                s.planner.samples,
-                s.planner.paths,
-                s.planner.combinations,
+                s.planner.tree.samples,
+                s.planner.tree.paths,
+                s.planner.tree.combinations,
                 s.planner.margin_db,
                 s.planner.margin_m
             ),

@@ -177,7 +177,7 @@ fn measure(settings: &BenchSettings) -> Result<BenchReport, ExperimentError> {
     for n in 1..=6 {
         let mut s = case(n);
         s.mission.intervals = intervals;
-        s.planner.budget_nodes = budget;
+        s.planner.search.budget_nodes = budget;
         for &kind in PlannerKind::ALL {
             let factory = PlannerFactory::from(kind);
             let mut ms = Vec::new();

@@ -271,7 +271,7 @@ mod tests {
     fn flown(text: &str, kind: PlannerKind, intervals: usize) -> (Scenario, Trajectory) {
         let mut s = Scenario::from_toml_str(text).unwrap();
         s.mission.intervals = intervals;
-        s.planner.samples = 300;
+        s.planner.tree.samples = 300;
         let mut p = plan::build_as(kind, &s).unwrap();
         let record = mission::fly(&s, p.as_mut()).unwrap();
         (s, record.trajectory)

@@ -41,8 +41,8 @@ pub fn samples_key(kind: PlannerKind) -> &'static str {
 /// The planner's samples per tree in `s`.
 fn samples_of(s: &Scenario, kind: PlannerKind) -> usize {
     match kind {
-        PlannerKind::Rrt => s.planner.rrt_samples,
-        _ => s.planner.samples,
+        PlannerKind::Rrt => s.planner.rrt.samples,
+        _ => s.planner.tree.samples,
     }
 }
 
@@ -62,8 +62,8 @@ pub fn frontier(
         .map(|&r| {
             let mut s = scenario.clone();
             match kind {
-                PlannerKind::Rrt => s.planner.rrt_samples = r,
-                _ => s.planner.samples = r,
+                PlannerKind::Rrt => s.planner.rrt.samples = r,
+                _ => s.planner.tree.samples = r,
             }
             let results = compare(&s, &[kind.into()], runs, observer)?;
             Ok(FrontierPoint {
@@ -90,12 +90,12 @@ mod tests {
     #[test]
     fn a_point_is_compare_at_that_r() {
         let s = small();
-        let points = frontier(&s, PlannerKind::RrtPaper, &[100, s.planner.samples], 2, &()).unwrap();
+        let points = frontier(&s, PlannerKind::RrtPaper, &[100, s.planner.tree.samples], 2, &()).unwrap();
         assert_eq!(points.len(), 2);
         assert_eq!((points[0].samples, points[0].scenario_default), (100, false));
         assert!(points[1].scenario_default);
         let mut at = s.clone();
-        at.planner.samples = 100;
+        at.planner.tree.samples = 100;
         let runs = compare(&at, &[PlannerKind::RrtPaper.into()], 2, &()).unwrap();
         let d: Vec<f64> = runs.iter().map(|r| r.evaluation.mean_disguise).collect();
         assert_eq!(points[0].summary.mean_disguise, summarize(&d));

@@ -103,7 +103,7 @@ impl Rrt {
         scenario.validate()?;
         let mut model = Model::planning(scenario);
         // Paths: every flown position within ρ of its plan, so two UAVs keep 2ρ more.
-        let rho = scenario.planner.deviation_m;
+        let rho = scenario.planner.rrt.deviation_m;
         model.deviation_m = rho;
         model.d_safe_m += 2.0 * rho;
         // Obstacles on every segment; the outage criterion by its Chernoff bound.
@@ -117,19 +117,19 @@ impl Rrt {
             model,
             // Moving nodes: no local improvement (`polish`), so Algorithm 1's R.
             samples: if scenario.nodes.iter().any(|n| n.track.is_some()) {
-                scenario.planner.samples.max(scenario.planner.rrt_samples)
+                scenario.planner.tree.samples.max(scenario.planner.rrt.samples)
             } else {
-                scenario.planner.rrt_samples
+                scenario.planner.rrt.samples
             },
-            escalation_samples: scenario.planner.samples,
-            paths: scenario.planner.paths,
-            combinations: scenario.planner.combinations,
-            search_nodes: scenario.planner.search_nodes,
-            polish: scenario.planner.polish,
+            escalation_samples: scenario.planner.tree.samples,
+            paths: scenario.planner.tree.paths,
+            combinations: scenario.planner.tree.combinations,
+            search_nodes: scenario.planner.rrt.search_nodes,
+            polish: scenario.planner.rrt.polish,
             certified_turns: None,
             formation: None,
             transit: None,
-            robust: scenario.planner.acceptance.is_robust(),
+            robust: scenario.planner.rrt.acceptance.is_robust(),
             fallback_turns: None,
         })
     }

@@ -74,9 +74,9 @@ impl RrtPaper {
         scenario.validate()?;
         Ok(Self {
             model: Model::planning(scenario),
-            samples: scenario.planner.samples,
-            paths: scenario.planner.paths,
-            combinations: scenario.planner.combinations,
+            samples: scenario.planner.tree.samples,
+            paths: scenario.planner.tree.paths,
+            combinations: scenario.planner.tree.combinations,
         })
     }
 

@@ -5,13 +5,17 @@
 //! Units are in the field names (`_m`, `_s`, `_mps`, `_rps`, `_db`, `_dbm`).
 
 pub mod disturbances;
+mod execution;
 mod overrides;
 pub mod params;
 mod parse;
 mod parse_world;
+mod planner;
 pub mod plausible;
 mod world;
 
+pub use execution::{ExecutionKind, ExecutionParams};
+pub use planner::{Acceptance, PlannerKind, PlannerParams, RrtSettings, SearchSettings, TreeSettings, WarmStart};
 pub use world::{Criterion, NodeTracks};
 
 use crate::model::Model;
@@ -139,302 +143,6 @@ pub struct Disguise {
 pub struct Safety {
     /// d_safe in metres. Paper: 20 m.
     pub d_safe_m: f64,
-}
-
-macro_rules! define_planner_kind {
-    ($($variant:ident, $name:literal, $ty:path, $summary:literal;)*) => {
-        /// The planners Umbra ships (the list is in `planners.rs`; `plan::build` makes
-        /// one).
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-        #[non_exhaustive]
-        pub enum PlannerKind {
-            $(
-                #[doc = concat!("`", $name, "`: ", $summary, " (`", stringify!($ty), "`).")]
-                $variant,
-            )*
-        }
-
-        impl PlannerKind {
-            /// Every kind, in the order they are documented.
-            pub const ALL: &'static [PlannerKind] = &[$(PlannerKind::$variant),*];
-
-            /// Every kind's name, in the same order.
-            pub const NAMES: &'static [&'static str] = &[$($name),*];
-
-            /// The name used in files and on the command line.
-            pub fn name(self) -> &'static str {
-                match self {
-                    $(PlannerKind::$variant => $name,)*
-                }
-            }
-
-            /// A one-line description, for help texts.
-            pub fn summary(self) -> &'static str {
-                match self {
-                    $(PlannerKind::$variant => $summary,)*
-                }
-            }
-        }
-    };
-}
-
-with_planners!(define_planner_kind);
-
-impl PlannerKind {
-    /// Parses a name as written in files and on the command line.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.iter().copied().find(|k| k.name() == name)
-    }
-
-    /// The valid names, comma-separated, for error messages.
-    pub fn names() -> String {
-        Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
-    }
-}
-
-impl fmt::Display for PlannerKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// Planner settings. Algorithm 1's R, β and γ; other planners read what applies to them.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlannerParams {
-    /// Which planner flies the mission.
-    pub kind: PlannerKind,
-    /// R, random samples per tree of Algorithm 1 (`rrt-paper`, and `complete`'s warm start).
-    /// Paper: 5000.
-    pub samples: usize,
-    /// `rrt`'s samples per tree (optional key `rrt_samples`, default
-    /// [`PlannerParams::DEFAULT_RRT_SAMPLES`]): its local improvement ([`PlannerParams::polish`])
-    /// makes small trees enough (docs/planners.md).
-    pub rrt_samples: usize,
-    /// β, candidate paths kept per UAV. Paper: 20.
-    pub paths: usize,
-    /// γ, random combinations tested per interval. Paper: 100.
-    pub combinations: usize,
-    /// `complete`: stop an interval's search after this many search nodes (optional key
-    /// `budget_nodes`, default 2·10⁶, a few seconds). Deterministic.
-    pub budget_nodes: u64,
-    /// `complete`: stop an interval's search after this many seconds of wall time
-    /// (optional key `budget_s`, default none). Makes results depend on machine speed.
-    pub budget_s: Option<f64>,
-    /// `complete`: whether its search starts from a heuristic planner's plan as the incumbent
-    /// (optional key `warm_start`, default true: [`WarmStart::Heuristic`]).
-    pub warm_start: WarmStart,
-    /// `rrt`: candidates its exact combination search may try per interval (optional key
-    /// `search_nodes`, default 20 000). Deterministic.
-    pub search_nodes: u64,
-    /// `rrt`: passes of local improvement over the chosen combination (optional key `polish`,
-    /// default [`PlannerParams::DEFAULT_POLISH`]; 0 turns it off). Deterministic.
-    pub polish: u32,
-    /// Planners require F_j ≥ C + `margin_db` at slots (optional key `margin_db`, dB,
-    /// default 0). The evaluator still judges against C.
-    pub margin_db: f64,
-    /// Planners require δ_ih ≥ d_safe + `margin_m` (optional key `margin_m`, m, default 0), and
-    /// those that check obstacles (`rrt`, `complete`) keep `margin_m` from them.
-    pub margin_m: f64,
-    /// `rrt`: ρ, how far a flown position may be from its planned one (optional key
-    /// `deviation_m`, m, default 0): plans keep (10)–(12) for every position within ρ of the
-    /// planned ones, and certificates for every start within ρ of the planned end
-    /// (docs/planners.md).
-    pub deviation_m: f64,
-    /// `node_tracks`: whether planners know moving nodes' tracks in advance (`known`, the
-    /// default) or predict them (`unknown`).
-    pub node_tracks: NodeTracks,
-    /// `rrt`, `complete-certified`: H, the most intervals over which a terminal certificate
-    /// holds moving nodes (optional key `certify_intervals`, default
-    /// [`PlannerParams::DEFAULT_CERTIFY_INTERVALS`]). A plan is certified for the longest horizon
-    /// h ≤ H it can be, so a team that certified h intervals ahead can loiter safely for h
-    /// intervals whatever it finds later (docs/planners.md). Without moving nodes loiter
-    /// circles hear the nodes for ever, and H does not matter.
-    pub certify_intervals: usize,
-    /// `rrt`: which combinations it accepts (optional key `robust`, default false: plain):
-    /// robust acceptance takes a combination only if (10)–(12) hold whichever UAVs fly it
-    /// while the others loiter their last certified circles, as agents that may miss a plan
-    /// need (docs/team.md).
-    pub acceptance: Acceptance,
-}
-
-/// Which combinations `rrt` accepts (`planner.robust`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum Acceptance {
-    /// (10)–(12) hold when every UAV flies the plan (the paper's rule; `robust = false`).
-    #[default]
-    Plain,
-    /// (10)–(12) hold whichever UAVs fly it, the others loitering (`robust = true`).
-    Robust,
-}
-
-impl Acceptance {
-    /// The word used in outputs: `plain` or `robust`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Acceptance::Plain => "plain",
-            Acceptance::Robust => "robust",
-        }
-    }
-
-    /// `Robust` when `robust`, else `Plain`.
-    pub fn robust_if(robust: bool) -> Self {
-        if robust { Acceptance::Robust } else { Acceptance::Plain }
-    }
-
-    /// Whether this is robust acceptance.
-    pub fn is_robust(self) -> bool {
-        self == Acceptance::Robust
-    }
-}
-
-/// Where the exhaustive search of `complete` and `complete-certified` starts
-/// (`planner.warm_start`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum WarmStart {
-    /// The search starts from the heuristic planner's plan when it meets the constraints:
-    /// rrt-paper's for `complete`, rrt's for `complete-certified` (`warm_start = true`).
-    #[default]
-    Heuristic,
-    /// The search starts with no incumbent but its own (`warm_start = false`).
-    Cold,
-}
-
-impl WarmStart {
-    /// `Heuristic` when `warm`, else `Cold`.
-    pub fn heuristic_if(warm: bool) -> Self {
-        if warm { WarmStart::Heuristic } else { WarmStart::Cold }
-    }
-
-    /// Whether the search starts from the heuristic planner's plan.
-    pub fn is_heuristic(self) -> bool {
-        self == WarmStart::Heuristic
-    }
-}
-
-impl PlannerParams {
-    /// Default of `budget_nodes` ([`params::BUDGET_NODES`]).
-    pub const DEFAULT_BUDGET_NODES: u64 = params::BUDGET_NODES.default_count();
-    /// Default of `search_nodes` ([`params::SEARCH_NODES`]).
-    pub const DEFAULT_SEARCH_NODES: u64 = params::SEARCH_NODES.default_count();
-    /// Default of `rrt_samples` ([`params::RRT_SAMPLES`]).
-    pub const DEFAULT_RRT_SAMPLES: usize = params::RRT_SAMPLES.default_count() as usize;
-    /// Default of `polish` ([`params::POLISH`]).
-    pub const DEFAULT_POLISH: u32 = params::POLISH.default_count() as u32;
-    /// Default of `certify_intervals` ([`params::CERTIFY_INTERVALS`]).
-    pub const DEFAULT_CERTIFY_INTERVALS: usize = params::CERTIFY_INTERVALS.default_count() as usize;
-}
-
-/// How a mission flies its plans (module `execution`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-#[non_exhaustive]
-pub enum ExecutionKind {
-    /// Every plan is flown exactly as (13) predicts (the default).
-    #[default]
-    Ideal,
-    /// The continuous model (1), integrated at a fine step, tracked by a controller, with
-    /// wind, gusts and measurement noise (`execution::Flight`).
-    Flight,
-    /// External vehicles flown over MAVLink: position targets out, their state read back
-    /// (the `umbra-team` crate; the library itself does no I/O and cannot build it).
-    Mavlink,
-}
-
-impl ExecutionKind {
-    /// Every kind, in the order they are documented.
-    pub const ALL: &'static [ExecutionKind] = &[ExecutionKind::Ideal, ExecutionKind::Flight, ExecutionKind::Mavlink];
-
-    /// Every kind's name, in the same order.
-    pub const NAMES: &'static [&'static str] = &["ideal", "flight", "mavlink"];
-
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ExecutionKind::Ideal => "ideal",
-            ExecutionKind::Flight => "flight",
-            ExecutionKind::Mavlink => "mavlink",
-        }
-    }
-
-    /// Whether the flown states come from continuous flight (model (1) or a real vehicle)
-    /// rather than from (13): their steps are then not moves of (13), as expected.
-    pub fn flies_continuously(self) -> bool {
-        matches!(self, ExecutionKind::Flight | ExecutionKind::Mavlink)
-    }
-
-    /// Parses a name as written in files and on the command line.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.iter().copied().find(|k| k.name() == name)
-    }
-
-    /// The valid names, comma-separated, for error messages.
-    pub fn names() -> String {
-        Self::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
-    }
-}
-
-impl fmt::Display for ExecutionKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// The optional `[execution]` table: how plans are flown, and the disturbances of `flight`.
-/// Every key is optional; the defaults are the `DEFAULT_*` constants (no wind, no noise).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ExecutionParams {
-    /// `kind`: `ideal` (default), `flight`, or `mavlink` (external vehicles; `fine_step_s` is
-    /// then the period of position targets and state reads).
-    pub kind: ExecutionKind,
-    /// `fine_step_s`: the integration and control step of `flight`, and the sampling step of
-    /// the between-slot check, s (default 0.05). The step used is τ/⌈τ/fine_step_s⌉, so slot
-    /// instants are sample instants.
-    pub fine_step_s: f64,
-    /// `wind_mps`: the mean horizontal wind speed, m/s (default 0).
-    pub wind_mps: f64,
-    /// `wind_dir_deg`: the direction the mean wind blows *towards*, in degrees anticlockwise
-    /// from the x-axis, like headings (default 0: towards +x).
-    pub wind_dir_deg: f64,
-    /// `gust_mps`: the standard deviation of each horizontal gust component (first-order
-    /// Gauss–Markov), m/s (default 0: no gusts).
-    pub gust_mps: f64,
-    /// `gust_tau_s`: the correlation time of the gusts, s (default 5).
-    pub gust_tau_s: f64,
-    /// `noise_m`: the standard deviation of the controller's position measurement noise per
-    /// axis, m (default 0).
-    pub noise_m: f64,
-}
-
-impl ExecutionParams {
-    /// Default of `fine_step_s` ([`params::FINE_STEP_S`]).
-    pub const DEFAULT_FINE_STEP_S: f64 = params::FINE_STEP_S.default_real();
-    /// Default of `gust_tau_s` ([`params::GUST_TAU_S`]).
-    pub const DEFAULT_GUST_TAU_S: f64 = params::GUST_TAU_S.default_real();
-
-    /// The fine samples per slot of τ seconds: ⌈τ/fine_step_s⌉ (at least 1).
-    pub fn samples_per_slot(&self, slot_s: f64) -> usize {
-        let n = (slot_s / self.fine_step_s * (1.0 - 1e-12)).ceil();
-        if n.is_finite() && n >= 1.0 { n.min(limits::MAX_TRACK_SAMPLES as f64) as usize } else { 1 }
-    }
-
-    /// The mean wind as a vector [east, north] = [x, y], m/s.
-    pub fn wind_vector_mps(&self) -> [f64; 2] {
-        let (s, c) = self.wind_dir_deg.to_radians().sin_cos();
-        [self.wind_mps * c, self.wind_mps * s]
-    }
-}
-
-impl Default for ExecutionParams {
-    fn default() -> Self {
-        Self {
-            kind: ExecutionKind::Ideal,
-            fine_step_s: Self::DEFAULT_FINE_STEP_S,
-            wind_mps: params::WIND_MPS.default_real(),
-            wind_dir_deg: params::WIND_DIR_DEG.default_real(),
-            gust_mps: params::GUST_MPS.default_real(),
-            gust_tau_s: Self::DEFAULT_GUST_TAU_S,
-            noise_m: params::NOISE_M.default_real(),
-        }
-    }
 }
 
 /// One UAV: its start state and its limits (heterogeneous, as in the paper).
@@ -631,7 +339,7 @@ impl Scenario {
         if let disturbances::Check::Warning(unflown) = disturbances::check(&self.execution, &[]) {
             out.extend(unflown.iter().map(disturbances::Unflown::to_warning));
         }
-        if self.planner.acceptance.is_robust() && self.nodes.iter().any(|n| n.track.is_some()) {
+        if self.planner.rrt.acceptance.is_robust() && self.nodes.iter().any(|n| n.track.is_some()) {
             out.push(ScenarioError::new(
                 "planner.robust",
                 "with moving nodes, a UAV that misses plans loiters while the nodes move on: (10)-(12) hold \
@@ -708,21 +416,7 @@ impl Scenario {
         at_most("safety.d_safe_m", self.safety.d_safe_m, limits::MAX_EXTENT_M)?;
 
         // The declared ranges of every [planner] key (params.rs).
-        let p = &self.planner;
-        params::SAMPLES.check_count(p.samples as u64)?;
-        params::RRT_SAMPLES.check_count(p.rrt_samples as u64)?;
-        params::CERTIFY_INTERVALS.check_count(p.certify_intervals as u64)?;
-        params::PATHS.check_count(p.paths as u64)?;
-        params::COMBINATIONS.check_count(p.combinations as u64)?;
-        params::MARGIN_DB.check_real(p.margin_db)?;
-        params::MARGIN_M.check_real(p.margin_m)?;
-        params::DEVIATION_M.check_real(p.deviation_m)?;
-        params::POLISH.check_count(u64::from(p.polish))?;
-        params::SEARCH_NODES.check_count(p.search_nodes)?;
-        params::BUDGET_NODES.check_count(p.budget_nodes)?;
-        if let Some(b) = p.budget_s {
-            params::BUDGET_S.check_real(b)?;
-        }
+        self.planner.check()?;
 
         if let Some(o) = &self.origin {
             o.check().map_err(|(k, m)| ScenarioError::new(format!("origin.{k}"), m))?;

@@ -108,7 +108,7 @@ mod tests {
         let t = s
             .with_overrides([("planner.samples", "1000"), ("uav[1].speed_mps", "20"), ("execution.wind_mps", "3")])
             .unwrap();
-        assert_eq!(t.planner.samples, 1000);
+        assert_eq!(t.planner.tree.samples, 1000);
         assert_eq!(t.uavs[1].speed_mps, 20.0);
         assert_eq!(t.execution.wind_mps, 3.0);
         let e = s.with_overrides([("uav[7].speed_mps", "20")]).unwrap_err();

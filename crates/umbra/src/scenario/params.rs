@@ -521,6 +521,7 @@ pub fn markdown_table() -> String {
 mod tests {
     use super::*;
     use crate::Scenario;
+    use crate::scenario::{PlannerParams, RrtSettings, SearchSettings, TreeSettings};
 
     fn case5() -> Scenario {
         Scenario::from_toml_str(crate::scenarios::CASE5).unwrap()
@@ -588,18 +589,26 @@ mod tests {
         let s = Scenario::from_toml_str(text).unwrap();
         assert!(!text.contains("budget_nodes") && !text.contains("[execution]"));
         let p = &s.planner;
-        assert_eq!(p.budget_nodes, BUDGET_NODES.default_count());
-        assert_eq!(p.budget_s, None);
-        assert_eq!(p.warm_start.is_heuristic(), WARM_START.default_flag());
-        assert_eq!(p.search_nodes, SEARCH_NODES.default_count());
-        assert_eq!(p.rrt_samples as u64, RRT_SAMPLES.default_count());
-        assert_eq!(p.polish as u64, POLISH.default_count());
+        assert_eq!(p.search.budget_nodes, BUDGET_NODES.default_count());
+        assert_eq!(p.search.budget_s, None);
+        assert_eq!(p.search.warm_start.is_heuristic(), WARM_START.default_flag());
+        assert_eq!(p.rrt.search_nodes, SEARCH_NODES.default_count());
+        assert_eq!(p.rrt.samples as u64, RRT_SAMPLES.default_count());
+        assert_eq!(p.rrt.polish as u64, POLISH.default_count());
         assert_eq!(p.margin_db, MARGIN_DB.default_real());
         assert_eq!(p.margin_m, MARGIN_M.default_real());
-        assert_eq!(p.deviation_m, DEVIATION_M.default_real());
+        assert_eq!(p.rrt.deviation_m, DEVIATION_M.default_real());
         assert_eq!(p.node_tracks.name(), NODE_TRACKS.default_word());
-        assert_eq!(p.acceptance.is_robust(), ROBUST.default_flag());
+        assert_eq!(p.rrt.acceptance.is_robust(), ROBUST.default_flag());
         assert_eq!(p.certify_intervals as u64, CERTIFY_INTERVALS.default_count());
+        // The groups' own defaults are the same declarations.
+        assert_eq!(p.rrt, RrtSettings::default());
+        assert_eq!(p.search, SearchSettings::default());
+        let defaults = PlannerParams::with_defaults(p.kind);
+        assert_eq!(PlannerParams { tree: p.tree, ..defaults.clone() }, *p);
+        assert_eq!(defaults.tree.samples as u64, SAMPLES.default_count());
+        assert_eq!(defaults.tree.paths as u64, PATHS.default_count());
+        assert_eq!(defaults.tree.combinations as u64, COMBINATIONS.default_count());
         let x = &s.execution;
         assert_eq!(x.kind.name(), EXECUTION_KIND.default_word());
         assert_eq!(x.fine_step_s, FINE_STEP_S.default_real());
@@ -618,6 +627,18 @@ mod tests {
             let by_name = UNIT_SUFFIXES.iter().find(|(suffix, _)| p.key.ends_with(suffix)).map(|&(_, unit)| unit);
             assert_eq!(by_name.unwrap_or(""), p.unit, "{}", p.key);
         }
+    }
+
+    /// Every `[planner]` key but `kind` belongs to exactly one settings group.
+    #[test]
+    fn every_planner_key_has_one_group() {
+        let groups: Vec<&Param> =
+            [TreeSettings::KEYS, RrtSettings::KEYS, SearchSettings::KEYS, PlannerParams::SHARED_KEYS].concat();
+        for p in PARAMS.iter().filter(|p| p.key.starts_with("planner.") && p.key != KIND.key) {
+            let n = groups.iter().filter(|q| q.key == p.key).count();
+            assert_eq!(n, 1, "{} is in {n} settings groups", p.key);
+        }
+        assert!(groups.iter().all(|q| param(q.key) == Some(*q)));
     }
 
     #[test]

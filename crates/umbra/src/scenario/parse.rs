@@ -3,7 +3,8 @@
 use super::parse_world::{RawObstacle, RawWaypoint, node_track, obstacle_of, point_of, raw_node, raw_obstacle};
 use super::{
     Acceptance, Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams,
-    Node, NodeTracks, PlannerKind, PlannerParams, Safety, Scenario, ScenarioError, ThresholdChange, Uav, WarmStart,
+    Node, NodeTracks, PlannerKind, PlannerParams, RrtSettings, Safety, Scenario, ScenarioError, SearchSettings,
+    ThresholdChange, TreeSettings, Uav, WarmStart, params,
 };
 use crate::model::dynamics::UavState;
 use crate::model::track::Track;
@@ -188,35 +189,35 @@ fn is_zero(x: &f64) -> bool {
 }
 
 fn default_search_nodes() -> u64 {
-    PlannerParams::DEFAULT_SEARCH_NODES
+    RrtSettings::DEFAULT_SEARCH_NODES
 }
 
 fn default_rrt_samples() -> usize {
-    PlannerParams::DEFAULT_RRT_SAMPLES
+    RrtSettings::DEFAULT_SAMPLES
 }
 
 fn is_default_rrt_samples(r: &usize) -> bool {
-    *r == PlannerParams::DEFAULT_RRT_SAMPLES
+    *r == RrtSettings::DEFAULT_SAMPLES
 }
 
 fn default_polish() -> u32 {
-    PlannerParams::DEFAULT_POLISH
+    RrtSettings::DEFAULT_POLISH
 }
 
 fn is_default_polish(p: &u32) -> bool {
-    *p == PlannerParams::DEFAULT_POLISH
+    *p == RrtSettings::DEFAULT_POLISH
 }
 
 fn default_certify_intervals() -> usize {
-    PlannerParams::DEFAULT_CERTIFY_INTERVALS
+    params::CERTIFY_INTERVALS.default_count() as usize
 }
 
 fn is_default_certify_intervals(h: &usize) -> bool {
-    *h == PlannerParams::DEFAULT_CERTIFY_INTERVALS
+    *h == (params::CERTIFY_INTERVALS.default_count() as usize)
 }
 
 fn default_budget_nodes() -> u64 {
-    PlannerParams::DEFAULT_BUDGET_NODES
+    SearchSettings::DEFAULT_BUDGET_NODES
 }
 
 fn is_false(b: &bool) -> bool {
@@ -496,21 +497,27 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
         safety: Safety { d_safe_m: raw.safety.d_safe_m },
         planner: PlannerParams {
             kind,
-            samples: raw.planner.samples,
-            paths: raw.planner.paths,
-            combinations: raw.planner.combinations,
-            budget_nodes: raw.planner.budget_nodes,
-            budget_s: raw.planner.budget_s,
-            warm_start: WarmStart::heuristic_if(raw.planner.warm_start),
-            search_nodes: raw.planner.search_nodes,
-            rrt_samples: raw.planner.rrt_samples,
-            polish: raw.planner.polish,
-            certify_intervals: raw.planner.certify_intervals,
+            tree: TreeSettings {
+                samples: raw.planner.samples,
+                paths: raw.planner.paths,
+                combinations: raw.planner.combinations,
+            },
+            rrt: RrtSettings {
+                samples: raw.planner.rrt_samples,
+                search_nodes: raw.planner.search_nodes,
+                polish: raw.planner.polish,
+                deviation_m: raw.planner.deviation_m,
+                acceptance: Acceptance::robust_if(raw.planner.robust),
+            },
+            search: SearchSettings {
+                budget_nodes: raw.planner.budget_nodes,
+                budget_s: raw.planner.budget_s,
+                warm_start: WarmStart::heuristic_if(raw.planner.warm_start),
+            },
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
-            deviation_m: raw.planner.deviation_m,
             node_tracks,
-            acceptance: Acceptance::robust_if(raw.planner.robust),
+            certify_intervals: raw.planner.certify_intervals,
         },
         execution,
         origin,
@@ -555,21 +562,21 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
         safety: RawSafety { d_safe_m: s.safety.d_safe_m },
         planner: RawPlanner {
             kind: s.planner.kind.name().to_string(),
-            samples: s.planner.samples,
-            paths: s.planner.paths,
-            combinations: s.planner.combinations,
-            budget_nodes: s.planner.budget_nodes,
-            budget_s: s.planner.budget_s,
-            warm_start: s.planner.warm_start.is_heuristic(),
-            search_nodes: s.planner.search_nodes,
-            rrt_samples: s.planner.rrt_samples,
-            polish: s.planner.polish,
+            samples: s.planner.tree.samples,
+            paths: s.planner.tree.paths,
+            combinations: s.planner.tree.combinations,
+            budget_nodes: s.planner.search.budget_nodes,
+            budget_s: s.planner.search.budget_s,
+            warm_start: s.planner.search.warm_start.is_heuristic(),
+            search_nodes: s.planner.rrt.search_nodes,
+            rrt_samples: s.planner.rrt.samples,
+            polish: s.planner.rrt.polish,
             certify_intervals: s.planner.certify_intervals,
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,
-            deviation_m: s.planner.deviation_m,
+            deviation_m: s.planner.rrt.deviation_m,
             node_tracks: s.planner.node_tracks.name().to_string(),
-            robust: s.planner.acceptance.is_robust(),
+            robust: s.planner.rrt.acceptance.is_robust(),
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.

@@ -22,7 +22,7 @@ pub fn fly_kind(s: &Scenario, kind: PlannerKind, seed: u64) -> MissionRecord {
 pub fn case(text: &str, intervals: usize, samples: usize) -> Scenario {
     let mut s = Scenario::from_toml_str(text).expect("shipped scenario parses");
     s.mission.intervals = intervals;
-    s.planner.samples = samples;
+    s.planner.tree.samples = samples;
     s
 }
 
@@ -42,8 +42,8 @@ impl Random {
     pub fn build(&self) -> Scenario {
         let mut s = case(umbra::scenarios::CASE1, self.intervals, self.samples);
         s.mission.slots = self.slots;
-        s.planner.paths = self.paths;
-        s.planner.combinations = self.combinations;
+        s.planner.tree.paths = self.paths;
+        s.planner.tree.combinations = self.combinations;
         let v = |k: usize| self.layout[k % self.layout.len()];
         s.uavs = (0..self.uavs)
             .map(|i| Uav {

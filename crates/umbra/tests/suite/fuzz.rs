@@ -115,8 +115,8 @@ fn exercise_scenario(text: &str) {
     ]) else {
         return;
     };
-    s.planner.paths = s.planner.paths.min(5);
-    s.planner.combinations = s.planner.combinations.min(10);
+    s.planner.tree.paths = s.planner.tree.paths.min(5);
+    s.planner.tree.combinations = s.planner.tree.combinations.min(10);
     for &kind in PlannerKind::ALL {
         let Ok(mut p) = plan::build_as(kind, &s) else { continue };
         let Ok(r) = mission::fly(&s, p.as_mut()) else { continue };

@@ -157,7 +157,7 @@ fn the_arrival_bound_goes_round_a_no_fly_zone() {
 fn lapses_come_from_certification() {
     use umbra::scenario::PlannerKind;
     let mut s = case(umbra::scenarios::CASE1, 10, 40);
-    s.planner.rrt_samples = 40;
+    s.planner.rrt.samples = 40;
     for kind in ["rrt-paper", "random"] {
         let r = crate::fixtures::fly_kind(&s, PlannerKind::from_name(kind).unwrap(), 0);
         assert!(r.intervals.iter().all(|i| !i.certification.is_certified()), "{kind}");

@@ -99,7 +99,7 @@ fn edge_scenario(base: Scenario, speed: f64, slot_s: f64, power_dbm: f64, expone
     s.mission.slot_s = slot_s;
     s.channel.tx_power_dbm = power_dbm;
     s.channel.path_loss_exponent = exponent;
-    s.planner.budget_nodes = 300;
+    s.planner.search.budget_nodes = 300;
     s.validate().ok().map(|()| s)
 }
 
@@ -187,7 +187,7 @@ proptest! {
 fn infinite_search_bounds_are_written_as_empty_cells() {
     let mut s = crate::fixtures::case(umbra::scenarios::CASE1, 1, 200);
     s.eavesdropping.threshold_db = 30.0; // no placement can reach it: proven infeasible
-    s.planner.budget_nodes = 5000;
+    s.planner.search.budget_nodes = 5000;
     let mut p = plan::build_as(PlannerKind::Complete, &s).unwrap();
     let r = mission::fly(&s, p.as_mut()).unwrap();
     let report = r.intervals[0].search.unwrap();

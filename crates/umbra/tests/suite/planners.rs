@@ -35,7 +35,7 @@ fn fixture() -> Vec<(&'static str, Scenario)> {
         umbra::scenarios::PAPER_CASES.iter().map(|(n, t)| (*n, case(t, 4, 5000))).collect();
     out.extend(VARIANTS.iter().map(|(n, t)| (*n, case(t, 4, 5000))));
     for (_, s) in &mut out {
-        s.planner.budget_nodes = 20_000;
+        s.planner.search.budget_nodes = 20_000;
     }
     out
 }

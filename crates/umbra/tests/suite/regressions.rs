@@ -15,12 +15,12 @@ use umbra::{Scenario, ScenarioError, evaluate};
 #[test]
 fn build_refuses_an_invalid_scenario_instead_of_panicking() {
     let mut s = case(umbra::scenarios::CASE5, 2, 200);
-    s.planner.paths = 0;
+    s.planner.tree.paths = 0;
     for &kind in PlannerKind::ALL {
         let e = plan::build_as(kind, &s).err().expect("refused");
         assert_eq!(e.key, "planner.paths", "{kind}: {e}");
     }
-    s.planner.paths = 20;
+    s.planner.tree.paths = 20;
     s.planner.kind = PlannerKind::Random;
     assert_eq!(plan::build(&s).unwrap().name(), "random", "build uses the scenario's own kind");
     for &kind in PlannerKind::ALL {
@@ -91,8 +91,8 @@ fn fly_honours_the_scenarios_execution_and_seed() {
 fn a_reused_planner_flies_like_a_fresh_one() {
     // Case 2 with a one-candidate search, so the incumbent (the certified turns) is the plan.
     let mut b = case(umbra::scenarios::CASE2, 2, 300);
-    b.planner.search_nodes = 1;
-    b.planner.budget_nodes = 2000;
+    b.planner.rrt.search_nodes = 1;
+    b.planner.search.budget_nodes = 2000;
     let mut reseeded = b.clone();
     reseeded.mission.seed += 1;
     for &kind in PlannerKind::ALL {

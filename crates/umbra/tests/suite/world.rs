@@ -227,8 +227,8 @@ fn rrt_paper_removes_samples_and_vertices_inside_obstacles_and_nothing_else() {
 fn complete_prunes_on_obstacles_and_refuses_moving_nodes() {
     let mut s = case(umbra::scenarios::CASE1, 1, 100);
     s.mission.slots = 4;
-    s.planner.budget_nodes = 200_000;
-    s.planner.warm_start = umbra::scenario::WarmStart::Cold;
+    s.planner.search.budget_nodes = 200_000;
+    s.planner.search.warm_start = umbra::scenario::WarmStart::Cold;
     // A post 45 m ahead of the UAV (which starts at (0, −300) heading east at 30 m/s): the
     // straight path's second segment runs through it; turning at slot 1 avoids it.
     s.obstacles = vec![Obstacle {
@@ -298,7 +298,7 @@ fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
     for (name, text) in EXTENSIONS.into_iter().filter(|(n, _)| ["nofly", "moving-obstacle", "case5-outage"].contains(n))
     {
         let mut s = case(text, 12, 1000);
-        s.planner.acceptance = umbra::scenario::Acceptance::Robust;
+        s.planner.rrt.acceptance = umbra::scenario::Acceptance::Robust;
         assert!(s.warnings().is_empty(), "{name}");
         // On this pattern of misses plain `rrt` breaks (10) at 22 slots of moving-obstacle.
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(1);
@@ -315,7 +315,7 @@ fn robust_acceptance_holds_for_any_adopters_among_obstacles_and_under_outage() {
     }
     // The warning with moving nodes.
     let mut convoy = Scenario::from_toml_str(EXTENSIONS[0].1).unwrap();
-    convoy.planner.acceptance = umbra::scenario::Acceptance::Robust;
+    convoy.planner.rrt.acceptance = umbra::scenario::Acceptance::Robust;
     assert!(convoy.warnings().iter().any(|w| w.to_string().contains("planner.robust")));
 }
 
@@ -339,7 +339,7 @@ fn robust_acceptance_sweep_with_moving_obstacles_and_nodes() {
             let (mut slots, mut between, mut certified, mut intervals, mut d_sum) = (0, 0, 0, 0, 0.0);
             for seed in 1..=20u64 {
                 let mut s = Scenario::from_toml_str(text).unwrap();
-                s.planner.acceptance = umbra::scenario::Acceptance::Robust;
+                s.planner.rrt.acceptance = umbra::scenario::Acceptance::Robust;
                 s.mission.seed = seed;
                 let traj = if mode == "robust run" {
                     let r = fly_kind(&s, PlannerKind::Rrt, seed);

@@ -203,7 +203,7 @@ fn an_agent_that_cannot_start_stops_the_team_naming_its_uav() {
         std::fs::set_permissions(&wrapper, std::fs::Permissions::from_mode(0o755)).unwrap();
     }
     let mut scenario = umbra::Scenario::from_toml_str(umbra::scenarios::CASE5).unwrap();
-    scenario.planner.acceptance = umbra::scenario::Acceptance::Robust;
+    scenario.planner.rrt.acceptance = umbra::scenario::Acceptance::Robust;
     let run_dir = dir.path().join("run");
     std::fs::create_dir(&run_dir).unwrap();
     let cfg = umbra_team::launcher::LaunchConfig {

@@ -58,7 +58,7 @@ impl Settings {
 
     /// `s` with this seed and `complete`'s node budget.
     pub(super) fn apply(&self, mut s: Scenario) -> Scenario {
-        s.planner.budget_nodes = self.budget_nodes;
+        s.planner.search.budget_nodes = self.budget_nodes;
         s.mission.seed = self.seed;
         s
     }

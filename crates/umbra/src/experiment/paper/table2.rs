@@ -121,7 +121,7 @@ pub fn table2(settings: &Settings, observer: &dyn ExperimentObserver) -> Result<
         let label = format!("table2 {} complete", case.name);
         let slow = settings.runs(&case, &[PlannerKind::Complete], settings.complete_runs, &label, observer)?;
         let mut certified_case = case.clone();
-        certified_case.planner.budget_nodes = settings.certified_budget_nodes;
+        certified_case.planner.search.budget_nodes = settings.certified_budget_nodes;
         let label = format!("table2 {} complete-certified", case.name);
         let certified =
             settings.runs(&certified_case, &[PlannerKind::CompleteCertified], settings.runs, &label, observer)?;

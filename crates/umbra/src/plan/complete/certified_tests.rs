@@ -14,7 +14,7 @@ fn scenario(text: &str, slots: usize, uavs: usize, intervals: usize) -> Scenario
     s.mission.slots = slots;
     s.mission.intervals = intervals;
     s.uavs.truncate(uavs);
-    s.planner.samples = 300;
+    s.planner.tree.samples = 300;
     s
 }
 
@@ -53,7 +53,7 @@ fn its_plan_ends_on_circles_the_team_can_loiter_without_a_violation() {
             u.mean_distance_min_m += d_extra;
         }
         s.eavesdropping.threshold_db += thr;
-        s.planner.budget_nodes = 200_000;
+        s.planner.search.budget_nodes = 200_000;
         let plan = first_plan(&s);
         assert_eq!(plan.status, PlanStatus::Optimal, "{}", s.name);
         let model = Model::planning(&s);
@@ -80,7 +80,7 @@ fn never_dead_ends_where_complete_does() {
     for (text, intervals, budget) in [(crate::scenarios::CASE1, 6, 20_000), (crate::scenarios::CASE6, 8, 50_000)] {
         let mut s = Scenario::from_toml_str(text).unwrap();
         s.mission.intervals = intervals;
-        s.planner.budget_nodes = budget;
+        s.planner.search.budget_nodes = budget;
         let run = |kind: PlannerKind| {
             let r = fly(&s, crate::plan::build_as(kind, &s).unwrap().as_mut()).unwrap();
             (evaluate(&s, &r.trajectory).unwrap(), r)
@@ -98,8 +98,8 @@ fn never_dead_ends_where_complete_does() {
 fn the_loiter_incumbent_carries_a_one_node_budget() {
     let mut s = Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
     s.mission.intervals = 4;
-    s.planner.budget_nodes = 1;
-    s.planner.warm_start = crate::scenario::WarmStart::Cold;
+    s.planner.search.budget_nodes = 1;
+    s.planner.search.warm_start = crate::scenario::WarmStart::Cold;
     let r = fly(&s, &mut CompleteCertified::new(&s).unwrap()).unwrap();
     let e = evaluate(&s, &r.trajectory).unwrap();
     assert_eq!((e.eavesdropping_ratio, e.infeasible_intervals), (1.0, 0));
@@ -185,8 +185,8 @@ fn with_no_budget_limit_it_equals_brute_force_over_certified_sequences() {
     for (text, slots, uavs, d_extra, thr) in cases {
         {
             let mut s = scenario(text, slots, uavs, 1);
-            s.planner.budget_nodes = u64::MAX;
-            s.planner.warm_start = crate::scenario::WarmStart::Cold;
+            s.planner.search.budget_nodes = u64::MAX;
+            s.planner.search.warm_start = crate::scenario::WarmStart::Cold;
             for u in &mut s.uavs {
                 u.mean_distance_min_m += d_extra;
             }

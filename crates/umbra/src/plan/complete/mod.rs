@@ -84,9 +84,9 @@ impl Complete {
         Ok(Self {
             model,
             warm,
-            budget_nodes: scenario.planner.budget_nodes.max(1),
-            budget_s: scenario.planner.budget_s,
-            warm_start: scenario.planner.warm_start,
+            budget_nodes: scenario.planner.search.budget_nodes.max(1),
+            budget_s: scenario.planner.search.budget_s,
+            warm_start: scenario.planner.search.warm_start,
         })
     }
 }

@@ -15,7 +15,7 @@ fn shortened(text: &str, slots: usize, uavs: usize) -> Scenario {
     s.mission.slots = slots;
     s.mission.intervals = 1;
     s.uavs.truncate(uavs);
-    s.planner.samples = 300;
+    s.planner.tree.samples = 300;
     s
 }
 
@@ -143,7 +143,7 @@ fn matches_brute_force_one_uav_on_the_paper_cases() {
         for slots in 1..=5 {
             for warm in [true, false] {
                 let mut s = shortened(text, slots, 1);
-                s.planner.warm_start = crate::scenario::WarmStart::heuristic_if(warm);
+                s.planner.search.warm_start = crate::scenario::WarmStart::heuristic_if(warm);
                 agrees(&s, &format!("{name} L={slots} warm={warm}"));
             }
         }
@@ -237,15 +237,15 @@ fn proves_infeasibility_and_names_the_cause() {
 #[test]
 fn budgets_give_proven_bounds_and_never_a_worse_plan() {
     let mut s = shortened(scenarios::CASE1, 12, 1);
-    s.planner.budget_nodes = 1 << 40;
+    s.planner.search.budget_nodes = 1 << 40;
     let optimum = run(&s);
     assert_eq!(optimum.status, PlanStatus::Optimal);
     let best = optimum.claim.objective;
     for warm in [true, false] {
         let mut last = f64::NEG_INFINITY;
         for budget in [1, 3, 10, 100, 1000, 10_000] {
-            s.planner.budget_nodes = budget;
-            s.planner.warm_start = crate::scenario::WarmStart::heuristic_if(warm);
+            s.planner.search.budget_nodes = budget;
+            s.planner.search.warm_start = crate::scenario::WarmStart::heuristic_if(warm);
             let plan = run(&s);
             let r = plan.search.unwrap();
             let label = format!("warm={warm} budget={budget}");
@@ -270,8 +270,8 @@ fn budgets_give_proven_bounds_and_never_a_worse_plan() {
         }
     }
     // A time budget that has already run out still returns a full plan.
-    s.planner.budget_nodes = 1 << 40;
-    s.planner.budget_s = Some(1e-9);
+    s.planner.search.budget_nodes = 1 << 40;
+    s.planner.search.budget_s = Some(1e-9);
     let plan = run(&s);
     assert!(matches!(plan.status, PlanStatus::BestFound | PlanStatus::Infeasible(_)), "{}", plan.status);
     assert_eq!(plan.states[0].len(), 12);
@@ -285,8 +285,8 @@ fn complete_diagnosis_shares_the_interval_budget() {
         let mut s = shortened(case, slots, 5);
         s.eavesdropping.threshold_db = threshold_db;
         s.uavs.iter_mut().for_each(|u| u.mean_distance_min_m *= scale);
-        s.planner.warm_start = crate::scenario::WarmStart::Cold;
-        s.planner.budget_nodes = budget;
+        s.planner.search.warm_start = crate::scenario::WarmStart::Cold;
+        s.planner.search.budget_nodes = budget;
         s.validate().unwrap();
         s
     };
@@ -318,7 +318,7 @@ fn complete_diagnosis_shares_the_interval_budget() {
 #[test]
 fn large_teams_return_within_budget() {
     let mut s = shortened(scenarios::CASE6, 15, 5);
-    s.planner.budget_nodes = 5000;
+    s.planner.search.budget_nodes = 5000;
     let plan = run(&s);
     let r = plan.search.unwrap();
     assert!(r.nodes <= 5000, "search and diagnosis together stay within the budget: {}", r.nodes);
@@ -521,7 +521,7 @@ fn harsh_layout(seed: u64, uavs: usize, nodes: usize, slots: usize) -> Scenario 
             vec![crate::scenario::ThresholdChange { from_step: 2, threshold_db: rng.random_range(-5.0..12.0) }];
     }
     s.safety.d_safe_m = rng.random_range(0.0..60.0);
-    s.planner.warm_start = crate::scenario::WarmStart::heuristic_if(rng.random_bool(0.5));
+    s.planner.search.warm_start = crate::scenario::WarmStart::heuristic_if(rng.random_bool(0.5));
     s
 }
 
@@ -556,7 +556,7 @@ fn measure() {
         let mut s = Scenario::from_toml_str(text).unwrap();
         s.mission.slots = slots;
         s.mission.intervals = 1;
-        s.planner.budget_nodes = budget;
+        s.planner.search.budget_nodes = budget;
         let start = s.start_states();
         let problem = IntervalProblem::new(&s, &start, 0).unwrap();
         let streams = Streams::new(s.mission.seed);

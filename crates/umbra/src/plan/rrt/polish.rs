@@ -426,7 +426,7 @@ mod tests {
 
     fn first_plan(s: &Scenario, polish: u32) -> IntervalPlan {
         let mut s = s.clone();
-        s.planner.polish = polish;
+        s.planner.rrt.polish = polish;
         let start = s.start_states();
         Rrt::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(1)).unwrap()
     }

@@ -296,8 +296,8 @@ mod tests {
         // The same plan as the all-clockwise loiter flown with the plain rule, a budget of one
         // and no local improvement.
         let mut plain = s.clone();
-        plain.planner.search_nodes = 1;
-        plain.planner.polish = 0;
+        plain.planner.rrt.search_nodes = 1;
+        plain.planner.rrt.polish = 0;
         let problem = IntervalProblem::new(&plain, &start, 0).unwrap();
         let p = Rrt::new(&plain).unwrap().plan(&problem, &Streams::new(1)).unwrap();
         assert!(p.controls.iter().flatten().all(|c| c.turn == Choice::Minus && c.climb == Choice::Zero));
@@ -319,8 +319,8 @@ mod tests {
         use rand::{RngExt, SeedableRng};
         for (text, seed) in [(crate::scenarios::CASE5, 3u64), (crate::scenarios::CASE6, 4)] {
             let mut s = crate::Scenario::from_toml_str(text).unwrap();
-            s.planner.acceptance = crate::scenario::Acceptance::Robust;
-            s.planner.rrt_samples = 800;
+            s.planner.rrt.acceptance = crate::scenario::Acceptance::Robust;
+            s.planner.rrt.samples = 800;
             s.mission.intervals = 8;
             s.mission.seed = seed;
             let n = s.uavs.len();
@@ -341,8 +341,8 @@ mod tests {
         // Every UAV adopting every plan, with the memory carried as agents carry it, is
         // `umbra run` with planner.robust: the same trajectory, bit for bit.
         let mut s = crate::Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
-        s.planner.acceptance = crate::scenario::Acceptance::Robust;
-        s.planner.rrt_samples = 800;
+        s.planner.rrt.acceptance = crate::scenario::Acceptance::Robust;
+        s.planner.rrt.samples = 800;
         s.mission.intervals = 5;
         let (traj, _) = fly_subsets(&s, |_, _| true);
         let run = crate::mission::fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();

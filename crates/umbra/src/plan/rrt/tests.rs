@@ -13,8 +13,8 @@ fn a_one_node_search_budget_still_never_dead_ends() {
     // Case 5 starts certified, so the all-loiter incumbent alone carries every interval.
     let mut s = case(crate::scenarios::CASE5);
     s.mission.intervals = 5;
-    s.planner.search_nodes = 1;
-    s.planner.rrt_samples = 300;
+    s.planner.rrt.search_nodes = 1;
+    s.planner.rrt.samples = 300;
     s.mission.seed = 4;
     let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
     assert!(
@@ -55,7 +55,7 @@ fn an_uncertified_start_is_reported_and_then_certified() {
 fn large_team(n: usize) -> (Rrt, RrtCandidates, Vec<f64>, f64) {
     let case6 = case(crate::scenarios::CASE6);
     let mut s = crate::experiment::generate::variant(&case6, Some(n), None).unwrap();
-    s.planner.rrt_samples = 200;
+    s.planner.rrt.samples = 200;
     let rrt = Rrt::new(&s).unwrap();
     let start = s.start_states();
     let problem = IntervalProblem::new(&s, &start, 0).unwrap();
@@ -116,11 +116,11 @@ fn small_trees_grow_on_to_planner_samples_when_they_hold_no_certified_plan() {
     // grown on to 5000 samples do.
     let mut s = case(crate::scenarios::CASE5);
     s.uavs[0].start.position_m = [-500.0, -150.0, 250.0];
-    s.planner.rrt_samples = 20;
+    s.planner.rrt.samples = 20;
     let start = s.start_states();
     let status = |samples: usize| {
         let mut s = s.clone();
-        s.planner.samples = samples;
+        s.planner.tree.samples = samples;
         let problem = IntervalProblem::new(&s, &start, 0).unwrap();
         Rrt::new(&s).unwrap().plan(&problem, &Streams::new(1)).unwrap().status
     };
@@ -133,9 +133,9 @@ fn rrt_reset_forgets_the_last_missions_certified_turns() {
     // Case 2 with a one-candidate search budget and no local improvement: every plan is the
     // all-loiter incumbent.
     let mut b = case(crate::scenarios::CASE2);
-    b.planner.search_nodes = 1;
-    b.planner.polish = 0;
-    b.planner.rrt_samples = 300;
+    b.planner.rrt.search_nodes = 1;
+    b.planner.rrt.polish = 0;
+    b.planner.rrt.samples = 300;
     // Another mission of the same team: uav2 80 m to uav1's right on the same heading. Both
     // turning clockwise (circles of radius 31.3 and 26.1 m), the circles come within
     // 80 − 2·31.3 = 17.4 m, below d_safe = 20 m; anticlockwise they keep 80 − 2·26.1 = 27.9 m.
@@ -170,9 +170,9 @@ fn rrt_reset_forgets_the_last_missions_certified_turns() {
 fn every_planner_after_reset_plans_as_a_fresh_one() {
     use crate::scenario::PlannerKind;
     let mut b = case(crate::scenarios::CASE2);
-    b.planner.rrt_samples = 300;
-    b.planner.search_nodes = 1; // rrt: the incumbent is the plan, as above
-    b.planner.budget_nodes = 2000;
+    b.planner.rrt.samples = 300;
+    b.planner.rrt.search_nodes = 1; // rrt: the incumbent is the plan, as above
+    b.planner.search.budget_nodes = 2000;
     let mut a = b.clone();
     a.uavs[1].start.position_m = [0.0, -380.0, 400.0];
     a.uavs[1].start.heading_rad = 0.0;
