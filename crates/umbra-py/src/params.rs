@@ -1,10 +1,11 @@
-//! `umbra.params()`: the library's declaration of every `[planner]` and `[execution]` key.
+//! `umbra.params()`: the library's declaration of every model, `[planner]` and `[execution]` key.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use umbra::scenario::params::{Default, PARAMS, Range};
 
-/// Every `[planner]` and `[execution]` key as a dict: `key`, `symbol`, `unit`, `range` (text,
+/// Every declared key (the model's, `[planner]`'s and `[execution]`'s) as a dict: `key`,
+/// `symbol`, `unit`, `label` (an axis label), `range` (text,
 /// as in the README), `min`/`max` (numbers, or None for words and flags), `choices` (words, or
 /// None), `default` (the value, or None when required or absent), `required`, `applies_to`
 /// and `doc`.
@@ -16,6 +17,7 @@ pub fn params(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
         d.set_item("key", p.key)?;
         d.set_item("symbol", p.symbol)?;
         d.set_item("unit", p.unit)?;
+        d.set_item("label", p.axis_label())?;
         d.set_item("range", p.range_text().replace("\\|", "|"))?;
         let (min, max, choices): (Option<f64>, Option<f64>, Option<Vec<&str>>) = match p.range {
             Range::Count { min, max } => (Some(min as f64), Some(max as f64), None),

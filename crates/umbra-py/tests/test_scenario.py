@@ -146,6 +146,8 @@ def test_params_are_the_declared_keys_with_their_defaults() -> None:
     assert params["planner.deviation_m"]["symbol"] == "ρ" and params["planner.deviation_m"]["unit"] == "m"
     assert params["execution.kind"]["choices"] == ["ideal", "flight", "mavlink"]
     assert params["planner.samples"]["required"] and params["planner.samples"]["default"] is None
+    assert params["uav.speed_mps"]["symbol"] == "V_i" and params["uav.speed_mps"]["label"] == "speed V (m/s)"
+    assert params["mission.slots"]["min"] == 1 and params["mission.slots"]["applies_to"] == "model"
     # A key set to its declared default gives the same scenario as the key left out.
     s = umbra.Scenario.load(case(1))
     for key, p in params.items():

@@ -89,36 +89,17 @@ impl Param {
         }
     }
 
-    /// An axis label: the symbol and meaning of the parameters the paper names, else the key
-    /// without its unit suffix; then the key's unit ([`params::split_unit`]: the declared one,
-    /// else the one its suffix means, `_mps` m/s, `_db` dB, `_m` m, …).
+    /// An axis label: a declared key's ([`params::Param::axis_label`]), else the key without
+    /// its unit suffix and then the unit that suffix means ([`params::split_unit`]: `_mps`
+    /// m/s, `_db` dB, `_m` m, …).
     pub fn label(&self) -> String {
         let key = match self {
             Param::Uavs => return "N, UAVs".into(),
             Param::Nodes => return "M, ground nodes".into(),
             Param::Key(k) => k.as_str(),
         };
-        let named = match key {
-            "eavesdropping.threshold_db" => Some("threshold C"),
-            "mission.slots" => Some("L, slots per interval"),
-            "mission.slot_s" => Some("slot length τ"),
-            "mission.intervals" => Some("K, intervals"),
-            "planner.samples" => Some("R, samples per tree"),
-            "planner.paths" => Some("β, candidate paths per UAV"),
-            "planner.combinations" => Some("γ, combinations"),
-            "planner.margin_db" => Some("planning SNR margin"),
-            "planner.margin_m" => Some("planning separation margin"),
-            "safety.d_safe_m" => Some("d_safe"),
-            "disguise.eta" => Some("angle weight η"),
-            "channel.path_loss_exponent" => Some("path-loss exponent a"),
-            "channel.rician_k" => Some("Rician factor K"),
-            "execution.wind_mps" => Some("wind speed"),
-            "execution.gust_mps" => Some("gust σ"),
-            "execution.noise_m" => Some("position noise σ"),
-            _ => None,
-        };
-        match (named, params::split_unit(key)) {
-            (Some(name), (_, unit)) => format!("{name}{}", unit.map_or_else(String::new, |u| format!(" ({u})"))),
+        match (params::param_of(key), params::split_unit(key)) {
+            (Some(p), _) => p.axis_label(),
             (None, (stem, Some(unit))) => format!("{} ({unit})", stem.replace('_', " ")),
             (None, (_, None)) => key.to_string(),
         }
@@ -311,15 +292,18 @@ mod tests {
             other => panic!("{other:?}"),
         }
         assert_eq!(Param::Uavs.label(), "N, UAVs");
-        assert_eq!(Param::parse("uav[0].speed_mps").label(), "uav[0].speed (m/s)");
-        assert_eq!(Param::parse("planner.budget_nodes").label(), "planner.budget_nodes");
+        // Declared keys are labelled by their declaration, in every table of an array.
+        assert_eq!(Param::parse("uav[0].speed_mps").label(), "speed V (m/s)");
+        assert_eq!(Param::parse("uav[3].turn_rate_rps").label(), "turn rate U (rad/s)");
+        assert_eq!(Param::parse("planner.budget_nodes").label(), "budget nodes");
+        assert_eq!(Param::parse("uav[x].speed_mps").label(), "uav[x].speed (m/s)");
         assert_eq!(Param::parse("mission.fine_step_s").label(), "mission.fine step (s)");
         // Named parameters take their unit from the same place: declared, or by suffix.
         assert_eq!(Param::parse("planner.margin_db").label(), "planning SNR margin (dB)");
         assert_eq!(Param::parse("eavesdropping.threshold_db").label(), "threshold C (dB)");
         assert_eq!(Param::parse("mission.slots").label(), "L, slots per interval");
-        assert_eq!(Param::parse("execution.wind_dir_deg").label(), "execution.wind dir (°)");
-        assert_eq!(Param::parse("execution.gust_tau_s").label(), "execution.gust tau (s)");
+        assert_eq!(Param::parse("execution.wind_dir_deg").label(), "wind dir (°)");
+        assert_eq!(Param::parse("execution.gust_tau_s").label(), "gust tau (s)");
     }
 
     #[test]

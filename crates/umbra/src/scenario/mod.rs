@@ -249,6 +249,11 @@ impl ScenarioError {
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
         Self { key: key.into(), line: None, message: message.into() }
     }
+
+    /// The same error about another key.
+    pub fn at_key(self, key: impl Into<String>) -> Self {
+        Self { key: key.into(), ..self }
+    }
 }
 
 fn finite(key: &str, v: f64) -> Result<(), ScenarioError> {
@@ -258,11 +263,6 @@ fn finite(key: &str, v: f64) -> Result<(), ScenarioError> {
 fn positive(key: &str, v: f64) -> Result<(), ScenarioError> {
     finite(key, v)?;
     if v > 0.0 { Ok(()) } else { Err(ScenarioError::new(key, format!("must be positive, got {v}"))) }
-}
-
-fn non_negative(key: &str, v: f64) -> Result<(), ScenarioError> {
-    finite(key, v)?;
-    if v >= 0.0 { Ok(()) } else { Err(ScenarioError::new(key, format!("must be zero or more, got {v}"))) }
 }
 
 /// `v` is finite and at most `max` in magnitude: numbers beyond would make distances, angles
@@ -357,15 +357,15 @@ impl Scenario {
 
     /// Checks every rule a valid scenario obeys; the TOML reader calls it too.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        // The declared ranges of the model's keys (params/model.rs).
         let m = &self.mission;
-        count_in("mission.intervals", m.intervals, u32::MAX as usize)?;
-        count_in("mission.slots", m.slots, limits::MAX_SLOTS)?;
-        positive("mission.slot_s", m.slot_s)?;
-        at_most("mission.slot_s", m.slot_s, limits::MAX_SLOT_S)?;
+        params::INTERVALS.check_count(m.intervals as u64)?;
+        params::SLOTS.check_count(m.slots as u64)?;
+        params::SLOT_S.check_real(m.slot_s)?;
 
         let a = &self.airspace;
-        at_most("airspace.z_min_m", a.z_min_m, limits::MAX_EXTENT_M)?;
-        at_most("airspace.z_max_m", a.z_max_m, limits::MAX_EXTENT_M)?;
+        params::Z_MIN_M.check_real(a.z_min_m)?;
+        params::Z_MAX_M.check_real(a.z_max_m)?;
         if a.z_min_m >= a.z_max_m {
             return Err(ScenarioError::new(
                 "airspace.z_max_m",
@@ -374,15 +374,12 @@ impl Scenario {
         }
 
         let c = &self.channel;
-        at_most("channel.tx_power_dbm", c.tx_power_dbm, limits::MAX_LEVEL_DB)?;
-        at_most("channel.noise_dbm", c.noise_dbm, limits::MAX_LEVEL_DB)?;
-        at_most("channel.reference_gain_db", c.reference_gain_db, limits::MAX_LEVEL_DB)?;
-        positive("channel.path_loss_exponent", c.path_loss_exponent)?;
-        at_most("channel.path_loss_exponent", c.path_loss_exponent, limits::MAX_PATH_LOSS_EXPONENT)?;
-        non_negative("channel.rician_k", c.rician_k)?;
-        at_most("channel.rician_k", c.rician_k, 1e6)?;
-        positive("channel.omega", c.omega)?;
-        at_most("channel.omega", c.omega, 1e12)?;
+        params::TX_POWER_DBM.check_real(c.tx_power_dbm)?;
+        params::NOISE_DBM.check_real(c.noise_dbm)?;
+        params::REFERENCE_GAIN_DB.check_real(c.reference_gain_db)?;
+        params::PATH_LOSS_EXPONENT.check_real(c.path_loss_exponent)?;
+        params::RICIAN_K.check_real(c.rician_k)?;
+        params::OMEGA.check_real(c.omega)?;
         let gain_db = c.tx_power_dbm + c.reference_gain_db - c.noise_dbm + 10.0 * c.omega.log10();
         if !(10f64.powf(gain_db / 10.0)).is_normal() {
             return Err(ScenarioError::new(
@@ -392,7 +389,7 @@ impl Scenario {
         }
 
         let e = &self.eavesdropping;
-        at_most("eavesdropping.threshold_db", e.threshold_db, limits::MAX_LEVEL_DB)?;
+        params::THRESHOLD_DB.check_real(e.threshold_db)?;
         let mut last = 0;
         for (k, ch) in e.schedule.iter().enumerate() {
             let key = format!("eavesdropping.schedule[{k}]");
@@ -407,13 +404,11 @@ impl Scenario {
                 ));
             }
             last = ch.from_step;
-            at_most(&format!("{key}.threshold_db"), ch.threshold_db, limits::MAX_LEVEL_DB)?;
+            params::THRESHOLD_DB.check_real(ch.threshold_db).map_err(|e| e.at_key(format!("{key}.threshold_db")))?;
         }
 
-        positive("disguise.eta", self.disguise.eta)?;
-        at_most("disguise.eta", self.disguise.eta, 1e9)?;
-        non_negative("safety.d_safe_m", self.safety.d_safe_m)?;
-        at_most("safety.d_safe_m", self.safety.d_safe_m, limits::MAX_EXTENT_M)?;
+        params::ETA.check_real(self.disguise.eta)?;
+        params::D_SAFE_M.check_real(self.safety.d_safe_m)?;
 
         // The declared ranges of every [planner] key (params.rs).
         self.planner.check()?;
@@ -468,14 +463,10 @@ impl Scenario {
                 at_most(&format!("{} ({axis})", key("position_m")), v, limits::MAX_EXTENT_M)?;
             }
             at_most(&key("heading_rad"), u.start.heading_rad, limits::MAX_HEADING_RAD)?;
-            positive(&key("speed_mps"), u.speed_mps)?;
-            at_most(&key("speed_mps"), u.speed_mps, limits::MAX_RATE)?;
-            positive(&key("turn_rate_rps"), u.turn_rate_rps)?;
-            at_most(&key("turn_rate_rps"), u.turn_rate_rps, limits::MAX_RATE)?;
-            positive(&key("climb_rate_mps"), u.climb_rate_mps)?;
-            at_most(&key("climb_rate_mps"), u.climb_rate_mps, limits::MAX_RATE)?;
-            positive(&key("mean_distance_min_m"), u.mean_distance_min_m)?;
-            at_most(&key("mean_distance_min_m"), u.mean_distance_min_m, limits::MAX_EXTENT_M)?;
+            params::SPEED_MPS.check_real_at(i, u.speed_mps)?;
+            params::TURN_RATE_RPS.check_real_at(i, u.turn_rate_rps)?;
+            params::CLIMB_RATE_MPS.check_real_at(i, u.climb_rate_mps)?;
+            params::MEAN_DISTANCE_MIN_M.check_real_at(i, u.mean_distance_min_m)?;
             // Everywhere the UAV can fly stays within the representable extent.
             let reach = u.speed_mps * m.slot_s * m.total_steps() as f64;
             let far = u.start.position_m[0].abs().max(u.start.position_m[1].abs()) + reach;

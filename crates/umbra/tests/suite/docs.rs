@@ -25,12 +25,13 @@ fn the_readme_key_table_is_the_declaration() {
 
 /// Each optional key the README's schema shows commented out (`# key = value  # optional…`)
 /// under `[planner]` and `[execution]` shows the declared default, and every declared key with
-/// a default appears there.
+/// a default appears there, as does every declared model key.
 #[test]
 fn the_readme_schema_shows_the_declared_defaults() {
     let text = readme();
     let mut table = "";
     let mut seen = Vec::new();
+    let mut shown_model = Vec::new();
     for line in text.lines() {
         let bare = line.trim_start_matches("# ").trim();
         if bare.starts_with('[') && !bare.starts_with("[[") {
@@ -38,14 +39,15 @@ fn the_readme_schema_shows_the_declared_defaults() {
             continue;
         }
         if bare.starts_with("[[") {
-            table = "";
-            continue;
-        }
-        if table != "planner" && table != "execution" {
+            table = bare.trim_start_matches("[[").split("]]").next().unwrap_or("");
             continue;
         }
         let Some((name, rest)) = bare.split_once('=') else { continue };
         let key = format!("{table}.{}", name.trim());
+        if table != "planner" && table != "execution" {
+            shown_model.push(key);
+            continue;
+        }
         let value = rest.split('#').next().unwrap_or("").trim();
         let p = params::param(&key).unwrap_or_else(|| panic!("README.md shows `{key}`, which is not declared"));
         if let Some(default) = p.default_toml() {
@@ -61,6 +63,9 @@ fn the_readme_schema_shows_the_declared_defaults() {
     for p in params::PARAMS {
         if !matches!(p.default, Default::Required) {
             assert!(seen.iter().any(|k| k == p.key), "README.md's schema does not show `{}`", p.key);
+        }
+        if p.applies_to == "model" {
+            assert!(shown_model.iter().any(|k| k == p.key), "README.md's schema does not show `{}`", p.key);
         }
     }
 }

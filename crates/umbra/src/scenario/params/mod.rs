@@ -6,6 +6,9 @@
 //! [`markdown_table`] (a test compares them). A range is the set of values the validator
 //! accepts; values inside it may still draw a plausibility warning ([`super::plausible`]).
 
+mod model;
+pub use model::*;
+
 use super::limits;
 use super::{ExecutionKind, PlannerKind, ScenarioError};
 
@@ -59,6 +62,9 @@ pub struct Param {
     pub key: &'static str,
     /// The paper's (or the docs') symbol, e.g. `R`; empty when none.
     pub symbol: &'static str,
+    /// What a figure's axis calls it, without the unit, e.g. `R, samples per tree`; empty
+    /// when the key's own name serves ([`Param::axis_label`]).
+    pub label: &'static str,
     /// The unit, e.g. `m`; empty for a pure number or a word.
     pub unit: &'static str,
     /// The values it accepts.
@@ -72,6 +78,14 @@ pub struct Param {
 }
 
 impl Param {
+    /// A figure's axis label: [`Param::label`], else the key's name with spaces for
+    /// underscores and without its unit suffix; then the unit, e.g. `threshold C (dB)`.
+    pub fn axis_label(&self) -> String {
+        let name =
+            if self.label.is_empty() { split_unit(self.name()).0.replace('_', " ") } else { self.label.to_string() };
+        if self.unit.is_empty() { name } else { format!("{name} ({})", self.unit) }
+    }
+
     /// The key without its table, e.g. `samples`.
     pub fn name(&self) -> &'static str {
         self.key.rsplit('.').next().unwrap_or(self.key)
@@ -155,6 +169,21 @@ impl Param {
         Ok(())
     }
 
+    /// [`Param::check_real`] for the key of the `index`-th table of an array of tables:
+    /// `uav.speed_mps` is checked as `uav[index].speed_mps`.
+    pub fn check_real_at(&self, index: usize, v: f64) -> Result<(), ScenarioError> {
+        self.check_real(v).map_err(|e| e.at_key(self.key_at(index)))
+    }
+
+    /// The key of the `index`-th table of an array of tables: `uav[2].speed_mps` for
+    /// `uav.speed_mps`; a key outside an array of tables is returned as it is.
+    pub fn key_at(&self, index: usize) -> String {
+        match self.key.split_once('.') {
+            Some((table, name)) if ARRAY_TABLES.contains(&table) => format!("{table}[{index}].{name}"),
+            _ => self.key.to_string(),
+        }
+    }
+
     /// The range as the README's table shows it.
     pub fn range_text(&self) -> String {
         match self.range {
@@ -195,6 +224,7 @@ const fn above(min: f64, max: f64) -> Range {
 pub const KIND: Param = Param {
     key: "planner.kind",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Word(PlannerKind::NAMES),
     default: Default::Required,
@@ -205,6 +235,7 @@ pub const KIND: Param = Param {
 pub const SAMPLES: Param = Param {
     key: "planner.samples",
     symbol: "R",
+    label: "R, samples per tree",
     unit: "",
     range: count(1, limits::MAX_SAMPLES),
     default: Default::Required,
@@ -215,6 +246,7 @@ pub const SAMPLES: Param = Param {
 pub const PATHS: Param = Param {
     key: "planner.paths",
     symbol: "β",
+    label: "β, candidate paths per UAV",
     unit: "",
     range: count(1, 1_000_000),
     default: Default::Required,
@@ -225,6 +257,7 @@ pub const PATHS: Param = Param {
 pub const COMBINATIONS: Param = Param {
     key: "planner.combinations",
     symbol: "γ",
+    label: "γ, combinations",
     unit: "",
     range: count(1, 1_000_000_000),
     default: Default::Required,
@@ -235,6 +268,7 @@ pub const COMBINATIONS: Param = Param {
 pub const BUDGET_NODES: Param = Param {
     key: "planner.budget_nodes",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Count { min: 1, max: u64::MAX },
     default: Default::Count(2_000_000),
@@ -245,6 +279,7 @@ pub const BUDGET_NODES: Param = Param {
 pub const BUDGET_S: Param = Param {
     key: "planner.budget_s",
     symbol: "",
+    label: "",
     unit: "s",
     range: above(0.0, 1e9),
     default: Default::Absent,
@@ -255,6 +290,7 @@ pub const BUDGET_S: Param = Param {
 pub const WARM_START: Param = Param {
     key: "planner.warm_start",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Flag,
     default: Default::Flag(true),
@@ -265,6 +301,7 @@ pub const WARM_START: Param = Param {
 pub const SEARCH_NODES: Param = Param {
     key: "planner.search_nodes",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Count { min: 1, max: u64::MAX },
     default: Default::Count(20_000),
@@ -275,6 +312,7 @@ pub const SEARCH_NODES: Param = Param {
 pub const RRT_SAMPLES: Param = Param {
     key: "planner.rrt_samples",
     symbol: "",
+    label: "",
     unit: "",
     range: count(1, limits::MAX_SAMPLES),
     default: Default::Count(250),
@@ -285,6 +323,7 @@ pub const RRT_SAMPLES: Param = Param {
 pub const POLISH: Param = Param {
     key: "planner.polish",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Count { min: 0, max: limits::MAX_POLISH as u64 },
     default: Default::Count(2),
@@ -295,6 +334,7 @@ pub const POLISH: Param = Param {
 pub const MARGIN_DB: Param = Param {
     key: "planner.margin_db",
     symbol: "",
+    label: "planning SNR margin",
     unit: "dB",
     range: at_least(0.0, limits::MAX_LEVEL_DB),
     default: Default::Real(0.0),
@@ -305,6 +345,7 @@ pub const MARGIN_DB: Param = Param {
 pub const MARGIN_M: Param = Param {
     key: "planner.margin_m",
     symbol: "",
+    label: "planning separation margin",
     unit: "m",
     range: at_least(0.0, limits::MAX_EXTENT_M),
     default: Default::Real(0.0),
@@ -315,6 +356,7 @@ pub const MARGIN_M: Param = Param {
 pub const DEVIATION_M: Param = Param {
     key: "planner.deviation_m",
     symbol: "ρ",
+    label: "",
     unit: "m",
     range: at_least(0.0, limits::MAX_EXTENT_M),
     default: Default::Real(0.0),
@@ -325,6 +367,7 @@ pub const DEVIATION_M: Param = Param {
 pub const NODE_TRACKS: Param = Param {
     key: "planner.node_tracks",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Word(&["known", "unknown"]),
     default: Default::Word("known"),
@@ -335,6 +378,7 @@ pub const NODE_TRACKS: Param = Param {
 pub const ROBUST: Param = Param {
     key: "planner.robust",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Flag,
     default: Default::Flag(false),
@@ -345,6 +389,7 @@ pub const ROBUST: Param = Param {
 pub const CERTIFY_INTERVALS: Param = Param {
     key: "planner.certify_intervals",
     symbol: "H",
+    label: "",
     unit: "",
     range: count(1, limits::MAX_CERTIFY_INTERVALS),
     default: Default::Count(4),
@@ -356,6 +401,7 @@ pub const CERTIFY_INTERVALS: Param = Param {
 pub const EXECUTION_KIND: Param = Param {
     key: "execution.kind",
     symbol: "",
+    label: "",
     unit: "",
     range: Range::Word(ExecutionKind::NAMES),
     default: Default::Word("ideal"),
@@ -366,6 +412,7 @@ pub const EXECUTION_KIND: Param = Param {
 pub const FINE_STEP_S: Param = Param {
     key: "execution.fine_step_s",
     symbol: "h",
+    label: "",
     unit: "s",
     range: above(0.0, limits::MAX_SLOT_S),
     default: Default::Real(0.05),
@@ -376,6 +423,7 @@ pub const FINE_STEP_S: Param = Param {
 pub const WIND_MPS: Param = Param {
     key: "execution.wind_mps",
     symbol: "",
+    label: "wind speed",
     unit: "m/s",
     range: at_least(0.0, limits::MAX_RATE),
     default: Default::Real(0.0),
@@ -386,6 +434,7 @@ pub const WIND_MPS: Param = Param {
 pub const WIND_DIR_DEG: Param = Param {
     key: "execution.wind_dir_deg",
     symbol: "",
+    label: "",
     unit: "°",
     range: at_least(f64::NEG_INFINITY, 1e9),
     default: Default::Real(0.0),
@@ -396,6 +445,7 @@ pub const WIND_DIR_DEG: Param = Param {
 pub const GUST_MPS: Param = Param {
     key: "execution.gust_mps",
     symbol: "",
+    label: "gust σ",
     unit: "m/s",
     range: at_least(0.0, limits::MAX_RATE),
     default: Default::Real(0.0),
@@ -406,6 +456,7 @@ pub const GUST_MPS: Param = Param {
 pub const GUST_TAU_S: Param = Param {
     key: "execution.gust_tau_s",
     symbol: "",
+    label: "",
     unit: "s",
     range: above(0.0, 1e12),
     default: Default::Real(5.0),
@@ -416,6 +467,7 @@ pub const GUST_TAU_S: Param = Param {
 pub const NOISE_M: Param = Param {
     key: "execution.noise_m",
     symbol: "",
+    label: "position noise σ",
     unit: "m",
     range: at_least(0.0, limits::MAX_EXTENT_M),
     default: Default::Real(0.0),
@@ -423,8 +475,30 @@ pub const NOISE_M: Param = Param {
     doc: "Position measurement noise per axis (standard deviation).",
 };
 
+/// The arrays of tables whose keys are declared once for every table (`[[uav]]`).
+pub const ARRAY_TABLES: &[&str] = &["uav"];
+
 /// Every declared key, in the order the README's schema lists them.
 pub const PARAMS: &[Param] = &[
+    INTERVALS,
+    SLOTS,
+    SLOT_S,
+    SEED,
+    Z_MIN_M,
+    Z_MAX_M,
+    TX_POWER_DBM,
+    NOISE_DBM,
+    REFERENCE_GAIN_DB,
+    PATH_LOSS_EXPONENT,
+    RICIAN_K,
+    OMEGA,
+    THRESHOLD_DB,
+    ETA,
+    D_SAFE_M,
+    SPEED_MPS,
+    TURN_RATE_RPS,
+    CLIMB_RATE_MPS,
+    MEAN_DISTANCE_MIN_M,
     KIND,
     SAMPLES,
     PATHS,
@@ -453,6 +527,18 @@ pub const PARAMS: &[Param] = &[
 /// The declaration of `key` (`planner.samples`), if it is declared.
 pub fn param(key: &str) -> Option<&'static Param> {
     PARAMS.iter().find(|p| p.key == key)
+}
+
+/// The declaration that a scenario key is an instance of: `uav[2].speed_mps` is one of
+/// `uav.speed_mps`; other keys as [`param`].
+pub fn param_of(key: &str) -> Option<&'static Param> {
+    if let Some((table, rest)) = key.split_once('[')
+        && let Some((index, name)) = rest.split_once("].")
+        && index.parse::<usize>().is_ok()
+    {
+        return param(&format!("{table}.{name}")).filter(|_| ARRAY_TABLES.contains(&table));
+    }
+    param(key)
 }
 
 /// The name suffixes of scenario keys that have a unit, and the unit each means
@@ -569,15 +655,24 @@ mod tests {
                 Range::Word(words) => (words.iter().map(|w| format!("\"{w}\"")).collect(), vec!["\"nonsense\"".into()]),
                 Range::Flag => (vec!["true".into(), "false".into()], vec!["3".into()]),
             };
+            // A key of every `[[uav]]` table is tried in the first.
+            let key = p.key_at(0);
             for v in &inside {
-                // mavlink cannot be built by the library, but the scenario is valid.
-                let r = s.with_overrides([(p.key, v.as_str())]);
-                assert!(r.is_ok(), "{} = {v} should be accepted: {:?}", p.key, r.err());
+                // z_max_m must also exceed z_min_m, a rule apart from its range.
+                if p.key == Z_MAX_M.key && v.starts_with('-') {
+                    continue;
+                }
+                // mavlink cannot be built by the library, but the scenario is valid. A rule
+                // between keys (nodes below the airspace) may refuse it, naming another key.
+                if let Err(e) = s.with_overrides([(key.as_str(), v.as_str())]) {
+                    assert_ne!(e.key, key, "{key} = {v} should be accepted: {e}");
+                }
             }
             for v in &outside {
-                let e =
-                    s.with_overrides([(p.key, v.as_str())]).expect_err(&format!("{} = {v} should be refused", p.key));
-                assert_eq!(e.key, p.key, "{} = {v}: {e}", p.key);
+                let e = s
+                    .with_overrides([(key.as_str(), v.as_str())])
+                    .expect_err(&format!("{key} = {v} should be refused"));
+                assert_eq!(e.key, key, "{key} = {v}: {e}");
             }
         }
     }
