@@ -65,10 +65,12 @@ pub struct Staged(Stage);
 /// removed on commit.
 static UNCOMMITTED: Mutex<Vec<(PathBuf, Vec<PathBuf>)>> = Mutex::new(Vec::new());
 
-/// Exit status of a command interrupted by SIGINT (Ctrl-C): 128 + 2, as shells report it.
+/// Exit status of a command interrupted by SIGINT (Ctrl-C), SIGTERM or SIGHUP: 128 + 2, as
+/// shells report SIGINT (the handler cannot tell the three apart, and one status is simpler to
+/// script against).
 pub const INTERRUPTED_EXIT: i32 = 130;
 
-/// On SIGINT (Ctrl-C), removes this process's uncommitted staging directories (and the parent
+/// On SIGINT (Ctrl-C), SIGTERM or SIGHUP, removes this process's uncommitted staging directories (and the parent
 /// directories they created) and exits with [`INTERRUPTED_EXIT`], so an interrupted command
 /// leaves nothing behind. Commands that handle interrupts themselves (`team`, `agent`) do not
 /// install it.

@@ -285,7 +285,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
     crate::strict::check(args.strict, "umbra team", &scenario, &eval, Some(&between))
 }
 
-/// Sets `flag` on Ctrl-C (once per process).
+/// Sets `flag` on Ctrl-C, SIGTERM or SIGHUP (once per process).
 fn ctrlc_handler(flag: &'static AtomicBool) -> Result<(), ctrlc::Error> {
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
 }

@@ -980,6 +980,17 @@ mod interrupt {
 
     #[test]
     fn ctrl_c_during_a_run_leaves_nothing_behind() {
+        interrupt_leaves_nothing_behind("INT");
+    }
+
+    #[test]
+    fn sigterm_during_a_run_leaves_nothing_behind() {
+        interrupt_leaves_nothing_behind("TERM");
+    }
+
+    /// Sends `signal` to a run once its output is staged: the run removes the staging
+    /// directory and the parent it created, and exits 130.
+    fn interrupt_leaves_nothing_behind(signal: &str) {
         let dir = tempfile::tempdir().unwrap();
         // `o` does not exist yet: the run creates it, and the interrupt must remove it too.
         let parent = dir.path().join("o");
@@ -999,7 +1010,7 @@ mod interrupt {
         }
         let name = staging(&parent);
         assert_eq!(name.len(), 1, "the run staged its output: {name:?}");
-        assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+        assert!(Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap().success());
         let t0 = Instant::now();
         let status = loop {
             if let Some(s) = child.try_wait().unwrap() {
@@ -1007,7 +1018,7 @@ mod interrupt {
             }
             if t0.elapsed() > Duration::from_secs(30) {
                 child.kill().ok();
-                panic!("the run did not stop on SIGINT");
+                panic!("the run did not stop on SIG{signal}");
             }
             std::thread::sleep(Duration::from_millis(20));
         };
