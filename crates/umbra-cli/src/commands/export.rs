@@ -31,7 +31,7 @@ pub fn formats(list: &str, flag: &str) -> Result<Vec<ExportFormat>> {
 
 /// The report's colours, so that a map and the report's figures agree.
 pub fn style(scenario: &Scenario) -> Style {
-    use crate::report::plot::{node_color, uav_color};
+    use umbra_plot::{node_color, uav_color};
     Style {
         uav_rgb: (0..scenario.uavs.len()).map(uav_color).map(|c| [c.0, c.1, c.2]).collect(),
         node_rgb: (0..scenario.nodes.len()).map(node_color).map(|c| [c.0, c.1, c.2]).collect(),

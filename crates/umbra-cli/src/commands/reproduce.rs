@@ -7,12 +7,13 @@ use super::out_dir;
 use crate::input::bad;
 use crate::output::Staged;
 use crate::progress::Stages;
-use crate::report::{self, plot::Rendered, stats};
+use crate::report::{self, stats};
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use umbra::experiment::paper::{self, Section, Settings};
 use umbra::format::experiment::paper as files;
+use umbra_plot::Rendered;
 
 /// Which experiment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

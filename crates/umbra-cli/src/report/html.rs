@@ -1,10 +1,10 @@
 //! Self-contained HTML pages: figures as data URIs, tables, and (for runs) the 3-D view with
 //! three.js inlined. Nothing on the page refers to the network.
 
-use super::plot::Rendered;
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
 use std::fmt::Write as _;
+use umbra_plot::Rendered;
 
 /// three.js, bundled as one classic script (see assets/three/README.md).
 pub const THREE_JS: &str = include_str!("../../assets/three/three.umbra.min.js");

@@ -11,7 +11,6 @@
 //! through [`Staged`], so a failed run leaves nothing behind.
 
 pub mod html;
-pub mod plot;
 pub mod run_figs;
 pub mod stats;
 mod stats_page;
@@ -22,7 +21,6 @@ pub use stats_page::{example_track, write_stats_page};
 use crate::output::Staged;
 use anyhow::Result;
 use html::{Page, esc};
-use plot::{Legended, Rendered, hex, node_color, render, uav_color};
 use run_figs::{FineData, RunData};
 use umbra::evaluate::continuous::{BoundsCheck, ContinuousEvaluation, TrackSource};
 use umbra::evaluate::series::Series;
@@ -30,6 +28,7 @@ use umbra::format::run as files;
 use umbra::model::channel::{LinkBudget, linear_to_db};
 use umbra::scenario::ExecutionKind;
 use umbra::{Evaluation, Scenario, mission::MissionRecord};
+use umbra_plot::{Legended, Rendered, hex, node_color, render, uav_color};
 
 /// Writes `figures/NAME.svg` and `figures/NAME.png` for each figure.
 pub fn write_figures(staged: &Staged, figures: &[Rendered]) -> Result<()> {

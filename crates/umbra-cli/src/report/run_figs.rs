@@ -5,11 +5,6 @@
 //! Every figure keeps its legend in a panel beside the plot ([`Panel`]), so any team size
 //! leaves the data uncovered; see docs/report.md.
 
-use super::plot::{
-    AXIS, DrawResult, Entry, Glyph, Keep, LIMIT, PLOT_MARGIN, PLOT_MARGIN_RIGHT, Panel, Pen, TICK, X_LABEL_AREA,
-    Y_LABEL_AREA, decimate, draw_line, ecdf, extent, font, node_color, node_pen, padded, plot_chart, series_entries,
-    tick, uav_color, uav_pen,
-};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use umbra::Scenario;
@@ -20,6 +15,11 @@ use umbra::mission::MissionRecord;
 use umbra::model::channel::{LinkBudget, linear_to_db};
 use umbra::model::constraints::min_separation_m;
 use umbra::model::{Point, distance};
+use umbra_plot::{
+    AXIS, DrawResult, Entry, Glyph, Keep, LIMIT, PLOT_MARGIN, PLOT_MARGIN_RIGHT, Panel, Pen, TICK, X_LABEL_AREA,
+    Y_LABEL_AREA, decimate, draw_line, ecdf, extent, font, node_color, node_pen, padded, plot_chart, series_entries,
+    tick, uav_color, uav_pen,
+};
 
 /// Teams larger than this get, in the tracks figure, each UAV's name at its start, in the
 /// disguise CDF a pooled curve and in the tracking error the maximum over UAVs: with this many
@@ -164,10 +164,10 @@ fn threshold_steps(time_s: &[f64], threshold_db: &[f64], half_step_s: f64) -> Ve
     steps
 }
 
-const SOLID_BLACK: Pen = Pen { color: RGBColor(0, 0, 0), dash: super::plot::Dash::Solid };
-const LIMIT_PEN: Pen = Pen { color: LIMIT, dash: super::plot::Dash::Dashed { on: 10, off: 6 } };
+const SOLID_BLACK: Pen = Pen { color: RGBColor(0, 0, 0), dash: umbra_plot::Dash::Solid };
+const LIMIT_PEN: Pen = Pen { color: LIMIT, dash: umbra_plot::Dash::Dashed { on: 10, off: 6 } };
 /// The transit's band beneath the tracks.
-const TRANSIT_PEN: Pen = Pen { color: RGBColor(0xd9, 0xd9, 0xd9), dash: super::plot::Dash::Solid };
+const TRANSIT_PEN: Pen = Pen { color: RGBColor(0xd9, 0xd9, 0xd9), dash: umbra_plot::Dash::Solid };
 
 /// (a) Horizontal tracks.
 pub struct Tracks<'a, 'b>(pub &'b RunData<'a>);
@@ -202,7 +202,7 @@ impl Panel for Tracks<'_, '_> {
                     d.region.altitude_m, d.region.threshold_db
                 ),
                 Glyph::Line(
-                    Pen { color: RGBColor(0x60, 0x60, 0x60), dash: super::plot::Dash::Dashed { on: 6, off: 6 } },
+                    Pen { color: RGBColor(0x60, 0x60, 0x60), dash: umbra_plot::Dash::Dashed { on: 6, off: 6 } },
                     1,
                 ),
             )),

@@ -2,10 +2,6 @@
 //! (metric curves with CI bands) and `reproduce` (Tables II and III beside the paper's
 //! numbers, the Fig. 12 curves).
 
-use super::plot::{
-    AXIS, Dash, DrawResult, Entry, Figure, Glyph, Legended, Panel, Pen, Rendered, TICK, chart, ecdf, extent, font,
-    headroom, legend, log_tick, padded, planner_color, plot_chart, render, tick,
-};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -13,6 +9,10 @@ use umbra::Scenario;
 use umbra::experiment::paper::{Axis, Fig12, PaperMethod, TABLE2_PLANNERS, Table2, Table2Row, Table3};
 use umbra::experiment::{Param, PlannerSummary, RunResult, SweepPoint, pooled_disguise};
 use umbra::scenario::PlannerKind;
+use umbra_plot::{
+    AXIS, Dash, DrawResult, Entry, Figure, Glyph, Legended, Panel, Pen, Rendered, TICK, chart, ecdf, extent, font,
+    headroom, legend, listed_color, log_tick, padded, plot_chart, render, tick,
+};
 
 /// Tick labels for categorical axes drawn on f64 coordinates: the name at integers.
 fn category_label(names: &[String]) -> impl Fn(&f64) -> String + '_ {
@@ -24,6 +24,15 @@ fn category_label(names: &[String]) -> impl Fn(&f64) -> String + '_ {
             String::new()
         }
     }
+}
+
+/// The colour of a planner in comparison figures: by its position in [`PlannerKind::ALL`]
+/// (ColorBrewer Dark2, so rrt, rrt-paper, random and complete are green, orange, purple and
+/// pink), so that a new planner gets the next colour with no edit here; a name not in the list
+/// gets a colour of its own, the same on every run ([`listed_color`]).
+pub fn planner_color(name: &str) -> RGBColor {
+    let names: Vec<&str> = PlannerKind::ALL.iter().map(|k| k.name()).collect();
+    listed_color(&names, name)
 }
 
 /// A small deterministic jitter in [−0.5, 0.5) for run `r`.
@@ -62,7 +71,7 @@ impl MetricPanel<'_> {
             c.draw_series(
                 runs.iter().enumerate().map(|(r, &v)| Circle::new((x + 0.5 * jitter(r), v), 2, col.mix(0.35).filled())),
             )?;
-            c.draw_series(super::plot::error_bar(x, mean - ci, mean + ci, 0.08, BLACK.stroke_width(2)))?;
+            c.draw_series(umbra_plot::error_bar(x, mean - ci, mean + ci, 0.08, BLACK.stroke_width(2)))?;
             let s = c.draw_series(std::iter::once(Circle::new((x, *mean), 6, col.filled())))?;
             if k == 0 {
                 s.label("mean ± 95% CI (dots: runs)").legend(|(x, y)| Circle::new((x + 12, y), 5, BLACK.filled()));
@@ -303,7 +312,7 @@ impl CurvePanel {
                     if self.bars {
                         for p in &cv.points {
                             if p.2 > 0.0 {
-                                c.draw_series(super::plot::error_bar(
+                                c.draw_series(umbra_plot::error_bar(
                                     p.0,
                                     clip(p.1 - p.2),
                                     clip(p.1 + p.2),
@@ -313,7 +322,7 @@ impl CurvePanel {
                             }
                         }
                     } else if cv.points.iter().any(|p| p.2 > 0.0) {
-                        let poly: Vec<(f64, f64)> = super::plot::band(&xs, &lo, &hi)
+                        let poly: Vec<(f64, f64)> = umbra_plot::band(&xs, &lo, &hi)
                             .into_iter()
                             .map(|(x, y)| (x, if self.log_y { y.max(y0 * 0.5) } else { clip(y) }))
                             .collect();
@@ -561,11 +570,11 @@ pub fn table2_figure(table: &Table2) -> Result<Rendered> {
             },
         ],
     };
-    render(
+    Ok(render(
         "table2",
         "Table II beside the paper: E per case (left) and D relative to the proposed method (right; the paper's D is on an unstated scale, so only ratios compare). Solid: Umbra, mean ± 95% CI (bars shaded); dashed with hollow markers: the paper's numbers. Points are offset sideways per planner.",
         &fig,
-    )
+    )?)
 }
 
 /// Table III as a figure: plan time against L, N and M, Umbra beside the paper (log scale).
@@ -619,11 +628,11 @@ pub fn table3_figure(table: &Table3) -> Result<Rendered> {
             }
         })
         .collect();
-    render(
+    Ok(render(
         "table3",
         "Table III beside the paper: median plan time per interval against L, N and M (log scale). Solid: Umbra on this machine; dashed with hollow markers: the paper (MATLAB, i7-7500U), converted to ms.",
         &Panels { panels, height: 560 },
-    )
+    )?)
 }
 
 /// Fig. 12 as figures: D (the paper's curves) and E against C, N and M, with 95% CI bands.
@@ -684,6 +693,34 @@ fn three_digits(x: f64) -> String {
     }
     let decimals = (2 - x.abs().log10().floor() as i32).clamp(0, 9) as usize;
     format!("{x:.decimals$}")
+}
+
+#[cfg(test)]
+mod planner_colour_tests {
+    use super::planner_color;
+    use umbra::scenario::PlannerKind;
+    use umbra_plot::hex;
+
+    #[test]
+    fn planner_colours_follow_the_planner_list() {
+        let dark2 = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a"];
+        for (k, kind) in PlannerKind::ALL.iter().enumerate() {
+            let c = hex(planner_color(kind.name()));
+            if let Some(&today) = dark2.get(k) {
+                assert_eq!(c, today, "{}", kind.name());
+            }
+        }
+        let listed: Vec<String> = PlannerKind::ALL.iter().map(|k| hex(planner_color(k.name()))).collect();
+        let all: std::collections::BTreeSet<&String> = listed.iter().collect();
+        assert_eq!(all.len(), listed.len(), "two planners share a colour");
+        // Unknown names: the same colour every time, not a listed planner's.
+        for name in ["paper", "my-planner", "x"] {
+            let c = hex(planner_color(name));
+            assert_eq!(c, hex(planner_color(name)));
+            assert!(!listed.contains(&c), "{name} takes a listed planner's colour");
+        }
+        assert_ne!(hex(planner_color("paper")), hex(planner_color("my-planner")));
+    }
 }
 
 #[cfg(test)]

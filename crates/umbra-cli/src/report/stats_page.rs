@@ -2,8 +2,6 @@
 //! figures, the scenario's parameters and the command that regenerates it.
 
 use super::html::{Page, esc};
-use super::plot::Legended;
-use super::plot::{Rendered, render};
 use super::run_figs::{RunData, Tracks};
 use super::{command_line, parameter_rows, write_figures};
 use crate::output::Staged;
@@ -11,6 +9,8 @@ use anyhow::Result;
 use umbra::Scenario;
 use umbra::evaluate::series::Series;
 use umbra::experiment::RunResult;
+use umbra_plot::Legended;
+use umbra_plot::{Rendered, render};
 
 /// Writes `figures/*` (with `extra`, e.g. [`example_track`]) and a `report.html` that shows
 /// `markdown` (the command's own .md report), the figures and, when given, the scenario's
