@@ -3,6 +3,7 @@
 
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
+use pulldown_cmark::{CowStr, Event, HeadingLevel, Options, Parser, Tag, TagEnd};
 use std::fmt::Write as _;
 use umbra_plot::Rendered;
 
@@ -116,7 +117,7 @@ impl Page {
         self
     }
 
-    /// Appends Markdown of the subset Umbra writes (headings, pipe tables, paragraphs).
+    /// Appends Markdown ([`markdown_to_html`]).
     pub fn markdown(&mut self, md: &str) -> &mut Self {
         let html = markdown_to_html(md);
         self.body.push_str(&html);
@@ -139,94 +140,66 @@ impl Page {
     }
 }
 
-fn inline(text: &str) -> String {
-    // `code` and **bold**; everything else escaped.
-    let mut out = String::new();
-    for (k, part) in esc(text).split('`').enumerate() {
-        if k % 2 == 1 {
-            let _ = write!(out, "<code>{part}</code>");
-        } else {
-            let mut bold = false;
-            for (b, seg) in part.split("**").enumerate() {
-                if b > 0 {
-                    out.push_str(if bold { "</strong>" } else { "<strong>" });
-                    bold = !bold;
+/// Converts the Markdown Umbra writes (compare.md, sweep.md, reproduce.md) to HTML:
+/// CommonMark with pipe tables. The text holds scenario names and other input, so raw HTML
+/// in it is escaped, never passed through, and a link keeps its target only for http, https,
+/// mailto or a relative path. Headings are `<h2>` to `<h4>` (the page's title is the `<h1>`),
+/// and an image shows only its alt text (the page embeds the figures itself).
+pub fn markdown_to_html(md: &str) -> String {
+    let heading = |level: HeadingLevel| match level {
+        HeadingLevel::H1 | HeadingLevel::H2 => HeadingLevel::H2,
+        HeadingLevel::H3 => HeadingLevel::H3,
+        _ => HeadingLevel::H4,
+    };
+    // Whether each open link was kept, so that its end matches.
+    let mut links: Vec<bool> = Vec::new();
+    let mut events = Vec::new();
+    for event in Parser::new_ext(md, Options::ENABLE_TABLES) {
+        events.push(match event {
+            Event::Html(text) | Event::InlineHtml(text) => Event::Text(text),
+            Event::Start(Tag::HtmlBlock) => Event::Start(Tag::Paragraph),
+            Event::End(TagEnd::HtmlBlock) => Event::End(TagEnd::Paragraph),
+            Event::Start(Tag::Heading { level, id, classes, attrs }) => {
+                Event::Start(Tag::Heading { level: heading(level), id, classes, attrs })
+            }
+            Event::End(TagEnd::Heading(level)) => Event::End(TagEnd::Heading(heading(level))),
+            Event::Start(Tag::Image { .. }) => Event::Html(CowStr::Borrowed("<span class=\"muted\">")),
+            Event::End(TagEnd::Image) => Event::Html(CowStr::Borrowed("</span>")),
+            Event::Start(Tag::Link { link_type, dest_url, title, id }) => {
+                let keep = safe_url(&dest_url);
+                links.push(keep);
+                if !keep {
+                    continue;
                 }
-                out.push_str(seg);
+                Event::Start(Tag::Link { link_type, dest_url, title, id })
             }
-            if bold {
-                out.push_str("</strong>");
+            Event::End(TagEnd::Link) => {
+                if !links.pop().unwrap_or(false) {
+                    continue;
+                }
+                Event::End(TagEnd::Link)
             }
-        }
+            e => e,
+        });
     }
+    let mut out = String::new();
+    pulldown_cmark::html::push_html(&mut out, events.into_iter());
     out
 }
 
-/// Converts the Markdown Umbra writes (compare.md, sweep.md, reproduce.md) to HTML:
-/// `#` headings, pipe tables, `-` lists, paragraphs, inline code and bold.
-pub fn markdown_to_html(md: &str) -> String {
-    let mut out = String::new();
-    let lines: Vec<&str> = md.lines().collect();
-    let mut k = 0;
-    let mut para: Vec<&str> = Vec::new();
-    let flush = |para: &mut Vec<&str>, out: &mut String| {
-        if !para.is_empty() {
-            let _ = writeln!(out, "<p>{}</p>", inline(&para.join(" ")));
-            para.clear();
+/// Whether a link target is safe to keep: http, https, mailto, or no scheme (a relative path
+/// or a fragment).
+fn safe_url(url: &str) -> bool {
+    let url = url.trim();
+    match url.find(':') {
+        None => true,
+        Some(colon) => {
+            let scheme = &url[..colon];
+            // A colon after a path, query or fragment start is not a scheme's.
+            scheme.contains(['/', '?', '#'])
+                || ["http", "https", "mailto"].iter().any(|s| scheme.eq_ignore_ascii_case(s))
         }
-    };
-    while k < lines.len() {
-        let l = lines[k].trim_end();
-        if l.starts_with('|') {
-            flush(&mut para, &mut out);
-            let cells =
-                |l: &str| -> Vec<String> { l.trim().trim_matches('|').split('|').map(|c| inline(c.trim())).collect() };
-            out.push_str("<table><thead><tr>");
-            for c in cells(l) {
-                let _ = write!(out, "<th>{c}</th>");
-            }
-            out.push_str("</tr></thead><tbody>\n");
-            k += 1;
-            if k < lines.len() && lines[k].trim_start().starts_with("|-") {
-                k += 1;
-            }
-            while k < lines.len() && lines[k].trim_start().starts_with('|') {
-                out.push_str("<tr>");
-                for c in cells(lines[k]) {
-                    let _ = write!(out, "<td>{c}</td>");
-                }
-                out.push_str("</tr>\n");
-                k += 1;
-            }
-            out.push_str("</tbody></table>\n");
-            continue;
-        }
-        if let Some(h) = l.strip_prefix('#') {
-            flush(&mut para, &mut out);
-            let level = 1 + h.chars().take_while(|&c| c == '#').count();
-            let _ = writeln!(out, "<h{n}>{}</h{n}>", inline(h.trim_start_matches('#').trim()), n = level.clamp(2, 4));
-        } else if let Some(item) = l.strip_prefix("- ") {
-            flush(&mut para, &mut out);
-            out.push_str("<ul>");
-            let _ = write!(out, "<li>{}</li>", inline(item));
-            while k + 1 < lines.len() && lines[k + 1].starts_with("- ") {
-                k += 1;
-                let _ = write!(out, "<li>{}</li>", inline(&lines[k][2..]));
-            }
-            out.push_str("</ul>\n");
-        } else if let Some(img) = l.strip_prefix("![").and_then(|r| r.split_once("](")) {
-            // Images are embedded by the caller; keep only their alt text here.
-            flush(&mut para, &mut out);
-            let _ = writeln!(out, "<p class=\"muted\">{}</p>", inline(img.0));
-        } else if l.trim().is_empty() {
-            flush(&mut para, &mut out);
-        } else {
-            para.push(l);
-        }
-        k += 1;
     }
-    flush(&mut para, &mut out);
-    out
 }
 
 #[cfg(test)]
@@ -234,15 +207,51 @@ mod tests {
     use super::*;
 
     #[test]
-    fn markdown_subset() {
+    fn markdown_renders_headings_tables_lists_and_inline() {
         let html = markdown_to_html(
-            "# T\n\nsome `code` and **bold**\ntext\n\n| a | b |\n|---|---|\n| 1 | x<y |\n\n- one\n- two\n",
+            "# T\n\nsome `code` and **bold**\ntext\n\n| a | b |\n|---|---|\n| 1 | x<y |\n\n- one\n- two\n\n##### five\n",
         );
-        assert!(html.contains("<h2>T</h2>"));
-        assert!(html.contains("<p>some <code>code</code> and <strong>bold</strong> text</p>"));
-        assert!(html.contains("<th>a</th><th>b</th>"));
-        assert!(html.contains("<td>1</td><td>x&lt;y</td>"));
-        assert!(html.contains("<ul><li>one</li><li>two</li></ul>"));
+        assert!(html.contains("<h2>T</h2>"), "{html}");
+        assert!(html.contains("<code>code</code>") && html.contains("<strong>bold</strong>"), "{html}");
+        assert!(html.contains("<th>a</th>") && html.contains("<th>b</th>"), "{html}");
+        assert!(html.contains("<td>1</td>") && html.contains("<td>x&lt;y</td>"), "{html}");
+        assert!(html.contains("<li>one</li>") && html.contains("<li>two</li>"), "{html}");
+        assert!(html.contains("<h4>five</h4>"), "{html}");
         assert_eq!(script_json(&serde_json::json!({"n": "</script>"})), "{\"n\":\"\\u003c/script>\"}");
+    }
+
+    #[test]
+    fn raw_html_in_markdown_is_escaped() {
+        let md = "# case <script>alert(1)</script>\n\n| scenario | E |\n|---|---|\n| <script>alert(1)</script> | 0.5 |\n\n\
+                  run of <b onclick=\"f()\">bold</b>\n\n<div>\n<script>alert(1)</script>\n</div>\n\n\
+                  ![alt <i>](figures/a.svg)\n\n[ok](figures/a.svg) [web](https://x.org/a?b=c) \
+                  [bad](javascript:alert(1)) [bad2](JavaScript:alert(1)) <javascript:alert(2)>\n";
+        let html = markdown_to_html(md);
+        assert!(!html.contains("<script"), "{html}");
+        assert!(!html.contains("<b "), "{html}");
+        assert!(!html.contains("<div"), "{html}");
+        assert!(!html.contains("<i>"), "{html}");
+        assert!(!html.to_ascii_lowercase().contains("javascript:alert(1)\""), "{html}");
+        assert!(!html.to_ascii_lowercase().contains("href=\"javascript"), "{html}");
+        assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt;"), "{html}");
+        assert!(html.contains("<h2>case &lt;script&gt;"), "{html}");
+        assert!(
+            html.contains("<table>") && html.contains("<th>scenario</th>") && html.contains("<td>0.5</td>"),
+            "{html}"
+        );
+        assert!(html.contains("<a href=\"figures/a.svg\">ok</a>"), "{html}");
+        assert!(html.contains("<a href=\"https://x.org/a?b=c\">web</a>"), "{html}");
+        assert!(html.contains("bad") && html.contains("bad2"), "{html}");
+        assert!(html.contains("<span class=\"muted\">alt &lt;i&gt;</span>"), "{html}");
+    }
+
+    #[test]
+    fn only_safe_link_targets_are_kept() {
+        for ok in ["figures/a.svg", "#fig-a", "https://x.org", "HTTP://x.org", "mailto:a@b.c", "a/b:c", "?q=a:b"] {
+            assert!(safe_url(ok), "{ok}");
+        }
+        for bad in ["javascript:alert(1)", " JavaScript:x", "data:text/html,x", "vbscript:x", "file:///etc"] {
+            assert!(!safe_url(bad), "{bad}");
+        }
     }
 }
