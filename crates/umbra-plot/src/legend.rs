@@ -92,6 +92,9 @@ pub enum Glyph {
     Triangle,
     /// A strip of colours: a group of series, one colour each, listed as one entry.
     Ramp(Vec<RGBColor>),
+    /// A line of a pen, 2 px wide, through a circle of its colour: filled (a measured series)
+    /// or hollow (reference values).
+    Marker(Pen, bool),
 }
 
 /// One legend entry: a symbol and its label (wrapped to the panel when long).
@@ -238,6 +241,19 @@ impl SideLegend {
                     area.draw(&Circle::new((x + 20, mid), 4, BLACK.filled()))?;
                 }
                 Glyph::Triangle => area.draw(&TriangleMarker::new((x + 12, mid), 8, BLACK.mix(0.8).filled()))?,
+                Glyph::Marker(pen, filled) => {
+                    let s = pen.color.stroke_width(2);
+                    let pts = vec![(x, mid), (x + GLYPH_W, mid)];
+                    match pen.dash {
+                        Dash::Solid => area.draw(&PathElement::new(pts, s))?,
+                        Dash::Dashed { on, off } => {
+                            area.draw(&plotters::element::DashedPathElement::new(pts, on, off, s))?
+                        }
+                    }
+                    let dot = if *filled { pen.color.filled() } else { WHITE.filled() };
+                    area.draw(&Circle::new((x + GLYPH_W / 2, mid), 4, dot))?;
+                    area.draw(&Circle::new((x + GLYPH_W / 2, mid), 4, s))?;
+                }
                 Glyph::Ramp(colors) => {
                     let n = colors.len().max(1) as f64;
                     for (k, c) in colors.iter().enumerate() {

@@ -10,8 +10,8 @@ use umbra::experiment::paper::{Axis, Fig12, PaperMethod, TABLE2_PLANNERS, Table2
 use umbra::experiment::{Param, PlannerSummary, RunResult, SweepPoint, pooled_disguise};
 use umbra::scenario::PlannerKind;
 use umbra_plot::{
-    AXIS, Dash, DrawResult, Entry, Figure, Glyph, Legended, Panel, Pen, Rendered, TICK, chart, ecdf, extent, font,
-    headroom, legend, listed_color, log_tick, padded, plot_chart, render, tick,
+    AXIS, Dash, DrawResult, Entry, Figure, Glyph, Legended, Panel, Pen, Rendered, SideLegend, TICK, TITLE_BAND, chart,
+    ecdf, extent, font, headroom, legend, listed_color, log_tick, padded, plot_chart, render, tick,
 };
 
 /// Tick labels for categorical axes drawn on f64 coordinates: the name at integers.
@@ -263,12 +263,29 @@ pub struct CurvePanel {
     pub integer_x: bool,
     /// Clip the y range (and the bands) to this interval, e.g. E in [0, 1].
     pub clip: Option<(f64, f64)>,
+    /// With `clip`, the y axis spans the whole interval (E from 0 to 1), not only the data's
+    /// range.
+    pub fixed_y: bool,
     /// The curves.
     pub curves: Vec<Curve>,
 }
 
 impl CurvePanel {
-    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+    /// The legend's entries: a line through a filled circle for Umbra's curves, a dashed line
+    /// through a hollow one for the paper's, as the panel draws them.
+    fn entries(&self) -> Vec<Entry> {
+        self.curves
+            .iter()
+            .map(|cv| {
+                let dash = if cv.dashed && !self.bars { Dash::Dashed { on: 8, off: 5 } } else { Dash::Solid };
+                Entry::new(cv.name.clone(), Glyph::Marker(Pen { color: cv.color, dash }, !cv.dashed))
+            })
+            .collect()
+    }
+
+    /// Draws the panel; with `inline_legend` its legend sits in the upper right corner, the y
+    /// range raised so that it covers no data, else the caller draws the legend beside it.
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, inline_legend: bool) -> DrawResult<DB> {
         let (x0, x1) = extent(self.curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
         let ys = self.curves.iter().flat_map(|c| c.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]));
         let (y0, y1) = extent(ys.filter(|v| !self.log_y || *v > 0.0));
@@ -354,24 +371,25 @@ impl CurvePanel {
                             });
                     }
                 }
-                legend(&mut c, SeriesLabelPosition::UpperRight)
+                if inline_legend { legend(&mut c, SeriesLabelPosition::UpperRight) } else { Ok(()) }
             }};
         }
         let plot_px = f64::from(area.dim_in_pixel().1).max(200.0) - 130.0;
+        let top = |lo: f64, hi: f64| if inline_legend { headroom(lo, hi, entries, plot_px) } else { hi };
         if self.log_y {
             let (y0, y1) = if y0.is_finite() && y1 > y0 { (y0 / 2.0, y1 * 2.0) } else { (0.1, 10.0) };
-            let top = 10f64.powf(headroom(y0.log10(), y1.log10(), entries, plot_px));
+            let top = 10f64.powf(top(y0.log10(), y1.log10()));
             body!(chart(area, &self.title).build_cartesian_2d(xr, (y0..top).log_scale())?)
         } else {
             let mut y = padded(y0, y1, 0.06);
             // A clipped quantity (a share, E) never shows values it cannot take.
             if let Some((a, b)) = self.clip {
                 y = y.start.max(a)..y.end.min(b);
-                if y.end - y.start < 1e-9 * (b - a) {
-                    y = a..a + 0.1 * (b - a);
+                if self.fixed_y || y.end - y.start < 1e-9 * (b - a) {
+                    y = if self.fixed_y { a..b } else { a..a + 0.1 * (b - a) };
                 }
             }
-            body!(chart(area, &self.title).build_cartesian_2d(xr, y.start..headroom(y.start, y.end, entries, plot_px))?)
+            body!(chart(area, &self.title).build_cartesian_2d(xr, y.start..top(y.start, y.end))?)
         }
     }
 }
@@ -382,16 +400,49 @@ pub struct Panels {
     pub panels: Vec<CurvePanel>,
     /// Height in pixels.
     pub height: u32,
+    /// One legend for all panels, beside them on the right (its entries each label once, in
+    /// the panels' order), instead of one inside each panel.
+    pub legend_beside: bool,
+}
+
+impl Panels {
+    /// The shared legend of [`legend_beside`](Self::legend_beside), if any.
+    fn side_legend(&self) -> Option<SideLegend> {
+        if !self.legend_beside {
+            return None;
+        }
+        let mut entries: Vec<Entry> = Vec::new();
+        for e in self.panels.iter().flat_map(CurvePanel::entries) {
+            if !entries.iter().any(|k| k.label == e.label) {
+                entries.push(e);
+            }
+        }
+        Some(SideLegend::new(&entries, self.height))
+    }
 }
 
 impl Figure for Panels {
     fn size(&self) -> (u32, u32) {
-        (if self.panels.len() > 2 { 1500 } else { 1200 }, self.height)
+        let plots = if self.panels.len() > 2 { 1500 } else { 1200 };
+        (plots + self.side_legend().map_or(0, |l| l.width()), self.height)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let parts = root.split_evenly((1, self.panels.len().max(1)));
+        let legend = self.side_legend();
+        let (plots, side) = match &legend {
+            Some(l) => {
+                let (w, _) = root.dim_in_pixel();
+                let (plots, side) = root.split_horizontally(w.saturating_sub(l.width()));
+                (plots, Some(side))
+            }
+            None => (root.clone(), None),
+        };
+        let parts = plots.split_evenly((1, self.panels.len().max(1)));
         for (p, a) in self.panels.iter().zip(&parts) {
-            p.draw(a)?;
+            p.draw(a, legend.is_none())?;
+        }
+        if let (Some(l), Some(side)) = (legend, side) {
+            // Below the panels' titles, level with the plots' tops.
+            l.draw(&side.margin(TITLE_BAND, 0, 0, 0))?;
         }
         Ok(())
     }
@@ -455,10 +506,12 @@ pub fn sweep_figures(param: &Param, scenario: &str, points: &[SweepPoint]) -> Re
         bars: false,
         integer_x: false,
         clip,
+        fixed_y: false,
         curves: curves(f),
     };
     let main = Panels {
         height: 560,
+        legend_beside: false,
         panels: vec![
             panel("E", "eavesdropping ratio E", false, Some((0.0, 1.0)), &|s| s.eavesdropping_ratio.mean_ci()),
             panel("D", "mean disguise D (7)", false, None, &|s| s.mean_disguise.mean_ci()),
@@ -466,6 +519,7 @@ pub fn sweep_figures(param: &Param, scenario: &str, points: &[SweepPoint]) -> Re
     };
     let health = Panels {
         height: 560,
+        legend_beside: false,
         panels: vec![
             panel("Infeasible intervals", "share of intervals breaking (10)–(12)", false, Some((0.0, 1.0)), &|s| {
                 (s.infeasible_intervals as f64 / s.intervals.max(1) as f64, 0.0)
@@ -497,6 +551,13 @@ pub fn sweep_figures(param: &Param, scenario: &str, points: &[SweepPoint]) -> Re
 
 /// Table II as a figure: E per case, and D relative to the proposed method (Umbra's
 /// rrt-paper, the paper's proposed), each beside the paper's numbers.
+///
+/// E's axis spans exactly [0, 1]. Its bars are the Student-t 95% confidence interval of the
+/// mean of the runs' E, clipped to [0, 1]: a run's E is the share of its slots that meet
+/// (10), slots that are not independent of one another, so a proportion's interval (Wilson's
+/// score interval, which counts independent trials) would claim a precision the runs do not
+/// have, while the mean over runs cannot leave [0, 1] and its interval is cut there. One
+/// legend beside both panels hides no bar or point.
 pub fn table2_figure(table: &Table2) -> Result<Rendered> {
     let mut e_curves = Vec::new();
     let mut d_curves = Vec::new();
@@ -545,6 +606,7 @@ pub fn table2_figure(table: &Table2) -> Result<Rendered> {
     }
     let fig = Panels {
         height: 600,
+        legend_beside: true,
         panels: vec![
             CurvePanel {
                 title: "Table II: eavesdropping ratio E".into(),
@@ -555,6 +617,7 @@ pub fn table2_figure(table: &Table2) -> Result<Rendered> {
                 bars: true,
                 integer_x: true,
                 clip: Some((0.0, 1.0)),
+                fixed_y: true,
                 curves: e_curves,
             },
             CurvePanel {
@@ -566,13 +629,14 @@ pub fn table2_figure(table: &Table2) -> Result<Rendered> {
                 bars: true,
                 integer_x: true,
                 clip: None,
+                fixed_y: false,
                 curves: d_curves,
             },
         ],
     };
     Ok(render(
         "table2",
-        "Table II beside the paper: E per case (left) and D relative to the proposed method (right; the paper's D is on an unstated scale, so only ratios compare). Solid: Umbra, mean ± 95% CI (bars shaded); dashed with hollow markers: the paper's numbers. Points are offset sideways per planner.",
+        "Table II beside the paper: E per case (left) and D relative to the proposed method (right; the paper's D is on an unstated scale, so only ratios compare). Filled markers: Umbra, mean ± 95% CI over runs (for E clipped to [0, 1]); hollow markers: the paper's numbers. Points are offset sideways per planner.",
         &fig,
     )?)
 }
@@ -624,6 +688,7 @@ pub fn table3_figure(table: &Table3) -> Result<Rendered> {
                 bars: false,
                 integer_x: true,
                 clip: None,
+                fixed_y: false,
                 curves,
             }
         })
@@ -631,7 +696,7 @@ pub fn table3_figure(table: &Table3) -> Result<Rendered> {
     Ok(render(
         "table3",
         "Table III beside the paper: median plan time per interval against L, N and M (log scale). Solid: Umbra on this machine; dashed with hollow markers: the paper (MATLAB, i7-7500U), converted to ms.",
-        &Panels { panels, height: 560 },
+        &Panels { panels, height: 560, legend_beside: false },
     )?)
 }
 
@@ -650,6 +715,7 @@ pub fn fig12_figures(fig: &Fig12, runs: usize) -> Result<Vec<Rendered>> {
                 bars: false,
                 integer_x: true,
                 clip,
+                fixed_y: false,
                 curves: vec![Curve {
                     name: "Umbra rrt-paper, mean ± 95% CI".into(),
                     color: planner_color("rrt-paper"),
@@ -673,14 +739,22 @@ pub fn fig12_figures(fig: &Fig12, runs: usize) -> Result<Vec<Rendered>> {
             format!(
                 "Fig. 12: rrt-paper's mean disguise D against C, N and M around Case 5, {runs} runs per point; shaded: 95% confidence bands. The paper gives curves only (its trends are in reproduce.md)."
             ),
-            &Panels { panels: panels("D", "mean disguise D (7)", &|s| s.mean_disguise.mean_ci()), height: 540 },
+            &Panels {
+                panels: panels("D", "mean disguise D (7)", &|s| s.mean_disguise.mean_ci()),
+                height: 540,
+                legend_beside: false,
+            },
         )?,
         render(
             "fig12_e",
             format!(
                 "The same points: eavesdropping ratio E against C, N and M, {runs} runs per point, 95% confidence bands."
             ),
-            &Panels { panels: panels("E", "eavesdropping ratio E", &|s| s.eavesdropping_ratio.mean_ci()), height: 540 },
+            &Panels {
+                panels: panels("E", "eavesdropping ratio E", &|s| s.eavesdropping_ratio.mean_ci()),
+                height: 540,
+                legend_beside: false,
+            },
         )?,
     ])
 }
@@ -736,5 +810,64 @@ mod three_digit_tests {
         assert_eq!(three_digits(421.37), "421");
         assert_eq!(three_digits(12345.6), "12346");
         assert_eq!(three_digits(0.0), "0");
+    }
+}
+
+#[cfg(test)]
+mod panel_tests {
+    use super::*;
+
+    fn panel(title: &str, clip: Option<(f64, f64)>, fixed_y: bool) -> CurvePanel {
+        let curve = |name: &str, dashed: bool, y: f64| Curve {
+            name: name.into(),
+            color: planner_color("rrt-paper"),
+            points: vec![(1.0, y, 0.3), (2.0, 0.5 * y, 0.1)],
+            dashed,
+        };
+        CurvePanel {
+            title: title.into(),
+            x_desc: "case".into(),
+            y_desc: "E".into(),
+            log_y: false,
+            categories: None,
+            bars: true,
+            integer_x: true,
+            clip,
+            fixed_y,
+            curves: vec![curve("Umbra a", false, 0.9), curve("paper: a", true, 0.7)],
+        }
+    }
+
+    /// The texts of an SVG's `<text>` elements.
+    fn texts(svg: &str) -> Vec<&str> {
+        svg.split("<text").skip(1).filter_map(|t| Some(t.split_once('>')?.1.split_once("</text>")?.0.trim())).collect()
+    }
+
+    #[test]
+    fn a_fixed_share_axis_spans_zero_to_one_and_one_legend_sits_beside_the_panels() {
+        let fig = Panels {
+            panels: vec![panel("E", Some((0.0, 1.0)), true), panel("D", None, false)],
+            height: 600,
+            legend_beside: true,
+        };
+        let legend = fig.side_legend().unwrap();
+        assert_eq!(fig.size(), (1200 + legend.width(), 600));
+        let svg = render("t", "", &fig).unwrap().svg;
+        let t = texts(&svg);
+        // Each label once: one legend for both panels.
+        assert_eq!(t.iter().filter(|s| **s == "Umbra a").count(), 1, "{t:?}");
+        assert_eq!(t.iter().filter(|s| **s == "paper: a").count(), 1, "{t:?}");
+        // E's ticks (the texts before D's title) run from 0 to 1 (0.9 + 0.3 is clipped) and stop
+        // there; D's range is the data's.
+        let d = t.iter().position(|s| *s == "D").unwrap();
+        let (e, d) = t.split_at(d);
+        assert!(e.contains(&"0") && e.contains(&"1") && e.contains(&"0.5"), "{e:?}");
+        assert!(!e.contains(&"1.1") && !e.contains(&"1.2"), "{e:?}");
+        assert!(!d.contains(&"0") && d.contains(&"1.2"), "{d:?}");
+        // Without `legend_beside`, each panel keeps its own legend inside.
+        let inline = Panels { legend_beside: false, ..fig };
+        assert!(inline.side_legend().is_none());
+        let t2 = render("t", "", &inline).unwrap().svg;
+        assert_eq!(texts(&t2).iter().filter(|s| **s == "Umbra a").count(), 2);
     }
 }
