@@ -4,8 +4,9 @@
 //! through [`Legended`]); [`render`] draws it on both backends and gives a [`Rendered`]. The
 //! rest is the shared look: fonts and text widths ([`font`], [`text_width`]), the palette and
 //! pens ([`palette`], [`uav_pen`], [`node_pen`], [`listed_color`]), charts ([`plot_chart`],
-//! [`draw_line`]), legends ([`SideLegend`], [`series_entries`]) and data prepared for drawing
-//! ([`decimate`], [`ecdf`], [`tick`]).
+//! [`draw_line`]), legends ([`SideLegend`], [`series_entries`]), names placed beside points
+//! without overlap ([`place_labels`]) and data prepared for drawing ([`decimate`], [`ecdf`],
+//! [`tick`]).
 //!
 //! Text is rendered with the embedded DejaVu Sans (plotters' `ab_glyph` feature), so no
 //! system font library is needed; the SVG names the family `sans-serif`. Drawing is
@@ -39,6 +40,7 @@
 mod chart;
 mod colour;
 mod data;
+mod labels;
 mod legend;
 mod render;
 mod text;
@@ -48,6 +50,7 @@ pub use colour::{
     Dash, LIMIT, Pen, hex, listed_color, node_color, node_pen, oklab, oklch, palette, uav_color, uav_pen,
 };
 pub use data::{Keep, band, decimate, ecdf, extent, headroom, log_tick, padded, tick};
+pub use labels::{LabelBox, LabelRequest, place_labels};
 pub use legend::{
     Entry, Glyph, Legended, MAX_LISTED, Panel, SideLegend, TITLE_BAND, legend, series_entries, split_legend,
 };

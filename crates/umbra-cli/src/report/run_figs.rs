@@ -16,9 +16,9 @@ use umbra::model::channel::{LinkBudget, linear_to_db};
 use umbra::model::constraints::min_separation_m;
 use umbra::model::{Point, distance};
 use umbra_plot::{
-    AXIS, DrawResult, Entry, Glyph, Keep, LIMIT, PLOT_MARGIN, PLOT_MARGIN_RIGHT, Panel, Pen, TICK, X_LABEL_AREA,
-    Y_LABEL_AREA, decimate, draw_line, ecdf, extent, font, node_color, node_pen, padded, plot_chart, series_entries,
-    tick, uav_color, uav_pen,
+    AXIS, DrawResult, Entry, Glyph, Keep, LIMIT, LabelBox, LabelRequest, PLOT_MARGIN, PLOT_MARGIN_RIGHT, Panel, Pen,
+    TICK, X_LABEL_AREA, Y_LABEL_AREA, decimate, draw_line, ecdf, extent, font, node_color, node_pen, padded,
+    place_labels, plot_chart, series_entries, text_width, tick, uav_color, uav_pen,
 };
 
 /// Teams larger than this get, in the tracks figure, each UAV's name at its start, in the
@@ -339,23 +339,42 @@ impl Panel for Tracks<'_, '_> {
                 c.draw_series(std::iter::once(Circle::new((ex, ey), if large { 3 } else { 4 }, col.filled())))?;
             }
         }
-        if large {
-            // The name beside each start: colours alone cannot tell fifty UAVs apart.
-            for (i, path) in s.positions_m.iter().enumerate() {
-                let [sx, sy, _] = path[0];
-                let label = d.scenario.uavs[i].name.clone();
-                c.draw_series(std::iter::once(
-                    EmptyElement::at((sx, sy)) + Text::new(label, (6, -14), font(11).color(&uav_color(i).mix(0.95))),
-                ))?;
-            }
-        }
         for (j, n) in d.scenario.nodes.iter().enumerate() {
             let [qx, qy, _] = n.position_m;
-            let col = node_color(j);
+            c.draw_series(std::iter::once(TriangleMarker::new((qx, qy), 10, node_color(j).filled())))?;
+        }
+        // The names: every node's, and in a large team each UAV's beside its start (colours
+        // alone cannot tell fifty UAVs apart), placed so that no name covers another.
+        let nodes: Vec<Name> = d
+            .scenario
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(j, n)| Name::new(&n.name, (n.position_m[0], n.position_m[1]), node_color(j).to_rgba()))
+            .collect();
+        let uavs: Vec<Name> = if large {
+            s.positions_m
+                .iter()
+                .zip(&d.scenario.uavs)
+                .enumerate()
+                .map(|(i, (path, u))| Name::new(&u.name, (path[0][0], path[0][1]), uav_color(i).mix(0.95)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        fn anchors(names: &[Name], px: impl Fn(&(f64, f64)) -> (i32, i32)) -> Vec<(&str, (i32, i32))> {
+            names.iter().map(|n| (n.text.as_str(), px(&n.at))).collect()
+        }
+        let (px_x, px_y) = c.plotting_area().get_pixel_range();
+        let bounds = LabelBox { x: px_x.start, y: px_y.start, w: px_x.end - px_x.start, h: px_y.end - px_y.start };
+        let (node_px, uav_px) = (anchors(&nodes, |p| c.backend_coord(p)), anchors(&uavs, |p| c.backend_coord(p)));
+        let boxes = place_names(&node_px, &uav_px, bounds);
+        let all = nodes.iter().map(|n| (n, NODE_NAME_PX)).chain(uavs.iter().map(|u| (u, UAV_NAME_PX)));
+        let anchored = node_px.iter().chain(&uav_px).map(|a| a.1);
+        for (((name, px), (ax, ay)), b) in all.zip(anchored).zip(&boxes) {
             c.draw_series(std::iter::once(
-                EmptyElement::at((qx, qy))
-                    + TriangleMarker::new((0, 0), 10, col.filled())
-                    + Text::new(n.name.clone(), (10, 6), font(16).color(&col)),
+                EmptyElement::at(name.at)
+                    + Text::new(name.text.clone(), (b.x - ax, b.y - ay), font(px).color(&name.color)),
             ))?;
         }
         if frame.is_some() {
@@ -370,6 +389,45 @@ impl Panel for Tracks<'_, '_> {
         }
         Ok(())
     }
+}
+
+/// Sizes of the names on the tracks figure, px.
+const NODE_NAME_PX: u32 = 16;
+/// See [`NODE_NAME_PX`].
+const UAV_NAME_PX: u32 = 11;
+
+/// A name to write beside a point of the tracks figure.
+struct Name {
+    text: String,
+    /// The point, m.
+    at: (f64, f64),
+    color: RGBAColor,
+}
+
+impl Name {
+    fn new(text: &str, at: (f64, f64), color: RGBAColor) -> Self {
+        Self { text: text.to_string(), at, color }
+    }
+}
+
+/// The boxes of the nodes' names, then of the UAVs', each given as (name, point in px), placed
+/// by [`place_labels`] within `bounds` (the plot area, px): the nodes' first, no name over
+/// another, and off the node triangles and start squares where there is room.
+fn place_names(nodes: &[(&str, (i32, i32))], uavs: &[(&str, (i32, i32))], bounds: LabelBox) -> Vec<LabelBox> {
+    let height = |px: u32| (f64::from(px) * 1.2).ceil() as i32;
+    let request = |&(name, anchor): &(&str, (i32, i32)), px: u32| LabelRequest {
+        anchor,
+        size: (text_width(name, px) as i32, height(px)),
+    };
+    let requests: Vec<LabelRequest> =
+        nodes.iter().map(|n| request(n, NODE_NAME_PX)).chain(uavs.iter().map(|u| request(u, UAV_NAME_PX))).collect();
+    // A node's triangle (10 px from its centre to a corner) and a start's square.
+    let markers: Vec<LabelBox> = nodes
+        .iter()
+        .map(|&(_, (x, y))| LabelBox::around(x, y, 20, 20))
+        .chain(uavs.iter().map(|&(_, (x, y))| LabelBox::around(x, y, 12, 12)))
+        .collect();
+    place_labels(&requests, &markers, Some(bounds), 6)
 }
 
 /// (b) Altitude against time.
@@ -728,5 +786,61 @@ impl Panel for SeparationBetween<'_, '_> {
         let f = self.0;
         let sep = f.min_separation_m.as_deref().unwrap_or(&[]);
         plot_separation(area, &f.time_s, sep, f.scenario.safety.d_safe_m, "min over pairs δ_ih (m)")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tracks figure's names for `umbra generate --uavs 30 --nodes 20` (Case 5 extended):
+    /// the nodes and the UAVs' starts drawn at equal scales on an 800 px square plot, as the
+    /// figure draws them.
+    #[test]
+    fn names_of_thirty_uavs_and_twenty_nodes_do_not_overlap() {
+        let case5 = Scenario::from_toml_str(umbra::scenarios::CASE5).unwrap();
+        let s = umbra::experiment::generate::variant(&case5, Some(30), Some(20)).unwrap();
+        let points: Vec<(f64, f64)> = s
+            .nodes
+            .iter()
+            .map(|n| (n.position_m[0], n.position_m[1]))
+            .chain(s.uavs.iter().map(|u| (u.start.position_m[0], u.start.position_m[1])))
+            .collect();
+        let (x0, x1) = extent(points.iter().map(|p| p.0));
+        let (y0, y1) = extent(points.iter().map(|p| p.1));
+        let (plot_px, span) = (800.0, (x1 - x0).max(y1 - y0) * 1.08);
+        let px = |p: &(f64, f64)| -> (i32, i32) {
+            let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+            let x = (p.0 - cx) / span * plot_px + plot_px / 2.0;
+            let y = plot_px / 2.0 - (p.1 - cy) / span * plot_px;
+            (x.round() as i32, y.round() as i32)
+        };
+        let nodes: Vec<(&str, (i32, i32))> =
+            s.nodes.iter().zip(&points).map(|(n, p)| (n.name.as_str(), px(p))).collect();
+        let uavs: Vec<(&str, (i32, i32))> =
+            s.uavs.iter().zip(&points[s.nodes.len()..]).map(|(u, p)| (u.name.as_str(), px(p))).collect();
+        assert_eq!((nodes.len(), uavs.len()), (20, 30));
+        let bounds = LabelBox { x: 0, y: 0, w: plot_px as i32, h: plot_px as i32 };
+        let boxes = place_names(&nodes, &uavs, bounds);
+        // The names at fixed offsets (a node's 10 px right and 6 px down, a UAV's 6 px right
+        // and 14 px up) would overlap here.
+        let fixed: Vec<LabelBox> = nodes
+            .iter()
+            .map(|&(n, (x, y))| LabelBox { x: x + 10, y: y + 6, w: text_width(n, NODE_NAME_PX) as i32, h: 19 })
+            .chain(uavs.iter().map(|&(n, (x, y))| LabelBox {
+                x: x + 6,
+                y: y - 14,
+                w: text_width(n, UAV_NAME_PX) as i32,
+                h: 14,
+            }))
+            .collect();
+        assert!(fixed.iter().enumerate().any(|(i, a)| fixed[i + 1..].iter().any(|b| a.intersects(b))));
+        assert_eq!(boxes.len(), 50);
+        for (i, a) in boxes.iter().enumerate() {
+            for (j, b) in boxes.iter().enumerate().skip(i + 1) {
+                assert!(!a.intersects(b), "the names {i} {a:?} and {j} {b:?} overlap");
+            }
+        }
+        assert_eq!(boxes, place_names(&nodes, &uavs, bounds));
     }
 }
