@@ -198,7 +198,7 @@ impl Panel for Tracks<'_, '_> {
             )),
             None if d.region.discs.iter().any(Option::is_some) => e.push(Entry::new(
                 format!(
-                    "lone range of each node (z\u{a0}=\u{a0}{:.0}\u{a0}m, C\u{a0}=\u{a0}{}\u{a0}dB): no common region",
+                    "lone range of each node, dashed in its colour (z\u{a0}=\u{a0}{:.0}\u{a0}m, C\u{a0}=\u{a0}{}\u{a0}dB): no common region",
                     d.region.altitude_m, d.region.threshold_db
                 ),
                 Glyph::Line(
@@ -842,5 +842,28 @@ mod tests {
             }
         }
         assert_eq!(boxes, place_names(&nodes, &uavs, bounds));
+    }
+
+    /// The tracks figure's legend names the shaded lone-UAV region when it is drawn, and the
+    /// dashed lone-range circles when there is no common region.
+    #[test]
+    fn the_lone_uav_region_and_lone_ranges_have_legend_entries() {
+        let tracks = |s: &Scenario| -> (Vec<Entry>, String) {
+            // Every UAV held at its start for the whole mission.
+            let steps = s.mission.intervals * s.mission.slots + 1;
+            let states = s.uavs.iter().map(|u| vec![u.start; steps]).collect();
+            let series = Series::new(s, &umbra::mission::Trajectory { states }).unwrap();
+            let d = RunData::new(s, series);
+            let svg = umbra_plot::render("tracks", "", &umbra_plot::Legended(Tracks(&d))).unwrap().svg;
+            (Tracks(&d).entries(), svg)
+        };
+        let case5 = Scenario::from_toml_str(umbra::scenarios::CASE5).unwrap();
+        let (e, svg) = tracks(&case5);
+        assert!(matches!(e[0].glyph, Glyph::Area(_)) && e[0].label.starts_with("lone UAV meets (10)"), "{e:?}");
+        assert!(svg.contains("lone UAV meets (10)"));
+        let far = umbra::experiment::generate::variant(&case5, Some(30), Some(20)).unwrap();
+        let (e, svg) = tracks(&far);
+        assert!(matches!(e[0].glyph, Glyph::Line(..)) && e[0].label.starts_with("lone range of each node"), "{e:?}");
+        assert!(svg.contains("lone range of each node"));
     }
 }
