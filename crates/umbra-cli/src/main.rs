@@ -137,6 +137,13 @@ enum Command {
     /// List every `[planner]` and `[execution]` key: symbol, unit, range, default and meaning
     /// (the table of README.md, from the library's declaration).
     Keys,
+    /// List every file Umbra writes: CSV columns with their kinds (number, integer, word,
+    /// boolean; which may be empty), the JSON keys that may be null (the library's declarations).
+    Formats {
+        /// Print the declarations as JSON (what tools/check_outputs.py reads).
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -166,6 +173,7 @@ fn main() -> ExitCode {
             print!("{}", umbra::scenario::params::markdown_table());
             Ok(())
         }
+        Command::Formats { json } => commands::formats::formats(json),
         Command::Evaluate { scenario, trajectory, json, strict, tolerance_m } => commands::check::evaluate(
             &scenario,
             &trajectory,

@@ -373,9 +373,10 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     Ok(Launched { logs, exits, resources, wall_s })
 }
 
-/// resources.csv: `t_s,uav,fds,threads,rss_kb`.
+/// resources.csv: `t_s,uav,fds,threads,rss_kb` ([`crate::merge::RESOURCES_COLUMNS`]).
 pub fn resources_csv(s: &Scenario, r: &[Resources]) -> Vec<u8> {
-    let mut out = b"t_s,uav,fds,threads,rss_kb\n".to_vec();
+    let header: Vec<&str> = crate::merge::RESOURCES_COLUMNS.iter().map(|c| c.name).collect();
+    let mut out = format!("{}\n", header.join(",")).into_bytes();
     for x in r {
         let _ = writeln!(out, "{},{},{},{},{}", x.t_s, s.uavs[x.uav].name, x.fds, x.threads, x.rss_kb);
     }

@@ -10,6 +10,7 @@ use crate::error::TeamError;
 use serde::Deserialize;
 use serde_json::json;
 use std::path::Path;
+use umbra::format::schema::{Column, Content, FileFormat, Table, join, names};
 use umbra::format::{Cell, cells_csv};
 use umbra::mission::{IntervalRecord, MissionRecord, Trajectory};
 use umbra::model::dynamics::{Choice, UavState};
@@ -275,25 +276,73 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
     Ok(Merged { record, rows, dead_from_step })
 }
 
+/// The columns of team.csv: one row per interval and agent. A dead agent's row holds only
+/// `interval`, `uav`, `adopted` (`false`) and `reason` (`dead`); `missing` lists the
+/// teammates whose state did not arrive (empty: none), the hashes are empty where there was no
+/// complete snapshot or no plan, `status` where none was adopted, `plan_ms` and `deadline_ms`
+/// where nothing was planned.
+pub const TEAM_COLUMNS: [Column; 17] = [
+    Column::integer("interval"),
+    Column::text("uav"),
+    Column::boolean("snapshot_complete").or_empty(),
+    Column::text("missing").or_empty(),
+    Column::text("snapshot_hash").or_empty(),
+    Column::text("plan_hash").or_empty(),
+    Column::boolean("adopted"),
+    Column::words("reason", &["adopted", "incomplete-snapshot", "late-plan", "dead"]),
+    Column::words("status", umbra::format::run::STATUS_WORDS).or_empty(),
+    Column::integer("sent").or_empty(),
+    Column::integer("received").or_empty(),
+    Column::integer("late").or_empty(),
+    Column::integer("lost").or_empty(),
+    Column::integer("ignored").or_empty(),
+    Column::integer("dropped").or_empty(),
+    Column::number("plan_ms").or_empty(),
+    Column::number("deadline_ms").or_empty(),
+];
+
 /// The header of team.csv, exactly.
-pub const TEAM_HEADER: [&str; 17] = [
-    "interval",
-    "uav",
-    "snapshot_complete",
-    "missing",
+pub const TEAM_HEADER: [&str; 17] = names(&TEAM_COLUMNS);
+
+/// The columns of resources.csv: each agent's open file descriptors, threads and resident
+/// memory (kB), sampled at `t_s` wall-clock seconds into the mission.
+pub const RESOURCES_COLUMNS: [Column; 5] = [
+    Column::number("t_s"),
+    Column::text("uav"),
+    Column::integer("fds"),
+    Column::integer("threads"),
+    Column::integer("rss_kb"),
+];
+
+/// The keys of a team's metrics.json that may be `null`: the evaluator's, the `team` section's
+/// plan times (no agent planned) and an exit `code` (an agent killed by a signal).
+pub const METRICS_NULLABLE: [&str; 15] =
+    join(umbra::format::schema::METRICS_NULLABLE, ["median", "p95", "max", "code"]);
+
+/// The keys of an agent's log ([`IntervalLog`]) that may be `null`: no complete snapshot, no
+/// plan adopted (its hash, status, certification), no transit (`eta_s`, `lower_bound_s`), or a
+/// certificate for every step (`until_step`).
+pub const LOG_NULLABLE: [&str; 9] = [
     "snapshot_hash",
-    "plan_hash",
-    "adopted",
-    "reason",
-    "status",
-    "sent",
-    "received",
-    "late",
-    "lost",
-    "ignored",
-    "dropped",
-    "plan_ms",
+    "snapshot",
     "deadline_ms",
+    "plan_hash",
+    "status",
+    "certification",
+    "until_step",
+    "eta_s",
+    "lower_bound_s",
+];
+
+/// The files `umbra team` (and `umbra agent`) write beyond a run's (declared in
+/// [`umbra::format::schema::FILES`]), and its metrics.json with the `team` section.
+pub const FILES: &[FileFormat] = &[
+    FileFormat::new("metrics.json", &["team"], Content::Json { nullable: &METRICS_NULLABLE }).beside("team.csv"),
+    FileFormat::new("team.csv", &["team"], Content::Csv(Table::of(&TEAM_COLUMNS))),
+    FileFormat::new("resources.csv", &["team"], Content::Csv(Table::of(&RESOURCES_COLUMNS))),
+    FileFormat::new("team.toml", &["team"], Content::Other("toml")),
+    FileFormat::new("agents/*.jsonl", &["team"], Content::JsonLines { nullable: &LOG_NULLABLE }),
+    FileFormat::new("agent-*.jsonl", &["agent"], Content::JsonLines { nullable: &LOG_NULLABLE }),
 ];
 
 /// team.csv: one row per interval and agent.

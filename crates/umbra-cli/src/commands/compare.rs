@@ -16,7 +16,7 @@ use umbra::experiment::{
 use umbra::format::experiment::markdown::{
     compare_markdown, continuous_table, paired_table, point_file, summary_table, sweep_markdown, sweep_table,
 };
-use umbra::format::experiment::{continuous_csv, runs_csv, timing_csv};
+use umbra::format::experiment::{SWEEP_LEAD, continuous_csv, runs_csv, timing_csv};
 use umbra::format::shard::ShardManifest;
 use umbra::scenario::PlannerKind;
 
@@ -212,9 +212,9 @@ pub fn sweep(path: &Path, args: &SweepArgs) -> Result<()> {
 
     let groups: Vec<(Vec<String>, &[RunResult])> =
         points.iter().map(|p| (vec![args.param.clone(), p.value.clone()], p.comparison.results.as_slice())).collect();
-    staged.write("sweep.csv", runs_csv(&["param", "value"], &groups)?)?;
-    staged.write("continuous.csv", continuous_csv(&["param", "value"], &groups)?)?;
-    staged.write("timing.csv", timing_csv(&["param", "value"], &groups)?)?;
+    staged.write("sweep.csv", runs_csv(&SWEEP_LEAD, &groups)?)?;
+    staged.write("continuous.csv", continuous_csv(&SWEEP_LEAD, &groups)?)?;
+    staged.write("timing.csv", timing_csv(&SWEEP_LEAD, &groups)?)?;
     let json = serde_json::json!({
         "scenario": base.name,
         "param": args.param,

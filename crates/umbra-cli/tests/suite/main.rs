@@ -4,6 +4,7 @@
 //! - `cli`: bad input (exit 2, file, key and line named, nothing created), real runs recomputed
 //!   independently, experiments, scripts, implausible values.
 //! - `flight`: `--execution flight`: track.csv, determinism, compare's continuous.csv, bad input.
+//! - `formats`: `umbra formats`, and real outputs read against its declarations.
 //! - `geo`: the geographic frame and the exports, read back by independent tools.
 //! - `mavlink`: `--execution mavlink` with the JSBSim vehicle behind MAVLink.
 //! - `outage`: the outage probability of one link against SciPy.
@@ -25,6 +26,7 @@ mod common;
 
 mod cli;
 mod flight;
+mod formats;
 mod geo;
 mod mavlink;
 mod outage;

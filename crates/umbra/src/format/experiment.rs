@@ -4,35 +4,44 @@
 pub mod markdown;
 pub mod paper;
 
+use super::schema::{Column, names};
 use super::{Cell, Result, cells_csv, num};
 use crate::experiment::RunResult;
 use crate::plan::PlanStatus;
 
-/// The header of compare.csv after any leading columns, exactly.
-pub const RUNS_HEADER: [&str; 15] = [
-    "planner",
-    "run",
-    "seed",
-    "eavesdropping_ratio",
-    "mean_disguise",
-    "objective",
-    "min_snr_margin_db",
-    "min_separation_m",
-    "min_mean_distance_margin_m",
-    "infeasible_intervals",
-    "planner_infeasible_intervals",
-    "optimal_intervals",
-    "max_gap",
-    "dynamics_violations",
-    "uncertified_intervals",
+/// The columns of compare.csv (and of sweep.csv after [`SWEEP_LEAD`]): one row per planner
+/// and run; `min_separation_m` is empty for a lone UAV, `max_gap` without an exhaustive search.
+pub const RUNS_COLUMNS: [Column; 15] = [
+    Column::text("planner"),
+    Column::integer("run"),
+    Column::integer("seed"),
+    Column::number("eavesdropping_ratio"),
+    Column::number("mean_disguise"),
+    Column::number("objective"),
+    Column::number("min_snr_margin_db"),
+    Column::number("min_separation_m").or_empty(),
+    Column::number("min_mean_distance_margin_m"),
+    Column::integer("infeasible_intervals"),
+    Column::integer("planner_infeasible_intervals"),
+    Column::integer("optimal_intervals"),
+    Column::number("max_gap").or_empty(),
+    Column::integer("dynamics_violations"),
+    Column::integer("uncertified_intervals"),
 ];
+
+/// The header of compare.csv after any leading columns, exactly.
+pub const RUNS_HEADER: [&str; 15] = names(&RUNS_COLUMNS);
+
+/// The leading columns of a sweep's tables (sweep.csv, its continuous.csv and timing.csv):
+/// the parameter swept and its value, as given.
+pub const SWEEP_LEAD: [Column; 2] = [Column::text("param"), Column::text("value")];
 
 /// Runs grouped under leading columns: (values of the lead columns, runs).
 pub type Groups<'a> = [(Vec<String>, &'a [RunResult])];
 
-/// One row per planner and run, after the `lead` columns of its group. No wall-clock
-/// columns, so the bytes do not depend on `--jobs`.
-pub fn runs_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
+/// One row per planner and run, after the `lead` columns of its group (none, or
+/// [`SWEEP_LEAD`]). No wall-clock columns, so the bytes do not depend on `--jobs`.
+pub fn runs_csv(lead: &[Column], groups: &Groups<'_>) -> Result<Vec<u8>> {
     grouped_csv(lead, &RUNS_HEADER, groups, run_cells)
 }
 
@@ -62,7 +71,7 @@ pub fn run_cells(r: &RunResult) -> Vec<Cell> {
 
 /// The rows of `groups`, each after its group's lead values, under `lead` + `header`.
 fn grouped_csv(
-    lead: &[&str],
+    lead: &[Column],
     header: &[&str],
     groups: &Groups<'_>,
     cells: impl Fn(&RunResult) -> Vec<Cell>,
@@ -75,28 +84,32 @@ fn grouped_csv(
             rows.push(row);
         }
     }
-    cells_csv(lead.iter().chain(header).copied(), &rows)
+    cells_csv(lead.iter().map(|c| c.name).chain(header.iter().copied()), &rows)
 }
 
-/// The header of continuous.csv after any leading columns, exactly: the between-slot figures
-/// of each run (umbra::evaluate::continuous), keyed like compare.csv.
-pub const CONTINUOUS_HEADER: [&str; 12] = [
-    "planner",
-    "run",
-    "seed",
-    "source",
-    "step_s",
-    "eavesdropping_time_ratio",
-    "min_snr_margin_db",
-    "min_separation_m",
-    "max_tracking_error_m",
-    "min_mean_distance_margin_m",
-    "mean_disguise",
-    "bounds_violations",
+/// The columns of continuous.csv after any leading columns: the between-slot figures of each
+/// run (umbra::evaluate::continuous), keyed like compare.csv; `min_separation_m` is empty for a
+/// lone UAV, `bounds_violations` for (13)'s segments, where (1) is not flown.
+pub const CONTINUOUS_COLUMNS: [Column; 12] = [
+    Column::text("planner"),
+    Column::integer("run"),
+    Column::integer("seed"),
+    Column::words("source", &["flight", "segments"]),
+    Column::number("step_s"),
+    Column::number("eavesdropping_time_ratio"),
+    Column::number("min_snr_margin_db"),
+    Column::number("min_separation_m").or_empty(),
+    Column::number("max_tracking_error_m"),
+    Column::number("min_mean_distance_margin_m"),
+    Column::number("mean_disguise"),
+    Column::integer("bounds_violations").or_empty(),
 ];
 
+/// The header of continuous.csv after any leading columns, exactly.
+pub const CONTINUOUS_HEADER: [&str; 12] = names(&CONTINUOUS_COLUMNS);
+
 /// One row per planner and run with its between-slot figures, after the `lead` columns.
-pub fn continuous_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
+pub fn continuous_csv(lead: &[Column], groups: &Groups<'_>) -> Result<Vec<u8>> {
     grouped_csv(lead, &CONTINUOUS_HEADER, groups, continuous_cells)
 }
 
@@ -119,10 +132,14 @@ pub fn continuous_cells(r: &RunResult) -> Vec<Cell> {
     ]
 }
 
+/// The columns of timing.csv after any leading columns: one row per planner, run and interval.
+pub const TIMING_COLUMNS: [Column; 4] =
+    [Column::text("planner"), Column::integer("run"), Column::integer("interval"), Column::number("plan_ms")];
+
 /// One row per planner, run and interval with its plan time, after the `lead` columns.
-pub fn timing_csv(lead: &[&str], groups: &Groups<'_>) -> Result<Vec<u8>> {
+pub fn timing_csv(lead: &[Column], groups: &Groups<'_>) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(lead.iter().copied().chain(["planner", "run", "interval", "plan_ms"]))?;
+    w.write_record(lead.iter().chain(&TIMING_COLUMNS).map(|c| c.name))?;
     for (values, results) in groups {
         for r in *results {
             for (k, iv) in r.intervals.iter().enumerate() {

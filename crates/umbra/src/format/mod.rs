@@ -11,6 +11,8 @@
 //! - [`export`]: the mission files field tools read: QGroundControl plans, MAVLink waypoint
 //!   files, KML, GeoJSON.
 //! - [`names`]: the one rule by which a UAV's name becomes a file name.
+//! - [`schema`]: every output file declared: CSV columns with their kinds, the JSON keys that
+//!   may be `null` (`umbra formats`); the writers take their headers from it.
 //!
 //! Table rows are also given as typed [`Cell`]s (e.g. [`experiment::run_cells`]), for callers
 //! that want the numbers rather than the text, such as the Python package.
@@ -21,6 +23,7 @@ pub mod experiment;
 pub mod export;
 pub mod names;
 pub mod run;
+pub mod schema;
 pub mod shard;
 
 /// The file that marks a directory as one Umbra wrote (and may replace whole).

@@ -1,5 +1,6 @@
 //! One run's files: trajectory.csv, track.csv, metrics.json, intervals.csv, timing.json.
 
+use super::schema::{Column, names};
 use super::{Cell, FormatError, Result, cells_csv, num};
 use crate::evaluate::Evaluation;
 use crate::evaluate::continuous::ContinuousEvaluation;
@@ -10,8 +11,19 @@ use crate::scenario::Scenario;
 use serde::Serialize;
 use std::time::Duration;
 
+/// The columns of trajectory.csv.
+pub const TRAJECTORY_COLUMNS: [Column; 7] = [
+    Column::integer("step"),
+    Column::number("t_s"),
+    Column::text("uav"),
+    Column::number("x_m"),
+    Column::number("y_m"),
+    Column::number("z_m"),
+    Column::number("heading_rad"),
+];
+
 /// The header of trajectory.csv, exactly.
-pub const TRAJECTORY_HEADER: [&str; 7] = ["step", "t_s", "uav", "x_m", "y_m", "z_m", "heading_rad"];
+pub const TRAJECTORY_HEADER: [&str; 7] = names(&TRAJECTORY_COLUMNS);
 
 /// trajectory.csv: one row per UAV per step, step-major, full precision.
 pub fn trajectory_csv(scenario: &Scenario, trajectory: &Trajectory) -> Result<Vec<u8>> {
@@ -35,8 +47,19 @@ pub fn trajectory_csv(scenario: &Scenario, trajectory: &Trajectory) -> Result<Ve
     Ok(w.into_inner()?)
 }
 
+/// The columns of track.csv.
+pub const TRACK_COLUMNS: [Column; 7] = [
+    Column::number("t_s"),
+    Column::text("uav"),
+    Column::number("x_m"),
+    Column::number("y_m"),
+    Column::number("z_m"),
+    Column::number("heading_rad"),
+    Column::number("speed_mps"),
+];
+
 /// The header of track.csv, exactly.
-pub const TRACK_HEADER: [&str; 7] = ["t_s", "uav", "x_m", "y_m", "z_m", "heading_rad", "speed_mps"];
+pub const TRACK_HEADER: [&str; 7] = names(&TRACK_COLUMNS);
 
 /// track.csv: the fine-step track of `flight`, one row per UAV per fine instant, time-major,
 /// full precision; speed_mps is the airspeed v of (1) over the step ending at that instant.
@@ -444,8 +467,12 @@ pub fn metrics_json(
     Ok(serde_json::to_string_pretty(&m)? + "\n")
 }
 
+/// The columns of outage.csv.
+pub const OUTAGE_COLUMNS: [Column; 4] =
+    [Column::integer("step"), Column::number("t_s"), Column::text("node"), Column::number("outage_probability")];
+
 /// The header of outage.csv, exactly.
-pub const OUTAGE_HEADER: [&str; 4] = ["step", "t_s", "node", "outage_probability"];
+pub const OUTAGE_HEADER: [&str; 4] = names(&OUTAGE_COLUMNS);
 
 /// outage.csv (outage criterion only): P(F_j < C) at every step 1..=K·L and node, step-major.
 pub fn outage_csv(scenario: &Scenario, eval: &Evaluation) -> Result<Option<Vec<u8>>> {
@@ -465,25 +492,35 @@ pub fn outage_csv(scenario: &Scenario, eval: &Evaluation) -> Result<Option<Vec<u
     Ok(Some(w.into_inner()?))
 }
 
-/// The header of intervals.csv, exactly.
-pub const INTERVALS_HEADER: [&str; 16] = [
-    "interval",
-    "first_step",
-    "last_step",
-    "status",
-    "cause",
-    "objective",
-    "min_snr_margin_db",
-    "min_separation_m",
-    "min_mean_distance_margin_m",
-    "feasible",
-    "bound",
-    "gap",
-    "nodes",
-    "eta_s",
-    "certified",
-    "certified_until_step",
+/// The words of intervals.csv's `status` ([`crate::plan::PlanStatus::word`]).
+pub const STATUS_WORDS: &[&str] =
+    &["feasible", "feasible-uncertified", "optimal", "best-found", "unchecked", "infeasible", "ingress"];
+
+/// The columns of intervals.csv. `cause` is a code of [`crate::plan::Infeasibility::code`]
+/// (and, from `umbra team`, the UAVs that flew a fallback); `bound`, `gap` and `nodes` are
+/// empty without an exhaustive search (and where infinite), `eta_s` without a transit,
+/// `certified_until_step` when not certified or certified for every step.
+pub const INTERVALS_COLUMNS: [Column; 16] = [
+    Column::integer("interval"),
+    Column::integer("first_step"),
+    Column::integer("last_step"),
+    Column::words("status", STATUS_WORDS),
+    Column::text("cause").or_empty(),
+    Column::number("objective"),
+    Column::number("min_snr_margin_db"),
+    Column::number("min_separation_m").or_empty(),
+    Column::number("min_mean_distance_margin_m"),
+    Column::boolean("feasible"),
+    Column::number("bound").or_empty(),
+    Column::number("gap").or_empty(),
+    Column::integer("nodes").or_empty(),
+    Column::number("eta_s").or_empty(),
+    Column::boolean("certified"),
+    Column::integer("certified_until_step").or_empty(),
 ];
+
+/// The header of intervals.csv, exactly.
+pub const INTERVALS_HEADER: [&str; 16] = names(&INTERVALS_COLUMNS);
 
 /// intervals.csv: the planner's status and cause beside the evaluator's figures.
 pub fn intervals_csv(scenario: &Scenario, eval: &Evaluation, record: &MissionRecord) -> Result<Vec<u8>> {

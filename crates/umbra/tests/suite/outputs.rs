@@ -1,59 +1,34 @@
-//! Every number Umbra writes is finite, or a `null` (JSON) or an empty cell (CSV) where the
-//! README documents one: for every planner and both executions, on scenarios drawn at the
-//! edges of what validation accepts.
+//! Every file Umbra writes is as its declaration says (umbra::format::schema, `umbra formats`):
+//! every number finite, a `null` (JSON) or an empty cell (CSV) only where declared, every CSV
+//! header the declared one and every cell of its column's kind: for every planner and both
+//! executions, on scenarios drawn at the edges of what validation accepts.
 
 use crate::fixtures::Random;
 use proptest::prelude::*;
 use umbra::evaluate::continuous;
 use umbra::format::experiment::{continuous_csv, runs_csv, timing_csv};
 use umbra::format::run::{intervals_csv, metrics_json, outage_csv, timing_json, track_csv, trajectory_csv};
+use umbra::format::schema;
 use umbra::scenario::{Criterion, ExecutionKind, Obstacle, PlannerKind, Shape, Track};
 use umbra::{Scenario, evaluate, experiment, mission, plan};
 
-/// JSON keys whose value may be `null`, and why.
-const NULLABLE: [&str; 14] = [
-    "min_separation_m",                          // one UAV: no pair
-    "planner_infeasible_intervals",              // a trajectory Umbra did not plan
-    "bounds",                                    // ideal execution: (1) is not flown
-    "ci95",                                      // fewer than 2 runs
-    "sd",                                        // fewer than 2 runs
-    "max_gap",                                   // no exhaustive search
-    "acquisition_step",                          // (10) fails at the last step
-    "time_to_first_eavesdrop_s",                 // (10) never holds
-    "eavesdropping_ratio_after_acquisition",     // no acquisition
-    "eavesdropping_ratio_after_first_eavesdrop", // (10) never holds
-    "arrival_lower_bound_s",                     // no transit flown
-    "ingress_intervals",                         // a trajectory Umbra did not plan
-    "lapses",                                    // a trajectory Umbra did not plan
-    "acquisition_s",                             // (4) fails at the last fine instant
-];
-const EMPTY_OK: [&str; 9] = [
-    "cause",
-    "min_separation_m",
-    "bound",
-    "gap",
-    "nodes",
-    "max_gap",
-    "bounds_violations",
-    "eta_s",
-    "certified_until_step",
-];
+/// The declaration of the file `name` (umbra::format::schema), as `umbra formats` lists it.
+fn declared(name: &str) -> &'static schema::FileFormat {
+    schema::find(schema::FILES, name, |_| false).unwrap_or_else(|| panic!("{name}: no declaration"))
+}
 
-// CSV columns whose cell may be empty: EMPTY_OK above (`eta_s`: not a transit;
-// `certified_until_step`: not certified, or certified for every step).
-
-fn check_json(v: &serde_json::Value, key: &str, path: &str) -> Result<(), TestCaseError> {
+fn check_json(v: &serde_json::Value, key: &str, path: &str, nullable: &[&str]) -> Result<(), TestCaseError> {
     match v {
-        serde_json::Value::Null => prop_assert!(NULLABLE.contains(&key), "undocumented null at {path}"),
+        serde_json::Value::Null => prop_assert!(nullable.contains(&key), "undeclared null at {path}"),
         serde_json::Value::Number(n) => prop_assert!(n.as_f64().is_some_and(f64::is_finite), "{path} = {n}"),
         serde_json::Value::Array(a) => {
             for (k, x) in a.iter().enumerate() {
-                check_json(x, key, &format!("{path}[{k}]"))?;
+                check_json(x, key, &format!("{path}[{k}]"), nullable)?;
             }
         }
         serde_json::Value::Object(o) => {
             for (k, x) in o {
-                check_json(x, k, &format!("{path}.{k}"))?;
+                check_json(x, k, &format!("{path}.{k}"), nullable)?;
             }
         }
         _ => {}
@@ -61,27 +36,32 @@ fn check_json(v: &serde_json::Value, key: &str, path: &str) -> Result<(), TestCa
     Ok(())
 }
 
-fn check_text_json(text: &str, what: &str) -> Result<(), TestCaseError> {
-    // serde_json refuses NaN and Infinity literals, so a parse is the strict check.
-    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| TestCaseError::fail(format!("{what}: {e}")))?;
-    check_json(&v, "", what)
+/// `text` parses as JSON (serde_json refuses NaN and Infinity literals) with `null` only under
+/// the keys the declaration of `name` lists.
+fn check_text_json(text: &str, name: &str) -> Result<(), TestCaseError> {
+    let schema::Content::Json { nullable } = declared(name).content else { panic!("{name} is not declared JSON") };
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?;
+    check_json(&v, "", name, nullable)
 }
 
-fn check_csv(bytes: &[u8], what: &str) -> Result<(), TestCaseError> {
+/// The header is the declaration's, and every cell is of its column's kind (finite numbers,
+/// declared words, empty only where declared).
+fn check_csv(bytes: &[u8], name: &str) -> Result<(), TestCaseError> {
+    let table = declared(name).table().unwrap_or_else(|| panic!("{name} is not declared CSV"));
+    let columns: Vec<&schema::Column> = table.all().collect();
     let mut r = csv::Reader::from_reader(bytes);
     let headers = r.headers().unwrap().clone();
+    prop_assert!(headers.iter().eq(table.header()), "{name}: header {headers:?}");
     for rec in r.records() {
         let rec = rec.unwrap();
-        for (h, cell) in headers.iter().zip(rec.iter()) {
-            if cell.is_empty() {
-                prop_assert!(EMPTY_OK.contains(&h), "{what}: empty `{h}`");
-            } else if let Ok(x) = cell.parse::<f64>() {
-                prop_assert!(x.is_finite(), "{what}: `{h}` = {cell}");
-            } else {
-                let c = cell.to_ascii_lowercase();
+        prop_assert_eq!(rec.len(), columns.len(), "{}: {:?}", name, rec);
+        for (c, cell) in columns.iter().zip(rec.iter()) {
+            if let Err(e) = c.check(cell) {
                 prop_assert!(
-                    !["nan", "inf", "+inf", "-inf", "infinity", "-infinity"].contains(&c.as_str()),
-                    "{what}: `{h}` = {cell}"
+                    false,
+                    "{name}: line {}: column `{}`: {e}",
+                    rec.position().map_or(0, |p| p.line()),
+                    c.name
                 );
             }
         }
@@ -167,7 +147,7 @@ proptest! {
                 check_csv(&bytes, "outage.csv")?;
             }
             check_text_json(&metrics_json(&s, &e, Some(&r), Some(&c)).unwrap(), "metrics.json")?;
-            check_text_json(&metrics_json(&s, &e, None, Some(&c)).unwrap(), "metrics.json of evaluate")?;
+            check_text_json(&metrics_json(&s, &e, None, Some(&c)).unwrap(), "metrics.json")?;
             check_text_json(&timing_json(&r, 1).unwrap(), "timing.json")?;
         }
         let factories: Vec<experiment::PlannerFactory> =

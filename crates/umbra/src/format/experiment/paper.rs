@@ -7,41 +7,98 @@ use crate::experiment::paper::{
 };
 use crate::experiment::{PlannerSummary, Summary};
 use crate::format::experiment::markdown::pm;
+use crate::format::schema::{Column, names};
 use crate::format::{Cell, Result, cells_csv};
 use std::fmt::Write as _;
 
+/// The words of table3.csv's and fig12.csv's `axis` ([`crate::experiment::paper::Axis::name`]).
+const AXES: &[&str] = &["L", "N", "M", "C"];
+
+/// table2.csv's columns: the CIs are empty below 2 runs, `max_gap` without an exhaustive
+/// search, `paper_e` and `paper_d` where the paper gives no figure (and for Umbra's own
+/// planners).
+pub const TABLE2_COLUMNS: [Column; 14] = [
+    Column::integer("case"),
+    Column::text("planner"),
+    Column::integer("runs"),
+    Column::number("e_mean"),
+    Column::number("e_ci95").or_empty(),
+    Column::number("d_mean"),
+    Column::number("d_ci95").or_empty(),
+    Column::integer("infeasible_intervals"),
+    Column::integer("intervals"),
+    Column::integer("optimal_intervals"),
+    Column::number("max_gap").or_empty(),
+    Column::number("paper_e").or_empty(),
+    Column::number("paper_d").or_empty(),
+    Column::number("rrt_d_ratio"),
+];
+
 /// table2.csv's header, exactly.
-pub const TABLE2_HEADER: [&str; 14] = [
-    "case",
-    "planner",
-    "runs",
-    "e_mean",
-    "e_ci95",
-    "d_mean",
-    "d_ci95",
-    "infeasible_intervals",
-    "intervals",
-    "optimal_intervals",
-    "max_gap",
-    "paper_e",
-    "paper_d",
-    "rrt_d_ratio",
+pub const TABLE2_HEADER: [&str; 14] = names(&TABLE2_COLUMNS);
+
+/// table3.csv's columns (`paper_s`: empty where the paper gives no time).
+pub const TABLE3_COLUMNS: [Column; 9] = [
+    Column::words("axis", AXES),
+    Column::number("value"),
+    Column::text("planner"),
+    Column::integer("runs"),
+    Column::number("plan_ms_median"),
+    Column::number("plan_ms_p95"),
+    Column::integer("optimal_intervals"),
+    Column::integer("intervals"),
+    Column::number("paper_s").or_empty(),
 ];
 
 /// table3.csv's header, exactly.
-pub const TABLE3_HEADER: [&str; 9] =
-    ["axis", "value", "planner", "runs", "plan_ms_median", "plan_ms_p95", "optimal_intervals", "intervals", "paper_s"];
+pub const TABLE3_HEADER: [&str; 9] = names(&TABLE3_COLUMNS);
+
+/// table4.csv's columns: a `combination` row has no `r` or `distance_evals`, a `tree` row no
+/// `n`, `m`, `paths_fpo` or `paths_calls`.
+pub const TABLE4_COLUMNS: [Column; 10] = [
+    Column::words("what", &["combination", "tree"]),
+    Column::integer("n").or_empty(),
+    Column::integer("m").or_empty(),
+    Column::integer("r").or_empty(),
+    Column::integer("fpo"),
+    Column::integer("calls"),
+    Column::integer("distance_evals").or_empty(),
+    Column::integer("paths_fpo").or_empty(),
+    Column::integer("paths_calls").or_empty(),
+    Column::number("paper_fpo"),
+];
 
 /// table4.csv's header, exactly.
-pub const TABLE4_HEADER: [&str; 10] =
-    ["what", "n", "m", "r", "fpo", "calls", "distance_evals", "paths_fpo", "paths_calls", "paper_fpo"];
+pub const TABLE4_HEADER: [&str; 10] = names(&TABLE4_COLUMNS);
+
+/// fig3.csv's columns (`ci95`: empty below 2 runs).
+pub const FIG3_COLUMNS: [Column; 5] = [
+    Column::words("pattern", &["straight line", "orbit", "random"]),
+    Column::number("mean_disguise"),
+    Column::number("ci95").or_empty(),
+    Column::integer("runs"),
+    Column::number("paper"),
+];
 
 /// fig3.csv's header, exactly.
-pub const FIG3_HEADER: [&str; 5] = ["pattern", "mean_disguise", "ci95", "runs", "paper"];
+pub const FIG3_HEADER: [&str; 5] = names(&FIG3_COLUMNS);
+
+/// fig12.csv's columns (the CIs: empty below 2 runs).
+pub const FIG12_COLUMNS: [Column; 10] = [
+    Column::words("axis", AXES),
+    Column::number("value"),
+    Column::text("planner"),
+    Column::integer("runs"),
+    Column::number("d_mean"),
+    Column::number("d_ci95").or_empty(),
+    Column::number("e_mean"),
+    Column::number("e_ci95").or_empty(),
+    Column::integer("infeasible_intervals"),
+    Column::integer("intervals"),
+];
 
 /// fig12.csv's header, exactly.
-pub const FIG12_HEADER: [&str; 10] =
-    ["axis", "value", "planner", "runs", "d_mean", "d_ci95", "e_mean", "e_ci95", "infeasible_intervals", "intervals"];
+pub const FIG12_HEADER: [&str; 10] = names(&FIG12_COLUMNS);
 
 /// A finite number, or an empty cell (a figure the paper leaves blank).
 fn finite(x: f64) -> Cell {
