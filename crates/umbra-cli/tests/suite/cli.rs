@@ -11,7 +11,7 @@
 //! - `implausible`: unit mistakes warned with file, key and line; wind at airspeed refused.
 //! - `interrupt`: Ctrl-C (SIGINT) during a run removes its staging directory and exits 130.
 
-use crate::common::{case, repo, stderr, umbra, verify_run};
+use crate::common::{case, check_outputs, repo, stderr, umbra, verify_run};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -604,7 +604,7 @@ mod world {
         assert_eq!(m["criterion"], "outage");
         assert!(m["max_outage_probability"].as_f64().unwrap() <= 0.05);
         assert!(m["per_node"][2]["decoded_fraction"].as_f64().unwrap() >= 0.95);
-        let check = Command::new("python3").arg(repo("tools/check_outputs.py")).arg(&out).output().unwrap();
+        let check = check_outputs(&[&out]);
         assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stdout));
         // The paper's cases write none of it.
         let plain = dir.path().join("p");

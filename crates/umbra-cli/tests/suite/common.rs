@@ -67,6 +67,17 @@ pub fn verify_run(what: &str, scenario: &Path, out: &Path) {
     assert!(v.status.success(), "{what}{}", text(&v));
 }
 
+/// `python3 tools/check_outputs.py --umbra BIN DIR…`: the files under `dirs` read against this
+/// binary's `umbra formats --json`.
+pub fn check_outputs<P: AsRef<Path>>(dirs: &[P]) -> Output {
+    Command::new("python3")
+        .arg(repo("tools/check_outputs.py"))
+        .args(["--umbra", env!("CARGO_BIN_EXE_umbra")])
+        .args(dirs.iter().map(AsRef::as_ref))
+        .output()
+        .expect("python3 is installed (see README)")
+}
+
 /// A JSON file.
 pub fn json(path: PathBuf) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()

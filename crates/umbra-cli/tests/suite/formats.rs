@@ -1,9 +1,7 @@
 //! `umbra formats`: the declarations of every output file, and real outputs read against them
 //! by tools/check_outputs.py.
 
-use crate::common::{ok, repo, repo_string, stdout, text, umbra};
-use std::path::Path;
-use std::process::Command;
+use crate::common::{check_outputs, ok, repo_string, stdout, text, umbra};
 
 /// The declarations as `umbra formats --json` prints them.
 fn formats() -> serde_json::Value {
@@ -26,16 +24,6 @@ fn declaration<'a>(doc: &'a serde_json::Value, path: &str, siblings: &[&str]) ->
 
 fn header(decl: &serde_json::Value) -> Vec<&str> {
     decl["columns"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect()
-}
-
-/// `python3 tools/check_outputs.py --umbra BIN DIR`.
-fn check_outputs(dir: &Path) -> std::process::Output {
-    Command::new("python3")
-        .arg(repo("tools/check_outputs.py"))
-        .args(["--umbra", env!("CARGO_BIN_EXE_umbra")])
-        .arg(dir)
-        .output()
-        .expect("python3 is installed (see README)")
 }
 
 #[test]
@@ -132,9 +120,9 @@ fn real_outputs_match_their_declarations() {
             assert_eq!(first, header(declaration(&doc, name, &[])).join(","), "{name}");
         }
     }
-    let o = check_outputs(&run);
+    let o = check_outputs(&[&run]);
     assert!(o.status.success(), "{}", text(&o));
-    let o = check_outputs(&compare);
+    let o = check_outputs(&[&compare]);
     assert!(o.status.success(), "{}", text(&o));
 
     let trajectory = std::fs::read_to_string(run.join("trajectory.csv")).unwrap();
@@ -144,7 +132,7 @@ fn real_outputs_match_their_declarations() {
     lines[2] = cells.join(",");
     std::fs::write(run.join("trajectory.csv"), lines.join("\n") + "\n").unwrap();
     std::fs::write(run.join("extra.csv"), "a\n1\n").unwrap();
-    let o = check_outputs(&run);
+    let o = check_outputs(&[&run]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let out = stdout(&o);
     assert!(out.contains("trajectory.csv: line 3: column `z_m`: 'NaN' is not finite"), "{out}");

@@ -1,6 +1,6 @@
 //! Regression tests of the `umbra` binary, one per defect, each named after what it guards.
 
-use crate::common::{json, ok, repo_string as repo, stderr, stdout, umbra};
+use crate::common::{check_outputs, json, ok, repo_string as repo, stderr, stdout, umbra};
 use std::process::{Command, Stdio};
 
 /// The cells of every row of the first Markdown table after `heading` in `md`.
@@ -463,7 +463,7 @@ fn every_output_file_reads_strictly_in_python() {
     args.push(loud.to_str().unwrap());
     args.extend(short);
     ok(&umbra(&args));
-    let e = dir.path().join("evaluate.json");
+    let e = dir.path().join("evaluate");
     let o = umbra(&[
         "evaluate",
         loud.join("scenario.toml").to_str().unwrap(),
@@ -471,11 +471,10 @@ fn every_output_file_reads_strictly_in_python() {
         "--json",
     ]);
     ok(&o);
-    std::fs::write(&e, &o.stdout).unwrap();
-    outs.extend([flight, cmp, loud]);
-    let mut check = Command::new("python3");
-    check.arg(repo("tools/check_outputs.py")).args(&outs).arg(dir.path());
-    let o = check.output().expect("python3 runs");
+    std::fs::create_dir(&e).unwrap();
+    std::fs::write(e.join("metrics.json"), &o.stdout).unwrap();
+    outs.extend([flight, cmp, loud, e]);
+    let o = check_outputs(&outs);
     assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
     assert!(stderr(&o).contains(" 0 problems"), "{}", stderr(&o));
 }

@@ -4,7 +4,7 @@
 //! declarations (e.g. [`super::run::TRAJECTORY_HEADER`] is [`names`] of
 //! [`super::run::TRAJECTORY_COLUMNS`]), so a header cannot differ from its declaration. A JSON
 //! file declares the keys whose value may be `null`. `umbra formats --json` prints
-//! [`json`] of these declarations, and tools/check_outputs.py reads every output against it.
+//! [`json()`] of these declarations, and tools/check_outputs.py reads every output against it.
 
 use serde_json::json;
 
