@@ -22,6 +22,7 @@ use crate::model::loiter::Loiter;
 use crate::model::{Model, Point, distance};
 use crate::plan::formation::{self, Formation, FormationSearch};
 use crate::scenario::Scenario;
+use rayon::prelude::*;
 
 /// A proof that no plan meets (10)–(12) throughout.
 #[derive(Clone, Debug, PartialEq)]
@@ -230,8 +231,10 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
     }
     // Under the outage criterion, certificates at the threshold of its sufficient condition (O7).
     let cert_db = max_threshold_db + formation::outage_margin_db(&model);
-    let start_certified = best_start(&model, &s.start_states(), cert_db).filter(Formation::is_certified);
-    let formation = formation::search_with(s, &model, cert_db, &FormationSearch::default());
+    let (start_certified, formation) = rayon::join(
+        || best_start(&model, &s.start_states(), cert_db).filter(Formation::is_certified),
+        || formation::search_with(s, &model, cert_db, &FormationSearch::default()),
+    );
     let arrival_lower_bound_s = formation.as_ref().map(|f| {
         s.uavs
             .iter()
@@ -258,24 +261,59 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
         return None;
     }
     let n = start.len();
-    let mut best: Option<Formation> = None;
-    for mask in 0..(1u64 << n.min(12)) {
-        let cs: Vec<Loiter> = (0..n)
-            .map(|i| {
-                let t = usize::from(i < 12 && mask >> i & 1 == 1);
-                circles[i][t].or(circles[i][1 - t]).expect("one of the two exists")
-            })
-            .collect();
-        let f = formation::certify(model, &cs, c_db, 0.0);
-        let better = best.as_ref().is_none_or(|b| {
+    // Each UAV's two circles' terms, and every pair's (11) margins, once: a turn assignment is
+    // then certified from them (bit for bit as [`formation::certify`]) in O(N·M + N²) additions.
+    let turn = |i: usize, mask: u64| {
+        let t = usize::from(i < 12 && mask >> i & 1 == 1);
+        if circles[i][t].is_some() { t } else { 1 - t }
+    };
+    let varied = |i: usize| if i < 12 { [0, 1] } else { [turn(i, 0); 2] };
+    let terms: Vec<[Option<formation::CircleTerms>; 2]> = circles
+        .iter()
+        .zip(&model.kinematics)
+        .map(|(c, k)| c.map(|c| c.map(|c| formation::CircleTerms::of(model, &c, k, 0.0))))
+        .collect();
+    let sag = |c: &Loiter, i: usize| c.sagitta_m(&model.kinematics[i]);
+    let pair: Vec<Vec<[[f64; 2]; 2]>> = (0..n)
+        .map(|a| {
+            (0..a)
+                .map(|b| {
+                    let mut m = [[f64::NAN; 2]; 2];
+                    for ta in varied(a) {
+                        for tb in varied(b) {
+                            if let (Some(ca), Some(cb)) = (&circles[a][ta], &circles[b][tb]) {
+                                m[ta][tb] = formation::pair_margin(model, ca, cb, sag(ca, a) + sag(cb, b), 0.0);
+                            }
+                        }
+                    }
+                    m
+                })
+                .collect()
+        })
+        .collect();
+    // Every assignment certified (in parallel), then the first best in mask order.
+    let certified: Vec<Formation> = (0..(1u64 << n.min(12)))
+        .into_par_iter()
+        .map(|mask| {
+            let chosen: Vec<&formation::CircleTerms> =
+                (0..n).map(|i| terms[i][turn(i, mask)].as_ref().expect("one of the two exists")).collect();
+            formation::tally(model, c_db, 0.0, &chosen, |a, b| pair[a][b][turn(a, mask)][turn(b, mask)])
+        })
+        .collect();
+    let mut best: Option<(u64, Formation)> = None;
+    for (mask, f) in (0u64..).zip(certified) {
+        let better = best.as_ref().is_none_or(|(_, b)| {
             f.shortfall < b.shortfall - 1e-12
                 || (f.shortfall <= b.shortfall + 1e-12 && f.snr_margin_db > b.snr_margin_db)
         });
         if better {
-            best = Some(f);
+            best = Some((mask, f));
         }
     }
-    best
+    best.map(|(mask, f)| {
+        let circles = (0..n).map(|i| circles[i][turn(i, mask)].expect("one of the two exists")).collect();
+        Formation { circles, ..f }
+    })
 }
 
 #[cfg(test)]
@@ -292,6 +330,36 @@ mod tests {
             let lb = d.arrival_lower_bound_s.unwrap();
             assert_eq!(lb.len(), s.uavs.len());
             assert!(lb.iter().all(|t| t.is_finite() && *t >= 0.0));
+        }
+    }
+
+    #[test]
+    fn the_best_start_is_the_best_of_every_turn_assignment_certified_from_scratch() {
+        for (stem, text) in crate::scenarios::PAPER_CASES {
+            let s = Scenario::from_toml_str(text).unwrap();
+            let model = Model::new(&s);
+            let start = s.start_states();
+            let c_db = s.eavesdropping.max_threshold_db();
+            let mut brute: Option<Formation> = None;
+            for mask in 0..1u64 << start.len() {
+                let circles: Vec<Loiter> = start
+                    .iter()
+                    .zip(&model.kinematics)
+                    .enumerate()
+                    .map(|(i, (st, k))| {
+                        let turn = if mask >> i & 1 == 1 { Choice::Plus } else { Choice::Minus };
+                        Loiter::from_state(k, st, turn).unwrap()
+                    })
+                    .collect();
+                let f = formation::certify(&model, &circles, c_db, 0.0);
+                if brute.as_ref().is_none_or(|b| {
+                    f.shortfall < b.shortfall - 1e-12
+                        || (f.shortfall <= b.shortfall + 1e-12 && f.snr_margin_db > b.snr_margin_db)
+                }) {
+                    brute = Some(f);
+                }
+            }
+            assert_eq!(best_start(&model, &start, c_db), brute, "{stem}");
         }
     }
 

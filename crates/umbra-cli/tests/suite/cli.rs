@@ -1010,7 +1010,9 @@ mod interrupt {
         }
         let name = staging(&parent);
         assert_eq!(name.len(), 1, "the run staged its output: {name:?}");
-        assert!(Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap().success());
+        assert!(
+            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap().success()
+        );
         let t0 = Instant::now();
         let status = loop {
             if let Some(s) = child.try_wait().unwrap() {

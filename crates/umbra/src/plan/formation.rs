@@ -10,7 +10,9 @@
 //!
 //! [`search`] finds one by coordinate ascent over circle centres on a grid around the nodes,
 //! at several altitudes, from several seeded starts, then refines each circle on finer grids.
-//! A trial moves one UAV and is judged in O(M + N) from the other UAVs' terms. It returns the
+//! A trial moves one UAV and is judged in O(M + N) from the other UAVs' terms, kept from move
+//! to move, with the pairs that cannot matter left out; a grid's trials are judged in parallel
+//! and the first best is taken in grid order, so the result does not depend on the threads. It returns the
 //! best formation found, certified or not, with its worst-case margins: not finding one is not
 //! a proof that none exists.
 
@@ -23,6 +25,7 @@ use crate::rng::{Purpose, Streams};
 use crate::scenario::Airspace;
 use crate::scenario::Scenario;
 use rand::RngExt;
+use rayon::prelude::*;
 
 /// A loiter circle per UAV, and how well it holds up.
 #[derive(Clone, Debug, PartialEq)]
@@ -139,38 +142,83 @@ fn circle_clear(model: &Model, c: &Loiter, kin: &Kinematics, slack_m: f64) -> bo
 /// sagittas), at threshold `c_db`, with slack `slack_m`; every term from scratch. Moving nodes are
 /// taken over the next interval of the one `model` is set to.
 pub fn certify(model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Formation {
+    let terms: Vec<CircleTerms> =
+        circles.iter().zip(&model.kinematics).map(|(c, k)| CircleTerms::of(model, c, k, slack_m)).collect();
+    let sag = sagittas(model, circles);
+    let pair = |a: usize, b: usize| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m);
+    Formation { circles: circles.to_vec(), ..tally(model, c_db, slack_m, &terms, pair) }
+}
+
+/// Each circle's chord sagitta, in team order.
+fn sagittas(model: &Model, circles: &[Loiter]) -> Vec<f64> {
+    circles.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect()
+}
+
+/// The terms of [`certify`] that involve one circle alone.
+#[derive(Clone, Debug)]
+pub(crate) struct CircleTerms {
+    /// Per node, its SNR term at the circle's farthest point, ε farther (10).
+    snr: Vec<f64>,
+    /// Per node, the circle's closest approach (12), before ε and D_i.
+    nearest: Vec<f64>,
+    /// Its chords keep ε from every obstacle.
+    clear: bool,
+}
+
+impl CircleTerms {
+    /// Circle `c` of a UAV with kinematics `kin`.
+    pub(crate) fn of(model: &Model, c: &Loiter, kin: &Kinematics, slack_m: f64) -> Self {
+        let m = model.nodes.len();
+        Self {
+            snr: (0..m).map(|j| circle_snr(model, c, j, slack_m)).collect(),
+            nearest: (0..m).map(|j| c.min_distance_to(model.cert_nodes(j))).collect(),
+            clear: circle_clear(model, c, kin, slack_m),
+        }
+    }
+}
+
+/// [`certify`]'s figures (without the circles) from each circle's `terms` and each pair's (11)
+/// margin `pair(a, b)`, b < a, summed in one fixed order so that cached terms give the same bits
+/// as fresh ones.
+pub(crate) fn tally<T: std::borrow::Borrow<CircleTerms>>(
+    model: &Model,
+    c_db: f64,
+    slack_m: f64,
+    terms: &[T],
+    pair: impl Fn(usize, usize) -> f64,
+) -> Formation {
     let mut shortfall = 0.0;
     let mut snr_margin_db = f64::INFINITY;
     for j in 0..model.nodes.len() {
-        let f: f64 = circles.iter().map(|c| circle_snr(model, c, j, slack_m)).sum();
+        let f: f64 = terms.iter().map(|t| t.borrow().snr[j]).sum();
         let m = linear_to_db(f) - c_db; // (10) at the circles' farthest points
         snr_margin_db = snr_margin_db.min(m);
         shortfall += (-m).max(0.0);
     }
     let mut distance_margin_m = f64::INFINITY;
     let mut obstacles_clear = true;
-    for ((c, d), kin) in circles.iter().zip(&model.mean_distance_min_m).zip(&model.kinematics) {
-        for j in 0..model.nodes.len() {
-            let m = c.min_distance_to(model.cert_nodes(j)) - slack_m - d; // (12) at the circle's nearest point
+    for (t, d) in terms.iter().zip(&model.mean_distance_min_m) {
+        let t = t.borrow();
+        for nearest in &t.nearest {
+            let m = nearest - slack_m - d; // (12) at the circle's nearest point
             distance_margin_m = distance_margin_m.min(m);
             shortfall += (-m).max(0.0) / 100.0;
         }
-        if !circle_clear(model, c, kin, slack_m) {
+        if !t.clear {
             obstacles_clear = false;
             shortfall += 1.0;
         }
     }
-    let sag: Vec<f64> = circles.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
     let mut sep: Option<f64> = None;
-    for i in 0..circles.len() {
+    for i in 0..terms.len() {
         for h in 0..i {
-            let m = pair_margin(model, &circles[i], &circles[h], sag[i] + sag[h], slack_m); // (11)
+            let m = pair(i, h); // (11)
             sep = Some(sep.map_or(m, |s| s.min(m)));
             shortfall += (-m).max(0.0) / 100.0;
         }
     }
     Formation {
-        circles: circles.to_vec(),
+        circles: Vec::new(),
         threshold_db: c_db,
         slack_m,
         snr_margin_db,
@@ -182,7 +230,7 @@ pub fn certify(model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Fo
 }
 
 /// (11) between two circles flown as chords: closest approach − both sagittas − 2ε − d_safe.
-fn pair_margin(model: &Model, a: &Loiter, b: &Loiter, sagittas: f64, slack_m: f64) -> f64 {
+pub(crate) fn pair_margin(model: &Model, a: &Loiter, b: &Loiter, sagittas: f64, slack_m: f64) -> f64 {
     a.min_separation_m(b) - sagittas - 2.0 * slack_m - model.d_safe_m
 }
 
@@ -218,6 +266,41 @@ fn grid(s: &Scenario, model: &Model, c_db: f64) -> (Vec<Point>, f64) {
     (points, step)
 }
 
+/// The current circles' terms, kept up to date as one circle moves at a time, so that a
+/// move costs O(M + N) terms rather than [`certify`]'s O(N·M + N²).
+struct Team {
+    terms: Vec<CircleTerms>,
+    /// `pair[a][b]`, b < a: the (11) margin of circles a and b.
+    pair: Vec<Vec<f64>>,
+}
+
+impl Team {
+    fn new(model: &Model, circles: &[Loiter], sag: &[f64], slack_m: f64) -> Self {
+        let terms = circles.iter().zip(&model.kinematics).map(|(c, k)| CircleTerms::of(model, c, k, slack_m)).collect();
+        let pair = (0..circles.len())
+            .map(|a| (0..a).map(|b| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m)).collect())
+            .collect();
+        Self { terms, pair }
+    }
+
+    /// Circle i has become `circles[i]`.
+    fn moved(&mut self, model: &Model, circles: &[Loiter], sag: &[f64], i: usize, slack_m: f64) {
+        self.terms[i] = CircleTerms::of(model, &circles[i], &model.kinematics[i], slack_m);
+        let margin = |a: usize, b: usize| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m);
+        for b in 0..i {
+            self.pair[i][b] = margin(i, b);
+        }
+        for a in i + 1..circles.len() {
+            self.pair[a][i] = margin(a, i);
+        }
+    }
+
+    /// [`certify`] of `circles`, bit for bit, from the kept terms.
+    fn formation(&self, model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Formation {
+        Formation { circles: circles.to_vec(), ..tally(model, c_db, slack_m, &self.terms, |a, b| self.pair[a][b]) }
+    }
+}
+
 /// The terms of [`certify`] that do not involve UAV `i`, so that a trial circle for UAV i is
 /// judged in O(M + N).
 struct Others {
@@ -229,21 +312,38 @@ struct Others {
     separation: (f64, f64),
     /// The other circles' obstacle shortfall, and whether they are all clear.
     obstacles: (f64, bool),
+    /// The other circles by centre x, for the pairs a trial circle can come close to.
+    by_x: Vec<(f64, usize)>,
+    /// The largest radius plus sagitta among the other circles, m.
+    widest_m: f64,
+    /// (10) holds with room to spare above this combined SNR, so such nodes add no shortfall
+    /// and only the weakest node's margin needs a logarithm.
+    safe_snr: f64,
+}
+
+/// What a trial circle of UAV i brings on its own: per node, its SNR term and closest approach
+/// ([`CircleTerms`]), and whether it keeps clear of obstacles.
+#[derive(Clone, Copy)]
+struct Own<'a> {
+    snr: &'a [f64],
+    nearest: &'a [f64],
+    clear: bool,
 }
 
 impl Others {
-    fn new(model: &Model, circles: &[Loiter], sag: &[f64], i: usize, slack_m: f64) -> Self {
-        let n = circles.len();
+    #[allow(clippy::too_many_arguments)]
+    fn new(model: &Model, team: &Team, circles: &[Loiter], sag: &[f64], i: usize, c_db: f64, slack_m: f64) -> Self {
+        let n = team.terms.len();
         let mut snr = vec![0.0; model.nodes.len()];
         let mut distance = (0.0, f64::INFINITY);
         let mut obstacles = (0.0, true);
-        for (h, c) in circles.iter().enumerate().filter(|(h, _)| *h != i) {
+        for (h, t) in team.terms.iter().enumerate().filter(|(h, _)| *h != i) {
             for (j, f) in snr.iter_mut().enumerate() {
-                *f += circle_snr(model, c, j, slack_m);
-                let m = c.min_distance_to(model.cert_nodes(j)) - slack_m - model.mean_distance_min_m[h];
+                *f += t.snr[j];
+                let m = t.nearest[j] - slack_m - model.mean_distance_min_m[h];
                 distance = (distance.0 + (-m).max(0.0) / 100.0, distance.1.min(m));
             }
-            if !circle_clear(model, c, &model.kinematics[h], slack_m) {
+            if !t.clear {
                 obstacles = (obstacles.0 + 1.0, false);
             }
         }
@@ -251,16 +351,21 @@ impl Others {
         for a in 0..n {
             for b in 0..a {
                 if a != i && b != i {
-                    let m = pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m);
+                    let m = team.pair[a][b];
                     separation = (separation.0 + (-m).max(0.0) / 100.0, separation.1.min(m));
                 }
             }
         }
-        Self { snr, distance, separation, obstacles }
+        let mut by_x: Vec<(f64, usize)> = (0..n).filter(|&h| h != i).map(|h| (circles[h].centre[0], h)).collect();
+        by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let widest_m = (0..n).filter(|&h| h != i).map(|h| circles[h].radius_m + sag[h]).fold(0.0, f64::max);
+        let safe_snr = crate::model::channel::db_to_linear(c_db) * (1.0 + 1e-9);
+        Self { snr, distance, separation, obstacles, by_x, widest_m, safe_snr }
     }
 
-    /// The team's figures with UAV i on `c` (its sagitta `sag_i`): a [`Formation`] without its
-    /// circles, whose shortfall and margins equal [`certify`]'s up to rounding.
+    /// The team's figures with UAV i on `c` (its sagitta `sag_i`, its own terms `own`): a
+    /// [`Formation`] without its circles, whose shortfall and margins equal [`certify`]'s up to
+    /// rounding.
     #[allow(clippy::too_many_arguments)]
     fn trial(
         &self,
@@ -269,31 +374,36 @@ impl Others {
         sag: &[f64],
         i: usize,
         c: &Loiter,
+        own: Own<'_>,
         c_db: f64,
         slack_m: f64,
+        close: &mut Vec<(usize, f64)>,
     ) -> Formation {
         let mut shortfall = self.distance.0 + self.separation.0 + self.obstacles.0;
-        let mut snr_margin_db = f64::INFINITY;
         let mut distance_margin_m = self.distance.1;
         let mut obstacles_clear = self.obstacles.1;
-        if !circle_clear(model, c, &model.kinematics[i], slack_m) {
+        if !own.clear {
             obstacles_clear = false;
             shortfall += 1.0;
         }
+        let mut weakest = f64::INFINITY;
         for j in 0..model.nodes.len() {
-            let f = self.snr[j] + circle_snr(model, c, j, slack_m);
-            let m = linear_to_db(f) - c_db; // (10)
-            snr_margin_db = snr_margin_db.min(m);
-            shortfall += (-m).max(0.0);
-            let d = c.min_distance_to(model.cert_nodes(j)) - slack_m - model.mean_distance_min_m[i]; // (12)
+            let f = self.snr[j] + own.snr[j];
+            weakest = weakest.min(f);
+            if f <= self.safe_snr {
+                let m = linear_to_db(f) - c_db; // (10)
+                shortfall += (-m).max(0.0);
+            }
+            let d = own.nearest[j] - slack_m - model.mean_distance_min_m[i]; // (12)
             distance_margin_m = distance_margin_m.min(d);
             shortfall += (-d).max(0.0) / 100.0;
         }
+        let snr_margin_db = if model.nodes.is_empty() { f64::INFINITY } else { linear_to_db(weakest) - c_db };
         let mut sep = (circles.len() > 1).then_some(self.separation.1);
-        for (h, other) in circles.iter().enumerate().filter(|(h, _)| *h != i) {
-            let m = pair_margin(model, c, other, sag[i] + sag[h], slack_m); // (11)
+        self.close_pairs(model, circles, sag, i, c, slack_m, close);
+        for &(_, m) in close.iter() {
             sep = Some(sep.map_or(m, |s| s.min(m)));
-            shortfall += (-m).max(0.0) / 100.0;
+            shortfall += (-m).max(0.0) / 100.0; // (11)
         }
         Formation {
             circles: Vec::new(),
@@ -305,6 +415,113 @@ impl Others {
             shortfall,
             obstacles_clear,
         }
+    }
+
+    /// The (11) margins between `c` (UAV i's trial circle) and the other circles, in team order,
+    /// leaving out those at least 1 m above both 0 and the other pairs' worst margin: they change
+    /// neither the shortfall nor the worst margin; into `close`.
+    #[allow(clippy::too_many_arguments)]
+    fn close_pairs(
+        &self,
+        model: &Model,
+        circles: &[Loiter],
+        sag: &[f64],
+        i: usize,
+        c: &Loiter,
+        slack_m: f64,
+        close: &mut Vec<(usize, f64)>,
+    ) {
+        close.clear();
+        let margin = |h: usize| (h, pair_margin(model, c, &circles[h], sag[i] + sag[h], slack_m));
+        let bound = self.separation.1.max(0.0) + 1.0;
+        if !bound.is_finite() {
+            close.extend((0..circles.len()).filter(|&h| h != i).map(margin));
+            return;
+        }
+        // A pair's margin is at least max(centre gap − both radii, altitude gap) − both
+        // sagittas − 2ε − d_safe.
+        let fixed = sag[i] + 2.0 * slack_m + model.d_safe_m;
+        let reach = bound + fixed + self.widest_m + c.radius_m;
+        let lo = self.by_x.partition_point(|&(x, _)| x < c.centre[0] - reach);
+        close.extend(
+            self.by_x[lo..]
+                .iter()
+                .take_while(|&&(x, _)| x <= c.centre[0] + reach)
+                .filter(|&&(_, h)| {
+                    let o = &circles[h];
+                    let need = bound + fixed + sag[h];
+                    let (dx, dy) = (c.centre[0] - o.centre[0], c.centre[1] - o.centre[1]);
+                    let far = need + c.radius_m + o.radius_m;
+                    (c.z_m - o.z_m).abs() < need && dx * dx + dy * dy < far * far
+                })
+                .map(|&(_, h)| margin(h)),
+        );
+        close.sort_unstable_by_key(|&(h, _)| h);
+    }
+}
+
+/// The [`CircleTerms`] of one class of circle (radius, turn and turn per slot) at each grid
+/// point, flat: point k's node j at `k·M + j`.
+#[derive(Default)]
+struct OnGrid {
+    class: (u64, Option<Choice>, u64),
+    snr: Vec<f64>,
+    nearest: Vec<f64>,
+    clear: Vec<bool>,
+}
+
+impl OnGrid {
+    fn fill(&mut self, model: &Model, points: &[Point], shape: &Loiter, kin: &Kinematics, slack_m: f64) {
+        let m = model.nodes.len();
+        self.class = class_of(shape, kin);
+        self.snr.clear();
+        self.nearest.clear();
+        self.clear.clear();
+        for p in points {
+            let c = Loiter { centre: [p[0], p[1]], z_m: p[2], ..*shape };
+            self.snr.extend((0..m).map(|j| circle_snr(model, &c, j, slack_m)));
+            self.nearest.extend((0..m).map(|j| c.min_distance_to(model.cert_nodes(j))));
+            self.clear.push(circle_clear(model, &c, kin, slack_m));
+        }
+    }
+}
+
+/// What a circle's [`CircleTerms`] depend on besides its centre and altitude.
+fn class_of(shape: &Loiter, kin: &Kinematics) -> (u64, Option<Choice>, u64) {
+    (shape.radius_m.to_bits(), Some(shape.turn), kin.turn_rad.to_bits())
+}
+
+/// Per class of UAV circle, its terms on the grid, computed once for the whole search.
+struct GridTerms {
+    classes: Vec<OnGrid>,
+    /// Grid points × nodes still free: a class's terms are kept only while they fit.
+    room: usize,
+    /// The terms of a class that did not fit, of the UAV being moved.
+    scratch: OnGrid,
+}
+
+impl GridTerms {
+    /// At most `room` grid terms kept.
+    fn new(room: usize) -> Self {
+        Self { classes: Vec::new(), room, scratch: OnGrid::default() }
+    }
+
+    /// The terms of `shape` (of a UAV with `kin`) at every grid point.
+    fn of(&mut self, model: &Model, points: &[Point], shape: &Loiter, kin: &Kinematics, slack_m: f64) -> &OnGrid {
+        let class = class_of(shape, kin);
+        if let Some(k) = self.classes.iter().position(|c| c.class == class) {
+            return &self.classes[k];
+        }
+        let size = points.len() * model.nodes.len().max(1);
+        if size <= self.room {
+            self.room -= size;
+            let mut on = OnGrid::default();
+            on.fill(model, points, shape, kin, slack_m);
+            self.classes.push(on);
+            return self.classes.last().expect("just pushed");
+        }
+        self.scratch.fill(model, points, shape, kin, slack_m);
+        &self.scratch
     }
 }
 
@@ -334,6 +551,8 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
     let per_restart = 4.0 * n as f64 * points.len() as f64 * (model.nodes.len() + n) as f64;
     let restarts = opts.restarts.min((1.5e8 / per_restart) as usize);
     let mut best: Option<(Rank, Formation)> = None;
+    // At most 2²² grid terms (64 MiB) kept across the search.
+    let mut grid_terms = GridTerms::new(1 << 22);
     for restart in 0..=restarts {
         let mut circles: Vec<Loiter> = Vec::with_capacity(n);
         if restart == 0 {
@@ -354,7 +573,8 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
                 circles.push(at(i, &points[rng.random_range(0..points.len())]));
             }
         }
-        let mut current = certify(model, &circles, c_db, opts.slack_m);
+        let mut team = Team::new(model, &circles, &sag, opts.slack_m);
+        let mut current = team.formation(model, &circles, c_db, opts.slack_m);
         let mut rank = Rank::of(&current, &circles, centroid);
         // Coordinate ascent on the grid, then on finer grids around each centre.
         let mut moves: Vec<Point> = Vec::new();
@@ -375,35 +595,57 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
             for _sweep in 0..(if level == 0 { 4 } else { 8 }) {
                 let mut improved = false;
                 for i in 0..n {
-                    let others = Others::new(model, &circles, &sag, i, opts.slack_m);
+                    let others = Others::new(model, &team, &circles, &sag, i, c_db, opts.slack_m);
                     let base = circles[i];
-                    let tries: Vec<Loiter> = if level == 0 {
-                        points.iter().map(|p| at(i, p)).collect()
+                    let spread_without =
+                        rank.spread_m - (base.centre[0] - centroid[0]).hypot(base.centre[1] - centroid[1]);
+                    let judge = |c: &Loiter, own: Own<'_>, close: &mut Vec<(usize, f64)>| {
+                        let t = others.trial(model, &circles, &sag, i, c, own, c_db, opts.slack_m, close);
+                        Rank {
+                            shortfall: t.shortfall,
+                            robustness: t.robustness().min(ENOUGH_ROBUSTNESS),
+                            spread_m: spread_without + (c.centre[0] - centroid[0]).hypot(c.centre[1] - centroid[1]),
+                        }
+                    };
+                    // Every trial judged (in parallel), then the first best in trial order.
+                    let judged: Vec<(Rank, Loiter)> = if level == 0 {
+                        let on = grid_terms.of(model, &points, &shapes[i], &model.kinematics[i], opts.slack_m);
+                        points
+                            .par_iter()
+                            .enumerate()
+                            .map_init(Vec::new, |close, (k, p)| {
+                                let own = Own {
+                                    snr: &on.snr[k * m_nodes..(k + 1) * m_nodes],
+                                    nearest: &on.nearest[k * m_nodes..(k + 1) * m_nodes],
+                                    clear: on.clear[k],
+                                };
+                                let c = at(i, p);
+                                (judge(&c, own, close), c)
+                            })
+                            .collect()
                     } else {
+                        let mut close = Vec::new();
                         moves
                             .iter()
                             .map(|m| [base.centre[0] + m[0], base.centre[1] + m[1], base.z_m + m[2]])
                             .filter(|p| s.airspace.contains(p[2]))
-                            .map(|p| at(i, &p))
+                            .map(|p| {
+                                let c = at(i, &p);
+                                let t = CircleTerms::of(model, &c, &model.kinematics[i], opts.slack_m);
+                                (judge(&c, Own { snr: &t.snr, nearest: &t.nearest, clear: t.clear }, &mut close), c)
+                            })
                             .collect()
                     };
-                    let spread_without =
-                        rank.spread_m - (base.centre[0] - centroid[0]).hypot(base.centre[1] - centroid[1]);
                     let mut best_trial: Option<(Rank, Loiter)> = None;
-                    for c in tries {
-                        let t = others.trial(model, &circles, &sag, i, &c, c_db, opts.slack_m);
-                        let r = Rank {
-                            shortfall: t.shortfall,
-                            robustness: t.robustness().min(ENOUGH_ROBUSTNESS),
-                            spread_m: spread_without + (c.centre[0] - centroid[0]).hypot(c.centre[1] - centroid[1]),
-                        };
+                    for (r, c) in judged {
                         if r.better_than(best_trial.as_ref().map_or(&rank, |b| &b.0)) {
                             best_trial = Some((r, c));
                         }
                     }
                     if let Some((_, c)) = best_trial {
                         circles[i] = c;
-                        let exact = certify(model, &circles, c_db, opts.slack_m);
+                        team.moved(model, &circles, &sag, i, opts.slack_m);
+                        let exact = team.formation(model, &circles, c_db, opts.slack_m);
                         let exact_rank = Rank::of(&exact, &circles, centroid);
                         if exact_rank.better_than(&rank) {
                             current = exact;
@@ -411,6 +653,7 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
                             improved = true;
                         } else {
                             circles[i] = base;
+                            team.moved(model, &circles, &sag, i, opts.slack_m);
                         }
                     }
                 }
@@ -488,6 +731,58 @@ mod tests {
             assert!(f.is_certified(), "{stem}: {f:?}");
             let again = certify(&Model::new(&s), &f.circles, c, 0.0);
             assert_eq!(again, f, "{stem}: the reported figures are certify's");
+        }
+    }
+
+    /// Circles of every UAV at random within 400 m of the first node, so that pairs come close.
+    fn crowded(s: &Scenario, model: &Model, seed: u64) -> Vec<Loiter> {
+        let mut rng = Streams::new(seed).rng(Purpose::Other, 0, 0);
+        let q = model.nodes[0];
+        let a = &s.airspace;
+        model
+            .kinematics
+            .iter()
+            .map(|k| Loiter {
+                centre: [q[0] + rng.random_range(-400.0..400.0), q[1] + rng.random_range(-400.0..400.0)],
+                z_m: rng.random_range(a.z_min_m..=a.z_max_m),
+                ..shape(k, Choice::Plus).unwrap()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn kept_terms_and_trials_agree_with_certify_from_scratch() {
+        for (stem, text) in crate::scenarios::PAPER_CASES {
+            let s = Scenario::from_toml_str(text).unwrap();
+            let model = Model::new(&s);
+            let c_db = s.eavesdropping.max_threshold_db();
+            for (seed, slack_m) in [(1, 0.0), (2, 15.0), (3, 40.0)] {
+                let mut circles = crowded(&s, &model, seed);
+                let sag = sagittas(&model, &circles);
+                let mut team = Team::new(&model, &circles, &sag, slack_m);
+                assert_eq!(team.formation(&model, &circles, c_db, slack_m), certify(&model, &circles, c_db, slack_m));
+                let elsewhere = crowded(&s, &model, seed + 100);
+                for i in 0..circles.len() {
+                    let others = Others::new(&model, &team, &circles, &sag, i, c_db, slack_m);
+                    let c = elsewhere[i];
+                    let own = CircleTerms::of(&model, &c, &model.kinematics[i], slack_m);
+                    let own = Own { snr: &own.snr, nearest: &own.nearest, clear: own.clear };
+                    let t = others.trial(&model, &circles, &sag, i, &c, own, c_db, slack_m, &mut Vec::new());
+                    circles[i] = c;
+                    let exact = certify(&model, &circles, c_db, slack_m);
+                    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+                    assert!(close(t.shortfall, exact.shortfall), "{stem} uav {i}: {t:?} vs {exact:?}");
+                    assert!(close(t.snr_margin_db, exact.snr_margin_db), "{stem} uav {i}");
+                    assert!(close(t.distance_margin_m, exact.distance_margin_m), "{stem} uav {i}");
+                    match (t.separation_margin_m, exact.separation_margin_m) {
+                        (Some(a), Some(b)) => assert!(close(a, b), "{stem} uav {i}: {a} vs {b}"),
+                        (a, b) => assert_eq!(a, b, "{stem} uav {i}"),
+                    }
+                    assert_eq!(t.obstacles_clear, exact.obstacles_clear, "{stem} uav {i}");
+                    team.moved(&model, &circles, &sag, i, slack_m);
+                    assert_eq!(team.formation(&model, &circles, c_db, slack_m), exact, "{stem} uav {i}");
+                }
+            }
         }
     }
 
