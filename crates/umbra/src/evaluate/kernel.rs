@@ -29,6 +29,9 @@ pub(crate) struct InstantFigures<'b> {
     pub positions: &'b [Point],
     /// 10·log10 F_j of (3), per node, dB.
     pub snr_db: &'b [f64],
+    /// Each UAV's term of (3), the mean SNR of link (i, j), linear, index j·N + i (node-major,
+    /// unlike `distance`): F_j is the sum of node j's N terms.
+    pub link_snr: &'b [f64],
     /// The closest pair (δ_ih of (11), i, h with h < i); `None` for a lone UAV.
     pub closest: Option<(f64, usize, usize)>,
     /// d_ij, index i·M + j.
@@ -69,7 +72,7 @@ pub(crate) fn sweep(
     let outage_max = scenario.eavesdropping.criterion.outage_max();
     let rician_k = scenario.channel.rician_k;
     let mut outage = vec![0.0; if outage_max.is_some() { m } else { 0 }];
-    let mut terms = vec![0.0; uavs];
+    let mut link_snr = vec![0.0; m * uavs];
     let mut clearances: Vec<(f64, usize)> = Vec::new();
     let step_s = scenario.mission.slot_s / n as f64;
     for k in 0..=total {
@@ -85,15 +88,17 @@ pub(crate) fn sweep(
             }
         }
         for (j, q) in nodes.iter().enumerate() {
-            snr_db[j] = linear_to_db(model.budget.combined(&positions, q)); // (3)
+            let terms = &mut link_snr[j * uavs..(j + 1) * uavs];
+            for (t, p) in terms.iter_mut().zip(&positions) {
+                *t = model.budget.snr(p, q);
+            }
+            // Summed in UAV order, as `LinkBudget::combined` does.
+            snr_db[j] = linear_to_db(terms.iter().sum()); // (3)
             if let Some(max) = outage_max {
-                for (t, p) in terms.iter_mut().zip(&positions) {
-                    *t = model.budget.snr(p, q);
-                }
                 let c = db_to_linear(threshold_db);
                 // (O8): exact at slots; between them the bound decides where it suffices.
-                let bound = if n > 1 { chernoff_bound(&terms, rician_k, c) } else { 1.0 };
-                outage[j] = if bound <= max { bound } else { outage_probability(&terms, rician_k, c) };
+                let bound = if n > 1 { chernoff_bound(terms, rician_k, c) } else { 1.0 };
+                outage[j] = if bound <= max { bound } else { outage_probability(terms, rician_k, c) };
             }
         }
         if world.has_obstacles() {
@@ -129,6 +134,7 @@ pub(crate) fn sweep(
             threshold_db,
             positions: &positions,
             snr_db: &snr_db,
+            link_snr: &link_snr,
             closest: closest.map(|(d2, i, h)| (d2.sqrt(), i, h)), // (11)
             distance: &dist,
             change: &change,
@@ -307,6 +313,8 @@ pub(crate) struct Tally {
     /// Under the outage criterion at one sample per slot: P(F_j < C) at steps 1..=K·L, index
     /// (step − 1)·M + j.
     pub outage_series: Vec<f64>,
+    /// Σ over slot instants of UAV i's share of F_j ([`add_shares`]), index j·N + i.
+    pub share_sums: Vec<f64>,
     criterion: Criterion,
     sums: Vec<f64>,
 }
@@ -339,6 +347,7 @@ impl Tally {
             outage_series: Vec::new(),
             criterion: scenario.eavesdropping.criterion,
             sums: vec![0.0; uavs * m],
+            share_sums: vec![0.0; m * uavs],
         }
     }
 
@@ -465,6 +474,12 @@ impl Tally {
                 }
             }
         }
+        let uavs = at.positions.len();
+        if at.k.is_multiple_of(self.per_slot) && uavs > 0 {
+            for (terms, sums) in at.link_snr.chunks_exact(uavs).zip(self.share_sums.chunks_exact_mut(uavs)) {
+                add_shares(terms, sums); // (3)
+            }
+        }
         if !at.outage.is_empty() && self.per_slot == 1 {
             self.outage_series.extend_from_slice(at.outage);
         }
@@ -519,6 +534,27 @@ impl Tally {
     /// min over intervals, UAVs and nodes of (mean d_ij − D_i), m.
     pub fn min_mean_distance_margin_m(&self) -> f64 {
         self.uav_mean_distance_margin_m.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Adds to `sums[i]` UAV i's share of one node's combined SNR F_j of (3): its term over their
+/// sum, `terms[i] / Σ terms`. The shares lie in [0, 1] and add up to 1. When some terms are
+/// infinite (a UAV at the node), those share 1 equally; when every term is 0, all N share it.
+pub(crate) fn add_shares(terms: &[f64], sums: &mut [f64]) {
+    let total: f64 = terms.iter().sum(); // (3)
+    if total.is_finite() && total > 0.0 {
+        for (s, t) in sums.iter_mut().zip(terms) {
+            *s += (t / total).clamp(0.0, 1.0);
+        }
+    } else {
+        let infinite = terms.iter().filter(|t| t.is_infinite()).count();
+        let (count, pick): (usize, fn(f64) -> bool) =
+            if infinite > 0 { (infinite, f64::is_infinite) } else { (terms.len(), |_| true) };
+        for (s, &t) in sums.iter_mut().zip(terms) {
+            if pick(t) {
+                *s += 1.0 / count as f64;
+            }
+        }
     }
 }
 

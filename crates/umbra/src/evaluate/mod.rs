@@ -137,6 +137,12 @@ pub struct NodeEvaluation {
     pub eavesdropping_ratio: f64,
     /// min over steps of 10·log10 F_j − C, dB.
     pub min_snr_margin_db: f64,
+    /// Per UAV, in team order: the mean over steps 1..=K·L of UAV i's term of (3) divided by
+    /// F_j, the node's MRC-combined SNR of (3) that (10) compares with C. Each share lies in
+    /// [0, 1] and at every step they add up to 1, so their means do too; a UAV whose share is
+    /// near 0 at every node hears nothing. Where some links are infinite (a UAV at the node)
+    /// those share the step equally.
+    pub uav_snr_share: Vec<f64>,
 }
 
 /// How well the states follow (13).
@@ -323,6 +329,7 @@ fn from_tally(scenario: &Scenario, t: Tally, dynamics: DynamicsCheck, start_matc
             .map(|j| NodeEvaluation {
                 eavesdropping_ratio: t.node_ok[j] as f64 / steps_f,
                 min_snr_margin_db: t.node_min_margin_db[j],
+                uav_snr_share: t.share_sums[j * n..(j + 1) * n].iter().map(|s| (s / steps_f).clamp(0.0, 1.0)).collect(), // (3)
             })
             .collect(),
         intervals,
@@ -420,4 +427,65 @@ fn check_dynamics(model: &Model, trajectory: &Trajectory, tolerance_m: f64, t: &
         }
     }
     check
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::dynamics::UavState;
+
+    fn at(x: f64, y: f64, z: f64) -> UavState {
+        UavState { position_m: [x, y, z], heading_rad: 0.0 }
+    }
+
+    /// Two UAVs over one node at the origin, two steps: both 500 m away at step 1, then one at
+    /// 500 m and one at 1000 m. A link's term of (3) is P·G0·Ω/(σ0²·d^a), so at twice the
+    /// distance its share is 1/(1 + 2^a) and the nearer one's 2^a/(1 + 2^a).
+    #[test]
+    fn snr_shares_by_hand() {
+        let mut s = Scenario::from_toml_str(crate::scenarios::CASE2).unwrap();
+        assert_eq!(s.uavs.len(), 2);
+        s.mission.intervals = 1;
+        s.mission.slots = 2;
+        s.nodes.truncate(1);
+        s.nodes[0].position_m = [0.0, 0.0, 0.0];
+        s.uavs[0].start = at(300.0, 0.0, 400.0);
+        s.uavs[1].start = at(0.0, 300.0, 400.0);
+        let near = [s.uavs[0].start, at(300.0, 0.0, 400.0), at(0.0, 400.0, 300.0)];
+        let far = [s.uavs[1].start, at(0.0, 300.0, 400.0), at(600.0, 0.0, 800.0)];
+        let traj = Trajectory { states: vec![near.to_vec(), far.to_vec()] };
+        for a in [2.0, 3.0, 2.4] {
+            s.channel.path_loss_exponent = a;
+            let e = evaluate(&s, &traj).unwrap();
+            let share = &e.nodes[0].uav_snr_share;
+            let far_share = 1.0 / (1.0 + 2f64.powf(a));
+            // a = 2: (0.5 + 0.8)/2 = 0.65 and (0.5 + 0.2)/2 = 0.35.
+            let want = [(0.5 + (1.0 - far_share)) / 2.0, (0.5 + far_share) / 2.0];
+            assert_eq!(share.len(), 2);
+            for (got, want) in share.iter().zip(want) {
+                assert!((got - want).abs() < 1e-12, "a = {a}: {share:?}, want {want}");
+            }
+            assert!((share[0] + share[1] - 1.0).abs() < 1e-12);
+            if a == 2.0 {
+                assert!((share[0] - 0.65).abs() < 1e-12 && (share[1] - 0.35).abs() < 1e-12, "{share:?}");
+            }
+        }
+        // One UAV alone hears everything.
+        let mut lone = s.clone();
+        lone.uavs.truncate(1);
+        let e = evaluate(&lone, &Trajectory { states: vec![near.to_vec()] }).unwrap();
+        assert_eq!(e.nodes[0].uav_snr_share, vec![1.0]);
+    }
+
+    #[test]
+    fn shares_of_infinite_and_zero_terms_still_add_up_to_one() {
+        let mut sums = [0.0; 3];
+        kernel::add_shares(&[1.0, f64::INFINITY, 3.0], &mut sums);
+        assert_eq!(sums, [0.0, 1.0, 0.0]);
+        kernel::add_shares(&[0.0, 0.0, 0.0], &mut sums);
+        assert_eq!(sums, [1.0 / 3.0, 1.0 + 1.0 / 3.0, 1.0 / 3.0]);
+        let mut sums = [0.0; 2];
+        kernel::add_shares(&[1.0, 3.0], &mut sums);
+        assert_eq!(sums, [0.25, 0.75]);
+    }
 }
