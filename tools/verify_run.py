@@ -166,6 +166,7 @@ def slot_figures(run):
     min_clear, ok_flags = math.inf, []
     g_sum, uav_g = 0.0, [0.0] * len(uavs)
     node_ok, node_margin = [0] * M, [math.inf] * M
+    share_sum = [[0.0] * len(uavs) for _ in range(M)]
     node_max_p, node_decoded = [0.0] * M, [0.0] * M
     decoded_all, decoded_var, node_var = 0.0, 0.0, [0.0] * M
     uav_md = [math.inf] * len(uavs)
@@ -192,6 +193,8 @@ def slot_figures(run):
             for j, q in enumerate(nodes):
                 w = run.weights(P, q)
                 m = 10 * math.log10(sum(w)) - c_db  # (3), (10)
+                for i, wi in enumerate(w):
+                    share_sum[j][i] += wi / sum(w)  # UAV i's share of F_j, (3)
                 iv["min_snr"] = min(iv["min_snr"], m)
                 node_margin[j] = min(node_margin[j], m)
                 if run.outage:
@@ -276,7 +279,8 @@ def slot_figures(run):
         min_mean_distance_margin_m=min(iv["md"] for iv in out["intervals"]),
         infeasible_intervals=sum(not iv["feasible"] for iv in out["intervals"]),
         violations=viol,
-        per_node=[{"eavesdropping_ratio": node_ok[j] / steps, "min_snr_margin_db": node_margin[j]} for j in range(M)],
+        per_node=[{"eavesdropping_ratio": node_ok[j] / steps, "min_snr_margin_db": node_margin[j],
+                   "uav_snr_share": [x / steps for x in share_sum[j]]} for j in range(M)],
         per_uav=[{"mean_disguise": uav_g[i] / (steps * M_), "min_mean_distance_margin_m": uav_md[i]}
                  for i in range(len(uavs))],
         acquisition_step=acquisition,
@@ -531,6 +535,13 @@ def compare_slots(run, mine, metrics, ivs, outage_rows, ck):
     for j, (pn, node) in enumerate(zip(mine["per_node"], metrics["per_node"])):
         for key in ("eavesdropping_ratio", "min_snr_margin_db"):
             ck.check(f"per_node[{node['name']}].{key}", pn[key], node[key])
+        theirs = node.get("uav_snr_share")
+        if not isinstance(theirs, list) or len(theirs) != len(pn["uav_snr_share"]):
+            ck.failures.append(f"per_node[{node['name']}].uav_snr_share: want {len(pn['uav_snr_share'])} numbers, "
+                               f"file says {theirs!r}")
+        else:
+            for uav, ours, t in zip(run.uavs, pn["uav_snr_share"], theirs):
+                ck.check(f"per_node[{node['name']}].uav_snr_share[{uav['name']}]", ours, t)
         if run.outage:
             ck.check(f"per_node[{node['name']}].max_outage_probability", mine["node_max_outage"][j],
                      node["max_outage_probability"], OUTAGE_REL, OUTAGE_ABS)

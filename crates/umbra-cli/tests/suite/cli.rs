@@ -254,6 +254,30 @@ mod runs {
         }
     }
 
+    /// metrics.json's `uav_snr_share`: per node one share per UAV, each in [0, 1], adding up to
+    /// 1; recomputed independently by tools/verify_run.py, and read by tools/check_outputs.py.
+    #[test]
+    fn snr_shares_lie_in_0_1_and_add_up_to_one_per_node() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("case6");
+        run_case(6, "1", "2", &out);
+        let m = crate::common::metrics(&out);
+        let uavs = m["uavs"].as_u64().unwrap() as usize;
+        let nodes = m["per_node"].as_array().unwrap();
+        assert_eq!(nodes.len(), m["nodes"].as_u64().unwrap() as usize);
+        for node in nodes {
+            let shares: Vec<f64> =
+                node["uav_snr_share"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            assert_eq!(shares.len(), uavs, "{node}");
+            assert!(shares.iter().all(|x| (0.0..=1.0).contains(x)), "{node}");
+            let sum: f64 = shares.iter().sum();
+            assert!((sum - 1.0).abs() < 1e-9, "shares of {} add up to {sum}", node["name"]);
+        }
+        verify_run("case 6: ", &repo("scenarios/paper/case6.toml"), &out);
+        let o = check_outputs(&[&out]);
+        assert!(o.status.success(), "{}", crate::common::text(&o));
+    }
+
     /// Same scenario and seed: the same bytes, except timing.json, whatever the thread count.
     #[test]
     fn outputs_are_byte_identical_across_repeats_and_threads() {
@@ -1010,7 +1034,9 @@ mod interrupt {
         }
         let name = staging(&parent);
         assert_eq!(name.len(), 1, "the run staged its output: {name:?}");
-        assert!(Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap().success());
+        assert!(
+            Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap().success()
+        );
         let t0 = Instant::now();
         let status = loop {
             if let Some(s) = child.try_wait().unwrap() {

@@ -380,6 +380,8 @@ struct PerNode<'a> {
     max_outage_probability: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     decoded_fraction: Option<f64>,
+    /// Each UAV's mean share of F_j of (3), in the scenario's UAV order.
+    uav_snr_share: &'a [f64],
 }
 
 /// metrics.json: every figure from the evaluator, plus what produced it, and the
@@ -438,6 +440,7 @@ pub fn metrics_json(
                 min_snr_margin_db: e.min_snr_margin_db,
                 max_outage_probability: eval.outage.as_ref().map(|o| o.node_max_outage[j]),
                 decoded_fraction: eval.outage.as_ref().map(|o| o.node_decoded_fraction[j]),
+                uav_snr_share: &e.uav_snr_share,
             })
             .collect(),
         execution: record.map_or("external", |r| r.execution.name()),
