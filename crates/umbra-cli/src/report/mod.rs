@@ -360,6 +360,48 @@ fn metrics_rows(s: &Scenario, e: &Evaluation, r: &MissionRecord) -> Vec<Vec<Stri
     .collect()
 }
 
+/// A UAV whose largest mean share of F_j over the nodes is below this hears next to nothing.
+const QUIET_SHARE: f64 = 0.05;
+
+/// report.html's "SNR share by UAV": the header (node, then each UAV, marked † when its largest
+/// share over the nodes is below [`QUIET_SHARE`]), one row per node with each UAV's mean share
+/// of F_j of (3) in percent, and the sentence under the table naming the marked UAVs.
+fn share_table(s: &Scenario, e: &Evaluation) -> (Vec<String>, Vec<Vec<String>>, String) {
+    let largest = |i: usize| e.nodes.iter().filter_map(|n| n.uav_snr_share.get(i).copied()).fold(0.0, f64::max);
+    let quiet: Vec<usize> = (0..s.uavs.len()).filter(|&i| largest(i) < QUIET_SHARE).collect();
+    let head = std::iter::once("node".to_string())
+        .chain(
+            s.uavs
+                .iter()
+                .enumerate()
+                .map(|(i, u)| if quiet.contains(&i) { format!("{} † %", u.name) } else { format!("{} %", u.name) }),
+        )
+        .collect();
+    let rows = s
+        .nodes
+        .iter()
+        .zip(&e.nodes)
+        .map(|(q, n)| {
+            std::iter::once(q.name.clone()).chain(n.uav_snr_share.iter().map(|x| format!("{:.1}", 100.0 * x))).collect()
+        })
+        .collect();
+    let limit = 100.0 * QUIET_SHARE;
+    let note = if quiet.is_empty() {
+        format!(
+            "Each cell is the UAV's link SNR divided by the node's combined F_j of (3), averaged over the {} steps; a row adds up to 100 %. Every UAV has a share of at least {limit} % at some node.",
+            e.steps
+        )
+    } else {
+        let names: Vec<&str> = quiet.iter().map(|&i| s.uavs[i].name.as_str()).collect();
+        format!(
+            "Each cell is the UAV's link SNR divided by the node's combined F_j of (3), averaged over the {} steps; a row adds up to 100 %. † marks the UAVs whose largest share at any node is below {limit} %, which contribute next to nothing to eavesdropping: {}.",
+            e.steps,
+            names.join(", ")
+        )
+    };
+    (head, rows, note)
+}
+
 pub(crate) fn parameter_rows(s: &Scenario) -> Vec<Vec<String>> {
     let c = &s.channel;
     let row = |a: &str, b: String| vec![a.to_string(), b];
@@ -533,6 +575,10 @@ pub fn write_run(
     ));
     page.h2("Metrics (the evaluator)");
     page.table(&["figure", "value", "meaning"], &metrics_rows(scenario, eval, record));
+    page.h2("SNR share by UAV");
+    let (head, rows, note) = share_table(scenario, eval);
+    page.table(&head.iter().map(String::as_str).collect::<Vec<_>>(), &rows);
+    page.raw(&format!("<p id=\"share-note\">{}</p>", esc(&note)));
     if flight {
         page.raw(&format!(
             "<p id=\"flight-note\">{}</p>",

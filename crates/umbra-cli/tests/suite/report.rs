@@ -88,6 +88,8 @@ fn run_report_writes_every_figure_and_a_self_contained_page() {
         "eavesdropping ratio",
         "d_safe",
         "Between slots",
+        "<h2>SNR share by UAV</h2>",
+        "id=\"share-note\"",
     ] {
         assert!(html.contains(needle), "report.html lacks {needle}");
     }
@@ -104,6 +106,41 @@ fn run_report_writes_every_figure_and_a_self_contained_page() {
         plain.to_str().unwrap(),
     ]));
     assert!(!plain.join("report.html").exists() && !plain.join("figures").exists());
+}
+
+/// Case 2 with uav2 starting 20 km from the node: over one interval it stays far, its share of
+/// F_j is about (0.5 km / 20 km)² < 0.1 %, and the share table marks it and names it below.
+#[test]
+fn a_uav_far_from_every_node_is_marked_in_the_share_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = crate::common::case(2);
+    let far = text.replacen("position_m = [0.0, 300.0, 400.0]", "position_m = [0.0, 20000.0, 400.0]", 1);
+    assert_ne!(far, text);
+    let scenario = dir.path().join("far.toml");
+    std::fs::write(&scenario, far).unwrap();
+    let out = dir.path().join("r");
+    ok(&umbra(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--report",
+        "--set",
+        "mission.intervals=1",
+        "--set",
+        "planner.samples=500",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let m = crate::common::metrics(&out);
+    let share = m["per_node"][0]["uav_snr_share"].as_array().unwrap();
+    assert!(share[1].as_f64().unwrap() < 0.001 && share[0].as_f64().unwrap() > 0.999, "{share:?}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let table = &html[html.find("<h2>SNR share by UAV</h2>").expect("the share table")..];
+    let table = &table[..table.find("</p>").unwrap()];
+    assert!(table.contains("<th>uav1 %</th><th>uav2 † %</th>"), "{table}");
+    let cells: Vec<String> =
+        share.iter().map(|x| format!("<td class=\"num\">{:.1}</td>", 100.0 * x.as_f64().unwrap())).collect();
+    assert!(table.contains(&cells.concat()), "{table}");
+    assert!(table.contains("below 5 %") && table.trim_end().ends_with(": uav2."), "{table}");
 }
 
 #[test]
