@@ -291,13 +291,25 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
                 .collect()
         })
         .collect();
+    let pairs = || (0..n).flat_map(|a| (0..a).map(move |b| (a, b)));
+    let varying: Vec<(usize, usize)> = pairs().filter(|&(_, b)| b < 12).collect();
+    let fixed_worst =
+        pairs().filter(|&(_, b)| b >= 12).map(|(a, b)| pair[a][b][turn(a, 0)][turn(b, 0)]).reduce(f64::min);
+    let maybe_negative: Vec<(usize, usize)> =
+        pairs().filter(|&(a, b)| pair[a][b].iter().flatten().any(|m| *m < 0.0)).collect();
     // Every assignment certified (in parallel), then the first best in mask order.
     let certified: Vec<Formation> = (0..(1u64 << n.min(12)))
         .into_par_iter()
         .map(|mask| {
             let chosen: Vec<&formation::CircleTerms> =
                 (0..n).map(|i| terms[i][turn(i, mask)].as_ref().expect("one of the two exists")).collect();
-            formation::tally(model, c_db, 0.0, &chosen, |a, b| pair[a][b][turn(a, mask)][turn(b, mask)])
+            let margins = Assigned {
+                margin: |a: usize, b: usize| pair[a][b][turn(a, mask)][turn(b, mask)],
+                varying: &varying,
+                fixed_worst,
+                maybe_negative: &maybe_negative,
+            };
+            formation::tally(model, c_db, 0.0, &chosen, &margins)
         })
         .collect();
     let mut best: Option<(u64, Formation)> = None;
@@ -314,6 +326,31 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
         let circles = (0..n).map(|i| circles[i][turn(i, mask)].expect("one of the two exists")).collect();
         Formation { circles, ..f }
     })
+}
+
+/// The (11) margins of one turn assignment of [`best_start`]: `margin(a, b)` under it; the pairs
+/// whose margin depends on it; the worst of the others; the pairs that are negative under some
+/// assignment, in pair order.
+struct Assigned<'a, F> {
+    margin: F,
+    varying: &'a [(usize, usize)],
+    fixed_worst: Option<f64>,
+    maybe_negative: &'a [(usize, usize)],
+}
+
+impl<F: Fn(usize, usize) -> f64> formation::PairMargins for Assigned<'_, F> {
+    fn worst(&self) -> Option<f64> {
+        self.varying.iter().map(|&(a, b)| (self.margin)(a, b)).chain(self.fixed_worst).reduce(f64::min)
+    }
+
+    fn each_negative(&self, mut f: impl FnMut(f64)) {
+        for &(a, b) in self.maybe_negative {
+            let m = (self.margin)(a, b);
+            if m < 0.0 {
+                f(m);
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -145,8 +145,13 @@ pub fn certify(model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Fo
     let terms: Vec<CircleTerms> =
         circles.iter().zip(&model.kinematics).map(|(c, k)| CircleTerms::of(model, c, k, slack_m)).collect();
     let sag = sagittas(model, circles);
-    let pair = |a: usize, b: usize| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m);
-    Formation { circles: circles.to_vec(), ..tally(model, c_db, slack_m, &terms, pair) }
+    let pairs = AllPairs(
+        (0..circles.len())
+            .flat_map(|a| (0..a).map(move |b| (a, b)))
+            .map(|(a, b)| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m)) // (11)
+            .collect(),
+    );
+    Formation { circles: circles.to_vec(), ..tally(model, c_db, slack_m, &terms, &pairs) }
 }
 
 /// Each circle's chord sagitta, in team order.
@@ -177,15 +182,36 @@ impl CircleTerms {
     }
 }
 
-/// [`certify`]'s figures (without the circles) from each circle's `terms` and each pair's (11)
-/// margin `pair(a, b)`, b < a, summed in one fixed order so that cached terms give the same bits
-/// as fresh ones.
+/// The (11) margins of a team's pairs as [`tally`] reads them: a pair of margin ≥ 0 adds nothing
+/// to the shortfall, so only the worst margin and the negative ones are needed.
+pub(crate) trait PairMargins {
+    /// The smallest margin; `None` for fewer than two circles.
+    fn worst(&self) -> Option<f64>;
+    /// Calls `f` with each negative margin, in pair order: (1, 0), (2, 0), (2, 1), (3, 0), …
+    fn each_negative(&self, f: impl FnMut(f64));
+}
+
+/// Every pair's margin, in pair order.
+struct AllPairs(Vec<f64>);
+
+impl PairMargins for AllPairs {
+    fn worst(&self) -> Option<f64> {
+        self.0.iter().copied().reduce(f64::min)
+    }
+
+    fn each_negative(&self, f: impl FnMut(f64)) {
+        self.0.iter().copied().filter(|m| *m < 0.0).for_each(f);
+    }
+}
+
+/// [`certify`]'s figures (without the circles) from each circle's `terms` and the team's pair
+/// margins, summed in one fixed order so that cached terms give the same bits as fresh ones.
 pub(crate) fn tally<T: std::borrow::Borrow<CircleTerms>>(
     model: &Model,
     c_db: f64,
     slack_m: f64,
     terms: &[T],
-    pair: impl Fn(usize, usize) -> f64,
+    pairs: &impl PairMargins,
 ) -> Formation {
     let mut shortfall = 0.0;
     let mut snr_margin_db = f64::INFINITY;
@@ -209,21 +235,15 @@ pub(crate) fn tally<T: std::borrow::Borrow<CircleTerms>>(
             shortfall += 1.0;
         }
     }
-    let mut sep: Option<f64> = None;
-    for i in 0..terms.len() {
-        for h in 0..i {
-            let m = pair(i, h); // (11)
-            sep = Some(sep.map_or(m, |s| s.min(m)));
-            shortfall += (-m).max(0.0) / 100.0;
-        }
-    }
+    // (11): a margin ≥ 0 would add exactly 0.
+    pairs.each_negative(|m| shortfall += -m / 100.0);
     Formation {
         circles: Vec::new(),
         threshold_db: c_db,
         slack_m,
         snr_margin_db,
         distance_margin_m,
-        separation_margin_m: sep,
+        separation_margin_m: pairs.worst(),
         shortfall,
         obstacles_clear,
     }
@@ -272,15 +292,54 @@ struct Team {
     terms: Vec<CircleTerms>,
     /// `pair[a][b]`, b < a: the (11) margin of circles a and b.
     pair: Vec<Vec<f64>>,
+    /// The pairs of negative margin, in pair order.
+    negative: std::collections::BTreeSet<(usize, usize)>,
+    /// Per row a, its two smallest margins and their b (∞ and `usize::MAX` when missing).
+    row_best: Vec<[(f64, usize); 2]>,
 }
+
+/// No margin.
+const NONE: (f64, usize) = (f64::INFINITY, usize::MAX);
 
 impl Team {
     fn new(model: &Model, circles: &[Loiter], sag: &[f64], slack_m: f64) -> Self {
         let terms = circles.iter().zip(&model.kinematics).map(|(c, k)| CircleTerms::of(model, c, k, slack_m)).collect();
-        let pair = (0..circles.len())
+        let pair: Vec<Vec<f64>> = (0..circles.len())
             .map(|a| (0..a).map(|b| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m)).collect())
             .collect();
-        Self { terms, pair }
+        let negative = pair
+            .iter()
+            .enumerate()
+            .flat_map(|(a, row)| (0..a).filter(|&b| row[b] < 0.0).map(move |b| (a, b)))
+            .collect();
+        let row_best = pair.iter().map(|row| Self::best_two(row)).collect();
+        Self { terms, pair, negative, row_best }
+    }
+
+    fn best_two(row: &[f64]) -> [(f64, usize); 2] {
+        let mut best = [NONE; 2];
+        for (b, &m) in row.iter().enumerate() {
+            Self::offer(&mut best, (m, b));
+        }
+        best
+    }
+
+    fn offer(best: &mut [(f64, usize); 2], e: (f64, usize)) {
+        if e.0 < best[0].0 {
+            best[1] = best[0];
+            best[0] = e;
+        } else if e.0 < best[1].0 {
+            best[1] = e;
+        }
+    }
+
+    fn set_pair(&mut self, a: usize, b: usize, m: f64) {
+        self.pair[a][b] = m;
+        if m < 0.0 {
+            self.negative.insert((a, b));
+        } else {
+            self.negative.remove(&(a, b));
+        }
     }
 
     /// Circle i has become `circles[i]`.
@@ -288,16 +347,44 @@ impl Team {
         self.terms[i] = CircleTerms::of(model, &circles[i], &model.kinematics[i], slack_m);
         let margin = |a: usize, b: usize| pair_margin(model, &circles[a], &circles[b], sag[a] + sag[b], slack_m);
         for b in 0..i {
-            self.pair[i][b] = margin(i, b);
+            self.set_pair(i, b, margin(i, b));
         }
+        self.row_best[i] = Self::best_two(&self.pair[i]);
         for a in i + 1..circles.len() {
-            self.pair[a][i] = margin(a, i);
+            let m = margin(a, i);
+            self.set_pair(a, i, m);
+            let best = &mut self.row_best[a];
+            if best.iter().any(|e| e.1 == i) {
+                *best = Self::best_two(&self.pair[a]);
+            } else {
+                Self::offer(best, (m, i));
+            }
         }
+    }
+
+    /// The smallest margin of the pairs that do not involve circle `skip`.
+    fn worst_without(&self, skip: usize) -> Option<f64> {
+        (1..self.pair.len())
+            .filter(|&a| a != skip)
+            .filter_map(|a| self.row_best[a].iter().find(|e| e.1 != skip && e.1 != usize::MAX).map(|e| e.0))
+            .reduce(f64::min)
     }
 
     /// [`certify`] of `circles`, bit for bit, from the kept terms.
     fn formation(&self, model: &Model, circles: &[Loiter], c_db: f64, slack_m: f64) -> Formation {
-        Formation { circles: circles.to_vec(), ..tally(model, c_db, slack_m, &self.terms, |a, b| self.pair[a][b]) }
+        Formation { circles: circles.to_vec(), ..tally(model, c_db, slack_m, &self.terms, self) }
+    }
+}
+
+impl PairMargins for Team {
+    fn worst(&self) -> Option<f64> {
+        self.worst_without(usize::MAX)
+    }
+
+    fn each_negative(&self, mut f: impl FnMut(f64)) {
+        for &(a, b) in &self.negative {
+            f(self.pair[a][b]);
+        }
     }
 }
 
@@ -347,14 +434,10 @@ impl Others {
                 obstacles = (obstacles.0 + 1.0, false);
             }
         }
-        let mut separation = (0.0, f64::INFINITY);
-        for a in 0..n {
-            for b in 0..a {
-                if a != i && b != i {
-                    let m = team.pair[a][b];
-                    separation = (separation.0 + (-m).max(0.0) / 100.0, separation.1.min(m));
-                }
-            }
+        // The other pairs' (11): a margin ≥ 0 would add exactly 0 to the shortfall.
+        let mut separation = (0.0, team.worst_without(i).unwrap_or(f64::INFINITY));
+        for &(a, b) in team.negative.iter().filter(|&&(a, b)| a != i && b != i) {
+            separation.0 += -team.pair[a][b] / 100.0;
         }
         let mut by_x: Vec<(f64, usize)> = (0..n).filter(|&h| h != i).map(|h| (circles[h].centre[0], h)).collect();
         by_x.sort_by(|a, b| a.0.total_cmp(&b.0));
