@@ -2,7 +2,7 @@
 //! `cargo bench -p umbra --features bench --bench planning`.
 
 use divan::{Bencher, black_box};
-use umbra::bench::{Replay, case, first_interval, paper_tree, placement_search, team};
+use umbra::bench::{Replay, case, check, first_interval, paper_tree, placement_search, team, team_of};
 use umbra::plan::{IntervalProblem, Rrt, RrtPaper};
 use umbra::rng::Streams;
 use umbra::scenario::PlannerKind;
@@ -111,4 +111,22 @@ mod interval {
 fn placement_search_n20(b: Bencher) {
     let s = team(20);
     b.bench(|| placement_search(black_box(&s)).map(|p| p.snr_margin_db));
+}
+
+/// `umbra check` beside one interval of `umbra run` (planner rrt) on the same team of 200 UAVs
+/// and 20 nodes (`umbra generate --uavs 200 --nodes 20`).
+mod n200_m20 {
+    use super::*;
+
+    #[divan::bench(sample_count = 5, sample_size = 1)]
+    fn check_analysis(b: Bencher) {
+        let s = team_of(200, 20);
+        b.bench(|| check(black_box(&s)).proofs.len());
+    }
+
+    #[divan::bench(sample_count = 5, sample_size = 1)]
+    fn run_first_interval(b: Bencher) {
+        let s = team_of(200, 20);
+        b.bench(|| first_interval(black_box(&s), PlannerKind::Rrt).map(|p| p.claim.objective));
+    }
 }

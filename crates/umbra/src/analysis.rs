@@ -154,6 +154,12 @@ fn shadow(s: &Scenario, q: &Point) -> Option<f64> {
 
 /// Diagnoses a (valid) scenario. Deterministic.
 pub fn diagnose(s: &Scenario) -> Diagnosis {
+    diagnose_observed(s, &|_, _| {})
+}
+
+/// [`diagnose`], calling `progress(done, total)` as the formation search goes: the trials it has
+/// judged, and the most it will judge.
+pub fn diagnose_observed(s: &Scenario, progress: &(dyn Fn(u64, u64) + Sync)) -> Diagnosis {
     let mut model = Model::new(s);
     // Moving nodes: certificates over the second interval, as the first plan's.
     model.set_interval(1);
@@ -233,7 +239,7 @@ pub fn diagnose(s: &Scenario) -> Diagnosis {
     let cert_db = max_threshold_db + formation::outage_margin_db(&model);
     let (start_certified, formation) = rayon::join(
         || best_start(&model, &s.start_states(), cert_db).filter(Formation::is_certified),
-        || formation::search_with(s, &model, cert_db, &FormationSearch::default()),
+        || formation::search_observed(s, &model, cert_db, &FormationSearch::default(), progress),
     );
     let arrival_lower_bound_s = formation.as_ref().map(|f| {
         s.uavs

@@ -190,7 +190,16 @@ fn track_text(t: &umbra::scenario::Track, duration_s: f64) -> String {
 
 /// Prints the feasibility diagnosis; returns the number of proofs of infeasibility.
 fn print_diagnosis(s: &umbra::Scenario) -> usize {
-    let d = umbra::analysis::diagnose(s);
+    let bar = std::sync::OnceLock::new();
+    let d = umbra::analysis::diagnose_observed(s, &|done, total| {
+        let bar = bar.get_or_init(|| {
+            crate::progress::Progress::counting(format!("check {}: formation search", s.name), total as usize, "trials")
+        });
+        bar.tick(done as usize);
+    });
+    if let Some(bar) = bar.get() {
+        bar.finish();
+    }
     outln!("feasibility (at the largest threshold, C = {} dB)", d.max_threshold_db);
     if d.proofs.is_empty() {
         outln!("  no proof of infeasibility found");

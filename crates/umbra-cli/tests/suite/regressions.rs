@@ -285,6 +285,27 @@ fn generate_and_sweep_keep_the_base_team() {
 }
 
 #[test]
+fn generate_warns_beyond_the_measured_sizes() {
+    let measured = umbra(&["generate", "--uavs", "200", "--nodes", "50"]);
+    ok(&measured);
+    assert!(!stderr(&measured).contains("warning"), "{}", stderr(&measured));
+    for args in [["--uavs", "201", "--nodes", "20"], ["--uavs", "5", "--nodes", "51"]] {
+        let mut all = vec!["generate"];
+        all.extend(args);
+        let o = umbra(&all);
+        ok(&o);
+        let e = stderr(&o);
+        assert!(
+            e.contains("warning: ") && e.contains("beyond the sizes Umbra is measured at (200 UAVs, 50 nodes)"),
+            "{e}"
+        );
+        assert!(e.contains("--set mission.intervals=1"), "{e}");
+        // The scenario is still written, and valid.
+        umbra::Scenario::from_toml_str(&stdout(&o)).unwrap();
+    }
+}
+
+#[test]
 fn a_closed_stdout_pipe_ends_quietly() {
     // 2000 UAVs make hundreds of kB of TOML, far more than a pipe holds, so the writer meets
     // the closed pipe whatever the timing.

@@ -157,6 +157,17 @@ pub fn team(n: usize) -> Scenario {
         .unwrap_or_else(|e| unreachable!("the roster's {n} UAVs: {e}"))
 }
 
+/// `umbra generate --uavs n --nodes m`'s scenario.
+pub fn team_of(n: usize, m: usize) -> Scenario {
+    crate::experiment::generate::variant(&case(5), Some(n), Some(m))
+        .unwrap_or_else(|e| unreachable!("the roster's {n} UAVs and {m} nodes: {e}"))
+}
+
+/// What `umbra check` computes for `s`.
+pub fn check(s: &Scenario) -> crate::analysis::Diagnosis {
+    crate::analysis::diagnose(s)
+}
+
 /// The formation search of `umbra check` (and of `rrt`'s ingress), on `s`.
 pub fn placement_search(s: &Scenario) -> Option<crate::plan::formation::Formation> {
     crate::plan::formation::search(

@@ -15,7 +15,7 @@
 
 use crate::model::distance;
 use crate::model::dynamics::{UavState, wrap_angle};
-use crate::scenario::{Node, Scenario, ScenarioError, Uav};
+use crate::scenario::{Node, Scenario, ScenarioError, Uav, limits};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The first `n` UAVs of the roster, named `uav1`…`uavN`.
@@ -127,6 +127,21 @@ pub fn extend_nodes(existing: &[Node], m: usize) -> Vec<Node> {
         nodes.push(Node { name, ..node });
     }
     nodes
+}
+
+/// A warning for a team beyond the sizes Umbra is measured at ([`limits::MEASURED_UAVS`] UAVs,
+/// [`limits::MEASURED_NODES`] nodes), or `None`. The formation search of `umbra check` and of
+/// `rrt`'s ingress judges each UAV at some 9000 grid points against every node and its close
+/// neighbours, so it grows about as N·M·(9000 + N) per sweep; a plan grows faster than N.
+pub fn size_warning(s: &Scenario) -> Option<String> {
+    let (n, m) = (s.uavs.len(), s.nodes.len());
+    (n > limits::MEASURED_UAVS || m > limits::MEASURED_NODES).then(|| {
+        format!(
+            "{n} UAVs and {m} nodes is beyond the sizes Umbra is measured at ({} UAVs, {} nodes): `umbra check` and each planned interval grow faster than N·M, so time one interval first (`umbra run FILE --set mission.intervals=1`)",
+            limits::MEASURED_UAVS,
+            limits::MEASURED_NODES
+        )
+    })
 }
 
 /// `base` with `n` UAVs and `m` nodes where given: its own UAVs and nodes first, extended by

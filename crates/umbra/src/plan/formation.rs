@@ -616,6 +616,18 @@ pub fn search(s: &Scenario, c_db: f64, opts: &FormationSearch) -> Option<Formati
 
 /// [`search`] against `model` (e.g. a planner's, whose d_safe includes its margins).
 pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &FormationSearch) -> Option<Formation> {
+    search_observed(s, model, c_db, opts, &|_, _| {})
+}
+
+/// [`search_with`], calling `progress(done, total)` with the trials judged so far and the most
+/// it will judge (fewer when a level stops improving early).
+pub(crate) fn search_observed(
+    s: &Scenario,
+    model: &Model,
+    c_db: f64,
+    opts: &FormationSearch,
+    progress: &dyn Fn(u64, u64),
+) -> Option<Formation> {
     let n = s.uavs.len();
     let shapes: Vec<Loiter> = model.kinematics.iter().map(|k| shape(k, Choice::Plus)).collect::<Option<Vec<_>>>()?;
     let sag: Vec<f64> = shapes.iter().zip(&model.kinematics).map(|(c, k)| c.sagitta_m(k)).collect();
@@ -636,6 +648,11 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
     let mut best: Option<(Rank, Formation)> = None;
     // At most 2²² grid terms (64 MiB) kept across the search.
     let mut grid_terms = GridTerms::new(1 << 22);
+    const SWEEPS: [u64; 4] = [4, 8, 8, 8];
+    let trials = |level: usize| if level == 0 { points.len() as u64 } else { 26 };
+    let per_level = |level: usize| SWEEPS[level] * n as u64 * trials(level);
+    let total = (restarts as u64 + 1) * (0..4).map(per_level).sum::<u64>();
+    let mut done = 0;
     for restart in 0..=restarts {
         let mut circles: Vec<Loiter> = Vec::with_capacity(n);
         if restart == 0 {
@@ -675,9 +692,12 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
                     .filter(|m| *m != [0.0; 3])
                     .collect();
             }
-            for _sweep in 0..(if level == 0 { 4 } else { 8 }) {
+            let level_done = done + per_level(level);
+            for _sweep in 0..SWEEPS[level] {
                 let mut improved = false;
                 for i in 0..n {
+                    done += trials(level);
+                    progress(done, total);
                     let others = Others::new(model, &team, &circles, &sag, i, c_db, opts.slack_m);
                     let base = circles[i];
                     let spread_without =
@@ -744,6 +764,8 @@ pub(crate) fn search_with(s: &Scenario, model: &Model, c_db: f64, opts: &Formati
                     break;
                 }
             }
+            done = level_done;
+            progress(done, total);
         }
         if best.as_ref().is_none_or(|b| rank.better_than(&b.0)) {
             best = Some((rank, current));

@@ -177,6 +177,12 @@ pub struct Node {
 pub mod limits {
     /// Most UAVs in a team.
     pub const MAX_UAVS: usize = 10_000;
+    /// The largest team the benchmarks measure (`n200_m20` in `crates/umbra/benches`): beyond
+    /// it `umbra generate` warns of the cost.
+    pub const MEASURED_UAVS: usize = 200;
+    /// The most nodes a shipped scenario has (`scenarios/scale/n50-m50.toml`): beyond them
+    /// `umbra generate` warns of the cost.
+    pub const MEASURED_NODES: usize = 50;
     /// Most ground nodes.
     pub const MAX_NODES: usize = 10_000;
     /// Most recorded states, N·(K·L + 1).
