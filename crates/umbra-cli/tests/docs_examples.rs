@@ -3,11 +3,14 @@
 //! output must be the one the block shows (`[..]` elides within a line, `...` whole lines).
 //!
 //! The commands run from a fresh directory that links every top-level entry of the repository
-//! (scenarios/, data/, docs/, …), so paths read like the repository root's, and whatever an
-//! example writes (`--out out/…`) lands in that directory, never in the checkout.
+//! (scenarios/, data/, docs/, …) but not out/ or target/, so paths read like the repository
+//! root's, and what an example writes to a new path (`--out out/…`) lands in that directory, not
+//! in the checkout.
 //!
 //! To rewrite the blocks to what the binary prints now:
 //! `TRYCMD=overwrite cargo test --release -p umbra-cli --test docs_examples`.
+
+#![cfg(unix)]
 
 use std::path::{Path, PathBuf};
 
@@ -122,6 +125,7 @@ fn sandbox() -> tempfile::TempDir {
     dir
 }
 
+/// Each document's console blocks, run by trycmd from the scratch directory.
 #[test]
 fn docs_examples() {
     let docs = example_docs();
