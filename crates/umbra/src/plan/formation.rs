@@ -651,7 +651,7 @@ pub(crate) fn search_observed(
     const SWEEPS: [u64; 4] = [4, 8, 8, 8];
     let trials = |level: usize| if level == 0 { points.len() as u64 } else { 26 };
     let per_level = |level: usize| SWEEPS[level] * n as u64 * trials(level);
-    let total = (restarts as u64 + 1) * (0..4).map(per_level).sum::<u64>();
+    let total = (restarts as u64 + 1) * (0..SWEEPS.len()).map(per_level).sum::<u64>();
     let mut done = 0;
     for restart in 0..=restarts {
         let mut circles: Vec<Loiter> = Vec::with_capacity(n);
@@ -678,10 +678,10 @@ pub(crate) fn search_observed(
         let mut rank = Rank::of(&current, &circles, centroid);
         // Coordinate ascent on the grid, then on finer grids around each centre.
         let mut moves: Vec<Point> = Vec::new();
-        for level in 0..4 {
+        for level in 0..SWEEPS.len() {
             if level > 0 {
-                let d = step / f64::powi(2.0, level);
-                let dz = (s.airspace.z_max_m - s.airspace.z_min_m) / f64::powi(2.0, level + 2);
+                let d = step / f64::powi(2.0, level as i32);
+                let dz = (s.airspace.z_max_m - s.airspace.z_min_m) / f64::powi(2.0, level as i32 + 2);
                 moves = [-1.0, 0.0, 1.0]
                     .iter()
                     .flat_map(|&a| {
