@@ -7,8 +7,15 @@
 //! (its D), `min_mean_distance_margin_m`, and the team's `eavesdropping_ratio` (E) and
 //! `team_mean_disguise` (D); for a node, `name`, `eavesdropping_ratio` (its E) and
 //! `min_snr_margin_db`. A foreign member `umbra` names the height datum.
+//!
+//! Each no-fly zone ([`GeoZone`](super::GeoZone)) follows the nodes as a `Polygon` feature: one
+//! exterior ring, anticlockwise (RFC 7946's right-hand rule) and closed, of the zone's outline
+//! at its ceiling (a cylinder's circumscribed [`CIRCLE_VERTICES`](super::CIRCLE_VERTICES)-gon),
+//! heights ellipsoidal as above. Properties: `kind` `"no_fly_zone"`, `name`, the band `z_min_m`
+//! and `z_max_m` (local z, m above the origin, at mission time 0), `shape` (`"prism"` or
+//! `"cylinder"`), `radius_m` (a cylinder's radius, else `null`) and `moving`.
 
-use super::GeoRun;
+use super::{GeoRun, GeoZone};
 use crate::model::geodetic::Geodetic;
 use serde_json::{Value, json};
 
@@ -54,6 +61,7 @@ pub fn geojson(run: &GeoRun<'_>) -> String {
             },
         }));
     }
+    features.extend(run.zones.iter().map(|z| zone_feature(z, n)));
     let doc = json!({
         "type": "FeatureCollection",
         "features": Value::Array(features),
@@ -66,4 +74,26 @@ pub fn geojson(run: &GeoRun<'_>) -> String {
         },
     });
     serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
+}
+
+/// A no-fly zone's `Polygon` feature, heights ellipsoidal with geoid height `geoid_height_m`.
+pub fn zone_feature(z: &GeoZone, geoid_height_m: f64) -> Value {
+    let position = |g: &Geodetic| json!([g.longitude_deg, g.latitude_deg, g.altitude_m + geoid_height_m]);
+    let mut ring: Vec<Value> = z.ceiling.iter().map(position).collect();
+    if let Some(first) = ring.first().cloned() {
+        ring.push(first);
+    }
+    json!({
+        "type": "Feature",
+        "geometry": { "type": "Polygon", "coordinates": [ring] },
+        "properties": {
+            "kind": "no_fly_zone",
+            "name": z.name,
+            "z_min_m": z.z_min_m,
+            "z_max_m": z.z_max_m,
+            "shape": if z.circle.is_some() { "cylinder" } else { "prism" },
+            "radius_m": z.circle.map(|c| c.radius_m),
+            "moving": z.moving,
+        },
+    })
 }

@@ -5,9 +5,20 @@
 //! [`EPOCH`] (the mission has no date of its own). Altitudes are `absolute`: above mean sea
 //! level, KML's datum and Umbra's. Each UAV's and each node's style has its colour in the
 //! report's figures. `ExtendedData` carries the evaluator's figures.
+//!
+//! **No-fly zones.** When the scenario has obstacles, a folder "No-fly zones" follows the nodes,
+//! with one placemark per zone ([`GeoZone`]) named after its obstacle, in the style `nofly`
+//! (red edges, translucent red faces). Its geometry is a `MultiGeometry` of polygons, all
+//! `absolute` and not extruded (`extrude` would draw walls down to the terrain, not to the
+//! zone's floor): first the ceiling (the outline at the band's top, its outer boundary), then
+//! the floor (the same outline at the band's bottom), then one wall per edge between them, so
+//! that the zone is drawn as the solid over its altitude band. A cylinder's outline is its
+//! circumscribed [`CIRCLE_VERTICES`](super::CIRCLE_VERTICES)-gon. `ExtendedData` gives the band
+//! (`z_min_m`, `z_max_m`, local z) and `moving`; a moving zone is drawn where it is at mission
+//! time 0.
 
-use super::{GeoRun, Style, num};
-use crate::model::geodetic::ALTITUDE_DATUM;
+use super::{GeoRun, GeoZone, Style, num};
+use crate::model::geodetic::{ALTITUDE_DATUM, Geodetic};
 use std::fmt::Write as _;
 
 /// The instant of mission time 0 in the `<when>` stamps.
@@ -45,6 +56,12 @@ pub fn kml(run: &GeoRun<'_>, style: &Style) -> String {
         let c = kml_colour(style.node(j));
         let _ =
             writeln!(k, "<Style id=\"node{j}\"><IconStyle><color>{c}</color><scale>1.2</scale></IconStyle></Style>");
+    }
+    if !run.zones.is_empty() {
+        let _ = writeln!(
+            k,
+            "<Style id=\"nofly\"><LineStyle><color>{NOFLY_LINE}</color><width>2</width></LineStyle><PolyStyle><color>{NOFLY_FILL}</color></PolyStyle></Style>"
+        );
     }
     k.push_str("<Folder><name>UAVs</name>\n");
     for (i, uav) in s.uavs.iter().enumerate() {
@@ -92,8 +109,54 @@ pub fn kml(run: &GeoRun<'_>, style: &Style) -> String {
             num(g.altitude_m)
         );
     }
-    k.push_str("</Folder>\n</Document>\n</kml>\n");
+    k.push_str("</Folder>\n");
+    if !run.zones.is_empty() {
+        k.push_str("<Folder><name>No-fly zones</name>\n");
+        for z in &run.zones {
+            zone_placemark(&mut k, z);
+        }
+        k.push_str("</Folder>\n");
+    }
+    k.push_str("</Document>\n</kml>\n");
     k
+}
+
+/// The no-fly zones' edge colour (opaque red), KML order.
+pub const NOFLY_LINE: &str = "ff0000ff";
+/// The no-fly zones' face colour (red, alpha 0x4d: 30 % opaque), KML order.
+pub const NOFLY_FILL: &str = "4d0000ff";
+
+/// Appends one zone's placemark to `k`: ceiling, floor and walls.
+pub fn zone_placemark(k: &mut String, z: &GeoZone) {
+    let _ = write!(k, "<Placemark><name>{}</name><styleUrl>#nofly</styleUrl><ExtendedData>", esc(&z.name));
+    let _ = write!(
+        k,
+        "<Data name=\"z_min_m\"><value>{}</value></Data><Data name=\"z_max_m\"><value>{}</value></Data><Data name=\"moving\"><value>{}</value></Data>",
+        num(z.z_min_m),
+        num(z.z_max_m),
+        z.moving
+    );
+    k.push_str("</ExtendedData>\n<MultiGeometry>\n");
+    polygon(k, &z.ceiling);
+    polygon(k, &z.floor);
+    let n = z.ceiling.len().min(z.floor.len());
+    for i in 0..n {
+        let j = (i + 1) % n;
+        polygon(k, &[z.floor[i], z.floor[j], z.ceiling[j], z.ceiling[i]]);
+    }
+    k.push_str("</MultiGeometry></Placemark>\n");
+}
+
+/// A polygon with `ring` (not closed) as its outer boundary, closed here.
+fn polygon(k: &mut String, ring: &[Geodetic]) {
+    k.push_str(
+        "<Polygon><extrude>0</extrude><altitudeMode>absolute</altitudeMode><outerBoundaryIs><LinearRing><coordinates>",
+    );
+    for (n, g) in ring.iter().chain(ring.first()).enumerate() {
+        let sep = if n == 0 { "" } else { " " };
+        let _ = write!(k, "{sep}{},{},{}", num(g.longitude_deg), num(g.latitude_deg), num(g.altitude_m));
+    }
+    k.push_str("</coordinates></LinearRing></outerBoundaryIs></Polygon>\n");
 }
 
 /// KML's colour order: alpha, blue, green, red, in hex.

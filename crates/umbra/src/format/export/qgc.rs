@@ -16,10 +16,19 @@
 //! (param 3) is 0 and yaw (param 4) is left to the autopilot (`null`). A climb is the next
 //! waypoint's altitude: the autopilot climbs along the leg, at most W_i·τ per leg.
 //!
-//! `plannedHomePosition` is the ground point (z = 0) below the start; `geoFence` and
-//! `rallyPoints` are present and empty. An `umbra` member names the altitude datum.
+//! `plannedHomePosition` is the ground point (z = 0) below the start; `rallyPoints` is present
+//! and empty. An `umbra` member names the altitude datum.
+//!
+//! **Geofence.** `geoFence` (version 2) holds every no-fly zone of the scenario as an
+//! exclusion fence (`inclusion` false, fence `version` 1): a prism as a `polygon` of
+//! [latitude, longitude] vertices (its footprint at the zone's ceiling, listed anticlockwise),
+//! a cylinder as a `circle` with its `center` and `radius` (m). QGroundControl's geofence is
+//! two-dimensional: it has no altitude band, so a zone that starts above the ground or ends
+//! below the ceiling of the airspace is fenced at every altitude. The `umbra` member then says
+//! so (`geofence`) and gives each zone's band (`no_fly_zones`: name, `z_min_m`, `z_max_m`,
+//! `moving`). A moving zone is fenced where it is at mission time 0.
 
-use super::GeoRun;
+use super::{GeoRun, GeoZone};
 use crate::model::geodetic::ALTITUDE_DATUM;
 use serde_json::{Value, json};
 
@@ -67,7 +76,7 @@ pub fn plan_json(run: &GeoRun<'_>, i: usize) -> String {
     }
     let start = run.trajectory.states[i][0].position_m;
     let home = run.frame.to_geodetic(&[start[0], start[1], 0.0]);
-    let plan = json!({
+    let mut plan = json!({
         "fileType": "Plan",
         "version": 1,
         "groundStation": "Umbra",
@@ -81,7 +90,7 @@ pub fn plan_json(run: &GeoRun<'_>, i: usize) -> String {
             "plannedHomePosition": [home.latitude_deg, home.longitude_deg, home.altitude_m],
             "items": items,
         },
-        "geoFence": { "version": 2, "circles": [], "polygons": [] },
+        "geoFence": geofence(&run.zones),
         "rallyPoints": { "version": 2, "points": [] },
         "umbra": {
             "scenario": s.name,
@@ -91,5 +100,38 @@ pub fn plan_json(run: &GeoRun<'_>, i: usize) -> String {
             "acceptance_radius_m": accept,
         },
     });
+    if !run.zones.is_empty() {
+        plan["umbra"]["geofence"] = json!(GEOFENCE_NOTE);
+        plan["umbra"]["no_fly_zones"] = run
+            .zones
+            .iter()
+            .map(|z| json!({ "name": z.name, "z_min_m": z.z_min_m, "z_max_m": z.z_max_m, "moving": z.moving }))
+            .collect();
+    }
     serde_json::to_string_pretty(&plan).unwrap_or_default() + "\n"
+}
+
+/// What the `umbra` member says of the geofence when there are no-fly zones.
+pub const GEOFENCE_NOTE: &str = "every no-fly zone is an exclusion fence over its outline at all altitudes (a QGroundControl geofence has no altitude band: see no_fly_zones for each band); moving zones where they are at mission time 0";
+
+/// The `geoFence` object: one exclusion polygon or circle per zone, in the scenario's order
+/// within each list.
+pub fn geofence(zones: &[GeoZone]) -> Value {
+    let mut circles = Vec::new();
+    let mut polygons = Vec::new();
+    for z in zones {
+        match &z.circle {
+            Some(c) => circles.push(json!({
+                "circle": { "center": [c.centre.latitude_deg, c.centre.longitude_deg], "radius": c.radius_m },
+                "inclusion": false,
+                "version": 1,
+            })),
+            None => polygons.push(json!({
+                "inclusion": false,
+                "polygon": z.ceiling.iter().map(|g| json!([g.latitude_deg, g.longitude_deg])).collect::<Vec<_>>(),
+                "version": 1,
+            })),
+        }
+    }
+    json!({ "version": 2, "circles": circles, "polygons": polygons })
 }
