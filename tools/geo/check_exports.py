@@ -14,7 +14,15 @@ Umbra's code. Then:
 - each .plan is checked against the keys and types of QGroundControl's Plan file format,
   and its waypoints against trajectory.csv the same way;
 - pyogrio (GDAL) reads the GeoJSON and the KML: feature counts and coordinates;
-- fastkml parses the KML: one gx:Track per UAV, with one <when> per step.
+- fastkml parses the KML: one gx:Track per UAV, with one <when> per step;
+- every [[obstacle]] of the scenario comes back as a no-fly zone: in each .plan's geoFence as
+  an exclusion polygon (a prism: its vertex count, each vertex within 1e-7 degrees) or circle
+  (centre within 1e-7 degrees, the radius exactly); in the GeoJSON (GDAL) as a Polygon
+  feature of kind no_fly_zone with its band; in the KML (GDAL and fastkml) as a placemark of
+  the "No-fly zones" folder whose ceiling and floor are the outline at the band's top and
+  bottom (within 1e-7 degrees and 1 cm). The expected outlines are rebuilt here from the
+  scenario's obstacles: a footprint listed anticlockwise, a cylinder as the regular 64-gon
+  circumscribed about it, a moving obstacle where its track puts it at mission time 0.
 
 Prints the largest deviations and exits 1 on the first failed check.
 """
@@ -22,6 +30,7 @@ Prints the largest deviations and exits 1 on the first failed check.
 import csv
 import json
 import math
+import struct
 import sys
 import tomllib
 from pathlib import Path
@@ -33,6 +42,7 @@ from pymavlink import mavwp
 from pyproj import Transformer
 
 DEG_TOL = 1e-7  # degrees
+CIRCLE_VERTICES = 64  # the polygon that draws a cylinder
 ALT_TOL = 0.01  # m
 
 TO_ECEF = Transformer.from_crs("EPSG:4979", "EPSG:4978", always_xy=True)
@@ -79,6 +89,124 @@ def from_wkb(blobs):
     return out
 
 
+def parse_wkb(b, off=0):
+    """One WKB geometry with z from offset `off`: ((kind, parts), next offset), where a point or
+    line string is ("line", [coords]), a polygon ("polygon", [ring coords, ...]) and a multi
+    geometry or collection ("multi", [geometries])."""
+    order = "<" if b[off] == 1 else ">"
+    kind = struct.unpack_from(order + "I", b, off + 1)[0]
+    off += 5
+    if kind & 0x80000000:
+        base, has_z = kind & 0xFF, True
+        if kind & 0x20000000:
+            off += 4
+    else:
+        base, has_z = kind % 1000, kind // 1000 in (1, 3)
+    if not has_z:
+        fail(f"geometry type {kind} has no z")
+
+    def points(off, n):
+        return np.frombuffer(b[off : off + 24 * n], dtype=order + "f8").reshape(n, 3), off + 24 * n
+
+    def count(off):
+        return struct.unpack_from(order + "I", b, off)[0], off + 4
+
+    if base == 1:
+        p, off = points(off, 1)
+        return ("line", [p]), off
+    if base == 2:
+        n, off = count(off)
+        p, off = points(off, n)
+        return ("line", [p]), off
+    if base == 3:
+        rings, off = [], off
+        nr, off = count(off)
+        for _ in range(nr):
+            n, off = count(off)
+            p, off = points(off, n)
+            rings.append(p)
+        return ("polygon", rings), off
+    if base in (4, 5, 6, 7):
+        parts = []
+        n, off = count(off)
+        for _ in range(n):
+            g, off = parse_wkb(b, off)
+            parts.append(g)
+        return ("multi", parts), off
+    fail(f"unexpected geometry type {kind}")
+
+
+def polygons_of(blob):
+    """The polygons (lists of rings) of a WKB Polygon, MultiPolygon or collection, in order."""
+    def walk(g):
+        kind, parts = g
+        if kind == "polygon":
+            return [parts]
+        if kind == "multi":
+            return [p for part in parts for p in walk(part)]
+        fail(f"expected polygons, got a {kind}")
+
+    return walk(parse_wkb(bytes(blob))[0])
+
+
+def offset_at_0(obstacle):
+    """The offset of a moving obstacle at mission time 0 (0 when stationary or velocity-driven)."""
+    track = obstacle.get("track") or []
+    if not track:
+        return [0.0, 0.0, 0.0]
+    pts = [(w["t_s"], (list(w["offset_m"]) + [0.0])[:3]) for w in track]
+    if 0.0 <= pts[0][0]:
+        return pts[0][1]
+    for (t0, a), (t1, b) in zip(pts, pts[1:]):
+        if t0 <= 0.0 < t1:
+            s = (0.0 - t0) / (t1 - t0)
+            return [a[k] + s * (b[k] - a[k]) for k in range(3)]
+    return pts[-1][1]
+
+
+def zones_of(scenario, origin):
+    """Every obstacle as the zone the exports should hold, recomputed with PROJ."""
+    out = []
+    for o in scenario.get("obstacle", []):
+        dx, dy, dz = offset_at_0(o)
+        z_min, z_max = o["z_min_m"] + dz, o["z_max_m"] + dz
+        circle = None
+        if o["kind"] == "prism":
+            ring = [(x + dx, y + dy) for x, y in o["footprint_m"]]
+            area = sum(ring[k][0] * ring[(k + 1) % len(ring)][1] - ring[(k + 1) % len(ring)][0] * ring[k][1]
+                       for k in range(len(ring)))
+            if area < 0:
+                ring.reverse()
+        else:
+            cx, cy = o["centre_m"][0] + dx, o["centre_m"][1] + dy
+            r = o["radius_m"] / math.cos(math.pi / CIRCLE_VERTICES)
+            ring = [(cx + r * math.cos(2 * math.pi * k / CIRCLE_VERTICES),
+                     cy + r * math.sin(2 * math.pi * k / CIRCLE_VERTICES)) for k in range(CIRCLE_VERTICES)]
+            circle = (enu_to_geodetic(origin, cx, cy, z_max), o["radius_m"])
+        out.append({
+            "name": o["name"],
+            "z_min_m": z_min,
+            "z_max_m": z_max,
+            "ceiling": [enu_to_geodetic(origin, x, y, z_max) for x, y in ring],
+            "floor": [enu_to_geodetic(origin, x, y, z_min) for x, y in ring],
+            "circle": circle,
+        })
+    return out
+
+
+def check_ring(worst, what, coords, want, closed=True, height_offset=0.0):
+    """A ring read back (lon, lat, z rows; closed when `closed`) against the expected points."""
+    coords = [tuple(c) for c in coords]
+    if closed:
+        if len(coords) < 2 or coords[0] != coords[-1]:
+            fail(f"{what}: the ring is not closed")
+        coords = coords[:-1]
+    if len(coords) != len(want):
+        fail(f"{what}: {len(coords)} vertices, expected {len(want)}")
+    for c, w in zip(coords, want):
+        worst.check(what, (c[1], c[0], c[2] - height_offset), w)
+
+
 class Worst:
     """The largest deviations seen, per check."""
 
@@ -112,6 +240,7 @@ def main(run_dir, export_dir):
             )
     nodes = {n["name"]: enu_to_geodetic(origin, *(n["position_m"] + [0.0])[:3]) for n in scenario["node"]}
     speeds = {u["name"]: u["speed_mps"] for u in scenario["uav"]}
+    zones = zones_of(scenario, origin)
     worst = Worst()
     stems = {p.stem for p in (export_dir / "wpl").glob("*.waypoints")}
     if stems != set(uavs):
@@ -149,8 +278,33 @@ def main(run_dir, export_dir):
                 fail(f"{u}.plan: mission.{key} missing or of the wrong type")
         if m["version"] != 2 or len(m["plannedHomePosition"]) != 3 or m["cruiseSpeed"] != speeds[u]:
             fail(f"{u}.plan: mission.version, plannedHomePosition or cruiseSpeed is wrong")
-        if plan["geoFence"] != {"circles": [], "polygons": [], "version": 2}:
-            fail(f"{u}.plan: geoFence is not empty version 2")
+        fence = plan["geoFence"]
+        if fence.get("version") != 2 or not isinstance(fence.get("circles"), list) or \
+                not isinstance(fence.get("polygons"), list) or set(fence) != {"version", "circles", "polygons"}:
+            fail(f"{u}.plan: geoFence is not version 2 with circles and polygons")
+        want_polygons = [z for z in zones if z["circle"] is None]
+        want_circles = [z for z in zones if z["circle"] is not None]
+        if len(fence["polygons"]) != len(want_polygons) or len(fence["circles"]) != len(want_circles):
+            fail(f"{u}.plan: geoFence has {len(fence['polygons'])} polygons and {len(fence['circles'])} circles, "
+                 f"expected {len(want_polygons)} and {len(want_circles)}")
+        for got, z in zip(fence["polygons"], want_polygons):
+            if got.get("inclusion") is not False or got.get("version") != 1:
+                fail(f"{u}.plan: fence polygon {z['name']} is not an exclusion fence of version 1")
+            if len(got["polygon"]) != len(z["ceiling"]):
+                fail(f"{u}.plan: fence polygon {z['name']} has {len(got['polygon'])} vertices, "
+                     f"expected {len(z['ceiling'])}")
+            for v, w in zip(got["polygon"], z["ceiling"]):
+                if len(v) != 2:
+                    fail(f"{u}.plan: fence polygon {z['name']} has a vertex {v} that is not [lat, lon]")
+                worst.check("plan geofence polygon", (v[0], v[1], w[2]), w)
+        for got, z in zip(fence["circles"], want_circles):
+            if got.get("inclusion") is not False or got.get("version") != 1:
+                fail(f"{u}.plan: fence circle {z['name']} is not an exclusion fence of version 1")
+            c, r = got["circle"]["center"], got["circle"]["radius"]
+            centre, radius = z["circle"]
+            worst.check("plan geofence circle", (c[0], c[1], centre[2]), centre)
+            if abs(r - radius) > 1e-9:
+                fail(f"{u}.plan: fence circle {z['name']} has radius {r}, expected {radius}")
         if plan["rallyPoints"] != {"points": [], "version": 2}:
             fail(f"{u}.plan: rallyPoints is not empty version 2")
         wps = []
@@ -178,25 +332,58 @@ def main(run_dir, export_dir):
     # pyogrio (GDAL): GeoJSON, heights ellipsoidal (altitude + geoid height)
     gj = export_dir / "mission.geojson"
     info = pyogrio.read_info(gj)
-    if info["features"] != len(uavs) + len(nodes):
-        fail(f"GeoJSON: GDAL reads {info['features']} features, expected {len(uavs) + len(nodes)}")
+    if info["features"] != len(uavs) + len(nodes) + len(zones):
+        fail(f"GeoJSON: GDAL reads {info['features']} features, expected {len(uavs) + len(nodes) + len(zones)}")
     if "4326" not in (info["crs"] or ""):
         fail(f"GeoJSON: GDAL's CRS is {info['crs']}, expected WGS84 (EPSG:4326)")
     meta, fids, geoms, fields = pyogrio.raw.read(gj, return_fids=True)
-    names = list(fields[meta["fields"].tolist().index("name")])
-    for name, g in zip(names, from_wkb(geoms)):
-        coords = g
+    columns = meta["fields"].tolist()
+    names = list(fields[columns.index("name")])
+    kinds = list(fields[columns.index("kind")])
+    got_zones = []
+    for k, (name, kind, blob) in enumerate(zip(names, kinds, geoms)):
+        if kind == "no_fly_zone":
+            got_zones.append((name, k, blob))
+            continue
+        (_, [coords]), _ = parse_wkb(bytes(blob))
         want = track[name] if name in track else [nodes[name]]
         if len(coords) != len(want) or coords.shape[1] != 3:
             fail(f"GeoJSON {name}: {coords.shape} coordinates, expected {len(want)} with z")
         for c, w in zip(coords, want):
             worst.check(f"GeoJSON {'uav' if name in track else 'node'}", (c[1], c[0], c[2] - geoid), w)
+    if [g[0] for g in got_zones] != [z["name"] for z in zones]:
+        fail(f"GeoJSON: no-fly zones {[g[0] for g in got_zones]}, expected {[z['name'] for z in zones]}")
+    for (name, k, blob), z in zip(got_zones, zones):
+        polys = polygons_of(blob)
+        if len(polys) != 1 or len(polys[0]) != 1:
+            fail(f"GeoJSON zone {name}: not a Polygon of one ring")
+        check_ring(worst, "GeoJSON no-fly zone", polys[0][0], z["ceiling"], height_offset=geoid)
+        for key in ("z_min_m", "z_max_m"):
+            if abs(float(fields[columns.index(key)][k]) - z[key]) > 1e-9:
+                fail(f"GeoJSON zone {name}: {key} is {fields[columns.index(key)][k]}, expected {z[key]}")
 
     # pyogrio (GDAL): KML, one layer per folder
     kml_path = export_dir / "mission.kml"
     layers = [row[0] for row in pyogrio.list_layers(kml_path)]
-    if layers != ["UAVs", "Nodes"]:
-        fail(f"KML: GDAL sees layers {layers}, expected UAVs, Nodes")
+    want_layers = ["UAVs", "Nodes"] + (["No-fly zones"] if zones else [])
+    if layers != want_layers:
+        fail(f"KML: GDAL sees layers {layers}, expected {', '.join(want_layers)}")
+    if zones:
+        meta, _, geoms, fields = pyogrio.raw.read(kml_path, layer="No-fly zones")
+        got = list(fields[meta["fields"].tolist().index("Name")])
+        if got != [z["name"] for z in zones]:
+            fail(f"KML layer No-fly zones: GDAL reads {got}")
+        for z, blob in zip(zones, geoms):
+            polys = polygons_of(blob)
+            n = len(z["ceiling"])
+            if len(polys) != 2 + n:
+                fail(f"KML zone {z['name']}: GDAL reads {len(polys)} polygons, expected ceiling, floor and {n} walls")
+            check_ring(worst, "KML/GDAL no-fly zone", polys[0][0], z["ceiling"])
+            check_ring(worst, "KML/GDAL no-fly zone", polys[1][0], z["floor"])
+            for k in range(n):
+                j = (k + 1) % n
+                wall = [z["floor"][k], z["floor"][j], z["ceiling"][j], z["ceiling"][k]]
+                check_ring(worst, "KML/GDAL no-fly wall", polys[2 + k][0], wall)
     for layer, expected in (("UAVs", track), ("Nodes", {k: [v] for k, v in nodes.items()})):
         meta, _, geoms, fields = pyogrio.raw.read(kml_path, layer=layer)
         got = list(fields[meta["fields"].tolist().index("Name")])
@@ -220,11 +407,24 @@ def main(run_dir, export_dir):
             walk(f)
 
     walk(doc)
-    if len(placemarks) != len(uavs) + len(nodes):
-        fail(f"fastkml: {len(placemarks)} placemarks, expected {len(uavs) + len(nodes)}")
+    if len(placemarks) != len(uavs) + len(nodes) + len(zones):
+        fail(f"fastkml: {len(placemarks)} placemarks, expected {len(uavs) + len(nodes) + len(zones)}")
     tracks = 0
+    zone_placemarks = [p for p in placemarks if p.style_url is not None and p.style_url.url == "#nofly"]
+    if [p.name for p in zone_placemarks] != [z["name"] for z in zones]:
+        fail(f"fastkml: no-fly placemarks {[p.name for p in zone_placemarks]}, expected {[z['name'] for z in zones]}")
+    for p, z in zip(zone_placemarks, zones):
+        polys = p.kml_geometry.kml_geometries
+        if len(polys) != 2 + len(z["ceiling"]):
+            fail(f"fastkml: zone {z['name']} has {len(polys)} polygons, expected {2 + len(z['ceiling'])}")
+        for poly in polys:
+            if str(poly.altitude_mode) != "AltitudeMode.absolute" or poly.extrude:
+                fail(f"fastkml: zone {z['name']} has a polygon that is not absolute and unextruded")
+        check_ring(worst, "KML/fastkml no-fly zone", polys[0].geometry.exterior.coords, z["ceiling"])
+        check_ring(worst, "KML/fastkml no-fly zone", polys[1].geometry.exterior.coords, z["floor"])
+    zone_ids = {id(p) for p in zone_placemarks}
     for p in placemarks:
-        if p.name in track:
+        if p.name in track and id(p) not in zone_ids:
             t = p.kml_geometry
             whens = [w.when.dt for w in t.track_items] if hasattr(t, "track_items") else None
             if str(getattr(t, "altitude_mode", "")) != "AltitudeMode.absolute":
@@ -243,7 +443,8 @@ def main(run_dir, export_dir):
 
     for what in worst.deg:
         print(f"ok {what:22s} max |Δlat|,|Δlon| {worst.deg[what]:.2e} deg, max |Δalt| {worst.alt[what]:.2e} m")
-    print(f"ok: {len(uavs)} UAVs, {len(nodes)} nodes, {steps} steps; every reader accepted every file")
+    print(f"ok: {len(uavs)} UAVs, {len(nodes)} nodes, {len(zones)} no-fly zones, {steps} steps; "
+          "every reader accepted every file")
 
 
 if __name__ == "__main__":

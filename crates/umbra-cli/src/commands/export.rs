@@ -48,7 +48,8 @@ pub fn require_origin(scenario: &Scenario, what: &str) -> Result<()> {
 }
 
 /// Writes the exports of a flown mission into `staged` under `prefix` (e.g. `export/`);
-/// returns the files' paths.
+/// returns the files' paths. A moving obstacle is exported where it is at mission time 0,
+/// with a warning on stderr.
 pub fn write(
     staged: &Staged,
     prefix: &str,
@@ -58,6 +59,9 @@ pub fn write(
     formats: &[ExportFormat],
 ) -> Result<Vec<String>> {
     let run = GeoRun::new(scenario, trajectory, eval).map_err(|e| bad(e.to_string()))?;
+    for note in run.notes() {
+        eprintln!("warning: {note}");
+    }
     let files = export::export(&run, formats, &style(scenario));
     let mut names = Vec::with_capacity(files.len());
     for f in files {

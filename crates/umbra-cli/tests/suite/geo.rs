@@ -120,6 +120,62 @@ fn exports_of_the_geo_example_pass_every_independent_reader() {
     assert!(o.status.success(), "{}", text(&o));
 }
 
+/// `scenarios/geo/nofly.toml`: its three obstacles (a prism, a mast, a moving balloon) come
+/// back as no-fly zones — exclusion fences in every .plan, placemarks of the KML's "No-fly
+/// zones" folder, GeoJSON polygons — within 1e-7° of PROJ's conversion, the circles with their
+/// radius; the moving one where it is at mission time 0, with a warning.
+#[test]
+fn no_fly_zones_are_exported_and_pass_every_independent_reader() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = umbra(&[
+        "run",
+        repo("scenarios/geo/nofly.toml").to_str().unwrap(),
+        "--export",
+        "all",
+        "--set",
+        "mission.intervals=2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let err = crate::common::stderr(&o);
+    assert!(err.contains("warning: obstacle `balloon` moves") && err.contains("mission time 0"), "{err}");
+    assert!(!err.contains("`mast` moves") && !err.contains("`nfz` moves"), "{err}");
+    let export = out.join("export");
+    let plan: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(export.join("qgc/uav1.plan")).unwrap()).unwrap();
+    let fence = &plan["geoFence"];
+    assert_eq!(fence["version"], 2);
+    assert_eq!(fence["polygons"].as_array().unwrap().len(), 1);
+    assert_eq!(fence["polygons"][0]["polygon"].as_array().unwrap().len(), 5);
+    assert_eq!(fence["polygons"][0]["inclusion"], false);
+    let circles = fence["circles"].as_array().unwrap();
+    assert_eq!(circles.len(), 2);
+    assert_eq!(
+        (circles[0]["circle"]["radius"].as_f64(), circles[1]["circle"]["radius"].as_f64()),
+        (Some(60.0), Some(40.0))
+    );
+    assert_eq!(plan["umbra"]["no_fly_zones"][2]["moving"], true);
+    let kml = std::fs::read_to_string(export.join("mission.kml")).unwrap();
+    assert!(kml.contains("<Folder><name>No-fly zones</name>") && kml.contains("<Placemark><name>mast</name>"));
+    let g: serde_json::Value = serde_json::from_slice(&std::fs::read(export.join("mission.geojson")).unwrap()).unwrap();
+    let zones: Vec<_> =
+        g["features"].as_array().unwrap().iter().filter(|f| f["properties"]["kind"] == "no_fly_zone").collect();
+    assert_eq!(zones.len(), 3);
+    assert_eq!(
+        (zones[0]["properties"]["name"].as_str(), zones[0]["properties"]["z_max_m"].as_f64()),
+        (Some("nfz"), Some(1000.0))
+    );
+    let Some(python) = python_env::python("geo::no_fly_zones_are_exported_and_pass_every_independent_reader") else {
+        return;
+    };
+    let o = python_tool(&python, "tools/geo/check_exports.py", &[&out, &export]);
+    eprintln!("{}", text(&o));
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("3 no-fly zones"), "{}", text(&o));
+}
+
 /// Only the formats asked for are written, into --out.
 #[test]
 fn export_writes_the_formats_named() {
