@@ -764,8 +764,10 @@ pub(crate) fn search_observed(
                     break;
                 }
             }
-            done = level_done;
-            progress(done, total);
+            if done != level_done {
+                done = level_done;
+                progress(done, total);
+            }
         }
         if best.as_ref().is_none_or(|b| rank.better_than(&b.0)) {
             best = Some((rank, current));
