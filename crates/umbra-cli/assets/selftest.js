@@ -66,6 +66,22 @@
             drawn++;
           }
         }
+        // Every node on screen at the first camera, and its name on hover.
+        var rect = cv.getBoundingClientRect();
+        out.nodes = view.nodeCount || 0;
+        out.nodes_on_screen = 0;
+        for (var j = 0; view.nodeScreen && j < out.nodes; j++) {
+          var q = view.nodeScreen(j);
+          if (q && q[0] >= 0 && q[0] <= rect.width && q[1] >= 0 && q[1] <= rect.height) out.nodes_on_screen++;
+        }
+        var q0 = view.nodeScreen && view.nodeScreen(0);
+        if (q0) {
+          cv.dispatchEvent(new PointerEvent('pointermove', {
+            clientX: rect.left + q0[0] + 3, clientY: rect.top + q0[1] - 2, bubbles: true,
+          }));
+          var tip = document.querySelector('#view3d .view3d-tip');
+          out.hover = tip && tip.style.display !== 'none' ? tip.textContent : null;
+        }
         out.pixels = px.length / 4;
         out.non_background = drawn;
       } catch (e) {

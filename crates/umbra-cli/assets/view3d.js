@@ -207,6 +207,41 @@
       }
     }, 80);
   });
+  // A node's name on hover: the node marker nearest the pointer, within 14 px on screen.
+  host.style.position = 'relative';
+  var tip = document.createElement('div');
+  tip.className = 'view3d-tip';
+  tip.style.cssText = 'position:absolute;pointer-events:none;display:none;padding:2px 6px;' +
+    'background:rgba(255,255,255,0.92);border:1px solid #9aa4ae;border-radius:3px;font:12px sans-serif;';
+  host.appendChild(tip);
+  // Node j's marker in the canvas's pixels, or null when it is behind the camera.
+  function nodeScreen(j) {
+    var p = nodeCones[j].position.clone().project(camera);
+    if (p.z > 1) return null;
+    var w = renderer.domElement.clientWidth, h = renderer.domElement.clientHeight;
+    return [(p.x + 1) / 2 * w, (1 - p.y) / 2 * h];
+  }
+  view.nodeScreen = nodeScreen;
+  view.nodeCount = data.nodes.length;
+  renderer.domElement.addEventListener('pointermove', function (e) {
+    var r = renderer.domElement.getBoundingClientRect();
+    var x = e.clientX - r.left, y = e.clientY - r.top, best = -1, bestD = 14;
+    data.nodes.forEach(function (n, j) {
+      var q = nodeScreen(j);
+      if (!q) return;
+      var d = Math.hypot(q[0] - x, q[1] - y);
+      if (d < bestD) { best = j; bestD = d; }
+    });
+    if (best < 0) {
+      tip.style.display = 'none';
+      return;
+    }
+    tip.textContent = data.nodes[best].name;
+    tip.style.left = (x + 12) + 'px';
+    tip.style.top = (y - 10) + 'px';
+    tip.style.display = 'block';
+  });
+  renderer.domElement.addEventListener('pointerleave', function () { tip.style.display = 'none'; });
   window.addEventListener('resize', function () {
     camera.aspect = host.clientWidth / host.clientHeight;
     camera.updateProjectionMatrix();

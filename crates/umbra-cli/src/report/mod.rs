@@ -200,12 +200,19 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
     let eps = scenario.eavesdropping.criterion.outage_max();
     let node_ok: Vec<String> =
         (0..=steps).map(|k| (0..m).map(|j| if series.node_ok(j, k, eps) { '1' } else { '0' }).collect()).collect();
-    let all = series.positions_m.iter().flatten().copied().chain(series.node_positions_m.iter().flatten().copied());
+    // The view frames the nodes (wherever they move) and the ring around them in which the UAVs
+    // eavesdrop, D_i beyond them, not the farthest track: one UAV flying away must not shrink
+    // the rest into a corner. Altitudes are every position's.
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in all {
-        for a in 0..3 {
-            lo[a] = lo[a].min(p[a]);
-            hi[a] = hi[a].max(p[a]);
+    for p in series.positions_m.iter().flatten().chain(series.node_positions_m.iter().flatten()) {
+        lo[2] = lo[2].min(p[2]);
+        hi[2] = hi[2].max(p[2]);
+    }
+    let reach = scenario.uavs.iter().map(|u| u.mean_distance_min_m).fold(100.0, f64::max);
+    for p in series.node_positions_m.iter().flatten() {
+        for a in 0..2 {
+            lo[a] = lo[a].min(p[a] - reach);
+            hi[a] = hi[a].max(p[a] + reach);
         }
     }
     let round = |p: &[f64; 3]| p.map(|v| (v * 100.0).round() / 100.0);

@@ -637,4 +637,39 @@ fn the_3d_view_draws_obstacles_and_moving_nodes_where_they_are_at_the_slider() {
         "{r}"
     );
     assert_eq!(w["nodes"][2], serde_json::json!([200, -500]), "{r}");
+    // The view frames the nodes wherever they move, 400 m (the largest D_i) beyond them, and not
+    // uav1's long flight away, which leaves the frame.
+    assert_eq!(r["nodes_on_screen"], r["nodes"], "{r}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let start = html.find("id=\"umbra-data\">").unwrap() + "id=\"umbra-data\">".len();
+    let data: serde_json::Value =
+        serde_json::from_str(&html[start..start + html[start..].find("</script>").unwrap()]).unwrap();
+    let xy = |p: &serde_json::Value| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()];
+    let nodes: Vec<[f64; 2]> = data["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|n| n["track"].as_array().cloned().unwrap_or_else(|| vec![n["pos"].clone()]))
+        .map(|p| xy(&p))
+        .collect();
+    let bounds = &data["bounds"];
+    let edge = |side: &str, a: usize| bounds[side][a].as_f64().unwrap();
+    for a in 0..2 {
+        let lo = nodes.iter().map(|p| p[a]).fold(f64::MAX, f64::min) - 400.0;
+        let hi = nodes.iter().map(|p| p[a]).fold(f64::MIN, f64::max) + 400.0;
+        assert!((edge("min", a) - lo).abs() < 0.02, "axis {a}: {bounds} vs {lo}");
+        assert!((edge("max", a) - hi).abs() < 0.02, "axis {a}: {bounds} vs {hi}");
+    }
+    let outside = data["uavs"].as_array().unwrap().iter().flat_map(|u| u["pos"].as_array().unwrap().iter()).any(|p| {
+        let q = xy(p);
+        (0..2).any(|a| q[a] < edge("min", a) || q[a] > edge("max", a))
+    });
+    assert!(outside, "no track leaves the frame: the test no longer shows the framing");
+    let first =
+        umbra::Scenario::from_toml_str(&std::fs::read_to_string(repo("scenarios/extensions/mix.toml")).unwrap())
+            .unwrap()
+            .nodes[0]
+            .name
+            .clone();
+    assert_eq!(r["hover"], serde_json::json!(first), "{r}");
 }

@@ -678,7 +678,7 @@ pub(crate) fn search_observed(
         let mut rank = Rank::of(&current, &circles, centroid);
         // Coordinate ascent on the grid, then on finer grids around each centre.
         let mut moves: Vec<Point> = Vec::new();
-        for level in 0..SWEEPS.len() {
+        for (level, &sweeps) in SWEEPS.iter().enumerate() {
             if level > 0 {
                 let d = step / f64::powi(2.0, level as i32);
                 let dz = (s.airspace.z_max_m - s.airspace.z_min_m) / f64::powi(2.0, level as i32 + 2);
@@ -693,7 +693,7 @@ pub(crate) fn search_observed(
                     .collect();
             }
             let level_done = done + per_level(level);
-            for _sweep in 0..SWEEPS[level] {
+            for _sweep in 0..sweeps {
                 let mut improved = false;
                 for i in 0..n {
                     done += trials(level);
