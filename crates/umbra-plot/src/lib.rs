@@ -6,7 +6,7 @@
 //! pens ([`palette`], [`uav_pen`], [`node_pen`], [`listed_color`]), charts ([`plot_chart`],
 //! [`draw_line`]), legends ([`SideLegend`], [`series_entries`]), names placed beside points
 //! without overlap ([`place_labels`]) and data prepared for drawing ([`decimate`], [`ecdf`],
-//! [`tick`]).
+//! [`tick`]). [`figures`] holds Umbra's own figures, drawn from the library's types.
 //!
 //! Text is rendered with the embedded DejaVu Sans (plotters' `ab_glyph` feature), so no
 //! system font library is needed; the SVG names the family `sans-serif`. Drawing is
@@ -40,6 +40,7 @@
 mod chart;
 mod colour;
 mod data;
+pub mod figures;
 mod labels;
 mod legend;
 mod render;

@@ -11,10 +11,8 @@
 //! through [`Staged`], so a failed run leaves nothing behind.
 
 pub mod html;
-pub mod run_figs;
-pub mod stats;
 mod stats_page;
-pub mod world_figs;
+pub use umbra_plot::figures::{run as run_figs, stats, world as world_figs};
 
 pub use stats_page::{example_track, write_stats_page};
 

@@ -8,7 +8,7 @@
 //! `team_mean_disguise` (D); for a node, `name`, `eavesdropping_ratio` (its E) and
 //! `min_snr_margin_db`. A foreign member `umbra` names the height datum.
 //!
-//! Each no-fly zone ([`GeoZone`](super::GeoZone)) follows the nodes as a `Polygon` feature: one
+//! Each no-fly zone ([`GeoZone`]) follows the nodes as a `Polygon` feature: one
 //! exterior ring, anticlockwise (RFC 7946's right-hand rule) and closed, of the zone's outline
 //! at its ceiling (a cylinder's circumscribed [`CIRCLE_VERTICES`](super::CIRCLE_VERTICES)-gon),
 //! heights ellipsoidal as above. Properties: `kind` `"no_fly_zone"`, `name`, the band `z_min_m`

@@ -1,25 +1,19 @@
-//! The figures of one run: the paper's four panels (Figs. 5–10), the separation, and the
-//! between-slot panels (tracking error under `flight`, SNR and separation at every fine
-//! instant).
+//! The figures of one run: the paper's four panels (Figs. 5–10) and the separation; the
+//! between-slot panels are in [`super::between`].
 //!
 //! Every figure keeps its legend in a panel beside the plot ([`Panel`]), so any team size
 //! leaves the data uncovered; see docs/report.md.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
-use umbra::Scenario;
-use umbra::evaluate::continuous::{TrackSource, segment_samples_per_slot, segments};
-use umbra::evaluate::series::{LoneUavRegion, Series, max_threshold_db};
-use umbra::execution::FineTrack;
-use umbra::mission::MissionRecord;
-use umbra::model::channel::{LinkBudget, linear_to_db};
-use umbra::model::constraints::min_separation_m;
-use umbra::model::{Point, distance};
-use umbra_plot::{
+use crate::{
     AXIS, DrawResult, Entry, Glyph, Keep, LIMIT, LabelBox, LabelRequest, PLOT_MARGIN, PLOT_MARGIN_RIGHT, Panel, Pen,
     TICK, X_LABEL_AREA, Y_LABEL_AREA, decimate, draw_line, ecdf, extent, font, node_color, node_pen, padded,
     place_labels, plot_chart, series_entries, text_width, tick, uav_color, uav_pen,
 };
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use umbra::Scenario;
+use umbra::evaluate::series::{LoneUavRegion, Series, max_threshold_db};
+use umbra::mission::MissionRecord;
 
 /// Teams larger than this get, in the tracks figure, each UAV's name at its start, in the
 /// disguise CDF a pooled curve and in the tracking error the maximum over UAVs: with this many
@@ -30,10 +24,10 @@ pub const LARGE_TEAM: usize = 10;
 const GEO_LABEL_AREA: u32 = 96;
 
 /// Points per line of a between-slot figure ([`decimate`]): about one per pixel column.
-const FINE_BUCKETS: usize = 760;
+pub(super) const FINE_BUCKETS: usize = 760;
 
 /// Most fine samples (UAVs × instants) the between-slot figures of an ideal run compute.
-const MAX_FIGURE_SAMPLES: usize = 2_000_000;
+pub const MAX_FIGURE_SAMPLES: usize = 2_000_000;
 
 /// Everything the run figures need.
 pub struct RunData<'a> {
@@ -114,12 +108,12 @@ impl<'a> RunData<'a> {
     }
 }
 
-fn title(scenario: &Scenario, what: &str) -> String {
+pub(super) fn title(scenario: &Scenario, what: &str) -> String {
     format!("{what} — {}", scenario.name)
 }
 
 /// The plot area's size in pixels inside the axes of [`plot_chart`] on `area`.
-fn plot_px<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> (f64, f64) {
+pub(super) fn plot_px<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> (f64, f64) {
     let (w, h) = area.dim_in_pixel();
     (
         f64::from(w.saturating_sub(Y_LABEL_AREA + PLOT_MARGIN + PLOT_MARGIN_RIGHT).max(1)),
@@ -128,7 +122,7 @@ fn plot_px<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> (f64, f64) {
 }
 
 /// The mesh with the shared look.
-fn mesh<DB: DrawingBackend>(
+pub(super) fn mesh<DB: DrawingBackend>(
     c: &mut ChartContext<
         '_,
         DB,
@@ -150,7 +144,7 @@ fn mesh<DB: DrawingBackend>(
 }
 
 /// The threshold C over `time_s` (following its schedule) as a step line.
-fn threshold_steps(time_s: &[f64], threshold_db: &[f64], half_step_s: f64) -> Vec<(f64, f64)> {
+pub(super) fn threshold_steps(time_s: &[f64], threshold_db: &[f64], half_step_s: f64) -> Vec<(f64, f64)> {
     let mut steps = Vec::new();
     for (k, (&t, &cdb)) in time_s.iter().zip(threshold_db).enumerate() {
         if k > 0 && cdb != threshold_db[k - 1] {
@@ -164,10 +158,10 @@ fn threshold_steps(time_s: &[f64], threshold_db: &[f64], half_step_s: f64) -> Ve
     steps
 }
 
-const SOLID_BLACK: Pen = Pen { color: RGBColor(0, 0, 0), dash: umbra_plot::Dash::Solid };
-const LIMIT_PEN: Pen = Pen { color: LIMIT, dash: umbra_plot::Dash::Dashed { on: 10, off: 6 } };
+pub(super) const SOLID_BLACK: Pen = Pen { color: RGBColor(0, 0, 0), dash: crate::Dash::Solid };
+pub(super) const LIMIT_PEN: Pen = Pen { color: LIMIT, dash: crate::Dash::Dashed { on: 10, off: 6 } };
 /// The transit's band beneath the tracks.
-const TRANSIT_PEN: Pen = Pen { color: RGBColor(0xd9, 0xd9, 0xd9), dash: umbra_plot::Dash::Solid };
+pub(super) const TRANSIT_PEN: Pen = Pen { color: RGBColor(0xd9, 0xd9, 0xd9), dash: crate::Dash::Solid };
 
 /// (a) Horizontal tracks.
 pub struct Tracks<'a, 'b>(pub &'b RunData<'a>);
@@ -202,7 +196,7 @@ impl Panel for Tracks<'_, '_> {
                     d.region.altitude_m, d.region.threshold_db
                 ),
                 Glyph::Line(
-                    Pen { color: RGBColor(0x60, 0x60, 0x60), dash: umbra_plot::Dash::Dashed { on: 6, off: 6 } },
+                    Pen { color: RGBColor(0x60, 0x60, 0x60), dash: crate::Dash::Dashed { on: 6, off: 6 } },
                     1,
                 ),
             )),
@@ -218,7 +212,7 @@ impl Panel for Tracks<'_, '_> {
         if !d.scenario.nodes.is_empty() {
             e.push(Entry::new("ground node", Glyph::Triangle));
         }
-        e.extend(super::world_figs::world_entries(d.scenario));
+        e.extend(super::world::world_entries(d.scenario));
         e
     }
 
@@ -243,7 +237,7 @@ impl Panel for Tracks<'_, '_> {
                 ]
             })
             .collect();
-        let world = super::world_figs::world_points(d);
+        let world = super::world::world_points(d);
         let extra = || d.region_polygon.iter().flatten().chain(&circles).chain(&targets).chain(&world);
         let (x0, x1) = extent(xs.chain(extra().map(|p| p[0])));
         let (y0, y1) = extent(ys.chain(extra().map(|p| p[1])));
@@ -301,8 +295,8 @@ impl Panel for Tracks<'_, '_> {
                 }
             }
         }
-        super::world_figs::draw_obstacles(&mut c, d)?;
-        super::world_figs::draw_node_tracks(&mut c, d)?;
+        super::world::draw_obstacles(&mut c, d)?;
+        super::world::draw_node_tracks(&mut c, d)?;
         if let Some(tr) = &d.transit {
             // The transit's part of every track, as a wide pale band beneath it.
             for path in &s.positions_m {
@@ -469,7 +463,7 @@ impl Panel for Altitude<'_, '_> {
 /// (c) F_j against time.
 pub struct Snr<'a, 'b>(pub &'b RunData<'a>);
 
-fn snr_entries(scenario: &Scenario) -> Vec<Entry> {
+pub(super) fn snr_entries(scenario: &Scenario) -> Vec<Entry> {
     let names: Vec<String> = scenario.nodes.iter().map(|q| q.name.clone()).collect();
     let mut e = series_entries(&names, |j| format!("F at {}", names[j]), node_pen);
     e.push(Entry::new("min over nodes", Glyph::Line(SOLID_BLACK, 3)));
@@ -511,11 +505,11 @@ impl DisguiseCdf<'_, '_> {
     }
 }
 
-fn mean(v: &[f64]) -> f64 {
+pub(super) fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
-fn pooled(sorted: &[Vec<f64>]) -> Vec<f64> {
+pub(super) fn pooled(sorted: &[Vec<f64>]) -> Vec<f64> {
     let mut all: Vec<f64> = sorted.iter().flatten().copied().collect();
     all.sort_by(f64::total_cmp);
     all
@@ -560,7 +554,7 @@ impl Panel for DisguiseCdf<'_, '_> {
 /// (e) Minimum separation against time.
 pub struct Separation<'a, 'b>(pub &'b RunData<'a>);
 
-fn separation_entries(d_safe_m: f64, lone: bool, what: &str) -> Vec<Entry> {
+pub(super) fn separation_entries(d_safe_m: f64, lone: bool, what: &str) -> Vec<Entry> {
     let mut e = Vec::new();
     if !lone {
         e.push(Entry::new(what, Glyph::Line(SOLID_BLACK, 2)));
@@ -570,7 +564,7 @@ fn separation_entries(d_safe_m: f64, lone: bool, what: &str) -> Vec<Entry> {
 }
 
 /// A separation plot: `sep` against `time_s` (empty for a lone UAV) with d_safe.
-fn plot_separation<DB: DrawingBackend>(
+pub(super) fn plot_separation<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     time_s: &[f64],
     sep: &[f64],
@@ -609,185 +603,7 @@ impl Panel for Separation<'_, '_> {
         plot_separation(area, &s.time_s, sep, s.d_safe_m, "min over pairs δ_ih (m)")
     }
 }
-
-/// The mission at every fine instant: the flown track (`flight`) or (13)'s straight segments
-/// between slot states (`ideal`), with the figures the between-slot panels draw.
-pub struct FineData<'a> {
-    /// The scenario as run.
-    pub scenario: &'a Scenario,
-    /// Flown track or sampled segments.
-    pub source: TrackSource,
-    /// h, s.
-    pub step_s: f64,
-    /// t of every fine instant, s.
-    pub time_s: Vec<f64>,
-    /// F_j of (3), dB: `snr_db[j][k]` at node j and instant k.
-    pub snr_db: Vec<Vec<f64>>,
-    /// C at each instant (that of step ⌈k/n⌉).
-    pub threshold_db: Vec<f64>,
-    /// min over pairs of δ_ih at each instant; `None` for a lone UAV.
-    pub min_separation_m: Option<Vec<f64>>,
-    /// ‖p_i(t) − r_i(t)‖ per UAV and instant, m: flown against planned position (`flight` only).
-    pub tracking_error_m: Option<Vec<Vec<f64>>>,
-}
-
-impl<'a> FineData<'a> {
-    /// The fine-instant figures of `record`: its flown track, or, for an ideal run, (13)'s
-    /// segments sampled at the between-slot step (coarser for huge missions, so that at most
-    /// [`MAX_FIGURE_SAMPLES`] samples are computed).
-    pub fn new(scenario: &'a Scenario, record: &MissionRecord) -> Self {
-        match &record.track {
-            Some(track) => Self::of_track(scenario, track, TrackSource::Flight),
-            None => {
-                let per_uav = scenario.uavs.len().max(1).saturating_mul(scenario.mission.total_steps().max(1));
-                let n = segment_samples_per_slot(scenario).min(MAX_FIGURE_SAMPLES / per_uav).max(1);
-                Self::of_track(scenario, &segments(scenario, &record.trajectory, n), TrackSource::Segments)
-            }
-        }
-    }
-
-    fn of_track(scenario: &'a Scenario, track: &FineTrack, source: TrackSource) -> Self {
-        let instants = track.instants();
-        let n = track.per_slot.max(1);
-        let budget = LinkBudget::new(&scenario.channel);
-        let mut positions: Vec<Point> = vec![[0.0; 3]; track.samples.len()];
-        let mut snr_db = vec![Vec::with_capacity(instants); scenario.nodes.len()];
-        let mut sep = Vec::with_capacity(instants);
-        let mut threshold_db = Vec::with_capacity(instants);
-        for k in 0..instants {
-            for (p, s) in positions.iter_mut().zip(&track.samples) {
-                *p = s[k].position_m;
-            }
-            for (j, q) in scenario.nodes.iter().enumerate() {
-                snr_db[j].push(linear_to_db(budget.combined(&positions, &q.position_m)));
-            }
-            threshold_db.push(scenario.eavesdropping.threshold_db_at(k.div_ceil(n)));
-            if let Some(d) = min_separation_m(&positions) {
-                sep.push(d);
-            }
-        }
-        let tracking_error_m = (source == TrackSource::Flight).then(|| {
-            track.samples.iter().map(|s| s.iter().map(|f| distance(&f.position_m, &f.reference_m)).collect()).collect()
-        });
-        Self {
-            scenario,
-            source,
-            step_s: track.step_s,
-            time_s: (0..instants).map(|k| track.time_s(k)).collect(),
-            snr_db,
-            threshold_db,
-            min_separation_m: (track.samples.len() > 1).then_some(sep),
-            tracking_error_m,
-        }
-    }
-
-    /// The minimum over nodes of F_j at each instant.
-    pub fn min_snr_db(&self) -> Vec<f64> {
-        (0..self.time_s.len()).map(|k| self.snr_db.iter().map(|s| s[k]).fold(f64::INFINITY, f64::min)).collect()
-    }
-
-    /// What the instants are, for captions.
-    pub fn source_note(&self) -> String {
-        match self.source {
-            TrackSource::Flight => format!("the flown track of model (1), every h = {} s", self.step_s),
-            _ => format!("(13)'s straight segments between slot states, sampled every h = {} s", self.step_s),
-        }
-    }
-}
-
-/// Tracking error against time (`flight` only).
-pub struct TrackingError<'a, 'b>(pub &'b FineData<'a>, pub &'static str);
-
-impl TrackingError<'_, '_> {
-    fn errors(&self) -> &[Vec<f64>] {
-        self.0.tracking_error_m.as_deref().unwrap_or(&[])
-    }
-}
-
-impl Panel for TrackingError<'_, '_> {
-    fn title(&self) -> String {
-        title(self.0.scenario, &format!("{} Tracking error", self.1))
-    }
-
-    fn entries(&self) -> Vec<Entry> {
-        let names: Vec<String> = self.0.scenario.uavs.iter().map(|u| u.name.clone()).collect();
-        let errors = self.errors();
-        let max = |i: usize| errors.get(i).map_or(0.0, |e| e.iter().copied().fold(0.0, f64::max));
-        let mut e = series_entries(&names, |i| format!("{} (max {:.1} m)", names[i], max(i)), uav_pen);
-        if names.len() > LARGE_TEAM {
-            e.push(Entry::new("max over UAVs", Glyph::Line(SOLID_BLACK, 3)));
-        }
-        e
-    }
-
-    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let f = self.0;
-        let t1 = *f.time_s.last().unwrap_or(&1.0);
-        let (_, hi) = extent(self.errors().iter().flatten().copied().chain([1e-3]));
-        let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, 0.0..hi * 1.05)?;
-        mesh(&mut c, "time t (s)", "‖p_i(t) − r_i(t)‖ (m)", &tick)?;
-        let errors = self.errors();
-        for (i, e) in errors.iter().enumerate() {
-            draw_line(&mut c, decimate(&f.time_s, e, FINE_BUCKETS, Keep::Highest), uav_pen(i), 1.0, 2)?;
-        }
-        if errors.len() > LARGE_TEAM {
-            let worst: Vec<f64> =
-                (0..f.time_s.len()).map(|k| errors.iter().map(|e| e[k]).fold(0.0, f64::max)).collect();
-            draw_line(&mut c, decimate(&f.time_s, &worst, FINE_BUCKETS, Keep::Highest), SOLID_BLACK, 1.0, 3)?;
-        }
-        Ok(())
-    }
-}
-
-/// F_j at every fine instant.
-pub struct SnrBetween<'a, 'b>(pub &'b FineData<'a>, pub &'static str);
-
-impl Panel for SnrBetween<'_, '_> {
-    fn title(&self) -> String {
-        title(self.0.scenario, &format!("{} SNR F_j between slots (4)", self.1))
-    }
-
-    fn entries(&self) -> Vec<Entry> {
-        snr_entries(self.0.scenario)
-    }
-
-    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let f = self.0;
-        let t1 = *f.time_s.last().unwrap_or(&1.0);
-        let (lo, hi) = extent(f.snr_db.iter().flatten().copied().chain(f.threshold_db.iter().copied()));
-        let mut c = plot_chart(area).build_cartesian_2d(0.0..t1, padded(lo, hi, 0.05))?;
-        mesh(&mut c, "time t (s)", "F_j (dB)", &tick)?;
-        for (j, snr) in f.snr_db.iter().enumerate() {
-            draw_line(&mut c, decimate(&f.time_s, snr, FINE_BUCKETS, Keep::Lowest), node_pen(j), 0.8, 2)?;
-        }
-        draw_line(&mut c, decimate(&f.time_s, &f.min_snr_db(), FINE_BUCKETS, Keep::Lowest), SOLID_BLACK, 1.0, 3)?;
-        let steps = threshold_steps(&f.time_s, &f.threshold_db, 0.0);
-        draw_line(&mut c, steps, LIMIT_PEN, 1.0, 2)
-    }
-}
-
-/// The smallest separation at every fine instant.
-pub struct SeparationBetween<'a, 'b>(pub &'b FineData<'a>, pub &'static str);
-
-impl Panel for SeparationBetween<'_, '_> {
-    fn title(&self) -> String {
-        title(self.0.scenario, &format!("{} Minimum separation between slots (5)", self.1))
-    }
-
-    fn entries(&self) -> Vec<Entry> {
-        separation_entries(
-            self.0.scenario.safety.d_safe_m,
-            self.0.min_separation_m.is_none(),
-            "min δ_ih over UAV pairs",
-        )
-    }
-
-    fn plot<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
-        let f = self.0;
-        let sep = f.min_separation_m.as_deref().unwrap_or(&[]);
-        plot_separation(area, &f.time_s, sep, f.scenario.safety.d_safe_m, "min over pairs δ_ih (m)")
-    }
-}
+pub use super::between::{FineData, SeparationBetween, SnrBetween, TrackingError};
 
 #[cfg(test)]
 mod tests {
@@ -854,7 +670,7 @@ mod tests {
             let states = s.uavs.iter().map(|u| vec![u.start; steps]).collect();
             let series = Series::new(s, &umbra::mission::Trajectory { states }).unwrap();
             let d = RunData::new(s, series);
-            let svg = umbra_plot::render("tracks", "", &umbra_plot::Legended(Tracks(&d))).unwrap().svg;
+            let svg = crate::render("tracks", "", &crate::Legended(Tracks(&d))).unwrap().svg;
             (Tracks(&d).entries(), svg)
         };
         let case5 = Scenario::from_toml_str(umbra::scenarios::CASE5).unwrap();

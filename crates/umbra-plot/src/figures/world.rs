@@ -1,21 +1,21 @@
 //! What the paper's figures do not show: obstacles and node tracks in the tracks figure, and
 //! the outage probability of the outage criterion beside the SNR figure.
 
-use super::run_figs::RunData;
+use super::run::RunData;
+use crate::{DrawResult, Entry, Glyph, Panel, Pen, draw_line, font, node_color, node_pen, plot_chart, tick};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use umbra::Scenario;
 use umbra::scenario::{Obstacle, Shape};
-use umbra_plot::{DrawResult, Entry, Glyph, Panel, Pen, draw_line, font, node_color, node_pen, plot_chart, tick};
 
 /// The obstacles' grey.
 const GREY: RGBColor = RGBColor(0x70, 0x70, 0x70);
 /// A moving obstacle's path (of its shape's reference point).
-const PATH_PEN: Pen = Pen { color: GREY, dash: umbra_plot::Dash::Dashed { on: 3, off: 4 } };
+const PATH_PEN: Pen = Pen { color: GREY, dash: crate::Dash::Dashed { on: 3, off: 4 } };
 /// A moving node's track.
 fn track_pen(j: usize) -> Pen {
-    Pen { color: node_color(j), dash: umbra_plot::Dash::Dashed { on: 7, off: 4 } }
+    Pen { color: node_color(j), dash: crate::Dash::Dashed { on: 7, off: 4 } }
 }
 
 /// The outline of an obstacle's footprint at offset (dx, dy).
@@ -133,11 +133,11 @@ impl Panel for Outage<'_, '_> {
 
     fn entries(&self) -> Vec<Entry> {
         let names: Vec<String> = self.0.scenario.nodes.iter().map(|q| q.name.clone()).collect();
-        let mut e = umbra_plot::series_entries(&names, |j| format!("P(F < C) at {}", names[j]), node_pen);
+        let mut e = crate::series_entries(&names, |j| format!("P(F < C) at {}", names[j]), node_pen);
         let eps = self.0.scenario.eavesdropping.criterion.outage_max().unwrap_or(0.0);
         e.push(Entry::new(
             format!("ε = {eps} (outage_max)"),
-            Glyph::Line(Pen { color: umbra_plot::LIMIT, dash: umbra_plot::Dash::Dashed { on: 10, off: 6 } }, 2),
+            Glyph::Line(Pen { color: crate::LIMIT, dash: crate::Dash::Dashed { on: 10, off: 6 } }, 2),
         ));
         e
     }
@@ -157,14 +157,14 @@ impl Panel for Outage<'_, '_> {
             .y_desc("P(F_j < C), log scale")
             .x_label_formatter(&tick)
             .y_label_formatter(&|v| format!("1e{:.0}", v))
-            .label_style(font(umbra_plot::TICK))
-            .axis_desc_style(font(umbra_plot::AXIS))
+            .label_style(font(crate::TICK))
+            .axis_desc_style(font(crate::AXIS))
             .light_line_style(BLACK.mix(0.05))
             .draw()?;
         for (j, p) in outage.iter().enumerate() {
             draw_line(&mut c, s.time_s.iter().copied().zip(p.iter().map(|&p| lg(p))), node_pen(j), 0.9, 2)?;
         }
-        let limit = Pen { color: umbra_plot::LIMIT, dash: umbra_plot::Dash::Dashed { on: 10, off: 6 } };
+        let limit = Pen { color: crate::LIMIT, dash: crate::Dash::Dashed { on: 10, off: 6 } };
         draw_line(&mut c, [(0.0, lg(eps)), (t1, lg(eps))], limit, 1.0, 2)
     }
 }
