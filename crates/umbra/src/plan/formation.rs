@@ -105,7 +105,7 @@ pub struct FormationSearch {
     pub slack_m: f64,
     /// Starts beyond the first, deterministic one, each from circles drawn at random on the
     /// grid (default 4); fewer for large teams, so that the search does about 1.5·10⁸
-    /// term evaluations (a few seconds at 50 UAVs over 50 nodes).
+    /// term evaluations at most.
     pub restarts: usize,
     /// The seed of the random starts (default 1).
     pub seed: u64,
