@@ -547,7 +547,8 @@ impl Others {
 /// point, flat: point k's node j at `k·M + j`.
 #[derive(Default)]
 struct OnGrid {
-    class: (u64, Option<Choice>, u64),
+    /// [`class_of`] of the circles, `None` before the first fill.
+    class: Option<(u64, Choice, u64)>,
     snr: Vec<f64>,
     nearest: Vec<f64>,
     clear: Vec<bool>,
@@ -556,7 +557,7 @@ struct OnGrid {
 impl OnGrid {
     fn fill(&mut self, model: &Model, points: &[Point], shape: &Loiter, kin: &Kinematics, slack_m: f64) {
         let m = model.nodes.len();
-        self.class = class_of(shape, kin);
+        self.class = Some(class_of(shape, kin));
         self.snr.clear();
         self.nearest.clear();
         self.clear.clear();
@@ -570,8 +571,8 @@ impl OnGrid {
 }
 
 /// What a circle's [`CircleTerms`] depend on besides its centre and altitude.
-fn class_of(shape: &Loiter, kin: &Kinematics) -> (u64, Option<Choice>, u64) {
-    (shape.radius_m.to_bits(), Some(shape.turn), kin.turn_rad.to_bits())
+fn class_of(shape: &Loiter, kin: &Kinematics) -> (u64, Choice, u64) {
+    (shape.radius_m.to_bits(), shape.turn, kin.turn_rad.to_bits())
 }
 
 /// Per class of UAV circle, its terms on the grid, computed once for the whole search.
@@ -591,7 +592,7 @@ impl GridTerms {
 
     /// The terms of `shape` (of a UAV with `kin`) at every grid point.
     fn of(&mut self, model: &Model, points: &[Point], shape: &Loiter, kin: &Kinematics, slack_m: f64) -> &OnGrid {
-        let class = class_of(shape, kin);
+        let class = Some(class_of(shape, kin));
         if let Some(k) = self.classes.iter().position(|c| c.class == class) {
             return &self.classes[k];
         }
