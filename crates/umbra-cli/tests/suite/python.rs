@@ -2,6 +2,9 @@
 //! into a temporary directory, and runs its pytest suite (crates/umbra-py/tests) with the
 //! pinned Python environment of tools/python, against this build of the `umbra` binary.
 //!
+//! Building the wheel takes about two minutes, so `cargo test --release` leaves this test out
+//! (`#[ignore]`); CI runs it as a step of its own
+//! (`cargo test --release -p umbra-cli --test suite -- --ignored python::python_package_tests`).
 //! Skipped with a warning where no Python environment can be made; CI sets
 //! UMBRA_REQUIRE_PYTHON=1, where it must run.
 
@@ -46,6 +49,7 @@ fn run(what: &str, cmd: &mut Command, limit: Duration) -> String {
 }
 
 #[test]
+#[ignore = "builds the Python wheel (about 2 min); CI runs it: cargo test --release -p umbra-cli --test suite -- --ignored python::python_package_tests"]
 fn python_package_tests() {
     let Some(python) = python_env::python("python::python_package_tests") else { return };
     let root = repo();
