@@ -273,7 +273,8 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
         let t = usize::from(i < 12 && mask >> i & 1 == 1);
         if circles[i][t].is_some() { t } else { 1 - t }
     };
-    let varied = |i: usize| if i < 12 { [0, 1] } else { [turn(i, 0); 2] };
+    // The turns UAV i takes over the assignments: both for the first 12, else its one.
+    let varied = |i: usize| if i < 12 { 0..2 } else { turn(i, 0)..turn(i, 0) + 1 };
     let terms: Vec<[Option<formation::CircleTerms>; 2]> = circles
         .iter()
         .zip(&model.kinematics)
