@@ -13,7 +13,7 @@ import unittest
 from fractions import Fraction as Q
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from verify_world import Shape, min_signed_distance, segment_enters, segment_min_clearance  # noqa: E402
+from verify_world import Area, Shape, min_signed_distance, segment_enters, segment_min_clearance  # noqa: E402
 
 # The no-fly zone of scenarios/extensions/nofly.toml: anticlockwise, with a reflex vertex (0, 20).
 NOFLY = [[-220.0, -300.0], [220.0, -300.0], [220.0, 120.0], [0.0, 20.0], [-220.0, 120.0]]
@@ -204,6 +204,97 @@ class MovingObstacle(unittest.TestCase):
         a, b = ex([20.0, -30.0, 50.0]), ex([20.0, 10.0, 50.0])
         self.assertFalse(segment_enters(sh, a, b, Q(0), Q(10)))
         self.assertAlmostEqual(segment_min_clearance(sh, a, b, Q(0), Q(10)), 10.0 / math.sqrt(2.0) - 5.0, places=9)
+
+
+# An L: the square [0, 20]^2 without its notch (10, 20] x (10, 20], reflex vertex (10, 10); band [0, 10].
+L_AREA = [[0.0, 0.0], [20.0, 0.0], [20.0, 10.0], [10.0, 10.0], [10.0, 20.0], [0.0, 20.0]]
+
+
+def areas():
+    """Anticlockwise and clockwise."""
+    return [Area(dict(name="L", footprint_m=fp, z_min_m=0.0, z_max_m=10.0)) for fp in (L_AREA, L_AREA[::-1])]
+
+
+def ex(p):
+    return [Q(x) for x in p]
+
+
+def o9(area, p):
+    return area.signed_distance([float(x) for x in p], ex(p))
+
+
+class OperatingArea(unittest.TestCase):
+    def test_points(self):
+        for a in areas():
+            # (15, 15) is in the notch: 5 m from the edges x = 10 and y = 10 of the notch -> -5
+            self.assertTrue(a.point_outside(ex([15.0, 15.0, 5.0])))
+            self.assertEqual(o9(a, [15.0, 15.0, 5.0]), -5.0)
+            # (5, 5, 5): 5 m from the edges x = 0 and y = 0 and from the floor and ceiling; the
+            # reflex vertex is sqrt(50) away -> 5
+            self.assertFalse(a.point_outside(ex([5.0, 5.0, 5.0])))
+            self.assertEqual(o9(a, [5.0, 5.0, 5.0]), 5.0)
+            self.assertEqual(o9(a, [5.0, 5.0, 2.0]), 2.0)  # the floor is 2 m below
+            self.assertEqual(o9(a, [15.0, 8.0, 5.0]), 2.0)  # the notch's edge y = 10 is 2 m north
+            # on the surface: the reflex vertex, an edge, the ceiling: allowed, distance 0
+            for p in ([10.0, 10.0, 5.0], [15.0, 10.0, 5.0], [5.0, 5.0, 10.0]):
+                self.assertFalse(a.point_outside(ex(p)))
+                self.assertEqual(o9(a, p), 0.0)
+            # above the ceiling by 3 and 4 m west of x = 0: -5
+            self.assertTrue(a.point_outside(ex([-4.0, 5.0, 13.0])))
+            self.assertEqual(o9(a, [-4.0, 5.0, 13.0]), -5.0)
+
+    def test_chord_across_the_notch_leaves_though_both_ends_are_inside(self):
+        for a in areas():
+            # (15, 8) -> (8, 15) on x + y = 23: in the notch for 1/7 < s < 5/7. Its sample s = 32/64
+            # is (11.5, 11.5), 1.5 m into the notch, the deepest sample -> -1.5
+            p, q = ex([15.0, 8.0, 5.0]), ex([8.0, 15.0, 5.0])
+            self.assertFalse(a.point_outside(p) or a.point_outside(q))
+            self.assertTrue(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), -1.5)
+
+    def test_chord_leaving_between_the_samples(self):
+        for a in areas():
+            # (12, 8 + 1/32) -> (8, 12 + 1/32) on x + y = 20 + 1/32: in the notch for 10 < x < 10 + 1/32,
+            # s in (0.5 - 1/128, 0.5), between the samples 31/64 (x = 10.0625, inside) and 32/64
+            # (x = 10, on the edge): it leaves; every sample is >= 0, so the least is -5e-324
+            p, q = ex([12.0, 8.03125, 5.0]), ex([8.0, 12.03125, 5.0])
+            self.assertTrue(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), -5e-324)
+
+    def test_segments_inside(self):
+        for a in areas():
+            # through the reflex vertex on x + y = 20: on the surface there, not outside -> 0
+            p, q = ex([5.0, 15.0, 5.0]), ex([15.0, 5.0, 5.0])
+            self.assertFalse(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), 0.0)
+            # riding the notch's edge y = 10: allowed, 0
+            p, q = ex([12.0, 10.0, 5.0]), ex([18.0, 10.0, 5.0])
+            self.assertFalse(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), 0.0)
+            # x = 2 from y = 5 to y = 15: 2 m from the edge x = 0 all along; the band 5 m -> 2
+            p, q = ex([2.0, 5.0, 5.0]), ex([2.0, 15.0, 5.0])
+            self.assertFalse(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), 2.0)
+            # (5, 5, 2) -> (5, 15, 9): the heights of the ends, 2 above the floor and 1 below the
+            # ceiling; horizontally 5 from x = 0 and from x = 10 (at y >= 10) -> 1
+            p, q = ex([5.0, 5.0, 2.0]), ex([5.0, 15.0, 9.0])
+            self.assertFalse(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), 1.0)
+
+    def test_segment_through_the_ceiling(self):
+        for a in areas():
+            # (5, 5, 5) -> (5, 5, 12): outside above z = 10; the deepest sample is the end, 2 m above -> -2
+            p, q = ex([5.0, 5.0, 5.0]), ex([5.0, 5.0, 12.0])
+            self.assertTrue(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), -2.0)
+            # up to the ceiling exactly: allowed; the least is the end's 0
+            q = ex([5.0, 5.0, 10.0])
+            self.assertFalse(a.segment_leaves(p, q))
+            self.assertEqual(a.min_signed_distance(p, q), 0.0)
+
+    def test_footprint_geo_is_refused(self):
+        with self.assertRaises(ValueError):
+            Area(dict(footprint_geo=[[0.0, 0.0]], z_min_m=0.0, z_max_m=1.0))
 
 
 if __name__ == "__main__":

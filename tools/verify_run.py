@@ -7,17 +7,22 @@ An implementation of the paper's metrics and of docs/model.md's extensions that 
 with Umbra (Python standard library only). It reads the scenario and OUT_DIR/trajectory.csv and
 recomputes, at slot instants: E, D, the objective (9), every constraint margin, the violation
 counts, the infeasible intervals and the per-interval rows, moves of (13), the start; moving nodes
-on their tracks (T1); obstacles (O1) at each step, inside or not decided exactly; under the outage
-criterion the exact P(F_j < C) of (O8) at every step and node (a series of its own, see
-tools/verify_outage.py) against outage.csv, and the decoded fraction against its expectation.
+on their tracks (T1); obstacles (O1) and the operating area (O9: a keep-in prism, its signed
+distance minus (O1) to the prism of its footprint and band) at each step, inside an obstacle or
+outside the area decided exactly; under the outage criterion the exact P(F_j < C) of (O8) at every
+step and node (a series of its own, see tools/verify_outage.py) against outage.csv, and the
+decoded fraction against its expectation.
 Between slots it recomputes metrics.json's `continuous` section at the same fine instants, and
 checks exactly what can be: whether each straight segment of (13) between slot states (or each
-fine step of a flown track.csv) enters an obstacle (O2), the least (O1) over every segment, and
-the closest approach of two UAVs over each slot (two straight flights at constant velocity).
+fine step of a flown track.csv) enters an obstacle (O2) or leaves the operating area (O9), the
+least (O1)/(O9) over every segment (for a segment that leaves the area, (O9)'s least over the 65
+points s = k/64, as docs/model.md defines it), and the closest approach of two UAVs over each
+slot (two straight flights at constant velocity).
 
 Exit status 0 when every recomputed figure agrees with the files; 1 when one disagrees, or, with
---require-feasible, when a constraint is broken (at slots: (10)/(O8), (11), (12), obstacles,
-(13) for ideal runs, the start; between slots: (4), (5) and obstacles; (6) is reported only);
+--require-feasible, when a constraint is broken (at slots: (10)/(O8), (11), (12), obstacles and
+the operating area, (13) for ideal runs, the start; between slots: (4), (5), obstacles and the
+area; (6) is reported only);
 2 on bad input. --json writes the recomputed figures, violations and disagreements.
 """
 
@@ -33,6 +38,7 @@ from fractions import Fraction as Q
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from verify_outage import OutageJudge, outage_probability  # noqa: E402
 from verify_world import (  # noqa: E402
+    Area,
     Shape,
     bbox_gap,
     min_signed_distance,
@@ -88,6 +94,9 @@ class Run:
                     raise BadInput(
                         f"{section}[{k}] gives position_geo: pass the run's OUT_DIR/scenario.toml, "
                         "which holds the local positions Umbra resolved")
+        if "operating_area" in sc and "footprint_geo" in sc["operating_area"]:
+            raise BadInput("operating_area gives footprint_geo: pass the run's OUT_DIR/scenario.toml, "
+                           "which holds the local footprint Umbra resolved")
         self.uavs = sc["uav"]
         self.names = [u["name"] for u in self.uavs]
         m = sc["mission"]
@@ -105,6 +114,8 @@ class Run:
         self.judge = OutageJudge(self.kf, self.eps) if self.outage else None
         self.node_tracks = [node_track(n) for n in sc["node"]]
         self.shapes = [Shape(o) for o in sc.get("obstacle", [])]
+        self.area = Area(sc["operating_area"]) if "operating_area" in sc else None
+        self.solids = bool(self.shapes) or self.area is not None  # anything (O1)/(O9) applies to
         self.execution = sc.get("execution", {}).get("kind", "ideal")
         self.pos = {}
         for r in rows:
@@ -138,16 +149,20 @@ class Run:
         return [self.gain / dist(p, q) ** self.a for p in positions]  # terms of (3)
 
     def clearance(self, p, t, exact_p=None, exact_t=None):
-        """min over obstacles of (O1) at p, time t; and whether p is strictly inside one (exact)."""
+        """min over obstacles of (O1) and over the operating area of (O9) at p, time t; and whether p
+        is strictly inside an obstacle or strictly outside the area (exact)."""
         best, inside = math.inf, False
+        if exact_p is None:
+            ep = [Q(x) for x in p]
+            et = Q(t)
+        else:
+            ep, et = exact_p, exact_t
+        if self.area is not None:
+            best = self.area.signed_distance(list(p), ep)
+            inside = self.area.point_outside(ep)
         for sh in self.shapes:
             off = sh.track.at_float(t)
             rel = [p[i] - off[i] for i in range(3)]
-            if exact_p is None:
-                ep = [Q(x) for x in p]
-                et = Q(t)
-            else:
-                ep, et = exact_p, exact_t
             eo = sh.track.at(et)
             erel = [ep[i] - eo[i] for i in range(3)]
             best = min(best, sh.signed_distance(rel, erel))
@@ -180,7 +195,7 @@ def slot_figures(run):
             c_lin = 10 ** (c_db / 10)
             nodes = [tr.at_float(s * tau) for tr in run.node_tracks]
             before = [tr.at_float((s - 1) * tau) for tr in run.node_tracks]
-            if run.shapes:
+            if run.solids:
                 here, any_inside = math.inf, False
                 for n, p in zip(names, P):
                     c, inside = run.clearance(p, s * tau, run.exact(s, n), Q(s) * Q(tau))
@@ -270,7 +285,7 @@ def slot_figures(run):
     last_bad = max((i + 1 for i, f in enumerate(ok_flags) if not f), default=0)
     acquisition = last_bad + 1 if last_bad < steps else None
     out.update(
-        min_obstacle_clearance_m=min_clear if run.shapes else None,
+        min_obstacle_clearance_m=min_clear if run.solids else None,
         eavesdropping_ratio=sum(ok_flags) / steps,
         mean_disguise=g_sum / (steps * len(uavs) * M_),
         objective=sum(iv["objective"] for iv in out["intervals"]),
@@ -378,7 +393,7 @@ def continuous_figures(run, n, source, track=None):
             min_sep = sep if min_sep is None else min(min_sep, sep)
             counts["safety"] += sep < run.d_safe  # (5)
             iv["safety"] += sep < run.d_safe
-        if run.shapes:
+        if run.solids:
             here, any_inside = math.inf, False
             for i, p in enumerate(P):
                 c, inside = run.clearance(p, t, epos(i, k) if epos else None, Q(k) * Q(tau) / n if epos else None)
@@ -407,7 +422,7 @@ def continuous_figures(run, n, source, track=None):
         "min_separation_m": min_sep,
         "min_mean_distance_margin_m": min_md,
         "mean_disguise": change_sum / h / (total * len(uavs) * max(M, 1)),
-        "min_obstacle_clearance_m": min_clear if run.shapes else None,
+        "min_obstacle_clearance_m": min_clear if run.solids else None,
         "counts": counts,
         "per_interval": per_iv,
     }
@@ -429,9 +444,10 @@ def continuous_figures(run, n, source, track=None):
 
 
 def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv, seg_iv):
-    """Over `count` straight segments per UAV: (UAV, segment) pairs entering an obstacle (O2), the
-    least (O1) over them, and the closest approach of each pair of UAVs per segment; each also
-    counted in per_iv[seg_iv(segment)], its interval."""
+    """Over `count` straight segments per UAV: (UAV, segment) pairs entering an obstacle (O2) or
+    leaving the operating area (O9) (each pair once), the least (O1)/(O9) over them, and the
+    closest approach of each pair of UAVs per segment; each also counted in per_iv[seg_iv(segment)],
+    its interval."""
     entering, entering_list = 0, []
     best = clearance_upper
     for i, nm in enumerate(run.names):
@@ -456,6 +472,15 @@ def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv
                 for pa, pb in relative_pieces(sh, a, b, t0, t1):
                     if enters or bbox_gap(sh, [float(x) for x in pa], [float(x) for x in pb]) < best:
                         best = min(best, min_signed_distance(sh, pa, pb))
+            if run.area is not None:
+                if a is None:
+                    a, b = exact_pos(i, k - 1), exact_pos(i, k)
+                leaves = run.area.segment_leaves(a, b)
+                hit |= leaves
+                # a segment inside the area keeps at least the least (O9) at its ends minus its
+                # length from the area's outside: only a nearer one can lower the best
+                if leaves or area_could_lower(run.area, fa, fb, best):
+                    best = min(best, run.area.min_signed_distance(a, b))
             if hit:
                 entering += 1
                 per_iv[seg_iv(k)]["obstacle_segments"] += 1
@@ -470,12 +495,21 @@ def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv
                 pairs_below += d < run.d_safe
                 per_iv[seg_iv(k)]["separation"] += d < run.d_safe
     return {
-        "obstacle_segments": entering if run.shapes else None,
+        "obstacle_segments": entering if run.solids else None,
         "entering": entering_list,
-        "exact_min_obstacle_clearance_m": best if run.shapes else None,
+        "exact_min_obstacle_clearance_m": best if run.solids else None,
         "exact_min_separation_m": exact_min_sep,
         "separation_segments": pairs_below,
     }
+
+
+def area_could_lower(area, fa, fb, best):
+    """A cheap float test: whether the least (O9) over segment fa-fb could be below `best` (+1 m of
+    slack). (O9) is 1-Lipschitz, so along the segment it stays above its value at an end minus
+    the segment's length."""
+    length = math.dist(fa, fb)
+    lower = max(area.signed_distance(list(p), [Q(x) for x in p]) for p in (fa, fb)) - length
+    return lower <= best + 1.0
 
 
 def bounds_violations(run, track, h):
@@ -527,10 +561,10 @@ def compare_slots(run, mine, metrics, ivs, outage_rows, ck):
         ck.check(f"violations.{key}", mine["violations"][key], v[key])
     ck.check("start_matches_scenario", mine["violations"]["start"] == 0, metrics["start_matches_scenario"])
     ck.check("dynamics.violations", mine["violations"]["dynamics"], metrics["dynamics"]["violations"])
-    if run.shapes:
+    if run.solids:
         ck.check("min_obstacle_clearance_m", mine["min_obstacle_clearance_m"], metrics["min_obstacle_clearance_m"])
         ck.check("violations.obstacle", mine["violations"]["obstacle"], v["obstacle"])
-    total = sum(mine["violations"][k] for k in mine["violations"] if k != "obstacle" or run.shapes)
+    total = sum(mine["violations"][k] for k in mine["violations"] if k != "obstacle" or run.solids)
     ck.check("violations.total", total, v["total"])
     for j, (pn, node) in enumerate(zip(mine["per_node"], metrics["per_node"])):
         for key in ("eavesdropping_ratio", "min_snr_margin_db"):
@@ -600,7 +634,7 @@ def compare_continuous(run, cont, theirs, ck):
         ck.check(f"continuous.{key}", cont[key], theirs[key])
     for key in ("eavesdropping", "safety", "mean_distance"):
         ck.check(f"continuous.violations.{key}", cont["counts"][key], theirs["violations"][key])
-    if run.shapes:
+    if run.solids:
         ck.check("continuous.violations.obstacle", cont["counts"]["obstacle"], theirs["violations"]["obstacle"])
         ck.check("continuous.obstacle_segments (exact)", cont["obstacle_segments"], theirs["obstacle_segments"])
         # docs/model.md defines it over the fine instants; the least (O1) over the whole segments
@@ -694,7 +728,7 @@ def verify(scenario_path, out_dir):
             "mean_distance_6": theirs["violations"]["mean_distance"],
         }
     between_total = sum(x for k, x in between.items() if k != "mean_distance_6")
-    return {
+    rep = {
         "scenario": scenario_path,
         "out_dir": out_dir,
         "execution": metrics.get("execution"),
@@ -718,6 +752,9 @@ def verify(scenario_path, out_dir):
         "failures": ck.failures,
         "notes": ck.notes,
     }
+    if run.area is not None:
+        rep["operating_area"] = run.area.name
+    return rep
 
 
 def main(argv=None):
@@ -754,7 +791,8 @@ def main(argv=None):
     if broken or broken_between:
         print(f"  constraints broken: at slots {broken or 'none'}; between slots {broken_between or 'none'}")
         if rep["entering"]:
-            print("  segments entering an obstacle (UAV, step): " +
+            what = "entering an obstacle" + (" or leaving the operating area" if rep.get("operating_area") else "")
+            print(f"  segments {what} (UAV, step): " +
                   ", ".join(f"({u}, {k})" for u, k in rep["entering"]))
         if args.require_feasible and (rep["slot_violation_total"] or rep["between_violation_total"]):
             status = 1

@@ -1,6 +1,8 @@
 """The world of docs/model.md for the independent checker: tracks of nodes and obstacles (T1), the
-signed distance to an obstacle (O1), and exact segment tests (O2), with the Python standard
-library alone and no code shared with Umbra.
+signed distance to an obstacle (O1), exact segment tests (O2), and the operating area (O9), a
+stationary keep-in prism (class Area: its signed distance is minus (O1) to the prism of the same
+footprint and band, positive inside; a UAV or a segment breaks it when strictly outside), with
+the Python standard library alone and no code shared with Umbra.
 
 Exactness. Every float read from a file is a dyadic rational, and `fractions.Fraction` holds it
 exactly; positions on a track, the pieces of a slot cut where a track turns, and every
@@ -113,6 +115,33 @@ def strictly_inside_polygon(px, py, poly):
     return inside
 
 
+def piece_midpoints(a, dx, dy, poly, u0, u1):
+    """The segment a + s(dx, dy), s in [u0, u1] (exact), cut at every meeting with an edge of
+    `poly` (a crossing, or the ends of a collinear overlap): the midpoint of each piece, between
+    two cuts of which it crosses no edge."""
+    cuts = {u0, u1}
+    n = len(poly)
+    for k in range(n):
+        p, r = poly[k], poly[(k + 1) % n]
+        ex, ey = r[0] - p[0], r[1] - p[1]
+        wx, wy = p[0] - a[0], p[1] - a[1]
+        den = cross(dx, dy, ex, ey)
+        if den != 0:
+            t = cross(wx, wy, dx, dy) / den
+            if 0 <= t <= 1:
+                s = cross(wx, wy, ex, ey) / den
+                if u0 < s < u1:
+                    cuts.add(s)
+        elif cross(wx, wy, dx, dy) == 0:  # collinear: the overlap's ends
+            dd = dx * dx + dy * dy
+            for v in (p, r):
+                s = ((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / dd
+                if u0 < s < u1:
+                    cuts.add(s)
+    cuts = sorted(cuts)
+    return [(a[0] + (s0 + s1) / 2 * dx, a[1] + (s0 + s1) / 2 * dy) for s0, s1 in zip(cuts, cuts[1:])]
+
+
 class Shape:
     """An obstacle's solid at offset zero: a footprint (polygon or disc) between z_lo and z_hi."""
 
@@ -169,31 +198,7 @@ class Shape:
             return ex * ex + ey * ey < self.radius * self.radius
         # Cut the part in the slab at every meeting with an edge: between two cuts it lies wholly
         # inside or outside the footprint (or on an edge), which its midpoint tells.
-        cuts = {u0, u1}
-        n = len(self.poly)
-        for k in range(n):
-            p, r = self.poly[k], self.poly[(k + 1) % n]
-            ex, ey = r[0] - p[0], r[1] - p[1]
-            wx, wy = p[0] - a[0], p[1] - a[1]
-            den = cross(dx, dy, ex, ey)
-            if den != 0:
-                t = cross(wx, wy, dx, dy) / den
-                if 0 <= t <= 1:
-                    s = cross(wx, wy, ex, ey) / den
-                    if u0 < s < u1:
-                        cuts.add(s)
-            elif cross(wx, wy, dx, dy) == 0:  # collinear: the overlap's ends
-                dd = dx * dx + dy * dy
-                for v in (p, r):
-                    s = ((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / dd
-                    if u0 < s < u1:
-                        cuts.add(s)
-        cuts = sorted(cuts)
-        for s0, s1 in zip(cuts, cuts[1:]):
-            m = (s0 + s1) / 2
-            if strictly_inside_polygon(a[0] + m * dx, a[1] + m * dy, self.poly):
-                return True
-        return False
+        return any(strictly_inside_polygon(x, y, self.poly) for x, y in piece_midpoints(a, dx, dy, self.poly, u0, u1))
 
     def _horizontal_inside(self, x, y):
         if self.kind == "cylinder":
@@ -466,6 +471,101 @@ def _closed_footprint_stretches(shape, a, b):
         if inside_closed(a[0] + s * dx, a[1] + s * dy):
             out.append((float(s), float(s)))
     return out
+
+
+# --- the operating area (O9): a stationary keep-in prism ---------------------------------------
+
+
+def inside_closed_polygon(px, py, poly):
+    """Whether (px, py) (exact) lies in the closed polygon `poly` (interior or boundary)."""
+    n = len(poly)
+    return strictly_inside_polygon(px, py, poly) or any(on_edge(px, py, poly[k], poly[(k + 1) % n])
+                                                        for k in range(n))
+
+
+def segments_meet_2d(a, b, p, q):
+    """Whether the closed segments a-b and p-q (exact, 2-D) share a point."""
+    d1 = cross(b[0] - a[0], b[1] - a[1], p[0] - a[0], p[1] - a[1])
+    d2 = cross(b[0] - a[0], b[1] - a[1], q[0] - a[0], q[1] - a[1])
+    d3 = cross(q[0] - p[0], q[1] - p[1], a[0] - p[0], a[1] - p[1])
+    d4 = cross(q[0] - p[0], q[1] - p[1], b[0] - p[0], b[1] - p[1])
+    if ((d1 > 0 and d2 < 0) or (d1 < 0 and d2 > 0)) and ((d3 > 0 and d4 < 0) or (d3 < 0 and d4 > 0)):
+        return True
+    return (on_edge(p[0], p[1], a, b) or on_edge(q[0], q[1], a, b)
+            or on_edge(a[0], a[1], p, q) or on_edge(b[0], b[1], p, q))
+
+
+AREA_SAMPLES = 64  # a leaving segment's least signed distance: at s = k/64, k = 0..64 (O9)
+TINY = 5e-324  # the smallest positive double
+
+
+class Area:
+    """The operating area (O9): a keep-in prism, a simple polygon (either orientation) between
+    z_lo and z_hi, stationary. Its surface is allowed; strictly outside is a violation."""
+
+    def __init__(self, a):
+        if "footprint_geo" in a:
+            raise ValueError("operating_area gives footprint_geo: pass the run's OUT_DIR/scenario.toml, "
+                             "which holds the local footprint Umbra resolved")
+        self.name = a.get("name", "operating area")
+        self.z_lo, self.z_hi = Q(a["z_min_m"]), Q(a["z_max_m"])
+        self.fz_lo, self.fz_hi = float(a["z_min_m"]), float(a["z_max_m"])
+        self.poly = [[Q(x) for x in v] for v in a["footprint_m"]]
+        self.fpoly = [[float(x) for x in v] for v in a["footprint_m"]]
+        # the prism of the same footprint and band, as an obstacle: (O9) is minus its (O1)
+        self.solid = Shape(dict(name=self.name, kind="prism", footprint_m=a["footprint_m"],
+                                z_min_m=a["z_min_m"], z_max_m=a["z_max_m"]))
+
+    # -- exact -----------------------------------------------------------------------------------
+
+    def point_outside(self, p):
+        """p (exact) strictly outside the closed prism: a violation."""
+        if not (self.z_lo <= p[2] <= self.z_hi):
+            return True
+        return not inside_closed_polygon(p[0], p[1], self.poly)
+
+    def segment_leaves(self, a, b):
+        """Whether some point of the closed segment a-b (exact) is strictly outside the closed prism."""
+        if self.point_outside(a) or self.point_outside(b):
+            return True  # the band is convex: with both ends in it, the whole segment is
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        if dx == 0 and dy == 0:
+            return False
+        # Cut at every meeting with an edge: between two cuts the open piece crosses no edge, so it
+        # lies wholly in the open footprint, wholly outside it, or on an edge; its midpoint tells.
+        return any(not inside_closed_polygon(x, y, self.poly) for x, y in piece_midpoints(a, dx, dy, self.poly, Q(0), Q(1)))
+
+    # -- floats ----------------------------------------------------------------------------------
+
+    def signed_distance(self, p, exact_p):
+        """(O9) at p (floats; exact_p decides): positive inside, minus the distance to the area
+        outside; exactly minus (O1) to the prism of the same footprint and band."""
+        return -self.solid.signed_distance(p, exact_p)
+
+    def min_signed_distance(self, a, b):
+        """The least (O9) along the straight segment a-b (exact), by the definition of
+        docs/model.md: in closed form when the segment stays in the area; else minus the greatest
+        of -(O9) over the 65 points s = k/64, and at least the smallest positive double below 0."""
+        fa, fb = [float(x) for x in a], [float(x) for x in b]
+        if not self.segment_leaves(a, b):
+            best = min(fa[2] - self.fz_lo, fb[2] - self.fz_lo, self.fz_hi - fa[2], self.fz_hi - fb[2])
+            n = len(self.poly)
+            for k in range(n):
+                p, q = self.poly[k], self.poly[(k + 1) % n]
+                if segments_meet_2d(a, b, p, q):
+                    return 0.0 if best >= 0.0 else best
+                fp, fq = self.fpoly[k], self.fpoly[(k + 1) % n]
+                best = min(best, point_edge_distance(fa[0], fa[1], fp, fq),
+                           point_edge_distance(fb[0], fb[1], fp, fq),
+                           point_edge_distance(fp[0], fp[1], fa, fb),
+                           point_edge_distance(fq[0], fq[1], fa, fb))
+            return best
+        worst = TINY
+        for k in range(AREA_SAMPLES + 1):
+            s = k / AREA_SAMPLES
+            p = [fa[i] + s * (fb[i] - fa[i]) for i in range(3)]
+            worst = max(worst, -self.signed_distance(p, [Q(x) for x in p]))
+        return -worst
 
 
 def bbox_gap(shape, fa, fb):

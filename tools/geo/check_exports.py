@@ -22,7 +22,11 @@ Umbra's code. Then:
   the "No-fly zones" folder whose ceiling and floor are the outline at the band's top and
   bottom (within 1e-7 degrees and 1 cm). The expected outlines are rebuilt here from the
   scenario's obstacles: a footprint listed anticlockwise, a cylinder as the regular 64-gon
-  circumscribed about it, a moving obstacle where its track puts it at mission time 0.
+  circumscribed about it, a moving obstacle where its track puts it at mission time 0;
+- the [operating_area], when there is one, comes back the same way as a keep-in zone: the
+  first polygon of each .plan's geoFence, an inclusion fence, with its band in the `umbra`
+  member; a GeoJSON Polygon of kind operating_area; the placemark of the KML's "Operating
+  area" folder (style #keepin), ceiling, floor and walls.
 
 Prints the largest deviations and exits 1 on the first failed check.
 """
@@ -165,9 +169,16 @@ def offset_at_0(obstacle):
 
 
 def zones_of(scenario, origin):
-    """Every obstacle as the zone the exports should hold, recomputed with PROJ."""
+    """Every obstacle as the zone the exports should hold, recomputed with PROJ; then the
+    operating area, as a prism, in a list of its own."""
+    area = scenario.get("operating_area")
+    keep_in = [dict(area, kind="prism", name=area.get("name", "operating area"))] if area else []
+    return solids(scenario.get("obstacle", []), origin), solids(keep_in, origin)
+
+
+def solids(obstacles, origin):
     out = []
-    for o in scenario.get("obstacle", []):
+    for o in obstacles:
         dx, dy, dz = offset_at_0(o)
         z_min, z_max = o["z_min_m"] + dz, o["z_max_m"] + dz
         circle = None
@@ -240,7 +251,7 @@ def main(run_dir, export_dir):
             )
     nodes = {n["name"]: enu_to_geodetic(origin, *(n["position_m"] + [0.0])[:3]) for n in scenario["node"]}
     speeds = {u["name"]: u["speed_mps"] for u in scenario["uav"]}
-    zones = zones_of(scenario, origin)
+    zones, area = zones_of(scenario, origin)
     worst = Worst()
     stems = {p.stem for p in (export_dir / "wpl").glob("*.waypoints")}
     if stems != set(uavs):
@@ -282,14 +293,16 @@ def main(run_dir, export_dir):
         if fence.get("version") != 2 or not isinstance(fence.get("circles"), list) or \
                 not isinstance(fence.get("polygons"), list) or set(fence) != {"version", "circles", "polygons"}:
             fail(f"{u}.plan: geoFence is not version 2 with circles and polygons")
-        want_polygons = [z for z in zones if z["circle"] is None]
+        want_polygons = area + [z for z in zones if z["circle"] is None]
         want_circles = [z for z in zones if z["circle"] is not None]
         if len(fence["polygons"]) != len(want_polygons) or len(fence["circles"]) != len(want_circles):
             fail(f"{u}.plan: geoFence has {len(fence['polygons'])} polygons and {len(fence['circles'])} circles, "
                  f"expected {len(want_polygons)} and {len(want_circles)}")
-        for got, z in zip(fence["polygons"], want_polygons):
-            if got.get("inclusion") is not False or got.get("version") != 1:
-                fail(f"{u}.plan: fence polygon {z['name']} is not an exclusion fence of version 1")
+        for k, (got, z) in enumerate(zip(fence["polygons"], want_polygons)):
+            inclusion = k < len(area)
+            if got.get("inclusion") is not inclusion or got.get("version") != 1:
+                fail(f"{u}.plan: fence polygon {z['name']} is not an {'inclusion' if inclusion else 'exclusion'} "
+                     "fence of version 1")
             if len(got["polygon"]) != len(z["ceiling"]):
                 fail(f"{u}.plan: fence polygon {z['name']} has {len(got['polygon'])} vertices, "
                      f"expected {len(z['ceiling'])}")
@@ -305,6 +318,12 @@ def main(run_dir, export_dir):
             worst.check("plan geofence circle", (c[0], c[1], centre[2]), centre)
             if abs(r - radius) > 1e-9:
                 fail(f"{u}.plan: fence circle {z['name']} has radius {r}, expected {radius}")
+        for z in area:
+            member = plan.get("umbra", {}).get("operating_area") or fail(f"{u}.plan: no umbra.operating_area")
+            if member.get("name") != z["name"] or any(abs(member.get(k, math.inf) - z[k]) > 1e-9
+                                                      for k in ("z_min_m", "z_max_m")):
+                fail(f"{u}.plan: umbra.operating_area is {member}, expected {z['name']} over "
+                     f"[{z['z_min_m']}, {z['z_max_m']}] m")
         if plan["rallyPoints"] != {"points": [], "version": 2}:
             fail(f"{u}.plan: rallyPoints is not empty version 2")
         wps = []
@@ -332,18 +351,19 @@ def main(run_dir, export_dir):
     # pyogrio (GDAL): GeoJSON, heights ellipsoidal (altitude + geoid height)
     gj = export_dir / "mission.geojson"
     info = pyogrio.read_info(gj)
-    if info["features"] != len(uavs) + len(nodes) + len(zones):
-        fail(f"GeoJSON: GDAL reads {info['features']} features, expected {len(uavs) + len(nodes) + len(zones)}")
+    features = len(uavs) + len(nodes) + len(zones) + len(area)
+    if info["features"] != features:
+        fail(f"GeoJSON: GDAL reads {info['features']} features, expected {features}")
     if "4326" not in (info["crs"] or ""):
         fail(f"GeoJSON: GDAL's CRS is {info['crs']}, expected WGS84 (EPSG:4326)")
     meta, fids, geoms, fields = pyogrio.raw.read(gj, return_fids=True)
     columns = meta["fields"].tolist()
     names = list(fields[columns.index("name")])
     kinds = list(fields[columns.index("kind")])
-    got_zones = []
+    got_zones, got_area = [], []
     for k, (name, kind, blob) in enumerate(zip(names, kinds, geoms)):
-        if kind == "no_fly_zone":
-            got_zones.append((name, k, blob))
+        if kind in ("no_fly_zone", "operating_area"):
+            (got_zones if kind == "no_fly_zone" else got_area).append((name, k, blob))
             continue
         (_, [coords]), _ = parse_wkb(bytes(blob))
         want = track[name] if name in track else [nodes[name]]
@@ -353,7 +373,9 @@ def main(run_dir, export_dir):
             worst.check(f"GeoJSON {'uav' if name in track else 'node'}", (c[1], c[0], c[2] - geoid), w)
     if [g[0] for g in got_zones] != [z["name"] for z in zones]:
         fail(f"GeoJSON: no-fly zones {[g[0] for g in got_zones]}, expected {[z['name'] for z in zones]}")
-    for (name, k, blob), z in zip(got_zones, zones):
+    if [g[0] for g in got_area] != [z["name"] for z in area]:
+        fail(f"GeoJSON: operating area {[g[0] for g in got_area]}, expected {[z['name'] for z in area]}")
+    for (name, k, blob), z in zip(got_zones + got_area, zones + area):
         polys = polygons_of(blob)
         if len(polys) != 1 or len(polys[0]) != 1:
             fail(f"GeoJSON zone {name}: not a Polygon of one ring")
@@ -365,15 +387,17 @@ def main(run_dir, export_dir):
     # pyogrio (GDAL): KML, one layer per folder
     kml_path = export_dir / "mission.kml"
     layers = [row[0] for row in pyogrio.list_layers(kml_path)]
-    want_layers = ["UAVs", "Nodes"] + (["No-fly zones"] if zones else [])
+    want_layers = ["UAVs", "Nodes"] + (["Operating area"] if area else []) + (["No-fly zones"] if zones else [])
     if layers != want_layers:
         fail(f"KML: GDAL sees layers {layers}, expected {', '.join(want_layers)}")
-    if zones:
-        meta, _, geoms, fields = pyogrio.raw.read(kml_path, layer="No-fly zones")
+    for layer, solids_here in (("Operating area", area), ("No-fly zones", zones)):
+        if not solids_here:
+            continue
+        meta, _, geoms, fields = pyogrio.raw.read(kml_path, layer=layer)
         got = list(fields[meta["fields"].tolist().index("Name")])
-        if got != [z["name"] for z in zones]:
-            fail(f"KML layer No-fly zones: GDAL reads {got}")
-        for z, blob in zip(zones, geoms):
+        if got != [z["name"] for z in solids_here]:
+            fail(f"KML layer {layer}: GDAL reads {got}")
+        for z, blob in zip(solids_here, geoms):
             polys = polygons_of(blob)
             n = len(z["ceiling"])
             if len(polys) != 2 + n:
@@ -407,13 +431,20 @@ def main(run_dir, export_dir):
             walk(f)
 
     walk(doc)
-    if len(placemarks) != len(uavs) + len(nodes) + len(zones):
-        fail(f"fastkml: {len(placemarks)} placemarks, expected {len(uavs) + len(nodes) + len(zones)}")
+    if len(placemarks) != features:
+        fail(f"fastkml: {len(placemarks)} placemarks, expected {features}")
     tracks = 0
-    zone_placemarks = [p for p in placemarks if p.style_url is not None and p.style_url.url == "#nofly"]
+
+    def styled(url):
+        return [p for p in placemarks if p.style_url is not None and p.style_url.url == url]
+
+    zone_placemarks, area_placemarks = styled("#nofly"), styled("#keepin")
     if [p.name for p in zone_placemarks] != [z["name"] for z in zones]:
         fail(f"fastkml: no-fly placemarks {[p.name for p in zone_placemarks]}, expected {[z['name'] for z in zones]}")
-    for p, z in zip(zone_placemarks, zones):
+    if [p.name for p in area_placemarks] != [z["name"] for z in area]:
+        fail(f"fastkml: keep-in placemarks {[p.name for p in area_placemarks]}, expected {[z['name'] for z in area]}")
+    zone_placemarks += area_placemarks
+    for p, z in zip(zone_placemarks, zones + area):
         polys = p.kml_geometry.kml_geometries
         if len(polys) != 2 + len(z["ceiling"]):
             fail(f"fastkml: zone {z['name']} has {len(polys)} polygons, expected {2 + len(z['ceiling'])}")
@@ -443,7 +474,8 @@ def main(run_dir, export_dir):
 
     for what in worst.deg:
         print(f"ok {what:22s} max |Δlat|,|Δlon| {worst.deg[what]:.2e} deg, max |Δalt| {worst.alt[what]:.2e} m")
-    print(f"ok: {len(uavs)} UAVs, {len(nodes)} nodes, {len(zones)} no-fly zones, {steps} steps; "
+    print(f"ok: {len(uavs)} UAVs, {len(nodes)} nodes, {len(zones)} no-fly zones, {len(area)} operating area, "
+          f"{steps} steps; "
           "every reader accepted every file")
 
 

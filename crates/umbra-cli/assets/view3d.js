@@ -3,7 +3,8 @@
 // the slider moves the UAVs in time, and a link is drawn from a UAV to a node while that
 // link alone meets the threshold C. Node rings are green while F_j >= C (all UAVs; under the
 // outage criterion, while P(F_j < C) <= eps), red otherwise. Moving nodes and moving obstacles
-// are drawn where they are at the slider's time; obstacles are translucent grey solids.
+// are drawn where they are at the slider's time; obstacles are translucent grey solids; the
+// operating area is outlined in green.
 (function () {
   'use strict';
   var data = JSON.parse(document.getElementById('umbra-data').textContent);
@@ -94,6 +95,19 @@
     scene.add(group);
     return { group: group, offsets: o.offsets };
   });
+
+  // The operating area: its outline at the floor and the ceiling and its vertical edges, green.
+  if (data.area) {
+    var af = data.area.footprint, az = [Math.max(data.area.z[0], 0), Math.min(data.area.z[1], ceiling)];
+    var areaLine = new THREE.LineBasicMaterial({ color: 0x00aa00 });
+    az.forEach(function (z) {
+      var g = new THREE.BufferGeometry().setFromPoints(af.map(function (q) { return v([q[0], q[1], z]); }));
+      scene.add(new THREE.LineLoop(g, areaLine));
+    });
+    var edges = [];
+    af.forEach(function (q) { edges.push(v([q[0], q[1], az[0]]), v([q[0], q[1], az[1]])); });
+    scene.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(edges), areaLine));
+  }
 
   // Target circles of a transit (rrt's ingress), dashed in each UAV's colour.
   (data.targets || []).forEach(function (c) {

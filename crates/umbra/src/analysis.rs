@@ -6,8 +6,9 @@
 //!   a node that even the whole team hovering at the altitude floor directly above it
 //!   cannot hear at C; a first slot that (10) cannot meet from the start states (every UAV
 //!   closes at most one step); a lone UAV whose D_i exceeds its hearing range; a node under a
-//!   no-fly zone that no UAV can come close enough to; a UAV whose every first move enters an
-//!   obstacle. Under the outage criterion the (10) proofs use the necessary condition
+//!   no-fly zone that no UAV can come close enough to; a node too far from the operating area
+//!   for the whole team at its nearest point to hear it; a UAV whose every first move enters an
+//!   obstacle or leaves the operating area. Under the outage criterion the (10) proofs use the necessary condition
 //!   Σ_i w_ij ≥ (1 − ε)·C (Markov's inequality: P(F ≥ C) ≤ E\[F\]/C).
 //! - **Whether the start is certified**: whether the team could loiter from its start states
 //!   forever with (10)–(12) holding (the terminal set of planner `rrt`).
@@ -60,8 +61,21 @@ pub enum InfeasibilityProof {
         /// The best F_j, dB.
         best_db: f64,
     },
+    /// Node `node` is at least `closest_m` from every point of the operating area within the
+    /// altitude band, where even the whole team gives at best `best_db`.
+    OutOfArea {
+        /// Node index.
+        node: usize,
+        /// The threshold, dB.
+        threshold_db: f64,
+        /// The closest any UAV can be, m.
+        closest_m: f64,
+        /// The best F_j, dB.
+        best_db: f64,
+    },
     /// Every move (13) allows UAV `uav` in its first slot enters obstacle `obstacle` (or
-    /// another): a collision cannot be avoided.
+    /// another), or leaves the operating area (`obstacle` is then the number of obstacles): a
+    /// violation cannot be avoided.
     Blocked {
         /// UAV index.
         uav: usize,
@@ -96,10 +110,20 @@ impl InfeasibilityProof {
                 "`{}` lies under no-fly zones spanning the whole altitude band: no UAV comes within {closest_m:.1} m of it, where even the whole team gives F = {best_db:.2} dB < C = {threshold_db} dB: (10) is infeasible",
                 name(*node)
             ),
+            InfeasibilityProof::OutOfArea { node, threshold_db, closest_m, best_db } => format!(
+                "`{}` is at least {closest_m:.1} m from every point of the operating area `{}` in the altitude band, where even the whole team gives F = {best_db:.2} dB < C = {threshold_db} dB: (10) is infeasible",
+                name(*node),
+                s.solid_name(s.obstacles.len())
+            ),
+            InfeasibilityProof::Blocked { uav, obstacle } if *obstacle == s.obstacles.len() => format!(
+                "every move of `{}` in its first slot leaves the operating area `{}`: a violation cannot be avoided",
+                s.uavs.get(*uav).map_or("?", |u| u.name.as_str()),
+                s.solid_name(*obstacle)
+            ),
             InfeasibilityProof::Blocked { uav, obstacle } => format!(
                 "every move of `{}` in its first slot enters an obstacle (straight and level enters `{}`): a collision cannot be avoided",
                 s.uavs.get(*uav).map_or("?", |u| u.name.as_str()),
-                s.obstacles.get(*obstacle).map_or("?", |o| o.name.as_str())
+                s.solid_name(*obstacle)
             ),
             InfeasibilityProof::LoneRange { node, mean_distance_min_m, range_m } => format!(
                 "the lone UAV must average at least D = {mean_distance_min_m} m from `{}` but hears it only within {range_m:.1} m: (10) and (12) cannot both hold",
@@ -189,6 +213,20 @@ pub fn diagnose_observed(s: &Scenario, progress: &(dyn Fn(u64, u64) + Sync)) -> 
             let best_db = linear_to_db(n * model.budget.snr_at_sq(closest_m * closest_m));
             if h > 0.0 && best_db < max_threshold_db + necessary_db {
                 proofs.push(InfeasibilityProof::Shadowed {
+                    node: j,
+                    threshold_db: max_threshold_db,
+                    closest_m,
+                    best_db,
+                });
+            }
+        }
+        if let Some(closest_m) =
+            s.operating_area.as_ref().and_then(|a| a.distance_within_band_m(q, s.airspace.z_min_m, s.airspace.z_max_m))
+        {
+            let best_db = linear_to_db(n * model.budget.snr_at_sq(closest_m * closest_m));
+            let unreachable = matches!(proofs.last(), Some(InfeasibilityProof::Unreachable { node, .. }) if *node == j);
+            if closest_m > 0.0 && best_db < max_threshold_db + necessary_db && !unreachable {
+                proofs.push(InfeasibilityProof::OutOfArea {
                     node: j,
                     threshold_db: max_threshold_db,
                     closest_m,

@@ -144,6 +144,20 @@ pub fn check(path: &Path) -> Result<()> {
             );
         }
     }
+    if let Some(a) = &s.operating_area {
+        let b = a.footprint_box();
+        outln!(
+            "  operating area `{}`: keep-in prism of {} vertices in x [{:.1}, {:.1}], y [{:.1}, {:.1}] m, z in [{}, {}] m",
+            a.name,
+            a.footprint_m.len(),
+            b[0],
+            b[2],
+            b[1],
+            b[3],
+            a.z_min_m,
+            a.z_max_m
+        );
+    }
     if let Some(eps) = s.eavesdropping.criterion.outage_max() {
         let r = umbra::model::outage::single_link_factor(s.channel.rician_k, eps);
         outln!(

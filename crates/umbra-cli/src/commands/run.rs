@@ -257,7 +257,7 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
     let uav = |i: usize| s.uavs.get(i).map_or("?", |u| u.name.as_str());
     let node = |j: usize| s.nodes.get(j).map_or("?", |n| n.name.as_str());
     type Describe<'a> = &'a dyn Fn(&Violation) -> Option<String>;
-    let obstacle = |k: usize| s.obstacles.get(k).map_or("?", |o| o.name.as_str());
+    let obstacle = |k: usize| s.solid_name(k);
     let ten = match s.eavesdropping.criterion.outage_max() {
         Some(_) => "(10) eavesdropping: steps with P(F_j < C) > ε",
         None => "(10) eavesdropping: steps with F_j < C",
@@ -272,9 +272,10 @@ pub fn print_violations(s: &Scenario, e: &umbra::Evaluation, flight: bool) {
             }
             _ => None,
         }),
-        ("obstacles: steps with a UAV inside one", c.obstacle, &|v| match *v {
+        ("obstacles: steps with a UAV inside one (or outside the operating area)", c.obstacle, &|v| match *v {
             Violation::Obstacle { step, uav: i, obstacle: k, clearance_m, .. } => {
-                Some(format!("step {step}, {} in {}: {:.2} m deep", uav(i), obstacle(k), -clearance_m))
+                let side = if k == s.obstacles.len() { "outside" } else { "in" };
+                Some(format!("step {step}, {} {side} {}: {:.2} m deep", uav(i), obstacle(k), -clearance_m))
             }
             _ => None,
         }),

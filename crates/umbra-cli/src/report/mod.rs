@@ -200,7 +200,8 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
         (0..=steps).map(|k| (0..m).map(|j| if series.node_ok(j, k, eps) { '1' } else { '0' }).collect()).collect();
     // The view frames the nodes (wherever they move) and the ring around them in which the UAVs
     // eavesdrop, D_i beyond them, not the farthest track: one UAV flying away must not shrink
-    // the rest into a corner. Altitudes are every position's.
+    // the rest into a corner; and the operating area, where every track stays. Altitudes are
+    // every position's.
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in series.positions_m.iter().flatten().chain(series.node_positions_m.iter().flatten()) {
         lo[2] = lo[2].min(p[2]);
@@ -211,6 +212,12 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
         for a in 0..2 {
             lo[a] = lo[a].min(p[a] - reach);
             hi[a] = hi[a].max(p[a] + reach);
+        }
+    }
+    if let Some(b) = scenario.operating_area.as_ref().map(|a| a.footprint_box()) {
+        for a in 0..2 {
+            lo[a] = lo[a].min(b[a]);
+            hi[a] = hi[a].max(b[a + 2]);
         }
     }
     let round = |p: &[f64; 3]| p.map(|v| (v * 100.0).round() / 100.0);
@@ -234,6 +241,9 @@ fn view_data(scenario: &Scenario, series: &Series, transit: Option<&run_figs::Tr
             v
         }).collect::<Vec<_>>(),
         "obstacles": obstacles_view(scenario),
+        "area": scenario.operating_area.as_ref().map(|a| serde_json::json!({
+            "name": a.name, "footprint": a.footprint_m, "z": [a.z_min_m, a.z_max_m],
+        })),
         "criterion": eps.map_or("F_j \u{2265} C".to_string(), |e| format!("P(F_j < C) \u{2264} {e}")),
         "link_ok": link_ok,
         "node_ok": node_ok,

@@ -605,6 +605,75 @@ mod world {
         assert!(out.contains("dome     cylinder at (0, 0), radius 800"), "{out}");
     }
 
+    /// `scenarios/extensions/area.toml` (mix.toml's moving nodes, no-fly zone and crossing
+    /// cylinder, inside an L-shaped operating area): rrt ideal and under flight with wind keeps
+    /// every UAV inside it at slots and between them, and random flight leaves it; every figure
+    /// recomputed by the independent tools/verify_run.py, the area included.
+    #[test]
+    fn the_operating_area_is_kept_by_rrt_and_counted_against_random_flight() {
+        let dir = tempfile::tempdir().unwrap();
+        let scenario = repo("scenarios/extensions/area.toml");
+        let metrics = |out: &std::path::Path| -> serde_json::Value {
+            serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap()
+        };
+        for (name, extra) in [
+            ("rrt", &["--set", "mission.intervals=4"][..]),
+            ("flight", &["--set", "mission.intervals=3", "--execution", "flight", "--wind-mps", "3"][..]),
+            ("random", &["--planner", "random"][..]),
+        ] {
+            let out = dir.path().join(name);
+            let mut args = vec!["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()];
+            args.extend_from_slice(extra);
+            let o = umbra(&args);
+            assert!(o.status.success(), "{name}: {}", stderr(&o));
+            verify_run(&format!("{name}: "), &out.join("scenario.toml"), &out);
+            let m = metrics(&out);
+            let (slots, segments) =
+                (m["violations"]["obstacle"].as_u64(), m["continuous"]["obstacle_segments"].as_u64());
+            if name == "random" {
+                // Random flight has no idea of the area: it leaves, and says so.
+                assert!(slots > Some(0) && segments > Some(0), "{name}: {m}");
+                let text = String::from_utf8_lossy(&o.stdout);
+                assert!(text.contains("outside box"), "{text}");
+            } else {
+                assert_eq!((slots, segments), (Some(0), Some(0)), "{name}: {m}");
+                assert!(m["min_obstacle_clearance_m"].as_f64() >= Some(0.0), "{name}: {m}");
+            }
+        }
+    }
+
+    /// `check` proves infeasibility from the operating area: a node 2 km beyond it that even the
+    /// whole team at the area's nearest point cannot hear; and a start outside the area is bad
+    /// input that names the key.
+    #[test]
+    fn check_proves_a_node_beyond_the_operating_area_unreachable() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("far.toml");
+        // Case 1's node at the origin; the area a 400 m square whose nearest point is 2 km east.
+        let area = "\n[operating_area]\nfootprint_m = [[2000.0, -200.0], [2400.0, -200.0], [2400.0, 200.0], [2000.0, 200.0]]\nz_min_m = 200.0\nz_max_m = 600.0\n";
+        let text = case(1).replacen("[0.0, -300.0, 400.0]", "[2100.0, 0.0, 400.0]", 1) + area;
+        std::fs::write(&file, &text).unwrap();
+        let o = umbra(&["check", file.to_str().unwrap()]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(3), "{out}{}", stderr(&o));
+        // sqrt(2000² + 200²) = 2010.0 m from the node on the ground to the area's floor.
+        assert!(out.contains("at least 2010.0 m from every point of the operating area `operating area`"), "{out}");
+        let outside = case(1) + area;
+        std::fs::write(&file, outside).unwrap();
+        let o = umbra(&["check", file.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("uav[0].position_m") && err.contains("starts outside the operating area"), "{err}");
+        // Degrees without an origin: the key and its line.
+        let geo = case(1).replacen("[0.0, -300.0, 400.0]", "[2100.0, 0.0, 400.0]", 1)
+            + "\n[operating_area]\nfootprint_geo = [[47.0, 8.0], [47.1, 8.0], [47.1, 8.1]]\nz_min_m = 200.0\nz_max_m = 600.0\n";
+        std::fs::write(&file, geo).unwrap();
+        let o = umbra(&["check", file.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("operating_area.footprint_geo") && err.contains("needs an [origin]"), "{err}");
+    }
+
     #[test]
     fn the_outage_criterion_writes_outage_csv_and_its_figures() {
         let dir = tempfile::tempdir().unwrap();

@@ -176,6 +176,79 @@ fn no_fly_zones_are_exported_and_pass_every_independent_reader() {
     assert!(text(&o).contains("3 no-fly zones"), "{}", text(&o));
 }
 
+/// `scenarios/geo/area.toml`: its operating area, given in degrees, is flown (no UAV outside it
+/// at slots or between them) and comes back as the first, inclusion, polygon of every .plan's
+/// geofence with its band, the KML's "Operating area" placemark and a GeoJSON polygon of kind
+/// operating_area whose vertices are the given latitudes and longitudes; the independent readers
+/// agree with PROJ's conversion; and a fence that excludes instead is refused by them.
+#[test]
+fn the_operating_area_is_flown_exported_and_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let scenario = repo("scenarios/geo/area.toml");
+    let o = umbra(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--export",
+        "all",
+        "--set",
+        "mission.intervals=3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let metrics: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["violations"]["obstacle"], 0, "{metrics}");
+    assert_eq!(metrics["continuous"]["obstacle_segments"], 0, "{metrics}");
+    let export = out.join("export");
+    let plan_path = export.join("qgc/uav1.plan");
+    let mut plan: serde_json::Value = serde_json::from_slice(&std::fs::read(&plan_path).unwrap()).unwrap();
+    let polygons = plan["geoFence"]["polygons"].as_array().unwrap();
+    assert_eq!(polygons.len(), 2, "the area, then the prism");
+    assert_eq!((polygons[0]["inclusion"].as_bool(), polygons[1]["inclusion"].as_bool()), (Some(true), Some(false)));
+    assert_eq!(polygons[0]["polygon"].as_array().unwrap().len(), 6);
+    let area = &plan["umbra"]["operating_area"];
+    assert_eq!(
+        (area["name"].as_str(), area["z_min_m"].as_f64(), area["z_max_m"].as_f64()),
+        (Some("site"), Some(250.0), Some(550.0))
+    );
+    let g: serde_json::Value = serde_json::from_slice(&std::fs::read(export.join("mission.geojson")).unwrap()).unwrap();
+    let areas: Vec<_> =
+        g["features"].as_array().unwrap().iter().filter(|f| f["properties"]["kind"] == "operating_area").collect();
+    assert_eq!(areas.len(), 1);
+    // The footprint as given (anticlockwise already), its ring closed: each vertex within 2e-6°
+    // (15 cm): the degrees were placed in the local frame at the origin's altitude, the ceiling
+    // is 155 m above it, and the local frame's vertical is not the ellipsoid's normal 900 m
+    // away (measured: 1.03e-6° of longitude, 8 cm).
+    let given = [
+        [47.6236, 8.6400],
+        [47.6236, 8.6580],
+        [47.6272, 8.6580],
+        [47.6272, 8.6640],
+        [47.6380, 8.6640],
+        [47.6380, 8.6400],
+    ];
+    let ring = areas[0]["geometry"]["coordinates"][0].as_array().unwrap();
+    assert_eq!(ring.len(), 7);
+    for (v, [lat, lon]) in ring.iter().zip(given) {
+        let (x, y) = (v[0].as_f64().unwrap(), v[1].as_f64().unwrap());
+        assert!((x - lon).abs() < 2e-6 && (y - lat).abs() < 2e-6, "{v} vs [{lon}, {lat}]");
+    }
+    let kml = std::fs::read_to_string(export.join("mission.kml")).unwrap();
+    assert!(kml.contains("<Folder><name>Operating area</name>") && kml.contains("<styleUrl>#keepin</styleUrl>"));
+    let Some(python) = python_env::python("geo::the_operating_area_is_flown_exported_and_read_back") else {
+        return;
+    };
+    let o = python_tool(&python, "tools/geo/check_exports.py", &[&out, &export]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("1 operating area"), "{}", text(&o));
+    // The same fence as an exclusion: the readers refuse it.
+    plan["geoFence"]["polygons"][0]["inclusion"] = serde_json::Value::Bool(false);
+    std::fs::write(&plan_path, serde_json::to_string_pretty(&plan).unwrap()).unwrap();
+    let o = python_tool(&python, "tools/geo/check_exports.py", &[&out, &export]);
+    assert!(!o.status.success() && text(&o).contains("not an inclusion fence"), "{}", text(&o));
+}
+
 /// Only the formats asked for are written, into --out.
 #[test]
 fn export_writes_the_formats_named() {

@@ -13,6 +13,8 @@ use umbra::scenario::{Obstacle, Shape};
 const GREY: RGBColor = RGBColor(0x70, 0x70, 0x70);
 /// A moving obstacle's path (of its shape's reference point).
 const PATH_PEN: Pen = Pen { color: GREY, dash: crate::Dash::Dashed { on: 3, off: 4 } };
+/// The operating area's outline.
+const AREA_PEN: Pen = Pen { color: RGBColor(0x00, 0x00, 0x00), dash: crate::Dash::Dashed { on: 14, off: 6 } };
 /// A moving node's track.
 fn track_pen(j: usize) -> Pen {
     Pen { color: node_color(j), dash: crate::Dash::Dashed { on: 7, off: 4 } }
@@ -36,6 +38,7 @@ fn outline(o: &Obstacle, dx: f64, dy: f64) -> Vec<(f64, f64)> {
 pub fn world_points(d: &RunData<'_>) -> Vec<[f64; 2]> {
     let t1 = d.scenario.mission.total_steps() as f64 * d.scenario.mission.slot_s;
     let mut out: Vec<[f64; 2]> = d.series.node_positions_m.iter().flatten().map(|p| [p[0], p[1]]).collect();
+    out.extend(d.scenario.operating_area.iter().flat_map(|a| a.footprint_m.iter().copied()));
     for o in &d.scenario.obstacles {
         for off in [o.offset_at(0.0), o.offset_at(t1)] {
             out.extend(outline(o, off[0], off[1]).into_iter().map(|(x, y)| [x, y]));
@@ -47,6 +50,12 @@ pub fn world_points(d: &RunData<'_>) -> Vec<[f64; 2]> {
 /// The legend entries of the world drawn in the tracks figure.
 pub fn world_entries(s: &Scenario) -> Vec<Entry> {
     let mut e = Vec::new();
+    if let Some(a) = &s.operating_area {
+        e.push(Entry::new(
+            format!("operating area `{}`, z {}–{} m (keep-in)", a.name, a.z_min_m, a.z_max_m),
+            Glyph::Line(AREA_PEN, 2),
+        ));
+    }
     if s.obstacles.iter().any(|o| o.track.is_none()) {
         e.push(Entry::new("obstacle or no-fly zone (footprint)", Glyph::Area(GREY.mix(0.3))));
     }
@@ -62,12 +71,17 @@ pub fn world_entries(s: &Scenario) -> Vec<Entry> {
     e
 }
 
-/// Draws the obstacles (moving ones at the mission's start and end, with their path).
+/// Draws the operating area's outline, then the obstacles (moving ones at the mission's start
+/// and end, with their path).
 pub fn draw_obstacles<DB: DrawingBackend>(
     c: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     d: &RunData<'_>,
 ) -> DrawResult<DB> {
     let s = d.scenario;
+    if let Some(a) = &s.operating_area {
+        let ring = a.footprint_m.iter().chain(a.footprint_m.first()).map(|p| (p[0], p[1]));
+        draw_line(c, ring, AREA_PEN, 1.0, 2)?;
+    }
     let t1 = s.mission.total_steps() as f64 * s.mission.slot_s;
     for o in &s.obstacles {
         let closed = |pts: Vec<(f64, f64)>| pts.iter().copied().chain(pts.first().copied()).collect::<Vec<_>>();

@@ -161,7 +161,7 @@ fn obstacle_segments(
     step_s: f64,
     position: impl Fn(usize, usize) -> Point,
 ) -> (Option<usize>, Option<f64>) {
-    if scenario.obstacles.is_empty() {
+    if !scenario.has_obstacles() {
         return (None, None);
     }
     let total = scenario.mission.total_steps() * n;
@@ -174,6 +174,7 @@ fn obstacle_segments(
                 .obstacles
                 .iter()
                 .map(|o| o.segment_min_signed_distance_m(&a, &b, t0, t1))
+                .chain(scenario.operating_area.as_ref().map(|r| r.segment_min_signed_distance_m(&a, &b)))
                 .fold(f64::INFINITY, f64::min);
             count += usize::from(d < 0.0);
             least = least.min(d);

@@ -123,7 +123,7 @@ impl Series {
             d_safe_m: model.d_safe_m,
             node_positions_m,
             outage: scenario.eavesdropping.criterion.outage_max().map(|_| outage),
-            obstacle_clearance_m: (!scenario.obstacles.is_empty()).then_some(clearance),
+            obstacle_clearance_m: scenario.has_obstacles().then_some(clearance),
         })
     }
 

@@ -292,7 +292,7 @@ fn violation_json(s: &Scenario, v: &crate::evaluate::Violation) -> serde_json::V
         }),
         Violation::Obstacle { step, uav: i, obstacle, clearance_m, .. } => serde_json::json!({
             "constraint": "obstacle", "step": step, "uav": uav(i),
-            "obstacle": s.obstacles.get(obstacle).map_or("?", |o| o.name.as_str()), "clearance_m": clearance_m
+            "obstacle": s.solid_name(obstacle), "clearance_m": clearance_m
         }),
     }
 }
@@ -463,7 +463,7 @@ pub fn metrics_json(
         max_outage_probability: eval.outage.as_ref().map(|o| o.max_outage_probability),
         decoded_fraction: eval.outage.as_ref().map(|o| o.decoded_fraction),
         fading_draws: eval.outage.as_ref().map(|o| o.fading_draws),
-        violations: Counts::of(&eval.violation_counts, !scenario.obstacles.is_empty()),
+        violations: Counts::of(&eval.violation_counts, scenario.has_obstacles()),
         continuous: continuous.map(Continuous::of),
         violation_list: record.is_none().then(|| eval.violations.iter().map(|v| violation_json(scenario, v)).collect()),
     };

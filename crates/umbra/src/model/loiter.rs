@@ -144,7 +144,7 @@ impl Loiter {
         t1_s: f64,
         margin_m: f64,
     ) -> bool {
-        world.obstacles.is_empty()
+        !world.has_obstacles()
             || world.ring_clear(self.centre, self.z_m, self.radius_m - sagitta_m, self.radius_m, t0_s, t1_s, margin_m)
     }
 

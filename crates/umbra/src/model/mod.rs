@@ -7,6 +7,7 @@
 //! evaluator share it, so a metric can never mean one thing in a planner and another
 //! in a report.
 
+pub mod area;
 pub mod channel;
 pub mod constraints;
 pub mod disguise;
@@ -164,7 +165,7 @@ impl Model {
     #[inline]
     pub fn slot_clear(&self, l: usize, a: &Point, b: &Point, margin_m: f64) -> bool {
         !self.check_obstacles
-            || self.world.obstacles.is_empty()
+            || !self.world.has_obstacles()
             || self.world.segment_clear(
                 a,
                 b,

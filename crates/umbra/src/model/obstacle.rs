@@ -152,6 +152,24 @@ pub fn segment_enters_polygon(p0: [f64; 2], p1: [f64; 2], poly: &[[f64; 2]]) -> 
     exact::chord_enters(&Chord::between(p0, p1), poly)
 }
 
+/// Whether the closed segment [p0, p1] leaves the closed polygon `poly` (meets its open
+/// exterior), exactly: running along an edge or touching a vertex from inside does not.
+pub fn segment_leaves_polygon(p0: [f64; 2], p1: [f64; 2], poly: &[[f64; 2]]) -> bool {
+    if p0 == p1 {
+        return point_location(p0, poly) == Location::Outside;
+    }
+    exact::chord_leaves(&Chord::between(p0, p1), poly)
+}
+
+/// The signed distance (O1) from a point at altitude `z` to the extrusion of a shape between
+/// `z_min` and `z_max`, from `h`, the point's horizontal signed distance to the shape (negative
+/// inside): with v the vertical signed distance, max(h, v) when both are negative (minus the
+/// depth), √(max(h, 0)² + max(v, 0)²) otherwise.
+pub(crate) fn extrusion_signed(h: f64, z: f64, z_min: f64, z_max: f64) -> f64 {
+    let v = (z_min - z).max(z - z_max);
+    if h <= 0.0 && v <= 0.0 { h.max(v) } else { h.max(0.0).hypot(v.max(0.0)) }
+}
+
 /// Why a polygon is not simple ([`check_simple`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
@@ -292,9 +310,7 @@ impl Obstacle {
 
     /// (O1) for `p` in the obstacle's frame.
     fn signed_in_frame(&self, p: &Point) -> f64 {
-        let h = self.horizontal_signed([p[0], p[1]]);
-        let v = (self.z_min_m - p[2]).max(p[2] - self.z_max_m);
-        if h <= 0.0 && v <= 0.0 { h.max(v) } else { h.max(0.0).hypot(v.max(0.0)) }
+        extrusion_signed(self.horizontal_signed([p[0], p[1]]), p[2], self.z_min_m, self.z_max_m)
     }
 
     /// The signed Euclidean distance from `p` to the solid at time `t_s`, m: the distance to it

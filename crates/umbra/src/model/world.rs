@@ -1,7 +1,7 @@
 //! What moves around the team: the nodes' tracks and the obstacles, and what a planner knows
 //! of them in the interval it plans.
 //!
-//! A [`World`] holds every obstacle and each node's track (none: stationary). The evaluator
+//! A [`World`] holds every obstacle, the operating area, and each node's track (none: stationary). The evaluator
 //! reads it at any instant ([`World::node_at`], [`World::clearance`]). A planner plans one
 //! interval against its [`IntervalNodes`]: the nodes' positions at the interval's slot instants and over
 //! the next interval (where its terminal certificate must hold), either as the tracks say
@@ -11,6 +11,7 @@
 //! positions as before.
 
 use super::Point;
+use super::area::OperatingArea;
 use super::obstacle::Obstacle;
 use super::track::Track;
 
@@ -19,6 +20,9 @@ use super::track::Track;
 pub struct World {
     /// Every obstacle, in scenario order.
     pub obstacles: Vec<Obstacle>,
+    /// Where the team may fly (`None`: anywhere in the airspace). In [`World::clearance`] and
+    /// [`World::segment_hit`] it has index `obstacles.len()`, after every obstacle.
+    pub area: Option<OperatingArea>,
     /// Per node, its track (`None`: stationary at its position).
     pub node_tracks: Vec<Option<Track>>,
     /// Whether planners know the node tracks in advance (otherwise they predict them).
@@ -49,9 +53,14 @@ impl World {
         self.node_tracks.iter().any(Option::is_some)
     }
 
-    /// Whether there is any obstacle.
+    /// Whether anything constrains where a UAV may be: an obstacle or the operating area.
     pub fn has_obstacles(&self) -> bool {
-        !self.obstacles.is_empty()
+        !self.obstacles.is_empty() || self.area.is_some()
+    }
+
+    /// Whether `p` is strictly inside an obstacle or outside the operating area at `t_s`. (O1), (O9)
+    pub fn forbids(&self, p: &Point, t_s: f64) -> bool {
+        self.obstacles.iter().any(|o| o.contains(p, t_s)) || self.area.as_ref().is_some_and(|a| a.excludes(p))
     }
 
     /// Whether anything moves (a node or an obstacle): planning then depends on the interval.
@@ -68,29 +77,48 @@ impl World {
         }
     }
 
-    /// The smallest signed distance from `p` to any obstacle at `t_s` and that obstacle's index
-    /// (negative: inside it); `None` without obstacles. (O1)
+    /// The smallest signed distance from `p` to any obstacle, or to the outside of the operating
+    /// area, at `t_s`, and that solid's index (negative: inside the obstacle, outside the area;
+    /// the area's index is `obstacles.len()`); `None` without either. (O1), (O9)
     pub fn clearance(&self, p: &Point, t_s: f64) -> Option<(f64, usize)> {
+        let area = self.area.as_ref().map(|a| (a.signed_distance_m(p), self.obstacles.len()));
         self.obstacles
             .iter()
             .enumerate()
             .map(|(k, o)| (o.signed_distance_m(p, t_s), k))
+            .chain(area)
             .fold(None, |best: Option<(f64, usize)>, c| if best.is_none_or(|b| c.0 < b.0) { Some(c) } else { best })
     }
 
-    /// Whether a straight segment of (13) from `a` at `t0_s` to `b` at `t1_s` stays out of every
-    /// obstacle inflated by `margin_m`. (O2)
-    pub fn segment_clear(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
-        self.obstacles.iter().all(|o| !o.segment_hits(a, b, t0_s, t1_s, margin_m))
+    /// The least signed distance along a straight segment of (13) from `a` at `t0_s` to `b` at
+    /// `t1_s` to any obstacle or the outside of the operating area (∞ without either). (O1), (O9)
+    pub fn segment_clearance(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64) -> f64 {
+        self.obstacles
+            .iter()
+            .map(|o| o.segment_min_signed_distance_m(a, b, t0_s, t1_s))
+            .chain(self.area.as_ref().map(|r| r.segment_min_signed_distance_m(a, b)))
+            .fold(f64::INFINITY, f64::min)
     }
 
-    /// The index of the first obstacle a straight segment enters, if any.
+    /// Whether a straight segment of (13) from `a` at `t0_s` to `b` at `t1_s` stays out of every
+    /// obstacle inflated by `margin_m`, and `margin_m` inside the operating area. (O2), (O9)
+    pub fn segment_clear(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64, margin_m: f64) -> bool {
+        self.obstacles.iter().all(|o| !o.segment_hits(a, b, t0_s, t1_s, margin_m))
+            && self.area.as_ref().is_none_or(|r| !r.segment_leaves(a, b, margin_m))
+    }
+
+    /// The index of the first obstacle a straight segment enters, if any, else
+    /// `obstacles.len()` when it leaves the operating area.
     pub fn segment_hit(&self, a: &Point, b: &Point, t0_s: f64, t1_s: f64) -> Option<usize> {
-        self.obstacles.iter().position(|o| o.segment_hits(a, b, t0_s, t1_s, 0.0))
+        self.obstacles
+            .iter()
+            .position(|o| o.segment_hits(a, b, t0_s, t1_s, 0.0))
+            .or_else(|| self.area.as_ref().filter(|r| r.segment_leaves(a, b, 0.0)).map(|_| self.obstacles.len()))
     }
 
     /// Whether the annulus r_in ≤ |x − centre| ≤ r_out at altitude `z_m` stays out of every
-    /// obstacle inflated by `margin_m` over [`t0_s`, `t1_s`]. (O3)
+    /// obstacle inflated by `margin_m` over [`t0_s`, `t1_s`], and `margin_m` inside the operating
+    /// area. (O3), (O9)
     #[allow(clippy::too_many_arguments)]
     pub fn ring_clear(
         &self,
@@ -103,6 +131,7 @@ impl World {
         margin_m: f64,
     ) -> bool {
         self.obstacles.iter().all(|o| !o.ring_hits(centre, z_m, r_in_m, r_out_m, t0_s, t1_s, margin_m))
+            && self.area.as_ref().is_none_or(|a| !a.ring_leaves(centre, z_m, r_out_m, margin_m))
     }
 
     /// Node j's track as a planner at time `now_s` sees it: the track itself when tracks are
@@ -178,7 +207,7 @@ mod tests {
             Waypoint { t_s: 10.0, position_m: [100.0, 0.0, 0.0] },
             Waypoint { t_s: 20.0, position_m: [100.0, 100.0, 0.0] },
         ]);
-        let mut w = World { obstacles: vec![], node_tracks: vec![Some(track), None], tracks_known: true };
+        let mut w = World { obstacles: vec![], area: None, node_tracks: vec![Some(track), None], tracks_known: true };
         let fixed = [[0.0; 3], [500.0, 0.0, 0.0]];
         // Interval from t = 5 s of 3 slots of 2 s: slots at 5, 7, 9, 11.
         let f = w.interval_nodes(&fixed, 5.0, 3, 2.0, 2);

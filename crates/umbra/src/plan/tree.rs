@@ -35,12 +35,13 @@ impl<'a> Env<'a> {
         }
     }
 
-    /// Whether `p` is strictly inside an obstacle at slot `depth` of the interval (O1).
+    /// Whether `p` is strictly inside an obstacle, or outside the operating area, at slot `depth`
+    /// of the interval (O1), (O9).
     #[inline]
     pub fn inside(&self, p: &Point, depth: u32) -> bool {
         self.model.is_some_and(|m| {
             let t = m.slot_time_s(depth as usize);
-            m.world.obstacles.iter().any(|o| o.contains(p, t))
+            m.world.forbids(p, t)
         })
     }
 
@@ -49,7 +50,7 @@ impl<'a> Env<'a> {
     #[inline]
     pub fn segment_clear(&self, a: &Point, b: &Point, depth: u32, margin_m: f64) -> bool {
         self.model.is_none_or(|m| {
-            m.world.obstacles.is_empty()
+            !m.world.has_obstacles()
                 || m.world.segment_clear(
                     a,
                     b,

@@ -19,6 +19,7 @@ pub use planner::{Acceptance, PlannerKind, PlannerParams, RrtSettings, SearchSet
 pub use world::{Criterion, NodeTracks};
 
 use crate::model::Model;
+pub use crate::model::area::OperatingArea;
 pub use crate::model::channel::Channel;
 use crate::model::channel::LinkBudget;
 pub use crate::model::dynamics::Airspace;
@@ -59,6 +60,8 @@ pub struct Scenario {
     pub nodes: Vec<Node>,
     /// Obstacles and no-fly zones (`[[obstacle]]`, optional): no UAV may ever be inside one.
     pub obstacles: Vec<Obstacle>,
+    /// Where the team may fly (`[operating_area]`, optional): no UAV may ever be outside it.
+    pub operating_area: Option<OperatingArea>,
 }
 
 /// Receding-horizon settings: K intervals of L slots of τ seconds.
@@ -620,6 +623,21 @@ impl Scenario {
         self.uavs.iter().map(|u| u.start).collect()
     }
 
+    /// Whether anything constrains where a UAV may be: an obstacle or the operating area.
+    pub fn has_obstacles(&self) -> bool {
+        !self.obstacles.is_empty() || self.operating_area.is_some()
+    }
+
+    /// The name of solid `k` as [`crate::model::world::World::clearance`] numbers them: obstacle
+    /// `k`, or the operating area after the last obstacle.
+    pub fn solid_name(&self, k: usize) -> &str {
+        match (self.obstacles.get(k), &self.operating_area) {
+            (Some(o), _) => &o.name,
+            (None, Some(a)) if k == self.obstacles.len() => &a.name,
+            _ => "?",
+        }
+    }
+
     /// The index of the UAV with this name.
     pub fn uav_index(&self, name: &str) -> Option<usize> {
         self.uavs.iter().position(|u| u.name == name)
@@ -646,10 +664,11 @@ impl fmt::Debug for Content<'_> {
             uavs,
             nodes,
             obstacles,
+            operating_area,
         } = self.0;
         let MissionParams { intervals, slots, slot_s, seed: _ } = mission;
-        f.debug_struct("Scenario")
-            .field("name", name)
+        let mut f = f.debug_struct("Scenario");
+        f.field("name", name)
             .field("intervals", intervals)
             .field("slots", slots)
             .field("slot_s", slot_s)
@@ -663,8 +682,12 @@ impl fmt::Debug for Content<'_> {
             .field("origin", origin)
             .field("uavs", uavs)
             .field("nodes", nodes)
-            .field("obstacles", obstacles)
-            .finish()
+            .field("obstacles", obstacles);
+        // Only when there is one, so that scenarios without an area keep their fingerprints.
+        if let Some(area) = operating_area {
+            f.field("operating_area", area);
+        }
+        f.finish()
     }
 }
 
@@ -692,6 +715,7 @@ impl Model {
             deviation_m: 0.0,
             world: std::sync::Arc::new(crate::model::world::World {
                 obstacles: s.obstacles.clone(),
+                area: s.operating_area.clone(),
                 node_tracks: s.nodes.iter().map(|n| n.track.clone()).collect(),
                 tracks_known: s.planner.node_tracks == NodeTracks::Known,
             }),

@@ -1,6 +1,8 @@
 //! The TOML schema of scenario files, and errors that name the key and the line.
 
-use super::parse_world::{RawObstacle, RawWaypoint, node_track, obstacle_of, point_of, raw_node, raw_obstacle};
+use super::parse_world::{
+    RawArea, RawObstacle, RawWaypoint, area_of, node_track, obstacle_of, point_of, raw_area, raw_node, raw_obstacle,
+};
 use super::{
     Acceptance, Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams,
     Node, NodeTracks, PlannerKind, PlannerParams, RrtSettings, Safety, Scenario, ScenarioError, SearchSettings,
@@ -30,6 +32,8 @@ struct RawScenario {
     node: Vec<RawNode>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     obstacle: Vec<RawObstacle>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    operating_area: Option<RawArea>,
 }
 
 #[derive(Deserialize, Serialize)]
@@ -436,6 +440,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
         nodes.push(Node { name: n.name, position_m, track });
     }
     let obstacles = raw.obstacle.into_iter().enumerate().map(|(k, o)| obstacle_of(k, o)).collect::<Result<_, _>>()?;
+    let operating_area = raw.operating_area.map(|a| area_of(a, frame.as_ref())).transpose()?;
     let criterion = match (raw.eavesdropping.criterion.as_str(), raw.eavesdropping.outage_max) {
         ("mean", None) => Criterion::Mean,
         ("mean", Some(_)) => {
@@ -524,6 +529,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
         uavs,
         nodes,
         obstacles,
+        operating_area,
     })
 }
 
@@ -611,6 +617,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             .collect(),
         node: s.nodes.iter().map(raw_node).collect(),
         obstacle: s.obstacles.iter().map(raw_obstacle).collect(),
+        operating_area: s.operating_area.as_ref().map(raw_area),
     };
     toml::to_string(&raw).unwrap_or_else(|e| format!("# could not write the scenario as TOML: {e}\n"))
 }

@@ -1,7 +1,9 @@
-//! The TOML schema of what the paper leaves out: node tracks and obstacles.
+//! The TOML schema of what the paper leaves out: node tracks, obstacles and the operating area.
 
 use super::parse::RawNode;
 use super::{Node, ScenarioError};
+use crate::model::area::OperatingArea;
+use crate::model::geodetic::{EnuFrame, Geodetic};
 use crate::model::obstacle::{Obstacle, Shape};
 use crate::model::track::{Track, Waypoint};
 use serde::{Deserialize, Serialize};
@@ -40,6 +42,88 @@ pub(super) struct RawObstacle {
     velocity_mps: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     track: Vec<RawOffset>,
+}
+
+/// `[operating_area]`: a footprint in metres or in degrees, and an altitude band in metres.
+#[derive(Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawArea {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    footprint_m: Option<Vec<Vec<f64>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    footprint_geo: Option<Vec<Vec<f64>>>,
+    z_min_m: f64,
+    z_max_m: f64,
+}
+
+/// The operating area from its table: `footprint_m` ([x, y] in metres) or `footprint_geo`
+/// ([latitude °, longitude °], which needs `[origin]`; each vertex is placed at the origin's
+/// altitude and its x and y kept), never both.
+pub(super) fn area_of(a: RawArea, frame: Option<&EnuFrame>) -> Result<OperatingArea, ScenarioError> {
+    let key = |f: &str| format!("operating_area.{f}");
+    let footprint_m = match (a.footprint_m, a.footprint_geo) {
+        (Some(_), Some(_)) => {
+            return Err(ScenarioError::new(key("footprint_geo"), "give `footprint_m` or `footprint_geo`, not both"));
+        }
+        (None, None) => {
+            return Err(ScenarioError::new(
+                key("footprint_m"),
+                "missing: give `footprint_m = [[x, y], …]` (metres) or `footprint_geo = [[latitude °, longitude °], …]` (with [origin])",
+            ));
+        }
+        (Some(f), None) => f
+            .iter()
+            .enumerate()
+            .map(|(v, p)| match *p.as_slice() {
+                [x, y] => Ok([x, y]),
+                _ => Err(ScenarioError::new(
+                    key("footprint_m"),
+                    format!("vertex {v} must be [x, y] in metres, got {} numbers", p.len()),
+                )),
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        (None, Some(g)) => {
+            let Some(frame) = frame else {
+                return Err(ScenarioError::new(
+                    key("footprint_geo"),
+                    "needs an [origin] table (latitude_deg, longitude_deg, altitude_m): without it there is no frame to place it in",
+                ));
+            };
+            let altitude_m = frame.origin().altitude_m;
+            g.iter()
+                .enumerate()
+                .map(|(v, p)| match *p.as_slice() {
+                    [lat, lon] if lat.is_finite() && lon.is_finite() && lat.abs() <= 90.0 && lon.abs() <= 180.0 => {
+                        let [x, y, _] = frame.to_local(&Geodetic { latitude_deg: lat, longitude_deg: lon, altitude_m });
+                        Ok([x, y])
+                    }
+                    _ => Err(ScenarioError::new(
+                        key("footprint_geo"),
+                        format!("vertex {v} must be [latitude ° in [−90, 90], longitude ° in [−180, 180]], got {p:?}"),
+                    )),
+                })
+                .collect::<Result<Vec<_>, _>>()?
+        }
+    };
+    Ok(OperatingArea {
+        name: a.name.unwrap_or_else(|| OperatingArea::DEFAULT_NAME.to_string()),
+        footprint_m,
+        z_min_m: a.z_min_m,
+        z_max_m: a.z_max_m,
+    })
+}
+
+/// The table of an operating area, its footprint in metres.
+pub(super) fn raw_area(a: &OperatingArea) -> RawArea {
+    RawArea {
+        name: (a.name != OperatingArea::DEFAULT_NAME).then(|| a.name.clone()),
+        footprint_m: Some(a.footprint_m.iter().map(|v| v.to_vec()).collect()),
+        footprint_geo: None,
+        z_min_m: a.z_min_m,
+        z_max_m: a.z_max_m,
+    }
 }
 
 /// [x, y] (z = 0) or [x, y, z].

@@ -1,7 +1,8 @@
 //! What the paper leaves out: the criterion of (10), what planners know of node tracks, and the
-//! validation of node tracks, obstacles and the outage criterion.
+//! validation of node tracks, obstacles, the operating area and the outage criterion.
 
 use super::{Scenario, ScenarioError, at_most, limits, positive};
+use crate::model::area::OperatingArea;
 use crate::model::obstacle::{Shape, check_simple};
 use crate::model::track::Track;
 
@@ -96,7 +97,69 @@ fn check_track(key: &str, track: &Track, positions: &str) -> Result<(), Scenario
     Ok(())
 }
 
+/// A prism's or the operating area's footprint: at most [`limits::MAX_VERTICES`] vertices,
+/// within the extent, a simple polygon.
+fn check_footprint(key: &str, footprint_m: &[[f64; 2]]) -> Result<(), ScenarioError> {
+    if footprint_m.len() > limits::MAX_VERTICES {
+        return Err(ScenarioError::new(
+            key,
+            format!("at most {} vertices, got {}", limits::MAX_VERTICES, footprint_m.len()),
+        ));
+    }
+    for (v, p) in footprint_m.iter().enumerate() {
+        for (axis, x) in ["x", "y"].iter().zip(p) {
+            at_most(&format!("{key} (vertex {v}, {axis})"), *x, limits::MAX_EXTENT_M)?;
+        }
+    }
+    check_simple(footprint_m).map_err(|e| ScenarioError::new(key, e.to_string()))
+}
+
 impl Scenario {
+    /// An obstacle's or the area's name and band (table `table`): a name not empty and not taken
+    /// by a UAV, a node or one of the first `earlier` obstacles; finite altitudes, the floor
+    /// below the ceiling.
+    fn check_solid(
+        &self,
+        table: &str,
+        name: &str,
+        earlier: usize,
+        z_min_m: f64,
+        z_max_m: f64,
+    ) -> Result<(), ScenarioError> {
+        let key = |f: &str| format!("{table}.{f}");
+        if name.trim().is_empty() {
+            return Err(ScenarioError::new(key("name"), "must not be empty"));
+        }
+        let taken = self.uavs.iter().map(|u| &u.name).chain(self.nodes.iter().map(|n| &n.name));
+        if let Some(other) = taken.chain(self.obstacles[..earlier].iter().map(|o| &o.name)).find(|n| *n == name) {
+            return Err(ScenarioError::new(key("name"), format!("duplicate name `{other}`")));
+        }
+        at_most(&key("z_min_m"), z_min_m, limits::MAX_EXTENT_M)?;
+        at_most(&key("z_max_m"), z_max_m, limits::MAX_EXTENT_M)?;
+        if z_min_m >= z_max_m {
+            return Err(ScenarioError::new(key("z_max_m"), format!("must exceed z_min_m ({z_min_m}), got {z_max_m}")));
+        }
+        Ok(())
+    }
+
+    /// The operating area's checks: a name of its own, a band that meets the airspace, a
+    /// simple footprint.
+    fn validate_area(&self, area: &OperatingArea) -> Result<(), ScenarioError> {
+        let key = |f: &str| format!("operating_area.{f}");
+        self.check_solid("operating_area", &area.name, self.obstacles.len(), area.z_min_m, area.z_max_m)?;
+        let a = &self.airspace;
+        if area.z_min_m > a.z_max_m || area.z_max_m < a.z_min_m {
+            return Err(ScenarioError::new(
+                key("z_min_m"),
+                format!(
+                    "the band [{}, {}] m misses the airspace [{}, {}] m: no UAV could fly in it",
+                    area.z_min_m, area.z_max_m, a.z_min_m, a.z_max_m
+                ),
+            ));
+        }
+        check_footprint(&key("footprint_m"), &area.footprint_m)
+    }
+
     /// The checks of node tracks, obstacles and the criterion; called by [`Scenario::validate`].
     pub(super) fn validate_world(&self) -> Result<(), ScenarioError> {
         if let Criterion::Outage { max } = self.eavesdropping.criterion {
@@ -174,36 +237,9 @@ impl Scenario {
         }
         for (k, o) in self.obstacles.iter().enumerate() {
             let key = |f: &str| format!("obstacle[{k}].{f}");
-            if o.name.trim().is_empty() {
-                return Err(ScenarioError::new(key("name"), "must not be empty"));
-            }
-            let taken = self.uavs.iter().map(|u| &u.name).chain(self.nodes.iter().map(|n| &n.name));
-            if let Some(other) = taken.chain(self.obstacles[..k].iter().map(|o| &o.name)).find(|n| **n == o.name) {
-                return Err(ScenarioError::new(key("name"), format!("duplicate name `{other}`")));
-            }
-            at_most(&key("z_min_m"), o.z_min_m, limits::MAX_EXTENT_M)?;
-            at_most(&key("z_max_m"), o.z_max_m, limits::MAX_EXTENT_M)?;
-            if o.z_min_m >= o.z_max_m {
-                return Err(ScenarioError::new(
-                    key("z_max_m"),
-                    format!("must exceed z_min_m ({}), got {}", o.z_min_m, o.z_max_m),
-                ));
-            }
+            self.check_solid(&format!("obstacle[{k}]"), &o.name, k, o.z_min_m, o.z_max_m)?;
             match &o.shape {
-                Shape::Prism { footprint_m } => {
-                    if footprint_m.len() > limits::MAX_VERTICES {
-                        return Err(ScenarioError::new(
-                            key("footprint_m"),
-                            format!("at most {} vertices, got {}", limits::MAX_VERTICES, footprint_m.len()),
-                        ));
-                    }
-                    for (v, p) in footprint_m.iter().enumerate() {
-                        for (axis, x) in ["x", "y"].iter().zip(p) {
-                            at_most(&format!("{} (vertex {v}, {axis})", key("footprint_m")), *x, limits::MAX_EXTENT_M)?;
-                        }
-                    }
-                    check_simple(footprint_m).map_err(|e| ScenarioError::new(key("footprint_m"), e.to_string()))?;
-                }
+                Shape::Prism { footprint_m } => check_footprint(&key("footprint_m"), footprint_m)?,
                 Shape::Cylinder { centre_m, radius_m } => {
                     for (axis, x) in ["x", "y"].iter().zip(centre_m) {
                         at_most(&format!("{} ({axis})", key("centre_m")), *x, limits::MAX_EXTENT_M)?;
@@ -222,7 +258,19 @@ impl Scenario {
                 }
             }
         }
+        if let Some(area) = &self.operating_area {
+            self.validate_area(area)?;
+        }
         for (i, u) in self.uavs.iter().enumerate() {
+            if let Some(area) = &self.operating_area {
+                let d = area.signed_distance_m(&u.start.position_m);
+                if d < 0.0 {
+                    return Err(ScenarioError::new(
+                        format!("uav[{i}].position_m"),
+                        format!("`{}` starts outside the operating area `{}` ({:.3} m out)", u.name, area.name, -d),
+                    ));
+                }
+            }
             for o in &self.obstacles {
                 let d = o.signed_distance_m(&u.start.position_m, 0.0);
                 if d < 0.0 {

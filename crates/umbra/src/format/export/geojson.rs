@@ -13,7 +13,8 @@
 //! at its ceiling (a cylinder's circumscribed [`CIRCLE_VERTICES`](super::CIRCLE_VERTICES)-gon),
 //! heights ellipsoidal as above. Properties: `kind` `"no_fly_zone"`, `name`, the band `z_min_m`
 //! and `z_max_m` (local z, m above the origin, at mission time 0), `shape` (`"prism"` or
-//! `"cylinder"`), `radius_m` (a cylinder's radius, else `null`) and `moving`.
+//! `"cylinder"`), `radius_m` (a cylinder's radius, else `null`) and `moving`. The operating area
+//! comes first, the same way, with `kind` `"operating_area"`.
 
 use super::{GeoRun, GeoZone};
 use crate::model::geodetic::Geodetic;
@@ -61,7 +62,7 @@ pub fn geojson(run: &GeoRun<'_>) -> String {
             },
         }));
     }
-    features.extend(run.zones.iter().map(|z| zone_feature(z, n)));
+    features.extend(run.area.iter().chain(&run.zones).map(|z| zone_feature(z, n)));
     let doc = json!({
         "type": "FeatureCollection",
         "features": Value::Array(features),
@@ -87,7 +88,7 @@ pub fn zone_feature(z: &GeoZone, geoid_height_m: f64) -> Value {
         "type": "Feature",
         "geometry": { "type": "Polygon", "coordinates": [ring] },
         "properties": {
-            "kind": "no_fly_zone",
+            "kind": if z.keep_in { "operating_area" } else { "no_fly_zone" },
             "name": z.name,
             "z_min_m": z.z_min_m,
             "z_max_m": z.z_max_m,

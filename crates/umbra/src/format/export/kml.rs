@@ -15,7 +15,8 @@
 //! that the zone is drawn as the solid over its altitude band. A cylinder's outline is its
 //! circumscribed [`CIRCLE_VERTICES`](super::CIRCLE_VERTICES)-gon. `ExtendedData` gives the band
 //! (`z_min_m`, `z_max_m`, local z) and `moving`; a moving zone is drawn where it is at mission
-//! time 0.
+//! time 0. The operating area is drawn the same way in a folder "Operating area" before the
+//! zones, in the style `keepin` (green edges, faint green faces).
 
 use super::{GeoRun, GeoZone, Style, num};
 use crate::model::geodetic::{ALTITUDE_DATUM, Geodetic};
@@ -56,6 +57,12 @@ pub fn kml(run: &GeoRun<'_>, style: &Style) -> String {
         let c = kml_colour(style.node(j));
         let _ =
             writeln!(k, "<Style id=\"node{j}\"><IconStyle><color>{c}</color><scale>1.2</scale></IconStyle></Style>");
+    }
+    if run.area.is_some() {
+        let _ = writeln!(
+            k,
+            "<Style id=\"keepin\"><LineStyle><color>{AREA_LINE}</color><width>2</width></LineStyle><PolyStyle><color>{AREA_FILL}</color></PolyStyle></Style>"
+        );
     }
     if !run.zones.is_empty() {
         let _ = writeln!(
@@ -110,6 +117,11 @@ pub fn kml(run: &GeoRun<'_>, style: &Style) -> String {
         );
     }
     k.push_str("</Folder>\n");
+    if let Some(a) = &run.area {
+        k.push_str("<Folder><name>Operating area</name>\n");
+        zone_placemark(&mut k, a);
+        k.push_str("</Folder>\n");
+    }
     if !run.zones.is_empty() {
         k.push_str("<Folder><name>No-fly zones</name>\n");
         for z in &run.zones {
@@ -126,9 +138,16 @@ pub const NOFLY_LINE: &str = "ff0000ff";
 /// The no-fly zones' face colour (red, alpha 0x4d: 30 % opaque), KML order.
 pub const NOFLY_FILL: &str = "4d0000ff";
 
-/// Appends one zone's placemark to `k`: ceiling, floor and walls.
+/// The operating area's edge colour (opaque green), KML order.
+pub const AREA_LINE: &str = "ff00aa00";
+/// The operating area's face colour (green, alpha 0x1a: 10 % opaque), KML order.
+pub const AREA_FILL: &str = "1a00aa00";
+
+/// Appends one zone's placemark to `k`: ceiling, floor and walls, in style `keepin` for the
+/// operating area and `nofly` otherwise.
 pub fn zone_placemark(k: &mut String, z: &GeoZone) {
-    let _ = write!(k, "<Placemark><name>{}</name><styleUrl>#nofly</styleUrl><ExtendedData>", esc(&z.name));
+    let style = if z.keep_in { "keepin" } else { "nofly" };
+    let _ = write!(k, "<Placemark><name>{}</name><styleUrl>#{style}</styleUrl><ExtendedData>", esc(&z.name));
     let _ = write!(
         k,
         "<Data name=\"z_min_m\"><value>{}</value></Data><Data name=\"z_max_m\"><value>{}</value></Data><Data name=\"moving\"><value>{}</value></Data>",

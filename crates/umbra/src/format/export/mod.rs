@@ -16,6 +16,10 @@
 //! (its offset then, vertical offset included) and marked as moving; [`GeoRun::notes`] says so,
 //! for the binary to print.
 //!
+//! **The operating area.** The scenario's `[operating_area]` is exported the same way as a
+//! keep-in zone ([`GeoRun::area`], a [`GeoZone`] with `keep_in` set): the `.plan`'s inclusion
+//! fence, a KML solid in a style of its own, a GeoJSON `Polygon` of kind `operating_area`.
+//!
 //! Like the rest of the library this writes no file: the binary puts the bytes on disk.
 
 pub mod geojson;
@@ -25,6 +29,7 @@ pub mod wpl;
 
 use crate::evaluate::Evaluation;
 use crate::mission::Trajectory;
+use crate::model::area::OperatingArea;
 use crate::model::geodetic::{EnuFrame, Geodetic};
 use crate::model::obstacle::{Obstacle, Shape};
 use crate::scenario::Scenario;
@@ -156,6 +161,8 @@ pub struct GeoRun<'a> {
     pub nodes: Vec<Geodetic>,
     /// Every obstacle as a no-fly zone, in the scenario's order.
     pub zones: Vec<GeoZone>,
+    /// The operating area as a keep-in zone.
+    pub area: Option<GeoZone>,
 }
 
 /// A circular no-fly zone's circle on the Earth.
@@ -184,6 +191,8 @@ pub struct GeoZone {
     pub floor: Vec<Geodetic>,
     /// For a cylinder, its circle; `None` for a prism.
     pub circle: Option<GeoCircle>,
+    /// Whether this is the operating area (a UAV must stay inside) rather than a no-fly zone.
+    pub keep_in: bool,
 }
 
 /// An obstacle's outline at mission time 0 in the local frame, (x, y) m, anticlockwise: the
@@ -240,7 +249,20 @@ impl GeoZone {
             ceiling: at(z_max_m),
             floor: at(z_min_m),
             circle,
+            keep_in: false,
         }
+    }
+
+    /// The operating area as a keep-in zone, placed with `frame`.
+    pub fn of_area(area: &OperatingArea, frame: &EnuFrame) -> Self {
+        let prism = Obstacle {
+            name: area.name.clone(),
+            shape: Shape::Prism { footprint_m: area.footprint_m.clone() },
+            z_min_m: area.z_min_m,
+            z_max_m: area.z_max_m,
+            track: None,
+        };
+        Self { keep_in: true, ..Self::new(&prism, frame) }
     }
 }
 
@@ -263,7 +285,8 @@ impl<'a> GeoRun<'a> {
             .collect();
         let nodes = scenario.nodes.iter().map(|n| frame.to_geodetic(&n.position_m)).collect();
         let zones = scenario.obstacles.iter().map(|o| GeoZone::new(o, &frame)).collect();
-        Ok(Self { scenario, trajectory, evaluation, frame, states, nodes, zones })
+        let area = scenario.operating_area.as_ref().map(|a| GeoZone::of_area(a, &frame));
+        Ok(Self { scenario, trajectory, evaluation, frame, states, nodes, zones, area })
     }
 
     /// What a reader of the exports should know that the files cannot say in every format:
@@ -410,7 +433,7 @@ mod tests {
         );
         assert_eq!(signed_area_m2(&anticlockwise), 40_000.0);
         // The .plan: one exclusion polygon of [lat, lon] pairs, no circle.
-        let fence = qgc::geofence(std::slice::from_ref(&z));
+        let fence = qgc::geofence(None, std::slice::from_ref(&z));
         assert_eq!(fence["version"], 2);
         assert_eq!(fence["circles"], serde_json::json!([]));
         let p = &fence["polygons"][0];
@@ -466,7 +489,7 @@ mod tests {
         for v in &outline {
             assert!(((v[0] - 300.0).hypot(v[1]) - r).abs() < 1e-9);
         }
-        let fence = qgc::geofence(std::slice::from_ref(&z));
+        let fence = qgc::geofence(None, std::slice::from_ref(&z));
         assert_eq!(fence["polygons"], serde_json::json!([]));
         assert_eq!(
             fence["circles"][0],

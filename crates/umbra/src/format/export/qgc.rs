@@ -26,7 +26,9 @@
 //! two-dimensional: it has no altitude band, so a zone that starts above the ground or ends
 //! below the ceiling of the airspace is fenced at every altitude. The `umbra` member then says
 //! so (`geofence`) and gives each zone's band (`no_fly_zones`: name, `z_min_m`, `z_max_m`,
-//! `moving`). A moving zone is fenced where it is at mission time 0.
+//! `moving`). A moving zone is fenced where it is at mission time 0. The operating area comes
+//! first among the polygons, as an inclusion fence (`inclusion` true) over its footprint, and
+//! the `umbra` member's `operating_area` gives its name and band.
 
 use super::{GeoRun, GeoZone};
 use crate::model::geodetic::ALTITUDE_DATUM;
@@ -90,7 +92,7 @@ pub fn plan_json(run: &GeoRun<'_>, i: usize) -> String {
             "plannedHomePosition": [home.latitude_deg, home.longitude_deg, home.altitude_m],
             "items": items,
         },
-        "geoFence": geofence(&run.zones),
+        "geoFence": geofence(run.area.as_ref(), &run.zones),
         "rallyPoints": { "version": 2, "points": [] },
         "umbra": {
             "scenario": s.name,
@@ -108,17 +110,33 @@ pub fn plan_json(run: &GeoRun<'_>, i: usize) -> String {
             .map(|z| json!({ "name": z.name, "z_min_m": z.z_min_m, "z_max_m": z.z_max_m, "moving": z.moving }))
             .collect();
     }
+    if let Some(a) = &run.area {
+        plan["umbra"]["operating_area"] =
+            json!({ "name": a.name, "z_min_m": a.z_min_m, "z_max_m": a.z_max_m, "fence": AREA_NOTE });
+    }
     serde_json::to_string_pretty(&plan).unwrap_or_default() + "\n"
 }
 
 /// What the `umbra` member says of the geofence when there are no-fly zones.
 pub const GEOFENCE_NOTE: &str = "every no-fly zone is an exclusion fence over its outline at all altitudes (a QGroundControl geofence has no altitude band: see no_fly_zones for each band); moving zones where they are at mission time 0";
 
-/// The `geoFence` object: one exclusion polygon or circle per zone, in the scenario's order
-/// within each list.
-pub fn geofence(zones: &[GeoZone]) -> Value {
+/// What the `umbra` member says of the operating area's fence.
+pub const AREA_NOTE: &str = "the operating area is the inclusion fence over its outline at all altitudes (a QGroundControl geofence has no altitude band: z_min_m and z_max_m give it)";
+
+/// The `geoFence` object: the operating area's inclusion polygon first, then one exclusion
+/// polygon or circle per zone, in the scenario's order within each list.
+pub fn geofence(area: Option<&GeoZone>, zones: &[GeoZone]) -> Value {
     let mut circles = Vec::new();
-    let mut polygons = Vec::new();
+    let mut polygons: Vec<Value> = area
+        .iter()
+        .map(|a| {
+            json!({
+                "inclusion": true,
+                "polygon": a.ceiling.iter().map(|g| json!([g.latitude_deg, g.longitude_deg])).collect::<Vec<_>>(),
+                "version": 1,
+            })
+        })
+        .collect();
     for z in zones {
         match &z.circle {
             Some(c) => circles.push(json!({

@@ -210,11 +210,25 @@ pub(crate) fn orientation(poly: &[P2]) -> i8 {
 /// or a vertex on it, along a direction inside the vertex's interior wedge. Any piece of the
 /// chord inside the polygon ends at one of these (or at a crossing), so nothing else can.
 pub(crate) fn chord_enters(chord: &Chord, poly: &[P2]) -> bool {
-    if locate(&chord.p, poly) == Location::Inside || locate(&chord.q, poly) == Location::Inside {
+    chord_meets_open(chord, poly, Location::Inside)
+}
+
+/// Whether the chord meets the open exterior of `poly`: it leaves the closed polygon. The
+/// exterior is the region on the other side of every edge, so the test is
+/// [`chord_enters`]'s with the orientation reversed (a convex vertex's exterior wedge is
+/// reflex, and the other way round).
+pub(crate) fn chord_leaves(chord: &Chord, poly: &[P2]) -> bool {
+    chord_meets_open(chord, poly, Location::Outside)
+}
+
+/// [`chord_enters`] (`region` [`Location::Inside`]) or [`chord_leaves`] ([`Location::Outside`]).
+fn chord_meets_open(chord: &Chord, poly: &[P2], region: Location) -> bool {
+    if locate(&chord.p, poly) == region || locate(&chord.q, poly) == region {
         return true;
     }
     let n = poly.len();
-    let sigma = orientation(poly);
+    // The region lies on the side sigma of every edge.
+    let sigma = if region == Location::Outside { -orientation(poly) } else { orientation(poly) };
     for k in 0..n {
         let (e0, e1) = (poly[k], poly[(k + 1) % n]);
         let (o0, o1) = (chord.side(e0), chord.side(e1));
@@ -222,7 +236,6 @@ pub(crate) fn chord_enters(chord: &Chord, poly: &[P2]) -> bool {
         if o0 * o1 < 0 && op * oq < 0 {
             return true;
         }
-        // The interior is on the side sigma of every edge.
         let strictly_inside = |x: &Pt| x.within(e0, e1) && !x.is(e0) && !x.is(e1);
         if (op == 0 && oq * sigma > 0 && strictly_inside(&chord.p))
             || (oq == 0 && op * sigma > 0 && strictly_inside(&chord.q))
@@ -235,7 +248,7 @@ pub(crate) fn chord_enters(chord: &Chord, poly: &[P2]) -> bool {
         if chord.side(v) != 0 || !chord.spans(v) {
             continue;
         }
-        // u, v, w in anticlockwise order: the interior near v lies left of u → v and of v → w,
+        // u, v, w in anticlockwise order about the region: near v it lies left of u → v and of v → w,
         // both (a convex or straight vertex) or either (a reflex one).
         let (mut u, mut w) = (poly[(k + n - 1) % n], poly[(k + 1) % n]);
         if sigma < 0 {
