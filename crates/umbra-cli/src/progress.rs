@@ -17,6 +17,8 @@ pub struct Progress {
     total: usize,
     bar: Option<ProgressBar>,
     started: Instant,
+    /// How many have finished (the last [`Progress::tick`]).
+    done: std::sync::atomic::AtomicUsize,
     /// When the last plain line was written, and whether one was.
     last_log: Mutex<(Instant, bool)>,
 }
@@ -40,13 +42,15 @@ impl Progress {
             bar
         });
         let now = Instant::now();
-        Self { label, unit, total, bar, started: now, last_log: Mutex::new((now, false)) }
+        Self { label, unit, total, bar, started: now, done: 0.into(), last_log: Mutex::new((now, false)) }
     }
 
     /// Records that `done` of them have finished.
     pub fn tick(&self, done: usize) {
+        self.done.store(done, std::sync::atomic::Ordering::Relaxed);
         if let Some(bar) = &self.bar {
             bar.set_position(done as u64);
+            bar.set_message(self.label.clone());
             return;
         }
         let Ok(mut last) = self.last_log.lock() else { return };
@@ -59,6 +63,29 @@ impl Progress {
                 self.total,
                 self.unit,
                 100.0 * done as f64 / self.total.max(1) as f64,
+                self.started.elapsed().as_secs_f64()
+            );
+        }
+    }
+
+    /// Records work within the unit under way (`work` of at most `most`, e.g. a search's
+    /// expanded nodes against its budget): in the bar's message on a terminal, else in a plain
+    /// line every [`LOG_EVERY`].
+    pub fn within(&self, work: u64, most: u64, what: &str) {
+        let pct = 100.0 * work as f64 / most.max(1) as f64;
+        let next = self.done.load(std::sync::atomic::Ordering::Relaxed) + 1;
+        if let Some(bar) = &self.bar {
+            bar.set_message(format!("{} · {next}: {work}/{most} {what} ({pct:.0}%)", self.label));
+            return;
+        }
+        let Ok(mut last) = self.last_log.lock() else { return };
+        if last.0.elapsed() >= LOG_EVERY {
+            *last = (Instant::now(), true);
+            eprintln!(
+                "{}: {next} of {} {} under way: {work}/{most} {what} ({pct:.0}%), {:.1} s",
+                self.label,
+                self.total,
+                self.unit,
                 self.started.elapsed().as_secs_f64()
             );
         }
@@ -99,8 +126,8 @@ impl umbra::experiment::ExperimentObserver for Stages {
     }
 }
 
-/// A mission's progress, interval by interval.
-impl umbra::mission::MissionObserver for Progress {
+/// A mission's progress, interval by interval (shared with the planner's [`Progress::within`]).
+impl umbra::mission::MissionObserver for &Progress {
     fn interval_done(&mut self, done: usize, _total: usize, _record: &umbra::mission::IntervalRecord) {
         self.tick(done);
     }

@@ -151,18 +151,25 @@ fn fly(
     mavlink: Option<&umbra_team::MavlinkConfig>,
 ) -> Result<(mission::MissionRecord, umbra::Evaluation)> {
     let mut planner = plan::build(scenario).map_err(|e| crate::input::bad(e.to_string()))?;
-    let mut progress = Progress::counting(format!("run {}", scenario.name), scenario.mission.intervals, "intervals");
+    let progress = std::sync::Arc::new(Progress::counting(
+        format!("run {}", scenario.name),
+        scenario.mission.intervals,
+        "intervals",
+    ));
+    let within = std::sync::Arc::clone(&progress);
+    planner.observe(umbra::plan::PlanProgress::to(move |nodes, budget| within.within(nodes, budget, "nodes")));
+    let mut observer = &*progress;
     let record = match mavlink {
         None => {
             let mut execution = umbra::execution::build(scenario).map_err(mission::MissionError::from)?;
-            mission::fly_with(scenario, planner.as_mut(), execution.as_mut(), &mut progress)?
+            mission::fly_with(scenario, planner.as_mut(), execution.as_mut(), &mut observer)?
         }
         Some(config) => {
             let mut vehicles = umbra_team::MavlinkVehicles::connect(scenario, config).map_err(|e| match e {
                 umbra_team::VehicleError::Config(m) => crate::input::bad(m),
                 other => anyhow::Error::new(other),
             })?;
-            mission::fly_with(scenario, planner.as_mut(), &mut vehicles, &mut progress)?
+            mission::fly_with(scenario, planner.as_mut(), &mut vehicles, &mut observer)?
         }
     };
     progress.finish();

@@ -399,6 +399,41 @@ pub trait Planner: Send {
     /// the one a freshly built planner would make. Missions call it before their first
     /// interval.
     fn reset(&mut self) {}
+
+    /// Where to report work within each plan from now on. Planners whose plans take bounded,
+    /// short time ignore it; `complete` and `complete-certified` report their expanded nodes
+    /// against `budget_nodes`.
+    fn observe(&mut self, progress: PlanProgress) {
+        let _ = progress;
+    }
+}
+
+/// Where a planner reports its work within one plan: (work done, the most it may do), in the
+/// planner's own unit (expanded nodes for a search bounded by `budget_nodes`), now and then
+/// from the planning thread. It never changes what the planner computes. The default reports
+/// nowhere.
+#[derive(Clone, Default)]
+pub struct PlanProgress(Option<std::sync::Arc<dyn Fn(u64, u64) + Send + Sync>>);
+
+impl PlanProgress {
+    /// Reports to `report`.
+    pub fn to(report: impl Fn(u64, u64) + Send + Sync + 'static) -> Self {
+        Self(Some(std::sync::Arc::new(report)))
+    }
+
+    /// Reports `done` of at most `most`.
+    #[inline]
+    pub fn report(&self, done: u64, most: u64) {
+        if let Some(f) = &self.0 {
+            f(done, most);
+        }
+    }
+}
+
+impl fmt::Debug for PlanProgress {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.0.is_some() { "PlanProgress(reporting)" } else { "PlanProgress(none)" })
+    }
 }
 
 macro_rules! define_build {

@@ -191,6 +191,10 @@ impl Planner for CompleteCertified {
         self.plain.reset();
     }
 
+    fn observe(&mut self, progress: super::super::PlanProgress) {
+        self.plain.observe(progress);
+    }
+
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
         problem.expect_scenario(self.name(), self.plain.model.fingerprint)?;
         if self.plain.model.needs_interval(problem.first_step) {
@@ -227,8 +231,9 @@ impl Planner for CompleteCertified {
         }
 
         let team: Vec<usize> = (0..n).collect();
-        let mut search =
-            ControlSearch::new(model, &team, start, &thresholds, Rules::ALL).with_terminal(Terminal::new(cert_db, rho));
+        let mut search = ControlSearch::new(model, &team, start, &thresholds, Rules::ALL)
+            .with_terminal(Terminal::new(cert_db, rho))
+            .with_progress(self.plain.progress.clone());
         let value = incumbent.as_ref().map_or(f64::NEG_INFINITY, |inc| inc.1.objective);
         let out = search.run(value, self.plain.budget_nodes, deadline);
 

@@ -57,6 +57,7 @@ pub struct Complete {
     budget_nodes: u64,
     budget_s: Option<f64>,
     warm_start: WarmStart,
+    progress: super::PlanProgress,
 }
 
 impl Complete {
@@ -87,6 +88,7 @@ impl Complete {
             budget_nodes: scenario.planner.search.budget_nodes.max(1),
             budget_s: scenario.planner.search.budget_s,
             warm_start: scenario.planner.search.warm_start,
+            progress: super::PlanProgress::default(),
         })
     }
 }
@@ -99,6 +101,10 @@ impl Planner for Complete {
     /// The search keeps nothing between intervals; only the warm start might.
     fn reset(&mut self) {
         self.warm.reset();
+    }
+
+    fn observe(&mut self, progress: super::PlanProgress) {
+        self.progress = progress;
     }
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
@@ -120,7 +126,8 @@ impl Planner for Complete {
         let warm_value = warm.as_ref().filter(|w| w.1.is_feasible()).map(|w| w.1.objective);
 
         let team: Vec<usize> = (0..n).collect();
-        let mut search = ControlSearch::new(model, &team, start, &thresholds, Rules::ALL);
+        let mut search =
+            ControlSearch::new(model, &team, start, &thresholds, Rules::ALL).with_progress(self.progress.clone());
         let out = search.run(warm_value.unwrap_or(f64::NEG_INFINITY), self.budget_nodes, deadline);
 
         // The search's own plan, rebuilt and scored exactly as every other planner's.

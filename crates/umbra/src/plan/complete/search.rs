@@ -13,6 +13,8 @@ use std::time::Instant;
 
 /// Expansions between two looks at the clock when `budget_s` is set.
 const CLOCK_EVERY: u64 = 64;
+/// Expansions between two reports of progress.
+const REPORT_EVERY: u64 = 1 << 14;
 
 /// Which constraints a search enforces, and whether it maximises (9) or stops at the first
 /// plan that meets them.
@@ -148,6 +150,8 @@ pub(super) struct ControlSearch<'m> {
     best: Option<Vec<Control>>,
     best_turns: Option<Vec<Choice>>,
     nodes: u64,
+    /// Told the expansions so far against the budget, every [`REPORT_EVERY`].
+    progress: crate::plan::PlanProgress,
     found: bool,
 }
 
@@ -224,6 +228,7 @@ impl<'m> ControlSearch<'m> {
             best_value: f64::NEG_INFINITY,
             best: None,
             best_turns: None,
+            progress: crate::plan::PlanProgress::default(),
             nodes: 0,
             found: false,
         };
@@ -258,6 +263,12 @@ impl<'m> ControlSearch<'m> {
         self.frames.resize(count, Frame::EMPTY);
         self.lv_circle.resize(count, None);
         self.lv_cf.resize(count * mm, 0.0);
+    }
+
+    /// The search, reporting its expansions to `progress`.
+    pub(super) fn with_progress(mut self, progress: crate::plan::PlanProgress) -> Self {
+        self.progress = progress;
+        self
     }
 
     /// Runs the search from an incumbent value; stops after `budget` expansions or at `deadline`.
@@ -327,6 +338,9 @@ impl<'m> ControlSearch<'m> {
                 return self.outcome(false, open);
             }
             self.nodes += 1;
+            if self.nodes.is_multiple_of(REPORT_EVERY) {
+                self.progress.report(self.nodes, budget);
+            }
             self.expand(d + 1);
             if self.found {
                 return self.outcome(true, f64::NEG_INFINITY);

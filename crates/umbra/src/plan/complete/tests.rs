@@ -574,3 +574,34 @@ fn measure() {
         );
     }
 }
+
+/// `observe`: both complete planners report their expansions against the budget, increasing,
+/// every 2^14 of them, and plan exactly what they plan unobserved.
+#[test]
+fn progress_reports_expansions_against_the_budget_and_changes_nothing() {
+    use std::sync::{Arc, Mutex};
+    let mut s = Scenario::from_toml_str(scenarios::PAPER_CASES[4].1).unwrap();
+    s.mission.intervals = 1;
+    s.planner.search.budget_nodes = 100_000;
+    let start = s.start_states();
+    let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+    let streams = Streams::new(s.mission.seed);
+    let planners: [(&str, fn(&Scenario) -> Box<dyn Planner>); 2] = [
+        ("complete", |s| Box::new(Complete::new(s).unwrap())),
+        ("complete-certified", |s| Box::new(CompleteCertified::new(s).unwrap())),
+    ];
+    for (name, build) in planners {
+        let quiet = build(&s).plan(&problem, &streams).unwrap();
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&seen);
+        let mut observed = build(&s);
+        observed.observe(crate::plan::PlanProgress::to(move |done, most| sink.lock().unwrap().push((done, most))));
+        assert_eq!(observed.plan(&problem, &streams).unwrap(), quiet, "{name}: observing changed the plan");
+        let seen = seen.lock().unwrap();
+        // Case 5 is not solved in 10^5 expansions: the search spends its budget, reporting at
+        // 2^14, 2·2^14, …, 6·2^14.
+        assert_eq!(seen.len(), 6, "{name}: {seen:?}");
+        assert!(seen.iter().all(|&(d, m)| m == 100_000 && d <= m && d % (1 << 14) == 0), "{name}: {seen:?}");
+        assert!(seen.windows(2).all(|w| w[0].0 < w[1].0), "{name}: {seen:?}");
+    }
+}
