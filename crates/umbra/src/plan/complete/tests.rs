@@ -586,7 +586,8 @@ fn progress_reports_expansions_against_the_budget_and_changes_nothing() {
     let start = s.start_states();
     let problem = IntervalProblem::new(&s, &start, 0).unwrap();
     let streams = Streams::new(s.mission.seed);
-    let planners: [(&str, fn(&Scenario) -> Box<dyn Planner>); 2] = [
+    type Build = fn(&Scenario) -> Box<dyn Planner>;
+    let planners: [(&str, Build); 2] = [
         ("complete", |s| Box::new(Complete::new(s).unwrap())),
         ("complete-certified", |s| Box::new(CompleteCertified::new(s).unwrap())),
     ];
