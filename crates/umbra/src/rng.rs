@@ -36,6 +36,9 @@ pub enum Purpose {
     /// Which UAVs fly each plan when adoption is partial
     /// (`experiment::adoption::fly_adopting`).
     Adoption = 9,
+    /// Node places and depots of a generated wide-area scenario
+    /// (`experiment::wide_area`).
+    Generate = 10,
 }
 
 /// The streams of one run: a seed, from which [`Streams::rng`] derives each stream.

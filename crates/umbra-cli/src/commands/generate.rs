@@ -23,11 +23,49 @@ pub struct GenerateArgs {
     /// The new scenario's name [default: <base>-n<N>-m<M>].
     #[arg(long)]
     pub name: Option<String>,
+    /// A wide-area scenario over W × H km instead of a variant (e.g. `20x20`): nodes spread by
+    /// --layout, seeded by --seed, and a team placed so that E = 1 holds by construction
+    /// (needs --uavs and --nodes; docs/scenarios.md).
+    #[arg(long, value_name = "WxH")]
+    pub area_km: Option<String>,
+    /// How a wide area's nodes are spread: uniform, clusters (a Thomas process) or city
+    /// (clusters about a dense centre).
+    #[arg(long, value_name = "uniform|clusters|city", default_value = "uniform", requires = "area_km")]
+    pub layout: String,
+    /// Where a wide area's team starts: in-place (on its circles) or depots (one per 100 UAVs).
+    #[arg(long, value_name = "in-place|depots", default_value = "in-place", requires = "area_km")]
+    pub start: String,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// File to write [default: standard output].
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// The wide-area scenario of `--area-km` on `base`.
+fn wide(base: &umbra::Scenario, args: &GenerateArgs, area: &str) -> Result<umbra::Scenario> {
+    use umbra::experiment::wide_area::{Layout, Start, WideArea, wide_area};
+    let km = |t: &str| t.trim().parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0);
+    let Some((width, height)) = area.split_once(['x', 'X']).and_then(|(w, h)| Some((km(w)?, km(h)?))) else {
+        return Err(bad(format!("--area-km: expected WxH in kilometres, e.g. 20x20, got `{area}`")));
+    };
+    let layout = Layout::from_name(&args.layout)
+        .ok_or_else(|| bad(format!("--layout: expected uniform, clusters or city, got `{}`", args.layout)))?;
+    let start = Start::from_name(&args.start)
+        .ok_or_else(|| bad(format!("--start: expected in-place or depots, got `{}`", args.start)))?;
+    let (Some(uavs), Some(nodes)) = (args.uavs, args.nodes) else {
+        return Err(bad("--area-km needs --uavs N and --nodes M"));
+    };
+    let w = WideArea {
+        width_m: width * 1e3,
+        height_m: height * 1e3,
+        layout,
+        uavs,
+        nodes,
+        seed: args.scenario.seed.unwrap_or(base.mission.seed),
+        start,
+    };
+    wide_area(base, &w).map_err(|e| bad(format!("--area-km {area}: {e}")))
 }
 
 /// `umbra generate`.
@@ -48,10 +86,16 @@ pub fn generate(args: &GenerateArgs, command_line: &str) -> Result<()> {
             return Err(bad(format!("{flag}: must be from 1 to {max}, got {v}")));
         }
     }
-    let mut s = variant(&base, args.uavs, args.nodes).map_err(|e| bad(format!("generated scenario: {e}")))?;
-    if args.uavs.is_none() && args.nodes.is_none() {
-        s.name = base.name.clone();
-    }
+    let mut s = match &args.area_km {
+        Some(area) => wide(&base, args, area)?,
+        None => {
+            let mut s = variant(&base, args.uavs, args.nodes).map_err(|e| bad(format!("generated scenario: {e}")))?;
+            if args.uavs.is_none() && args.nodes.is_none() {
+                s.name = base.name.clone();
+            }
+            s
+        }
+    };
     if let Some(name) = &args.name {
         s.name = name.clone();
     }

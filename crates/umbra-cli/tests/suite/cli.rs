@@ -642,6 +642,64 @@ mod world {
         }
     }
 
+    /// `generate --area-km`: a clustered city of 30 nodes over 5 × 4 km with 40 UAVs starts
+    /// certified (check says so) and rrt flies it with E = 1 and no violation, recomputed by
+    /// tools/verify_run.py --require-feasible; the same over depots flies too; a team too small
+    /// for the nodes is refused naming the N it needs, and a malformed area names the flag.
+    #[test]
+    fn a_generated_wide_area_is_feasible_by_construction() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("city.toml");
+        let generate = |extra: &[&str], out: &std::path::Path| {
+            let mut args =
+                vec!["generate", "--area-km", "5x4", "--nodes", "30", "--seed", "7", "--out", out.to_str().unwrap()];
+            args.extend_from_slice(extra);
+            umbra(&args)
+        };
+        let o = generate(&["--layout", "city", "--uavs", "40"], &file);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let check = umbra(&["check", file.to_str().unwrap()]);
+        let text = String::from_utf8_lossy(&check.stdout);
+        assert!(check.status.success() && text.contains("the start is certified"), "{text}");
+        for (name, scenario) in [("in-place", file.clone()), ("depots", dir.path().join("depots.toml"))] {
+            if name == "depots" {
+                let o = generate(&["--layout", "clusters", "--uavs", "40", "--start", "depots"], &scenario);
+                assert!(o.status.success(), "{}", stderr(&o));
+            }
+            let out = dir.path().join(format!("run-{name}"));
+            let o = umbra(&[
+                "run",
+                scenario.to_str().unwrap(),
+                "--set",
+                "mission.intervals=2",
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert!(o.status.success(), "{name}: {}", stderr(&o));
+            if name == "in-place" {
+                let v = Command::new("python3")
+                    .arg(repo("tools/verify_run.py"))
+                    .args([out.join("scenario.toml"), out.clone()])
+                    .arg("--require-feasible")
+                    .output()
+                    .unwrap();
+                assert!(v.status.success(), "{}", String::from_utf8_lossy(&v.stdout));
+            } else {
+                verify_run(&format!("{name}: "), &out.join("scenario.toml"), &out);
+            }
+        }
+        let small = generate(&["--uavs", "3"], &dir.path().join("small.toml"));
+        assert_eq!(small.status.code(), Some(2));
+        assert!(
+            stderr(&small).contains("give --uavs") && !dir.path().join("small.toml").exists(),
+            "{}",
+            stderr(&small)
+        );
+        let bad = umbra(&["generate", "--area-km", "5by4", "--uavs", "3", "--nodes", "3"]);
+        assert_eq!(bad.status.code(), Some(2));
+        assert!(stderr(&bad).contains("--area-km: expected WxH"), "{}", stderr(&bad));
+    }
+
     /// `check` proves infeasibility from the operating area: a node 2 km beyond it that even the
     /// whole team at the area's nearest point cannot hear; and a start outside the area is bad
     /// input that names the key.

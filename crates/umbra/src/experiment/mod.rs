@@ -14,6 +14,7 @@ mod planners;
 pub mod shard;
 mod summary;
 pub mod sweep;
+pub mod wide_area;
 
 pub use frontier::{FrontierPoint, frontier};
 pub use planners::{planner_kind, planner_list};
