@@ -249,25 +249,37 @@ fn an_agent_that_cannot_start_stops_the_team_naming_its_uav() {
 #[test]
 fn one_announcement_without_loss_loses_no_state() {
     let dir = tempfile::tempdir().unwrap();
-    for case in ["case5", "case6"] {
-        for seed in ["1", "2", "3"] {
-            let out: PathBuf = dir.path().join(format!("{case}-{seed}"));
-            let o = umbra(&[
-                "team",
-                &repo(&format!("scenarios/paper/{case}.toml")),
-                "--seed",
-                seed,
-                "--set",
-                "mission.intervals=4",
-                "--time-scale",
-                "50",
-                "--repeats",
-                "1",
-                "--ground-station",
-                "none",
-                "--out",
-                out.to_str().unwrap(),
-            ]);
+    for seed in ["1", "2", "3"] {
+        // The two cases side by side: each team is paced by the clock, and mostly waits.
+        let runs: Vec<(&str, PathBuf, std::process::Output)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = ["case5", "case6"]
+                .map(|case| {
+                    let out: PathBuf = dir.path().join(format!("{case}-{seed}"));
+                    scope.spawn(move || {
+                        let o = umbra(&[
+                            "team",
+                            &repo(&format!("scenarios/paper/{case}.toml")),
+                            "--seed",
+                            seed,
+                            "--set",
+                            "mission.intervals=4",
+                            "--time-scale",
+                            "50",
+                            "--repeats",
+                            "1",
+                            "--ground-station",
+                            "none",
+                            "--out",
+                            out.to_str().unwrap(),
+                        ]);
+                        (case, out, o)
+                    })
+                })
+                .into_iter()
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for (case, out, o) in runs {
             assert!(o.status.success(), "{}", text(&o));
             let t = &metrics(&out)["team"];
             assert_eq!(t["incomplete_snapshots"], 0, "{case} seed {seed}: {t}");
