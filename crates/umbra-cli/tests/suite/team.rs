@@ -584,6 +584,44 @@ fn a_team_in_flight_flies_what_umbra_run_flies() {
     assert!(std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap());
 }
 
+/// `scenarios/extensions/area.toml` as a team (an operating area with moving nodes, a no-fly
+/// zone and a crossing cylinder): no UAV leaves the area or enters an obstacle, at slots or
+/// between them, and the trajectory is `umbra run`'s of the scenario as the team ran it, byte
+/// for byte; tools/verify_run.py recomputes every figure, the area included.
+#[test]
+fn a_team_keeps_the_operating_area_and_flies_what_umbra_run_flies() {
+    let dir = tempfile::tempdir().unwrap();
+    let team = dir.path().join("team");
+    let o = umbra(&[
+        "team",
+        &repo("scenarios/extensions/area.toml"),
+        "--set",
+        "mission.intervals=3",
+        "--time-scale",
+        "50",
+        "--ground-station",
+        "none",
+        "--out",
+        team.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let m = metrics(&team);
+    assert_eq!(
+        (m["violations"]["obstacle"].as_u64(), m["continuous"]["obstacle_segments"].as_u64()),
+        (Some(0), Some(0)),
+        "{m}"
+    );
+    crate::common::verify_run("team in an area: ", &team.join("scenario.toml"), &team);
+    if m["team"]["deadline_misses"] == 0 {
+        let run = dir.path().join("run");
+        let o = umbra(&["run", team.join("scenario.toml").to_str().unwrap(), "--out", run.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", text(&o));
+        assert!(
+            std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap()
+        );
+    }
+}
+
 /// Three `umbra agent` processes started by hand from a team file and one key file, with a
 /// hostile ground station that sends them garbage, cut frames, frames altered after signing,
 /// replays of their own datagrams from its address, and false boundary states claiming to be
