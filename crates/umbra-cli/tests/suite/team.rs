@@ -612,14 +612,11 @@ fn a_team_keeps_the_operating_area_and_flies_what_umbra_run_flies() {
         "{m}"
     );
     crate::common::verify_run("team in an area: ", &team.join("scenario.toml"), &team);
-    if m["team"]["deadline_misses"] == 0 {
-        let run = dir.path().join("run");
-        let o = umbra(&["run", team.join("scenario.toml").to_str().unwrap(), "--out", run.to_str().unwrap()]);
-        assert!(o.status.success(), "{}", text(&o));
-        assert!(
-            std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap()
-        );
-    }
+    assert_eq!(m["team"]["deadline_misses"], 0, "{}", m["team"]);
+    let run = dir.path().join("run");
+    let o = umbra(&["run", team.join("scenario.toml").to_str().unwrap(), "--out", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(std::fs::read(team.join("trajectory.csv")).unwrap() == std::fs::read(run.join("trajectory.csv")).unwrap());
 }
 
 /// Three `umbra agent` processes started by hand from a team file and one key file, with a
