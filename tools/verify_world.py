@@ -115,10 +115,10 @@ def strictly_inside_polygon(px, py, poly):
     return inside
 
 
-def piece_midpoints(a, dx, dy, poly, u0, u1):
-    """The segment a + s(dx, dy), s in [u0, u1] (exact), cut at every meeting with an edge of
-    `poly` (a crossing, or the ends of a collinear overlap): the midpoint of each piece, between
-    two cuts of which it crosses no edge."""
+def edge_cuts(a, dx, dy, poly, u0, u1):
+    """Where the segment a + s(dx, dy), s in [u0, u1] (exact), meets an edge of `poly` (a
+    crossing, or the ends of a collinear overlap), with u0 and u1, sorted: between two cuts the
+    open piece crosses no edge."""
     cuts = {u0, u1}
     n = len(poly)
     for k in range(n):
@@ -138,9 +138,13 @@ def piece_midpoints(a, dx, dy, poly, u0, u1):
                 s = ((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / dd
                 if u0 < s < u1:
                     cuts.add(s)
-    cuts = sorted(cuts)
-    return [(a[0] + (s0 + s1) / 2 * dx, a[1] + (s0 + s1) / 2 * dy) for s0, s1 in zip(cuts, cuts[1:])]
+    return sorted(cuts)
 
+
+def piece_midpoints(a, dx, dy, poly, u0, u1):
+    """The midpoint of each piece of the segment between two of its [`edge_cuts`]."""
+    cuts = edge_cuts(a, dx, dy, poly, u0, u1)
+    return [(a[0] + (s0 + s1) / 2 * dx, a[1] + (s0 + s1) / 2 * dy) for s0, s1 in zip(cuts, cuts[1:])]
 
 class Shape:
     """An obstacle's solid at offset zero: a footprint (polygon or disc) between z_lo and z_hi."""
@@ -437,38 +441,16 @@ def _closed_footprint_stretches(shape, a, b):
     dx, dy = b[0] - a[0], b[1] - a[1]
     poly = shape.poly
 
-    def inside_closed(x, y):
-        n = len(poly)
-        return strictly_inside_polygon(x, y, poly) or any(on_edge(x, y, poly[k], poly[(k + 1) % n]) for k in range(n))
-
     if dx == 0 and dy == 0:
-        return [(0.0, 1.0)] if inside_closed(a[0], a[1]) else []
-    cuts = {Q(0), Q(1)}
-    n = len(poly)
-    for k in range(n):
-        p, r = poly[k], poly[(k + 1) % n]
-        ex, ey = r[0] - p[0], r[1] - p[1]
-        wx, wy = p[0] - a[0], p[1] - a[1]
-        den = cross(dx, dy, ex, ey)
-        if den != 0:
-            t = cross(wx, wy, dx, dy) / den
-            s = cross(wx, wy, ex, ey) / den
-            if 0 <= t <= 1 and 0 < s < 1:
-                cuts.add(s)
-        elif cross(wx, wy, dx, dy) == 0:
-            dd = dx * dx + dy * dy
-            for v in (p, r):
-                s = ((v[0] - a[0]) * dx + (v[1] - a[1]) * dy) / dd
-                if 0 < s < 1:
-                    cuts.add(s)
-    cuts = sorted(cuts)
+        return [(0.0, 1.0)] if inside_closed_polygon(a[0], a[1], poly) else []
+    cuts = edge_cuts(a, dx, dy, poly, Q(0), Q(1))
     out = []
     for s0, s1 in zip(cuts, cuts[1:]):
         m = (s0 + s1) / 2
-        if inside_closed(a[0] + m * dx, a[1] + m * dy):
+        if inside_closed_polygon(a[0] + m * dx, a[1] + m * dy, poly):
             out.append((float(s0), float(s1)))
     for s in cuts:  # isolated touching points
-        if inside_closed(a[0] + s * dx, a[1] + s * dy):
+        if inside_closed_polygon(a[0] + s * dx, a[1] + s * dy, poly):
             out.append((float(s), float(s)))
     return out
 
