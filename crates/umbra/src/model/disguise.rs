@@ -104,6 +104,79 @@ pub fn path_objective_along<'a>(
     total / mean_distance_min_m // (9)
 }
 
+/// The far nodes' share of (9) for one UAV, as a function of each slot's step alone: a planning
+/// estimate for nodes far from the UAV, which a planner of part of the team uses for the nodes it
+/// leaves out.
+///
+/// Far from node j the distance changes over a step (Δx, Δy, Δz) by about
+/// h·cos β_j·cos(θ − φ_j), with h and θ the step's horizontal length and heading, φ_j the
+/// bearing of the UAV from the node and β_j its elevation, both taken at the start; the angle
+/// term η|Δα| falls as h/d and is left out, and so is Δz·sin β_j. With
+/// |cos x| = 2/π + (4/π)·Σ_k (−1)^{k+1}·cos(2kx)/(4k² − 1), to k = 3, the sum over the far
+/// nodes is h·(A₀ + Σ_k A_k·cos 2kθ + B_k·sin 2kθ), seven coefficients summed once per node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FarField {
+    /// A₀, then (A_k, B_k) for k = 1, 2, 3.
+    coefficients: [f64; 7],
+}
+
+impl FarField {
+    /// The estimate for a UAV at `uav` and the far `nodes`.
+    pub fn of<'a>(uav: &Point, nodes: impl IntoIterator<Item = &'a Point>) -> Self {
+        use std::f64::consts::PI;
+        let mut c = [0.0; 7];
+        for q in nodes {
+            let (dx, dy, dz) = (uav[0] - q[0], uav[1] - q[1], uav[2] - q[2]);
+            let h = dx.hypot(dy);
+            let d = h.hypot(dz);
+            if h <= 0.0 {
+                continue;
+            }
+            let cos_beta = h / d;
+            let (c1, s1) = (dx / h, dy / h);
+            let mut harmonic = [c1 * c1 - s1 * s1, 2.0 * c1 * s1]; // cos 2φ, sin 2φ
+            let double = harmonic;
+            c[0] += cos_beta * 2.0 / PI;
+            for k in 1..=3 {
+                let weight = cos_beta * (if k % 2 == 1 { 4.0 } else { -4.0 }) / (PI * (4 * k * k - 1) as f64);
+                c[2 * k - 1] += weight * harmonic[0];
+                c[2 * k] += weight * harmonic[1];
+                harmonic = [
+                    harmonic[0] * double[0] - harmonic[1] * double[1],
+                    harmonic[1] * double[0] + harmonic[0] * double[1],
+                ];
+            }
+        }
+        Self { coefficients: c }
+    }
+
+    /// The estimated Σ_j |Δd_j| over the far nodes for the step from `a` to `b`.
+    #[inline]
+    pub fn change(&self, a: &Point, b: &Point) -> f64 {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let h = dx.hypot(dy);
+        if h <= 0.0 {
+            return 0.0;
+        }
+        let c = &self.coefficients;
+        let (c1, s1) = (dx / h, dy / h);
+        let double = [c1 * c1 - s1 * s1, 2.0 * c1 * s1];
+        let mut harmonic = double;
+        let mut sum = c[0];
+        for k in 1..=3 {
+            sum += c[2 * k - 1] * harmonic[0] + c[2 * k] * harmonic[1];
+            harmonic =
+                [harmonic[0] * double[0] - harmonic[1] * double[1], harmonic[1] * double[0] + harmonic[0] * double[1]];
+        }
+        h * sum.max(0.0)
+    }
+
+    /// The estimate summed over the steps of `path` (the start, then one point per slot).
+    pub fn path_change(&self, path: &[Point]) -> f64 {
+        path.windows(2).map(|w| self.change(&w[0], &w[1])).sum()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

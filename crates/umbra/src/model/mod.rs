@@ -92,6 +92,36 @@ pub struct Model {
     /// The fingerprint of the scenario the model was built from ([`fingerprint`]): what planners
     /// and plan builders compare with a problem's before using the model on it.
     pub fingerprint: fingerprint::Fingerprint,
+    /// SNR that UAVs outside this model add at its nodes in the worst case ([`Background`]);
+    /// `None` for a whole team.
+    pub background: Option<std::sync::Arc<Background>>,
+}
+
+/// What UAVs left out of a model (a part of the team planned on its own) add to the SNR at the
+/// model's nodes in the worst case over every way they may fly: a lower bound of their sum of
+/// (3), which planners add to the model's own UAVs' terms wherever they check (10).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Background {
+    /// Per node j: the lower bound at every slot of the interval and on every point of the
+    /// terminal circles (linear).
+    pub snr: Vec<f64>,
+    /// Per UAV of the model: the estimate of (9)'s terms at the nodes left out of the model,
+    /// which planners add to their objective; `None` where none is wanted.
+    pub far: Vec<Option<disguise::FarField>>,
+}
+
+impl Model {
+    /// The background's SNR at node j (0 for a whole team).
+    #[inline]
+    pub fn background_snr(&self, j: usize) -> f64 {
+        self.background.as_ref().map_or(0.0, |b| b.snr[j])
+    }
+
+    /// The estimate of UAV i's (9) terms at the nodes left out of the model, if any.
+    #[inline]
+    pub fn far_field(&self, i: usize) -> Option<&disguise::FarField> {
+        self.background.as_ref().and_then(|b| b.far.get(i)).and_then(Option::as_ref)
+    }
 }
 
 impl Model {

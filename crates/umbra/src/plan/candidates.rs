@@ -165,10 +165,15 @@ impl Candidate {
 /// nodes where the model's interval puts them.
 pub fn objective_of(model: &Model, uav: usize, points: &[Point]) -> f64 {
     let d_min = model.mean_distance_min_m[uav];
-    if model.interval_nodes.nodes.is_empty() {
+    let own = if model.interval_nodes.nodes.is_empty() {
         path_objective(model.eta, d_min, points, &model.nodes)
     } else {
         path_objective_along(model.eta, d_min, points, |l| model.nodes_at(l))
+    };
+    // A part of the team: the estimate for the nodes left out.
+    match model.far_field(uav) {
+        Some(far) => own + far.path_change(points) / d_min,
+        None => own,
     }
 }
 

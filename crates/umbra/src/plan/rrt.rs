@@ -44,6 +44,7 @@ use crate::scenario::{Scenario, ScenarioError};
 use rand::RngExt;
 use rayon::prelude::*;
 
+mod local;
 mod polish;
 pub mod robust;
 mod search;
@@ -78,6 +79,13 @@ pub struct Rrt {
     /// Robust acceptance: the turn each UAV loiters if it does not fly the plan (its last
     /// certified circle), once known.
     fallback_turns: Option<Vec<Choice>>,
+    /// Locality-aware planning (`planner.local`, [`local`]).
+    local: bool,
+    /// For a planner of one part of the team ([`local`]): each of its UAVs' index in the team.
+    team_index: Option<Vec<usize>>,
+    /// For a planner of one part of the team: the UAVs whose paths are given (one candidate
+    /// each), which its search and local improvement keep.
+    frozen: Option<Vec<bool>>,
 }
 
 /// A candidate path with its terminal loiter circle.
@@ -131,6 +139,9 @@ impl Rrt {
             transit: None,
             robust: scenario.planner.rrt.acceptance.is_robust(),
             fallback_turns: None,
+            local: scenario.planner.rrt.local,
+            team_index: None,
+            frozen: None,
         })
     }
 
@@ -187,6 +198,11 @@ impl Rrt {
         )
     }
 
+    /// Whether UAV i's path is given ([`Rrt::frozen`]).
+    fn is_frozen(&self, i: usize) -> bool {
+        self.frozen.as_ref().is_some_and(|f| f[i])
+    }
+
     /// The turns of the circles the last plan ended on, when it ended certified.
     pub fn certified_turns(&self) -> Option<&[Choice]> {
         self.certified_turns.as_deref()
@@ -232,8 +248,11 @@ impl Rrt {
         let m = &self.model;
         let kin = &m.kinematics[i];
         let d_min = m.mean_distance_min_m[i];
-        let mut rng = streams.rng(Purpose::Tree, interval, i);
-        let tree = grow(kin, *start, Env::of(m), m.eta, samples, m.slots, &mut rng, m.deviation_m);
+        // A UAV's trees come from its own streams, whichever part of the team it is planned in.
+        let id = self.team_index.as_ref().map_or(i, |t| t[i]);
+        let mut rng = streams.rng(Purpose::Tree, interval, id);
+        let far = m.far_field(i).copied();
+        let tree = grow(kin, *start, Env::of(m), m.eta, samples, m.slots, &mut rng, m.deviation_m, far);
 
         // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere.
         let turns = LoiterTurns::of(kin);
@@ -293,7 +312,7 @@ impl Rrt {
         // draws do not depend on how the selection left them.
         let mut rest: Vec<(u32, Choice)> = ranked[scanned..].iter().map(|r| (r.v, r.turn)).collect();
         rest.sort_unstable();
-        let mut sel = streams.rng(Purpose::Selection, interval, i);
+        let mut sel = streams.rng(Purpose::Selection, interval, id);
         let (mut drawn, mut kept) = (0, 0);
         while kept < self.paths && drawn < rest.len() && drawn < 8 * self.paths {
             let j = sel.random_range(drawn..rest.len());
@@ -373,13 +392,14 @@ fn grow(
     slots: usize,
     rng: &mut UmbraRng,
     margin_m: f64,
+    far: Option<crate::model::disguise::FarField>,
 ) -> Tree {
     let region = Cylinder::around(&root, kin, slots);
     let mut index = NearestIndex::new();
     let key = |s: &UavState, [c, sn]: [f64; 2]| {
         [s.position_m[0] + kin.step_m * c, s.position_m[1] + kin.step_m * sn, s.position_m[2]]
     };
-    let mut tree = Tree::tracking_disguise(root, env.nodes(0), eta, samples + 1);
+    let mut tree = Tree::tracking_disguise(root, env.nodes(0), eta, samples + 1).with_far_field(far);
     index.insert(0, key(&root, tree.dir(0)));
     // Equal keys can never both be nearest (ties go to the older vertex). A key is the
     // position and heading, so twins share their parent, climb and turn: a 9-bit mask per
@@ -430,6 +450,9 @@ impl Planner for Rrt {
         if self.model.needs_interval(problem.first_step) {
             self.model.set_interval(problem.first_step);
         }
+        if let Some(plan) = self.plan_local(problem, streams) {
+            return Ok(plan);
+        }
         let sets = self.candidate_sets(problem, streams)?;
         self.choose(&sets, problem, streams)
     }
@@ -460,23 +483,50 @@ impl Rrt {
             this.model.set_interval(problem.first_step);
             return this.candidate_sets_of(problem, streams, samples);
         }
-        let k = problem.interval;
+        let sets = self.sets_for(
+            problem.start,
+            problem.interval,
+            &problem.thresholds_db(),
+            problem.max_future_threshold_db(),
+            streams,
+            samples,
+            None,
+        );
+        RrtCandidates { sets, of: (problem.fingerprint(), problem.first_step) }
+    }
+
+    /// Every UAV's candidates from `start` in interval `k`, with trees of `samples`; a UAV with
+    /// a `given` candidate has that one alone.
+    #[allow(clippy::too_many_arguments)]
+    fn sets_for(
+        &self,
+        start: &[UavState],
+        k: usize,
+        thresholds: &[f64],
+        cert_db: f64,
+        streams: &Streams,
+        samples: usize,
+        given: Option<&[Option<Cand>]>,
+    ) -> Vec<Vec<Cand>> {
         let n = self.model.uav_count();
-        let thresholds = problem.thresholds_db();
-        let cert_db = problem.max_future_threshold_db();
-        let bounds: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(|h| self.reach_bounds(h, &problem.start[h])).collect();
-        let sets = (0..n)
+        let bounds: Vec<(Vec<f64>, Vec<f64>)> = (0..n).map(|h| self.reach_bounds(h, &start[h])).collect();
+        (0..n)
             .into_par_iter()
             .map(|i| {
-                let mut others = (vec![0.0; bounds[0].0.len()], vec![0.0; bounds[0].1.len()]);
+                if let Some(Some(c)) = given.map(|g| &g[i]) {
+                    return vec![c.clone()];
+                }
+                // From what the UAVs outside the model add at least.
+                let m_nodes = self.model.nodes.len();
+                let background = |len: usize| (0..len).map(|e| self.model.background_snr(e % m_nodes)).collect();
+                let mut others: (Vec<f64>, Vec<f64>) = (background(bounds[0].0.len()), background(bounds[0].1.len()));
                 for (_, b) in bounds.iter().enumerate().filter(|(h, _)| *h != i) {
                     others.0.iter_mut().zip(&b.0).for_each(|(o, x)| *o += x);
                     others.1.iter_mut().zip(&b.1).for_each(|(o, x)| *o += x);
                 }
-                self.candidates_for(i, &problem.start[i], &others, &thresholds, cert_db, k, streams, samples)
+                self.candidates_for(i, &start[i], &others, thresholds, cert_db, k, streams, samples)
             })
-            .collect();
-        RrtCandidates { sets, of: (problem.fingerprint(), problem.first_step) }
+            .collect()
     }
 
     /// The combination search over `sets`, then the fallback; with `planner.robust`, the
@@ -587,20 +637,31 @@ impl Rrt {
 
     /// [`Rrt::search`] at the model's current horizon.
     fn search_at(&mut self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>, certify: bool) -> Option<IntervalPlan> {
-        // An uncertified plan among obstacles still ends where each UAV can loiter clear of them
-        // (the way it will be remembered, under robust acceptance).
-        let clear = if certify {
-            None
-        } else {
-            let turns = self.loiter_turns(problem);
-            self.clear_ending(sets, turns.as_deref())
-        };
-        let sets = clear.as_deref().unwrap_or(sets);
-        let n = self.model.uav_count();
         let thresholds = problem.thresholds_db();
         let cert_db = problem.max_future_threshold_db();
-        let status = if certify { PlanStatus::Feasible } else { PlanStatus::FeasibleUncertified };
-        let mut search = CombinationSearch::new(&self.model, sets, &thresholds, cert_db, certify, self.search_nodes);
+        // An uncertified plan among obstacles still ends where each UAV can loiter clear of them
+        // (the way it will be remembered, under robust acceptance).
+        let turns = if certify { None } else { self.loiter_turns(problem) };
+        let chosen = self.search_chosen(sets, problem.start, &thresholds, cert_db, certify, turns.as_deref())?;
+        Some(self.adopt(&chosen, &thresholds, certify))
+    }
+
+    /// The combination the search finds over `sets` from `start`, improved by [`polish`];
+    /// uncertified ones among obstacles end where each UAV can loiter clear of them, turning
+    /// `turns[i]` when given.
+    fn search_chosen(
+        &self,
+        sets: &[Vec<Cand>],
+        start: &[UavState],
+        thresholds: &[f64],
+        cert_db: f64,
+        certify: bool,
+        turns: Option<&[Choice]>,
+    ) -> Option<Vec<Cand>> {
+        let clear = if certify { None } else { self.clear_ending(sets, turns) };
+        let sets = clear.as_deref().unwrap_or(sets);
+        let n = self.model.uav_count();
+        let mut search = CombinationSearch::new(&self.model, sets, thresholds, cert_db, certify, self.search_nodes);
         if certify {
             // The all-loiter plan is certified whenever the last plan was: start from it,
             // so the guarantee does not depend on the search budget.
@@ -611,7 +672,11 @@ impl Rrt {
                 let chosen: Option<Vec<usize>> = sets
                     .iter()
                     .zip(&turns)
-                    .map(|(set, t)| set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)))
+                    .enumerate()
+                    .map(|(i, (set, t))| match self.is_frozen(i) {
+                        true => Some(0),
+                        false => set.iter().position(|c| c.is_loiter && c.loiter.is_some_and(|l| l.turn == *t)),
+                    })
                     .collect();
                 if let Some(chosen) = chosen
                     && search.try_incumbent(&chosen)
@@ -624,27 +689,29 @@ impl Rrt {
         let (_, chosen) = search.best?;
         let mut chosen: Vec<Cand> = chosen.iter().zip(sets).map(|(&c, s)| s[c].clone()).collect();
         let unpolished = clear.is_some().then(|| chosen.clone());
-        self.polish(&mut chosen, problem.start, &thresholds, cert_db, certify, self.polish, None);
-        let turns = if unpolished.is_some() { self.loiter_turns(problem) } else { None };
+        self.polish(&mut chosen, start, thresholds, cert_db, certify, self.polish, None);
         if let Some(before) = unpolished
-            && !chosen
-                .iter()
-                .enumerate()
-                .all(|(i, c)| self.ends_clear(i, c, turns.as_ref().and_then(|t| t.get(i).copied())))
+            && !chosen.iter().enumerate().all(|(i, c)| self.ends_clear(i, c, turns.and_then(|t| t.get(i).copied())))
         {
             chosen = before;
         }
+        Some(chosen)
+    }
+
+    /// The plan of a chosen combination (certified when `certify`), remembered as the last one.
+    fn adopt(&mut self, chosen: &[Cand], thresholds: &[f64], certify: bool) -> IntervalPlan {
         self.certified_turns =
             certify.then(|| chosen.iter().map(|c| c.loiter.map_or(Choice::Plus, |l| l.turn)).collect());
         if certify {
             self.transit = None;
         }
+        let status = if certify { PlanStatus::Feasible } else { PlanStatus::FeasibleUncertified };
         let picks: Vec<&Candidate> = chosen.iter().map(|c| &c.path).collect();
-        let mut plan = plan_of(&picks, &score(&self.model, &thresholds, &picks), status);
+        let mut plan = plan_of(&picks, &score(&self.model, thresholds, &picks), status);
         if certify {
             plan.certification = certificate::certification(&self.model);
         }
-        Some(plan)
+        plan
     }
 
     /// A transit towards the target formation ([`ingress`]), or `None` when no certified

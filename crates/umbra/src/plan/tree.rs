@@ -87,6 +87,8 @@ struct DisguiseTrack {
     eta: f64,
     bearings: Vec<(f64, f64)>,
     sums: Vec<f64>,
+    /// The estimate for nodes left out of the model, added to every step's change.
+    far: Option<crate::model::disguise::FarField>,
 }
 
 impl Tree {
@@ -124,8 +126,16 @@ impl Tree {
         bearings.extend(nodes.iter().map(|q| bearing(&root.position_m, q)));
         let mut sums = Vec::with_capacity(vertices);
         sums.push(0.0);
-        t.disguise = Some(DisguiseTrack { eta, bearings, sums });
+        t.disguise = Some(DisguiseTrack { eta, bearings, sums, far: None });
         t
+    }
+
+    /// This tree, also adding `far`'s estimate of the nodes left out to every step's (9) change.
+    pub fn with_far_field(mut self, far: Option<crate::model::disguise::FarField>) -> Self {
+        if let Some(d) = &mut self.disguise {
+            d.far = far;
+        }
+        self
     }
 
     /// (cos θ, sin θ) of vertex `v`'s heading, as `f64::sin_cos` gives them.
@@ -198,6 +208,9 @@ impl Tree {
                     change += slot_change(d.eta, d.bearings[p * self.nodes + j], next); // (9)
                     d.bearings.push(next);
                     self.distance_sums.push(self.distance_sums[p * self.nodes + j] + next.1);
+                }
+                if let Some(far) = &d.far {
+                    change += far.change(&self.states[p].position_m, &state.position_m);
                 }
                 d.sums.push(d.sums[p] + change);
                 ops.fpo(11 * nodes.len() as u64);

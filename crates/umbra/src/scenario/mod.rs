@@ -727,6 +727,7 @@ impl Model {
             cert_intervals: s.planner.certify_intervals,
             cert_horizon: 1,
             fingerprint: s.fingerprint(),
+            background: None,
         }
     }
 

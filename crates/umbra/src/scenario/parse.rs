@@ -143,6 +143,16 @@ struct RawPlanner {
     node_tracks: String,
     #[serde(default, skip_serializing_if = "is_false")]
     robust: bool,
+    #[serde(default = "default_local", skip_serializing_if = "is_default_local")]
+    local: bool,
+}
+
+fn default_local() -> bool {
+    params::LOCAL.default_flag()
+}
+
+fn is_default_local(local: &bool) -> bool {
+    *local == default_local()
 }
 
 /// `[execution]`: every key optional (defaults in [`ExecutionParams`]).
@@ -513,6 +523,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
                 polish: raw.planner.polish,
                 deviation_m: raw.planner.deviation_m,
                 acceptance: Acceptance::robust_if(raw.planner.robust),
+                local: raw.planner.local,
             },
             search: SearchSettings {
                 budget_nodes: raw.planner.budget_nodes,
@@ -583,6 +594,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             deviation_m: s.planner.rrt.deviation_m,
             node_tracks: s.planner.node_tracks.name().to_string(),
             robust: s.planner.rrt.acceptance.is_robust(),
+            local: s.planner.rrt.local,
         },
         // Written only when it differs from the default, so scenarios without it round-trip
         // to the same text.

@@ -162,7 +162,7 @@ impl Default for TreeSettings {
 }
 
 /// `rrt`'s own settings (keys `rrt_samples`, `search_nodes`, `polish`, `deviation_m`,
-/// `robust`).
+/// `robust`, `local`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RrtSettings {
     /// Samples per tree (key `rrt_samples`, default [`params::RRT_SAMPLES`]): its local
@@ -183,12 +183,21 @@ pub struct RrtSettings {
     /// loiter their last certified circles, as agents that may miss a plan need
     /// (docs/team.md).
     pub acceptance: Acceptance,
+    /// Whether a wide team is planned by parts, each against its neighbours, and the parts joined
+    /// exactly (key `local`, default [`params::LOCAL`]; docs/planners.md).
+    pub local: bool,
 }
 
 impl RrtSettings {
     /// The declarations of this group's keys.
-    pub const KEYS: &'static [&'static Param] =
-        &[&params::RRT_SAMPLES, &params::SEARCH_NODES, &params::POLISH, &params::DEVIATION_M, &params::ROBUST];
+    pub const KEYS: &'static [&'static Param] = &[
+        &params::RRT_SAMPLES,
+        &params::SEARCH_NODES,
+        &params::POLISH,
+        &params::DEVIATION_M,
+        &params::ROBUST,
+        &params::LOCAL,
+    ];
     /// Default of `rrt_samples`.
     pub const DEFAULT_SAMPLES: usize = params::RRT_SAMPLES.default_count() as usize;
     /// Default of `search_nodes`.
@@ -213,6 +222,7 @@ impl Default for RrtSettings {
             polish: Self::DEFAULT_POLISH,
             deviation_m: params::DEVIATION_M.default_real(),
             acceptance: Acceptance::robust_if(params::ROBUST.default_flag()),
+            local: params::LOCAL.default_flag(),
         }
     }
 }

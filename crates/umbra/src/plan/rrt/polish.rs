@@ -70,9 +70,10 @@ impl Rrt {
         let mut pending: Vec<Option<Vec<(usize, usize, Candidate)>>> = vec![None; n];
         for _ in 0..passes {
             let mut improved = false;
-            for i in 0..n {
+            for i in (0..n).filter(|&i| !self.is_frozen(i)) {
                 let others = |f: fn(&Cand) -> &[f64], len: usize| -> Vec<f64> {
-                    let mut sum = vec![0.0; len];
+                    // From what the UAVs outside the model add at least.
+                    let mut sum: Vec<f64> = (0..len).map(|e| m.background_snr(e % nodes)).collect();
                     for c in picks.iter().enumerate().filter(|(h, _)| *h != i).map(|(_, c)| c) {
                         sum.iter_mut().zip(f(c)).for_each(|(s, x)| *s += x);
                     }
@@ -296,6 +297,10 @@ struct Terms {
     turns: [[f64; 2]; 9],
     /// Room for a screened path's positions.
     tail: Vec<UavState>,
+    /// The path's points (the start is point 0), and the estimate for nodes left out of the
+    /// model ([`crate::model::disguise::FarField`]).
+    points: Vec<Point>,
+    far: Option<crate::model::disguise::FarField>,
 }
 
 impl Terms {
@@ -325,6 +330,8 @@ impl Terms {
                 [c, sn]
             }),
             tail: Vec::with_capacity(states.len()),
+            points: points_of(start, states),
+            far: m.far_field(i).copied(),
         };
         t.bearings.extend(m.nodes_at(0).iter().map(|q| quick_bearing(&start.position_m, q)));
         for (k, s) in states.iter().enumerate().map(|(k, s)| (k + 1, s)) {
@@ -334,6 +341,9 @@ impl Terms {
                 change += slot_change(m.eta, t.bearings[(k - 1) * nodes + j], b);
                 t.distances[k * nodes + j] = t.distances[(k - 1) * nodes + j] + b.1;
                 t.bearings.push(b);
+            }
+            if let Some(far) = &t.far {
+                change += far.change(&t.points[k - 1], &t.points[k]);
             }
             t.changes[k] = change;
         }
@@ -367,9 +377,22 @@ impl Terms {
                 }
             }
         }
+        let far = match &self.far {
+            Some(far) => {
+                let mut prev = self.points[l];
+                tail.iter()
+                    .map(|s| {
+                        let step = far.change(&prev, &s.position_m);
+                        prev = s.position_m;
+                        step
+                    })
+                    .sum()
+            }
+            None => 0.0,
+        };
         let slots = (l + tail.len()) as f64;
         let margin = sum.iter().map(|d| d / slots - self.rho - d_min).fold(f64::INFINITY, f64::min); // (12)
-        ((self.changes[l] + change.iter().sum::<f64>()) / d_min, margin) // (9)
+        ((self.changes[l] + change.iter().sum::<f64>() + far) / d_min, margin) // (9)
     }
 }
 

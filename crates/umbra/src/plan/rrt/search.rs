@@ -53,6 +53,11 @@ impl<'a> CombinationSearch<'a> {
         let m = model.nodes.len();
         let mut snr_suffix = vec![vec![0.0; lm]; n + 1];
         let mut cert_suffix = vec![vec![0.0; m]; n + 1];
+        // Past the last UAV, what the UAVs outside the model add at least.
+        if model.background.is_some() {
+            cert_suffix[n] = (0..m).map(|j| model.background_snr(j)).collect();
+            snr_suffix[n] = cert_suffix[n].iter().copied().cycle().take(lm).collect();
+        }
         let mut obj_suffix = vec![0.0; n + 1];
         for i in (0..n).rev() {
             let usable = sets[i].iter().filter(|c| Self::usable(c, certify));
@@ -272,7 +277,8 @@ pub(super) fn combination_ok(
     }
     !certify
         || (0..model.nodes.len()).all(|j| {
-            let terms: Vec<f64> = picks.iter().map(|c| c.cert_snr[j]).collect();
+            let background = model.background.is_some().then(|| model.background_snr(j));
+            let terms: Vec<f64> = picks.iter().map(|c| c.cert_snr[j]).chain(background).collect();
             certificate::node_hears(model, cert_db, &terms) // (10), (O8) on every circle point
         })
 }
@@ -283,7 +289,8 @@ pub(super) fn combination_ok(
 pub(super) fn eavesdrops(model: &Model, thresholds_db: &[f64], paths: &[&Candidate]) -> bool {
     let m = model.nodes.len();
     // Summed in team order, one UAV after another: the same sums as UAV by UAV per entry.
-    let mut f = vec![0.0; thresholds_db.len() * m];
+    // Starting from what the UAVs outside the model add at least.
+    let mut f: Vec<f64> = (0..thresholds_db.len() * m).map(|e| model.background_snr(e % m)).collect();
     for p in paths {
         f.iter_mut().zip(&p.snr_low).for_each(|(f, s)| *f += s); // (3) bounded over the slot
     }

@@ -213,6 +213,7 @@ fn heading_keyed_trees_keep_more_distinct_paths_than_algorithm_1() {
         15,
         &mut streams.rng(Purpose::Tree, 0, 0),
         0.0,
+        None,
     );
     let (p, o) = (distinct(&paper), distinct(&ours));
     assert!(o > 2 * p, "distinct leaf positions: Algorithm 1 {p}, rrt {o}");
@@ -229,6 +230,7 @@ fn heading_keyed_trees_keep_more_distinct_paths_than_algorithm_1() {
             15,
             &mut streams.rng(Purpose::Tree, 0, 0),
             0.0,
+            None,
         );
         for v in t.at_depth(15) {
             let (states, controls) = t.path(v);

@@ -385,6 +385,17 @@ pub const ROBUST: Param = Param {
     applies_to: "rrt",
     doc: "Accept only plans that hold whichever UAVs fly them, the others loitering on their last certified circles (docs/team.md).",
 };
+/// `planner.local`.
+pub const LOCAL: Param = Param {
+    key: "planner.local",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: Range::Flag,
+    default: Default::Flag(true),
+    applies_to: "rrt",
+    doc: "Plan a wide team by parts, each against its neighbours, in parallel, and join them exactly (docs/planners.md).",
+};
 /// `planner.certify_intervals`.
 pub const CERTIFY_INTERVALS: Param = Param {
     key: "planner.certify_intervals",
@@ -514,6 +525,7 @@ pub const PARAMS: &[Param] = &[
     DEVIATION_M,
     NODE_TRACKS,
     ROBUST,
+    LOCAL,
     CERTIFY_INTERVALS,
     EXECUTION_KIND,
     FINE_STEP_S,
