@@ -40,6 +40,26 @@ pub struct BenchArgs {
     /// Repetitions of `--tree` (median reported).
     #[arg(long, default_value_t = 31)]
     pub reps: usize,
+    /// The scale table instead: `rrt` on wide areas and the dense ring at growing N, each row
+    /// one `umbra run` in its own process (docs/performance.md).
+    #[arg(long, conflicts_with_all = ["quick", "runs", "frontier_samples", "tree"])]
+    pub scale: bool,
+    /// With `--scale`: the team sizes N (UAVs = nodes), comma-separated [default: 100,200,500,1000].
+    #[arg(long, value_name = "N,N,…", requires = "scale")]
+    pub sizes: Option<String>,
+    /// With `--scale`: the families, comma-separated (wide-uniform, wide-city, dense-ring) [default: all].
+    #[arg(long, value_name = "FAMILY,…", requires = "scale")]
+    pub families: Option<String>,
+    /// With `--scale`: intervals flown per row.
+    #[arg(long, default_value_t = 3)]
+    pub intervals: usize,
+    /// With `--scale`: also plan the wide areas as one team (`planner.local = false`) up to
+    /// this N, for the comparison of D.
+    #[arg(long, default_value_t = 100)]
+    pub whole_up_to: usize,
+    /// With `--scale`: also draw the table as a figure, to this SVG file and a PNG beside it.
+    #[arg(long, requires = "scale")]
+    pub figure: Option<PathBuf>,
 }
 
 /// The JSON file: the machine, then the library's report.
@@ -69,6 +89,9 @@ fn frontier_samples(list: Option<&str>) -> Result<Vec<usize>> {
 pub fn bench(args: &BenchArgs) -> Result<()> {
     if args.threads == 0 {
         return Err(bad("--threads: must be at least 1"));
+    }
+    if args.scale {
+        return super::scale::scale(args);
     }
     if let Some(vertices) = args.tree {
         return tree(vertices, args.reps, args.threads);
@@ -119,9 +142,7 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     print_frontier(&report);
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&Report { machine, report: &report })? + "\n";
-        let tmp = path.with_extension("json.umbra-tmp");
-        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+        super::write_atomically(path, text.as_bytes())?;
         outln!("wrote {}", path.display());
     }
     Ok(())

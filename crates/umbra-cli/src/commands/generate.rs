@@ -2,7 +2,7 @@
 
 use super::ScenarioArgs;
 use crate::input::bad;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
 use umbra::experiment::generate::variant;
@@ -107,9 +107,7 @@ pub fn generate(args: &GenerateArgs, command_line: &str) -> Result<()> {
         None => out!("{text}"),
         Some(path) => {
             crate::output::refuse_file_ancestor(path)?;
-            let tmp = path.with_extension("toml.umbra-tmp");
-            std::fs::write(&tmp, &text).with_context(|| format!("cannot write {}", tmp.display()))?;
-            std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+            super::write_atomically(path, text.as_bytes())?;
             eprintln!("wrote {} ({} UAVs, {} nodes)", path.display(), s.uavs.len(), s.nodes.len());
         }
     }

@@ -8,6 +8,7 @@ pub mod formats;
 pub mod generate;
 pub mod reproduce;
 pub mod run;
+pub mod scale;
 pub mod shard;
 pub mod team;
 
@@ -207,6 +208,15 @@ pub fn machine() -> String {
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     format!("{cpu}, {cores} logical cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
+}
+
+/// Writes `bytes` to `path` whole or not at all: to a temporary file beside it, then renamed.
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    use anyhow::Context;
+    let ext = path.extension().map_or(String::new(), |e| format!("{}.", e.to_string_lossy()));
+    let tmp = path.with_extension(format!("{ext}umbra-tmp"));
+    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Runs `f` on a rayon pool of `threads` workers (all cores when `None`).

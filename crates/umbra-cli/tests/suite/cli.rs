@@ -496,6 +496,51 @@ mod experiments {
     }
 
     #[test]
+    fn bench_scale_rows_are_the_runs_of_generated_teams() {
+        let dir = tempfile::tempdir().unwrap();
+        let json = dir.path().join("scale.json");
+        let figure = dir.path().join("scale.svg");
+        let args = ["bench", "--scale", "--sizes", "20,24", "--families", "wide-uniform", "--intervals", "2"];
+        let paths = ["--whole-up-to", "20", "--json", json.to_str().unwrap(), "--figure", figure.to_str().unwrap()];
+        let o = umbra(&[&args[..], &paths[..]].concat());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = String::from_utf8(o.stdout).unwrap();
+        let table: Vec<&str> = text.lines().filter(|l| l.starts_with("| wide-uniform")).collect();
+        assert_eq!(table.len(), 3, "{text}");
+        assert!(text.contains("growth exponent, wide-uniform with planner.local: "), "{text}");
+        assert!(text.contains("wide-uniform n=20: D with planner.local ÷ D without = "), "{text}");
+        let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        let rows = report["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 3);
+        assert!(report["reference_ms"].as_f64().unwrap() > 0.0);
+        for r in rows {
+            assert_eq!((r["eavesdropping_ratio"].as_f64(), r["violations"].as_u64()), (Some(1.0), Some(0)), "{r}");
+            assert!(r["peak_rss_mb"].as_f64().unwrap() > 1.0, "{r}");
+        }
+        assert!(std::fs::read_to_string(&figure).unwrap().starts_with("<svg"));
+        assert!(figure.with_extension("png").exists());
+        // A row is `umbra run` of the generated team: the same D from `umbra generate` and `run`.
+        let file = dir.path().join("w24.toml");
+        let gen_args = ["generate", "--area-km", "3.1x3.1", "--layout", "uniform", "--uavs", "24", "--nodes", "24"];
+        let o = umbra(&[&gen_args[..], &["--seed", "1", "--out", file.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = dir.path().join("w24");
+        let run = ["run", file.to_str().unwrap(), "--set", "mission.intervals=2", "--out", out.to_str().unwrap()];
+        let o = umbra(&run);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let metrics: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+        assert_eq!(rows[2]["n"], 24);
+        assert_eq!(rows[2]["mean_disguise"], metrics["mean_disguise"]);
+        // Bad lists are named.
+        for (flag, value) in [("--sizes", "20,x"), ("--families", "nowhere")] {
+            let o = umbra(&["bench", "--scale", flag, value]);
+            assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+            assert!(stderr(&o).contains(flag), "{}", stderr(&o));
+        }
+    }
+
+    #[test]
     fn sweep_writes_one_group_per_value() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("s");

@@ -6,6 +6,7 @@
 //! same R queries, and taking the same inserts, as Algorithm 1's tree growth does.
 //! [`suite`] is what `umbra bench` measures with them.
 
+pub mod scale;
 pub mod suite;
 
 use crate::model::dynamics::{Kinematics, UavState};

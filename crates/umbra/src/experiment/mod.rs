@@ -120,6 +120,9 @@ pub enum ExperimentError {
         /// The runs asked for.
         runs: usize,
     },
+    /// A wide area that cannot be generated.
+    #[error("{0}")]
+    WideArea(#[from] wide_area::WideAreaError),
     /// Zero worker threads asked for.
     #[error("must be at least 1")]
     Jobs,
