@@ -454,7 +454,19 @@ impl Planner for Rrt {
             return Ok(plan);
         }
         let sets = self.candidate_sets(problem, streams)?;
-        self.choose(&sets, problem, streams)
+        if self.robust || self.samples >= self.escalation_samples {
+            return self.choose(&sets, problem, streams);
+        }
+        // choose_plain, with the first trees' candidates dropped before larger trees are grown:
+        // the two sets never need to be held at once.
+        let plan = match self.search(&sets.sets, problem, true) {
+            Some(plan) => plan,
+            None => {
+                drop(sets);
+                self.escalated(problem, streams)
+            }
+        };
+        Ok(self.settled(plan))
     }
 
     /// Forgets the turns certified at the end of the last plan, the formation and the transit.
@@ -543,18 +555,23 @@ impl Rrt {
         if self.model.needs_interval(problem.first_step) {
             self.model.set_interval(problem.first_step);
         }
-        let mut plan = if self.robust {
+        let plan = if self.robust {
             robust::choose(self, &sets.sets, problem, streams)
         } else {
             self.choose_plain(&sets.sets, problem, streams)
         };
-        // Predicted node tracks prove nothing: a plan certified against them is only feasible.
+        Ok(self.settled(plan))
+    }
+
+    /// `plan` as reported: predicted node tracks prove nothing, so a plan certified against
+    /// them is only feasible.
+    fn settled(&self, mut plan: IntervalPlan) -> IntervalPlan {
         let uncertain = !self.model.world.tracks_known && self.model.world.has_moving_nodes();
         if uncertain && plan.status == PlanStatus::Feasible {
             plan.status = PlanStatus::FeasibleUncertified;
             plan.certification = super::Certification::None;
         }
-        Ok(plan)
+        plan
     }
 
     /// The combination search of plain `rrt`: certified; if none, certified again over trees
@@ -565,13 +582,19 @@ impl Rrt {
             return plan;
         }
         if self.samples < self.escalation_samples {
-            let grown = self.candidate_sets_of(problem, streams, self.escalation_samples);
-            if let Some(plan) = self.search(&grown.sets, problem, true) {
-                return plan;
-            }
-            return self.uncertified(&grown.sets, problem, streams);
+            return self.escalated(problem, streams);
         }
         self.uncertified(sets, problem, streams)
+    }
+
+    /// [`Rrt::choose_plain`] after its first search: over trees grown to `planner.samples`,
+    /// certified, then uncertified, then the transit or the fallback.
+    fn escalated(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> IntervalPlan {
+        let grown = self.candidate_sets_of(problem, streams, self.escalation_samples);
+        if let Some(plan) = self.search(&grown.sets, problem, true) {
+            return plan;
+        }
+        self.uncertified(&grown.sets, problem, streams)
     }
 
     /// The uncertified search, then the transit, then the fallback.
