@@ -4,7 +4,8 @@
     python3 tools/verify_run.py SCENARIO.toml OUT_DIR [--require-feasible] [--json FILE] [--quiet]
 
 An implementation of the paper's metrics and of docs/model.md's extensions that shares no code
-with Umbra (Python standard library only). It reads the scenario and OUT_DIR/trajectory.csv and
+with Umbra (Python standard library only; NumPy, when installed, runs the same loops over UAVs,
+nodes and pairs giving the same floats bit for bit, see tools/verify_np.py). It reads the scenario and OUT_DIR/trajectory.csv and
 recomputes, at slot instants: E, D, the objective (9), every constraint margin, the violation
 counts, the infeasible intervals and the per-interval rows, moves of (13), the start; moving nodes
 on their tracks (T1); obstacles (O1) and the operating area (O9: a keep-in prism, its signed
@@ -47,6 +48,18 @@ from verify_world import (  # noqa: E402
     relative_pieces,
     segment_enters,
 )
+
+# NumPy, when it is installed and its kernels give Python's floats bit for bit (tools/verify_np.py),
+# runs the hot loops over UAVs, nodes and pairs; without it (or with UMBRA_VERIFY_PURE set) the
+# same figures come from the pure-Python loops below, which remain the reference.
+try:
+    if os.environ.get("UMBRA_VERIFY_PURE"):
+        raise ImportError("pure Python requested")
+    import verify_np as vnp  # noqa: E402
+    np = vnp.np
+except ImportError:
+    vnp = None
+    np = None
 
 REL = 1e-9  # relative tolerance: the two implementations sum in different orders
 OUTAGE_REL = 1e-9  # outage probabilities: the series against Umbra's inversion
@@ -173,6 +186,34 @@ class Run:
 # --- at slot instants ----------------------------------------------------------------------------
 
 
+def _node_terms(run, P, nodes):
+    """With NumPy: dist, alpha and the terms of (3) (Run.weights) of every UAV at P (N points) and
+    node at `nodes` (M points), as N x M arrays, and each node's sum(w) over the UAVs; element by
+    element the floats dist, alpha, Run.weights and sum give (tools/verify_np.py)."""
+    pa = np.asarray(P, dtype=np.float64).reshape(-1, 3)
+    qa = np.asarray(nodes, dtype=np.float64).reshape(-1, 3)
+    dx, dy, dz = (pa[:, c, None] - qa[None, :, c] for c in range(3))  # p - q
+    d = vnp.dist(dx, dy, dz)
+    powed = vnp.pow_(d, run.a)
+    if not powed.all():
+        raise ZeroDivisionError("float division by zero")  # as gain / 0.0 in Run.weights
+    w = run.gain / powed
+    return {"d": d, "alpha": vnp.alpha(dx, dy, dz), "w": w, "s": vnp.column_sums(w)}
+
+
+_PAIRS = {}
+
+
+def _pair_distances(pa, pairs=None):
+    """With NumPy: dist(P[i], P[g]) for the pairs (i, g) (all g < i by default) of the points pa."""
+    if pairs is None:
+        if pa.shape[0] not in _PAIRS:
+            _PAIRS[pa.shape[0]] = vnp.lower_pairs(pa.shape[0])
+        pairs = _PAIRS[pa.shape[0]]
+    i, g = pairs
+    return vnp.dist(pa[i, 0] - pa[g, 0], pa[i, 1] - pa[g, 1], pa[i, 2] - pa[g, 2])
+
+
 def slot_figures(run):
     names, uavs, L, tau = run.names, run.uavs, run.L, run.tau
     M = len(run.node_tracks)
@@ -185,9 +226,19 @@ def slot_figures(run):
     node_max_p, node_decoded = [0.0] * M, [0.0] * M
     decoded_all, decoded_var, node_var = 0.0, 0.0, [0.0] * M
     uav_md = [math.inf] * len(uavs)
+    fast = vnp is not None
+    if fast:
+        # (N x M) arrays per step; the terms of the previous step are kept, as its positions and
+        # the nodes' are this step's `Pb` and `before` (the same floats)
+        share_np = np.zeros((M, len(uavs)))
+        uav_g = np.zeros(len(uavs))
+        md_min = np.array([float(u["mean_distance_min_m"]) for u in uavs])
+        prev = None
     for k in range(run.K):
         iv = {"objective": 0.0, "min_snr": math.inf, "min_sep": None, "ok": 0, "md": math.inf, "inside": False}
-        sums = [[0.0] * M for _ in uavs]
+        sums = [[0.0] * M for _ in uavs] if not fast else None
+        if fast:
+            sums_np = np.zeros((len(uavs), M))
         for s in range(k * L + 1, (k + 1) * L + 1):
             P = [run.pos[(s, n)][:3] for n in names]
             Pb = [run.pos[(s - 1, n)][:3] for n in names]
@@ -204,26 +255,50 @@ def slot_figures(run):
                 if any_inside:
                     viol["obstacle"] += 1
                     iv["inside"] = True
-            all_ok, p_all = True, 1.0
-            for j, q in enumerate(nodes):
-                w = run.weights(P, q)
-                m = 10 * math.log10(sum(w)) - c_db  # (3), (10)
-                for i, wi in enumerate(w):
-                    share_sum[j][i] += wi / sum(w)  # UAV i's share of F_j, (3)
-                iv["min_snr"] = min(iv["min_snr"], m)
-                node_margin[j] = min(node_margin[j], m)
-                if run.outage:
-                    pr = outage_probability(w, c_lin, run.kf)  # (O5), by the series
-                    out["outage"][(s, j)] = pr
-                    node_max_p[j] = max(node_max_p[j], pr)
-                    node_decoded[j] += 1.0 - pr
-                    node_var[j] += pr * (1.0 - pr)
-                    p_all *= 1.0 - pr
-                    ok = pr <= run.eps  # (O8)
-                else:
-                    ok = m >= 0
-                node_ok[j] += ok
-                all_ok &= ok
+            if fast:
+                cur = _node_terms(run, P, nodes)
+                if prev is None:
+                    prev = _node_terms(run, Pb, before)
+                all_ok, p_all = True, 1.0
+                W, S = cur["w"], cur["s"]
+                share_np += (W / S[None, :]).T  # UAV i's share of F_j, (3)
+                for j, sw in enumerate(S.tolist()):
+                    m = 10 * math.log10(sw) - c_db  # (3), (10)
+                    iv["min_snr"] = min(iv["min_snr"], m)
+                    node_margin[j] = min(node_margin[j], m)
+                    if run.outage:
+                        pr = outage_probability(W[:, j].tolist(), c_lin, run.kf)  # (O5), by the series
+                        out["outage"][(s, j)] = pr
+                        node_max_p[j] = max(node_max_p[j], pr)
+                        node_decoded[j] += 1.0 - pr
+                        node_var[j] += pr * (1.0 - pr)
+                        p_all *= 1.0 - pr
+                        ok = pr <= run.eps  # (O8)
+                    else:
+                        ok = m >= 0
+                    node_ok[j] += ok
+                    all_ok &= ok
+            else:
+                all_ok, p_all = True, 1.0
+                for j, q in enumerate(nodes):
+                    w = run.weights(P, q)
+                    m = 10 * math.log10(sum(w)) - c_db  # (3), (10)
+                    for i, wi in enumerate(w):
+                        share_sum[j][i] += wi / sum(w)  # UAV i's share of F_j, (3)
+                    iv["min_snr"] = min(iv["min_snr"], m)
+                    node_margin[j] = min(node_margin[j], m)
+                    if run.outage:
+                        pr = outage_probability(w, c_lin, run.kf)  # (O5), by the series
+                        out["outage"][(s, j)] = pr
+                        node_max_p[j] = max(node_max_p[j], pr)
+                        node_decoded[j] += 1.0 - pr
+                        node_var[j] += pr * (1.0 - pr)
+                        p_all *= 1.0 - pr
+                        ok = pr <= run.eps  # (O8)
+                    else:
+                        ok = m >= 0
+                    node_ok[j] += ok
+                    all_ok &= ok
             if run.outage:
                 decoded_all += p_all
                 decoded_var += p_all * (1.0 - p_all)
@@ -233,14 +308,27 @@ def slot_figures(run):
             else:
                 viol["eavesdropping"] += 1
             step_sep = None
-            for i in range(len(P)):
-                for h in range(i):
-                    d = dist(P[i], P[h])
-                    step_sep = d if step_sep is None else min(step_sep, d)
+            if fast:
+                if len(P) >= 2:
+                    step_sep = float(_pair_distances(np.asarray(P, dtype=np.float64)).min())
+            else:
+                for i in range(len(P)):
+                    for h in range(i):
+                        d = dist(P[i], P[h])
+                        step_sep = d if step_sep is None else min(step_sep, d)
             if step_sep is not None:
                 iv["min_sep"] = step_sep if iv["min_sep"] is None else min(iv["min_sep"], step_sep)
                 if step_sep < run.d_safe:  # (11)
                     viol["safety"] += 1
+            if fast:
+                # the same sums in the same order as the loops below: over UAVs, then nodes
+                change = run.eta * np.abs(cur["alpha"] - prev["alpha"]) + np.abs(cur["d"] - prev["d"])
+                g_sum = vnp.running_sum(g_sum, change / tau)  # (7)
+                uav_g = vnp.running_row_sums(uav_g, change / tau)
+                iv["objective"] = vnp.running_sum(iv["objective"], change / md_min[:, None])  # (9)
+                sums_np += cur["d"]
+                prev = cur
+                continue
             for i, u in enumerate(uavs):
                 for j, q in enumerate(nodes):
                     q0 = before[j]
@@ -249,15 +337,26 @@ def slot_figures(run):
                     uav_g[i] += change / tau
                     iv["objective"] += change / u["mean_distance_min_m"]  # (9)
                     sums[i][j] += dist(P[i], q)
-        for i, u in enumerate(uavs):
-            for j in range(M):
-                margin = sums[i][j] / L - u["mean_distance_min_m"]  # (12)
-                iv["md"] = min(iv["md"], margin)
-                uav_md[i] = min(uav_md[i], margin)
-                viol["mean_distance"] += margin < 0
+        if fast:
+            if M:
+                margins = sums_np / L - md_min[:, None]  # (12)
+                iv["md"] = min(iv["md"], float(margins.min()))
+                for i, low in enumerate(margins.min(axis=1).tolist()):
+                    uav_md[i] = min(uav_md[i], low)
+                viol["mean_distance"] += int(np.count_nonzero(margins < 0))
+        else:
+            for i, u in enumerate(uavs):
+                for j in range(M):
+                    margin = sums[i][j] / L - u["mean_distance_min_m"]  # (12)
+                    iv["md"] = min(iv["md"], margin)
+                    uav_md[i] = min(uav_md[i], margin)
+                    viol["mean_distance"] += margin < 0
         iv["feasible"] = (iv["ok"] == L and (iv["min_sep"] is None or iv["min_sep"] >= run.d_safe)
                           and iv["md"] >= 0 and not iv["inside"])
         out["intervals"].append(iv)
+
+    if fast:
+        share_sum, uav_g = share_np.tolist(), uav_g.tolist()
 
     # (13): each step moves V*tau along the previous heading, climbs by -W*tau, 0 or +W*tau,
     # turns by -U*tau, 0 or +U*tau, and stays in the altitude band.
@@ -356,8 +455,21 @@ def continuous_figures(run, n, source, track=None):
             f = r / n
             return tuple(a[c] + f * (b[c] - a[c]) for c in range(3))
 
-        fpos = [[seg_point(i, k) for k in range(total + 1)] for i in range(len(names))]
+        if vnp is None:
+            fpos = [[seg_point(i, k) for k in range(total + 1)] for i in range(len(names))]
         epos = None
+    F = None
+    if vnp is not None:
+        if track is not None:
+            F = np.asarray(fpos, dtype=np.float64).reshape(len(names), total + 1, 3)
+        else:
+            # seg_point's floats: a + f * (b - a), f = r / n, elementwise; the slot states themselves at r = 0
+            S = np.asarray(slot, dtype=np.float64).reshape(len(names), run.steps + 1, 3)
+            F = np.empty((len(names), total + 1, 3))
+            F[:, ::n] = S
+            for r in range(1, n):
+                F[:, r:total:n] = S[:, :-1] + (r / n) * (S[:, 1:] - S[:, :-1])
+            fpos = F.tolist() if run.solids else None
     counts = {"eavesdropping": 0, "safety": 0, "mean_distance": 0, "obstacle": 0}
     per_iv = [{"eavesdropping": 0, "safety": 0, "obstacle": 0, "separation": 0, "obstacle_segments": 0}
               for _ in range(run.K)]
@@ -365,35 +477,38 @@ def continuous_figures(run, n, source, track=None):
     change_sum, min_md = 0.0, math.inf
     sums = [[0.0] * M for _ in uavs]
     nodes_prev = [tr.at_float(0.0) for tr in run.node_tracks]
-    for k in range(1, total + 1):
+    if F is not None:
+        # the same figures with NumPy (tools/verify_np.py): per instant, N x M arrays of dist, alpha
+        # and the terms of (3) in the loops' order; the previous instant's are kept, as its
+        # positions and the nodes' are this instant's `Pb` and `nodes_prev` (the same floats)
+        seps = _instant_separations(F, n, run.steps, run.d_safe)
+        md_min = np.array([float(u["mean_distance_min_m"]) for u in uavs])
+        prev = _node_terms(run, F[:, 0], nodes_prev)
+        sums_np = np.zeros((len(uavs), M))
+    for k in range(1, total + 1) if F is not None else ():
         t = k * h
         step = -(-k // n)
         c_db = run.threshold_db(step)
         c_lin = 10 ** (c_db / 10)
-        P = [fpos[i][k] for i in range(len(names))]
-        Pb = [fpos[i][k - 1] for i in range(len(names))]
         nodes = [tr.at_float(t) for tr in run.node_tracks]
+        cur = _node_terms(run, F[:, k], nodes)
         all_ok = True
-        for j, q in enumerate(nodes):
-            w = run.weights(P, q)
-            m = 10 * math.log10(sum(w)) - c_db
+        for j, sw in enumerate(cur["s"].tolist()):
+            m = 10 * math.log10(sw) - c_db
             min_margin = min(min_margin, m)
-            ok = run.judge.holds(w, c_lin) if run.outage else m >= 0  # (4), or (O8) at every instant
+            ok = run.judge.holds(cur["w"][:, j].tolist(), c_lin) if run.outage else m >= 0  # (4), or (O8)
             all_ok &= ok
         ok_instants += all_ok
         counts["eavesdropping"] += not all_ok
         iv = per_iv[(step - 1) // L]
         iv["eavesdropping"] += not all_ok
-        sep = None
-        for i in range(len(P)):
-            for g in range(i):
-                d = dist(P[i], P[g])
-                sep = d if sep is None else min(sep, d)
+        sep = seps[k] if seps is not None else None
         if sep is not None:
             min_sep = sep if min_sep is None else min(min_sep, sep)
             counts["safety"] += sep < run.d_safe  # (5)
             iv["safety"] += sep < run.d_safe
         if run.solids:
+            P = [fpos[i][k] for i in range(len(names))]
             here, any_inside = math.inf, False
             for i, p in enumerate(P):
                 c, inside = run.clearance(p, t, epos(i, k) if epos else None, Q(k) * Q(tau) / n if epos else None)
@@ -401,19 +516,66 @@ def continuous_figures(run, n, source, track=None):
             min_clear = min(min_clear, here)
             counts["obstacle"] += any_inside
             iv["obstacle"] += any_inside
-        for i in range(len(uavs)):
-            for j, q in enumerate(nodes):
-                q0 = nodes_prev[j]
-                change_sum += run.eta * abs(alpha(P[i], q) - alpha(Pb[i], q0)) + abs(dist(P[i], q) - dist(Pb[i], q0))
-                sums[i][j] += dist(P[i], q)
-        nodes_prev = nodes
+        change_sum = vnp.running_sum(
+            change_sum, run.eta * np.abs(cur["alpha"] - prev["alpha"]) + np.abs(cur["d"] - prev["d"]))
+        sums_np += cur["d"]
+        prev = cur
         if k % (n * L) == 0:
-            for i, u in enumerate(uavs):
-                for j in range(M):
-                    margin = sums[i][j] / (n * L) - u["mean_distance_min_m"]  # (6), sampled
-                    min_md = min(min_md, margin)
-                    counts["mean_distance"] += margin < 0
-            sums = [[0.0] * M for _ in uavs]
+            if M:
+                margins = sums_np / (n * L) - md_min[:, None]  # (6), sampled
+                min_md = min(min_md, float(margins.min()))
+                counts["mean_distance"] += int(np.count_nonzero(margins < 0))
+            sums_np = np.zeros((len(uavs), M))
+    if F is None:
+        for k in range(1, total + 1):
+            t = k * h
+            step = -(-k // n)
+            c_db = run.threshold_db(step)
+            c_lin = 10 ** (c_db / 10)
+            P = [fpos[i][k] for i in range(len(names))]
+            Pb = [fpos[i][k - 1] for i in range(len(names))]
+            nodes = [tr.at_float(t) for tr in run.node_tracks]
+            all_ok = True
+            for j, q in enumerate(nodes):
+                w = run.weights(P, q)
+                m = 10 * math.log10(sum(w)) - c_db
+                min_margin = min(min_margin, m)
+                ok = run.judge.holds(w, c_lin) if run.outage else m >= 0  # (4), or (O8) at every instant
+                all_ok &= ok
+            ok_instants += all_ok
+            counts["eavesdropping"] += not all_ok
+            iv = per_iv[(step - 1) // L]
+            iv["eavesdropping"] += not all_ok
+            sep = None
+            for i in range(len(P)):
+                for g in range(i):
+                    d = dist(P[i], P[g])
+                    sep = d if sep is None else min(sep, d)
+            if sep is not None:
+                min_sep = sep if min_sep is None else min(min_sep, sep)
+                counts["safety"] += sep < run.d_safe  # (5)
+                iv["safety"] += sep < run.d_safe
+            if run.solids:
+                here, any_inside = math.inf, False
+                for i, p in enumerate(P):
+                    c, inside = run.clearance(p, t, epos(i, k) if epos else None, Q(k) * Q(tau) / n if epos else None)
+                    here, any_inside = min(here, c), any_inside or inside
+                min_clear = min(min_clear, here)
+                counts["obstacle"] += any_inside
+                iv["obstacle"] += any_inside
+            for i in range(len(uavs)):
+                for j, q in enumerate(nodes):
+                    q0 = nodes_prev[j]
+                    change_sum += run.eta * abs(alpha(P[i], q) - alpha(Pb[i], q0)) + abs(dist(P[i], q) - dist(Pb[i], q0))
+                    sums[i][j] += dist(P[i], q)
+            nodes_prev = nodes
+            if k % (n * L) == 0:
+                for i, u in enumerate(uavs):
+                    for j in range(M):
+                        margin = sums[i][j] / (n * L) - u["mean_distance_min_m"]  # (6), sampled
+                        min_md = min(min_md, margin)
+                        counts["mean_distance"] += margin < 0
+                sums = [[0.0] * M for _ in uavs]
     out = {
         "source": source,
         "samples": total,
@@ -437,17 +599,21 @@ def continuous_figures(run, n, source, track=None):
         seg_t = lambda k: Q(k) * Q(tau)  # noqa: E731
         fp = [[run.pos[(s, nm)][:3] for s in range(run.steps + 1)] for nm in names]
         seg_iv = lambda k: (k - 1) // L  # noqa: E731
-    out.update(exact_segments(run, seg_n, seg_pos, seg_t, fp, min_clear, per_iv, seg_iv))
+    fp_np = None
+    if vnp is not None:
+        fp_np = np.asarray(fp, dtype=np.float64).reshape(len(names), seg_n + 1, 3)
+    out.update(exact_segments(run, seg_n, seg_pos, seg_t, fp, min_clear, per_iv, seg_iv,
+                              fp_np, n if track is not None else 1))
     if track is not None:
         out["bounds_violations"] = bounds_violations(run, track, h)
     return out
 
 
-def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv, seg_iv):
+def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv, seg_iv, fpos_np=None, group=1):
     """Over `count` straight segments per UAV: (UAV, segment) pairs entering an obstacle (O2) or
     leaving the operating area (O9) (each pair once), the least (O1)/(O9) over them, and the
     closest approach of each pair of UAVs per segment; each also counted in per_iv[seg_iv(segment)],
-    its interval."""
+    its interval. `fpos_np`: fpos as an array, for the pairs with NumPy (`group` segments a slot)."""
     entering, entering_list = 0, []
     best = clearance_upper
     for i, nm in enumerate(run.names):
@@ -487,7 +653,9 @@ def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv
                 if len(entering_list) < 20:
                     entering_list.append((nm, k))
     pairs_below, exact_min_sep = 0, None
-    for k in range(1, count + 1):
+    if fpos_np is not None and vnp is not None:
+        pairs_below, exact_min_sep = _segment_pairs_np(run, fpos_np, count, group, per_iv, seg_iv)
+    for k in range(1, count + 1) if fpos_np is None or vnp is None else ():
         for i in range(len(run.names)):
             for g in range(i):
                 d = pair_min_distance(fpos[i][k - 1], fpos[i][k], fpos[g][k - 1], fpos[g][k])
@@ -501,6 +669,81 @@ def exact_segments(run, count, exact_pos, exact_t, fpos, clearance_upper, per_iv
         "exact_min_separation_m": exact_min_sep,
         "separation_segments": pairs_below,
     }
+
+
+# Pruning UAV pairs (with NumPy). A pair whose boxes (over a slot's positions) are more than
+# `radius` apart is farther than `radius` at every instant of the slot and on every segment in
+# it, so it cannot be below d_safe nor below a minimum already found, when radius >= both. The
+# distances are computed in floats from the same float points: each coordinate difference and
+# each square, sum and square root is off by a few ulp at most, i.e. by far less than
+# 1e-9 * (radius + the largest coordinate) + 1 m, the slack added to `radius` before pruning. The
+# minimum is never pruned against a guess: `radius` starts from d_safe and from a value that is
+# itself one of the minimised terms (a full minimum over all pairs at some instants/segments).
+
+
+def _prune_radius(threshold, points):
+    return threshold + 1.0 + 1e-9 * (threshold + float(np.abs(points).max(initial=0.0)))
+
+
+def _instant_separations(F, n, steps, d_safe):
+    """With NumPy: for each fine instant k (index; F is N x (steps*n + 1) x 3) the least dist over
+    the pairs of UAVs, or math.inf where every pair is provably farther than both d_safe and the
+    least over all instants (so neither that least nor any count of (5) changes); None for < 2 UAVs."""
+    N, total = F.shape[0], steps * n
+    if N < 2:
+        return None
+    upper = math.inf  # the least over all pairs at the slot instants, one of the minimised terms
+    for k in range(n, total + 1, n):
+        upper = min(upper, float(_pair_distances(F[:, k]).min()))
+    threshold = max(d_safe, upper)
+    radius = _prune_radius(threshold, F)
+    seps = [None] * (total + 1)
+    for l in range(steps):
+        block = F[:, l * n:(l + 1) * n + 1]
+        i, g = vnp.close_pairs(block.min(axis=1), block.max(axis=1), radius)
+        if i.size == 0:
+            for k in range(l * n + 1, (l + 1) * n + 1):
+                seps[k] = math.inf
+            continue
+        a, b = F[i, l * n + 1:(l + 1) * n + 1], F[g, l * n + 1:(l + 1) * n + 1]  # pairs x n x 3
+        least = vnp.dist(a[..., 0] - b[..., 0], a[..., 1] - b[..., 1], a[..., 2] - b[..., 2]).min(axis=0)
+        for r, d in enumerate(least.tolist()):
+            seps[l * n + 1 + r] = d
+    if min(seps[1:]) > threshold:
+        raise AssertionError("pruned separation above its bound")  # cannot happen: upper is a term
+    return seps
+
+
+def _segment_pairs_np(run, fp, count, group, per_iv, seg_iv):
+    """With NumPy: exact_segments' closest approaches of the UAV pairs per segment (fp: N x
+    (count + 1) x 3, `group` segments a slot): the count of (pair, segment) below d_safe (also per
+    interval) and the least, pair_min_distance's floats; pairs provably farther than both d_safe
+    and a least already found are pruned (see above)."""
+    N = fp.shape[0]
+    if N < 2 or count == 0:
+        return 0, None
+    below, least = 0, math.inf
+
+    def tally(k, d):
+        nonlocal below, least
+        b = int(np.count_nonzero(d < run.d_safe))
+        below += b
+        per_iv[seg_iv(k)]["separation"] += b
+        if d.size:
+            least = min(least, float(d.min()))
+
+    i_all, g_all = vnp.lower_pairs(N)
+    firsts = range(1, count + 1, group)
+    for k in firsts:  # every pair on the first segment of each slot: the bound pruning starts from
+        tally(k, vnp.pair_min_distance(fp[i_all, k - 1], fp[i_all, k], fp[g_all, k - 1], fp[g_all, k]))
+    if group > 1:
+        radius = _prune_radius(max(run.d_safe, least), fp)
+        for k0 in firsts:
+            block = fp[:, k0 - 1:min(count, k0 + group - 1) + 1]
+            i, g = vnp.close_pairs(block.min(axis=1), block.max(axis=1), radius)
+            for k in range(k0 + 1, min(count, k0 + group - 1) + 1):
+                tally(k, vnp.pair_min_distance(fp[i, k - 1], fp[i, k], fp[g, k - 1], fp[g, k]))
+    return below, least
 
 
 def area_could_lower(area, fa, fb, best):

@@ -323,7 +323,7 @@ impl Rrt {
             })
             .collect();
         let background = Background { snr: background, far };
-        let planner = self.part_planner(&members, &nodes, background, members.iter().map(|&i| !own(i)).collect());
+        let planner = self.part_planner(members, &nodes, background, members.iter().map(|&i| !own(i)).collect());
         let sub = &planner.model;
         let starts: Vec<UavState> = members.iter().map(|&i| start[i]).collect();
         // The neighbours' paths: exact when fixed by now, else at w_ij (what they add whatever

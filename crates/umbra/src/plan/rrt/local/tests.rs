@@ -98,8 +98,7 @@ fn the_layout_bounds_every_path_and_keeps_same_colour_cells_apart() {
     // RELEVANT·C at a node their UAV is not relevant to.
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
     let mut tried = 0;
-    for i in 0..m.uav_count() {
-        let kin = &m.kinematics[i];
+    for (i, kin) in m.kinematics.iter().enumerate() {
         for _ in 0..20 {
             let controls: Vec<Control> =
                 (0..m.slots).map(|_| Control::ALL[rng.random_range(0..Control::ALL.len())]).collect();
