@@ -3,16 +3,16 @@
 
     python3 tools/verify_run.py SCENARIO.toml OUT_DIR [--require-feasible] [--json FILE] [--quiet]
 
-An implementation of the paper's metrics and of docs/model.md's extensions that shares no code
-with Umbra (Python standard library only; NumPy, when installed, runs the same loops over UAVs,
-nodes and pairs giving the same floats bit for bit, see tools/verify_np.py). It reads the scenario and OUT_DIR/trajectory.csv and
-recomputes, at slot instants: E, D, the objective (9), every constraint margin, the violation
-counts, the infeasible intervals and the per-interval rows, moves of (13), the start; moving nodes
-on their tracks (T1); obstacles (O1) and the operating area (O9: a keep-in prism, its signed
-distance minus (O1) to the prism of its footprint and band) at each step, inside an obstacle or
-outside the area decided exactly; under the outage criterion the exact P(F_j < C) of (O8) at every
-step and node (a series of its own, see tools/verify_outage.py) against outage.csv, and the
-decoded fraction against its expectation.
+An implementation of the paper's metrics and of docs/model.md's extensions that shares no code with
+Umbra (Python standard library only; NumPy, when installed, runs the same loops over UAVs, nodes
+and pairs giving the same floats bit for bit, see tools/verify_np.py). It reads the scenario and
+OUT_DIR/trajectory.csv and recomputes, at slot instants: E, D, the objective (9), every constraint
+margin, the violation counts, the infeasible intervals and the per-interval rows, moves of (13),
+the start; moving nodes on their tracks (T1); obstacles (O1) and the operating area (O9: a keep-in
+prism, its signed distance minus (O1) to the prism of its footprint and band) at each step, inside
+an obstacle or outside the area decided exactly; under the outage criterion the exact P(F_j < C) of
+(O8) at every step and node (a series of its own, see tools/verify_outage.py) against outage.csv,
+and the decoded fraction against its expectation.
 Between slots it recomputes metrics.json's `continuous` section at the same fine instants, and
 checks exactly what can be: whether each straight segment of (13) between slot states (or each
 fine step of a flown track.csv) enters an obstacle (O2) or leaves the operating area (O9), the
@@ -692,6 +692,8 @@ def _instant_separations(F, n, steps, d_safe):
     N, total = F.shape[0], steps * n
     if N < 2:
         return None
+    if total == 0:
+        return [None]
     upper = math.inf  # the least over all pairs at the slot instants, one of the minimised terms
     for k in range(n, total + 1, n):
         upper = min(upper, float(_pair_distances(F[:, k]).min()))

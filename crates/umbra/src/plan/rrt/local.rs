@@ -41,9 +41,11 @@
 //! certified whenever the last plan was); failing that, the interval is planned as one team.
 //! So the induction of certified plans holds for the joined plan with the same proof.
 //!
-//! A part's planning objective counts the nodes its UAVs are relevant to; the reported (9)
-//! counts every node. A team whose starts fit in one cell, and problems whose checks couple
-//! every UAV (robust acceptance, the outage criterion, moving nodes), are planned as one team.
+//! A part's planning objective counts the nodes its UAVs are relevant to exactly and every other
+//! node by [`FarField`]'s estimate; the reported (9) counts every node exactly. A team of fewer
+//! than [`MIN_TEAM`] UAVs, a team where some cell's part holds more than three quarters of it (a
+//! dense team gains nothing from parts), and problems whose checks couple every UAV (robust
+//! acceptance, the outage criterion, moving nodes) are planned as one team.
 
 use super::{Cand, Rrt};
 use crate::model::channel::db_to_linear;
@@ -233,7 +235,8 @@ impl Rrt {
         }
         let layout = Layout::of(m, start, c_linear)?;
         let parts: Vec<Vec<usize>> = layout.cells.values().map(|cell| layout.part(m, start, cell)).collect();
-        if parts.iter().any(|p| 2 * p.len() > n) {
+        // A dense team: its parts are nearly the whole team, planned four times over.
+        if parts.iter().any(|p| 4 * p.len() > 3 * n) {
             return None;
         }
         // Every UAV starts loitering the circle it was certified on (else turning Minus).
