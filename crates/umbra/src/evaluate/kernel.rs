@@ -13,6 +13,7 @@ use crate::model::disguise::{bearing, slot_change};
 use crate::model::outage::{chernoff_bound, outage_probability};
 use crate::model::{Model, Point, distance, distance_sq};
 use crate::scenario::{Criterion, Scenario};
+use rayon::prelude::*;
 
 /// The most violations an evaluation lists one by one (it counts them all).
 pub const MAX_LISTED_VIOLATIONS: usize = 1000;
@@ -57,7 +58,25 @@ pub(crate) fn sweep(
     model: &Model,
     n: usize,
     position: impl Fn(usize, usize) -> Point,
+    visit: impl FnMut(&InstantFigures<'_>),
+) {
+    // Enough UAV–node pairs per instant to pay for handing them to the workers.
+    let large = model.uav_count() * model.nodes.len() >= PARALLEL_PAIRS;
+    sweep_with(scenario, model, n, position, visit, large)
+}
+
+/// UAV–node pairs per instant from which [`sweep`] computes an instant's figures in parallel.
+const PARALLEL_PAIRS: usize = 1 << 14;
+
+/// [`sweep`], its per-node and per-UAV figures computed in parallel when `large` (the same
+/// figures either way).
+fn sweep_with(
+    scenario: &Scenario,
+    model: &Model,
+    n: usize,
+    position: impl Fn(usize, usize) -> Point,
     mut visit: impl FnMut(&InstantFigures<'_>),
+    large: bool,
 ) {
     let (uavs, m) = (model.uav_count(), model.nodes.len());
     let total = scenario.mission.total_steps() * n;
@@ -87,20 +106,39 @@ pub(crate) fn sweep(
                 *q = world.node_at(j, t_s, &model.nodes[j]);
             }
         }
-        for (j, q) in nodes.iter().enumerate() {
-            let terms = &mut link_snr[j * uavs..(j + 1) * uavs];
+        // Per node, independently of the others: in parallel for a large team, with the same
+        // sums in the same order either way.
+        let node_figures = |j: usize, terms: &mut [f64], snr_db: &mut f64, outage: Option<&mut f64>| {
+            let q = &nodes[j];
             for (t, p) in terms.iter_mut().zip(&positions) {
                 *t = model.budget.snr(p, q);
             }
             // Summed in UAV order, as `LinkBudget::combined` does.
-            snr_db[j] = linear_to_db(terms.iter().sum()); // (3)
-            if let Some(max) = outage_max {
+            *snr_db = linear_to_db(terms.iter().sum()); // (3)
+            if let (Some(max), Some(out)) = (outage_max, outage) {
                 let c = db_to_linear(threshold_db);
                 // (O8): exact at slots; between them the bound decides where it suffices.
                 let bound = if n > 1 { chernoff_bound(terms, rician_k, c) } else { 1.0 };
-                outage[j] = if bound <= max { bound } else { outage_probability(terms, rician_k, c) };
+                *out = if bound <= max { bound } else { outage_probability(terms, rician_k, c) };
+            }
+        };
+        let mut outage_of: Vec<Option<&mut f64>> =
+            if outage.is_empty() { (0..m).map(|_| None).collect() } else { outage.iter_mut().map(Some).collect() };
+        if large {
+            link_snr
+                .par_chunks_mut(uavs.max(1))
+                .zip(snr_db.par_iter_mut())
+                .zip(outage_of.par_iter_mut())
+                .enumerate()
+                .for_each(|(j, ((terms, db), out))| node_figures(j, terms, db, out.as_deref_mut()));
+        } else {
+            for (j, ((terms, db), out)) in
+                link_snr.chunks_mut(uavs.max(1)).zip(snr_db.iter_mut()).zip(outage_of.iter_mut()).enumerate()
+            {
+                node_figures(j, terms, db, out.as_deref_mut());
             }
         }
+        drop(outage_of);
         if world.has_obstacles() {
             clearances.clear();
             clearances.extend(positions.iter().map(|p| world.clearance(p, t_s).unwrap_or((f64::INFINITY, 0))));
@@ -110,22 +148,48 @@ pub(crate) fn sweep(
             .enumerate()
             .map(|(i, &(d, o))| (d, i, o))
             .fold(None, |b: Option<(f64, usize, usize)>, c| if b.is_none_or(|b| c.0 < b.0) { Some(c) } else { b });
-        let mut closest: Option<(f64, usize, usize)> = None;
-        for i in 0..uavs {
+        // The first closest pair in (i, h) order, h < i: each UAV's first closest earlier one,
+        // then the first UAV with the closest of those (the sequential scan's pick, in parallel).
+        let first_closest = |i: usize| -> Option<(f64, usize, usize)> {
+            let mut best: Option<(f64, usize, usize)> = None;
             for h in 0..i {
                 let d2 = distance_sq(&positions[i], &positions[h]);
-                if closest.is_none_or(|(c, _, _)| d2 < c) {
-                    closest = Some((d2, i, h));
+                if best.is_none_or(|(c, _, _)| d2 < c) {
+                    best = Some((d2, i, h));
                 }
             }
-        }
-        for (i, p) in positions.iter().enumerate() {
+            best
+        };
+        let per_uav: Vec<Option<(f64, usize, usize)>> = if large {
+            (0..uavs).into_par_iter().map(first_closest).collect()
+        } else {
+            (0..uavs).map(first_closest).collect()
+        };
+        let closest = per_uav.into_iter().flatten().fold(
+            None,
+            |b: Option<(f64, usize, usize)>, c| {
+                if b.is_none_or(|b| c.0 < b.0) { Some(c) } else { b }
+            },
+        );
+        let bearings = |i: usize, (change, (prev, dist)): (&mut [f64], (&mut [(f64, f64)], &mut [f64]))| {
+            let p = &positions[i];
             for (j, q) in nodes.iter().enumerate() {
                 let next = bearing(p, q);
-                let ij = i * m + j;
-                change[ij] = if k == 0 { 0.0 } else { slot_change(model.eta, prev[ij], next) }; // (7)
-                prev[ij] = next;
-                dist[ij] = next.1;
+                change[j] = if k == 0 { 0.0 } else { slot_change(model.eta, prev[j], next) }; // (7)
+                prev[j] = next;
+                dist[j] = next.1;
+            }
+        };
+        let rows = m.max(1);
+        if large {
+            change
+                .par_chunks_mut(rows)
+                .zip(prev.par_chunks_mut(rows).zip(dist.par_chunks_mut(rows)))
+                .enumerate()
+                .for_each(|(i, row)| bearings(i, row));
+        } else {
+            for (i, row) in change.chunks_mut(rows).zip(prev.chunks_mut(rows).zip(dist.chunks_mut(rows))).enumerate() {
+                bearings(i, row);
             }
         }
         visit(&InstantFigures {
@@ -563,4 +627,37 @@ pub(crate) fn tally(scenario: &Scenario, model: &Model, n: usize, position: impl
     let mut t = Tally::new(scenario, model, n);
     sweep(scenario, model, n, position, |at| t.visit(at));
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_large_team_s_instants_in_parallel_are_the_sequential_ones() {
+        // 130 UAVs over 130 nodes (above the parallel threshold), each flying its own straight
+        // line, under both criteria.
+        let base = Scenario::from_toml_str(crate::scenarios::CASE5).unwrap();
+        let mut s = crate::experiment::generate::variant(&base, Some(130), Some(130)).unwrap();
+        s.mission.intervals = 1;
+        s.mission.slots = 4;
+        assert!(130 * 130 >= PARALLEL_PAIRS);
+        let fly = |i: usize, k: usize| {
+            let p = s.uavs[i].start.position_m;
+            let (t, a) = (k as f64 * 0.25, 0.7 * i as f64);
+            [p[0] + 25.0 * t * a.cos(), p[1] + 25.0 * t * a.sin(), p[2] + t]
+        };
+        for criterion in [Criterion::Mean, Criterion::Outage { max: 0.05 }] {
+            s.eavesdropping.criterion = criterion;
+            let model = Model::new(&s);
+            let tally = |large: bool| {
+                let mut t = Tally::new(&s, &model, 4);
+                sweep_with(&s, &model, 4, fly, |at| t.visit(at), large);
+                t
+            };
+            let (parallel, sequential) = (tally(true), tally(false));
+            assert_eq!(parallel, sequential, "{criterion:?}");
+            assert!(parallel.min_separation_m().is_some_and(|d| d > 0.0));
+        }
+    }
 }
