@@ -65,6 +65,9 @@ pub(crate) fn sweep(
     sweep_with(scenario, model, n, position, visit, large)
 }
 
+/// One UAV's row of [`sweep`]'s per-node changes, last bearings and distances.
+type BearingRow<'a> = (&'a mut [f64], (&'a mut [(f64, f64)], &'a mut [f64]));
+
 /// UAV–node pairs per instant from which [`sweep`] computes an instant's figures in parallel.
 const PARALLEL_PAIRS: usize = 1 << 14;
 
@@ -171,7 +174,7 @@ fn sweep_with(
                 if b.is_none_or(|b| c.0 < b.0) { Some(c) } else { b }
             },
         );
-        let bearings = |i: usize, (change, (prev, dist)): (&mut [f64], (&mut [(f64, f64)], &mut [f64]))| {
+        let bearings = |i: usize, (change, (prev, dist)): BearingRow<'_>| {
             let p = &positions[i];
             for (j, q) in nodes.iter().enumerate() {
                 let next = bearing(p, q);
@@ -641,7 +644,7 @@ mod tests {
         let mut s = crate::experiment::generate::variant(&base, Some(130), Some(130)).unwrap();
         s.mission.intervals = 1;
         s.mission.slots = 4;
-        assert!(130 * 130 >= PARALLEL_PAIRS);
+        const { assert!(130 * 130 >= PARALLEL_PAIRS) };
         let fly = |i: usize, k: usize| {
             let p = s.uavs[i].start.position_m;
             let (t, a) = (k as f64 * 0.25, 0.7 * i as f64);
