@@ -57,6 +57,9 @@ pub struct BenchArgs {
     /// this N, for the comparison of D.
     #[arg(long, default_value_t = 100)]
     pub whole_up_to: usize,
+    /// With `--scale`: the dense ring's largest N (its whole-team memory grows as N²).
+    #[arg(long, default_value_t = 200)]
+    pub ring_up_to: usize,
     /// With `--scale`: also draw the table as a figure, to this SVG file and a PNG beside it.
     #[arg(long, requires = "scale")]
     pub figure: Option<PathBuf>,

@@ -130,7 +130,7 @@ pub fn scale(args: &BenchArgs) -> Result<()> {
     let reference_before = super::with_threads(Some(threads), "--threads", reference_ms)??;
     let mut rows = Vec::new();
     for &family in &families {
-        for &n in &sizes {
+        for &n in sizes.iter().filter(|&&n| family != Family::DenseRing || n <= args.ring_up_to) {
             // Beside the parts, the whole team where it stays affordable, for the comparison.
             let modes: &[bool] =
                 if family != Family::DenseRing && n <= args.whole_up_to { &[true, false] } else { &[true] };
