@@ -223,16 +223,13 @@ impl Rrt {
     pub(super) fn plan_local(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Option<IntervalPlan> {
         let m = &self.model;
         let n = m.uav_count();
-        if !self.local || self.robust || m.outage.is_some() || m.world.has_moving_nodes() || n < 2 {
+        if !self.local || self.robust || m.outage.is_some() || m.world.has_moving_nodes() || n < MIN_TEAM {
             return None;
         }
         let start = problem.start;
         let thresholds = problem.thresholds_db();
         let cert_db = problem.max_future_threshold_db();
         let c_linear = thresholds.iter().copied().chain([cert_db]).map(db_to_linear).fold(f64::INFINITY, f64::min);
-        if n < MIN_TEAM {
-            return None;
-        }
         let layout = Layout::of(m, start, c_linear)?;
         let parts: Vec<Vec<usize>> = layout.cells.values().map(|cell| layout.part(m, start, cell)).collect();
         // A dense team: its parts are nearly the whole team, planned four times over.
