@@ -234,6 +234,25 @@ def slot_figures(run):
         uav_g = np.zeros(len(uavs))
         md_min = np.array([float(u["mean_distance_min_m"]) for u in uavs])
         prev = None
+
+    def judge(j, m, terms, p_all):
+        """Node j at step s of interval iv, with margin m (dB) and its UAVs' terms (a thunk):
+        (10), or (O8) under the outage criterion. Returns p_all times its P(decoded), and ok."""
+        iv["min_snr"] = min(iv["min_snr"], m)
+        node_margin[j] = min(node_margin[j], m)
+        if run.outage:
+            pr = outage_probability(terms(), c_lin, run.kf)  # (O5), by the series
+            out["outage"][(s, j)] = pr
+            node_max_p[j] = max(node_max_p[j], pr)
+            node_decoded[j] += 1.0 - pr
+            node_var[j] += pr * (1.0 - pr)
+            p_all *= 1.0 - pr
+            ok = pr <= run.eps  # (O8)
+        else:
+            ok = m >= 0
+        node_ok[j] += ok
+        return p_all, ok
+
     for k in range(run.K):
         iv = {"objective": 0.0, "min_snr": math.inf, "min_sep": None, "ok": 0, "md": math.inf, "inside": False}
         sums = [[0.0] * M for _ in uavs] if not fast else None
@@ -264,19 +283,7 @@ def slot_figures(run):
                 share_np += (W / S[None, :]).T  # UAV i's share of F_j, (3)
                 for j, sw in enumerate(S.tolist()):
                     m = 10 * math.log10(sw) - c_db  # (3), (10)
-                    iv["min_snr"] = min(iv["min_snr"], m)
-                    node_margin[j] = min(node_margin[j], m)
-                    if run.outage:
-                        pr = outage_probability(W[:, j].tolist(), c_lin, run.kf)  # (O5), by the series
-                        out["outage"][(s, j)] = pr
-                        node_max_p[j] = max(node_max_p[j], pr)
-                        node_decoded[j] += 1.0 - pr
-                        node_var[j] += pr * (1.0 - pr)
-                        p_all *= 1.0 - pr
-                        ok = pr <= run.eps  # (O8)
-                    else:
-                        ok = m >= 0
-                    node_ok[j] += ok
+                    p_all, ok = judge(j, m, lambda: W[:, j].tolist(), p_all)
                     all_ok &= ok
             else:
                 all_ok, p_all = True, 1.0
@@ -285,19 +292,7 @@ def slot_figures(run):
                     m = 10 * math.log10(sum(w)) - c_db  # (3), (10)
                     for i, wi in enumerate(w):
                         share_sum[j][i] += wi / sum(w)  # UAV i's share of F_j, (3)
-                    iv["min_snr"] = min(iv["min_snr"], m)
-                    node_margin[j] = min(node_margin[j], m)
-                    if run.outage:
-                        pr = outage_probability(w, c_lin, run.kf)  # (O5), by the series
-                        out["outage"][(s, j)] = pr
-                        node_max_p[j] = max(node_max_p[j], pr)
-                        node_decoded[j] += 1.0 - pr
-                        node_var[j] += pr * (1.0 - pr)
-                        p_all *= 1.0 - pr
-                        ok = pr <= run.eps  # (O8)
-                    else:
-                        ok = m >= 0
-                    node_ok[j] += ok
+                    p_all, ok = judge(j, m, lambda: w, p_all)
                     all_ok &= ok
             if run.outage:
                 decoded_all += p_all
