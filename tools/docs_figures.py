@@ -9,10 +9,11 @@ one generator below, and every generated scenario's first line reruns the comman
 Without --write it checks: exit 1, naming the document and the figure, when a block differs
 from what the generator gives now (a change of defaults that moves a documented figure fails
 here), or when a scenario's first line does not regenerate it. --write rewrites the blocks.
---short leaves out the generators marked long (the JSBSim seed sweep: 50 flights). Generators
+--short leaves out the generators marked long (the JSBSim seed table: 50 flights). Generators
 that fly JSBSim need tools/python/env.sh's environment. Python standard library only.
 """
 import argparse
+import csv
 import glob
 import json
 import os
@@ -75,76 +76,113 @@ def readme_rrt(r):
 JSBSIM = "scenarios/jsbsim/case5.toml"
 
 
-def jsbsim_row(m):
-    c = m["continuous"]
-    return (f"{c['eavesdropping_time_ratio']:.4f}", f"{signed(c['min_snr_margin_db'], 3)} dB",
+# The settings the JSBSim tables compare: the scenario as shipped (plans from the plans' end
+# states with rho from the airframe's envelope), and the paper's loop (plans from the flown
+# states), without and with a margin.
+JSBSIM_SETTINGS = [
+    ("as shipped", []),
+    ("ρ = 0", ["--deviation-m", "0"]),
+    ("from flown states", ["--set", "execution.replan_from=flown"]),
+    ("from flown states, ρ = 0 (the paper's loop)", ["--set", "execution.replan_from=flown", "--deviation-m", "0"]),
+    ("from flown states, ρ = 0, 1 dB", ["--set", "execution.replan_from=flown", "--deviation-m", "0",
+                                          "--margin-db", "1"]),
+]
+
+
+def jsbsim_flight(r, seed, extra):
+    """The flight's metrics.json, with `uncertified`: its intervals that did not end certified
+    (intervals.csv's `certified` column)."""
+    name = f"js-s{seed}-{'-'.join(extra) or 'shipped'}"
+    m = r.jsbsim(name, [JSBSIM, "--seed", str(seed)] + extra)
+    with open(os.path.join(r.work, name, "intervals.csv")) as f:
+        m["uncertified"] = sum(1 for row in csv.DictReader(f) if row["certified"] != "true")
+    return m
+
+
+def jsbsim_ideal(r, seed, extra):
+    """The same scenario and settings flown ideally, (13) exactly: the D the airframe is
+    measured against."""
+    return r.run(f"js-ideal-s{seed}-{'-'.join(extra) or 'shipped'}", [JSBSIM, "--seed", str(seed)] + extra)
+
+
+def jsbsim_settings(r):
+    rows = ["| setting | continuous E | min SNR margin between slots | min separation (d_safe 20 m) | "
+            "max tracking error | E at slots | D | D ÷ ideal D | uncertified intervals |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for label, extra in JSBSIM_SETTINGS:
+        m, ideal = jsbsim_flight(r, 1, extra), jsbsim_ideal(r, 1, extra)
+        c = m["continuous"]
+        rows.append("| " + " | ".join([
+            label, f"{c['eavesdropping_time_ratio']:.4f}", f"{signed(c['min_snr_margin_db'], 3)} dB",
             f"{c['min_separation_m']:.1f} m", f"{c['max_tracking_error_m']:.1f} m",
             f"{m['eavesdropping_ratio']:.4f}", f"{m['mean_disguise']:.3f}",
-            f"{m['planner_infeasible_intervals']} of {m['intervals']}")
-
-
-def jsbsim_margins(r):
-    rows = ["| margin | continuous E | min SNR margin between slots | min separation (d_safe 20 m) | "
-            "max tracking error | E at slots | D | planner-infeasible intervals |",
-            "|---|---|---|---|---|---|---|---|"]
-    for label, margin in [("0 dB", "0"), ("0.5 dB", "0.5"), ("1 dB", "1")]:
-        m = r.jsbsim(f"js-m{margin}", [JSBSIM, "--margin-db", margin])
-        rows.append("| " + " | ".join((label,) + jsbsim_row(m)) + " |")
+            f"{m['mean_disguise'] / ideal['mean_disguise']:.3f}",
+            f"{m['uncertified']} of {m['intervals']}"]) + " |")
     return "\n".join(rows)
+
+
+def jsbsim_seed_runs(r, extra):
+    return [(jsbsim_flight(r, s, extra), jsbsim_ideal(r, s, extra)) for s in range(1, 11)]
 
 
 def jsbsim_seeds(r):
     rows = ["| setting | continuous E: mean (worst) | runs with E < 1 | min SNR margin | min separation | "
-            "max tracking error: mean (worst) | D (mean) | planner-infeasible intervals |",
-            "|---|---|---|---|---|---|---|---|"]
-    settings = [("0 dB", ["--margin-db", "0"]), ("0.5 dB", ["--margin-db", "0.5"]), ("1 dB", ["--margin-db", "1"]),
-                ("2 dB", ["--margin-db", "2"]), ("1 dB, `--margin-m 100`", ["--margin-db", "1", "--margin-m", "100"])]
-    for label, extra in settings:
-        ms = [r.jsbsim(f"js-{'-'.join(extra)}-s{s}", [JSBSIM, "--seed", str(s)] + extra) for s in range(1, 11)]
+            "max tracking error: mean (worst) | D (mean) | D ÷ ideal D (mean) | uncertified intervals |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for label, extra in JSBSIM_SETTINGS:
+        runs = jsbsim_seed_runs(r, extra)
+        ms = [m for m, _ in runs]
         e = [m["continuous"]["eavesdropping_time_ratio"] for m in ms]
         err = [m["continuous"]["max_tracking_error_m"] for m in ms]
+        ratio = [m["mean_disguise"] / i["mean_disguise"] for m, i in runs]
         rows.append("| " + " | ".join([
             label, f"{sum(e) / len(e):.4f} ({min(e):.4f})", str(sum(1 for x in e if x < 1.0)),
             f"{signed(min(m['continuous']['min_snr_margin_db'] for m in ms), 3)} dB",
             f"{min(m['continuous']['min_separation_m'] for m in ms):.1f} m",
             f"{sum(err) / len(err):.1f} m ({max(err):.1f} m)",
             f"{sum(m['mean_disguise'] for m in ms) / len(ms):.3f}",
-            f"{sum(m['planner_infeasible_intervals'] for m in ms)} of {sum(m['intervals'] for m in ms)}",
+            f"{sum(ratio) / len(ratio):.3f}",
+            f"{sum(m['uncertified'] for m in ms)} of {sum(m['intervals'] for m in ms)}",
         ]) + " |")
     return "\n".join(rows)
 
 
-def jsbsim_least_margin(r):
-    """The sentence on the least margin that keeps continuous E = 1 on the scenario's seed."""
-    ok = [label for label, margin in [("0 dB", "0"), ("0.5 dB", "0.5"), ("1 dB", "1")]
-          if r.jsbsim(f"js-m{margin}", [JSBSIM, "--margin-db", margin])["continuous"]["eavesdropping_time_ratio"] >= 1.0]
-    if not ok:
-        return "none of 0, 0.5 and 1 dB keeps continuous E = 1 on the scenario's own seed"
-    return f"{ok[0]} is the least of 0, 0.5 and 1 dB that keeps continuous E = 1 on the scenario's own seed"
+def jsbsim_rho():
+    import tomllib
+    with open(os.path.join(ROOT, JSBSIM), "rb") as f:
+        return tomllib.load(f)["planner"]["deviation_m"]
 
 
 def jsbsim_all_seeds(r):
-    """The sentence on which margins keep continuous E = 1 on all ten seeds."""
-    settings = [("0 dB", ["--margin-db", "0"]), ("0.5 dB", ["--margin-db", "0.5"]), ("1 dB", ["--margin-db", "1"]),
-                ("2 dB", ["--margin-db", "2"])]
-    ok = []
-    for label, extra in settings:
-        ms = [r.jsbsim(f"js-{'-'.join(extra)}-s{s}", [JSBSIM, "--seed", str(s)] + extra) for s in range(1, 11)]
-        if all(m["continuous"]["eavesdropping_time_ratio"] >= 1.0 for m in ms):
-            ok.append(label)
-    if not ok:
-        return "no margin up to 2 dB keeps it on all ten seeds"
-    return f"{ok[0]} keeps it on all ten seeds"
+    """The sentence on what the scenario as shipped keeps over seeds 1-10."""
+    runs = jsbsim_seed_runs(r, [])
+    ms = [m for m, _ in runs]
+    rho = jsbsim_rho()
+    e_ok = sum(1 for m in ms if m["continuous"]["eavesdropping_time_ratio"] >= 1.0)
+    sep_ok = sum(1 for m in ms if m["continuous"]["min_separation_m"] >= 20.0)
+    within = sum(1 for m in ms if m["continuous"]["max_tracking_error_m"] <= rho)
+    return (f"continuous E = 1 on {e_ok} of 10 seeds, separation at least d_safe on {sep_ok} of 10, "
+            f"and the tracking error within ρ = {rho:g} m on {within} of 10")
+
+
+def jsbsim_rho_cost(r):
+    """The sentence on what planning for rho costs in the ideal run."""
+    with_rho = [jsbsim_ideal(r, s, []) for s in range(1, 11)]
+    without = [jsbsim_ideal(r, s, ["--deviation-m", "0"]) for s in range(1, 11)]
+    a = sum(m["mean_disguise"] for m in with_rho) / 10
+    b = sum(m["mean_disguise"] for m in without) / 10
+    return (f"flown ideally, the scenario gives D {a:.3f} with ρ = {jsbsim_rho():g} m and {b:.3f} with ρ = 0 "
+            f"(seeds 1–10): planning for the airframe costs {100 * (1 - a / b):.1f} % of D")
 
 
 # name -> (generator, long)
 FIGURES = {
     "python-example": (python_example, False),
     "readme-rrt": (readme_rrt, False),
-    "jsbsim-margins": (jsbsim_margins, False),
+    "jsbsim-settings": (jsbsim_settings, False),
     "jsbsim-seeds": (jsbsim_seeds, True),
-    "jsbsim-least-margin": (jsbsim_least_margin, False),
-    "jsbsim-all-seeds": (jsbsim_all_seeds, True),
+    "jsbsim-all-seeds": (jsbsim_all_seeds, False),
+    "jsbsim-rho-cost": (jsbsim_rho_cost, False),
 }
 
 MARK = re.compile(r"<!-- figure ([a-z0-9-]+) -->(.*?)<!-- /figure \1 -->", re.S)

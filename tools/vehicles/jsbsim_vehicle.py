@@ -59,7 +59,7 @@ class Gains:
 
     along_per_s = 0.3  # along-track error -> airspeed correction, 1/s
     lookahead_s = 3.0  # cross-track guidance: aim one lookahead (V times this) ahead on the path, s
-    course_per_s = 1.0  # course error -> turn rate, 1/s
+    course_per_s = 0.5  # course error -> turn rate, 1/s
     bank_max_rad = math.radians(35.0)  # the autopilot's bank limit (level turns hold up to about 37°)
     bank_min_rad = math.radians(10.0)  # the bank limit at the stall speed
     stall_mps = 17.0  # the J3Cub's stall speed, wings level (about 38 mph)
@@ -72,13 +72,15 @@ class Gains:
     yaw_damper = 0.6  # sideslip -> rudder (norm/rad)
     alt_per_s = 0.3  # altitude error -> climb command, 1/s
     climb_max_mps = 2.0  # climb command limit, m/s (the J3Cub sustains 2.0 m/s at 25 m/s, full throttle)
-    speed_to_climb = 0.5  # airspeed below the path's -> less climb, (m/s) per (m/s)
+    speed_to_climb = 2.0  # airspeed below the path's -> less climb, (m/s) per (m/s): speed first
     pitch_p = 2.0  # pitch error -> elevator (norm/rad)
     pitch_d = 0.6  # pitch rate -> elevator (norm per rad/s)
     climb_p = 0.1  # climb-rate error -> pitch (rad per m/s)
     climb_i = 0.05  # integral of climb-rate error -> pitch (rad per m)
     speed_p = 0.12  # airspeed error -> throttle (norm per m/s)
     speed_i = 0.03  # integral of airspeed error -> throttle (norm per m)
+    arc_guidance = 1.0  # 1: errors against the target's circle (path_errors), 0: against its tangent
+    turn_ff_tau_s = 2.0  # the target's turn rate is low-passed with this time constant, s (0: none)
     speed_min_mps = 19.0
     speed_max_mps = 32.0
 
@@ -86,6 +88,30 @@ class Gains:
 for _kv in filter(None, os.environ.get("JSBSIM_VEHICLE_GAINS", "").split(",")):
     _k, _v = _kv.split("=")
     setattr(Gains, _k, float(_v))
+
+
+def path_errors(dn, de, vn, ve, turn_rps):
+    """(along-track, cross-track, path course) of an aircraft whose target is (dn, de) ahead of
+    it (north, east, m) and moves at (vn, ve) m/s, turning at `turn_rps` (clockwise positive).
+
+    The target's path is taken as the circle it is turning on, so that an aircraft behind it
+    in a turn follows the arc instead of cutting towards the target (a straight line when the
+    turn is slower than 0.02 rad/s): along-track is the arc length from the aircraft to the
+    target, cross-track the radial offset (positive: the path is to the right), and the course
+    is the circle's tangent abeam the aircraft."""
+    speed = math.hypot(vn, ve)
+    course_t = math.atan2(ve, vn)
+    if abs(turn_rps) < 0.02 or speed < 1.0:
+        tn, te = math.cos(course_t), math.sin(course_t)
+        return dn * tn + de * te, -dn * te + de * tn, course_t
+    radius = speed / turn_rps  # signed: the centre is this far along the target's right normal
+    cn, ce = dn - radius * math.sin(course_t), de + radius * math.cos(course_t)  # centre, from the aircraft
+    an, ae = -cn, -ce  # the aircraft, from the centre
+    bn, be = an + dn, ae + de  # the target, from the centre
+    sweep = wrap(math.atan2(be, bn) - math.atan2(ae, an))
+    along = radius * sweep
+    cross = math.copysign(1.0, turn_rps) * (math.hypot(an, ae) - abs(radius))
+    return along, cross, math.atan2(ae, an) + math.copysign(math.pi / 2, turn_rps)
 
 
 class Aircraft:
@@ -115,6 +141,7 @@ class Aircraft:
         self.climb_int = 0.0
         self.target = None
         self.turn_ff = 0.0
+        self.turn_ff_filtered = 0.0
         self.set_target(0.0, lat, lon, alt_m, (speed_mps * math.cos(course_rad), speed_mps * math.sin(course_rad), 0.0))
 
     @property
@@ -169,13 +196,15 @@ class Aircraft:
         _, _, _, _, (vn_sp, ve_sp, vd_sp) = self.target
         # Horizontal guidance along the target's path: the along-track error sets the airspeed,
         # the cross-track error the course (towards a point one lookahead ahead on the path).
-        course_p = math.atan2(ve_sp, vn_sp)
-        tn, te = math.cos(course_p), math.sin(course_p)
-        along, cross = dn * tn + de * te, -dn * te + de * tn
+        if g.turn_ff_tau_s > 0.0:
+            self.turn_ff_filtered += (self.turn_ff - self.turn_ff_filtered) * min(1.0, dt / g.turn_ff_tau_s)
+        else:
+            self.turn_ff_filtered = self.turn_ff
+        along, cross, course_p = path_errors(dn, de, vn_sp, ve_sp, self.turn_ff_filtered if g.arc_guidance else 0.0)
         v = max(s["vt"], 1.0)
         course_c = course_p + math.atan2(cross, g.lookahead_s * max(v, 10.0))
         course = math.atan2(s["ve"], s["vn"])
-        omega = clamp(self.turn_ff, -0.5, 0.5) + g.course_per_s * wrap(course_c - course)
+        omega = clamp(self.turn_ff_filtered, -0.5, 0.5) + g.course_per_s * wrap(course_c - course)
         # Stall protection: near the stall, less bank (its stall speed rises as 1/sqrt(cos(bank))).
         bank_max = g.bank_min_rad + (g.bank_max_rad - g.bank_min_rad) * clamp(
             (v - g.stall_mps) / g.stall_margin_mps, 0.0, 1.0
@@ -307,6 +336,62 @@ def serve(args):
             served += 1
 
 
+def serve_realtime(args):
+    """The interface paced by the wall clock, as an autopilot is: after the first target, the
+    simulation runs at --time-scale times real time whatever arrives, and every aircraft
+    reports its state (GLOBAL_POSITION_INT and ATTITUDE) every --report-ms of simulated time,
+    stamped with that time. Targets steer the aircraft from when they arrive."""
+    conn = mavutil.mavlink_connection(f"udpin:{args.host}:{args.port}", dialect="common", source_system=1)
+    port = conn.port.getsockname()[1]
+    print(f"listening on udpin:{args.host}:{port} (real time x {args.time_scale:g})", flush=True)
+    aircraft = {}
+    log = open(args.log, "w", buffering=1) if args.log else None
+    if log is not None:
+        log.write("time_boot_ms,system,lat_e7,lon_e7,alt_mm\n")
+    period = args.report_ms / 1000.0
+    clock = None  # (wall time, mission time) at the first target
+    next_report = None
+    last = time.monotonic()
+    while True:
+        msg = conn.recv_match(blocking=True, timeout=0.001)
+        now = time.monotonic()
+        if msg is not None:
+            last = now
+            kind = msg.get_type()
+            if kind == "HEARTBEAT" and msg.type == mavutil.mavlink.MAV_TYPE_GCS:
+                for sysid in range(1, args.uavs + 1):
+                    heartbeat(conn.mav, sysid)
+            elif kind == "SET_POSITION_TARGET_GLOBAL_INT" and 1 <= msg.target_system <= args.uavs:
+                sysid = msg.target_system
+                t = msg.time_boot_ms / 1000.0
+                lat, lon, alt = msg.lat_int * 1e-7, msg.lon_int * 1e-7, float(msg.alt)
+                a = aircraft.get(sysid)
+                if a is None:
+                    a = aircraft[sysid] = Aircraft(
+                        args.model, args.rate_hz, lat, lon, alt, math.atan2(msg.vy, msg.vx),
+                        math.hypot(msg.vx, msg.vy), args.geoid_height_m
+                    )
+                    a.t0 = t
+                    if clock is None:
+                        clock = (now, t)
+                        next_report = t
+                else:
+                    a.set_target(t, lat, lon, alt, (msg.vx, msg.vy, msg.vz))
+        elif now - last > args.idle_timeout_s:
+            print(f"idle for {args.idle_timeout_s} s; exiting", flush=True)
+            if log is not None:
+                log.close()
+            return
+        if clock is None:
+            continue
+        mission_now = clock[1] + (now - clock[0]) * args.time_scale
+        while next_report <= mission_now + 1e-9:
+            for sysid, a in sorted(aircraft.items()):
+                a.advance_to(next_report)
+                a.report(conn.mav, sysid, log)
+            next_report = round(next_report + period, 6)
+
+
 def measure(args):
     """The airframe's limits at 25 m/s: steady level turns at several banks (the inner loops of
     the autopilot, commanding bank, level flight and 25 m/s), and the climb at full throttle."""
@@ -357,9 +442,15 @@ def main():
     p.add_argument("--idle-timeout-s", type=float, default=30.0, help="exit after this long without a message")
     p.add_argument("--log", help="write every reported position (as sent: 1e-7 deg, mm) to this CSV file")
     p.add_argument("--measure", action="store_true", help="print the airframe's turn and climb limits and exit")
+    p.add_argument("--realtime", action="store_true",
+                   help="pace the simulation by the wall clock (times --time-scale) instead of lockstep")
+    p.add_argument("--time-scale", type=float, default=1.0, help="with --realtime: simulated seconds per wall second")
+    p.add_argument("--report-ms", type=float, default=50.0, help="with --realtime: report every this much simulated time")
     args = p.parse_args()
     if args.measure:
         measure(args)
+    elif args.realtime:
+        serve_realtime(args)
     else:
         serve(args)
 

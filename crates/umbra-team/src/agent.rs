@@ -20,6 +20,7 @@
 
 use crate::error::TeamError;
 use crate::faults::{FaultConfig, Outbox};
+use crate::onboard::OwnVehicle;
 use crate::protocol::{self, BoundaryMessage, Ignored, Inbound, InboundKind, Receiver, Sender};
 use crate::signing::Key;
 use crate::teamfile::TeamFile;
@@ -33,7 +34,7 @@ use umbra::execution::{Execution, Flight};
 use umbra::model::dynamics::{Choice, UavState};
 use umbra::plan::{IntervalPlan, IntervalProblem, Planner, Rrt, rrt::TeamMemory};
 use umbra::rng::Streams;
-use umbra::scenario::{ExecutionKind, PlannerKind, Scenario};
+use umbra::scenario::{ExecutionKind, PlannerKind, ReplanFrom, Scenario};
 use umbra::team::{BoundaryState, Snapshot, fallback_path, plan_hash};
 
 /// Everything an agent needs.
@@ -63,6 +64,9 @@ pub struct AgentConfig {
     /// The oldest signing timestamp a teammate's first frame may carry (the mission's
     /// beginning: a recording from before it cannot open a stream).
     pub not_before: u64,
+    /// This UAV's own vehicle behind MAVLink (`udpin:…`/`udpout:…`), if it flies one instead
+    /// of the in-process execution; the scenario then plans from the plans' end states.
+    pub vehicle: Option<String>,
 }
 
 /// What an agent hands to its planner thread and gets back.
@@ -238,6 +242,29 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
     let wall = |t_s: f64| epoch + Duration::from_secs_f64((t_s / cfg.time_scale).max(0.0));
     let slot_wall_ms = tau / cfg.time_scale * 1e3;
 
+    // The vehicle, if it flies one: connected before the mission starts.
+    let mut vehicle = match &cfg.vehicle {
+        Some(url) => {
+            if s.execution.replan_from != ReplanFrom::Plan {
+                return Err(TeamError::Input(
+                    "key `execution.replan_from`: an agent with its own vehicle plans from its plans' end states; set it to \"plan\"".into(),
+                ));
+            }
+            Some(OwnVehicle::connect(s, me, url, Duration::from_secs(10)).map_err(vehicle_error)?)
+        }
+        None => None,
+    };
+    let mission_time = |at: Instant| {
+        if at >= epoch {
+            at.duration_since(epoch).as_secs_f64() * cfg.time_scale
+        } else {
+            -epoch.duration_since(at).as_secs_f64() * cfg.time_scale
+        }
+    };
+    // Slot instants reported from the vehicle so far (the next one to report).
+    let mut next_vehicle_step = 0usize;
+    let mut vehicle_prev: Option<[f64; 3]> = None;
+
     // The planner thread.
     let mut planner = TeamPlanner::new(s)?;
     let memory0 = planner.initial_memory(s)?;
@@ -333,6 +360,9 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
         if now >= next_heartbeat {
             let b = sender.frame(&protocol::heartbeat());
             send_all(b, &mut outbox, &mut counts, socket, now);
+            if let Some(v) = &vehicle {
+                v.heartbeat().map_err(vehicle_error)?;
+            }
             next_heartbeat = now + Duration::from_millis(500);
         }
         // Results of the planner.
@@ -394,9 +424,15 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
             let adopted_last = planned.is_some();
             // Fly it.
             let start = own.state;
-            let flown: Vec<UavState> = match &mut execution {
-                None => path.clone(),
-                Some(f) => {
+            let flown: Vec<UavState> = match (&mut vehicle, &mut execution) {
+                // Its own vehicle flies the path as the interval goes by; its states are
+                // reported as they arrive (below), and the log's path is the plan.
+                (Some(v), _) => {
+                    v.fly(k, start, path.clone());
+                    path.clone()
+                }
+                (None, None) => path.clone(),
+                (None, Some(f)) => {
                     let starts = vec![start; n];
                     let plan =
                         IntervalPlan::new(vec![Vec::new(); n], vec![path.clone(); n], umbra::PlanStatus::Unchecked);
@@ -404,13 +440,21 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
                     f.fly(&problem, &plan, &streams)?.swap_remove(me)
                 }
             };
-            let mut prev = start.position_m;
-            for (j, st) in flown.iter().enumerate() {
-                let v = [0, 1, 2].map(|a| (st.position_m[a] - prev[a]) / tau);
-                prev = st.position_m;
-                queue.push_back((k * l + j + 1, *st, v));
+            if vehicle.is_none() {
+                let mut prev = start.position_m;
+                for (j, st) in flown.iter().enumerate() {
+                    let v = [0, 1, 2].map(|a| (st.position_m[a] - prev[a]) / tau);
+                    prev = st.position_m;
+                    queue.push_back((k * l + j + 1, *st, v));
+                }
             }
-            own.state = *flown.last().unwrap_or(&start);
+            // The next interval is planned from the flown state, or from the plan's end when the
+            // scenario says so (the execution then keeps the true state itself).
+            let next = match s.execution.replan_from {
+                ReplanFrom::Plan => path.last(),
+                _ => flown.last(),
+            };
+            own.state = *next.unwrap_or(&start);
             // The interval's record.
             counts.dropped = outbox.dropped - totals.dropped;
             let mut rec = json!({
@@ -450,6 +494,37 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
             } else {
                 gathering = None;
                 boundary_msg = None;
+            }
+        }
+        // The vehicle: targets out, states in; each slot instant's state is queued once it is
+        // in (or, half a slot late, the last state the vehicle reported before it).
+        if let Some(v) = &mut vehicle {
+            let now_s = mission_time(now);
+            for j in v.tick(now_s).map_err(vehicle_error)? {
+                if let Some(f) = v.sample(j) {
+                    let (p, r) = (f.position_m, f.reference_m);
+                    writeln!(
+                        log,
+                        "{}",
+                        json!({"kind": "fine", "instant": j, "x": p[0], "y": p[1], "z": p[2],
+                               "heading": f.heading_rad, "speed": f.speed_mps, "rx": r[0], "ry": r[1], "rz": r[2]})
+                    )
+                    .map_err(log_error)?;
+                }
+            }
+            let n_fine = v.per_slot();
+            while next_vehicle_step <= k_total * l {
+                let j = next_vehicle_step * n_fine;
+                let late = now_s > (next_vehicle_step as f64 + 0.5) * tau;
+                let Some(f) = v.sample(j).or_else(|| if late { v.latest(j) } else { None }) else { break };
+                let st = UavState { position_m: f.position_m, heading_rad: f.heading_rad };
+                let prev = vehicle_prev.unwrap_or(st.position_m);
+                let vel = [0, 1, 2].map(|a| (st.position_m[a] - prev[a]) / tau);
+                vehicle_prev = Some(st.position_m);
+                if next_vehicle_step > 0 {
+                    queue.push_back((next_vehicle_step, st, vel));
+                }
+                next_vehicle_step += 1;
             }
         }
         // Slot instants: report the state, and repeat the boundary state.
@@ -527,6 +602,10 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
             snapshot_info = (false, missing, None);
         }
     }
+}
+
+fn vehicle_error(e: crate::VehicleError) -> TeamError {
+    TeamError::Input(format!("the agent's vehicle: {e}"))
 }
 
 fn add(t: &mut Counts, c: &Counts) {

@@ -56,6 +56,74 @@ pub struct LaunchConfig {
     pub key: Key,
     /// Whether `dir` is a staging directory that the agents remove if the launcher dies.
     pub remove_if_orphaned: bool,
+    /// Each agent's own vehicle: the program started once per UAV, before the agents.
+    pub vehicles: Option<VehicleProgram>,
+}
+
+/// The program that runs one agent's vehicle behind MAVLink: it listens on a loopback port and
+/// prints `listening on udpin:ADDRESS:PORT` on its standard output (the JSBSim vehicle of
+/// `tools/vehicles/jsbsim_vehicle.py --uavs 1 --realtime` does), flies MAVLink system 1, and
+/// exits when the launcher kills it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VehicleProgram {
+    /// The executable.
+    pub program: PathBuf,
+    /// Its arguments.
+    pub args: Vec<std::ffi::OsString>,
+}
+
+/// Starts one vehicle and waits for the address it listens on; its later output is drained.
+fn start_vehicle(v: &VehicleProgram, uav: &str) -> Result<(Child, String), TeamError> {
+    let failed =
+        |reason: String| TeamError::AgentStart { uav: uav.to_string(), reason: format!("its vehicle: {reason}") };
+    let mut child = Command::new(&v.program)
+        .args(&v.args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| failed(format!("cannot start {}: {e}", v.program.display())))?;
+    let (tx, rx) = mpsc::channel::<String>();
+    for stream in [
+        child.stdout.take().map(|o| Box::new(o) as Box<dyn std::io::Read + Send>),
+        child.stderr.take().map(|o| Box::new(o) as Box<dyn std::io::Read + Send>),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        let tx = tx.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stream).lines().map_while(Result::ok) {
+                let _ = tx.send(line);
+            }
+        });
+    }
+    let deadline = Instant::now() + START_TIMEOUT;
+    let mut last = String::new();
+    loop {
+        match rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(line) => {
+                if let Some(addr) = line.strip_prefix("listening on udpin:") {
+                    let addr = addr.split_whitespace().next().unwrap_or_default();
+                    return Ok((child, format!("udpout:{addr}")));
+                }
+                last = line;
+            }
+            Err(_) => {
+                if let Ok(Some(status)) = child.try_wait() {
+                    return Err(failed(ended(status, &last)));
+                }
+                if Instant::now() >= deadline {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    return Err(failed(format!(
+                        "it did not say where it listens within {} s",
+                        START_TIMEOUT.as_secs()
+                    )));
+                }
+            }
+        }
+    }
 }
 
 /// One sample of an agent's resources.
@@ -144,7 +212,16 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
     let stems = umbra::format::names::uav_file_stems(s);
     let log_path = |i: usize| logs_dir.join(format!("{}.jsonl", stems[i]));
 
-    // Start every agent and give it its setup.
+    // Start every agent's vehicle, if they fly their own, then every agent with its setup.
+    let mut vehicles = Children { procs: Vec::new(), inputs: Vec::new() };
+    let mut vehicle_urls: Vec<Option<String>> = vec![None; n];
+    if let Some(v) = &cfg.vehicles {
+        for (i, url) in vehicle_urls.iter_mut().enumerate() {
+            let (child, at) = start_vehicle(v, &name(i))?;
+            vehicles.procs.push(Some(child));
+            *url = Some(at);
+        }
+    }
     let (tx, rx) = mpsc::channel::<(usize, Output)>();
     let mut children = Children { procs: Vec::with_capacity(n), inputs: Vec::with_capacity(n) };
     for i in 0..n {
@@ -184,6 +261,7 @@ pub fn launch(cfg: &LaunchConfig, interrupted: &AtomicBool) -> Result<Launched, 
             repeats: cfg.repeats,
             key: cfg.key.clone(),
             staging: cfg.remove_if_orphaned.then(|| cfg.dir.clone()),
+            vehicle: vehicle_urls.get(i).cloned().flatten(),
         };
         let mut input = child.stdin.take();
         // An agent that died at once closes its pipe: that shows below as its exit.
@@ -427,6 +505,7 @@ mod tests {
             progress: false,
             key: Key::random().unwrap(),
             remove_if_orphaned: false,
+            vehicles: None,
         };
         match launch(&cfg, &AtomicBool::new(false)) {
             Err(TeamError::AgentStart { uav, reason }) => {

@@ -25,6 +25,7 @@ pub mod faults;
 pub mod launcher;
 pub mod link;
 pub mod merge;
+pub mod onboard;
 pub mod protocol;
 pub mod setup;
 pub mod signing;

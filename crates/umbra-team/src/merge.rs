@@ -10,6 +10,7 @@ use crate::error::TeamError;
 use serde::Deserialize;
 use serde_json::json;
 use std::path::Path;
+use umbra::execution::{FineSample, FineTrack};
 use umbra::format::schema::{Column, Content, FileFormat, Table, join, names};
 use umbra::format::{Cell, cells_csv};
 use umbra::mission::{IntervalRecord, MissionRecord, Trajectory};
@@ -122,6 +123,8 @@ pub struct AgentLog {
     pub steps: Vec<(usize, UavState)>,
     /// Whether it reached the mission's end.
     pub ended: bool,
+    /// The fine samples its own vehicle reported, by fine instant (empty without a vehicle).
+    pub fine: Vec<(usize, FineSample)>,
 }
 
 impl AgentLog {
@@ -148,6 +151,19 @@ impl AgentLog {
                     let step = v.get("step").and_then(serde_json::Value::as_u64).unwrap_or(0) as usize;
                     log.steps
                         .push((step, UavState { position_m: [f("x"), f("y"), f("z")], heading_rad: f("heading") }));
+                }
+                Some("fine") => {
+                    let f = |k: &str| v.get(k).and_then(serde_json::Value::as_f64).unwrap_or(f64::NAN);
+                    let j = v.get("instant").and_then(serde_json::Value::as_u64).unwrap_or(0) as usize;
+                    log.fine.push((
+                        j,
+                        FineSample {
+                            position_m: [f("x"), f("y"), f("z")],
+                            heading_rad: f("heading"),
+                            speed_mps: f("speed"),
+                            reference_m: [f("rx"), f("ry"), f("rz")],
+                        },
+                    ));
                 }
                 Some("end") => log.ended = true,
                 _ => {}
@@ -265,15 +281,66 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
             }
         })
         .collect();
+    let track = vehicle_track(s, logs, &mut trajectory)?;
     let record = MissionRecord {
         planner: s.planner.kind.name().to_string(),
         seed: s.mission.seed,
         trajectory,
         intervals,
         execution: s.execution.kind,
-        track: None,
+        track,
     };
     Ok(Merged { record, rows, dead_from_step })
+}
+
+/// With their own vehicles, what the vehicles reported: each UAV's slot states replace the
+/// planned ones in `trajectory`, and the fine samples make the track. `None` without vehicles,
+/// or when some UAV's samples do not cover the mission (an agent or its vehicle stopped):
+/// the continuous figures are then taken along the slot states' segments.
+fn vehicle_track(s: &Scenario, logs: &[AgentLog], trajectory: &mut Trajectory) -> Result<Option<FineTrack>, TeamError> {
+    if logs.iter().all(|l| l.fine.is_empty()) {
+        return Ok(None);
+    }
+    let per_slot = s.execution.samples_per_slot(s.mission.slot_s);
+    let instants = s.mission.total_steps() * per_slot + 1;
+    let mut samples = Vec::with_capacity(logs.len());
+    for (i, log) in logs.iter().enumerate() {
+        for &(step, st) in &log.steps {
+            if let Some(slot) = trajectory.states[i].get_mut(step) {
+                if !st.position_m.iter().all(|x| x.is_finite()) || !st.heading_rad.is_finite() {
+                    return Err(TeamError::NonFinite { uav: s.uavs[i].name.clone(), interval: step / s.mission.slots });
+                }
+                *slot = st;
+            }
+        }
+        let mut row: Vec<Option<FineSample>> = vec![None; instants];
+        for &(j, f) in &log.fine {
+            if let Some(x) = row.get_mut(j) {
+                *x = Some(f);
+            }
+        }
+        samples.push(row);
+    }
+    // The vehicle's first report is the start; a sample that never arrived takes the last one
+    // before it (as a slot state does), but a UAV whose samples stop early has no track.
+    let mut track = Vec::with_capacity(samples.len());
+    for row in samples {
+        let Some(last) = row.iter().rposition(Option::is_some) else { return Ok(None) };
+        if last + per_slot < instants - 1 {
+            return Ok(None);
+        }
+        let mut filled = Vec::with_capacity(instants);
+        let mut prev = None;
+        for x in row {
+            prev = x.or(prev);
+            match prev {
+                Some(p) => filled.push(p),
+                None => return Ok(None),
+            }
+        }
+        track.push(filled);
+    }
+    Ok(Some(FineTrack { step_s: s.mission.slot_s / per_slot as f64, per_slot, samples: track }))
 }
 
 /// The columns of team.csv: one row per interval and agent. A dead agent's row holds only
@@ -498,6 +565,9 @@ pub fn files(s: &Scenario, m: &Merged, extra: serde_json::Value) -> Result<Vec<(
     ];
     if let Some(bytes) = umbra::format::run::outage_csv(s, &eval)? {
         files.push(("outage.csv", bytes));
+    }
+    if let Some(track) = &m.record.track {
+        files.push(("track.csv", umbra::format::run::track_csv(s, track)?));
     }
     files.push(("team.csv", team_csv(s, m)?));
     files.push(("scenario.toml", s.to_toml_string().into_bytes()));

@@ -65,6 +65,9 @@ pub struct AgentSetup {
     pub key: Key,
     /// The launcher's staging directory, removed by the agent if the launcher dies.
     pub staging: Option<PathBuf>,
+    /// The agent's own vehicle behind MAVLink, if it flies one (`udpout:…`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<String>,
 }
 
 impl AgentSetup {
@@ -176,6 +179,7 @@ fn fly_launched(
         repeats: setup.repeats.unwrap_or(usize::MAX),
         key: setup.key.clone(),
         not_before: signing::timestamp_of_unix_ms(assignment.not_before_unix_ms),
+        vehicle: setup.vehicle.clone(),
     };
     agent::run(&cfg, &socket, &stop)
 }
@@ -200,6 +204,7 @@ mod tests {
             repeats: None,
             key: Key::random().unwrap(),
             staging: None,
+            vehicle: None,
         };
         let text = line(&setup).unwrap();
         let mut out = Vec::new();

@@ -17,7 +17,7 @@ use crate::plan::{
     ProblemError, SearchReport,
 };
 use crate::rng::Streams;
-use crate::scenario::{ExecutionKind, Scenario, ScenarioError};
+use crate::scenario::{ExecutionKind, ReplanFrom, Scenario, ScenarioError};
 use std::time::{Duration, Instant};
 
 /// What was flown: `states[i][step]` for UAV i at steps 0..=K·L (step 0 is the start).
@@ -219,8 +219,10 @@ pub fn fly(scenario: &Scenario, planner: &mut dyn Planner) -> Result<MissionReco
 
 /// Flies the K intervals of `scenario` with `planner`, seeded by `mission.seed`, executing each
 /// plan with `execution`: interval k is planned from the states `execution` actually reached
-/// at the end of interval k − 1, as the paper's simulation loop (Fig. 4) does. `observer` is
-/// told after each interval.
+/// at the end of interval k − 1, as the paper's simulation loop (Fig. 4) does, or, with
+/// `execution.replan_from = "plan"`, from the end states of interval k − 1's plan (the
+/// execution then keeps its vehicles' true states itself). `observer` is told after each
+/// interval.
 pub fn fly_with(
     scenario: &Scenario,
     planner: &mut dyn Planner,
@@ -233,8 +235,13 @@ pub fn fly_with(
     let mut trajectory = Trajectory::starting_at(&scenario.start_states());
     let mut intervals = Vec::with_capacity(k_total);
     planner.reset();
+    // The previous plan's end states, for `execution.replan_from = "plan"`.
+    let mut planned_end: Option<Vec<UavState>> = None;
     for k in 0..k_total {
-        let start = trajectory.last_states();
+        let start = match (scenario.execution.replan_from, planned_end.take()) {
+            (ReplanFrom::Plan, Some(end)) => end,
+            _ => trajectory.last_states(),
+        };
         let problem =
             IntervalProblem::new(scenario, &start, k).map_err(|error| MissionError::Problem { interval: k, error })?;
         let t0 = Instant::now();
@@ -259,6 +266,7 @@ pub fn fly_with(
             interval: k,
             detail,
         })?;
+        planned_end = Some(plan.states.iter().filter_map(|row| row.last().copied()).collect());
         for (states, f) in trajectory.states.iter_mut().zip(flown) {
             states.extend(f);
         }

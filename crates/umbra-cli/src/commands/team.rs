@@ -53,10 +53,14 @@ pub struct NetArgs {
 }
 
 impl NetArgs {
-    fn load(&self, path: &Path) -> Result<(Scenario, f64, FaultConfig)> {
+    /// The scenario, time scale and faults; `mavlink` execution only when the agents fly
+    /// vehicles behind MAVLink (`with_vehicles`).
+    fn load_allowing_mavlink(&self, path: &Path, with_vehicles: bool) -> Result<(Scenario, f64, FaultConfig)> {
         let mut s = self.scenario.load(Some(path))?;
-        if s.execution.kind == ExecutionKind::Mavlink {
-            return Err(bad("--execution mavlink: agents fly their own vehicle in-process (ideal or flight)"));
+        if s.execution.kind == ExecutionKind::Mavlink && !with_vehicles {
+            return Err(bad(
+                "--execution mavlink: agents fly their own vehicle in-process (ideal or flight), or behind MAVLink with `umbra team --vehicles jsbsim` (or `umbra agent --vehicle URL`)",
+            ));
         }
         match self.acceptance.as_deref().map(str::trim) {
             None | Some("robust") => {
@@ -108,6 +112,10 @@ pub struct AgentArgs {
     /// The log file (JSON lines) [default: agent-<uav>.jsonl].
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
+    /// This UAV's vehicle behind MAVLink (`udpin:ADDR:PORT` or `udpout:ADDR:PORT`, system id 1),
+    /// flown on the wall clock; the scenario must say `[execution] replan_from = "plan"`.
+    #[arg(long, value_name = "URL")]
+    pub vehicle: Option<String>,
     #[command(flatten)]
     pub net: NetArgs,
 }
@@ -125,7 +133,10 @@ pub fn agent(path: Option<&Path>, args: &AgentArgs) -> Result<()> {
     else {
         return Err(bad("umbra agent: SCENARIO, --uav, --team, --start-unix-ms and --key are required"));
     };
-    let (scenario, time_scale, faults) = args.net.load(path)?;
+    let (scenario, time_scale, faults) = args.net.load_allowing_mavlink(path, args.vehicle.is_some())?;
+    if args.vehicle.is_some() && scenario.execution.replan_from != umbra::scenario::ReplanFrom::Plan {
+        return Err(bad("--vehicle: key `execution.replan_from` must be \"plan\" (docs/team.md)"));
+    }
     let uav =
         scenario.uav_index(name).ok_or_else(|| bad(format!("--uav: `{name}` is not a UAV of {}", path.display())))?;
     let key = Key::read_file(key_path).map_err(team_error)?;
@@ -150,6 +161,7 @@ pub fn agent(path: Option<&Path>, args: &AgentArgs) -> Result<()> {
         // Teammates started by hand may have begun a little earlier: the signing
         // specification's minute (6·10⁶ units of 10 µs) for a stream's first frame.
         not_before: umbra_team::signing::timestamp_now().saturating_sub(6_000_000),
+        vehicle: args.vehicle.clone(),
     };
     static STOP: AtomicBool = AtomicBool::new(false);
     umbra_team::agent::run(&cfg, &socket, &STOP).map_err(team_error)
@@ -178,11 +190,63 @@ pub struct TeamArgs {
     /// them (after writing the outputs as usual).
     #[arg(long)]
     pub strict: bool,
+    /// Give every agent its own vehicle behind MAVLink, paced by the wall clock: `jsbsim`
+    /// starts tools/vehicles/jsbsim_vehicle.py once per UAV, run by `$UMBRA_PYTHON` (default
+    /// python3) from `$UMBRA_JSBSIM_VEHICLE` or ./tools/vehicles. Needs `[origin]` and
+    /// `[execution] replan_from = "plan"` (docs/team.md).
+    #[arg(long, value_name = "jsbsim")]
+    pub vehicles: Option<String>,
+}
+
+/// The JSBSim vehicle program for one agent of `scenario` at `time_scale`.
+fn jsbsim_vehicle(scenario: &Scenario, time_scale: f64) -> Result<umbra_team::launcher::VehicleProgram> {
+    let Some(origin) = scenario.origin else {
+        return Err(bad(
+            "--vehicles: the scenario needs an [origin] table: vehicles fly in latitude, longitude and altitude",
+        ));
+    };
+    if scenario.execution.replan_from != umbra::scenario::ReplanFrom::Plan {
+        return Err(bad(
+            "--vehicles: key `execution.replan_from` must be \"plan\": an agent with its own vehicle plans from its plans' end states (docs/team.md)",
+        ));
+    }
+    let script = match std::env::var_os("UMBRA_JSBSIM_VEHICLE") {
+        Some(p) => PathBuf::from(p),
+        None => PathBuf::from("tools/vehicles/jsbsim_vehicle.py"),
+    };
+    if !script.is_file() {
+        return Err(bad(format!(
+            "--vehicles jsbsim: no vehicle program at {} (run from the repository, or set UMBRA_JSBSIM_VEHICLE)",
+            script.display()
+        )));
+    }
+    let python = std::env::var_os("UMBRA_PYTHON").unwrap_or_else(|| "python3".into());
+    let args: Vec<std::ffi::OsString> = vec![
+        script.into_os_string(),
+        "--uavs".into(),
+        "1".into(),
+        "--realtime".into(),
+        "--time-scale".into(),
+        time_scale.to_string().into(),
+        "--geoid-height-m".into(),
+        origin.geoid_height_m.to_string().into(),
+        "--idle-timeout-s".into(),
+        "30".into(),
+    ];
+    Ok(umbra_team::launcher::VehicleProgram { program: PathBuf::from(python), args })
 }
 
 /// `umbra team SCENARIO`.
 pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
-    let (scenario, time_scale, faults) = args.net.load(path)?;
+    let (mut scenario, time_scale, faults) = args.net.load_allowing_mavlink(path, args.vehicles.is_some())?;
+    let vehicles = match args.vehicles.as_deref().map(str::trim) {
+        None => None,
+        Some("jsbsim") => {
+            scenario.execution.kind = ExecutionKind::Mavlink;
+            Some(jsbsim_vehicle(&scenario, time_scale)?)
+        }
+        Some(other) => return Err(bad(format!("--vehicles: `{other}`: expected jsbsim"))),
+    };
     let n = scenario.uavs.len();
     let ground_station = match args.ground_station.as_deref().map(str::trim) {
         None => Some("127.0.0.1:14550".parse()?),
@@ -234,6 +298,7 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         progress: true,
         key,
         remove_if_orphaned: true,
+        vehicles,
     };
     eprintln!(
         "{}: {n} agents, time scale {time_scale}, loss {}, delay {} ms ± {} ms, {} acceptance",
@@ -277,8 +342,9 @@ pub fn team(path: &Path, args: &TeamArgs) -> Result<()> {
         outln!("  {} stopped at step {}: assumed to loiter its last certified circle", d["uav"], d["from_step"]);
     }
     let outage = if scenario.eavesdropping.criterion.outage_max().is_some() { "outage.csv, " } else { "" };
+    let track = if merged.record.track.is_some() { "track.csv, " } else { "" };
     outln!(
-        "  wrote {}/{{trajectory.csv, metrics.json, intervals.csv, {outage}team.csv, resources.csv, scenario.toml, team.toml, agents/}}",
+        "  wrote {}/{{trajectory.csv, {track}metrics.json, intervals.csv, {outage}team.csv, resources.csv, scenario.toml, team.toml, agents/}}",
         out.display()
     );
     let between = umbra::evaluate::continuous::evaluate_record(&scenario, &merged.record)?;

@@ -214,3 +214,119 @@ fn mavlink_bad_input_and_a_silent_vehicle() {
     );
     assert!(!out.exists());
 }
+
+/// Processes whose command line contains every one of `words`.
+fn processes_with(words: &[&str]) -> usize {
+    let Ok(dir) = std::fs::read_dir("/proc") else { return 0 };
+    dir.flatten()
+        .filter_map(|e| std::fs::read(e.path().join("cmdline")).ok())
+        .map(|c| String::from_utf8_lossy(&c).replace('\0', " "))
+        .filter(|c| words.iter().all(|w| c.contains(w)))
+        .count()
+}
+
+/// `umbra team --vehicles jsbsim`: every agent flies its own JSBSim aircraft, a separate
+/// process paced by the wall clock (here 5 times real time), and plans from its plans' end
+/// states. The merged run's track is what the aircraft reported: recomputed here from the
+/// agents' logs, its largest tracking error is the metrics' one, it stays within the scenario's
+/// ρ (the airframe's measured envelope), and so continuous E = 1 and the separation holds.
+/// Every vehicle process is gone afterwards.
+#[test]
+fn a_team_flies_one_jsbsim_vehicle_per_agent_on_the_wall_clock() {
+    let test = "mavlink::a_team_flies_one_jsbsim_vehicle_per_agent_on_the_wall_clock";
+    let Some(python) = python_env::python(test) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("team");
+    let jsb = repo("scenarios/jsbsim/case5.toml");
+    let script = repo("tools/vehicles/jsbsim_vehicle.py");
+    let env = [("UMBRA_PYTHON", python.to_str().unwrap()), ("UMBRA_JSBSIM_VEHICLE", script.to_str().unwrap())];
+    let args = [
+        "team",
+        jsb.to_str().unwrap(),
+        "--vehicles",
+        "jsbsim",
+        "--time-scale",
+        "5",
+        "--set",
+        "mission.intervals=2",
+        "--ground-station",
+        "none",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = crate::common::umbra_env(&args, &env);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(processes_with(&["jsbsim_vehicle.py", "--realtime"]), 0, "a vehicle outlived its team");
+
+    let scenario = Scenario::from_toml_str(&std::fs::read_to_string(&jsb).unwrap()).unwrap();
+    let rho = scenario.planner.rrt.deviation_m;
+    let metrics: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["execution"], "mavlink");
+    let c = &metrics["continuous"];
+    assert_eq!(c["source"], "flight", "{c}");
+    assert_eq!(c["samples"], 2 * 15 * 20);
+    // The tracking error, recomputed from what each agent logged of its vehicle.
+    let mut worst = 0.0f64;
+    let stems = umbra::format::names::uav_file_stems(&scenario);
+    for stem in &stems {
+        let log = std::fs::read_to_string(out.join("agents").join(format!("{stem}.jsonl"))).unwrap();
+        let fine: Vec<serde_json::Value> = log
+            .lines()
+            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+            .filter(|v| v["kind"] == "fine")
+            .collect();
+        assert!(fine.len() >= 2 * 15 * 20, "{stem}: {} fine samples", fine.len());
+        for f in &fine {
+            let g = |k: &str| f[k].as_f64().unwrap();
+            if f["instant"].as_u64().unwrap() > 0 {
+                worst = worst
+                    .max(((g("x") - g("rx")).powi(2) + (g("y") - g("ry")).powi(2) + (g("z") - g("rz")).powi(2)).sqrt());
+            }
+        }
+    }
+    let reported = c["max_tracking_error_m"].as_f64().unwrap();
+    assert!((reported - worst).abs() < 1e-6, "metrics {reported} m, recomputed {worst} m");
+    assert!(worst > 1.0 && worst <= rho, "the tracking error {worst} m within ρ = {rho} m");
+    assert_eq!(c["eavesdropping_time_ratio"], 1.0, "{c}");
+    assert!(c["min_separation_m"].as_f64().unwrap() >= scenario.safety.d_safe_m, "{c}");
+    let track = std::fs::read_to_string(out.join("track.csv")).unwrap();
+    assert_eq!(track.lines().count(), 1 + 3 * (2 * 15 * 20 + 1));
+    // trajectory.csv's slot states are the vehicles' reports at slot instants, not the plan.
+    let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = track.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    for l in traj.lines().skip(1).filter(|l| !l.starts_with("0,")) {
+        let f: Vec<&str> = l.split(',').collect();
+        let step: usize = f[0].parse().unwrap();
+        let k = step * 20 * 3 + scenario.uav_index(f[2]).unwrap();
+        assert_eq!(&rows[k][2..5], &f[3..6], "step {step}");
+    }
+    assert_eq!(metrics["team"]["fallbacks"], 0, "{}", metrics["team"]);
+}
+
+/// `--vehicles` needs a scenario that plans from its plans' end states and has an origin, and
+/// names a known vehicle: exit 2, nothing written, no process started.
+#[test]
+fn team_vehicles_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let jsb = repo("scenarios/jsbsim/case5.toml");
+    let paper = repo("scenarios/paper/case5.toml");
+    for (args, needle) in [
+        (vec!["team", jsb.to_str().unwrap(), "--vehicles", "px4"], "expected jsbsim"),
+        (vec!["team", paper.to_str().unwrap(), "--vehicles", "jsbsim"], "origin"),
+        (
+            vec!["team", jsb.to_str().unwrap(), "--vehicles", "jsbsim", "--set", "execution.replan_from=\"flown\""],
+            "execution.replan_from",
+        ),
+        (vec!["team", jsb.to_str().unwrap(), "--execution", "mavlink"], "--vehicles jsbsim"),
+    ] {
+        let mut a = args.clone();
+        a.extend(["--out", out.to_str().unwrap()]);
+        let o = umbra(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
+        assert!(!out.exists());
+    }
+}

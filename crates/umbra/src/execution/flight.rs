@@ -28,6 +28,8 @@ pub struct Flight {
     step_s: f64,
     gusts: Vec<[f64; 2]>,
     track: Option<FineTrack>,
+    /// Each UAV's true state at the end of the last interval flown.
+    last: Vec<UavState>,
     /// The fingerprint of the scenario it was built for.
     fingerprint: Fingerprint,
 }
@@ -64,6 +66,7 @@ impl Flight {
             step_s,
             gusts: Vec::new(),
             track: None,
+            last: Vec::new(),
             fingerprint: scenario.fingerprint(),
         }
     }
@@ -100,6 +103,7 @@ impl Execution for Flight {
         if first {
             // A new mission (or the first since the track was taken): fresh gusts.
             self.gusts.clear();
+            self.last.clear();
         }
         let track = self.track.get_or_insert_with(|| FineTrack {
             step_s: self.step_s,
@@ -118,6 +122,13 @@ impl Execution for Flight {
                 })
                 .collect(),
         });
+        // The true states: where the previous interval's flight ended, which is the problem's
+        // start unless the mission plans from the plans' end states (`execution.replan_from`).
+        let trues: Vec<UavState> = if first || self.last.len() != problem.start().len() {
+            problem.start().to_vec()
+        } else {
+            std::mem::take(&mut self.last)
+        };
         let mut out = Vec::with_capacity(problem.start().len());
         for (i, (start, planned)) in problem.start().iter().zip(&plan.states).enumerate() {
             let lim = &self.limits[i];
@@ -127,7 +138,7 @@ impl Execution for Flight {
             }
             let reference = Reference::new(*start, planned, self.slot_s, lim.speed_mps);
             let slots = planned.len();
-            let mut state = *start;
+            let mut state = trues[i];
             let mut flown = Vec::with_capacity(slots);
             let samples = &mut track.samples[i];
             samples.reserve(slots * n);
@@ -163,6 +174,7 @@ impl Execution for Flight {
             }
             out.push(flown);
         }
+        self.last = out.iter().filter_map(|row| row.last().copied()).collect();
         Ok(out)
     }
 

@@ -9,7 +9,8 @@
 //! - [`Flight`] integrates the continuous model (1) at a fine step, with a tracking
 //!   controller ([`controller`]), wind, gusts and measurement noise ([`disturbance`]), and
 //!   records the fine-step track ([`FineTrack`]). The next interval is planned from the
-//!   actual state at the end of the interval.
+//!   actual state at the end of the interval, or from the plan's end state when the scenario
+//!   says `execution.replan_from = "plan"`; the true state carries over either way.
 //!
 //! - `mavlink` (the `umbra-team` crate) flies external vehicles behind MAVLink; the library
 //!   does no I/O, so [`build`] cannot make it.
@@ -138,9 +139,10 @@ pub trait Execution: Send {
     /// The kind, as named on the command line.
     fn kind(&self) -> ExecutionKind;
 
-    /// Flies `plan` from the actual states `problem.start`; returns each UAV's actual states at
-    /// slots 1..=L (`states[i][l − 1]`), from which the next interval is planned. An error
-    /// ends the mission.
+    /// Flies `plan`, whose reference starts at `problem.start`; returns each UAV's actual
+    /// states at slots 1..=L (`states[i][l − 1]`). The vehicles start where the previous
+    /// interval's flight left them: that is `problem.start` unless the mission plans from the
+    /// plans' end states (`execution.replan_from`). An error ends the mission.
     fn fly(
         &mut self,
         problem: &IntervalProblem<'_>,

@@ -57,6 +57,42 @@ impl fmt::Display for ExecutionKind {
     }
 }
 
+/// Where each interval after the first is planned from (`execution.replan_from`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum ReplanFrom {
+    /// From the states flown at the end of the previous interval, as the paper's loop (Fig. 4)
+    /// feeds the simulator's positions back (the default).
+    #[default]
+    Flown,
+    /// From the previous plan's end states: the reference the vehicles track is one continuous
+    /// path, and with `planner.deviation_m` covering the tracking error every interval starts
+    /// certified (docs/planners.md). The flown states are still what is recorded and evaluated.
+    Plan,
+}
+
+impl ReplanFrom {
+    /// Every choice's name, in the order they are documented.
+    pub const NAMES: &'static [&'static str] = &["flown", "plan"];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ReplanFrom::Flown => "flown",
+            ReplanFrom::Plan => "plan",
+        }
+    }
+
+    /// Parses a name as written in files and on the command line.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "flown" => Some(ReplanFrom::Flown),
+            "plan" => Some(ReplanFrom::Plan),
+            _ => None,
+        }
+    }
+}
+
 /// The optional `[execution]` table: how plans are flown, and the disturbances of `flight`.
 /// Every key is optional; the defaults are the `DEFAULT_*` constants (no wind, no noise).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,6 +117,8 @@ pub struct ExecutionParams {
     /// `noise_m`: the standard deviation of the controller's position measurement noise per
     /// axis, m (default 0).
     pub noise_m: f64,
+    /// `replan_from`: where intervals after the first are planned from (default `flown`).
+    pub replan_from: ReplanFrom,
 }
 
 impl ExecutionParams {
@@ -112,6 +150,7 @@ impl Default for ExecutionParams {
             gust_mps: params::GUST_MPS.default_real(),
             gust_tau_s: Self::DEFAULT_GUST_TAU_S,
             noise_m: params::NOISE_M.default_real(),
+            replan_from: ReplanFrom::default(),
         }
     }
 }

@@ -14,7 +14,7 @@ mod planner;
 pub mod plausible;
 mod world;
 
-pub use execution::{ExecutionKind, ExecutionParams};
+pub use execution::{ExecutionKind, ExecutionParams, ReplanFrom};
 pub use planner::{Acceptance, PlannerKind, PlannerParams, RrtSettings, SearchSettings, TreeSettings, WarmStart};
 pub use world::{Criterion, NodeTracks};
 

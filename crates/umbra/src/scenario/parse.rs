@@ -5,8 +5,8 @@ use super::parse_world::{
 };
 use super::{
     Acceptance, Airspace, Channel, Criterion, Disguise, Eavesdropping, ExecutionKind, ExecutionParams, MissionParams,
-    Node, NodeTracks, PlannerKind, PlannerParams, RrtSettings, Safety, Scenario, ScenarioError, SearchSettings,
-    ThresholdChange, TreeSettings, Uav, WarmStart, params,
+    Node, NodeTracks, PlannerKind, PlannerParams, ReplanFrom, RrtSettings, Safety, Scenario, ScenarioError,
+    SearchSettings, ThresholdChange, TreeSettings, Uav, WarmStart, params,
 };
 use crate::model::dynamics::UavState;
 use crate::model::track::Track;
@@ -173,6 +173,16 @@ struct RawExecution {
     gust_tau_s: f64,
     #[serde(default)]
     noise_m: f64,
+    #[serde(default = "default_replan_from", skip_serializing_if = "is_default_replan_from")]
+    replan_from: String,
+}
+
+fn default_replan_from() -> String {
+    super::params::REPLAN_FROM.default_word().to_string()
+}
+
+fn is_default_replan_from(r: &str) -> bool {
+    r == super::params::REPLAN_FROM.default_word()
 }
 
 /// `[origin]`: the geodetic point at the local frame's origin (`model::geodetic`).
@@ -376,6 +386,12 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
             gust_mps: x.gust_mps,
             gust_tau_s: x.gust_tau_s,
             noise_m: x.noise_m,
+            replan_from: ReplanFrom::from_name(&x.replan_from).ok_or_else(|| {
+                ScenarioError::new(
+                    "execution.replan_from",
+                    format!("unknown choice `{}`; expected one of: {}", x.replan_from, ReplanFrom::NAMES.join(", ")),
+                )
+            })?,
         },
     };
     let origin = match raw.origin {
@@ -606,6 +622,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             gust_mps: s.execution.gust_mps,
             gust_tau_s: s.execution.gust_tau_s,
             noise_m: s.execution.noise_m,
+            replan_from: s.execution.replan_from.name().to_string(),
         }),
         origin: s.origin.map(|o| RawOrigin {
             latitude_deg: o.latitude_deg,

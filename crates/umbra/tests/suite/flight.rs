@@ -139,6 +139,7 @@ fn without_disturbances_flight_tracks_the_plan_within_the_corner_bound() {
 struct Recording {
     inner: Box<dyn Planner>,
     starts: Vec<Vec<UavState>>,
+    ends: Vec<Vec<UavState>>,
 }
 
 impl Planner for Recording {
@@ -148,7 +149,9 @@ impl Planner for Recording {
 
     fn plan(&mut self, problem: &IntervalProblem<'_>, streams: &Streams) -> Result<IntervalPlan, PlanError> {
         self.starts.push(problem.start().to_vec());
-        self.inner.plan(problem, streams)
+        let plan = self.inner.plan(problem, streams)?;
+        self.ends.push(plan.states.iter().filter_map(|row| row.last().copied()).collect());
+        Ok(plan)
     }
 }
 
@@ -160,7 +163,7 @@ fn flight_plans_each_interval_from_the_actual_state() {
     let s = flying(case(umbra::scenarios::CASE5, 3, 1000), 3.0, 0.0, 0.0, 0.0);
     let mut s = s;
     s.mission.seed = 7;
-    let mut p = Recording { inner: plan::build(&s).unwrap(), starts: Vec::new() };
+    let mut p = Recording { inner: plan::build(&s).unwrap(), starts: Vec::new(), ends: Vec::new() };
     let mut x = Flight::new(&s);
     assert_eq!(x.kind(), ExecutionKind::Flight);
     let r = fly_with(&s, &mut p, &mut x, &mut ()).unwrap();
@@ -174,6 +177,58 @@ fn flight_plans_each_interval_from_the_actual_state() {
     let e = evaluate(&s, &r.trajectory).unwrap();
     assert!(e.dynamics.violations > 0, "wind moves the UAVs off (13)");
     assert!(e.dynamics.max_position_error_m > 1.0);
+}
+
+/// `execution.replan_from = "plan"`: each interval is planned from the previous plan's end,
+/// while the UAVs fly on from where they are. Under wind and gusts the flown and planned states
+/// differ, yet the track is one continuous flight (no fine step longer than air speed plus
+/// wind allows, the boundaries included), trajectory.csv records the flown states, and with
+/// ρ covering the tracking error every interval is planned certified and continuous E = 1.
+#[test]
+fn replanning_from_the_plan_flies_one_reference_and_keeps_every_start_certified() {
+    let mut s = flying(case(umbra::scenarios::CASE5, 4, 1000), 5.0, 0.0, 1.0, 0.0);
+    s.execution.replan_from = umbra::scenario::ReplanFrom::Plan;
+    s.planner.rrt.deviation_m = 75.0;
+    s.mission.seed = 3;
+    s.validate().unwrap();
+    let mut p = Recording { inner: plan::build(&s).unwrap(), starts: Vec::new(), ends: Vec::new() };
+    let r = fly_with(&s, &mut p, &mut Flight::new(&s), &mut ()).unwrap();
+    let l = s.mission.slots;
+    assert_eq!(p.starts[0], s.start_states());
+    let mut apart = 0.0f64;
+    for k in 1..s.mission.intervals {
+        assert_eq!(p.starts[k], p.ends[k - 1], "interval {k} starts at the previous plan's end");
+        for (i, st) in p.starts[k].iter().enumerate() {
+            apart = apart.max(umbra::model::distance(&st.position_m, &r.trajectory.states[i][k * l].position_m));
+        }
+    }
+    assert!(apart > 1.0, "wind moves the flown states off the plan ({apart} m)");
+
+    let track = r.track.as_ref().unwrap();
+    let reach = |i: usize| (s.uavs[i].speed_mps + s.execution.wind_mps + 6.0 * s.execution.gust_mps) * track.step_s;
+    for (i, samples) in track.samples.iter().enumerate() {
+        for w in samples.windows(2) {
+            let d = umbra::model::distance(&w[0].position_m, &w[1].position_m);
+            assert!(d <= reach(i), "uav {i}: a fine step of {d} m");
+        }
+        for (step, st) in r.trajectory.states[i].iter().enumerate() {
+            assert_eq!(st.position_m, samples[step * track.per_slot].position_m, "uav {i}, step {step}");
+        }
+    }
+    assert!(r.intervals.iter().all(|iv| iv.certification.is_certified()), "{:?}", r.intervals);
+    let c = evaluate_record(&s, &r).unwrap();
+    assert!(c.max_tracking_error_m <= s.planner.rrt.deviation_m, "the premise: {} m", c.max_tracking_error_m);
+    assert_eq!(c.eavesdropping_time_ratio, 1.0, "{c:?}");
+    assert!(c.min_separation_m.is_some_and(|d| d >= s.safety.d_safe_m), "{c:?}");
+    // The paper's loop on the same flight plans from the flown states instead.
+    s.execution.replan_from = umbra::scenario::ReplanFrom::Flown;
+    let mut q = Recording { inner: plan::build(&s).unwrap(), starts: Vec::new(), ends: Vec::new() };
+    let flown = fly_with(&s, &mut q, &mut Flight::new(&s), &mut ()).unwrap();
+    for k in 1..s.mission.intervals {
+        for (i, st) in q.starts[k].iter().enumerate() {
+            assert_eq!(*st, flown.trajectory.states[i][k * l]);
+        }
+    }
 }
 
 /// With one sample per slot, the between-slot evaluation of an ideal run is the slot
@@ -269,6 +324,11 @@ fn execution_table_parses_validates_and_round_trips() {
     let [wx, wy] = f.execution.wind_vector_mps();
     assert!(wx.abs() < 1e-12 && (wy + 3.0).abs() < 1e-12);
     assert_eq!(Scenario::from_toml_str(&f.to_toml_string()).unwrap(), f);
+    assert!(!f.to_toml_string().contains("replan_from"), "the default is not written");
+    let p = Scenario::from_toml_str(&format!("{text}replan_from = \"plan\"\n")).unwrap();
+    assert_eq!(p.execution.replan_from, umbra::scenario::ReplanFrom::Plan);
+    assert!(p.to_toml_string().contains("replan_from = \"plan\""));
+    assert_eq!(Scenario::from_toml_str(&p.to_toml_string()).unwrap(), p);
     for (extra, key) in [
         ("kind = \"warp\"", "execution.kind"),
         ("wind_mps = -1.0", "execution.wind_mps"),
@@ -276,6 +336,7 @@ fn execution_table_parses_validates_and_round_trips() {
         ("gust_tau_s = 0.0", "execution.gust_tau_s"),
         ("noise_m = nan", "execution.noise_m"),
         ("gusts = 1.0", "execution.gusts"),
+        ("replan_from = \"later\"", "execution.replan_from"),
     ] {
         let err = Scenario::from_toml_str(&format!("{base}\n[execution]\n{extra}\n")).unwrap_err();
         assert_eq!(err.key, key, "{extra}: {err}");

@@ -219,6 +219,7 @@ fn an_agent_that_cannot_start_stops_the_team_naming_its_uav() {
         progress: false,
         key: Key::random().unwrap(),
         remove_if_orphaned: false,
+        vehicles: None,
     };
     match umbra_team::launcher::launch(&cfg, &AtomicBool::new(false)) {
         Err(e @ TeamError::AgentStart { .. }) => {

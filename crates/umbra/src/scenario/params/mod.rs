@@ -10,7 +10,7 @@ mod model;
 pub use model::*;
 
 use super::limits;
-use super::{ExecutionKind, PlannerKind, ScenarioError};
+use super::{ExecutionKind, PlannerKind, ReplanFrom, ScenarioError};
 
 /// The values a key accepts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -485,6 +485,17 @@ pub const NOISE_M: Param = Param {
     applies_to: "flight",
     doc: "Position measurement noise per axis (standard deviation).",
 };
+/// `execution.replan_from`.
+pub const REPLAN_FROM: Param = Param {
+    key: "execution.replan_from",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: Range::Word(ReplanFrom::NAMES),
+    default: Default::Word("flown"),
+    applies_to: "flight, mavlink",
+    doc: "Plan each interval from the states flown (the paper's loop) or from the previous plan's end, so that vehicles track one continuous reference (docs/flight.md).",
+};
 
 /// The arrays of tables whose keys are declared once for every table (`[[uav]]`).
 pub const ARRAY_TABLES: &[&str] = &["uav"];
@@ -534,6 +545,7 @@ pub const PARAMS: &[Param] = &[
     GUST_MPS,
     GUST_TAU_S,
     NOISE_M,
+    REPLAN_FROM,
 ];
 
 /// The declaration of `key` (`planner.samples`), if it is declared.
@@ -724,6 +736,7 @@ mod tests {
         assert_eq!(x.gust_mps, GUST_MPS.default_real());
         assert_eq!(x.gust_tau_s, GUST_TAU_S.default_real());
         assert_eq!(x.noise_m, NOISE_M.default_real());
+        assert_eq!(x.replan_from.name(), REPLAN_FROM.default_word());
     }
 
     /// A declared unit is the one its key's suffix means, and a key without a unit has no
