@@ -161,8 +161,10 @@ def jsbsim_all_seeds(r):
     e_ok = sum(1 for m in ms if m["continuous"]["eavesdropping_time_ratio"] >= 1.0)
     sep_ok = sum(1 for m in ms if m["continuous"]["min_separation_m"] >= 20.0)
     within = sum(1 for m in ms if m["continuous"]["max_tracking_error_m"] <= rho)
+    uncertified = sum(m["uncertified"] for m in ms)
     return (f"continuous E = 1 on {e_ok} of 10 seeds, separation at least d_safe on {sep_ok} of 10, "
-            f"and the tracking error within ρ = {rho:g} m on {within} of 10")
+            f"the tracking error within ρ = {rho:g} m on {within} of 10, and {uncertified} of "
+            f"{sum(m['intervals'] for m in ms)} intervals uncertified")
 
 
 def jsbsim_rho_cost(r):

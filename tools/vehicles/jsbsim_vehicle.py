@@ -2,6 +2,7 @@
 """JSBSim aircraft behind Umbra's MAVLink vehicle interface (docs/field.md).
 
     python jsbsim_vehicle.py [--port 0] [--uavs N] [--rate-hz 120] [--model J3Cub]
+                             [--realtime --time-scale X [--report-ms 50]]
 
 Flies one JSBSim aircraft (J3Cub by default) per MAVLink system id 1..N, and speaks the
 interface of `umbra run --execution mavlink` in lockstep:
@@ -16,13 +17,19 @@ interface of `umbra run --execution mavlink` in lockstep:
   until the simulation time reaches time_boot_ms; then it sends GLOBAL_POSITION_INT and
   ATTITUDE stamped with that time.
 
-The autopilot is a bank-to-turn one (docs/field.md has its gains and the measured limits):
-the desired ground velocity is the target's velocity plus K_p times the position error (the
-target extrapolated along its velocity to the current time); its course gives a turn rate,
-plus the target's own turn rate as feed-forward, flown as a coordinated bank
-phi = atan(V*omega/g) within +-phi_max; its length is the airspeed command (throttle PI);
-altitude error plus the target's climb rate give a climb command (pitch PI), within the
-measured climb.
+The autopilot is a bank-to-turn one (docs/field.md has its gains and the measured limits).
+The target is extrapolated along its velocity to the current time; its turn rate, low-passed,
+defines the circle it is on, and the errors are taken against that circle (path_errors):
+along-track sets the airspeed command (throttle PI), cross-track the course (towards a point
+ahead on the path), and the course error plus the turn rate a coordinated bank
+phi = atan(V*omega/g) within +-phi_max; altitude error plus the target's climb rate give a
+climb command (pitch PI), lowered when slow and raised when fast (speed first).
+
+`--realtime --time-scale X` paces the simulation by the wall clock instead (X simulated
+seconds per wall second from the first target), as an autopilot runs: every aircraft reports
+GLOBAL_POSITION_INT and ATTITUDE every --report-ms of simulated time, stamped with that time,
+and each target steers from when it arrives (`umbra team --vehicles jsbsim` starts one such
+vehicle per agent, docs/team.md).
 
 `--measure` flies the airframe alone (no MAVLink) and prints the limits the planner's U and
 W are derived from. It exits after --idle-timeout-s seconds without a message.
@@ -57,7 +64,7 @@ def clamp(x, lo, hi):
 class Gains:
     """The autopilot's gains and limits (docs/field.md)."""
 
-    along_per_s = 0.3  # along-track error -> airspeed correction, 1/s
+    along_per_s = 0.2  # along-track error -> airspeed correction, 1/s
     lookahead_s = 3.0  # cross-track guidance: aim one lookahead (V times this) ahead on the path, s
     course_per_s = 0.5  # course error -> turn rate, 1/s
     bank_max_rad = math.radians(35.0)  # the autopilot's bank limit (level turns hold up to about 37°)
@@ -72,6 +79,7 @@ class Gains:
     yaw_damper = 0.6  # sideslip -> rudder (norm/rad)
     alt_per_s = 0.3  # altitude error -> climb command, 1/s
     climb_max_mps = 2.0  # climb command limit, m/s (the J3Cub sustains 2.0 m/s at 25 m/s, full throttle)
+    fast_to_climb = 0.5  # airspeed above the command (beyond 1 m/s) -> more climb, (m/s) per (m/s)
     speed_to_climb = 2.0  # airspeed below the path's -> less climb, (m/s) per (m/s): speed first
     pitch_p = 2.0  # pitch error -> elevator (norm/rad)
     pitch_d = 0.6  # pitch rate -> elevator (norm per rad/s)
@@ -215,6 +223,9 @@ class Aircraft:
         climb_c = clamp(-vd_sp + g.alt_per_s * du, -g.climb_max_mps, g.climb_max_mps)
         # Energy first: below the path's speed, trade climb for airspeed.
         climb_c -= g.speed_to_climb * max(0.0, math.hypot(vn_sp, ve_sp) - s["vt"])
+        # Above the commanded speed with the throttle closed, only climbing slows the aircraft.
+        climb_c += g.fast_to_climb * max(0.0, s["vt"] - speed_c - 1.0)
+        climb_c = min(climb_c, g.climb_max_mps)
         climb_c = min(climb_c, -g.stall_dive_per_s * (g.stall_mps + g.stall_margin_mps - s["vt"]))
         if DEBUG and self.steps % int(self.rate_hz) == 0:
             print(

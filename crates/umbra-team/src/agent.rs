@@ -37,6 +37,9 @@ use umbra::rng::Streams;
 use umbra::scenario::{ExecutionKind, PlannerKind, ReplanFrom, Scenario};
 use umbra::team::{BoundaryState, Snapshot, fallback_path, plan_hash};
 
+/// The most datagrams an agent reads from its socket in one turn of its loop.
+const READS_PER_TURN: usize = 64;
+
 /// Everything an agent needs.
 #[derive(Clone, Debug)]
 pub struct AgentConfig {
@@ -574,15 +577,18 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
         for (to, b) in outbox.due(now) {
             let _ = socket.send_to(&b, to);
         }
-        // Receive.
-        match socket.recv_from(&mut buf) {
-            Ok((len, from)) => {
-                if let Some(m) = inbox.take(&buf[..len], from, &mut counts) {
-                    gather(m, &mut counts, &mut gathering, k);
+        // Receive what is waiting, up to a bound (the first read waits up to the socket's
+        // timeout): one datagram a turn would let a busy turn, such as one that also serves a
+        // vehicle, fall behind the team's traffic until the kernel drops it.
+        for _ in 0..READS_PER_TURN {
+            match socket.recv_from(&mut buf) {
+                Ok((len, from)) => {
+                    if let Some(m) = inbox.take(&buf[..len], from, &mut counts) {
+                        gather(m, &mut counts, &mut gathering, k);
+                    }
                 }
+                Err(_) => break,
             }
-            Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => {}
-            Err(_) => {}
         }
         // A complete snapshot goes to the planner.
         if let Some(g) = &mut gathering
