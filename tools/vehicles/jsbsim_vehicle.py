@@ -302,6 +302,15 @@ def heartbeat(mav, sysid):
     )
 
 
+def aircraft_at(args, msg, t):
+    """A new aircraft where a system's first target (a SET_POSITION_TARGET_GLOBAL_INT stamped
+    `t` s) puts it, trimmed at the target's speed and course."""
+    a = Aircraft(args.model, args.rate_hz, msg.lat_int * 1e-7, msg.lon_int * 1e-7, float(msg.alt),
+                 math.atan2(msg.vy, msg.vx), math.hypot(msg.vx, msg.vy), args.geoid_height_m)
+    a.t0 = t
+    return a
+
+
 def serve(args):
     conn = mavutil.mavlink_connection(f"udpin:{args.host}:{args.port}", dialect="common", source_system=1)
     port = conn.port.getsockname()[1]
@@ -336,10 +345,7 @@ def serve(args):
             v_ned = (msg.vx, msg.vy, msg.vz)
             a = aircraft.get(sysid)
             if a is None:
-                a = aircraft[sysid] = Aircraft(
-                    args.model, args.rate_hz, lat, lon, alt, math.atan2(msg.vy, msg.vx), math.hypot(msg.vx, msg.vy), args.geoid_height_m
-                )
-                a.t0 = t
+                a = aircraft[sysid] = aircraft_at(args, msg, t)
             else:
                 a.set_target(t, lat, lon, alt, v_ned)
                 a.advance_to(t)
@@ -378,11 +384,7 @@ def serve_realtime(args):
                 lat, lon, alt = msg.lat_int * 1e-7, msg.lon_int * 1e-7, float(msg.alt)
                 a = aircraft.get(sysid)
                 if a is None:
-                    a = aircraft[sysid] = Aircraft(
-                        args.model, args.rate_hz, lat, lon, alt, math.atan2(msg.vy, msg.vx),
-                        math.hypot(msg.vx, msg.vy), args.geoid_height_m
-                    )
-                    a.t0 = t
+                    a = aircraft[sysid] = aircraft_at(args, msg, t)
                     if clock is None:
                         clock = (now, t)
                         next_report = t

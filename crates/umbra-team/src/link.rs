@@ -102,6 +102,25 @@ pub struct Target {
     pub heading_rad: f64,
 }
 
+impl Target {
+    /// The target at mission time `t_s` for a path point `p` (local frame) moving along
+    /// `heading_rad` at `speed_mps` horizontally and `climb_mps` vertically.
+    pub fn on_path(frame: &EnuFrame, t_s: f64, p: &[f64; 3], heading_rad: f64, speed_mps: f64, climb_mps: f64) -> Self {
+        let (s, c) = heading_rad.sin_cos();
+        Target {
+            time_ms: mission_ms(t_s),
+            position: frame.to_geodetic(p),
+            velocity_enu_mps: [speed_mps * c, speed_mps * s, climb_mps],
+            heading_rad,
+        }
+    }
+}
+
+/// Mission time in ms, as sent in `time_boot_ms`.
+pub fn mission_ms(t_s: f64) -> u32 {
+    (t_s * 1000.0).round().clamp(0.0, f64::from(u32::MAX)) as u32
+}
+
 /// `SET_POSITION_TARGET_GLOBAL_INT` in `MAV_FRAME_GLOBAL` (altitude above mean sea level) with
 /// position and velocity used, acceleration, yaw and yaw rate ignored (`type_mask` 0x0DC0).
 pub fn position_target(system_id: u8, t: &Target) -> MavMessage {

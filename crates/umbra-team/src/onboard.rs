@@ -123,13 +123,14 @@ impl OwnVehicle {
         let r = Reference::new(leg.start, &leg.path, self.slot_s, self.speed_mps);
         let t = local as f64 * self.step_s;
         let p = r.smoothed(t);
-        let (s, c) = p.heading_rad.sin_cos();
-        Some(Target {
-            time_ms: ms(j as f64 * self.step_s),
-            position: self.frame.to_geodetic(&p.position_m),
-            velocity_enu_mps: [p.speed_mps * c, p.speed_mps * s, p.climb_rate_mps],
-            heading_rad: p.heading_rad,
-        })
+        Some(Target::on_path(
+            &self.frame,
+            j as f64 * self.step_s,
+            &p.position_m,
+            p.heading_rad,
+            p.speed_mps,
+            p.climb_rate_mps,
+        ))
     }
 
     /// (13)'s planned position at fine instant `j`, the reference of the tracking error.
@@ -200,9 +201,4 @@ impl OwnVehicle {
     pub fn latest(&self, j: usize) -> Option<&FineSample> {
         self.samples[..=j.min(self.samples.len().saturating_sub(1))].iter().rev().find_map(Option::as_ref)
     }
-}
-
-/// Mission time in ms, as sent in `time_boot_ms`.
-fn ms(t_s: f64) -> u32 {
-    (t_s * 1000.0).round().clamp(0.0, f64::from(u32::MAX)) as u32
 }

@@ -100,11 +100,6 @@ pub struct MavlinkVehicles {
     fingerprint: umbra::scenario::Fingerprint,
 }
 
-/// Mission time in ms, as sent in `time_boot_ms`.
-fn ms(t_s: f64) -> u32 {
-    (t_s * 1000.0).round().clamp(0.0, f64::from(u32::MAX)) as u32
-}
-
 impl MavlinkVehicles {
     /// Connects to the vehicles of `scenario` (which needs an `[origin]`) and waits for a
     /// `HEARTBEAT` from each.
@@ -233,7 +228,7 @@ impl MavlinkVehicles {
     /// Every UAV's state at mission time `t_s`: in lockstep the first report stamped at or after
     /// it, in real time the last report by then.
     fn states_at(&mut self, t_s: f64) -> Result<Vec<VehicleState>, VehicleError> {
-        let t_ms = ms(t_s);
+        let t_ms = link::mission_ms(t_s);
         match self.pace {
             Pace::Lockstep => {
                 let frame = self.frame;
@@ -255,13 +250,7 @@ impl MavlinkVehicles {
     }
 
     fn target(&self, t_s: f64, p: [f64; 3], heading_rad: f64, speed_mps: f64, climb_mps: f64) -> Target {
-        let (s, c) = heading_rad.sin_cos();
-        Target {
-            time_ms: ms(t_s),
-            position: self.frame.to_geodetic(&p),
-            velocity_enu_mps: [speed_mps * c, speed_mps * s, climb_mps],
-            heading_rad,
-        }
+        Target::on_path(&self.frame, t_s, &p, heading_rad, speed_mps, climb_mps)
     }
 
     fn fly_interval(

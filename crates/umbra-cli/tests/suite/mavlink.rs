@@ -129,6 +129,16 @@ fn jsbsim_flies_a_short_mission_behind_mavlink() {
     }
 }
 
+/// `umbra ARGS --out OUT` exits 2 with `needle` in its output and writes nothing.
+fn refused(args: &[&str], needle: &str, out: &Path) {
+    let mut a = args.to_vec();
+    a.extend(["--out", out.to_str().unwrap()]);
+    let o = umbra(&a);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+    assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
+    assert!(!out.exists());
+}
+
 /// Bad input: exit 2 and nothing written; a vehicle that never answers: exit 1 naming the UAV,
 /// its system id and the address, and nothing written.
 #[test]
@@ -167,12 +177,7 @@ fn mavlink_bad_input_and_a_silent_vehicle() {
             "lockstep",
         ),
     ] {
-        let mut a = args.clone();
-        a.extend(["--out", out.to_str().unwrap()]);
-        let o = umbra(&a);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
-        assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
-        assert!(!out.exists());
+        refused(&args, needle, &out);
     }
     // compare and sweep fly in-process: no vehicles.
     let o = umbra(&[
@@ -322,11 +327,6 @@ fn team_vehicles_bad_input() {
         ),
         (vec!["team", jsb.to_str().unwrap(), "--execution", "mavlink"], "--vehicles jsbsim"),
     ] {
-        let mut a = args.clone();
-        a.extend(["--out", out.to_str().unwrap()]);
-        let o = umbra(&a);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
-        assert!(text(&o).contains(needle), "{args:?}: {}", text(&o));
-        assert!(!out.exists());
+        refused(&args, needle, &out);
     }
 }
