@@ -18,6 +18,7 @@
 //!   ([`protocol::Receiver`]): unsigned frames, frames with another key and replays are
 //!   ignored and counted by kind.
 
+use crate::counts::MessageCounts;
 use crate::error::TeamError;
 use crate::faults::{FaultConfig, Outbox};
 use crate::onboard::OwnVehicle;
@@ -126,26 +127,6 @@ impl TeamPlanner {
     }
 }
 
-/// Counters of messages, per interval and in total.
-#[derive(Clone, Copy, Debug, Default)]
-struct Counts {
-    sent: u64,
-    bytes_team: u64,
-    bytes_gcs: u64,
-    received: u64,
-    late: u64,
-    lost: u64,
-    duplicate: u64,
-    conflicting: u64,
-    stale: u64,
-    garbage: u64,
-    unsigned: u64,
-    bad_signature: u64,
-    replay: u64,
-    foreign: u64,
-    dropped: u64,
-}
-
 /// Per sender and link: the sequence number of its last fresh frame, for loss.
 #[derive(Clone, Copy, Debug, Default)]
 struct SeqTrack {
@@ -177,7 +158,7 @@ impl Inbox {
     /// Checks one datagram and counts it: a fresh frame from a teammate comes back, anything
     /// else is counted by its kind. Only fresh frames move the loss count, so replays and
     /// duplicates can neither add to it nor hide a loss.
-    fn take(&mut self, bytes: &[u8], from: SocketAddr, counts: &mut Counts) -> Option<Inbound> {
+    fn take(&mut self, bytes: &[u8], from: SocketAddr, counts: &mut MessageCounts) -> Option<Inbound> {
         match self.receiver.classify(bytes, from) {
             Ok(m) => {
                 counts.received += 1;
@@ -303,8 +284,8 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
     let mut outbox = Outbox::new(cfg.faults, me);
     let mut sender = Sender::new(&cfg.key, me);
     let mut inbox = Inbox::new(Receiver::for_agent(cfg.key.clone(), cfg.team.addresses.clone(), me, cfg.not_before), n);
-    let mut counts = Counts::default();
-    let mut totals = Counts::default();
+    let mut counts = MessageCounts::default();
+    let mut totals = MessageCounts::default();
 
     writeln!(
         log,
@@ -339,19 +320,20 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
     let mut k = 0usize; // the next interval whose path is to be fixed
     let mut boundary_msg: Option<BoundaryMessage> = None;
 
-    let send_all = |bytes: Vec<u8>, outbox: &mut Outbox, counts: &mut Counts, socket: &UdpSocket, now: Instant| {
-        for (_, p) in &peers {
-            counts.sent += 1;
-            counts.bytes_team += bytes.len() as u64;
-            if !outbox.push(now, *p, bytes.clone()) {
-                counts.dropped += 1;
+    let send_all =
+        |bytes: Vec<u8>, outbox: &mut Outbox, counts: &mut MessageCounts, socket: &UdpSocket, now: Instant| {
+            for (_, p) in &peers {
+                counts.sent += 1;
+                counts.bytes_team += bytes.len() as u64;
+                if !outbox.push(now, *p, bytes.clone()) {
+                    counts.dropped += 1;
+                }
             }
-        }
-        if let Some(g) = cfg.team.ground_station {
-            counts.bytes_gcs += bytes.len() as u64;
-            let _ = socket.send_to(&bytes, g);
-        }
-    };
+            if let Some(g) = cfg.team.ground_station {
+                counts.bytes_gcs += bytes.len() as u64;
+                let _ = socket.send_to(&bytes, g);
+            }
+        };
 
     let mut buf = [0u8; 2048];
     loop {
@@ -465,23 +447,19 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
                 "missing": missing.iter().map(|&i| s.uavs[i].name.clone()).collect::<Vec<_>>(),
                 "snapshot_hash": snap_hash.map(|h| format!("{h:016x}")), "snapshot": snapshot_json, "adopted": planned.is_some(), "reason": reason,
                 "deadline_ms": deadline_ms, "turn": if own.turn == Choice::Plus { "plus" } else { "minus" },
-                "certified": own.certified, "sent": counts.sent, "received": counts.received, "late": counts.late,
-                "lost": counts.lost, "duplicate": counts.duplicate, "conflicting": counts.conflicting,
-                "stale": counts.stale, "garbage": counts.garbage, "unsigned": counts.unsigned,
-                "bad_signature": counts.bad_signature, "replay": counts.replay, "foreign": counts.foreign,
-                "dropped": counts.dropped,
-                "bytes_team": counts.bytes_team, "bytes_gcs": counts.bytes_gcs,
+                "certified": own.certified,
                 "path": flown.iter().map(|x| [x.position_m[0], x.position_m[1], x.position_m[2], x.heading_rad]).collect::<Vec<_>>(),
             });
-            if let (Some(o), Some(r)) = (rec.as_object_mut(), record.as_object()) {
-                for (key, v) in r {
-                    o.insert(key.clone(), v.clone());
+            if let Some(o) = rec.as_object_mut() {
+                o.extend(counts.to_json());
+                if let Some(r) = record.as_object() {
+                    o.extend(r.iter().map(|(key, v)| (key.clone(), v.clone())));
                 }
             }
             writeln!(log, "{rec}").and_then(|()| log.flush()).map_err(log_error)?;
             println!("{} interval {k} {reason}", s.uavs[me].name);
-            add(&mut totals, &counts);
-            counts = Counts::default();
+            totals += counts;
+            counts = MessageCounts::default();
             k += 1;
             // Announce the state at the next boundary, and start gathering it.
             submitted_at = None;
@@ -557,9 +535,11 @@ pub fn run(cfg: &AgentConfig, socket: &UdpSocket, stop: &std::sync::atomic::Atom
             .and_then(|()| log.flush())
             .map_err(log_error)?;
             if step == k_total * l {
-                writeln!(log, "{}", json!({"kind": "end", "dropped": outbox.dropped}))
-                    .and_then(|()| log.flush())
-                    .map_err(log_error)?;
+                // What was counted after the last interval's record: the mission's last states.
+                counts.dropped = outbox.dropped - totals.dropped;
+                let mut end = counts.to_json();
+                end.insert("kind".into(), "end".into());
+                writeln!(log, "{}", serde_json::Value::Object(end)).and_then(|()| log.flush()).map_err(log_error)?;
                 drop(job_tx);
                 let _ = worker.join();
                 // Let the last datagrams leave.
@@ -614,27 +594,9 @@ fn vehicle_error(e: crate::VehicleError) -> TeamError {
     TeamError::Input(format!("the agent's vehicle: {e}"))
 }
 
-fn add(t: &mut Counts, c: &Counts) {
-    t.sent += c.sent;
-    t.bytes_team += c.bytes_team;
-    t.bytes_gcs += c.bytes_gcs;
-    t.received += c.received;
-    t.late += c.late;
-    t.lost += c.lost;
-    t.duplicate += c.duplicate;
-    t.conflicting += c.conflicting;
-    t.stale += c.stale;
-    t.garbage += c.garbage;
-    t.unsigned += c.unsigned;
-    t.bad_signature += c.bad_signature;
-    t.replay += c.replay;
-    t.foreign += c.foreign;
-    t.dropped += c.dropped;
-}
-
 /// Takes in a teammate's fresh frame: a boundary state is kept if it is the first for the
 /// interval being gathered or the one after it.
-fn gather(inbound: Inbound, counts: &mut Counts, gathering: &mut Option<Gathering>, next_interval: usize) {
+fn gather(inbound: Inbound, counts: &mut MessageCounts, gathering: &mut Option<Gathering>, next_interval: usize) {
     let InboundKind::Boundary(m) = inbound.kind else { return };
     let interval = m.interval as usize;
     match gathering {
@@ -673,7 +635,7 @@ mod tests {
         let mut inbox = Inbox::new(Receiver::for_agent(key.clone(), addresses.clone(), 0, 0), 3);
         let mut sender = Sender::new(&key, 1);
         let frames: Vec<Vec<u8>> = (0..300).map(|_| sender.frame(&protocol::heartbeat())).collect();
-        let mut counts = Counts::default();
+        let mut counts = MessageCounts::default();
         let mut fresh = 0;
         for f in &frames[..100] {
             fresh += usize::from(inbox.take(f, addresses[1], &mut counts).is_some());
@@ -738,7 +700,7 @@ mod tests {
             }
         }
         arriving.extend(held.take());
-        let mut counts = Counts::default();
+        let mut counts = MessageCounts::default();
         let fresh = arriving.iter().filter(|f| inbox.take(f, addresses[1], &mut counts).is_some()).count();
         for f in &sent {
             assert!(inbox.take(f, addresses[1], &mut counts).is_none());

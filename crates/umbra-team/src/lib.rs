@@ -11,7 +11,8 @@
 //!   [`protocol`] (its MAVLink 2 messages and the strict datagram check), [`signing`] (MAVLink 2
 //!   message signing with the mission's key), [`teamfile`] (where everyone listens), [`faults`]
 //!   (seeded loss, delay and jitter), [`setup`] (how the launcher configures its agents),
-//!   [`launcher`] (starts the agents, injects faults, merges their logs into a run's outputs);
+//!   [`launcher`] (starts the agents, injects faults, merges their logs into a run's outputs),
+//!   [`counts`] (the message counters agents log and the merge adds up);
 //!   every failure is a [`TeamError`].
 //!
 //! docs/field.md has the message table, the lockstep convention that lets a simulator run
@@ -20,6 +21,7 @@
 #![deny(missing_docs)]
 
 pub mod agent;
+pub mod counts;
 pub mod error;
 pub mod faults;
 pub mod launcher;

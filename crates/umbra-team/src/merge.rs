@@ -6,6 +6,7 @@
 //! it had fixed and then loiter its last certified circle, as an autopilot does when its
 //! onboard computer is lost; those steps, and its missing team.csv rows, are marked `dead`.
 
+use crate::counts::MessageCounts;
 use crate::error::TeamError;
 use serde::Deserialize;
 use serde_json::json;
@@ -41,38 +42,9 @@ pub struct IntervalLog {
     pub turn: String,
     /// Whether that circle is certified.
     pub certified: bool,
-    /// Datagrams sent to teammates (before faults).
-    pub sent: u64,
-    /// Datagrams received from teammates that passed the checks.
-    pub received: u64,
-    /// Boundary states that came after their deadline.
-    pub late: u64,
-    /// Sequence numbers missing between a teammate's fresh frames (lost, dropped or overtaken
-    /// on the way).
-    pub lost: u64,
-    /// Boundary states received again (repeats).
-    pub duplicate: u64,
-    /// Boundary states that differ from the first one received for the same interval.
-    pub conflicting: u64,
-    /// Boundary states for intervals long past (replays) or not yet gathered.
-    pub stale: u64,
-    /// Datagrams that were not one valid MAVLink 2 frame.
-    pub garbage: u64,
-    /// Valid frames without a signature.
-    pub unsigned: u64,
-    /// Signed frames whose signature is not the team key's.
-    pub bad_signature: u64,
-    /// Correctly signed frames seen before (timestamp not newer than the last of their
-    /// stream), from an address that is not their sender's, or the agent's own.
-    pub replay: u64,
-    /// Correctly signed frames from outside the team, or messages it does not use.
-    pub foreign: u64,
-    /// Datagrams the injected faults dropped.
-    pub dropped: u64,
-    /// Bytes sent to teammates.
-    pub bytes_team: u64,
-    /// Bytes sent to the ground station.
-    pub bytes_gcs: u64,
+    /// What it counted over the interval (the record's count fields).
+    #[serde(flatten)]
+    pub counts: MessageCounts,
     /// The states flown at slots 1..=L: x, y, z, θ.
     pub path: Vec<[f64; 4]>,
     /// The joint plan's hash (hex), when adopted.
@@ -106,14 +78,6 @@ pub fn certification_json(c: &Certification) -> serde_json::Value {
     }
 }
 
-impl IntervalLog {
-    /// Datagrams ignored: not valid, not signed with the key, replayed, foreign, or boundary
-    /// states that were stale or conflicting.
-    pub fn ignored(&self) -> u64 {
-        self.garbage + self.unsigned + self.bad_signature + self.replay + self.foreign + self.stale + self.conflicting
-    }
-}
-
 /// An agent's log, read.
 #[derive(Clone, Debug, Default)]
 pub struct AgentLog {
@@ -125,6 +89,9 @@ pub struct AgentLog {
     pub ended: bool,
     /// The fine samples its own vehicle reported, by fine instant (empty without a vehicle).
     pub fine: Vec<(usize, FineSample)>,
+    /// What it counted after its last interval's record (its `end` record's count fields):
+    /// the mission's last states, sent and received.
+    pub tail: MessageCounts,
 }
 
 impl AgentLog {
@@ -165,7 +132,10 @@ impl AgentLog {
                         },
                     ));
                 }
-                Some("end") => log.ended = true,
+                Some("end") => {
+                    log.ended = true;
+                    log.tail = serde_json::from_value(v).map_err(|e| bad(n, e))?;
+                }
                 _ => {}
             }
         }
@@ -182,6 +152,8 @@ pub struct Merged {
     pub rows: Vec<Vec<Option<IntervalLog>>>,
     /// Per UAV: the first step it did not fly itself (it died), if any.
     pub dead_from_step: Vec<Option<usize>>,
+    /// Every agent's counts over the whole run: its intervals' and its tail's.
+    pub counts: MessageCounts,
 }
 
 fn status_of(word: &str, cause: &str, eta_s: Option<f64>, s: &Scenario) -> PlanStatus {
@@ -290,7 +262,8 @@ pub fn merge(s: &Scenario, logs: &[AgentLog], initial_turns: &[Choice]) -> Resul
         execution: s.execution.kind,
         track,
     };
-    Ok(Merged { record, rows, dead_from_step })
+    let counts = rows.iter().flatten().flatten().map(|r| r.counts).chain(logs.iter().map(|l| l.tail)).sum();
+    Ok(Merged { record, rows, dead_from_step, counts })
 }
 
 /// With their own vehicles, what the vehicles reported: each UAV's slot states replace the
@@ -429,12 +402,12 @@ pub fn team_csv(s: &Scenario, m: &Merged) -> Result<Vec<u8>, TeamError> {
                     Cell::Bool(r.adopted),
                     Cell::Text(r.reason.clone()),
                     r.status.clone().map_or(Cell::Empty, Cell::Text),
-                    Cell::Int(r.sent),
-                    Cell::Int(r.received),
-                    Cell::Int(r.late),
-                    Cell::Int(r.lost),
-                    Cell::Int(r.ignored()),
-                    Cell::Int(r.dropped),
+                    Cell::Int(r.counts.sent),
+                    Cell::Int(r.counts.received),
+                    Cell::Int(r.counts.late),
+                    Cell::Int(r.counts.lost),
+                    Cell::Int(r.counts.ignored()),
+                    Cell::Int(r.counts.dropped),
                     Cell::opt(r.plan_ms),
                     Cell::opt(r.deadline_ms),
                 ],
@@ -507,7 +480,7 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
     let misses = all.iter().filter(|r| r.reason == "late-plan").count();
     let incomplete = all.iter().filter(|r| r.reason == "incomplete-snapshot").count();
     let slots = (k_total * s.mission.slots).max(1) as f64;
-    let sum = |f: fn(&IntervalLog) -> u64| all.iter().map(|r| f(r)).sum::<u64>();
+    let c = &m.counts;
     let mut plan_ms: Vec<f64> = all.iter().filter_map(|r| r.plan_ms).collect();
     plan_ms.sort_by(f64::total_cmp);
     let pct = |p: f64| plan_ms.get(((plan_ms.len() as f64 * p).ceil() as usize).saturating_sub(1)).copied();
@@ -527,14 +500,14 @@ pub fn team_summary(s: &Scenario, m: &Merged, extra: serde_json::Value) -> serde
         "deadline_misses": misses,
         "same_snapshot_pairs": pairs,
         "same_snapshot_plan_mismatches": mismatches,
-        "bytes_per_uav_per_slot": sum(|r| r.bytes_team) as f64 / (n as f64 * slots),
-        "bytes_per_uav_per_slot_with_ground_station": sum(|r| r.bytes_team + r.bytes_gcs) as f64 / (n as f64 * slots),
+        "bytes_per_uav_per_slot": c.bytes_team as f64 / (n as f64 * slots),
+        "bytes_per_uav_per_slot_with_ground_station": (c.bytes_team + c.bytes_gcs) as f64 / (n as f64 * slots),
         "messages": {
-            "sent": sum(|r| r.sent), "received": sum(|r| r.received), "late": sum(|r| r.late),
-            "lost": sum(|r| r.lost), "dropped_by_faults": sum(|r| r.dropped), "duplicate": sum(|r| r.duplicate),
-            "conflicting": sum(|r| r.conflicting), "stale": sum(|r| r.stale), "garbage": sum(|r| r.garbage),
-            "unsigned": sum(|r| r.unsigned), "bad_signature": sum(|r| r.bad_signature), "replay": sum(|r| r.replay),
-            "foreign": sum(|r| r.foreign),
+            "sent": c.sent, "received": c.received, "late": c.late,
+            "lost": c.lost, "dropped_by_faults": c.dropped, "duplicate": c.duplicate,
+            "conflicting": c.conflicting, "stale": c.stale, "garbage": c.garbage,
+            "unsigned": c.unsigned, "bad_signature": c.bad_signature, "replay": c.replay,
+            "foreign": c.foreign,
         },
         "plan_ms": {"median": pct(0.5), "p95": pct(0.95), "max": plan_ms.last()},
         "dead": dead,

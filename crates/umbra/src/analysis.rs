@@ -140,8 +140,14 @@ pub struct Diagnosis {
     pub proofs: Vec<InfeasibilityProof>,
     /// The largest threshold of the mission, dB.
     pub max_threshold_db: f64,
-    /// The team can loiter from its start states (each UAV turning its better way) for ever.
+    /// The team can loiter from its start states (each UAV turning its better way) for ever,
+    /// with the margins of `rrt`'s certificate (`planner.deviation_m` and
+    /// `execution.replan_from` included).
     pub start_certified: Option<Formation>,
+    /// The best of the start's loiter circles over the turn assignments, certified or not
+    /// (`None` only when a UAV has no loiter circle): where a start is not certified, its
+    /// margins say which constraint fails and by how much.
+    pub start: Option<Formation>,
     /// The best target formation the search found, certified or not (`None` only when a UAV
     /// has no loiter circle).
     pub formation: Option<Formation>,
@@ -275,9 +281,17 @@ pub fn diagnose_observed(s: &Scenario, progress: &(dyn Fn(u64, u64) + Sync)) -> 
     }
     // Under the outage criterion, certificates at the threshold of its sufficient condition (O7).
     let cert_db = max_threshold_db + formation::outage_margin_db(&model);
-    let (start_certified, formation) = rayon::join(
-        || best_start(&model, &s.start_states(), cert_db).filter(Formation::is_certified),
-        || formation::search_observed(s, &model, cert_db, &FormationSearch::default(), progress),
+    // The certificates of `rrt`: the start's circles cover the deviation the certificate covers
+    // (`planner.deviation_m`, twice it when planning from flown states), and the target
+    // formation the slack of an arrival, with paths kept 2ρ further apart.
+    model.set_deviation(s);
+    let start_slack_m = model.cert_deviation_m;
+    let mut apart = model.clone();
+    apart.d_safe_m += 2.0 * model.deviation_m;
+    let search = FormationSearch { slack_m: formation::arrival_slack_m(&model), ..FormationSearch::default() };
+    let (start, formation) = rayon::join(
+        || best_start(&model, &s.start_states(), cert_db, start_slack_m),
+        || formation::search_observed(s, &apart, cert_db, &search, progress),
     );
     let arrival_lower_bound_s = formation.as_ref().map(|f| {
         s.uavs
@@ -289,12 +303,13 @@ pub fn diagnose_observed(s: &Scenario, progress: &(dyn Fn(u64, u64) + Sync)) -> 
             })
             .collect()
     });
-    Diagnosis { proofs, max_threshold_db, start_certified, formation, arrival_lower_bound_s }
+    let start_certified = start.clone().filter(Formation::is_certified);
+    Diagnosis { proofs, max_threshold_db, start_certified, start, formation, arrival_lower_bound_s }
 }
 
 /// The best of the team's start circles over the turn assignments (every one for up to 12
 /// UAVs; beyond, the first 12 UAVs' turns vary and the others turn −), each certified.
-fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation> {
+fn best_start(model: &Model, start: &[UavState], c_db: f64, slack_m: f64) -> Option<Formation> {
     let circles: Vec<[Option<Loiter>; 2]> = model
         .kinematics
         .iter()
@@ -316,7 +331,7 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
     let terms: Vec<[Option<formation::CircleTerms>; 2]> = circles
         .iter()
         .zip(&model.kinematics)
-        .map(|(c, k)| c.map(|c| c.map(|c| formation::CircleTerms::of(model, &c, k, 0.0))))
+        .map(|(c, k)| c.map(|c| c.map(|c| formation::CircleTerms::of(model, &c, k, slack_m))))
         .collect();
     let sag = |c: &Loiter, i: usize| c.sagitta_m(&model.kinematics[i]);
     let pair: Vec<Vec<[[f64; 2]; 2]>> = (0..n)
@@ -327,7 +342,7 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
                     for ta in varied(a) {
                         for tb in varied(b) {
                             if let (Some(ca), Some(cb)) = (&circles[a][ta], &circles[b][tb]) {
-                                m[ta][tb] = formation::pair_margin(model, ca, cb, sag(ca, a) + sag(cb, b), 0.0);
+                                m[ta][tb] = formation::pair_margin(model, ca, cb, sag(ca, a) + sag(cb, b), slack_m);
                             }
                         }
                     }
@@ -354,7 +369,7 @@ fn best_start(model: &Model, start: &[UavState], c_db: f64) -> Option<Formation>
                 fixed_worst,
                 maybe_negative: &maybe_negative,
             };
-            formation::tally(model, c_db, 0.0, &chosen, &margins)
+            formation::tally(model, c_db, slack_m, &chosen, &margins)
         })
         .collect();
     let mut best: Option<(u64, Formation)> = None;
@@ -417,7 +432,7 @@ mod tests {
 
     #[test]
     fn the_best_start_is_the_best_of_every_turn_assignment_certified_from_scratch() {
-        for (stem, text) in crate::scenarios::PAPER_CASES {
+        for ((stem, text), slack_m) in crate::scenarios::PAPER_CASES.iter().flat_map(|c| [(c, 0.0), (c, 30.0)]) {
             let s = Scenario::from_toml_str(text).unwrap();
             let model = Model::new(&s);
             let start = s.start_states();
@@ -433,7 +448,7 @@ mod tests {
                         Loiter::from_state(k, st, turn).unwrap()
                     })
                     .collect();
-                let f = formation::certify(&model, &circles, c_db, 0.0);
+                let f = formation::certify(&model, &circles, c_db, slack_m);
                 if brute.as_ref().is_none_or(|b| {
                     f.shortfall < b.shortfall - 1e-12
                         || (f.shortfall <= b.shortfall + 1e-12 && f.snr_margin_db > b.snr_margin_db)
@@ -441,7 +456,7 @@ mod tests {
                     brute = Some(f);
                 }
             }
-            assert_eq!(best_start(&model, &start, c_db), brute, "{stem}");
+            assert_eq!(best_start(&model, &start, c_db, slack_m), brute, "{stem} with ε = {slack_m} m");
         }
     }
 

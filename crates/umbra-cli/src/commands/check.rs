@@ -73,6 +73,16 @@ pub fn check(path: &Path) -> Result<()> {
         s.planner.margin_db,
         s.planner.margin_m
     );
+    if s.planner.rrt.deviation_m > 0.0 {
+        let mut deviating = umbra::model::Model::new(&s);
+        deviating.set_deviation(&s);
+        outln!(
+            "  deviation  ρ = {} m; replan_from = {}, so certificates cover {} m",
+            deviating.deviation_m,
+            s.execution.replan_from.name(),
+            deviating.cert_deviation_m
+        );
+    }
     let x = &s.execution;
     match x.kind {
         umbra::scenario::ExecutionKind::Flight => outln!(
@@ -236,7 +246,14 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
     };
     match &d.start_certified {
         Some(p) => outln!("  the start is certified: the team can loiter from it {horizon} ({})", describe(p)),
-        None => outln!("  the start is not certified: loitering from it would break (10), (11) or (12) somewhere"),
+        None => match &d.start {
+            Some(p) => outln!(
+                "  the start is not certified: loitering from it would break (10), (11) or (12) ({}{})",
+                describe(p),
+                if p.obstacles_clear { "" } else { "; an obstacle in the way" }
+            ),
+            None => outln!("  the start is not certified: some UAV has no loiter circle"),
+        },
     }
     match &d.formation {
         Some(f) => {

@@ -687,6 +687,47 @@ mod world {
         }
     }
 
+    /// `check` judges the start with rrt's certificate: JSBSim's Case 5 (ρ from the airframe's
+    /// envelope) starts certified when it plans from the plan's end (the certificate covers ρ),
+    /// not when it plans from flown states (2ρ); then it prints the failing margins, and (12)'s
+    /// is the one below 0: ρ less than when planning from the plan's end.
+    #[test]
+    fn check_judges_the_start_with_the_planners_deviation() {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = repo("scenarios/jsbsim/case5.toml");
+        let text = std::fs::read_to_string(&plan).unwrap();
+        let flown = dir.path().join("flown.toml");
+        std::fs::write(&flown, text.replace("replan_from = \"plan\"", "replan_from = \"flown\"")).unwrap();
+        let margins = |line: &str| -> Vec<f64> {
+            let inner = &line[line.find("margins ").unwrap() + 8..line.rfind(')').unwrap()];
+            inner.split(", ").map(|t| t.split(' ').next().unwrap().parse().unwrap()).collect()
+        };
+        let start_line = |path: &std::path::Path| {
+            let o = umbra(&["check", path.to_str().unwrap()]);
+            assert!(o.status.success(), "{}", stderr(&o));
+            let out = String::from_utf8_lossy(&o.stdout).to_string();
+            out.lines().find(|l| l.contains("the start is")).unwrap().to_string()
+        };
+        let certified = start_line(&plan);
+        assert!(certified.contains("the start is certified"), "{certified}");
+        let not = start_line(&flown);
+        assert!(not.contains("the start is not certified"), "{not}");
+        let (a, b) = (margins(&certified), margins(&not));
+        let rho: f64 = text.lines().find(|l| l.starts_with("deviation_m")).unwrap()[13..]
+            .split('#')
+            .next()
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap();
+        assert!(a[1] >= 0.0 && b[1] < 0.0, "{certified} / {not}");
+        // The same turns, 60 m farther (SNR a little less): ρ less in (12), 2ρ less in (11)
+        // (printed to 0.1 m).
+        assert!(a[0] > b[0] && a[0] - b[0] < 1.0, "{certified} / {not}");
+        assert!((a[1] - b[1] - rho).abs() <= 0.11, "{certified} / {not}");
+        assert!((a[2] - b[2] - 2.0 * rho).abs() <= 0.11, "{certified} / {not}");
+    }
+
     /// `generate --area-km`: a clustered city of 30 nodes over 5 × 4 km with 40 UAVs starts
     /// certified (check says so) and rrt flies it with E = 1 and no violation, recomputed by
     /// tools/verify_run.py --require-feasible; the same over depots flies too; a team too small

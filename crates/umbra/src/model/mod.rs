@@ -68,6 +68,12 @@ pub struct Model {
     /// planner that plans against it takes each UAV's SNR at d + ρ and its distances for (12)
     /// at d − ρ (see `plan::candidates`); it raises d_safe by 2ρ itself.
     pub deviation_m: f64,
+    /// The deviation a terminal certificate covers, m: how far the next interval's flown
+    /// positions may be from the certified circles. 2ρ when each interval is planned from the
+    /// flown state (it starts within ρ of the planned end, then flies within ρ of its plan); ρ
+    /// when it is planned from the plan's end (`execution.replan_from = "plan"`); 0 for the
+    /// evaluator.
+    pub cert_deviation_m: f64,
     /// Obstacles and node tracks (shared, read-only).
     pub world: std::sync::Arc<world::World>,
     /// The nodes over the interval being planned ([`Model::set_interval`]); empty for stationary

@@ -76,10 +76,13 @@ pub fn circle(m: &Model, i: usize, end: &UavState, turn: Choice, rho: f64) -> Ci
     }
 }
 
-/// (11) between two circles at every instant: their closest approach exceeds `m.d_safe_m`,
-/// plus 2·deviation and both sagittas.
+/// (11) between two circles at every instant: their closest approach exceeds d_safe by twice
+/// the deviation the certificate covers ([`Model::cert_deviation_m`]) and by both sagittas.
+/// `m.d_safe_m` already holds the 2ρ by which a planner keeps paths apart, so the circles keep
+/// 2·(cert deviation − ρ) more.
 pub fn circles_apart(m: &Model, a: &Loiter, sagitta_a: f64, b: &Loiter, sagitta_b: f64) -> bool {
-    a.min_separation_m(b) >= m.d_safe_m + 2.0 * m.deviation_m + sagitta_a + sagitta_b + CERT_SLACK
+    let extra = 2.0 * (m.cert_deviation_m - m.deviation_m);
+    a.min_separation_m(b) >= m.d_safe_m + extra + sagitta_a + sagitta_b + CERT_SLACK
 }
 
 /// (10) on every circle point of node j, summed over the team: `terms` are each UAV's

@@ -117,6 +117,14 @@ impl Default for FormationSearch {
     }
 }
 
+/// The slack ε of the target formation a transit flies to: a UAV arrives within half a step
+/// of its circle and then flies within the certificate's deviation of it
+/// ([`Model::cert_deviation_m`]), so ε = that deviation + max V_i·τ/2.
+pub fn arrival_slack_m(model: &Model) -> f64 {
+    let half_step = model.kinematics.iter().map(|k| 0.5 * k.step_m).fold(0.0, f64::max);
+    model.cert_deviation_m + half_step
+}
+
 /// The threshold increase under which a formation certified for the mean criterion meets the
 /// outage criterion the model plans for: 10·log10 of the single-link factor (O7), dB; 0 under
 /// the mean criterion.

@@ -94,9 +94,10 @@ struct Cand {
     path: Candidate,
     loiter: Option<Loiter>,
     /// Worst-case SNR of the loiter circle at each node (linear), at the farthest point plus
-    /// 2ρ; 0 without a circle. Chords lie inside the circle, so they are covered too.
+    /// the certificate's deviation ([`Model::cert_deviation_m`]); 0 without a circle. Chords lie inside the circle, so they are covered too.
     cert_snr: Vec<f64>,
-    /// The circle keeps (12) at every point: min distance − 2ρ ≥ D_i for every node.
+    /// The circle keeps (12) at every point: min distance − the certificate's deviation ≥ D_i
+    /// for every node.
     cert_distance_ok: bool,
     /// How far the circle's chords (flown between slots) come inside it, m.
     sagitta_m: f64,
@@ -111,9 +112,8 @@ impl Rrt {
         scenario.validate()?;
         let mut model = Model::planning(scenario);
         // Paths: every flown position within ρ of its plan, so two UAVs keep 2ρ more.
-        let rho = scenario.planner.rrt.deviation_m;
-        model.deviation_m = rho;
-        model.d_safe_m += 2.0 * rho;
+        model.set_deviation(scenario);
+        model.d_safe_m += 2.0 * model.deviation_m;
         // Obstacles on every segment; the outage criterion by its Chernoff bound.
         model.check_obstacles = true;
         model.outage = scenario
@@ -208,10 +208,9 @@ impl Rrt {
         self.certified_turns.as_deref()
     }
 
-    /// The deviation the terminal certificate covers: 2ρ, since the next interval starts
-    /// within ρ of the planned end and must itself be certified with a margin of ρ.
+    /// The deviation the terminal certificate covers ([`Model::cert_deviation_m`]).
     fn cert_rho(&self) -> f64 {
-        2.0 * self.model.deviation_m
+        self.model.cert_deviation_m
     }
 
     /// An upper bound on the SNR UAV `h` can give node j at slot l (index l·M + j), and on its
@@ -738,9 +737,9 @@ impl Rrt {
     }
 
     /// A transit towards the target formation ([`ingress`]), or `None` when no certified
-    /// formation exists. The formation covers a UAV that arrives within half a step of its
-    /// circle and then flies within ρ of its plans (slack 2ρ + max V_i·τ/2), so that a certified
-    /// plan is within reach when the transit arrives.
+    /// formation exists. The formation's slack covers a UAV that arrives within half a step of
+    /// its circle ([`crate::plan::formation::arrival_slack_m`]), so that a certified plan is
+    /// within reach when the transit arrives.
     fn ingress(&mut self, problem: &IntervalProblem<'_>, thresholds: &[f64]) -> Option<IntervalPlan> {
         // Under the outage criterion the formation meets its sufficient mean condition (O7).
         let cert_db = problem.max_future_threshold_db() + crate::plan::formation::outage_margin_db(&self.model);
@@ -748,9 +747,8 @@ impl Rrt {
         if self.formation.as_ref().is_none_or(|(c, _)| c.to_bits() != cert_db.to_bits())
             || self.model.world.has_moving_nodes()
         {
-            let half_step = self.model.kinematics.iter().map(|k| 0.5 * k.step_m).fold(0.0, f64::max);
             let opts = crate::plan::formation::FormationSearch {
-                slack_m: 2.0 * self.model.deviation_m + half_step,
+                slack_m: crate::plan::formation::arrival_slack_m(&self.model),
                 ..Default::default()
             };
             let found = crate::plan::formation::search_with(problem.scenario, &self.model, cert_db, &opts)

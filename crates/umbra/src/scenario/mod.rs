@@ -713,6 +713,7 @@ impl Model {
             slots: s.mission.slots,
             slot_s: s.mission.slot_s,
             deviation_m: 0.0,
+            cert_deviation_m: 0.0,
             world: std::sync::Arc::new(crate::model::world::World {
                 obstacles: s.obstacles.clone(),
                 area: s.operating_area.clone(),
@@ -739,5 +740,18 @@ impl Model {
         m.d_safe_m += s.planner.margin_m;
         m.obstacle_margin_m = s.planner.margin_m;
         m
+    }
+
+    /// Sets ρ (`planner.deviation_m`) and the deviation the terminal certificate covers, which
+    /// depends on where each interval is planned from (`execution.replan_from`): 2ρ from the
+    /// flown state, ρ from the plan's end, which is then exactly the next interval's start.
+    /// Leaves d_safe as it is: a planner that keeps paths 2ρ further apart raises it itself.
+    pub fn set_deviation(&mut self, s: &Scenario) {
+        let rho = s.planner.rrt.deviation_m;
+        self.deviation_m = rho;
+        self.cert_deviation_m = match s.execution.replan_from {
+            ReplanFrom::Flown => 2.0 * rho,
+            ReplanFrom::Plan => rho,
+        };
     }
 }

@@ -139,9 +139,10 @@ impl CompleteCertified {
         })
     }
 
-    /// The deviation the certificate covers: `complete` plans for ideal execution, so 0.
+    /// The deviation the certificate covers ([`Model::cert_deviation_m`]; 0 for ideal
+    /// execution).
     fn rho(model: &Model) -> f64 {
-        2.0 * model.deviation_m
+        model.cert_deviation_m
     }
 }
 

@@ -69,6 +69,9 @@ pub(super) fn harden_one(c: &Cand, fb: &Cand) -> Cand {
     h
 }
 
+/// The largest team whose initial memory may mix turns: 2^N assignments are tried at most.
+const MIXED_TURNS_UP_TO: usize = 10;
+
 /// The index of each UAV's loiter-from-the-start candidate turning `turns[i]`.
 fn loiter_indices(sets: &[Vec<Cand>], turns: &[Choice]) -> Option<Vec<usize>> {
     sets.iter()
@@ -103,9 +106,10 @@ impl Rrt {
         Ok(())
     }
 
-    /// The fallback of interval 0, known to every UAV from the scenario alone: the first of
-    /// all-clockwise and all-anticlockwise loitering from the start that is feasible and
-    /// certified (`certified` true), else all clockwise (`certified` false). An error for a
+    /// The fallback of interval 0, known to every UAV from the scenario alone: the first
+    /// loitering from the start that is feasible and certified (`certified` true), all
+    /// clockwise and all anticlockwise first, then mixed turns for small teams; else all
+    /// clockwise (`certified` false). An error for a
     /// problem of another scenario than the planner's.
     pub fn initial_memory(&self, problem: &IntervalProblem<'_>) -> Result<TeamMemory, PlanError> {
         problem.expect_scenario(self.name(), self.model.fingerprint)?;
@@ -138,12 +142,17 @@ impl Rrt {
         )
     }
 
-    /// The first of all-clockwise and all-anticlockwise loitering (from the start) that is
-    /// feasible and certified among `sets`.
+    /// The first loitering (from the start) that is feasible and certified among `sets`: all
+    /// clockwise, all anticlockwise, then, for up to [`MIXED_TURNS_UP_TO`] UAVs, every mixed
+    /// assignment in order (UAV 1's turn the slowest to change, Minus before Plus).
     fn first_certified_loiter(&self, sets: &[Vec<Cand>], problem: &IntervalProblem<'_>) -> Option<Vec<Choice>> {
         let n = self.model.uav_count();
         let (thresholds, cert_db) = (problem.thresholds_db(), problem.max_future_threshold_db());
-        [Choice::Minus, Choice::Plus].into_iter().map(|t| vec![t; n]).find(|turns| {
+        let uniform = [Choice::Minus, Choice::Plus].into_iter().map(|t| vec![t; n]);
+        let mixed = (1..(1u32 << n).saturating_sub(1)).take_while(move |_| n <= MIXED_TURNS_UP_TO).map(move |mask| {
+            (0..n).map(|i| if mask >> (n - 1 - i) & 1 == 0 { Choice::Minus } else { Choice::Plus }).collect::<Vec<_>>()
+        });
+        uniform.chain(mixed).find(|turns| {
             let Some(chosen) = loiter_indices(sets, turns) else { return false };
             let mut search = CombinationSearch::new(&self.model, sets, &thresholds, cert_db, true, 1);
             search.try_incumbent(&chosen)
@@ -301,6 +310,43 @@ mod tests {
         let problem = IntervalProblem::new(&plain, &start, 0).unwrap();
         let p = Rrt::new(&plain).unwrap().plan(&problem, &Streams::new(1)).unwrap();
         assert!(p.controls.iter().flatten().all(|c| c.turn == Choice::Minus && c.climb == Choice::Zero));
+    }
+
+    #[test]
+    fn the_initial_memory_mixes_turns_when_no_uniform_loiter_is_certified() {
+        use crate::plan::certificate;
+        for text in [
+            include_str!("../../../../../scenarios/jsbsim/case5.toml"),
+            include_str!("../../../../../scenarios/jsbsim/case6.toml"),
+        ] {
+            let mut s = crate::Scenario::from_toml_str(text).unwrap();
+            s.planner.rrt.acceptance = crate::scenario::Acceptance::Robust;
+            let rrt = Rrt::new(&s).unwrap();
+            let start = s.start_states();
+            let problem = IntervalProblem::new(&s, &start, 0).unwrap();
+            let memory = rrt.initial_memory(&problem).unwrap();
+            // The certificate itself, planned from the plan's end: it covers ρ (the airframe's
+            // envelope, tens of metres).
+            let rho = s.planner.rrt.deviation_m;
+            assert!(rho >= 50.0, "{}", s.name);
+            let mut model = crate::model::Model::planning(&s);
+            model.set_deviation(&s);
+            assert_eq!(model.cert_deviation_m, rho, "{}", s.name);
+            model.d_safe_m += 2.0 * model.deviation_m;
+            let cert_db = problem.max_future_threshold_db();
+            let n = start.len();
+            for t in [Choice::Minus, Choice::Plus] {
+                assert!(!certificate::certified(&model, &start, &vec![t; n], cert_db, rho), "{}", s.name);
+            }
+            assert!(memory.certified, "{}", s.name);
+            assert!(certificate::certified(&model, &start, &memory.turns, cert_db, rho), "{}", s.name);
+            // From flown states, the certificate covers 2ρ: nothing from this start.
+            let mut flown = s.clone();
+            flown.execution.replan_from = crate::scenario::ReplanFrom::Flown;
+            let rrt = Rrt::new(&flown).unwrap();
+            let problem = IntervalProblem::new(&flown, &start, 0).unwrap();
+            assert!(!rrt.initial_memory(&problem).unwrap().certified, "{}", s.name);
+        }
     }
 
     /// Flies `s` with each UAV adopting each interval's plan or loitering its fallback as

@@ -131,7 +131,7 @@ impl<'a> CombinationSearch<'a> {
 
     /// (11) between candidate a of UAV i and candidate b of UAV h < i at every instant: on the
     /// plan's segments and, when certifying, on the circles' chords (within their sagittas of
-    /// the circles), with 2ρ more for the circles of UAVs that start within ρ of their plans.
+    /// the circles), with the circles kept apart by twice the certificate's deviation.
     pub(super) fn pair_ok(&self, i: usize, a: usize, h: usize, b: usize) -> bool {
         match &self.fallback {
             None => self.pair_ok_plain(i, a, h, b),
@@ -245,8 +245,8 @@ impl<'a> CombinationSearch<'a> {
 }
 
 /// (11) between two UAVs' candidates at every instant: on the plan's segments and, when
-/// certifying, on the circles' chords (within their sagittas of the circles), with 2ρ more for
-/// the circles of UAVs that start within ρ of their plans.
+/// certifying, on the circles' chords (within their sagittas of the circles), with the circles
+/// kept apart by twice the certificate's deviation ([`certificate::circles_apart`]).
 pub(super) fn pair_ok(model: &Model, ca: &Cand, cb: &Cand, certify: bool) -> bool {
     let d_safe = model.d_safe_m;
     let mut ok = segment_separation_sq(&ca.path, &cb.path) >= d_safe * d_safe; // (5), (11)
