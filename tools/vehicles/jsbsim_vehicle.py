@@ -31,6 +31,13 @@ GLOBAL_POSITION_INT and ATTITUDE every --report-ms of simulated time, stamped wi
 and each target steers from when it arrives (`umbra team --vehicles jsbsim` starts one such
 vehicle per agent, docs/team.md).
 
+With `--realtime`, an aircraft whose newest target is older than --lost-link-s of simulated
+time (default 3; 0: never) holds, as an autopilot does when it loses its offboard link: it
+loiters at its current altitude and the last target's speed, banked --hold-bank-deg (default
+20, the planning bank of scenarios/jsbsim/) the way the reference last turned (left when it
+went straight), which flies a circle of radius V²/(g·tan φ) through where the link was lost.
+The next target ends the hold.
+
 `--measure` flies the airframe alone (no MAVLink) and prints the limits the planner's U and
 W are derived from. It exits after --idle-timeout-s seconds without a message.
 """
@@ -150,6 +157,7 @@ class Aircraft:
         self.target = None
         self.turn_ff = 0.0
         self.turn_ff_filtered = 0.0
+        self.hold = None  # (bank, altitude, speed) while holding after a lost link
         self.set_target(0.0, lat, lon, alt_m, (speed_mps * math.cos(course_rad), speed_mps * math.sin(course_rad), 0.0))
 
     @property
@@ -157,6 +165,7 @@ class Aircraft:
         return self.t0 + self.steps / self.rate_hz
 
     def set_target(self, t, lat, lon, alt, v_ned):
+        self.hold = None
         if self.target is not None and t > self.target[0] + 1e-9:
             c0 = math.atan2(self.target[4][1], self.target[4][0])
             c1 = math.atan2(v_ned[1], v_ned[0])
@@ -197,9 +206,22 @@ class Aircraft:
         du = alt - s["alt"] - vd * dt
         return dn, de, du, s
 
+    def start_hold(self, bank_rad):
+        """Loiter from here at the current altitude and the last target's speed, banked
+        `bank_rad` the way the reference last turned (left when it went straight)."""
+        _, _, _, _, (vn, ve, _) = self.target
+        left = self.turn_ff_filtered <= 0.0  # a negative turn rate turns left (anticlockwise seen from above)
+        self.hold = (-bank_rad if left else bank_rad, self.state()["alt"], max(math.hypot(vn, ve), Gains.speed_min_mps))
+
     def step(self):
         g = Gains
         dt = 1.0 / self.rate_hz
+        if self.hold is not None:
+            bank_c, alt, speed_c = self.hold
+            s = self.state()
+            climb_c = clamp(g.alt_per_s * (alt - s["alt"]), -g.climb_max_mps, g.climb_max_mps)
+            self.fly(bank_c, climb_c, speed_c, s)
+            return
         dn, de, du, s = self.reference_error()
         _, _, _, _, (vn_sp, ve_sp, vd_sp) = self.target
         # Horizontal guidance along the target's path: the along-track error sets the airspeed,
@@ -400,6 +422,9 @@ def serve_realtime(args):
         mission_now = clock[1] + (now - clock[0]) * args.time_scale
         while next_report <= mission_now + 1e-9:
             for sysid, a in sorted(aircraft.items()):
+                if a.hold is None and args.lost_link_s > 0 and next_report - a.target[0] > args.lost_link_s:
+                    a.start_hold(math.radians(args.hold_bank_deg))
+                    print(f"system {sysid}: no target for {args.lost_link_s:g} s; holding", flush=True)
                 a.advance_to(next_report)
                 a.report(conn.mav, sysid, log)
             next_report = round(next_report + period, 6)
@@ -459,6 +484,9 @@ def main():
                    help="pace the simulation by the wall clock (times --time-scale) instead of lockstep")
     p.add_argument("--time-scale", type=float, default=1.0, help="with --realtime: simulated seconds per wall second")
     p.add_argument("--report-ms", type=float, default=50.0, help="with --realtime: report every this much simulated time")
+    p.add_argument("--lost-link-s", type=float, default=3.0,
+                   help="with --realtime: hold (loiter) after this long without a target, simulated s (0: never)")
+    p.add_argument("--hold-bank-deg", type=float, default=20.0, help="the bank of the hold's loiter, degrees")
     args = p.parse_args()
     if args.measure:
         measure(args)
