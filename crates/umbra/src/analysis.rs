@@ -140,10 +140,6 @@ pub struct Diagnosis {
     pub proofs: Vec<InfeasibilityProof>,
     /// The largest threshold of the mission, dB.
     pub max_threshold_db: f64,
-    /// The team can loiter from its start states (each UAV turning its better way) for ever,
-    /// with the margins of `rrt`'s certificate (`planner.deviation_m` and
-    /// `execution.replan_from` included).
-    pub start_certified: Option<Formation>,
     /// The best of the start's loiter circles over the turn assignments, certified or not
     /// (`None` only when a UAV has no loiter circle): where a start is not certified, its
     /// margins say which constraint fails and by how much.
@@ -157,6 +153,13 @@ pub struct Diagnosis {
 }
 
 impl Diagnosis {
+    /// The start's best circles if they are certified: the team can loiter from its start
+    /// states for ever, with the margins of `rrt`'s certificate (`planner.deviation_m` and
+    /// `execution.replan_from` included).
+    pub fn start_certified(&self) -> Option<&Formation> {
+        self.start.as_ref().filter(|f| f.is_certified())
+    }
+
     /// The certified formation, if the search found one.
     pub fn certified_formation(&self) -> Option<&Formation> {
         self.formation.as_ref().filter(|f| f.is_certified())
@@ -303,8 +306,7 @@ pub fn diagnose_observed(s: &Scenario, progress: &(dyn Fn(u64, u64) + Sync)) -> 
             })
             .collect()
     });
-    let start_certified = start.clone().filter(Formation::is_certified);
-    Diagnosis { proofs, max_threshold_db, start_certified, start, formation, arrival_lower_bound_s }
+    Diagnosis { proofs, max_threshold_db, start, formation, arrival_lower_bound_s }
 }
 
 /// The best of the team's start circles over the turn assignments (every one for up to 12
@@ -492,7 +494,7 @@ mod tests {
         assert!(
             matches!(d.proofs[0], InfeasibilityProof::Unreachable { node: 0, best_db, .. } if (best_db - 13.979).abs() < 1e-3)
         );
-        assert!(d.certified_formation().is_none() && d.start_certified.is_none());
+        assert!(d.certified_formation().is_none() && d.start_certified().is_none());
         // A lone UAV with D = 800 m cannot stay within 708 m.
         let mut s = Scenario::from_toml_str(crate::scenarios::CASE1).unwrap();
         s.uavs[0].mean_distance_min_m = 800.0;

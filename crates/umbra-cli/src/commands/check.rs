@@ -244,7 +244,7 @@ fn print_diagnosis(s: &umbra::Scenario) -> usize {
     } else {
         "for ever"
     };
-    match &d.start_certified {
+    match d.start_certified() {
         Some(p) => outln!("  the start is certified: the team can loiter from it {horizon} ({})", describe(p)),
         None => match &d.start {
             Some(p) => outln!(

@@ -118,6 +118,12 @@ pub fn certified(m: &Model, ends: &[UavState], turns: &[Choice], cert_db: f64, r
         && circles_hear(m, cert_db, &circles.iter().collect::<Vec<_>>())
 }
 
+/// Turn assignment `mask` of `n` UAVs: UAV i turns Plus when bit n − 1 − i is set, so that
+/// counting up the masks changes UAV 1's turn the slowest, Minus before Plus.
+pub fn turn_assignment(n: usize, mask: u32) -> Vec<Choice> {
+    (0..n).map(|i| if mask >> (n - 1 - i) & 1 == 0 { Choice::Minus } else { Choice::Plus }).collect()
+}
+
 /// Some turns (one per UAV) that certify `ends`, trying `first` and then every combination
 /// in order (Minus before Plus, UAV 1 slowest); `None` if none does. At most 2^N tries.
 pub fn certifying_turns(
@@ -137,8 +143,7 @@ pub fn certifying_turns(
         return None; // too many to try; the caller's own turns were not certified
     }
     (0..1u32 << n).find_map(|mask| {
-        let turns: Vec<Choice> =
-            (0..n).map(|i| if mask >> (n - 1 - i) & 1 == 0 { Choice::Minus } else { Choice::Plus }).collect();
+        let turns: Vec<Choice> = turn_assignment(n, mask);
         certified(m, ends, &turns, cert_db, rho).then_some(turns)
     })
 }

@@ -149,9 +149,9 @@ impl Rrt {
         let n = self.model.uav_count();
         let (thresholds, cert_db) = (problem.thresholds_db(), problem.max_future_threshold_db());
         let uniform = [Choice::Minus, Choice::Plus].into_iter().map(|t| vec![t; n]);
-        let mixed = (1..(1u32 << n).saturating_sub(1)).take_while(move |_| n <= MIXED_TURNS_UP_TO).map(move |mask| {
-            (0..n).map(|i| if mask >> (n - 1 - i) & 1 == 0 { Choice::Minus } else { Choice::Plus }).collect::<Vec<_>>()
-        });
+        // Every mask but the two uniform ones (0 and all ones), for small teams only.
+        let masks = if n <= MIXED_TURNS_UP_TO { 1..(1u32 << n) - 1 } else { 0..0 };
+        let mixed = masks.map(move |mask| crate::plan::certificate::turn_assignment(n, mask));
         uniform.chain(mixed).find(|turns| {
             let Some(chosen) = loiter_indices(sets, turns) else { return false };
             let mut search = CombinationSearch::new(&self.model, sets, &thresholds, cert_db, true, 1);

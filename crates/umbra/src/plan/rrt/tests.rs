@@ -42,7 +42,7 @@ fn planning_margins_show_in_the_flown_margins() {
 #[test]
 fn an_uncertified_start_is_reported_and_then_certified() {
     let s = case(include_str!("../../../../../scenarios/variants/low-ceiling.toml"));
-    assert!(crate::analysis::diagnose(&s).start_certified.is_none());
+    assert!(crate::analysis::diagnose(&s).start_certified().is_none());
     let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
     let statuses: Vec<PlanStatus> = r.intervals.iter().map(|i| i.status).collect();
     assert!(!statuses.iter().any(PlanStatus::is_infeasible), "{statuses:?}");
