@@ -73,6 +73,39 @@ def readme_rrt(r):
             f"{paper['mean_disguise']:.2f} (plan times: docs/performance.md)")
 
 
+# rrt's local improvement: the settings before windows of turns, windows alone, and the defaults.
+RRT_WINDOWS = [
+    ("`rrt_samples = 250`, `polish = 2`, `polish_window = 1`",
+     ["--set", "planner.rrt_samples=250", "--set", "planner.polish=2", "--set", "planner.polish_window=1"]),
+    ("`rrt_samples = 250`, `polish = 2`, `polish_window = 2`",
+     ["--set", "planner.rrt_samples=250", "--set", "planner.polish=2", "--set", "planner.polish_window=2"]),
+    ("`rrt_samples = 50`, `polish = 2`, `polish_window = 2`", ["--set", "planner.polish=2"]),
+    ("the defaults: `rrt_samples = 50`, `polish = 3`, `polish_window = 2`", []),
+]
+
+
+def rrt_windows(r):
+    """D (mean ± sd) and the lowest E of rrt over 20 runs per paper case, per setting."""
+    rows = ["| setting | " + " | ".join(f"Case {c}" for c in range(1, 7)) + " |",
+            "|---|" + "---|" * 6]
+    for label, extra in RRT_WINDOWS:
+        cells = []
+        for c in range(1, 7):
+            out = os.path.join(r.work, f"windows-{len(rows)}-case{c}")
+            if not os.path.exists(os.path.join(out, "compare.csv")):
+                r.check([r.umbra, "compare", f"scenarios/paper/case{c}.toml", "--planners", "rrt", "--runs", "20",
+                         "--out", out] + extra)
+            with open(os.path.join(out, "compare.csv")) as f:
+                runs = [row for row in csv.DictReader(f) if row["planner"] == "rrt"]
+            d = [float(row["mean_disguise"]) for row in runs]
+            e = min(float(row["eavesdropping_ratio"]) for row in runs)
+            mean = sum(d) / len(d)
+            sd = (sum((x - mean) ** 2 for x in d) / (len(d) - 1)) ** 0.5
+            cells.append(f"{mean:.3f} ± {sd:.3f}" + ("" if e == 1.0 else f" (E ≥ {e:.3f})"))
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
 JSBSIM = "scenarios/jsbsim/case5.toml"
 
 
@@ -181,6 +214,7 @@ def jsbsim_rho_cost(r):
 FIGURES = {
     "python-example": (python_example, False),
     "readme-rrt": (readme_rrt, False),
+    "rrt-windows": (rrt_windows, False),
     "jsbsim-settings": (jsbsim_settings, False),
     "jsbsim-seeds": (jsbsim_seeds, True),
     "jsbsim-all-seeds": (jsbsim_all_seeds, False),

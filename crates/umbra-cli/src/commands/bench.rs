@@ -30,7 +30,7 @@ pub struct BenchArgs {
     /// seed + r), as `umbra compare` does.
     #[arg(long)]
     pub runs: Option<usize>,
-    /// The frontier's R values for rrt, comma-separated (default 250,500,1000,2000,5000).
+    /// The frontier's R values for rrt, comma-separated (default 25,50,250,1000,5000).
     #[arg(long, value_name = "R,R,…")]
     pub frontier_samples: Option<String>,
     /// Only time tree growth to this many vertices (root included) for the OMPL peer

@@ -13,7 +13,7 @@ use crate::scenario::{PlannerKind, Scenario};
 pub const PAPER_SAMPLES: usize = 5000;
 
 /// The R values `umbra bench` sweeps `rrt` over.
-pub const FRONTIER_SAMPLES: [usize; 5] = [250, 500, 1000, 2000, 5000];
+pub const FRONTIER_SAMPLES: [usize; 5] = [25, 50, 250, 1000, 5000];
 
 /// One point of a frontier: a planner at R samples per tree, over the experiment's runs.
 #[derive(Clone, Debug, PartialEq)]

@@ -65,6 +65,8 @@ pub struct Rrt {
     search_nodes: u64,
     /// Passes of local improvement ([`polish`]).
     polish: u32,
+    /// The longest window of slots whose turns a change re-chooses together.
+    polish_window: usize,
     /// The turn of each UAV's certified circle at the end of the last plan, if it was certified.
     certified_turns: Option<Vec<Choice>>,
     /// The target formation for transits, once searched, keyed by the exact threshold it is
@@ -134,6 +136,7 @@ impl Rrt {
             combinations: scenario.planner.tree.combinations,
             search_nodes: scenario.planner.rrt.search_nodes,
             polish: scenario.planner.rrt.polish,
+            polish_window: scenario.planner.rrt.polish_window,
             certified_turns: None,
             formation: None,
             transit: None,

@@ -194,6 +194,8 @@ pub mod limits {
     pub const MAX_SAMPLES: usize = 5_000_000;
     /// `planner.polish`.
     pub const MAX_POLISH: u32 = 1000;
+    /// `planner.polish_window`: 3^6 = 729 turn sequences per slot is already slow.
+    pub const MAX_POLISH_WINDOW: usize = 6;
     /// `planner.certify_intervals`.
     pub const MAX_CERTIFY_INTERVALS: usize = 100;
     /// Most slots L per interval.

@@ -131,6 +131,8 @@ struct RawPlanner {
     search_nodes: u64,
     #[serde(default = "default_polish", skip_serializing_if = "is_default_polish")]
     polish: u32,
+    #[serde(default = "default_polish_window", skip_serializing_if = "is_default_polish_window")]
+    polish_window: usize,
     #[serde(default = "default_certify_intervals", skip_serializing_if = "is_default_certify_intervals")]
     certify_intervals: usize,
     #[serde(default, skip_serializing_if = "is_zero")]
@@ -230,6 +232,14 @@ fn default_polish() -> u32 {
 
 fn is_default_polish(p: &u32) -> bool {
     *p == RrtSettings::DEFAULT_POLISH
+}
+
+fn default_polish_window() -> usize {
+    RrtSettings::DEFAULT_POLISH_WINDOW
+}
+
+fn is_default_polish_window(w: &usize) -> bool {
+    *w == RrtSettings::DEFAULT_POLISH_WINDOW
 }
 
 fn default_certify_intervals() -> usize {
@@ -537,6 +547,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
                 samples: raw.planner.rrt_samples,
                 search_nodes: raw.planner.search_nodes,
                 polish: raw.planner.polish,
+                polish_window: raw.planner.polish_window,
                 deviation_m: raw.planner.deviation_m,
                 acceptance: Acceptance::robust_if(raw.planner.robust),
                 local: raw.planner.local,
@@ -604,6 +615,7 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             search_nodes: s.planner.rrt.search_nodes,
             rrt_samples: s.planner.rrt.samples,
             polish: s.planner.rrt.polish,
+            polish_window: s.planner.rrt.polish_window,
             certify_intervals: s.planner.certify_intervals,
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,

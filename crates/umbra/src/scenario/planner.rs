@@ -161,7 +161,7 @@ impl Default for TreeSettings {
     }
 }
 
-/// `rrt`'s own settings (keys `rrt_samples`, `search_nodes`, `polish`, `deviation_m`,
+/// `rrt`'s own settings (keys `rrt_samples`, `search_nodes`, `polish`, `polish_window`, `deviation_m`,
 /// `robust`, `local`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RrtSettings {
@@ -174,6 +174,9 @@ pub struct RrtSettings {
     /// Passes of local improvement over the chosen combination (key `polish`, default
     /// [`params::POLISH`]; 0 turns it off). Deterministic.
     pub polish: u32,
+    /// The longest window of slots whose turns the local improvement re-chooses together (key
+    /// `polish_window`, default [`params::POLISH_WINDOW`]; 1: single-slot changes and swaps).
+    pub polish_window: usize,
     /// ρ, how far a flown position may be from its planned one (key `deviation_m`, m, default
     /// 0): plans keep (10)–(12) for every position within ρ of the planned ones, and
     /// certificates for every start within ρ of the planned end (docs/planners.md).
@@ -194,6 +197,7 @@ impl RrtSettings {
         &params::RRT_SAMPLES,
         &params::SEARCH_NODES,
         &params::POLISH,
+        &params::POLISH_WINDOW,
         &params::DEVIATION_M,
         &params::ROBUST,
         &params::LOCAL,
@@ -204,12 +208,15 @@ impl RrtSettings {
     pub const DEFAULT_SEARCH_NODES: u64 = params::SEARCH_NODES.default_count();
     /// Default of `polish`.
     pub const DEFAULT_POLISH: u32 = params::POLISH.default_count() as u32;
+    /// Default of `polish_window`.
+    pub const DEFAULT_POLISH_WINDOW: usize = params::POLISH_WINDOW.default_count() as usize;
 
     /// `Ok` when every key is within its declared range; the error names the key.
     pub fn check(&self) -> Result<(), ScenarioError> {
         params::RRT_SAMPLES.check_count(self.samples as u64)?;
         params::SEARCH_NODES.check_count(self.search_nodes)?;
         params::POLISH.check_count(u64::from(self.polish))?;
+        params::POLISH_WINDOW.check_count(self.polish_window as u64)?;
         params::DEVIATION_M.check_real(self.deviation_m)
     }
 }
@@ -220,6 +227,7 @@ impl Default for RrtSettings {
             samples: Self::DEFAULT_SAMPLES,
             search_nodes: Self::DEFAULT_SEARCH_NODES,
             polish: Self::DEFAULT_POLISH,
+            polish_window: Self::DEFAULT_POLISH_WINDOW,
             deviation_m: params::DEVIATION_M.default_real(),
             acceptance: Acceptance::robust_if(params::ROBUST.default_flag()),
             local: params::LOCAL.default_flag(),

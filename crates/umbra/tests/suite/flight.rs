@@ -188,7 +188,7 @@ fn flight_plans_each_interval_from_the_actual_state() {
 fn replanning_from_the_plan_flies_one_reference_and_keeps_every_start_certified() {
     let mut s = flying(case(umbra::scenarios::CASE5, 4, 1000), 5.0, 0.0, 1.0, 0.0);
     s.execution.replan_from = umbra::scenario::ReplanFrom::Plan;
-    s.planner.rrt.deviation_m = 100.0;
+    s.planner.rrt.deviation_m = 150.0;
     s.mission.seed = 3;
     s.validate().unwrap();
     let mut p = Recording { inner: plan::build(&s).unwrap(), starts: Vec::new(), ends: Vec::new() };

@@ -387,6 +387,7 @@ impl Rrt {
             combinations: self.combinations,
             search_nodes: self.search_nodes,
             polish: self.polish,
+            polish_window: self.polish_window,
             certified_turns: self.certified_turns.as_ref().map(|t| members.iter().map(|&i| t[i]).collect()),
             formation: None,
             transit: None,

@@ -1,16 +1,22 @@
-//! Local improvement of the chosen combination (`planner.polish`).
+//! Local improvement of the chosen combination (`planner.polish`, `planner.polish_window`).
 //!
 //! The combination search picks the best combination among the trees' candidates; the best
 //! path near a candidate is often better still. A pass tries, for each UAV in team order and
 //! each slot in order, every other control of (13) at that slot (the rest of the sequence
-//! kept, so the path from that slot on turns with it) and the swap of that slot's control with
-//! the next one's, and keeps the first change that raises
+//! kept, so the path from that slot on turns with it), the swaps of that slot's control with
+//! the next three, and every sequence of turns over a window of up to `polish_window` slots
+//! from it (climbs kept). It keeps the first change that raises
 //! the UAV's (9) term while the whole combination still meets every check the search applies
 //! ((10)–(12) at every instant, obstacles, the outage criterion, and, for a certified plan,
 //! the terminal certificate). Passes repeat until one improves nothing or `polish` passes are
 //! done. Every accepted change passes the search's exact checks, so the plan keeps its
 //! status and the induction of certified plans; and nothing is random, so the result does
 //! not depend on the thread count.
+//!
+//! A window re-chooses turns together because single changes stop at paths where one turn
+//! alone cannot help but two can: a turn moved by a slot (+U, 0 into 0, +U), or a turn and
+//! its reverse flown straight instead (+U, −U into 0, 0); docs/planners.md measures what the
+//! windows give.
 
 use super::search::{combination_ok, pair_ok};
 use super::{Cand, Rrt};
@@ -61,6 +67,7 @@ impl Rrt {
         // edge of it can leave the interval after without a certified plan in reach.
         let passes = if m.world.has_moving_nodes() { 0 } else { passes };
         let (n, nodes) = (picks.len(), m.nodes.len());
+        let window = self.polish_window;
         let slack = 1.0 - 1e-9;
         let plan_min: Vec<f64> =
             thresholds.iter().flat_map(|c| std::iter::repeat_n(db_to_linear(*c) * slack, nodes)).collect();
@@ -105,7 +112,7 @@ impl Rrt {
                         }
                         match self.couple(picks, &ctx, path.clone()) {
                             Some(c) => {
-                                pending_tries = Some(changes(&picks[i].path.controls, l).collect());
+                                pending_tries = Some(changes(&picks[i].path.controls, l, window).collect());
                                 picks[i] = self.exact(c, i, &starts[i]);
                                 taken = Some((l, k + 1));
                             }
@@ -123,14 +130,14 @@ impl Rrt {
                         }
                     }
                 }
-                let mut terms = Terms::of(m, i, &starts[i], &picks[i].path.states);
+                let mut terms = Terms::of(m, i, &starts[i], &picks[i].path.states, window);
                 let mut passed = Vec::new();
                 let mut accepted = false;
                 for l in resume.0..slots {
                     // Tried in order; after one is taken, the rest are tried on the new path.
                     let tries: Vec<Vec<Control>> = match (l == resume.0, resume.1) {
                         (true, k) if k > 0 => pending_tries.take().unwrap_or_default(),
-                        _ => changes(&picks[i].path.controls, l).collect(),
+                        _ => changes(&picks[i].path.controls, l, window).collect(),
                     };
                     let first = if l == resume.0 { resume.1 } else { 0 };
                     for (k, change) in tries.iter().enumerate().skip(first) {
@@ -138,7 +145,7 @@ impl Rrt {
                         match self.couple(picks, &ctx, path.clone()) {
                             Some(c) => {
                                 picks[i] = self.exact(c, i, &starts[i]);
-                                terms = Terms::of(m, i, &starts[i], &picks[i].path.states);
+                                terms = Terms::of(m, i, &starts[i], &picks[i].path.states, window);
                                 improved = true;
                                 accepted = true;
                             }
@@ -183,10 +190,10 @@ impl Rrt {
         #[allow(clippy::needless_range_loop)] // t indexes the old path and the change alike
         for t in l..slots {
             let [c, s] = terms.dirs[t];
-            let [c, s] = match terms.turns.get((turned + 4) as usize) {
+            let [c, s] = match terms.turns.get((turned + terms.max_turned) as usize) {
                 Some(&[cr, sr]) if turned != 0 => [c * cr - s * sr, s * cr + c * sr],
                 _ if turned == 0 => [c, s],
-                _ => return None, // more than 4 steps apart: cannot happen with these changes
+                _ => return None, // farther apart than any change turns: cannot happen
             };
             let Some(zn) = kin.climb_to(z, new(t).climb) else {
                 terms.tail = tail;
@@ -293,8 +300,10 @@ struct Terms {
     columns: Option<[Vec<f64>; 3]>,
     /// (cos θ, sin θ) of the path's heading at each point (the start is point 0).
     dirs: Vec<[f64; 2]>,
-    /// (cos, sin) of k·U_i·τ for k = −4..=4, at index k + 4.
-    turns: [[f64; 2]; 9],
+    /// (cos, sin) of k·U_i·τ for k = −`max_turned`..=`max_turned`, at index k + `max_turned`.
+    turns: Vec<[f64; 2]>,
+    /// The most steps of U_i·τ by which a change can turn the path: 2 per slot of its window.
+    max_turned: i64,
     /// Room for a screened path's positions.
     tail: Vec<UavState>,
     /// The path's points (the start is point 0), and the estimate for nodes left out of the
@@ -304,8 +313,9 @@ struct Terms {
 }
 
 impl Terms {
-    fn of(m: &crate::model::Model, i: usize, start: &UavState, states: &[UavState]) -> Self {
+    fn of(m: &crate::model::Model, i: usize, start: &UavState, states: &[UavState], window: usize) -> Self {
         let nodes = m.nodes.len();
+        let max_turned = 2 * window.max(2) as i64;
         let turn_rad = m.kinematics[i].turn_rad;
         let mut t = Self {
             bearings: Vec::with_capacity((states.len() + 1) * nodes),
@@ -325,10 +335,13 @@ impl Terms {
                     [c, sn]
                 })
                 .collect(),
-            turns: std::array::from_fn(|k| {
-                let (sn, c) = ((k as f64 - 4.0) * turn_rad).sin_cos();
-                [c, sn]
-            }),
+            turns: (-max_turned..=max_turned)
+                .map(|k| {
+                    let (sn, c) = (k as f64 * turn_rad).sin_cos();
+                    [c, sn]
+                })
+                .collect(),
+            max_turned,
             tail: Vec::with_capacity(states.len()),
             points: points_of(start, states),
             far: m.far_field(i).copied(),
@@ -429,15 +442,32 @@ fn quick_bearing(p: &Point, q: &Point) -> (f64, f64) {
 
 /// The changes tried at slot l of `controls`: every other control of (13) at slot l alone, then
 /// the control of slot l swapped with that of slot l + d for d = 1, 2, 3 (which keeps the
-/// heading and altitude after both).
-fn changes(controls: &[Control], l: usize) -> impl Iterator<Item = Vec<Control>> + '_ {
+/// heading and altitude after both), then, for windows of w = 2..=`window` slots from l, every
+/// sequence of turns over the window with the climbs kept whose first and last turns both
+/// differ from the path's (the others are windows that start later or end sooner).
+fn changes(controls: &[Control], l: usize, window: usize) -> impl Iterator<Item = Vec<Control>> + '_ {
     let single = Control::ALL.into_iter().filter(move |c| *c != controls[l]).map(|c| vec![c]);
     let swaps = (1..=3).filter(move |d| l + d < controls.len() && controls[l] != controls[l + d]).map(move |d| {
         let mut w = controls[l..=l + d].to_vec();
         w.swap(0, d);
         w
     });
-    single.chain(swaps)
+    let windows = (2..=window).filter(move |w| l + w <= controls.len()).flat_map(move |w| {
+        let old = &controls[l..l + w];
+        (0..3usize.pow(w as u32)).filter_map(move |code| {
+            let mut code = code;
+            let turns: Vec<Choice> = (0..w)
+                .map(|_| {
+                    let t = Choice::ALL[code % 3];
+                    code /= 3;
+                    t
+                })
+                .collect();
+            (turns[0] != old[0].turn && turns[w - 1] != old[w - 1].turn)
+                .then(|| old.iter().zip(turns).map(|(c, turn)| Control { turn, climb: c.climb }).collect())
+        })
+    });
+    single.chain(swaps).chain(windows)
 }
 
 #[cfg(test)]
@@ -448,10 +478,16 @@ mod tests {
     use crate::{Scenario, scenarios};
 
     fn first_plan(s: &Scenario, polish: u32) -> IntervalPlan {
+        first_plan_with(s, polish, s.planner.rrt.polish_window)
+    }
+
+    fn first_plan_with(s: &Scenario, polish: u32, window: usize) -> IntervalPlan {
         let mut s = s.clone();
         s.planner.rrt.polish = polish;
+        s.planner.rrt.polish_window = window;
+        let seed = s.mission.seed;
         let start = s.start_states();
-        Rrt::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(1)).unwrap()
+        Rrt::new(&s).unwrap().plan(&IntervalProblem::new(&s, &start, 0).unwrap(), &Streams::new(seed)).unwrap()
     }
 
     #[test]
@@ -480,6 +516,34 @@ mod tests {
     }
 
     #[test]
+    fn windows_of_turns_raise_d_beyond_single_changes_and_keep_every_check() {
+        // Whole missions (K = 10) of seeds 1 and 2 at the default passes, with single changes
+        // and swaps only, then with windows of two slots as well. A window can lead the
+        // first-improvement search elsewhere and lower one interval's (9), so the claim is
+        // about the mission's D; the evaluator finds no violation in either.
+        for text in [scenarios::CASE1, scenarios::CASE5, scenarios::CASE6] {
+            let base = Scenario::from_toml_str(text).unwrap();
+            let d = |w: usize| -> f64 {
+                (1..=2)
+                    .map(|seed| {
+                        let mut s = base.clone();
+                        s.mission.seed = seed;
+                        s.planner.rrt.polish_window = w;
+                        let r = crate::mission::fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
+                        let e = crate::evaluate(&s, &r.trajectory).unwrap();
+                        assert_eq!(e.violation_counts.total(), 0, "{} seed {seed} window {w}", s.name);
+                        e.mean_disguise
+                    })
+                    .sum::<f64>()
+                    / 2.0
+            };
+            let (single, two) = (d(1), d(2));
+            eprintln!("{}: {single} {two}", base.name);
+            assert!(two > single * 1.01, "{}: D {single} with single changes, {two} with windows", base.name);
+        }
+    }
+
+    #[test]
     fn the_screen_is_within_its_tolerance_of_the_exact_9_and_12() {
         // Every change the local improvement would try on Case 5's first plan, screened by the
         // prefix sums and the fast angle, against (9) and (12) computed afresh from the states.
@@ -491,10 +555,10 @@ mod tests {
         let mut tried = 0;
         for (i, start_i) in start.iter().enumerate() {
             let (kin, d_min) = (&m.kinematics[i], m.mean_distance_min_m[i]);
-            let mut terms = Terms::of(m, i, start_i, &plan.states[i]);
+            let mut terms = Terms::of(m, i, start_i, &plan.states[i], 3);
             let tolerance = 2.0 * FAST_ANGLE_MAX_ERROR * m.eta * (s.mission.slots * m.nodes.len()) as f64 / d_min;
             for l in 0..s.mission.slots {
-                for change in changes(&plan.controls[i], l) {
+                for change in changes(&plan.controls[i], l, 3) {
                     let mut controls = plan.controls[i].clone();
                     controls[l..l + change.len()].copy_from_slice(&change);
                     let states: Vec<UavState> = controls
@@ -527,16 +591,38 @@ mod tests {
     fn changes_are_the_other_controls_then_the_swaps() {
         let (a, b) = (Control::STRAIGHT, Control { turn: Choice::Plus, climb: Choice::Zero });
         let controls = [a, b, a, a, b];
-        let at0: Vec<Vec<Control>> = changes(&controls, 0).collect();
+        let at0: Vec<Vec<Control>> = changes(&controls, 0, 1).collect();
         // 8 other controls; swaps with slots 1 and 4 are beyond d = 3 or equal, so only d = 1.
         assert_eq!(at0.len(), 9);
         assert!(at0[..8].iter().all(|c| c.len() == 1 && c[0] != a));
         assert_eq!(at0[8], vec![b, a]);
         // Slot 2: slot 3 holds the same control (no swap), slot 4 differs (d = 2).
-        let at2: Vec<Vec<Control>> = changes(&controls, 2).collect();
+        let at2: Vec<Vec<Control>> = changes(&controls, 2, 1).collect();
         assert_eq!(at2.len(), 9);
         assert_eq!(at2[8], vec![b, a, a]);
         // The last slot has nothing to swap with.
-        assert_eq!(changes(&controls, 4).count(), 8);
+        assert_eq!(changes(&controls, 4, 1).count(), 8);
+    }
+
+    #[test]
+    fn windows_re_choose_turns_with_first_and_last_changed_and_climbs_kept() {
+        let up = |turn| Control { turn, climb: Choice::Plus };
+        let controls = [up(Choice::Zero), up(Choice::Plus), up(Choice::Minus), up(Choice::Zero)];
+        // Slot 0: 8 other controls and 2 swaps (slot 3 holds the same control), then window 2:
+        // 2 first turns × 2 last turns; window 3 adds 2 × 3 × 2.
+        let at0: Vec<Vec<Control>> = changes(&controls, 0, 3).skip(8 + 2).collect();
+        assert_eq!(at0.len(), 4 + 12);
+        for w in &at0 {
+            assert!(w.iter().all(|c| c.climb == Choice::Plus), "{w:?}");
+            assert!(w[0].turn != Choice::Zero && w[w.len() - 1].turn != controls[w.len() - 1].turn, "{w:?}");
+        }
+        let distinct: std::collections::BTreeSet<Vec<(i8, i8)>> =
+            at0.iter().map(|w| w.iter().map(|c| (c.turn.sign() as i8, c.climb.sign() as i8)).collect()).collect();
+        assert_eq!(distinct.len(), at0.len());
+        // Near the end a window is cut to the slots left: slot 2 has windows of 2 only.
+        assert_eq!(
+            changes(&controls, 2, 3).skip(8).filter(|w| w.len() == 2 && w[0].climb == w[1].climb).count(),
+            1 + 4
+        );
     }
 }

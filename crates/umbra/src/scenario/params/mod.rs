@@ -315,7 +315,7 @@ pub const RRT_SAMPLES: Param = Param {
     label: "",
     unit: "",
     range: count(1, limits::MAX_SAMPLES),
-    default: Default::Count(250),
+    default: Default::Count(50),
     applies_to: "rrt",
     doc: "Samples per tree that rrt grows first; its local improvement makes small trees enough.",
 };
@@ -326,9 +326,20 @@ pub const POLISH: Param = Param {
     label: "",
     unit: "",
     range: Range::Count { min: 0, max: limits::MAX_POLISH as u64 },
+    default: Default::Count(3),
+    applies_to: "rrt",
+    doc: "Passes of local improvement over the chosen combination (0: none); each pass tries every single-control change, swap and window of turns.",
+};
+/// `planner.polish_window`.
+pub const POLISH_WINDOW: Param = Param {
+    key: "planner.polish_window",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: Range::Count { min: 1, max: limits::MAX_POLISH_WINDOW as u64 },
     default: Default::Count(2),
     applies_to: "rrt",
-    doc: "Passes of local improvement over the chosen combination (0: none); each pass tries every single-control change.",
+    doc: "Longest window of slots whose turns the local improvement re-chooses together (1: single-slot changes and swaps only); 3^w tries per slot.",
 };
 /// `planner.margin_db`.
 pub const MARGIN_DB: Param = Param {
@@ -531,6 +542,7 @@ pub const PARAMS: &[Param] = &[
     SEARCH_NODES,
     RRT_SAMPLES,
     POLISH,
+    POLISH_WINDOW,
     MARGIN_DB,
     MARGIN_M,
     DEVIATION_M,
@@ -714,6 +726,7 @@ mod tests {
         assert_eq!(p.rrt.search_nodes, SEARCH_NODES.default_count());
         assert_eq!(p.rrt.samples as u64, RRT_SAMPLES.default_count());
         assert_eq!(p.rrt.polish as u64, POLISH.default_count());
+        assert_eq!(p.rrt.polish_window as u64, POLISH_WINDOW.default_count());
         assert_eq!(p.margin_db, MARGIN_DB.default_real());
         assert_eq!(p.margin_m, MARGIN_M.default_real());
         assert_eq!(p.rrt.deviation_m, DEVIATION_M.default_real());
