@@ -144,6 +144,9 @@ pub struct PlannerSummary {
     /// Largest optimality gap reported (complete search) over intervals with a plan (an
     /// interval without one has an infinite gap and counts as infeasible).
     pub max_gap: Option<f64>,
+    /// Largest optimality gap relative to its interval's (9) (the planner's claim), over the same
+    /// intervals.
+    pub max_relative_gap: Option<f64>,
     /// Plan time per interval over all runs, ms.
     pub plan_ms: PlanMs,
     /// The between-slot figures across runs.
@@ -175,6 +178,11 @@ impl PlannerSummary {
             max_gap: rs
                 .iter()
                 .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap)))
+                .filter(|g| g.is_finite())
+                .reduce(f64::max),
+            max_relative_gap: rs
+                .iter()
+                .flat_map(|r| r.intervals.iter().filter_map(|i| i.search.map(|s| s.gap / i.claim.objective.abs())))
                 .filter(|g| g.is_finite())
                 .reduce(f64::max),
             plan_ms: PlanMs::of(&ms),

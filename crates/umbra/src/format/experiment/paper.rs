@@ -299,7 +299,11 @@ fn table2_markdown(t: &Table2, settings: &Settings) -> String {
         }
         let sums: Vec<&PlannerSummary> = rows.iter().map(|r| &r.summary).collect();
         let cell = |s: &Summary| pm(s, 3);
-        let gap = |s: &PlannerSummary| s.max_gap.map_or("–".into(), |g| format!("{g:.3}"));
+        let gap = |s: &PlannerSummary| match (s.max_gap, s.max_relative_gap) {
+            (Some(g), Some(r)) => format!("{g:.3}, ≤ {:.1} % of its interval's (9)", 100.0 * r),
+            (Some(g), None) => format!("{g:.3}"),
+            _ => "–".into(),
+        };
         let complete_note = format!(
             " ({} runs; proven {}/{}; gap ≤ {})",
             sums[2].runs,

@@ -65,7 +65,7 @@ impl ControlSearch<'_> {
             for (j, q) in self.m.nodes.iter().enumerate() {
                 let d2 = distance_sq(&p, q);
                 let d = d2.sqrt(); // as `distance` computes it
-                if alone && self.m.budget.snr_at_sq(d2) < self.thr_lin_low[done] {
+                if alone && self.m.budget.snr_at_sq(d2) < self.thr_lin_low[done * mm + j] {
                     ok = false; // (10), lone UAV: surely broken
                     break;
                 }
@@ -74,6 +74,9 @@ impl ControlSearch<'_> {
                     break;
                 }
                 g += eta * angle_step(&st.position_m, &p, q) + (d - bear[j].1).abs();
+                if let Some(w) = self.prices.get(done * mm + j).filter(|w| **w != 0.0) {
+                    g += w * self.m.budget.snr_at_sq(d2) * u.d_min; // priced (3), in units of (9)·D_i
+                }
                 sc.d[j] = d;
             }
             if ok {
@@ -99,7 +102,7 @@ impl ControlSearch<'_> {
                 let mut best = (cs * ex + sn * ey).abs();
                 let (mut px, mut py, mut nx, mut ny) = (cs, sn, cs, sn);
                 let mut cum = 0.0;
-                let mut sumd = self.cap[done].min(sc.e1[j]);
+                let mut sumd = self.cap[done * mm + j].min(sc.e1[j]);
                 let mut t = 2;
                 while t <= left {
                     (px, py) = (px * u.turn_cos - py * u.turn_sin, px * u.turn_sin + py * u.turn_cos);
@@ -113,7 +116,7 @@ impl ControlSearch<'_> {
                     total += g;
                     if mean {
                         cum += hd;
-                        sumd += self.cap[done + t - 1].min(sc.e1[j] + cum);
+                        sumd += self.cap[(done + t - 1) * mm + j].min(sc.e1[j] + cum);
                     }
                     t += 1;
                 }
@@ -124,7 +127,7 @@ impl ControlSearch<'_> {
                     let (g, _) = later_step(&u, st, rho_c, q, left, 1.0, eta);
                     total += tail * g;
                     if mean {
-                        sumd += capped_ramp(sc.e1[j] + cum, u.s, tail, self.cap_after[done + t - 1]);
+                        sumd += capped_ramp(sc.e1[j] + cum, u.s, tail, self.cap_after[(done + t - 1) * mm + j]);
                     }
                 }
                 // (12): even the fastest retreat leaves the mean below D_i.
@@ -133,7 +136,55 @@ impl ControlSearch<'_> {
                 }
             }
         }
+        if !self.prices.is_empty() || !self.circle_prices.is_empty() {
+            total += self.priced_later(&u, st, &level, done, left) * u.d_min;
+        }
         Some(total * u.inv_d * (1.0 + BOUND_SLACK))
+    }
+
+    /// A bound on the priced terms of (3) after the next move, and on the priced circle: each
+    /// at the smallest distance to the node that the slot's position can have.
+    fn priced_later(&self, u: &UavConst, st: &UavState, level: &Point, done: usize, left: usize) -> f64 {
+        let mm = self.m.nodes.len();
+        let mut total = 0.0;
+        let snr_within = |r: f64| self.m.budget.snr_at_sq(r * r * (1.0 - BOUND_SLACK));
+        for (j, q) in self.m.nodes.iter().enumerate() {
+            let rho_c = ((level[0] - q[0]).powi(2) + (level[1] - q[1]).powi(2)).sqrt();
+            for t in 2..=left {
+                let w = self.prices.get((done + t - 1) * mm + j).copied().unwrap_or(0.0);
+                if w != 0.0 {
+                    total += w * snr_within(distance_low(u, st, rho_c, q, t));
+                }
+            }
+            // The circle passes through the end position, so its worst case is no better.
+            let w = self.circle_prices.get(j).copied().unwrap_or(0.0);
+            if w != 0.0 {
+                total += w * snr_within(distance_low(u, st, rho_c, q, left));
+            }
+        }
+        total
+    }
+}
+
+/// A lower bound on the distance to node `q` of a UAV in state `st` after t ≥ 1 more moves:
+/// horizontally within (t − 1)·V of where the next move ends (at `rho_c` from the node), and
+/// within t·W vertically of its altitude now, inside its band.
+fn distance_low(u: &UavConst, st: &UavState, rho_c: f64, q: &Point, t: usize) -> f64 {
+    let vgap = vertical_gap(&u.kin, st.position_m[2], t as f64 * u.w, q[2]);
+    let h = (rho_c - (t - 1) as f64 * u.v).max(0.0);
+    (h * h + vgap * vgap).sqrt()
+}
+
+/// The distance from altitude `q_z` to the altitudes within `reach` of `z`, inside the band.
+pub(super) fn vertical_gap(kin: &Kinematics, z: f64, reach: f64, q_z: f64) -> f64 {
+    let lo = (z - reach).max(kin.airspace.z_min_m);
+    let hi = (z + reach).min(kin.airspace.z_max_m);
+    if q_z < lo {
+        lo - q_z
+    } else if q_z > hi {
+        q_z - hi
+    } else {
+        0.0
     }
 }
 
@@ -142,24 +193,11 @@ impl ControlSearch<'_> {
 /// to where the next move ends, `c` an upper bound on |cos(θ − ψ)| between the move's heading
 /// θ and the horizontal bearing ψ node→(start of the move), from [`reachable_cos`].
 pub(super) fn later_step(u: &UavConst, st: &UavState, rho_c: f64, q: &Point, t: usize, c: f64, eta: f64) -> (f64, f64) {
-    let m = (t - 1) as f64;
     // |v·û| ≤ V·|cos(θ − ψ)|·cos e + W·sin e ≤ √(V²·cos²(θ − ψ) + W²).
     let rho_r = (u.v * u.v * c * c + u.w * u.w).sqrt().min(u.s);
     // Both ends lie within (t − 1)·V horizontally of the end of the next move and within
     // t·W vertically of the UAV's altitude now: r bounds their distance to the node below.
-    let band = u.kin.airspace;
-    let tw = t as f64 * u.w;
-    let lo = (st.position_m[2] - tw).max(band.z_min_m);
-    let hi = (st.position_m[2] + tw).min(band.z_max_m);
-    let vgap = if q[2] < lo {
-        lo - q[2]
-    } else if q[2] > hi {
-        q[2] - hi
-    } else {
-        0.0
-    };
-    let h = (rho_c - m * u.v).max(0.0);
-    let r = (h * h + vgap * vgap).sqrt();
+    let r = distance_low(u, st, rho_c, q, t);
     step_bounds(eta, u.s, r, rho_r)
 }
 

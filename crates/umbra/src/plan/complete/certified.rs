@@ -21,11 +21,12 @@
 //! meets (10)–(12); when `complete` finds nothing feasible, it flies `rrt`'s plan (a transit
 //! towards a certified formation, or `rrt`'s fallback), which keeps clear of every obstacle.
 
+use super::relaxation::{Incumbent, Relaxation};
 use super::search::{ControlSearch, Rules};
-use super::{CHECKS, Complete, build, rescore, searched_plan};
+use super::{CHECKS, Complete, build, own_controls, own_objectives, rescore, searched_plan};
 use crate::model::Model;
 use crate::model::channel::{db_to_linear, linear_to_db};
-use crate::model::dynamics::{Choice, UavState};
+use crate::model::dynamics::{Choice, Control, UavState};
 use crate::model::loiter::Loiter;
 use crate::plan::candidates::{Candidate, Score, score_checked};
 use crate::plan::certificate::{self, CERT_SLACK, circles_apart};
@@ -35,19 +36,26 @@ use crate::scenario::{Scenario, ScenarioError};
 use std::time::{Duration, Instant};
 
 /// The terminal certificate a search enforces at its last slot.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub(super) struct Terminal {
-    /// The largest threshold still to come, dB.
-    cert_db: f64,
+    /// Per node, the largest threshold still to come, dB (in a relaxation, the UAV's own share).
+    cert_db: Vec<f64>,
     /// The same, linear and lowered a little: a sum below it surely breaks (10) on the circles.
-    cert_min_low: f64,
+    cert_min_low: Vec<f64>,
     /// The deviation the certificate covers, m.
     rho: f64,
 }
 
 impl Terminal {
-    pub(super) fn new(cert_db: f64, rho: f64) -> Self {
-        Self { cert_db, cert_min_low: db_to_linear(cert_db) * (1.0 - 1e-9), rho }
+    /// The team's certificate: `cert_db` at each of `nodes` nodes.
+    pub(super) fn new(cert_db: f64, nodes: usize, rho: f64) -> Self {
+        Self::per_node(vec![cert_db; nodes], rho)
+    }
+
+    /// A certificate with its own threshold at each node, dB.
+    pub(super) fn per_node(cert_db: Vec<f64>, rho: f64) -> Self {
+        let cert_min_low = cert_db.iter().map(|&c| db_to_linear(c) * (1.0 - 1e-9)).collect();
+        Self { cert_db, cert_min_low, rho }
     }
 }
 
@@ -69,7 +77,7 @@ impl ControlSearch<'_> {
         loiter: Choice,
         sc: &mut super::search::Scratch,
     ) -> bool {
-        let Some(t) = self.cert else { return true };
+        let Some(t) = self.cert.as_ref() else { return true };
         let n = self.team.len();
         let mm = self.m.nodes.len();
         let (l, i) = (lambda / n, lambda % n);
@@ -89,16 +97,16 @@ impl ControlSearch<'_> {
             let before = if i > 0 { self.lv_cf[(lambda - 1) * mm + j] } else { 0.0 };
             let f = before + sc.circle_snr[j]; // (3)
             if i + 1 == n {
-                linear_to_db(f) - t.cert_db >= CERT_SLACK // (10) on every circle point
+                linear_to_db(f) - t.cert_db[j] >= CERT_SLACK // (10) on every circle point
             } else {
-                f + self.lv_rest[lambda * mm + j] >= t.cert_min_low
+                f + self.lv_rest[lambda * mm + j] >= t.cert_min_low[j]
             }
         })
     }
 
     /// Stores the circle of the child just assigned at level λ and the circles' SNR sums.
     pub(super) fn assign_circle(&mut self, lambda: usize, loiter: Choice) {
-        let Some(t) = self.cert else { return };
+        let Some(t) = self.cert.as_ref() else { return };
         let n = self.team.len();
         let mm = self.m.nodes.len();
         let i = lambda % n;
@@ -231,12 +239,44 @@ impl Planner for CompleteCertified {
             }
         }
 
+        let (controls, own) = incumbent.as_ref().map(|inc| (own_controls(&inc.0), own_objectives(&inc.0))).unzip();
+        let inc = controls.as_deref().zip(own.as_deref()).zip(incumbent.as_ref()).map(|((c, o), inc)| Incumbent {
+            controls: c,
+            own: o,
+            turns: Some(inc.2.as_slice()),
+        });
+        let budget = self.plain.budget_nodes;
+        // The relaxations' plans flown together: the best the team can fly, certified.
+        let mut offered: Option<Certified> = None;
+        let mut offer = |controls: &[Control], turns: &[Choice]| {
+            let (candidates, sc) = build(model, start, &thresholds, controls);
+            let ok = sc.is_feasible()
+                && ends_of(model, &candidates)
+                    .is_some_and(|ends| certificate::certified(model, &ends, turns, cert_db, rho));
+            if ok && offered.as_ref().is_none_or(|o| sc.objective > o.1.objective) {
+                let value = sc.objective;
+                offered = Some((candidates, sc, turns.to_vec()));
+                return Some(value);
+            }
+            ok.then_some(sc.objective)
+        };
+        let relaxed = Relaxation::new(model, start, &thresholds, Some((cert_db, rho)), deadline)
+            .with_progress(self.plain.progress.clone())
+            .bounds(inc, budget, &mut offer);
+        if let Some(o) = offered
+            && incumbent.as_ref().is_none_or(|inc| o.1.objective > inc.1.objective)
+        {
+            incumbent = Some(o);
+        }
         let team: Vec<usize> = (0..n).collect();
         let mut search = ControlSearch::new(model, &team, start, &thresholds, Rules::ALL)
-            .with_terminal(Terminal::new(cert_db, rho))
-            .with_progress(self.plain.progress.clone());
+            .with_terminal(Terminal::new(cert_db, model.nodes.len(), rho))
+            .with_own_bounds(&relaxed.bounds)
+            .with_team_bound(relaxed.team_bound)
+            .with_progress_after(self.plain.progress.clone(), relaxed.nodes, budget);
         let value = incumbent.as_ref().map_or(f64::NEG_INFINITY, |inc| inc.1.objective);
-        let out = search.run(value, self.plain.budget_nodes, deadline);
+        let mut out = search.run(value, budget.saturating_sub(relaxed.nodes), deadline);
+        out.nodes += relaxed.nodes;
 
         // The search's plan, rebuilt, scored and certified exactly as the incumbents were.
         if let (Some(controls), Some(turns)) = (&out.best, &out.turns) {

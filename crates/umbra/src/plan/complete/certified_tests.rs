@@ -76,8 +76,8 @@ fn its_plan_ends_on_circles_the_team_can_loiter_without_a_violation() {
 
 #[test]
 fn never_dead_ends_where_complete_does() {
-    // Case 1, 6 intervals, 20 000 nodes; Case 6, 8 intervals, 50 000 nodes.
-    for (text, intervals, budget) in [(crate::scenarios::CASE1, 6, 20_000), (crate::scenarios::CASE6, 8, 50_000)] {
+    // Case 1, 6 intervals, 20 000 nodes; Case 4, 8 intervals, 5 000 nodes.
+    for (text, intervals, budget) in [(crate::scenarios::CASE1, 6, 20_000), (crate::scenarios::CASE4, 8, 5_000)] {
         let mut s = Scenario::from_toml_str(text).unwrap();
         s.mission.intervals = intervals;
         s.planner.search.budget_nodes = budget;

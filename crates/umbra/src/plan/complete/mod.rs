@@ -33,6 +33,7 @@
 mod bounds;
 mod certified;
 mod diagnosis;
+mod relaxation;
 mod search;
 #[cfg(test)]
 mod tests;
@@ -40,11 +41,12 @@ mod tests;
 use super::candidates::{Candidate, Checks, Score, plan_of, score, score_checked};
 use super::{IntervalPlan, IntervalProblem, PlanError, PlanStatus, Planner, RrtPaper, SearchReport};
 use crate::model::Model;
-use crate::model::dynamics::{Control, UavState};
+use crate::model::dynamics::{self, Control, UavState};
 use crate::rng::Streams;
 use crate::scenario::{Scenario, ScenarioError, WarmStart};
 pub use certified::CompleteCertified;
 use diagnosis::diagnose;
+use relaxation::{Incumbent, Relaxation};
 use search::{ControlSearch, Rules};
 use std::cmp::Ordering;
 use std::time::{Duration, Instant};
@@ -118,17 +120,42 @@ impl Planner for Complete {
         let start = problem.start;
         let n = model.uav_count();
 
-        let warm = if self.warm_start.is_heuristic() {
+        let mut warm = if self.warm_start.is_heuristic() {
             Some(rescore(model, start, &thresholds, self.warm.plan(problem, streams)?))
         } else {
             None
         };
+        let feasible_warm = warm.as_ref().filter(|w| w.1.is_feasible());
+        let (controls, own) = feasible_warm.map(|w| (own_controls(&w.0), own_objectives(&w.0))).unzip();
+        let inc = controls.as_deref().zip(own.as_deref()).map(|(c, o)| Incumbent { controls: c, own: o, turns: None });
+        // The relaxations' plans flown together: the best the team can fly.
+        let mut offered: Option<(Vec<Candidate>, Score)> = None;
+        let mut offer = |controls: &[Control], _: &[dynamics::Choice]| {
+            let plan = build(model, start, &thresholds, controls);
+            let value = plan.1.is_feasible().then_some(plan.1.objective);
+            if value.is_some() && offered.as_ref().is_none_or(|o| plan.1.objective > o.1.objective) {
+                offered = Some(plan);
+            }
+            value
+        };
+        let relaxed = Relaxation::new(model, start, &thresholds, None, deadline)
+            .with_progress(self.progress.clone())
+            .bounds(inc, self.budget_nodes, &mut offer);
+        if let Some(o) = offered
+            && warm.as_ref().is_none_or(|w| !w.1.is_feasible() || o.1.objective > w.1.objective)
+        {
+            warm = Some(o);
+        }
         let warm_value = warm.as_ref().filter(|w| w.1.is_feasible()).map(|w| w.1.objective);
 
         let team: Vec<usize> = (0..n).collect();
-        let mut search =
-            ControlSearch::new(model, &team, start, &thresholds, Rules::ALL).with_progress(self.progress.clone());
-        let out = search.run(warm_value.unwrap_or(f64::NEG_INFINITY), self.budget_nodes, deadline);
+        let mut search = ControlSearch::new(model, &team, start, &thresholds, Rules::ALL)
+            .with_own_bounds(&relaxed.bounds)
+            .with_team_bound(relaxed.team_bound)
+            .with_progress_after(self.progress.clone(), relaxed.nodes, self.budget_nodes);
+        let budget = self.budget_nodes.saturating_sub(relaxed.nodes);
+        let mut out = search.run(warm_value.unwrap_or(f64::NEG_INFINITY), budget, deadline);
+        out.nodes += relaxed.nodes;
 
         // The search's own plan, rebuilt and scored exactly as every other planner's.
         let found = out.best.as_ref().map(|controls| build(model, start, &thresholds, controls));
@@ -184,6 +211,16 @@ fn searched_plan(
     let mut plan = plan_of(&picks, &score(model, thresholds, &picks), status);
     plan.search = Some(SearchReport { bound, gap: bound - sc.objective, nodes: out.nodes });
     plan
+}
+
+/// Each UAV's own share of (9) in a plan.
+fn own_objectives(candidates: &[Candidate]) -> Vec<f64> {
+    candidates.iter().map(|c| c.objective).collect()
+}
+
+/// Each UAV's controls in a plan.
+fn own_controls(candidates: &[Candidate]) -> Vec<Vec<Control>> {
+    candidates.iter().map(|c| c.controls.clone()).collect()
 }
 
 /// Flies `controls` (level-major: slot 1 of every UAV, then slot 2, …) and scores the result.

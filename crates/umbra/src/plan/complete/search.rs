@@ -11,6 +11,11 @@ use crate::model::loiter::Loiter;
 use crate::model::{Model, Point};
 use std::time::Instant;
 
+/// How far, relative, the team's root bound may exceed the incumbent when every UAV's bound
+/// comes from a relaxation (`relaxation.rs`) for the incumbent to count as optimal: the
+/// inflation of those bounds by [`BOUND_SLACK`], not a gain any plan could have.
+const RELAXED_TIE: f64 = 4.0 * BOUND_SLACK;
+
 /// Expansions between two looks at the clock when `budget_s` is set.
 const CLOCK_EVERY: u64 = 64;
 /// Expansions between two reports of progress.
@@ -44,6 +49,8 @@ pub(super) struct Outcome {
     pub(super) nodes: u64,
     /// With a terminal certificate: the loiter turn of each UAV's certified circle in `best`.
     pub(super) turns: Option<Vec<Choice>>,
+    /// The value of `best`, or the starting incumbent's when nothing beat it.
+    pub(super) value: f64,
 }
 
 /// Per-node buffers reused by every expansion.
@@ -64,6 +71,9 @@ pub(super) struct Scratch {
 struct Kid {
     /// Upper bound on (9) of every plan below this child.
     ub: f64,
+    /// The order children are tried in, best first: `ub` without the relaxations' caps
+    /// (`with_own_bounds`), which would flatten the ordering the bounds give.
+    guide: f64,
     /// The placed UAV's remaining bound after the child.
     b: f64,
     /// Index of the child's climb in the level's climb data.
@@ -74,12 +84,13 @@ struct Kid {
     loiter: Choice,
 }
 
-const NO_KID: Kid = Kid { ub: 0.0, b: 0.0, climb: 0, control: Control::STRAIGHT, heading: 0.0, loiter: Choice::Zero };
+const NO_KID: Kid =
+    Kid { ub: 0.0, guide: 0.0, b: 0.0, climb: 0, control: Control::STRAIGHT, heading: 0.0, loiter: Choice::Zero };
 
 /// Children per node: 9 controls, times 2 loiter turns at the last slot of a certified search.
 const MAX_KIDS: usize = 18;
 
-/// A node's children, best bound first, and the next one to try.
+/// A node's children, best guide first, and the next one to try.
 #[derive(Clone, Copy, Debug)]
 struct Frame {
     kids: [Kid; MAX_KIDS],
@@ -92,7 +103,7 @@ impl Frame {
 
     /// The largest bound of the children not tried yet.
     fn open(&self) -> f64 {
-        if self.next < self.len { self.kids[self.next as usize].ub } else { f64::NEG_INFINITY }
+        self.kids[self.next as usize..self.len as usize].iter().map(|k| k.ub).fold(f64::NEG_INFINITY, f64::max)
     }
 }
 
@@ -106,14 +117,27 @@ pub(super) struct ControlSearch<'m> {
     pub(super) rules: Rules,
     pub(super) uav: Vec<UavConst>,
     pub(super) slots: usize,
-    /// C per slot, dB.
+    /// C per slot and node (index l·M + j), dB: the same for every node, except in a
+    /// relaxation ([`ControlSearch::with_node_thresholds`]).
     thr_db: Vec<f64>,
-    /// Per slot, the farthest a lone UAV can be from a node and still meet (10) (∞ otherwise).
+    /// Per slot and node, the farthest a lone UAV can be from the node and still meet (10)
+    /// (∞ otherwise).
     pub(super) cap: Vec<f64>,
-    /// `cap_after[l]`: the largest of `cap[l..]`.
+    /// `cap_after[l·M + j]`: the largest of `cap` over slots l.. at node j.
     pub(super) cap_after: Vec<f64>,
-    /// C per slot as a linear ratio, lowered a little: an SNR below it surely breaks (10).
+    /// C per slot and node as a linear ratio, lowered a little: an SNR below it surely breaks (10).
     pub(super) thr_lin_low: Vec<f64>,
+    /// Per UAV, an upper bound on its own (9) in every plan the search accepts (∞ unless set by
+    /// [`ControlSearch::with_own_bounds`]).
+    own_bound: Vec<f64>,
+    /// An upper bound on (9) of every plan the search accepts, from a Lagrangian relaxation
+    /// (∞ unless set by [`ControlSearch::with_team_bound`]).
+    team_bound: f64,
+    /// A lone UAV's search with (10) priced into its objective (`relaxation.rs`): Lagrange
+    /// multipliers per slot and node on its term of (3) (empty: none), and per node on its
+    /// circle's worst-case term.
+    pub(super) prices: Vec<f64>,
+    pub(super) circle_prices: Vec<f64>,
     /// (α, d) of each UAV at its start, per node.
     root_bear: Vec<(f64, f64)>,
     /// Each UAV's remaining bound at the start.
@@ -124,6 +148,8 @@ pub(super) struct ControlSearch<'m> {
     lv_control: Vec<Control>,
     lv_obj: Vec<f64>,
     lv_b: Vec<f64>,
+    /// The placed UAV's own (9) after the level.
+    lv_own: Vec<f64>,
     // Per level and node: bearing and Σd of the placed UAV, partial F_j of the slot, and
     // Σ over the UAVs still to place in the slot of their largest possible SNR.
     lv_bear: Vec<(f64, f64)>,
@@ -152,6 +178,10 @@ pub(super) struct ControlSearch<'m> {
     nodes: u64,
     /// Told the expansions so far against the budget, every [`REPORT_EVERY`].
     progress: crate::plan::PlanProgress,
+    /// Expansions done before this search in the same interval, and the interval's budget
+    /// (None: this search's own), for the reports of progress.
+    progress_base: u64,
+    progress_total: Option<u64>,
     found: bool,
 }
 
@@ -178,19 +208,9 @@ impl<'m> ControlSearch<'m> {
             })
             .collect();
         let slots = m.slots;
-        let thr_db: Vec<f64> = (0..slots).map(|l| thresholds.get(l).copied().unwrap_or(f64::NEG_INFINITY)).collect();
-        let alone = team.len() == 1 && rules.eavesdropping;
-        // (10) for a lone UAV: 10·log10(snr(d)) ≥ C holds only for d ≤ range_m(C).
-        let cap = thr_db
-            .iter()
-            .map(|&c| if alone { m.budget.range_m(c) * (1.0 + BOUND_SLACK) + 1e-9 } else { f64::INFINITY })
-            .collect::<Vec<f64>>();
-        let mut cap_after = cap.clone();
-        for l in (0..slots.saturating_sub(1)).rev() {
-            cap_after[l] = cap_after[l].max(cap_after[l + 1]);
-        }
-        let thr_lin_low = thr_db.iter().map(|&c| db_to_linear(c) * (1.0 - BOUND_SLACK)).collect();
         let mm = m.nodes.len();
+        let thr_db: Vec<f64> =
+            (0..slots * mm).map(|k| thresholds.get(k / mm.max(1)).copied().unwrap_or(f64::NEG_INFINITY)).collect();
         let root_bear = start.iter().flat_map(|s| m.nodes.iter().map(move |q| bearing(&s.position_m, q))).collect();
         let n = team.len();
         let levels = n * slots;
@@ -201,16 +221,21 @@ impl<'m> ControlSearch<'m> {
             rules,
             uav,
             slots,
-            thr_db,
-            cap,
-            cap_after,
-            thr_lin_low,
+            thr_db: Vec::new(),
+            cap: Vec::new(),
+            cap_after: Vec::new(),
+            thr_lin_low: Vec::new(),
+            own_bound: vec![f64::INFINITY; n],
+            team_bound: f64::INFINITY,
+            prices: Vec::new(),
+            circle_prices: Vec::new(),
             root_bear,
             root_b: vec![0.0; n],
             lv_state: Vec::new(),
             lv_control: Vec::new(),
             lv_obj: Vec::new(),
             lv_b: Vec::new(),
+            lv_own: Vec::new(),
             lv_bear: Vec::new(),
             lv_dsum: Vec::new(),
             lv_f: Vec::new(),
@@ -229,12 +254,67 @@ impl<'m> ControlSearch<'m> {
             best: None,
             best_turns: None,
             progress: crate::plan::PlanProgress::default(),
+            progress_base: 0,
+            progress_total: None,
             nodes: 0,
             found: false,
         };
+        s.set_thresholds(thr_db);
         // Small problems get everything up front; deep ones grow as the search descends.
         s.reserve(levels.min(1 << 16));
         s
+    }
+
+    /// Sets C per slot and node (index l·M + j, dB) and what is derived from it.
+    fn set_thresholds(&mut self, thr_db: Vec<f64>) {
+        let mm = self.m.nodes.len();
+        let alone = self.team.len() == 1 && self.rules.eavesdropping;
+        // (10) for a lone UAV: 10·log10(snr(d)) ≥ C holds only for d ≤ range_m(C).
+        let cap: Vec<f64> = thr_db
+            .iter()
+            .map(|&c| if alone { self.m.budget.range_m(c) * (1.0 + BOUND_SLACK) + 1e-9 } else { f64::INFINITY })
+            .collect();
+        let mut cap_after = cap.clone();
+        for k in (0..cap_after.len().saturating_sub(mm)).rev() {
+            cap_after[k] = cap_after[k].max(cap_after[k + mm]);
+        }
+        self.thr_lin_low = thr_db.iter().map(|&c| db_to_linear(c) * (1.0 - BOUND_SLACK)).collect();
+        self.thr_db = thr_db;
+        self.cap = cap;
+        self.cap_after = cap_after;
+    }
+
+    /// The search with (10) replaced by a threshold per slot and node (index l·M + j, dB): a
+    /// relaxation's own share of (10) (`relaxation.rs`).
+    pub(super) fn with_node_thresholds(mut self, thr_db: Vec<f64>) -> Self {
+        self.set_thresholds(thr_db);
+        self
+    }
+
+    /// The search told that no plan it accepts has more (9) than `bound`.
+    pub(super) fn with_team_bound(mut self, bound: f64) -> Self {
+        self.team_bound = bound;
+        self
+    }
+
+    /// A lone UAV's search that maximises its (9) plus `prices[l·M + j]` times its term of (3)
+    /// at node j in slot l + 1, plus `circle_prices[j]` times its terminal circle's worst-case
+    /// term (a certified search); the bounds price both.
+    pub(super) fn with_prices(mut self, prices: Vec<f64>, circle_prices: Vec<f64>) -> Self {
+        debug_assert_eq!(self.team.len(), 1, "prices are for a lone UAV's relaxation");
+        self.prices = prices;
+        self.circle_prices = circle_prices;
+        self
+    }
+
+    /// The search told that no plan it accepts gives UAV k more than `bounds[k]` of (9) (the
+    /// per-UAV relaxations of `relaxation.rs`): each UAV's remaining bound is capped by what its
+    /// own bound leaves.
+    pub(super) fn with_own_bounds(mut self, bounds: &[f64]) -> Self {
+        for (own, &b) in self.own_bound.iter_mut().zip(bounds) {
+            *own = b;
+        }
+        self
     }
 
     fn levels(&self) -> usize {
@@ -252,6 +332,7 @@ impl<'m> ControlSearch<'m> {
         self.lv_control.resize(count, Control::STRAIGHT);
         self.lv_obj.resize(count, 0.0);
         self.lv_b.resize(count, 0.0);
+        self.lv_own.resize(count, 0.0);
         self.lv_bear.resize(count * mm, (0.0, 0.0));
         self.lv_dsum.resize(count * mm, 0.0);
         self.lv_f.resize(count * mm, 0.0);
@@ -265,9 +346,11 @@ impl<'m> ControlSearch<'m> {
         self.lv_cf.resize(count * mm, 0.0);
     }
 
-    /// The search, reporting its expansions to `progress`.
-    pub(super) fn with_progress(mut self, progress: crate::plan::PlanProgress) -> Self {
+    /// The search, reporting to `progress` after `base` expansions of the interval's `total`.
+    pub(super) fn with_progress_after(mut self, progress: crate::plan::PlanProgress, base: u64, total: u64) -> Self {
         self.progress = progress;
+        self.progress_base = base;
+        self.progress_total = Some(total);
         self
     }
 
@@ -277,7 +360,7 @@ impl<'m> ControlSearch<'m> {
         let n = self.team.len();
         let mm = self.m.nodes.len();
         let zeros = vec![0.0; mm];
-        let mut root_ub = 0.0;
+        let mut root_ub: f64 = 0.0;
         for k in 0..n {
             let st = self.start[k];
             let mut sc = std::mem::take(&mut self.scratch);
@@ -285,6 +368,7 @@ impl<'m> ControlSearch<'m> {
             self.scratch = sc;
             match b {
                 Some(b) => {
+                    let b = b.min(self.own_bound[k]);
                     self.root_b[k] = b;
                     root_ub += b;
                 }
@@ -292,7 +376,14 @@ impl<'m> ControlSearch<'m> {
                 None => return self.outcome(true, f64::NEG_INFINITY),
             }
         }
-        if self.levels() == 0 || (self.rules.maximise && root_ub <= self.best_value) {
+        root_ub = root_ub.min(self.team_bound);
+        let relaxed = self.team_bound.is_finite() || self.own_bound.iter().all(|b| b.is_finite());
+        let tie = if relaxed && self.best_value.is_finite() {
+            RELAXED_TIE * self.best_value.abs() + n as f64 * 2e-12
+        } else {
+            0.0
+        };
+        if self.levels() == 0 || (self.rules.maximise && root_ub <= self.best_value + tie) {
             return self.outcome(true, f64::NEG_INFINITY);
         }
         let out_of_budget = |nodes: u64| {
@@ -313,14 +404,14 @@ impl<'m> ControlSearch<'m> {
                 let maximise = self.rules.maximise;
                 let f = &mut self.frames[d];
                 let mut pick = None;
-                if f.next < f.len {
+                while f.next < f.len {
                     let k = f.kids[f.next as usize];
-                    if maximise && k.ub <= best {
-                        // Sorted best first: nothing after this one can win either.
-                        f.next = f.len;
-                    } else {
-                        f.next += 1;
+                    f.next += 1;
+                    // A child whose bound cannot beat the incumbent is skipped; sorted by guide,
+                    // a later one may still have a higher bound.
+                    if !maximise || k.ub > best {
                         pick = Some(k);
+                        break;
                     }
                 }
                 pick
@@ -339,7 +430,7 @@ impl<'m> ControlSearch<'m> {
             }
             self.nodes += 1;
             if self.nodes.is_multiple_of(REPORT_EVERY) {
-                self.progress.report(self.nodes, budget);
+                self.progress.report(self.progress_base + self.nodes, self.progress_total.unwrap_or(budget));
             }
             self.expand(d + 1);
             if self.found {
@@ -350,7 +441,14 @@ impl<'m> ControlSearch<'m> {
     }
 
     fn outcome(&mut self, complete: bool, open_bound: f64) -> Outcome {
-        Outcome { best: self.best.take(), complete, open_bound, nodes: self.nodes, turns: self.best_turns.take() }
+        Outcome {
+            best: self.best.take(),
+            complete,
+            open_bound: open_bound.min(self.team_bound),
+            nodes: self.nodes,
+            turns: self.best_turns.take(),
+            value: self.best_value,
+        }
     }
 
     /// UAV k's state before level λ, and the level that holds its data (None: the start).
@@ -370,6 +468,7 @@ impl<'m> ControlSearch<'m> {
         self.lv_control[lambda] = kid.control;
         self.lv_obj[lambda] = if lambda == 0 { 0.0 } else { self.lv_obj[lambda - 1] } + self.cd_gain[lambda * 3 + c];
         self.lv_b[lambda] = kid.b;
+        self.lv_own[lambda] = prev.map_or(0.0, |p| self.lv_own[p]) + self.cd_gain[lambda * 3 + c];
         for j in 0..mm {
             let bear = self.cd_bear[(lambda * 3 + c) * mm + j];
             let snr = self.cd_snr[(lambda * 3 + c) * mm + j];
@@ -406,6 +505,7 @@ impl<'m> ControlSearch<'m> {
         let eta = self.m.eta;
         let (st, prev) = self.before(lambda);
         let prev_obj = if lambda == 0 { 0.0 } else { self.lv_obj[lambda - 1] };
+        let prev_own = prev.map_or(0.0, |a| self.lv_own[a]);
         if i == 0 && self.rules.eavesdropping && n > 1 {
             self.slot_look_ahead(lambda);
         }
@@ -432,7 +532,7 @@ impl<'m> ControlSearch<'m> {
                 self.cd_bear[base + j] = b;
                 self.cd_snr[base + j] = self.m.budget.snr(&p, q);
             }
-            let gain = gain * u.inv_d; // (9)
+            let gain = gain * u.inv_d + self.price_of(l, &self.cd_snr[base..base + mm]); // (9)
             self.cd_pos[lambda * 3 + ci] = p;
             self.cd_gain[lambda * 3 + ci] = gain;
 
@@ -449,6 +549,11 @@ impl<'m> ControlSearch<'m> {
                 let prev_sum = prev.map_or(0.0, |a| self.lv_dsum[a * mm + j]);
                 sc.dsum[j] = prev_sum + self.cd_bear[base + j].1;
             }
+            // What UAV i's own bound leaves for its later slots; below zero no plan is accepted.
+            let own_left = (self.own_bound[i] - (prev_own + gain)) * (1.0 + BOUND_SLACK);
+            if own_left < 0.0 {
+                continue;
+            }
             if last_slot && self.rules.mean_distance {
                 let len = self.slots as f64;
                 if sc.dsum.iter().any(|&s| s / len - u.d_min < 0.0) {
@@ -463,7 +568,7 @@ impl<'m> ControlSearch<'m> {
             for &t in turns {
                 let heading = u.kin.turned(st.heading_rad, t);
                 let child = UavState { position_m: p, heading_rad: heading };
-                let b = if last_slot {
+                let raw = if last_slot {
                     0.0
                 } else {
                     let dsum = std::mem::take(&mut sc.dsum);
@@ -474,6 +579,7 @@ impl<'m> ControlSearch<'m> {
                         None => continue,
                     }
                 };
+                let b = raw.min(own_left);
                 let control = Control { turn: t, climb: w };
                 for &loiter in loiters {
                     // The terminal circle: (12) and clearance, (11) against the circles placed, (10).
@@ -481,7 +587,7 @@ impl<'m> ControlSearch<'m> {
                         continue;
                     }
                     if leaf {
-                        let value = prev_obj + gain;
+                        let value = prev_obj + gain + self.circle_price(loiter, sc);
                         if value > self.best_value || !self.rules.maximise {
                             self.best_value = value;
                             let mut controls = self.lv_control[..lambda].to_vec();
@@ -501,15 +607,31 @@ impl<'m> ControlSearch<'m> {
                     if self.rules.maximise && ub <= self.best_value {
                         continue;
                     }
-                    frame.kids[frame.len as usize] = Kid { ub, b, climb: ci as u8, control, heading, loiter };
+                    let guide = prev_obj + gain + others + raw;
+                    frame.kids[frame.len as usize] = Kid { ub, guide, b, climb: ci as u8, control, heading, loiter };
                     frame.len += 1;
                 }
             }
         }
-        // Best bound first; ties in Control::ALL order, so the search is deterministic.
+        // Best guide first; ties in Control::ALL order, so the search is deterministic.
         let order = |k: &Kid| (Control::ALL.iter().position(|c| *c == k.control).unwrap_or(0), k.loiter);
-        frame.kids[..frame.len as usize].sort_by(|a, b| b.ub.total_cmp(&a.ub).then(order(a).cmp(&order(b))));
+        frame.kids[..frame.len as usize].sort_by(|a, b| b.guide.total_cmp(&a.guide).then(order(a).cmp(&order(b))));
         self.frames[lambda] = frame;
+    }
+
+    /// The priced terms of (3) of a move in slot l + 1 with SNR `snr` at each node (0 without
+    /// prices).
+    fn price_of(&self, l: usize, snr: &[f64]) -> f64 {
+        let mm = snr.len();
+        if self.prices.is_empty() { 0.0 } else { snr.iter().zip(&self.prices[l * mm..]).map(|(s, w)| s * w).sum() }
+    }
+
+    /// The priced worst-case terms of the circle that `circle_ok` just checked (`sc.circle_snr`).
+    fn circle_price(&self, loiter: Choice, sc: &Scratch) -> f64 {
+        if loiter == Choice::Zero || self.circle_prices.is_empty() {
+            return 0.0;
+        }
+        sc.circle_snr.iter().zip(&self.circle_prices).map(|(s, w)| s * w).sum()
     }
 
     /// (11) at every instant of slot l + 1, between UAV i flying from `p0` to `p1` and the UAVs
@@ -529,14 +651,14 @@ impl<'m> ControlSearch<'m> {
     fn eavesdrops(&self, lambda: usize, i: usize, base: usize) -> bool {
         let n = self.team.len();
         let mm = self.m.nodes.len();
-        let c_db = self.thr_db[lambda / n];
+        let l = lambda / n;
         (0..mm).all(|j| {
             let before = if i > 0 { self.lv_f[(lambda - 1) * mm + j] } else { 0.0 };
             let f = before + self.cd_snr[base + j]; // (3)
             if i + 1 == n {
-                linear_to_db(f) - c_db >= 0.0 // (10)
+                linear_to_db(f) - self.thr_db[l * mm + j] >= 0.0 // (10)
             } else {
-                f + self.lv_rest[lambda * mm + j] >= self.thr_lin_low[lambda / n]
+                f + self.lv_rest[lambda * mm + j] >= self.thr_lin_low[l * mm + j]
             }
         })
     }

@@ -10,7 +10,7 @@ use crate::plan::Infeasibility;
 use crate::scenarios;
 use std::f64::consts::PI;
 
-fn shortened(text: &str, slots: usize, uavs: usize) -> Scenario {
+pub(super) fn shortened(text: &str, slots: usize, uavs: usize) -> Scenario {
     let mut s = Scenario::from_toml_str(text).unwrap();
     s.mission.slots = slots;
     s.mission.intervals = 1;
@@ -25,7 +25,7 @@ fn run(s: &Scenario) -> IntervalPlan {
 }
 
 /// Every control sequence of UAV i: 9^L paths (fewer at the band's edges), no pruning.
-fn all_paths(model: &Model, i: usize, start: &UavState) -> Vec<Candidate> {
+pub(super) fn all_paths(model: &Model, i: usize, start: &UavState) -> Vec<Candidate> {
     let kin = &model.kinematics[i];
     let mut paths: Vec<(Vec<UavState>, Vec<Control>)> = vec![(Vec::new(), Vec::new())];
     for _ in 0..model.slots {
@@ -102,7 +102,7 @@ fn agrees(s: &Scenario, label: &str) -> (usize, usize) {
 }
 
 /// A random valid layout: `uavs` UAVs and `nodes` nodes around the origin.
-fn random_layout(seed: u64, uavs: usize, nodes: usize, slots: usize) -> Scenario {
+pub(super) fn random_layout(seed: u64, uavs: usize, nodes: usize, slots: usize) -> Scenario {
     use rand::{RngExt, SeedableRng};
     let mut rng = crate::rng::UmbraRng::seed_from_u64(seed);
     let mut s = shortened(scenarios::CASE1, slots, 1);
@@ -303,7 +303,7 @@ fn complete_diagnosis_shares_the_interval_budget() {
     assert_eq!(plan.status, ample.status);
     // The search spends the whole budget without a plan: nothing is left, and the cause is
     // the documented unproven one. A separate diagnosis budget made it 4000 nodes.
-    let spent = hard(scenarios::CASE4, 8, 4.0, 1.3, 2000);
+    let spent = hard(scenarios::CASE3, 8, 6.0, 1.3, 2000);
     let plan = run(&spent);
     let r = plan.search.unwrap();
     assert_eq!(r.nodes, 2000);
@@ -599,10 +599,10 @@ fn progress_reports_expansions_against_the_budget_and_changes_nothing() {
         observed.observe(crate::plan::PlanProgress::to(move |done, most| sink.lock().unwrap().push((done, most))));
         assert_eq!(observed.plan(&problem, &streams).unwrap(), quiet, "{name}: observing changed the plan");
         let seen = seen.lock().unwrap();
-        // Case 5 is not solved in 10^5 expansions: the search spends its budget, reporting at
-        // 2^14, 2·2^14, …, 6·2^14.
-        assert_eq!(seen.len(), 6, "{name}: {seen:?}");
-        assert!(seen.iter().all(|&(d, m)| m == 100_000 && d <= m && d % (1 << 14) == 0), "{name}: {seen:?}");
+        // Case 5 is not solved in 10^5 expansions: the relaxations and the search spend the
+        // budget, each reporting every 2^14 of its own expansions, counted from the interval's start.
+        assert!((3..=6).contains(&seen.len()), "{name}: {seen:?}");
+        assert!(seen.iter().all(|&(d, m)| m == 100_000 && d <= m), "{name}: {seen:?}");
         assert!(seen.windows(2).all(|w| w[0].0 < w[1].0), "{name}: {seen:?}");
     }
 }
