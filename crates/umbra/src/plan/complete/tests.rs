@@ -303,7 +303,7 @@ fn complete_diagnosis_shares_the_interval_budget() {
     assert_eq!(plan.status, ample.status);
     // The search spends the whole budget without a plan: nothing is left, and the cause is
     // the documented unproven one. A separate diagnosis budget made it 4000 nodes.
-    let spent = hard(scenarios::CASE3, 8, 6.0, 1.3, 2000);
+    let spent = hard(scenarios::CASE3, 8, 6.5, 1.3, 2000);
     let plan = run(&spent);
     let r = plan.search.unwrap();
     assert_eq!(r.nodes, 2000);
