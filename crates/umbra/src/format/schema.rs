@@ -254,6 +254,7 @@ pub const EXPERIMENT_NULLABLE: &[&str] = &[
     "ci95",              // fewer than 2 runs
     "sd",                // fewer than 2 runs
     "max_gap",           // no exhaustive search
+    "max_relative_gap",  // no exhaustive search
     "min_separation_m",  // one UAV
     "bounds_violations", // segments: (1) is not flown
     "jobs",              // `--jobs` not given: all cores
