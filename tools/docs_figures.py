@@ -66,6 +66,49 @@ def python_example(r):
     return f"prints `E {m['eavesdropping_ratio']:.3f}  D {m['mean_disguise']:.4f}`"
 
 
+def table2(r):
+    """complete-certified against rrt on Cases 1-6: `umbra reproduce table2 --runs 20 --jobs 2`."""
+    out = os.path.join(r.work, "table2")
+    if not os.path.exists(os.path.join(out, "table2.csv")):
+        r.check([r.umbra, "reproduce", "table2", "--runs", "20", "--jobs", "2", "--out", out])
+    with open(os.path.join(out, "table2.csv")) as f:
+        rows = list(csv.DictReader(f))
+    lines = ["| case | E | D | infeasible intervals | proven optimal | largest gap of an interval, (9) "
+             "| rrt's D | D(rrt) ÷ D |", "|---|---|---|---|---|---|---|---|"]
+    for case in sorted({row["case"] for row in rows}, key=int):
+        by = {row["planner"]: row for row in rows if row["case"] == case}
+        c, rrt = by["complete-certified"], by["rrt"]
+        gap = f"{float(c['max_gap']):.3f}" if c["max_gap"] else "–"
+        lines.append(f"| {case} | {float(c['e_mean']):.3f} | {float(c['d_mean']):.3f} ± {float(c['d_ci95']):.3f} "
+                     f"| {c['infeasible_intervals']} of {c['intervals']} | {c['optimal_intervals']} of {c['intervals']} "
+                     f"| {gap} | {float(rrt['d_mean']):.3f} ± {float(rrt['d_ci95']):.3f} "
+                     f"| {float(c['rrt_d_ratio']):.3f} |")
+    return "\n".join(lines)
+
+
+def proven_gaps(r):
+    """complete-certified's proven gap per interval at 2e6 nodes, seed 1, Cases 1-6."""
+    rel = {}
+    for case in range(1, 7):
+        out = os.path.join(r.work, f"gaps-case{case}")
+        if not os.path.exists(os.path.join(out, "intervals.csv")):
+            r.check([r.umbra, "run", f"scenarios/paper/case{case}.toml", "--planner", "complete-certified",
+                     "--budget-nodes", "2000000", "--threads", "1", "--out", out])
+        with open(os.path.join(out, "intervals.csv")) as f:
+            rel[case] = [(0.0 if row["status"] == "optimal" else float(row["gap"]) / float(row["objective"]),
+                          row["status"] == "optimal") for row in csv.DictReader(f)]
+    pct = lambda x: "0" if x == 0 else f"{100 * x:.1f} %"
+    cells = {
+        "largest gap ÷ (9) of an interval": [pct(max(g for g, _ in rel[c])) for c in rel],
+        "mean over the 10 intervals": [pct(sum(g for g, _ in rel[c]) / len(rel[c])) for c in rel],
+        "intervals proven optimal": [str(sum(o for _, o in rel[c])) for c in rel],
+        "intervals proven within 1 %": [str(sum(g <= 0.01 for g, _ in rel[c])) for c in rel],
+    }
+    rows = ["| case | " + " | ".join(str(c) for c in rel) + " |", "|---|" + "---|" * len(rel)]
+    rows += [f"| {label} | " + " | ".join(v) + " |" for label, v in cells.items()]
+    return "\n".join(rows)
+
+
 def readme_rrt(r):
     rrt = r.run("case5-rrt", ["scenarios/paper/case5.toml", "--planner", "rrt", "--seed", "1"])
     paper = r.run("case5-rrt-paper", ["scenarios/paper/case5.toml", "--planner", "rrt-paper", "--seed", "1"])
@@ -75,12 +118,17 @@ def readme_rrt(r):
 
 # rrt's local improvement: the settings before windows of turns, windows alone, and the defaults.
 RRT_WINDOWS = [
-    ("`rrt_samples = 250`, `polish = 2`, `polish_window = 1`",
-     ["--set", "planner.rrt_samples=250", "--set", "planner.polish=2", "--set", "planner.polish_window=1"]),
-    ("`rrt_samples = 250`, `polish = 2`, `polish_window = 2`",
-     ["--set", "planner.rrt_samples=250", "--set", "planner.polish=2", "--set", "planner.polish_window=2"]),
-    ("`rrt_samples = 50`, `polish = 2`, `polish_window = 2`", ["--set", "planner.polish=2"]),
-    ("the defaults: `rrt_samples = 50`, `polish = 3`, `polish_window = 2`", []),
+    ("`rrt_samples = 250`, `polish = 2`, `polish_window = 1`, `primitives = 0`",
+     ["--set", "planner.rrt_samples=250", "--set", "planner.polish=2", "--set", "planner.polish_window=1",
+      "--set", "planner.primitives=0"]),
+    ("`rrt_samples = 250`, `polish = 2`, `polish_window = 2`, `primitives = 0`",
+     ["--set", "planner.rrt_samples=250", "--set", "planner.polish=2", "--set", "planner.polish_window=2",
+      "--set", "planner.primitives=0"]),
+    ("`rrt_samples = 50`, `polish = 2`, `polish_window = 2`, `primitives = 0`",
+     ["--set", "planner.polish=2", "--set", "planner.primitives=0"]),
+    ("`rrt_samples = 50`, `polish = 3`, `polish_window = 2`, `primitives = 0`", ["--set", "planner.primitives=0"]),
+    ("`rrt_samples = 50`, `polish = 3`, `polish_window = 2`, `primitives = 3`", ["--set", "planner.primitives=3"]),
+    ("the defaults: `rrt_samples = 50`, `polish = 3`, `polish_window = 2`, `primitives = 10`", []),
 ]
 
 
@@ -207,7 +255,7 @@ def jsbsim_rho_cost(r):
     a = sum(m["mean_disguise"] for m in with_rho) / 10
     b = sum(m["mean_disguise"] for m in without) / 10
     return (f"flown ideally, the scenario gives D {a:.3f} with ρ = {jsbsim_rho():g} m and {b:.3f} with ρ = 0 "
-            f"(seeds 1–10): planning for the airframe costs {100 * (1 - a / b):.1f} % of D")
+            f"(seeds 1–10): planning for the airframe changes D by {100 * (a / b - 1):+.1f} %")
 
 
 # name -> (generator, long)
@@ -215,6 +263,8 @@ FIGURES = {
     "python-example": (python_example, False),
     "readme-rrt": (readme_rrt, False),
     "rrt-windows": (rrt_windows, False),
+    "table2": (table2, True),
+    "proven-gaps": (proven_gaps, True),
     "jsbsim-settings": (jsbsim_settings, False),
     "jsbsim-seeds": (jsbsim_seeds, True),
     "jsbsim-all-seeds": (jsbsim_all_seeds, False),

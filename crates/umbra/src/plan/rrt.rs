@@ -15,7 +15,9 @@
 //!    sum, so candidates are ranked without rebuilding paths.
 //! 3. **Candidates chosen for the search.** Per UAV: root paths of L slots that meet (12)
 //!    and whose loiter circle meets (12) everywhere; the β with the largest (9) and β more
-//!    drawn at random; plus loitering from the start, both ways.
+//!    drawn at random; the best `planner.primitives` paths of a fixed family that turn, then
+//!    fly straight at one climb choice (`rrt/primitives.rs`); plus loitering from the start, both
+//!    ways.
 //! 4. **An exact combination search** over the candidates (instead of γ blind draws):
 //!    depth-first branch-and-bound, candidates in decreasing (9), bounded by the best (9)
 //!    still reachable, with (11) pair checks cached and per-node SNR partial sums bounded
@@ -46,6 +48,7 @@ use rayon::prelude::*;
 
 mod local;
 mod polish;
+mod primitives;
 pub mod robust;
 mod search;
 
@@ -67,6 +70,8 @@ pub struct Rrt {
     polish: u32,
     /// The longest window of slots whose turns a change re-chooses together.
     polish_window: usize,
+    /// Candidates per UAV from the family of [`primitives`].
+    primitives: usize,
     /// The turn of each UAV's certified circle at the end of the last plan, if it was certified.
     certified_turns: Option<Vec<Choice>>,
     /// The target formation for transits, once searched, keyed by the exact threshold it is
@@ -137,6 +142,7 @@ impl Rrt {
             search_nodes: scenario.planner.rrt.search_nodes,
             polish: scenario.planner.rrt.polish,
             polish_window: scenario.planner.rrt.polish_window,
+            primitives: scenario.planner.rrt.primitives,
             certified_turns: None,
             formation: None,
             transit: None,
@@ -326,6 +332,7 @@ impl Rrt {
                 kept += 1;
             }
         }
+        out.extend(self.primitive_candidates(i, start, admissible));
         // Loitering from the start, both ways: the certified fallback when the start is certified.
         for turn in [Choice::Minus, Choice::Plus] {
             if let Some(l) = Loiter::from_state(kin, start, turn) {

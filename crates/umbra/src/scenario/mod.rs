@@ -196,6 +196,10 @@ pub mod limits {
     pub const MAX_POLISH: u32 = 1000;
     /// `planner.polish_window`: 3^6 = 729 turn sequences per slot is already slow.
     pub const MAX_POLISH_WINDOW: usize = 6;
+    /// `planner.dual_rounds`.
+    pub const MAX_DUAL_ROUNDS: usize = 10_000;
+    /// `planner.primitives`: a UAV has at most 6·L + 2 such paths.
+    pub const MAX_PRIMITIVES: usize = 100_000;
     /// `planner.certify_intervals`.
     pub const MAX_CERTIFY_INTERVALS: usize = 100;
     /// Most slots L per interval.

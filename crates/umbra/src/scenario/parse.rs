@@ -127,12 +127,20 @@ struct RawPlanner {
     budget_s: Option<f64>,
     #[serde(default = "default_warm_start")]
     warm_start: bool,
+    #[serde(default = "default_relaxation_share", skip_serializing_if = "is_default_relaxation_share")]
+    relaxation_share: f64,
+    #[serde(default = "default_dual_rounds", skip_serializing_if = "is_default_dual_rounds")]
+    dual_rounds: u32,
+    #[serde(default = "default_dual_step", skip_serializing_if = "is_default_dual_step")]
+    dual_step: f64,
     #[serde(default = "default_search_nodes")]
     search_nodes: u64,
     #[serde(default = "default_polish", skip_serializing_if = "is_default_polish")]
     polish: u32,
     #[serde(default = "default_polish_window", skip_serializing_if = "is_default_polish_window")]
     polish_window: usize,
+    #[serde(default = "default_primitives", skip_serializing_if = "is_default_primitives")]
+    primitives: usize,
     #[serde(default = "default_certify_intervals", skip_serializing_if = "is_default_certify_intervals")]
     certify_intervals: usize,
     #[serde(default, skip_serializing_if = "is_zero")]
@@ -242,6 +250,14 @@ fn is_default_polish_window(w: &usize) -> bool {
     *w == RrtSettings::DEFAULT_POLISH_WINDOW
 }
 
+fn default_primitives() -> usize {
+    RrtSettings::DEFAULT_PRIMITIVES
+}
+
+fn is_default_primitives(p: &usize) -> bool {
+    *p == RrtSettings::DEFAULT_PRIMITIVES
+}
+
 fn default_certify_intervals() -> usize {
     params::CERTIFY_INTERVALS.default_count() as usize
 }
@@ -260,6 +276,30 @@ fn is_false(b: &bool) -> bool {
 
 fn default_warm_start() -> bool {
     super::params::WARM_START.default_flag()
+}
+
+fn default_relaxation_share() -> f64 {
+    SearchSettings::default().relaxation_share
+}
+
+fn is_default_relaxation_share(v: &f64) -> bool {
+    *v == default_relaxation_share()
+}
+
+fn default_dual_rounds() -> u32 {
+    SearchSettings::default().dual_rounds
+}
+
+fn is_default_dual_rounds(v: &u32) -> bool {
+    *v == default_dual_rounds()
+}
+
+fn default_dual_step() -> f64 {
+    SearchSettings::default().dual_step
+}
+
+fn is_default_dual_step(v: &f64) -> bool {
+    *v == default_dual_step()
 }
 
 #[derive(Deserialize, Serialize)]
@@ -548,6 +588,7 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
                 search_nodes: raw.planner.search_nodes,
                 polish: raw.planner.polish,
                 polish_window: raw.planner.polish_window,
+                primitives: raw.planner.primitives,
                 deviation_m: raw.planner.deviation_m,
                 acceptance: Acceptance::robust_if(raw.planner.robust),
                 local: raw.planner.local,
@@ -556,6 +597,9 @@ fn convert(raw: RawScenario) -> Result<Scenario, ScenarioError> {
                 budget_nodes: raw.planner.budget_nodes,
                 budget_s: raw.planner.budget_s,
                 warm_start: WarmStart::heuristic_if(raw.planner.warm_start),
+                relaxation_share: raw.planner.relaxation_share,
+                dual_rounds: raw.planner.dual_rounds,
+                dual_step: raw.planner.dual_step,
             },
             margin_db: raw.planner.margin_db,
             margin_m: raw.planner.margin_m,
@@ -612,10 +656,14 @@ pub(super) fn to_toml_string(s: &Scenario) -> String {
             budget_nodes: s.planner.search.budget_nodes,
             budget_s: s.planner.search.budget_s,
             warm_start: s.planner.search.warm_start.is_heuristic(),
+            relaxation_share: s.planner.search.relaxation_share,
+            dual_rounds: s.planner.search.dual_rounds,
+            dual_step: s.planner.search.dual_step,
             search_nodes: s.planner.rrt.search_nodes,
             rrt_samples: s.planner.rrt.samples,
             polish: s.planner.rrt.polish,
             polish_window: s.planner.rrt.polish_window,
+            primitives: s.planner.rrt.primitives,
             certify_intervals: s.planner.certify_intervals,
             margin_db: s.planner.margin_db,
             margin_m: s.planner.margin_m,

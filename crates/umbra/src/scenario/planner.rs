@@ -161,8 +161,8 @@ impl Default for TreeSettings {
     }
 }
 
-/// `rrt`'s own settings (keys `rrt_samples`, `search_nodes`, `polish`, `polish_window`, `deviation_m`,
-/// `robust`, `local`).
+/// `rrt`'s own settings (keys `rrt_samples`, `search_nodes`, `polish`, `polish_window`,
+/// `primitives`, `deviation_m`, `robust`, `local`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RrtSettings {
     /// Samples per tree (key `rrt_samples`, default [`params::RRT_SAMPLES`]): its local
@@ -177,6 +177,10 @@ pub struct RrtSettings {
     /// The longest window of slots whose turns the local improvement re-chooses together (key
     /// `polish_window`, default [`params::POLISH_WINDOW`]; 1: single-slot changes and swaps).
     pub polish_window: usize,
+    /// Paths per UAV added to its tree's candidates from the family "turn one way for the first
+    /// a slots, then fly straight, at one climb choice" (key `primitives`, default
+    /// [`params::PRIMITIVES`]; 0: tree paths only). Deterministic.
+    pub primitives: usize,
     /// ρ, how far a flown position may be from its planned one (key `deviation_m`, m, default
     /// 0): plans keep (10)–(12) for every position within ρ of the planned ones, and
     /// certificates for every start within ρ of the planned end (docs/planners.md).
@@ -198,6 +202,7 @@ impl RrtSettings {
         &params::SEARCH_NODES,
         &params::POLISH,
         &params::POLISH_WINDOW,
+        &params::PRIMITIVES,
         &params::DEVIATION_M,
         &params::ROBUST,
         &params::LOCAL,
@@ -210,6 +215,8 @@ impl RrtSettings {
     pub const DEFAULT_POLISH: u32 = params::POLISH.default_count() as u32;
     /// Default of `polish_window`.
     pub const DEFAULT_POLISH_WINDOW: usize = params::POLISH_WINDOW.default_count() as usize;
+    /// Default of `primitives`.
+    pub const DEFAULT_PRIMITIVES: usize = params::PRIMITIVES.default_count() as usize;
 
     /// `Ok` when every key is within its declared range; the error names the key.
     pub fn check(&self) -> Result<(), ScenarioError> {
@@ -217,6 +224,7 @@ impl RrtSettings {
         params::SEARCH_NODES.check_count(self.search_nodes)?;
         params::POLISH.check_count(u64::from(self.polish))?;
         params::POLISH_WINDOW.check_count(self.polish_window as u64)?;
+        params::PRIMITIVES.check_count(self.primitives as u64)?;
         params::DEVIATION_M.check_real(self.deviation_m)
     }
 }
@@ -228,6 +236,7 @@ impl Default for RrtSettings {
             search_nodes: Self::DEFAULT_SEARCH_NODES,
             polish: Self::DEFAULT_POLISH,
             polish_window: Self::DEFAULT_POLISH_WINDOW,
+            primitives: Self::DEFAULT_PRIMITIVES,
             deviation_m: params::DEVIATION_M.default_real(),
             acceptance: Acceptance::robust_if(params::ROBUST.default_flag()),
             local: params::LOCAL.default_flag(),
@@ -236,7 +245,7 @@ impl Default for RrtSettings {
 }
 
 /// The exhaustive search of `complete` and `complete-certified` (keys `budget_nodes`,
-/// `budget_s`, `warm_start`).
+/// `budget_s`, `warm_start`, `relaxation_share`, `dual_rounds`, `dual_step`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SearchSettings {
     /// Stop an interval's search after this many search nodes (key `budget_nodes`, default
@@ -248,17 +257,35 @@ pub struct SearchSettings {
     /// Whether the search starts from a heuristic planner's plan as the incumbent (key
     /// `warm_start`, default true: [`WarmStart::Heuristic`]).
     pub warm_start: WarmStart,
+    /// The share of `budget_nodes` that the per-UAV relaxations and their dual may use (key
+    /// `relaxation_share`, default [`params::RELAXATION_SHARE`]; 0: none). Deterministic.
+    pub relaxation_share: f64,
+    /// The most priced rounds of the dual (key `dual_rounds`, default [`params::DUAL_ROUNDS`]).
+    pub dual_rounds: u32,
+    /// The dual's first step, a fraction of Polyak's (key `dual_step`, default
+    /// [`params::DUAL_STEP`]).
+    pub dual_step: f64,
 }
 
 impl SearchSettings {
     /// The declarations of this group's keys.
-    pub const KEYS: &'static [&'static Param] = &[&params::BUDGET_NODES, &params::BUDGET_S, &params::WARM_START];
+    pub const KEYS: &'static [&'static Param] = &[
+        &params::BUDGET_NODES,
+        &params::BUDGET_S,
+        &params::WARM_START,
+        &params::RELAXATION_SHARE,
+        &params::DUAL_ROUNDS,
+        &params::DUAL_STEP,
+    ];
     /// Default of `budget_nodes`.
     pub const DEFAULT_BUDGET_NODES: u64 = params::BUDGET_NODES.default_count();
 
     /// `Ok` when every key is within its declared range; the error names the key.
     pub fn check(&self) -> Result<(), ScenarioError> {
         params::BUDGET_NODES.check_count(self.budget_nodes)?;
+        params::RELAXATION_SHARE.check_real(self.relaxation_share)?;
+        params::DUAL_ROUNDS.check_count(u64::from(self.dual_rounds))?;
+        params::DUAL_STEP.check_real(self.dual_step)?;
         match self.budget_s {
             Some(b) => params::BUDGET_S.check_real(b),
             None => Ok(()),
@@ -272,6 +299,9 @@ impl Default for SearchSettings {
             budget_nodes: Self::DEFAULT_BUDGET_NODES,
             budget_s: None,
             warm_start: WarmStart::heuristic_if(params::WARM_START.default_flag()),
+            relaxation_share: params::RELAXATION_SHARE.default_real(),
+            dual_rounds: params::DUAL_ROUNDS.default_count() as u32,
+            dual_step: params::DUAL_STEP.default_real(),
         }
     }
 }

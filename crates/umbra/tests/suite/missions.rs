@@ -43,7 +43,10 @@ fn cases_1_and_5_fly_and_evaluate_consistently() {
 /// The same seed gives the same trajectory, whatever rayon's thread count.
 #[test]
 fn missions_are_deterministic_across_thread_counts() {
-    let s = case(umbra::scenarios::CASE5, 2, 1500);
+    let mut s = case(umbra::scenarios::CASE5, 2, 1500);
+    // Tree paths only: on Case 5 the fixed paths (`planner.primitives`) win every interval,
+    // whatever the seed.
+    s.planner.rrt.primitives = 0;
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| fly_seeded(&s, 11).trajectory)

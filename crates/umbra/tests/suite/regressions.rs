@@ -71,6 +71,9 @@ fn fly_honours_the_scenarios_execution_and_seed() {
     let mut s = case(umbra::scenarios::CASE5, 2, 500);
     s.execution.kind = ExecutionKind::Flight;
     s.execution.wind_mps = 5.0;
+    // Tree paths only: on Case 5 the fixed paths (`planner.primitives`) win every interval,
+    // whatever the seed.
+    s.planner.rrt.primitives = 0;
     let mut p = plan::build(&s).unwrap();
     let r = mission::fly(&s, p.as_mut()).unwrap();
     assert_eq!(r.execution, ExecutionKind::Flight);

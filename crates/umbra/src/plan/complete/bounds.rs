@@ -9,6 +9,14 @@ use std::f64::consts::PI;
 /// Relative inflation of every bound, far above the rounding of the sums it covers.
 pub(super) const BOUND_SLACK: f64 = 1e-9;
 
+/// How far a bound built from the per-UAV relaxations (`relaxation.rs`) may exceed a plan's
+/// `value` of (9) for the plan to count as optimal: those bounds' own inflation by
+/// [`BOUND_SLACK`] (four times over, relative) and the rounding of summing `terms` of them,
+/// not a gain any plan could have.
+pub(super) fn relaxed_tie(value: f64, terms: usize) -> f64 {
+    4.0 * BOUND_SLACK * value.abs() + terms as f64 * 2e-12
+}
+
 /// Per-UAV constants of the bounds.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct UavConst {

@@ -261,6 +261,7 @@ impl Planner for CompleteCertified {
             ok.then_some(sc.objective)
         };
         let relaxed = Relaxation::new(model, start, &thresholds, Some((cert_db, rho)), deadline)
+            .with_settings(self.plain.search)
             .with_progress(self.plain.progress.clone())
             .bounds(inc, budget, &mut offer);
         if let Some(o) = offered

@@ -59,6 +59,8 @@ pub struct Complete {
     budget_nodes: u64,
     budget_s: Option<f64>,
     warm_start: WarmStart,
+    /// The relaxations' share of the budget, rounds and step.
+    search: crate::scenario::SearchSettings,
     progress: super::PlanProgress,
 }
 
@@ -90,6 +92,7 @@ impl Complete {
             budget_nodes: scenario.planner.search.budget_nodes.max(1),
             budget_s: scenario.planner.search.budget_s,
             warm_start: scenario.planner.search.warm_start,
+            search: scenario.planner.search,
             progress: super::PlanProgress::default(),
         })
     }
@@ -139,6 +142,7 @@ impl Planner for Complete {
             value
         };
         let relaxed = Relaxation::new(model, start, &thresholds, None, deadline)
+            .with_settings(self.search)
             .with_progress(self.progress.clone())
             .bounds(inc, self.budget_nodes, &mut offer);
         if let Some(o) = offered

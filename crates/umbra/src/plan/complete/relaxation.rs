@@ -9,7 +9,7 @@
 //! optimum, flown together, is offered to the caller as a team plan. The derivation is in
 //! `docs/complete.md`.
 
-use super::bounds::{BOUND_SLACK, vertical_gap};
+use super::bounds::{BOUND_SLACK, relaxed_tie, vertical_gap};
 use super::certified::Terminal;
 use super::search::{ControlSearch, Rules};
 use crate::model::channel::{db_to_linear, linear_to_db};
@@ -17,20 +17,11 @@ use crate::model::dynamics::{Choice, Control, UavState};
 use crate::model::{Model, Point};
 use crate::plan::candidates::Candidate;
 use crate::plan::certificate::{self, CERT_SLACK};
+use crate::scenario::SearchSettings;
 use std::time::Instant;
-
-/// The share of an interval's node budget that the relaxations may use; the team search gets
-/// what they leave.
-const RELAXATION_SHARE: f64 = 0.8;
-
-/// At most this many priced rounds after the unpriced one.
-const MAX_ROUNDS: usize = 24;
 
 /// A priced round starts only with at least this many nodes per UAV left.
 const MIN_ROUND_NODES: u64 = 1000;
-
-/// The first round's fraction of Polyak's step.
-const INITIAL_STEP: f64 = 0.25;
 
 /// The relaxations' bounds: on each UAV's own (9), on the team's (9), and the nodes spent.
 #[derive(Clone, Debug)]
@@ -107,6 +98,9 @@ pub(super) struct Relaxation<'a> {
     shares: Vec<Vec<f64>>,
     circle_shares: Vec<Vec<f64>>,
     progress: crate::plan::PlanProgress,
+    /// `relaxation_share`, `dual_rounds` and `dual_step` (the budget's share, the most priced
+    /// rounds, the first round's fraction of Polyak's step).
+    settings: SearchSettings,
 }
 
 impl<'a> Relaxation<'a> {
@@ -153,7 +147,23 @@ impl<'a> Relaxation<'a> {
                 None => Vec::new(),
             })
             .collect();
-        Self { m, start, thresholds, certify, deadline, shares, circle_shares, progress: Default::default() }
+        Self {
+            m,
+            start,
+            thresholds,
+            certify,
+            deadline,
+            shares,
+            circle_shares,
+            progress: Default::default(),
+            settings: SearchSettings::default(),
+        }
+    }
+
+    /// The relaxations with `settings`' share of the budget, rounds and step.
+    pub(super) fn with_settings(mut self, settings: SearchSettings) -> Self {
+        self.settings = settings;
+        self
     }
 
     /// The relaxations, reporting their expansions to `progress` against the interval's budget.
@@ -168,10 +178,10 @@ impl<'a> Relaxation<'a> {
     /// by their open bounds.
     pub(super) fn bounds(&self, incumbent: Option<Incumbent<'_>>, budget: u64, offer: &mut Offer<'_>) -> Relaxed {
         let n = self.start.len();
-        if n < 2 {
+        if n < 2 || self.settings.relaxation_share == 0.0 {
             return Relaxed::none(n);
         }
-        self.run(incumbent, (budget as f64 * RELAXATION_SHARE) as u64, budget, offer)
+        self.run(incumbent, (budget as f64 * self.settings.relaxation_share) as u64, budget, offer)
     }
 
     /// UAV i's relaxation, priced by `prices` (empty: unpriced), from the value `from`.
@@ -249,10 +259,10 @@ impl<'a> Relaxation<'a> {
         let mut prices: Prices = (Vec::new(), Vec::new());
         // Polyak's step towards `lower`, scaled; a round that does not lower the bound goes back
         // to the best multipliers with half the step.
-        let mut step_scale = INITIAL_STEP;
+        let mut step_scale = self.settings.dual_step;
         // The lowest bound so far, its multipliers and their subgradient.
         let mut best: Option<(f64, Prices, Prices)> = None;
-        for round in 0..=MAX_ROUNDS {
+        for round in 0..=self.settings.dual_rounds as usize {
             if round > 0 && budget.saturating_sub(out.nodes) < MIN_ROUND_NODES * n as u64 {
                 break;
             }
@@ -286,7 +296,7 @@ impl<'a> Relaxation<'a> {
             if let Some(v) = offer(&controls, &turns) {
                 lower = lower.max(v);
             }
-            if !lower.is_finite() || out.team_bound <= lower * (1.0 + 4.0 * BOUND_SLACK) + 1e-11 {
+            if !lower.is_finite() || out.team_bound <= lower + relaxed_tie(lower, all.len()) {
                 break; // proven, or nothing to aim at
             }
             if round > 0 && !finished {

@@ -210,4 +210,22 @@ fn case2_first_interval_is_proven_optimal_as_the_sum_of_lone_optima() {
     assert_eq!(plan.status, PlanStatus::Optimal, "gap {}", report.gap);
     assert!((plan.claim.objective - lone_sum).abs() < 1e-6, "{} vs {lone_sum}", plan.claim.objective);
     assert!(report.nodes < 20_000, "{} nodes", report.nodes);
+    // Without the relaxations (`relaxation_share = 0`) the same budget proves nothing, and
+    // with the unpriced bound alone (`dual_rounds = 0`) the proof still holds: the lone optima
+    // flown together are offered by the unpriced round.
+    let plan_with = |set: &dyn Fn(&mut Scenario)| {
+        let mut t = team.clone();
+        set(&mut t);
+        CompleteCertified::new(&t)
+            .unwrap()
+            .plan(&IntervalProblem::new(&t, &start, 0).unwrap(), &Streams::new(1))
+            .unwrap()
+    };
+    let bare = plan_with(&|t| t.planner.search.relaxation_share = 0.0);
+    assert_eq!(bare.status, PlanStatus::BestFound);
+    assert!(bare.claim.objective <= lone_sum + 1e-9);
+    assert!(bare.search.unwrap().gap > 0.01 * lone_sum, "the team search alone leaves a gap");
+    let unpriced = plan_with(&|t| t.planner.search.dual_rounds = 0);
+    assert_eq!(unpriced.status, PlanStatus::Optimal);
+    assert!((unpriced.claim.objective - lone_sum).abs() < 1e-6);
 }

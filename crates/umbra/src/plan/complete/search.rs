@@ -2,7 +2,7 @@
 //! interval: slot-major levels, children best bound first, (10)–(12) checked as UAVs are
 //! placed.
 
-use super::bounds::{BOUND_SLACK, UavConst};
+use super::bounds::{BOUND_SLACK, UavConst, relaxed_tie};
 use crate::model::channel::{db_to_linear, linear_to_db};
 use crate::model::constraints::segment_min_distance_sq;
 use crate::model::disguise::{bearing, slot_change};
@@ -10,11 +10,6 @@ use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
 use crate::model::loiter::Loiter;
 use crate::model::{Model, Point};
 use std::time::Instant;
-
-/// How far, relative, the team's root bound may exceed the incumbent when every UAV's bound
-/// comes from a relaxation (`relaxation.rs`) for the incumbent to count as optimal: the
-/// inflation of those bounds by [`BOUND_SLACK`], not a gain any plan could have.
-const RELAXED_TIE: f64 = 4.0 * BOUND_SLACK;
 
 /// Expansions between two looks at the clock when `budget_s` is set.
 const CLOCK_EVERY: u64 = 64;
@@ -378,11 +373,7 @@ impl<'m> ControlSearch<'m> {
         }
         root_ub = root_ub.min(self.team_bound);
         let relaxed = self.team_bound.is_finite() || self.own_bound.iter().all(|b| b.is_finite());
-        let tie = if relaxed && self.best_value.is_finite() {
-            RELAXED_TIE * self.best_value.abs() + n as f64 * 2e-12
-        } else {
-            0.0
-        };
+        let tie = if relaxed && self.best_value.is_finite() { relaxed_tie(self.best_value, n) } else { 0.0 };
         if self.levels() == 0 || (self.rules.maximise && root_ub <= self.best_value + tie) {
             return self.outcome(true, f64::NEG_INFINITY);
         }

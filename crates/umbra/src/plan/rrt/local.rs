@@ -388,6 +388,7 @@ impl Rrt {
             search_nodes: self.search_nodes,
             polish: self.polish,
             polish_window: self.polish_window,
+            primitives: self.primitives,
             certified_turns: self.certified_turns.as_ref().map(|t| members.iter().map(|&i| t[i]).collect()),
             formation: None,
             transit: None,

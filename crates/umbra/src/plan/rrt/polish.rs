@@ -520,22 +520,15 @@ mod tests {
         // Whole missions (K = 10) of seeds 1 and 2 at the default passes, with single changes
         // and swaps only, then with windows of two slots as well. A window can lead the
         // first-improvement search elsewhere and lower one interval's (9), so the claim is
-        // about the mission's D; the evaluator finds no violation in either.
+        // about the mission's D; the evaluator finds no violation in either. Tree paths only:
+        // the straight paths of `primitives` leave windows less to find.
         for text in [scenarios::CASE1, scenarios::CASE5, scenarios::CASE6] {
             let base = Scenario::from_toml_str(text).unwrap();
-            let d = |w: usize| -> f64 {
-                (1..=2)
-                    .map(|seed| {
-                        let mut s = base.clone();
-                        s.mission.seed = seed;
-                        s.planner.rrt.polish_window = w;
-                        let r = crate::mission::fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
-                        let e = crate::evaluate(&s, &r.trajectory).unwrap();
-                        assert_eq!(e.violation_counts.total(), 0, "{} seed {seed} window {w}", s.name);
-                        e.mean_disguise
-                    })
-                    .sum::<f64>()
-                    / 2.0
+            let d = |w: usize| {
+                crate::plan::rrt::tests::mission_d(&base, |s| {
+                    s.planner.rrt.polish_window = w;
+                    s.planner.rrt.primitives = 0;
+                })
             };
             let (single, two) = (d(1), d(2));
             eprintln!("{}: {single} {two}", base.name);

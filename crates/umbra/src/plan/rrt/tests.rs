@@ -8,6 +8,24 @@ fn case(text: &str) -> Scenario {
     Scenario::from_toml_str(text).unwrap()
 }
 
+/// `rrt`'s D over whole missions of `base` at seeds 1 and 2, each with `set` applied; the
+/// evaluator, which recomputes (10)–(12) along the flown trajectory, finds no violation.
+pub(super) fn mission_d(base: &Scenario, set: impl Fn(&mut Scenario)) -> f64 {
+    (1..=2)
+        .map(|seed| {
+            let mut s = base.clone();
+            s.mission.seed = seed;
+            set(&mut s);
+            let r = fly(&s, &mut Rrt::new(&s).unwrap()).unwrap();
+            let e = evaluate(&s, &r.trajectory).unwrap();
+            assert_eq!(e.violation_counts.total(), 0, "{} seed {seed}", s.name);
+            assert_eq!(e.eavesdropping_ratio, 1.0, "{} seed {seed}", s.name);
+            e.mean_disguise
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
 #[test]
 fn a_one_node_search_budget_still_never_dead_ends() {
     // Case 5 starts certified, so the all-loiter incumbent alone carries every interval.
@@ -113,10 +131,11 @@ fn the_lazy_compatibility_cache_leaves_the_search_unchanged() {
 fn small_trees_grow_on_to_planner_samples_when_they_hold_no_certified_plan() {
     // Case 5 with uav1 starting 320 m from node1, under its D of 400 m: no loiter circle from
     // the start is certified, and 20 samples per tree hold no certified path; the trees
-    // grown on to 5000 samples do.
+    // grown on to 5000 samples do. Without the family of fixed paths, which holds one.
     let mut s = case(crate::scenarios::CASE5);
     s.uavs[0].start.position_m = [-500.0, -150.0, 250.0];
     s.planner.rrt.samples = 20;
+    s.planner.rrt.primitives = 0;
     let start = s.start_states();
     let status = |samples: usize| {
         let mut s = s.clone();

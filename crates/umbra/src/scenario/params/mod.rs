@@ -297,6 +297,39 @@ pub const WARM_START: Param = Param {
     applies_to: "complete",
     doc: "Start the exhaustive search from rrt-paper's plan as the incumbent.",
 };
+/// `planner.relaxation_share`.
+pub const RELAXATION_SHARE: Param = Param {
+    key: "planner.relaxation_share",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: at_least(0.0, 1.0),
+    default: Default::Real(0.8),
+    applies_to: "complete, complete-certified",
+    doc: "Share of an interval's budget_nodes that the per-UAV relaxations and their dual may use before the team search (0: no relaxations; teams of two or more UAVs).",
+};
+/// `planner.dual_rounds`.
+pub const DUAL_ROUNDS: Param = Param {
+    key: "planner.dual_rounds",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: count(0, limits::MAX_DUAL_ROUNDS),
+    default: Default::Count(24),
+    applies_to: "complete, complete-certified",
+    doc: "Most priced rounds of the Lagrangian dual after the unpriced relaxations (0: the unpriced bound only).",
+};
+/// `planner.dual_step`.
+pub const DUAL_STEP: Param = Param {
+    key: "planner.dual_step",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: above(0.0, 2.0),
+    default: Default::Real(0.25),
+    applies_to: "complete, complete-certified",
+    doc: "The dual's first step as a fraction of Polyak's; halved whenever a round does not lower the bound.",
+};
 /// `planner.search_nodes`.
 pub const SEARCH_NODES: Param = Param {
     key: "planner.search_nodes",
@@ -340,6 +373,17 @@ pub const POLISH_WINDOW: Param = Param {
     default: Default::Count(2),
     applies_to: "rrt",
     doc: "Longest window of slots whose turns the local improvement re-chooses together (1: single-slot changes and swaps only); 3^w tries per slot.",
+};
+/// `planner.primitives`.
+pub const PRIMITIVES: Param = Param {
+    key: "planner.primitives",
+    symbol: "",
+    label: "",
+    unit: "",
+    range: Range::Count { min: 0, max: limits::MAX_PRIMITIVES as u64 },
+    default: Default::Count(10),
+    applies_to: "rrt",
+    doc: "Paths per UAV added to its tree's candidates from a fixed family (turn one way for the first slots, then fly straight, at one climb choice): the best that meet (12) and can meet (10) (0: tree paths only).",
 };
 /// `planner.margin_db`.
 pub const MARGIN_DB: Param = Param {
@@ -539,10 +583,14 @@ pub const PARAMS: &[Param] = &[
     BUDGET_NODES,
     BUDGET_S,
     WARM_START,
+    RELAXATION_SHARE,
+    DUAL_ROUNDS,
+    DUAL_STEP,
     SEARCH_NODES,
     RRT_SAMPLES,
     POLISH,
     POLISH_WINDOW,
+    PRIMITIVES,
     MARGIN_DB,
     MARGIN_M,
     DEVIATION_M,
@@ -727,6 +775,7 @@ mod tests {
         assert_eq!(p.rrt.samples as u64, RRT_SAMPLES.default_count());
         assert_eq!(p.rrt.polish as u64, POLISH.default_count());
         assert_eq!(p.rrt.polish_window as u64, POLISH_WINDOW.default_count());
+        assert_eq!(p.rrt.primitives as u64, PRIMITIVES.default_count());
         assert_eq!(p.margin_db, MARGIN_DB.default_real());
         assert_eq!(p.margin_m, MARGIN_M.default_real());
         assert_eq!(p.rrt.deviation_m, DEVIATION_M.default_real());
