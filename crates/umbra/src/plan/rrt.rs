@@ -1,7 +1,8 @@
 //! `rrt`: Algorithm 1 made recursively feasible — Umbra's default planner.
 //!
 //! It keeps what makes Algorithm 1 attractive (randomised kinodynamic trees per UAV, paths
-//! that look random to the nodes, trees that any UAV can regrow from the seed) and adds:
+//! that look random to the nodes by (9), trees that any UAV can regrow from the seed) and
+//! adds:
 //!
 //! 1. **A certified terminal set.** Every plan must end in states from which the whole team
 //!    can loiter ([`Loiter`]) with (10)–(12) holding in the worst case over every point of
