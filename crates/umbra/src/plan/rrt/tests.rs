@@ -2,7 +2,8 @@
 use super::*;
 use crate::evaluate::evaluate;
 use crate::mission::fly;
-use crate::plan::tree::grow_paper;
+use crate::plan::tree::{Env, Tree, grow_paper};
+use sets::grow;
 
 fn case(text: &str) -> Scenario {
     Scenario::from_toml_str(text).unwrap()
