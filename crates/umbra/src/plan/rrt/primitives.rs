@@ -10,7 +10,7 @@
 //! UAVs' bounds join the candidates. They are a function of the start alone: nothing is drawn,
 //! so every agent that regrows a UAV's candidates gets the same ones.
 
-use super::{Cand, Rrt};
+use super::{Cand, CombinationSearch, Rrt};
 use crate::model::dynamics::{Choice, Control, Kinematics, UavState};
 use crate::plan::candidates::Candidate;
 
@@ -68,12 +68,10 @@ impl Rrt {
         let mut out: Vec<Cand> = Vec::new();
         for (states, controls) in turn_then_straight(&m.kinematics[i], start, m.slots) {
             let path = Candidate::new(m, i, start, states, controls);
-            if path.mean_distance_margin_m < 0.0 || !path.obstacle_clear {
-                continue;
-            }
             for turn in [Choice::Minus, Choice::Plus] {
                 let c = self.cand(i, start, path.clone(), turn);
-                if c.loiter.is_some() && c.cert_distance_ok && admissible(&c) {
+                // The search's own test, with the circle, as for the trees' leaves.
+                if CombinationSearch::usable(&c, true) && admissible(&c) {
                     out.push(c);
                 }
             }
