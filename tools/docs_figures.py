@@ -258,6 +258,74 @@ def jsbsim_rho_cost(r):
             f"(seeds 1–10): planning for the airframe changes D by {100 * (a / b - 1):+.1f} %")
 
 
+# The SCA peer's committed results (benches/peers/sca/run.sh writes them; see its README).
+SCA_RESULTS = os.path.join(ROOT, "benches", "peers", "sca", "results")
+
+
+def sca_rows(name):
+    with open(os.path.join(SCA_RESULTS, name)) as f:
+        return list(csv.DictReader(f))
+
+
+def margin(x):
+    """An SNR margin in dB: 3 decimals, 4 where 3 would round a nonzero margin to zero."""
+    v = float(x)
+    return signed(v, 4 if v != 0 and abs(v) < 0.0005 else 3)
+
+
+def sca_table(r):
+    """Every planner's E, D, infeasible intervals, SNR margin and plan time, from sca-table.csv."""
+    lines = ["| case | planner | runs | E (min) | D ± 95 % CI | infeasible intervals (as planned) "
+             "| min SNR margin dB | plan ms per interval, median / p95 |", "|---|---|---|---|---|---|---|---|"]
+    for row in sca_rows("sca-table.csv"):
+        planned = f" ({row['planned_infeasible_intervals']})" if row["planned_infeasible_intervals"] else ""
+        lines.append(f"| {row['case']} | {row['planner']} | {row['runs']} "
+                     f"| {float(row['E']):.3f} ({float(row['E_min']):.3f}) "
+                     f"| {float(row['D']):.3f} ± {float(row['D_ci95']):.3f} "
+                     f"| {row['infeasible_intervals']} of {row['intervals']}{planned} "
+                     f"| {margin(row['min_snr_margin_db'])} "
+                     f"| {float(row['plan_ms_median']):.1f} / {float(row['plan_ms_p95']):.1f} |")
+    return "\n".join(lines)
+
+
+def sca_flown(r):
+    """Each SCA start as solved (a) and flown under (13) (b), from sca-table.csv."""
+    by = {(row["case"], row["planner"]): row for row in sca_rows("sca-table.csv")}
+    lines = ["| case | start | infeasible intervals a → b | E a → b | min SNR margin dB a → b "
+             "| min (12) margin m a → b | (9) flown ÷ planned, b | steps off (13) in a (> 10⁻³) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for case in sorted({c for c, _ in by}, key=int):
+        for start in ("rrt", "line", "best"):
+            a, b = by.get((case, f"sca-{start} (a)")), by.get((case, f"sca-{start} (b)"))
+            if a is None or b is None:
+                continue
+            lines.append(f"| {case} | {start} | {a['infeasible_intervals']} → {b['infeasible_intervals']} of "
+                         f"{b['intervals']} | {float(a['E']):.3f} → {float(b['E']):.3f} "
+                         f"| {margin(a['min_snr_margin_db'])} → {margin(b['min_snr_margin_db'])} "
+                         f"| {signed(float(a['min_mean_distance_margin_m']), 1)} → "
+                         f"{signed(float(b['min_mean_distance_margin_m']), 1)} "
+                         f"| {float(b['flown_over_planned_objective']):.3f} "
+                         f"| {a['dynamics_violations']} ({a['dynamics_violations_over_1e-3']}) |")
+    return "\n".join(lines)
+
+
+def sca_structure(r):
+    """Turns, radial alignment and |Δd| per slot of rrt, sca-best (b) and complete-certified."""
+    groups = {}
+    for row in sca_rows("sca-structure.csv"):
+        groups.setdefault((row["case"], row["planner"]), []).append(row)
+    mean = lambda rows, k: sum(float(x[k]) for x in rows) / len(rows)  # noqa: E731
+    order = ("rrt", "sca-best (b)", "complete-certified")
+    lines = ["| case | turns at ±U·τ: rrt / sca-best (b) / complete-certified "
+             "| radial alignment: same order | mean \\|Δd\\| m per slot: same order |", "|---|---|---|---|"]
+    for case in sorted({c for c, _ in groups}, key=int):
+        rows = [groups[(case, p)] for p in order]
+        cell = lambda k, d: " / ".join(f"{mean(x, k):.{d}f}" for x in rows)  # noqa: E731
+        lines.append(f"| {case} | {cell('turn_full_share', 2)} | {cell('radial_alignment', 3)} "
+                     f"| {cell('mean_abs_delta_d_m', 2)} |")
+    return "\n".join(lines)
+
+
 # name -> (generator, long)
 FIGURES = {
     "python-example": (python_example, False),
@@ -269,6 +337,9 @@ FIGURES = {
     "jsbsim-seeds": (jsbsim_seeds, True),
     "jsbsim-all-seeds": (jsbsim_all_seeds, False),
     "jsbsim-rho-cost": (jsbsim_rho_cost, False),
+    "sca-table": (sca_table, False),
+    "sca-flown": (sca_flown, False),
+    "sca-structure": (sca_structure, False),
 }
 
 MARK = re.compile(r"<!-- figure ([a-z0-9-]+) -->(.*?)<!-- /figure \1 -->", re.S)
