@@ -36,7 +36,12 @@ pub(crate) fn fast_angle(uav: &Point, node: &Point) -> f64 {
     let dx = uav[0] - node[0];
     let dy = uav[1] - node[1];
     let dz = uav[2] - node[2];
-    let r = (dy * dy + dz * dz).sqrt();
+    fast_atan2_upper((dy * dy + dz * dz).sqrt(), dx)
+}
+
+/// atan2(r, dx) for r ≥ 0, in [0, π], within [`FAST_ANGLE_MAX_ERROR`].
+#[inline]
+fn fast_atan2_upper(r: f64, dx: f64) -> f64 {
     let ax = dx.abs();
     // Branch-free, so that loops over nodes vectorise; both zero gives 0 as angle() does.
     let (a, b) = (r.min(ax), r.max(ax).max(f64::MIN_POSITIVE));
@@ -108,67 +113,117 @@ pub fn path_objective_along<'a>(
 /// estimate for nodes far from the UAV, which a planner of part of the team uses for the nodes it
 /// leaves out.
 ///
-/// Far from node j the distance changes over a step (Δx, Δy, Δz) by about
-/// h·cos β_j·cos(θ − φ_j), with h and θ the step's horizontal length and heading, φ_j the
-/// bearing of the UAV from the node and β_j its elevation, both taken at the start; the angle
-/// term η|Δα| falls as h/d and is left out, and so is Δz·sin β_j. With
-/// |cos x| = 2/π + (4/π)·Σ_k (−1)^{k+1}·cos(2kx)/(4k² − 1), to k = 3, the sum over the far
-/// nodes is h·(A₀ + Σ_k A_k·cos 2kθ + B_k·sin 2kθ), seven coefficients summed once per node.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Far from node j both terms of (9) change almost linearly over a step δ:
+/// Δd_j ≈ n_j·δ and Δα_j ≈ ∇α_j·δ, with n = v/d the unit vector from the node,
+/// ∇α = (−ρ/d², v_x·v_y/(ρ·d²), v_x·v_z/(ρ·d²)), v = p − q_j and ρ = √(v_y² + v_z²). The sum
+/// S(p, δ) = Σ_j η|∇α_j·δ| + |n_j·δ| is homogeneous in δ, so at a point p it depends only on the
+/// step's heading θ and slope s = Δz/h, times its horizontal length h. It is tabulated once per
+/// UAV, at its start p₀, for [`FAR_FIELD_HEADINGS`] headings and the three slopes of (13)
+/// (descending, level, climbing by the UAV's own climb per step), with the distance term's
+/// gradient in p, Σ_j sign(n_j·δ)·(δ − n_j(n_j·δ))/d_j, so that a step is judged at its own
+/// midpoint m: S(m, δ) ≈ S(p₀, δ) + ∇ₚS·(m − p₀), read back by linear interpolation in θ and in
+/// s. Climbs count: a UAV moving away from most far nodes gains distance to all of them by
+/// climbing.
+#[derive(Clone, Debug, PartialEq)]
 pub struct FarField {
-    /// A₀, then (A_k, B_k) for k = 1, 2, 3.
-    coefficients: [f64; 7],
+    /// Per slope row (descending, level, climbing), per heading: S and ∇ₚS at p₀ for a step of
+    /// horizontal length 1.
+    table: std::sync::Arc<[[f64; 4]]>,
+    /// p₀.
+    anchor: Point,
+    /// The slope of the climbing row (Δz/h), 0 for a UAV that cannot climb.
+    slope: f64,
+    /// S for a purely vertical step of 1 m, at p₀.
+    vertical: f64,
 }
 
+/// Headings of [`FarField`]'s table, evenly spaced over the full turn.
+pub const FAR_FIELD_HEADINGS: usize = 64;
+
 impl FarField {
-    /// The estimate for a UAV at `uav` and the far `nodes`.
-    pub fn of<'a>(uav: &Point, nodes: impl IntoIterator<Item = &'a Point>) -> Self {
-        use std::f64::consts::PI;
-        let mut c = [0.0; 7];
-        for q in nodes {
-            let (dx, dy, dz) = (uav[0] - q[0], uav[1] - q[1], uav[2] - q[2]);
-            let h = dx.hypot(dy);
-            let d = h.hypot(dz);
-            if h <= 0.0 {
-                continue;
+    /// The estimate for a UAV at `uav` whose steps are `step_m` long horizontally with climbs of
+    /// up to `climb_m`, for the far `nodes` and the angle weight `eta`.
+    pub fn of<'a>(
+        uav: &Point,
+        nodes: impl IntoIterator<Item = &'a Point>,
+        eta: f64,
+        step_m: f64,
+        climb_m: f64,
+    ) -> Self {
+        // Per node: η∇α, n and 1/d.
+        let nodes: Vec<([f64; 3], [f64; 3], f64)> = nodes
+            .into_iter()
+            .filter_map(|q| {
+                let v = [uav[0] - q[0], uav[1] - q[1], uav[2] - q[2]];
+                let d = distance(uav, q);
+                (d > 0.0).then(|| {
+                    let rho = v[1].hypot(v[2]);
+                    let d2 = d * d;
+                    let angle = if rho > 0.0 {
+                        [-rho / d2, v[0] * v[1] / (rho * d2), v[0] * v[2] / (rho * d2)].map(|g| eta * g)
+                    } else {
+                        [0.0; 3]
+                    };
+                    (angle, v.map(|x| x / d), 1.0 / d)
+                })
+            })
+            .collect();
+        let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let entry = |delta: [f64; 3]| -> [f64; 4] {
+            let mut e = [0.0; 4];
+            for (angle, n, inv_d) in &nodes {
+                let along = dot(n, &delta);
+                e[0] += dot(angle, &delta).abs() + along.abs();
+                let w = along.signum() * inv_d;
+                for x in 0..3 {
+                    e[1 + x] += w * (delta[x] - n[x] * along);
+                }
             }
-            let cos_beta = h / d;
-            let (c1, s1) = (dx / h, dy / h);
-            let mut harmonic = [c1 * c1 - s1 * s1, 2.0 * c1 * s1]; // cos 2φ, sin 2φ
-            let double = harmonic;
-            c[0] += cos_beta * 2.0 / PI;
-            for k in 1..=3 {
-                let weight = cos_beta * (if k % 2 == 1 { 4.0 } else { -4.0 }) / (PI * (4 * k * k - 1) as f64);
-                c[2 * k - 1] += weight * harmonic[0];
-                c[2 * k] += weight * harmonic[1];
-                harmonic = [
-                    harmonic[0] * double[0] - harmonic[1] * double[1],
-                    harmonic[1] * double[0] + harmonic[0] * double[1],
-                ];
+            e
+        };
+        let slope = if step_m > 0.0 { climb_m.abs() / step_m } else { 0.0 };
+        let mut table = Vec::with_capacity(3 * FAR_FIELD_HEADINGS);
+        for s in [-slope, 0.0, slope] {
+            for b in 0..FAR_FIELD_HEADINGS {
+                let th = std::f64::consts::TAU * b as f64 / FAR_FIELD_HEADINGS as f64;
+                table.push(entry([th.cos(), th.sin(), s]));
             }
         }
-        Self { coefficients: c }
+        Self { table: table.into(), anchor: *uav, slope, vertical: entry([0.0, 0.0, 1.0])[0] }
     }
 
-    /// The estimated Σ_j |Δd_j| over the far nodes for the step from `a` to `b`.
+    /// The estimated far nodes' η|Δα| + |Δd|, summed, for the step from `a` to `b`.
     #[inline]
     pub fn change(&self, a: &Point, b: &Point) -> f64 {
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let h = dx.hypot(dy);
+        let (dx, dy, dz) = (b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+        let h = (dx * dx + dy * dy).sqrt();
         if h <= 0.0 {
-            return 0.0;
+            return self.vertical * dz.abs();
         }
-        let c = &self.coefficients;
-        let (c1, s1) = (dx / h, dy / h);
-        let double = [c1 * c1 - s1 * s1, 2.0 * c1 * s1];
-        let mut harmonic = double;
-        let mut sum = c[0];
-        for k in 1..=3 {
-            sum += c[2 * k - 1] * harmonic[0] + c[2 * k] * harmonic[1];
-            harmonic =
-                [harmonic[0] * double[0] - harmonic[1] * double[1], harmonic[1] * double[0] + harmonic[0] * double[1]];
-        }
-        h * sum.max(0.0)
+        use std::f64::consts::TAU;
+        let n = FAR_FIELD_HEADINGS;
+        // The heading in [0, 2π), in table steps (the polynomial's 3·10⁻⁸ rad are nothing here).
+        let upper = fast_atan2_upper(dy.abs(), dx);
+        let heading = if dy < 0.0 { TAU - upper } else { upper };
+        let u = heading / TAU * n as f64;
+        let k = (u as usize).min(n - 1);
+        let frac = (u - k as f64).clamp(0.0, 1.0);
+        let at = |row: usize| {
+            let r = &self.table[row * n..(row + 1) * n];
+            let (lo, hi) = (&r[k], &r[(k + 1) % n]);
+            [0, 1, 2, 3].map(|x| lo[x] + frac * (hi[x] - lo[x]))
+        };
+        let level = at(1);
+        let e = if self.slope > 0.0 && dz != 0.0 {
+            // Linear in the slope between the level row and the row on the step's side.
+            let t = (dz / h).abs() / self.slope;
+            let side = at(if dz > 0.0 { 2 } else { 0 });
+            [0, 1, 2, 3].map(|x| level[x] + t * (side[x] - level[x]))
+        } else {
+            level
+        };
+        let shift = [0, 1, 2].map(|x| 0.5 * (a[x] + b[x]) - self.anchor[x]);
+        h * (e[0] + e[1] * shift[0] + e[2] * shift[1] + e[3] * shift[2]).max(0.0)
     }
 
     /// The estimate summed over the steps of `path` (the start, then one point per slot).

@@ -318,7 +318,8 @@ impl Rrt {
             .map(|&i| {
                 own(i).then(|| {
                     let others = m.nodes.iter().zip(&left_out).filter(|(_, out)| **out).map(|(q, _)| q);
-                    FarField::of(&start[i].position_m, others)
+                    let kin = &m.kinematics[i];
+                    FarField::of(&start[i].position_m, others, m.eta, kin.step_m, kin.climb_m)
                 })
             })
             .collect();

@@ -344,7 +344,7 @@ impl Terms {
             max_turned,
             tail: Vec::with_capacity(states.len()),
             points: points_of(start, states),
-            far: m.far_field(i).copied(),
+            far: m.far_field(i).cloned(),
         };
         t.bearings.extend(m.nodes_at(0).iter().map(|q| quick_bearing(&start.position_m, q)));
         for (k, s) in states.iter().enumerate().map(|(k, s)| (k + 1, s)) {

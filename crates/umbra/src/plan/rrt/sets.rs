@@ -34,7 +34,7 @@ impl Rrt {
         // A UAV's trees come from its own streams, whichever part of the team it is planned in.
         let id = self.team_index.as_ref().map_or(i, |t| t[i]);
         let mut rng = streams.rng(Purpose::Tree, interval, id);
-        let far = m.far_field(i).copied();
+        let far = m.far_field(i).cloned();
         let tree = grow(kin, *start, Env::of(m), m.eta, samples, m.slots, &mut rng, m.deviation_m, far);
 
         // Leaves meeting (12), each with the turn directions whose circle meets (12) everywhere.

@@ -5,6 +5,7 @@ use crate::evaluate::{continuous, evaluate};
 use crate::experiment::wide_area::{Layout as Spread, Start, WideArea, wide_area};
 use crate::mission::{MissionRecord, fly};
 use crate::model::area::OperatingArea;
+use crate::model::disguise::bearing;
 use crate::model::dynamics::Control;
 use crate::plan::PlanStatus;
 use crate::plan::certificate;
@@ -34,50 +35,82 @@ fn flown(s: &Scenario) -> MissionRecord {
 }
 
 #[test]
-fn the_far_field_is_the_cosine_series_by_hand() {
+fn the_far_field_is_the_linearised_sum_by_hand() {
     let node = [0.0, 0.0, 0.0];
-    // Due east of the node, level: φ = 0 and cos β = 1.
-    let far = FarField::of(&[2000.0, 0.0, 0.0], [&node]);
-    let (a0, a1, a2, a3) = (2.0 / PI, 4.0 / (3.0 * PI), -4.0 / (15.0 * PI), 4.0 / (35.0 * PI));
-    // A step east: θ = 0, every harmonic 1.
-    let east = far.change(&[2000.0, 0.0, 0.0], &[2030.0, 0.0, 0.0]);
-    assert!((east - 30.0 * (a0 + a1 + a2 + a3)).abs() < 1e-12, "{east}");
-    // A step north: θ = π/2, so cos 2θ = −1, cos 4θ = 1, cos 6θ = −1 (|cos| itself is 0 there).
-    let north = far.change(&[2000.0, 0.0, 0.0], &[2000.0, 30.0, 0.0]);
-    assert!((north - 30.0 * (a0 - a1 + a2 - a3)).abs() < 1e-12, "{north}");
-    // Only the horizontal step counts; a climb alone changes nothing.
-    assert_eq!(far.change(&[2000.0, 0.0, 0.0], &[2000.0, 0.0, 10.0]), 0.0);
-    // 1000 m above a node 1000 m away horizontally: cos β = 1/√2 scales every coefficient.
-    let high = FarField::of(&[1000.0, 0.0, 1000.0], [&node]);
-    let e = high.change(&[0.0; 3], &[30.0, 0.0, 0.0]);
-    assert!((e - 30.0 * (a0 + a1 + a2 + a3) / 2f64.sqrt()).abs() < 1e-12, "{e}");
+    // 2 km east of the node and 100 m above it: v = (2000, 0, 100), ρ = 100, so
+    // n = v/d and ∇α = (−100/d², 0, 2000·100/(100·d²)).
+    let uav = [2000.0, 0.0, 100.0];
+    let far = FarField::of(&uav, [&node], 10.0, 30.0, 10.0);
+    let d = 2000f64.hypot(100.0);
+    let d2 = d * d;
+    let by_hand = |step: [f64; 3]| {
+        let dd = (2000.0 * step[0] + 100.0 * step[2]) / d;
+        let da = -100.0 / d2 * step[0] + 2000.0 / d2 * step[2];
+        dd.abs() + 10.0 * da.abs()
+    };
+    // Steps along table headings (east: 0 of 64, north: 16, south: 48), level, climbing,
+    // descending, at the start: the table's own entries.
+    // Each step is centred on the start, where the table is exact (its position gradient adds 0).
+    let centred = |step: [f64; 3], f: f64| {
+        let a = [0, 1, 2].map(|x| uav[x] - 0.5 * f * step[x]);
+        let b = [0, 1, 2].map(|x| uav[x] + 0.5 * f * step[x]);
+        far.change(&a, &b)
+    };
+    for step in [[30.0, 0.0, 0.0], [0.0, 30.0, 0.0], [30.0, 0.0, 10.0], [0.0, -30.0, -10.0], [0.0, 0.0, 10.0]] {
+        let e = centred(step, 1.0);
+        assert!((e - by_hand(step)).abs() < 1e-9, "{step:?}: {e} vs {}", by_hand(step));
+    }
+    // Half a climb is halfway between the level and the climbing entries.
+    let e = centred([30.0, 0.0, 5.0], 1.0);
+    let half = 0.5 * (by_hand([30.0, 0.0, 0.0]) + by_hand([30.0, 0.0, 10.0]));
+    assert!((e - half).abs() < 1e-9, "{e} vs {half}");
 }
 
 #[test]
-fn the_far_field_follows_the_exact_distance_changes_of_far_nodes() {
-    // Nodes 3 to 8 km away in a 90° sector, so the sum depends strongly on the heading. The
-    // series to k = 3 is within 0.091 of |cos x| everywhere (its largest error, at x = π/2), and
-    // a 30 m step moves each bearing by under 0.01 rad.
+fn the_far_field_follows_the_exact_changes_of_far_nodes() {
+    // Nodes 2 to 8 km away in a 90° sector, so the sum depends strongly on the heading and on
+    // the climb (most nodes lie ahead or behind).
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
     let uav = [0.0, 0.0, 400.0];
     let nodes: Vec<[f64; 3]> = (0..200)
         .map(|_| {
-            let (r, a) = (rng.random_range(3000.0..8000.0), rng.random_range(0.0..PI / 2.0));
+            let (r, a) = (rng.random_range(2000.0..8000.0), rng.random_range(0.0..PI / 2.0));
             [r * f64::cos(a), r * f64::sin(a), 0.0]
         })
         .collect();
-    let far = FarField::of(&uav, &nodes);
+    let eta = 10.0;
+    let far = FarField::of(&uav, &nodes, eta, 30.0, 10.0);
     let mut spread = (f64::INFINITY, 0.0f64);
-    for k in 0..16 {
-        let th = 2.0 * PI * k as f64 / 16.0;
-        let next = [30.0 * th.cos(), 30.0 * th.sin(), 400.0];
-        let exact: f64 = nodes.iter().map(|q| (distance(&next, q) - distance(&uav, q)).abs()).sum();
-        let estimate = far.change(&uav, &next);
-        assert!((estimate - exact).abs() <= (0.091 + 0.01) * 30.0 * nodes.len() as f64, "{th}: {estimate} vs {exact}");
-        spread = (spread.0.min(exact), spread.1.max(exact));
+    // Steps from the start and from points up to 450 m from it (an interval's flight), where the
+    // position gradient carries the table.
+    let froms = [[0.0, 0.0, 400.0], [450.0, 0.0, 400.0], [0.0, -450.0, 500.0], [-300.0, 300.0, 300.0]];
+    let mut drift = 0.0f64;
+    for from in froms {
+        for k in 0..40 {
+            let th = 2.0 * PI * k as f64 / 40.0 + 0.01;
+            for climb in [-10.0, 0.0, 10.0] {
+                let next = [from[0] + 30.0 * th.cos(), from[1] + 30.0 * th.sin(), from[2] + climb];
+                let exact: f64 = nodes
+                    .iter()
+                    .map(|q| crate::model::disguise::slot_change(eta, bearing(&from, q), bearing(&next, q)))
+                    .sum();
+                let estimate = far.change(&from, &next);
+                // Interpolation over 64 headings and the linearisation: within 1 % of the sum at
+                // the start (0.33 % measured), 3 % up to 450 m away (2.4 %: the nearest nodes,
+                // 2 km off, bend by 0.2 rad).
+                let bound = if from == uav { 0.01 } else { 0.03 };
+                assert!((estimate - exact).abs() <= bound * exact, "{from:?} {th} {climb}: {estimate} vs {exact}");
+                spread = (spread.0.min(exact), spread.1.max(exact));
+                // What the table at the start alone would give: the same step moved to the start.
+                let moved = [0, 1, 2].map(|x| uav[x] + next[x] - from[x]);
+                drift = drift.max((far.change(&uav, &moved) - exact).abs() / exact);
+            }
+        }
     }
-    // The test means something: the exact sum varies with the heading by more than the bound.
-    assert!(spread.1 - spread.0 > 0.2 * 30.0 * nodes.len() as f64, "{spread:?}");
+    // The gradient matters: without it the error reaches 11 % here.
+    assert!(drift > 0.05, "{drift}");
+    // The test means something: the exact sum varies with the step by far more than 1 %.
+    assert!(spread.1 - spread.0 > 0.3 * spread.1, "{spread:?}");
 }
 
 #[test]
