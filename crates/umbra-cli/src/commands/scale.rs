@@ -1,6 +1,7 @@
 //! `umbra bench --scale`: the scale table. Each row is one `umbra run` in a process of its own,
 //! so that its peak memory is its own; the reference is `rrt-paper`'s Case 5 interval, timed
-//! in this process before and after the rows.
+//! in this process before the first row and after every row, and each row is divided by the
+//! mean of the two timings around it.
 
 use super::bench::BenchArgs;
 use crate::input::bad;
@@ -87,6 +88,7 @@ fn row(dir: &Path, family: Family, n: usize, local: bool, intervals: usize, thre
             + count(&between["violations"]["eavesdropping"])
             + count(&between["violations"]["safety"])
             + count(&between["violations"]["obstacle"]),
+        reference_ms: f64::NAN, // set by the caller, from the timings around the row
     })
 }
 
@@ -127,7 +129,11 @@ pub fn scale(args: &BenchArgs) -> Result<()> {
     }
     let threads = args.threads;
     let dir = tempfile_dir()?;
-    let reference_before = super::with_threads(Some(threads), "--threads", reference_ms)??;
+    let time_reference = || -> Result<f64> { super::with_threads(Some(threads), "--threads", reference_ms)? };
+    // The reference is timed before the first row and after every row: each row is divided by
+    // the mean of the two timings around it.
+    let mut before = time_reference()?;
+    let mut references = vec![before];
     let mut rows = Vec::new();
     for &family in &families {
         for &n in sizes.iter().filter(|&&n| family != Family::DenseRing || n <= args.ring_up_to) {
@@ -135,21 +141,25 @@ pub fn scale(args: &BenchArgs) -> Result<()> {
             let modes: &[bool] =
                 if family != Family::DenseRing && n <= args.whole_up_to { &[true, false] } else { &[true] };
             for &local in modes {
-                let r = row(dir.path(), family, n, local, args.intervals, threads)?;
+                let mut r = row(dir.path(), family, n, local, args.intervals, threads)?;
+                let after = time_reference()?;
+                references.push(after);
+                r.reference_ms = 0.5 * (before + after);
+                before = after;
                 eprintln!(
-                    "  {} n={} {}: {:.1} ms",
+                    "  {} n={} {}: {:.1} ms, {:.0}× the reference",
                     family.name(),
                     n,
                     if local { "parts" } else { "whole" },
-                    r.plan_ms_median
+                    r.plan_ms_median,
+                    r.times_reference()
                 );
                 rows.push(r);
             }
         }
     }
-    let reference_after = super::with_threads(Some(threads), "--threads", reference_ms)??;
-    let reference = 0.5 * (reference_before + reference_after);
-    print_table(&rows, reference, threads, args.intervals);
+    let reference = percentile(&references, 0.5);
+    print_table(&rows, &references, threads, args.intervals);
     if let Some(path) = &args.json {
         let exponents = families
             .iter()
@@ -158,7 +168,8 @@ pub fn scale(args: &BenchArgs) -> Result<()> {
         let report = ScaleReport {
             machine: super::machine(),
             threads,
-            reference: "rrt-paper, scenarios/paper/case5.toml, median ms per interval",
+            reference: "rrt-paper, scenarios/paper/case5.toml, median ms per interval; the median of its timings \
+                        before the first row and after every row (each row's own is its reference_ms)",
             reference_ms: reference,
             rows: &rows,
             exponents,
@@ -167,7 +178,7 @@ pub fn scale(args: &BenchArgs) -> Result<()> {
         outln!("wrote {}", path.display());
     }
     if let Some(path) = &args.figure {
-        let fig = figure(&rows, reference)?;
+        let fig = figure(&rows)?;
         let png = path.with_extension("png");
         super::write_atomically(path, fig.svg.as_bytes())?;
         super::write_atomically(&png, &fig.png)?;
@@ -198,11 +209,14 @@ impl Drop for TempDir {
     }
 }
 
-fn print_table(rows: &[ScaleRow], reference: f64, threads: usize, intervals: usize) {
+fn print_table(rows: &[ScaleRow], references: &[f64], threads: usize, intervals: usize) {
+    let (low, high) = references.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
     outln!(
         "umbra bench --scale — {threads} thread(s), {}; {intervals} intervals per row; reference: rrt-paper's Case 5 \
-         interval, {reference:.2} ms (median, timed before and after the rows)\n",
-        super::machine()
+         interval (median ms per interval), timed before the first row and after every row: {low:.2}–{high:.2} ms, \
+         median {:.2}; × ref divides each row by the mean of the two timings around it\n",
+        super::machine(),
+        percentile(references, 0.5)
     );
     outln!(
         "| family | N | planner.local | median ms | × ref | p95 ms | peak RSS MB | E | D | min separation m (d_safe) | violations |"
@@ -215,7 +229,7 @@ fn print_table(rows: &[ScaleRow], reference: f64, threads: usize, intervals: usi
             r.n,
             r.local,
             r.plan_ms_median,
-            r.plan_ms_median / reference,
+            r.times_reference(),
             r.plan_ms_p95,
             r.peak_rss_mb.map_or("–".into(), |m| format!("{m:.0}")),
             r.eavesdropping_ratio,
@@ -249,7 +263,7 @@ fn print_table(rows: &[ScaleRow], reference: f64, threads: usize, intervals: usi
 }
 
 /// Plan time (as a multiple of the reference) and peak memory against N, per family.
-fn figure(rows: &[ScaleRow], reference: f64) -> Result<umbra_plot::Rendered> {
+fn figure(rows: &[ScaleRow]) -> Result<umbra_plot::Rendered> {
     use umbra_plot::figures::stats::{Curve, CurvePanel, Panels};
     let curves = |value: &dyn Fn(&ScaleRow) -> Option<f64>| -> Vec<Curve> {
         Family::ALL
@@ -287,7 +301,7 @@ fn figure(rows: &[ScaleRow], reference: f64) -> Result<umbra_plot::Rendered> {
             panel(
                 "rrt plan time per interval (median)",
                 "× rrt-paper's Case 5 interval",
-                curves(&|r| Some(r.plan_ms_median / reference)),
+                curves(&|r| Some(r.times_reference())),
             ),
             panel("peak memory of the run", "MB", curves(&|r| r.peak_rss_mb)),
         ],

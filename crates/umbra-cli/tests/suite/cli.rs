@@ -516,6 +516,7 @@ mod experiments {
         for r in rows {
             assert_eq!((r["eavesdropping_ratio"].as_f64(), r["violations"].as_u64()), (Some(1.0), Some(0)), "{r}");
             assert!(r["peak_rss_mb"].as_f64().unwrap() > 1.0, "{r}");
+            assert!(r["reference_ms"].as_f64().unwrap() > 0.0, "{r}");
         }
         assert!(std::fs::read_to_string(&figure).unwrap().starts_with("<svg"));
         assert!(figure.with_extension("png").exists());

@@ -110,6 +110,17 @@ pub struct ScaleRow {
     pub d_safe_m: f64,
     /// Violations at slots and between them.
     pub violations: usize,
+    /// The reference beside this row: `rrt-paper`'s median plan time per interval on Case 5,
+    /// ms, the mean of its timings just before and just after the row, so that the row's ratio
+    /// to it holds when the machine's speed drifts.
+    pub reference_ms: f64,
+}
+
+impl ScaleRow {
+    /// The median plan time as a multiple of the reference beside it.
+    pub fn times_reference(&self) -> f64 {
+        self.plan_ms_median / self.reference_ms
+    }
 }
 
 /// The exponent b of plan time ∝ N^b fitted by least squares on log–log axes to the rows of
@@ -148,6 +159,7 @@ mod tests {
             min_separation_m: None,
             d_safe_m: 20.0,
             violations: 0,
+            reference_ms: 4.0,
         }
     }
 
