@@ -9,12 +9,15 @@ one generator below, and every generated scenario's first line reruns the comman
 Without --write it checks: exit 1, naming the document and the figure, when a block differs
 from what the generator gives now (a change of defaults that moves a documented figure fails
 here), or when a scenario's first line does not regenerate it. --write rewrites the blocks.
---short leaves out the generators marked long (the JSBSim seed table: 50 flights). Generators
+--short leaves out the generators marked long (the JSBSim seed table: 50 flights). --work DIR
+keeps the runs, and later calls with the same DIR reuse them; DIR records the binary's SHA-256,
+and a DIR made by another binary is refused (exit 2). Generators
 that fly JSBSim need tools/python/env.sh's environment. Python standard library only.
 """
 import argparse
 import csv
 import glob
+import hashlib
 import json
 import os
 import re
@@ -374,6 +377,25 @@ def regenerated_scenarios(umbra, work):
     return problems
 
 
+def binary_matches(work, umbra):
+    """Whether WORK's runs were made by this binary: its SHA-256 is kept in WORK/umbra.sha256,
+    written by the first call that uses WORK."""
+    digest = hashlib.sha256()
+    with open(umbra, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    stamp = os.path.join(work, "umbra.sha256")
+    os.makedirs(work, exist_ok=True)
+    if os.path.exists(stamp):
+        with open(stamp) as f:
+            return f.read().strip() == digest.hexdigest()
+    if any(e != "umbra.sha256" for e in os.listdir(work)):
+        return False  # runs of an unknown binary
+    with open(stamp, "w") as f:
+        f.write(digest.hexdigest() + "\n")
+    return True
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--umbra", default=os.path.join(ROOT, "target/release/umbra"))
@@ -384,6 +406,10 @@ def main():
     a = ap.parse_args()
     umbra = os.path.abspath(a.umbra)
     work = a.work or tempfile.mkdtemp(prefix="umbra-docs-figures-")
+    if not binary_matches(work, umbra):
+        print(f"{work} holds runs of another umbra binary than {umbra}: give a fresh --work "
+              "(the generators reuse the runs they find there)", file=sys.stderr)
+        return 2
     runner = Runner(umbra, work)
     problems, seen, cache = [], set(), {}
     for doc in documents():
